@@ -1,0 +1,14 @@
+# brt-compress: the offline tool. The library holds everything but main(), for the tests.
+add_library(brt_compressor STATIC
+  light/nnls.cpp
+  light/lobe_weights.cpp
+  light/refine.cpp
+  light/light_fit.cpp
+  light/light_command.cpp
+  sky/sky_model.cpp
+  sky/sky_command.cpp
+  info/info_command.cpp)
+target_link_libraries(brt_compressor PUBLIC brt_core Eigen3::Eigen Ceres::ceres CLI11::CLI11)
+
+add_executable(brt-compress main.cpp)
+target_link_libraries(brt-compress PRIVATE brt_compressor)

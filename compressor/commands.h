@@ -1,0 +1,23 @@
+#pragma once
+// The subcommands of brt-compress. Each registers its options on the parent app and returns
+// the action to run once parsing succeeded; actions throw brt::Error on bad input.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace brt {
+
+struct Invocation {
+  int argc;
+  const char* const* argv;
+};
+
+struct Command {
+  CLI::App* app;
+  std::function<void()> run;
+};
+
+Command add_light_command(CLI::App& parent, const Invocation& invocation);
+Command add_sky_command(CLI::App& parent);
+Command add_info_command(CLI::App& parent);
+
+}  // namespace brt

@@ -1,0 +1,44 @@
+// brt-compress: the offline tool. Fits SRBF lighting, and (in later versions) compresses
+// meso-structure and transfer datasets into .brt assets.
+#include <omp.h>
+
+#include <fmt/format.h>
+
+#include <vector>
+
+#include "compressor/commands.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"brt-compress: fit SRBF lighting and write brt asset files.\n"
+               "Run 'brt-compress COMMAND --help' for the options of a command."};
+  app.require_subcommand(1);
+  bool quiet = false;
+  int threads = 0;
+  app.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+  app.add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  app.set_version_flag("--version", std::string("brt-compress ") + BRT_VERSION);
+  const brt::Invocation invocation{argc, argv};
+  const std::vector<brt::Command> commands = {brt::add_light_command(app, invocation),
+                                              brt::add_sky_command(app), brt::add_info_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  brt::Progress::set_enabled(!quiet);
+  if (threads > 0) omp_set_num_threads(threads);
+  try {
+    for (const brt::Command& command : commands)
+      if (command.app->parsed()) command.run();
+  } catch (const brt::Error& e) {
+    fmt::print(stderr, "brt-compress: error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "brt-compress: internal error: {}\n", e.what());
+    return 2;
+  }
+  return 0;
+}

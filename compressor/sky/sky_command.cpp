@@ -1,0 +1,42 @@
+// brt-compress sky: writes the procedural default environment.
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "compressor/commands.h"
+#include "compressor/sky/sky_model.h"
+#include "core/image/image_io.h"
+
+namespace brt {
+
+Command add_sky_command(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "sky", "write a procedural HDR sky (Preetham clear sky, sun disc peaking at 1e5) as a lat-long map");
+  struct Args {
+    std::string output;
+    SkyOptions sky;
+    std::vector<int> size{1024, 512};
+  };
+  auto args = std::make_shared<Args>();
+  app->add_option("-o,--output", args->output, "output image, e.g. sky.exr (float EXR or HDR)")->required();
+  app->add_option("--sun-elevation", args->sky.sun_elevation_deg, "sun elevation above the horizon, degrees (0..90)")
+      ->capture_default_str();
+  app->add_option("--sun-azimuth", args->sky.sun_azimuth_deg, "sun azimuth phi, degrees (lat-long convention)")
+      ->capture_default_str();
+  app->add_option("--turbidity", args->sky.turbidity, "atmospheric turbidity (1.7..10)")->capture_default_str();
+  app->add_option("--sun-radius", args->sky.sun_radius_deg, "angular radius of the sun disc, degrees")
+      ->capture_default_str();
+  app->add_option("--size", args->size, "width and height in pixels (W = 2 H)")->expected(2)->capture_default_str();
+  return {app, [args] {
+            args->sky.width = args->size[0];
+            args->sky.height = args->size[1];
+            const Image sky = make_sky(args->sky);
+            write_image(sky, args->output);
+            const Vec3 sun = sun_direction(args->sky);
+            const float peak = *std::max_element(sky.rgb.begin(), sky.rgb.end());
+            fmt::print("wrote {} ({} x {}): sun at ({:.4f}, {:.4f}, {:.4f}), peak radiance {:.4g}\n",
+                       args->output, sky.width, sky.height, sun.x, sun.y, sun.z, peak);
+          }};
+}
+
+}  // namespace brt

@@ -1,0 +1,18 @@
+# brt_core: what all three programs share. No Ceres, no OpenVDB: the plugin links this.
+add_library(brt_core STATIC
+  util/progress.cpp
+  sphere/icosphere.cpp
+  sphere/latlong.cpp
+  srbf/gaussian.cpp
+  srbf/lobe_set.cpp
+  sh/spherical_harmonics.cpp
+  image/image_io.cpp
+  image/environment_map.cpp
+  asset/atomic_file.cpp
+  asset/asset_file.cpp
+  asset/lighting_asset.cpp)
+target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(brt_core
+  PUBLIC fmt::fmt OpenMP::OpenMP_CXX
+  PRIVATE OpenImageIO::OpenImageIO brt_schema_headers)

@@ -1,0 +1,29 @@
+#pragma once
+// The .brt asset container (schemas/brt.fbs): identifier "BRT1", a format version, the
+// provenance of the file, and one payload. Readers verify the whole buffer before use.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace brt {
+
+constexpr std::uint16_t kAssetFormatMajor = 1;
+constexpr std::uint16_t kAssetFormatMinor = 0;
+
+struct Provenance {
+  std::string tool_version;
+  std::string command_line;
+  std::string created_utc;
+  std::vector<std::pair<std::string, std::string>> parameters;
+};
+
+// Provenance for a file being written now by the command `argv`.
+Provenance make_provenance(int argc, const char* const* argv,
+                           std::vector<std::pair<std::string, std::string>> parameters);
+
+// A human-readable account of an asset: kind, sizes, errors, provenance.
+// Throws brt::Error naming the file when it is not a valid asset.
+std::string describe_asset(const std::string& path);
+
+}  // namespace brt

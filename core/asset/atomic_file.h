@@ -1,0 +1,34 @@
+#pragma once
+// Outputs appear whole or not at all: everything is written to a temporary file in the
+// destination's folder and renamed over the destination only once it is complete.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace brt {
+
+// A temporary path next to `destination`, keeping its extension (image writers choose the
+// format by extension). The file is removed on destruction unless commit() succeeded.
+class TemporaryOutput {
+ public:
+  explicit TemporaryOutput(std::string destination);
+  ~TemporaryOutput();
+  TemporaryOutput(const TemporaryOutput&) = delete;
+  TemporaryOutput& operator=(const TemporaryOutput&) = delete;
+
+  const std::string& path() const { return temporary_; }
+  // Renames the temporary file onto the destination; throws brt::Error on failure.
+  void commit();
+
+ private:
+  std::string destination_;
+  std::string temporary_;
+  bool committed_ = false;
+};
+
+void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes);
+
+// The whole file; throws brt::Error naming the file when it cannot be read.
+std::vector<std::uint8_t> read_whole_file(const std::string& path);
+
+}  // namespace brt

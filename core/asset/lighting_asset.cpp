@@ -1,0 +1,88 @@
+#include "core/asset/lighting_asset.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/asset/flatbuffer_access.h"
+#include "core/srbf/gaussian.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+void check_lobe(const Lobe& lobe, std::size_t index, const std::string& path) {
+  const auto field = [&](const char* name) { return fmt::format("{}: lobes[{}].{}", path, index, name); };
+  if (!(std::abs(length(lobe.centre) - 1.0) < 1e-6))
+    throw Error(field("centre") + ": expected a unit vector");
+  if (!(lobe.bandwidth > 0 && lobe.bandwidth <= kMaxBandwidth))
+    throw Error(field("bandwidth") + fmt::format(": {} is outside (0, {:g}]", lobe.bandwidth, kMaxBandwidth));
+  if (!std::isfinite(lobe.weight.r) || !std::isfinite(lobe.weight.g) || !std::isfinite(lobe.weight.b))
+    throw Error(field("weight") + ": expected finite values");
+}
+
+}  // namespace
+
+void write_lighting_asset(const std::string& path, const LightingAsset& lighting,
+                          const Provenance& provenance) {
+  flatbuffers::FlatBufferBuilder builder;
+  std::vector<fb::Lobe> lobes;
+  lobes.reserve(lighting.lobes.size());
+  for (const Lobe& l : lighting.lobes)
+    lobes.emplace_back(l.centre.x, l.centre.y, l.centre.z, l.bandwidth, l.weight.r, l.weight.g, l.weight.b);
+  const auto payload = fb::CreateSrbfLightingDirect(
+      builder, lighting.basis == LobeBasis::Uniform ? fb::LobeBasis::Uniform : fb::LobeBasis::Free,
+      lighting.icosphere_level, &lobes, lighting.source_width, lighting.source_height,
+      lighting.relative_l2_error, lighting.uniform_relative_l2_error, lighting.sh_order,
+      lighting.sh_relative_l2_error, lighting.negative_pixels_clamped);
+  asset_detail::finish_and_write(builder, path, provenance, fb::Payload::SrbfLighting, payload.Union());
+}
+
+LightingAsset read_lighting_asset(const std::string& path, Provenance* provenance) {
+  const std::vector<std::uint8_t> bytes = asset_detail::read_verified(path);
+  const fb::SrbfLighting* in = asset_detail::payload_as<fb::SrbfLighting>(bytes, path, "SRBF lighting");
+  LightingAsset out;
+  out.basis = in->basis() == fb::LobeBasis::Free ? LobeBasis::Free : LobeBasis::Uniform;
+  out.icosphere_level = in->icosphere_level();
+  for (const fb::Lobe* l : *in->lobes()) {
+    out.lobes.push_back({{l->centre_x(), l->centre_y(), l->centre_z()}, l->bandwidth(),
+                         {l->weight_r(), l->weight_g(), l->weight_b()}});
+    check_lobe(out.lobes.back(), out.lobes.size() - 1, path);
+  }
+  out.source_width = in->source_width();
+  out.source_height = in->source_height();
+  out.relative_l2_error = in->relative_l2_error();
+  out.uniform_relative_l2_error = in->uniform_relative_l2_error();
+  out.sh_order = in->sh_order();
+  out.sh_relative_l2_error = in->sh_relative_l2_error();
+  out.negative_pixels_clamped = in->negative_pixels_clamped();
+  if (provenance) *provenance = asset_detail::read_provenance(asset_detail::root(bytes)->provenance());
+  return out;
+}
+
+namespace asset_detail {
+
+std::string describe_lighting(const fb::SrbfLighting& lighting) {
+  double min_bandwidth = INFINITY, max_bandwidth = 0;
+  for (const fb::Lobe* l : *lighting.lobes()) {
+    min_bandwidth = std::min(min_bandwidth, l->bandwidth());
+    max_bandwidth = std::max(max_bandwidth, l->bandwidth());
+  }
+  std::string out = fmt::format(
+      "lobes: {} ({}{}), bandwidth {:.4g} .. {:.4g}\n", lighting.lobes()->size(),
+      lighting.basis() == fb::LobeBasis::Free ? "free, refined from icosphere level "
+                                              : "uniform, icosphere level ",
+      lighting.icosphere_level(), lighting.lobes()->size() ? min_bandwidth : 0.0, max_bandwidth);
+  out += fmt::format("fitted to: {} x {} lat-long map ({} negative values clamped)\n",
+                     lighting.source_width(), lighting.source_height(), lighting.negative_pixels_clamped());
+  out += fmt::format("relative L2 error: {:.6g}\n", lighting.relative_l2_error());
+  if (lighting.basis() == fb::LobeBasis::Free)
+    out += fmt::format("uniform fit relative L2 error: {:.6g}\n", lighting.uniform_relative_l2_error());
+  out += fmt::format("spherical harmonics order {} ({} coefficients) relative L2 error: {:.6g}\n",
+                     lighting.sh_order(), (lighting.sh_order() + 1) * (lighting.sh_order() + 1),
+                     lighting.sh_relative_l2_error());
+  return out;
+}
+
+}  // namespace asset_detail
+}  // namespace brt

@@ -1,0 +1,32 @@
+#pragma once
+// SRBF lighting assets: what `brt-compress light` writes and renderers read.
+#include <cstdint>
+#include <string>
+
+#include "core/asset/asset_file.h"
+#include "core/srbf/lobe_set.h"
+
+namespace brt {
+
+enum class LobeBasis { Uniform, Free };
+
+struct LightingAsset {
+  LobeBasis basis = LobeBasis::Uniform;
+  int icosphere_level = -1;
+  LobeSet lobes;
+  int source_width = 0, source_height = 0;
+  double relative_l2_error = 0;
+  double uniform_relative_l2_error = 0;
+  int sh_order = 0;
+  double sh_relative_l2_error = 0;
+  std::uint64_t negative_pixels_clamped = 0;
+};
+
+void write_lighting_asset(const std::string& path, const LightingAsset& lighting,
+                          const Provenance& provenance);
+
+// Throws brt::Error naming the file and field when the file is not a valid lighting asset
+// (for example lobes[3].bandwidth outside (0, 1e6] or a centre that is not a unit vector).
+LightingAsset read_lighting_asset(const std::string& path, Provenance* provenance = nullptr);
+
+}  // namespace brt

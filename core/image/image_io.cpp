@@ -1,0 +1,60 @@
+#include "core/image/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/asset/atomic_file.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+float srgb_to_linear(float v) {
+  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+bool is_srgb_encoded(const OIIO::ImageSpec& spec) {
+  if (spec.format.is_floating_point()) return false;
+  const std::string space = spec.get_string_attribute("oiio:ColorSpace", "sRGB");
+  return space == "sRGB" || space.empty();
+}
+
+}  // namespace
+
+Image read_image(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+  auto input = OIIO::ImageInput::open(path);
+  if (!input) throw Error(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw Error(path + ": image has no pixels");
+  const int channels = spec.nchannels;
+  std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * channels);
+  if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw Error(path + ": cannot read pixels (truncated or corrupt?): " + input->geterror());
+  input->close();
+  const bool linearise = is_srgb_encoded(spec);
+  Image image(spec.width, spec.height);
+  for (std::size_t p = 0; p < static_cast<std::size_t>(spec.width) * spec.height; ++p)
+    for (int c = 0; c < 3; ++c) {
+      const float v = pixels[p * channels + (channels >= 3 ? c : 0)];
+      image.rgb[p * 3 + c] = linearise ? srgb_to_linear(v) : v;
+    }
+  return image;
+}
+
+void write_image(const Image& image, const std::string& path) {
+  TemporaryOutput output(path);
+  auto writer = OIIO::ImageOutput::create(output.path());
+  if (!writer) throw Error(path + ": cannot write image of this type: " + OIIO::geterror());
+  // Always float: HDR values up to 1e5 exceed half's 65504.
+  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
+  if (!writer->open(output.path(), spec) ||
+      !writer->write_image(OIIO::TypeDesc::FLOAT, image.rgb.data()) || !writer->close())
+    throw Error(path + ": cannot write image: " + writer->geterror());
+  output.commit();
+}
+
+}  // namespace brt

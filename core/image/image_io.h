@@ -1,0 +1,17 @@
+#pragma once
+// Image files through OpenImageIO (EXR, HDR, PNG, ...). The only place that includes OIIO.
+#include <string>
+
+#include "core/image/image.h"
+
+namespace brt {
+
+// Reads any image OpenImageIO understands as linear RGB: grey is replicated, alpha and
+// extra channels are dropped, 8/16-bit sRGB-encoded files are linearised.
+// Throws brt::Error naming the file on any failure.
+Image read_image(const std::string& path);
+
+// Writes float RGB to a temporary file renamed onto `path` when complete.
+void write_image(const Image& image, const std::string& path);
+
+}  // namespace brt

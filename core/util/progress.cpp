@@ -1,0 +1,61 @@
+#include "core/util/progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include <fmt/format.h>
+
+namespace brt {
+namespace {
+std::atomic<bool> g_enabled{true};
+}
+
+void Progress::set_enabled(bool enabled) { g_enabled = enabled; }
+
+Progress::Progress(std::string label, std::size_t total)
+    : label_(std::move(label)),
+      total_(total == 0 ? 1 : total),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_),
+      terminal_(::isatty(STDERR_FILENO) != 0) {}
+
+Progress::~Progress() { finish(); }
+
+void Progress::advance(std::size_t steps) {
+  const std::size_t done = done_.fetch_add(steps) + steps;
+  if (!g_enabled) return;
+  std::unique_lock<std::mutex> lock(draw_mutex_, std::try_to_lock);
+  if (lock.owns_lock()) draw(done, false);
+}
+
+void Progress::finish() {
+  std::lock_guard<std::mutex> lock(draw_mutex_);
+  if (finished_) return;
+  finished_ = true;
+  if (g_enabled && done_ > 0) draw(total_, true);
+}
+
+void Progress::draw(std::size_t done, bool final) {
+  const auto now = std::chrono::steady_clock::now();
+  const double fraction = std::min(1.0, double(done) / double(total_));
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const int quarter = static_cast<int>(fraction * 4);
+  if (terminal_) {
+    if (!final && now - last_draw_ < std::chrono::milliseconds(250)) return;
+  } else if (!final && quarter <= last_quarter_) {
+    return;
+  }
+  last_draw_ = now;
+  last_quarter_ = quarter;
+  const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  const std::string line = final ? fmt::format("{}  done in {:.1f}s", label_, elapsed)
+                                 : fmt::format("{}  {:3.0f}% ETA {:.0f}s", label_, 100 * fraction, eta);
+  if (terminal_)
+    fmt::print(stderr, "\r\033[K{}{}", line, final ? "\n" : "");
+  else
+    fmt::print(stderr, "{}\n", line);
+  std::fflush(stderr);
+}
+
+}  // namespace brt

@@ -1,0 +1,39 @@
+#pragma once
+// A progress line on stderr for long work: "label  42% ETA 3s". Redrawn in place at most
+// four times a second on a terminal; when stderr is not a terminal (CI, logs) a line is
+// printed at every 25 %. Safe to advance from several threads.
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <mutex>
+#include <string>
+
+namespace brt {
+
+class Progress {
+ public:
+  Progress(std::string label, std::size_t total);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void advance(std::size_t steps = 1);
+  void finish();
+
+  // Globally silences every progress line (tests, --quiet).
+  static void set_enabled(bool enabled);
+
+ private:
+  void draw(std::size_t done, bool final);
+
+  std::string label_;
+  std::size_t total_;
+  std::atomic<std::size_t> done_{0};
+  std::mutex draw_mutex_;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+  int last_quarter_ = 0;
+  bool finished_ = false;
+  bool terminal_;
+};
+
+}  // namespace brt
