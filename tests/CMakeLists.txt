@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared by every test program: quadrature rules, temporary folders, a main() that
+# silences progress lines.
+add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp)
+target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brt_test_support PUBLIC brt_core GTest::gtest)
+
+add_executable(brt_core_tests
+  core/gaussian_test.cpp
+  core/icosphere_test.cpp
+  core/latlong_test.cpp
+  core/spherical_harmonics_test.cpp
+  core/environment_map_test.cpp
+  core/asset_test.cpp)
+target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers)
+gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST)
+
+add_executable(brt_compressor_tests
+  compressor/nnls_test.cpp
+  compressor/light_fit_test.cpp
+  compressor/refine_test.cpp
+  compressor/sky_model_test.cpp)
+target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
+gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST)
+
+# End-to-end: runs the brt-compress executable as a user would.
+add_executable(brt_cli_tests cli/compress_cli_test.cpp)
+target_link_libraries(brt_cli_tests PRIVATE brt_test_support brt_schema_headers)
+target_compile_definitions(brt_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
+add_dependencies(brt_cli_tests brt-compress)
+gtest_discover_tests(brt_cli_tests DISCOVERY_MODE PRE_TEST)

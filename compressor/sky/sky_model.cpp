@@ -90,10 +90,12 @@ class SkyModel {
   Zenith zenith_;
 };
 
-// Fraction of pixel (x, y) covered by the sun disc, by 16 x 16 stratified sub-samples
-// weighted by their solid angle.
+// Fraction of pixel (x, y) covered by the sun disc, by stratified sub-samples weighted by
+// their solid angle, at least 8 across the disc's radius so that even a disc much smaller
+// than a pixel keeps its energy to about a percent.
 double sun_coverage(const LatLongGrid& grid, int x, int y, Vec3 sun, double radius) {
-  constexpr int kSub = 16;
+  const double pixel = M_PI / grid.height;
+  const int kSub = std::clamp(static_cast<int>(std::ceil(8 * pixel / radius)), 16, 512);
   double covered = 0, total = 0;
   for (int j = 0; j < kSub; ++j) {
     const double theta = M_PI * (y + (j + 0.5) / kSub) / grid.height;
@@ -118,6 +120,8 @@ void check_sky_options(const SkyOptions& o) {
     throw Error(fmt::format("--turbidity {}: expected 1.7..10", o.turbidity));
   if (!(o.sun_radius_deg > 0 && o.sun_radius_deg <= 10))
     throw Error(fmt::format("--sun-radius {}: expected (0, 10] degrees", o.sun_radius_deg));
+  if (!(o.sun_radiance >= 0 && std::isfinite(o.sun_radiance)))
+    throw Error(fmt::format("sun radiance {}: expected a finite value >= 0", o.sun_radiance));
   if (o.height < 2 || o.width != 2 * o.height || o.height > 16384)
     throw Error(fmt::format("--size {} {}: expected W = 2 x H with 2 <= H <= 16384", o.width, o.height));
 }

@@ -65,7 +65,10 @@ std::vector<Vec3> icosphere_directions(int level) {
   return vertices;
 }
 
-double icosphere_spacing(int level) { return std::atan(2.0) / (1 << level); }
+double icosphere_spacing(int level) {
+  // N points of a hexagonal lattice each own (sqrt(3) / 2) d^2 of the sphere's 4 pi.
+  return std::sqrt(8.0 * M_PI / (std::sqrt(3.0) * icosphere_size(level)));
+}
 
 double icosphere_bandwidth(int level) {
   // exp(lambda (cos d - 1)) = overlap, with 1 - cos d written as 2 sin^2(d / 2).

@@ -19,8 +19,8 @@ int icosphere_level_for_size(int count);
 // Unit directions, deterministic order (the 12 icosahedron vertices first).
 std::vector<Vec3> icosphere_directions(int level);
 
-// Typical angle between neighbouring directions: the icosahedron's edge angle, atan(2),
-// halved at every level.
+// Typical angle between neighbouring directions: the spacing of a hexagonal lattice with
+// the same number of points, sqrt(8 pi / (sqrt(3) N)).
 double icosphere_spacing(int level);
 
 // The bandwidth at which a lobe has fallen to kNeighbourOverlap at its neighbours' centres.

@@ -1,0 +1,123 @@
+// brt-compress as a user runs it: the happy path, and every kind of bad input refused
+// with a message naming the problem, a non-zero exit and no output file left behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
+#include "core/asset/atomic_file.h"
+#include "core/asset/lighting_asset.h"
+#include "core/image/image_io.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run(const std::string& arguments) {
+  const std::string command = std::string(BRT_COMPRESS) + " -q " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class CompressCli : public testing::Test {
+ protected:
+  test::TempDir dir;
+  std::string sky() {
+    const CliRun r = run("sky -o " + dir.path("sky.exr") + " --size 128 64 --sun-radius 3");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return dir.path("sky.exr");
+  }
+};
+
+TEST_F(CompressCli, SkyLightInfo) {
+  const std::string map = sky();
+  const CliRun light = run("light " + map + " -o " + dir.path("sky.brt") + " --set 162 --refine 8 --preview " +
+                        dir.path("preview.exr"));
+  ASSERT_EQ(light.exit_code, 0) << light.output;
+  EXPECT_NE(light.output.find("uniform SRBF fit: 162 lobes"), std::string::npos) << light.output;
+  EXPECT_NE(light.output.find("refined free SRBFs: 8 lobes"), std::string::npos);
+  EXPECT_NE(light.output.find("spherical harmonics order 12 (169 coefficients)"), std::string::npos);
+  const LightingAsset asset = read_lighting_asset(dir.path("sky.brt"));
+  EXPECT_EQ(asset.lobes.size(), 8u);
+  EXPECT_EQ(asset.basis, LobeBasis::Free);
+  EXPECT_LT(asset.relative_l2_error, asset.sh_relative_l2_error);
+  EXPECT_EQ(read_image(dir.path("preview.exr")).width, 128);
+  const CliRun info = run("info " + dir.path("sky.brt"));
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_NE(info.output.find("kind: SRBF lighting"), std::string::npos);
+  EXPECT_NE(info.output.find("--refine 8"), std::string::npos);  // provenance keeps the command
+  EXPECT_EQ(dir.files(), (std::vector<std::string>{"preview.exr", "sky.brt", "sky.exr"}));
+}
+
+TEST_F(CompressCli, NanPixelIsRefusedAndNothingWritten) {
+  Image image(32, 16);
+  image.rgb[image.index(5, 2)] = std::numeric_limits<float>::quiet_NaN();
+  write_image(image, dir.path("nan.exr"));
+  const CliRun r = run("light " + dir.path("nan.exr") + " -o " + dir.path("out.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("nan.exr: pixel (x=5, y=2) channel R is NaN"), std::string::npos) << r.output;
+  EXPECT_EQ(dir.files(), std::vector<std::string>{"nan.exr"});
+}
+
+TEST_F(CompressCli, MissingFileWrongAspectAndBadOptions) {
+  CliRun r = run("light " + dir.path("none.exr") + " -o " + dir.path("out.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("none.exr: no such file"), std::string::npos) << r.output;
+
+  write_image(Image(30, 20), dir.path("square.exr"));
+  r = run("light " + dir.path("square.exr") + " -o " + dir.path("out.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("not a lat-long map: 30 x 20"), std::string::npos) << r.output;
+
+  const std::string map = sky();
+  r = run("light " + map + " -o " + dir.path("out.brt") + " --set 100");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--set 100: expected an icosphere size"), std::string::npos) << r.output;
+  r = run("light " + map + " -o " + dir.path("out.brt") + " --bogus 3");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--bogus"), std::string::npos) << r.output;
+  r = run("sky -o " + dir.path("bad.exr") + " --sun-elevation 120");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--sun-elevation 120: expected 0..90"), std::string::npos) << r.output;
+  EXPECT_EQ(dir.files(), (std::vector<std::string>{"sky.exr", "square.exr"}));
+}
+
+TEST_F(CompressCli, DamagedAssetsAreRefused) {
+  const std::string map = sky();
+  ASSERT_EQ(run("light " + map + " -o " + dir.path("good.brt") + " --set 42").exit_code, 0);
+  const std::vector<std::uint8_t> bytes = read_whole_file(dir.path("good.brt"));
+  auto write = [&](const std::string& name, const std::vector<std::uint8_t>& b) {
+    std::ofstream(dir.path(name), std::ios::binary).write(reinterpret_cast<const char*>(b.data()), b.size());
+  };
+  write("truncated.brt", {bytes.begin(), bytes.begin() + bytes.size() / 2});
+  CliRun r = run("info " + dir.path("truncated.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("truncated.brt: corrupt or truncated"), std::string::npos) << r.output;
+
+  std::vector<std::uint8_t> wrong = bytes;
+  wrong[4] = 'Q';
+  write("wrong.brt", wrong);
+  r = run("info " + dir.path("wrong.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("file identifier is 'QRT1', expected 'BRT1'"), std::string::npos) << r.output;
+
+  write("tiny.brt", {1, 2, 3});
+  r = run("info " + dir.path("tiny.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("too short"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace brt

@@ -1,0 +1,152 @@
+// The .brt container: round trips, and every kind of damaged file refused cleanly.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+
+#include "brt_generated.h"
+#include "core/asset/atomic_file.h"
+#include "core/asset/lighting_asset.h"
+#include "core/util/error.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+LightingAsset sample_lighting() {
+  LightingAsset a;
+  a.basis = LobeBasis::Free;
+  a.icosphere_level = 3;
+  a.lobes = {{{0, 1, 0}, 72.5, {1, 2, 3}}, {normalized({1, 1, 0}), 5e4, {1e5, 9e4, 8e4}}};
+  a.source_width = 1024;
+  a.source_height = 512;
+  a.relative_l2_error = 0.1;
+  a.uniform_relative_l2_error = 0.9;
+  a.sh_order = 1;
+  a.sh_relative_l2_error = 0.99;
+  a.negative_pixels_clamped = 5;
+  return a;
+}
+
+Provenance sample_provenance() {
+  const char* argv[] = {"brt-compress", "light", "sky.exr"};
+  return make_provenance(3, argv, {{"set", "642"}});
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+TEST(LightingAsset, RoundTrips) {
+  test::TempDir dir;
+  write_lighting_asset(dir.path("l.brt"), sample_lighting(), sample_provenance());
+  Provenance provenance;
+  const LightingAsset back = read_lighting_asset(dir.path("l.brt"), &provenance);
+  const LightingAsset expected = sample_lighting();
+  ASSERT_EQ(back.lobes.size(), 2u);
+  EXPECT_EQ(back.lobes[1].bandwidth, 5e4);
+  EXPECT_EQ(back.lobes[1].weight.r, 1e5);
+  EXPECT_EQ(back.lobes[1].centre.x, expected.lobes[1].centre.x);
+  EXPECT_EQ(back.basis, LobeBasis::Free);
+  EXPECT_EQ(back.icosphere_level, 3);
+  EXPECT_EQ(back.relative_l2_error, 0.1);
+  EXPECT_EQ(back.negative_pixels_clamped, 5u);
+  EXPECT_EQ(provenance.command_line, "brt-compress light sky.exr");
+  EXPECT_EQ(provenance.parameters.at(0).second, "642");
+  EXPECT_EQ(dir.files(), std::vector<std::string>{"l.brt"});
+  const std::string info = describe_asset(dir.path("l.brt"));
+  EXPECT_NE(info.find("SRBF lighting"), std::string::npos);
+  EXPECT_NE(info.find("lobes: 2"), std::string::npos);
+}
+
+TEST(LightingAsset, RefusesEveryTruncation) {
+  test::TempDir dir;
+  write_lighting_asset(dir.path("l.brt"), sample_lighting(), sample_provenance());
+  const std::vector<std::uint8_t> bytes = read_whole_file(dir.path("l.brt"));
+  for (std::size_t size = 0; size < bytes.size(); ++size) {
+    write_bytes(dir.path("t.brt"), {bytes.begin(), bytes.begin() + size});
+    EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }), "") << "size " << size;
+  }
+}
+
+TEST(LightingAsset, CorruptBytesNeverCrashTheReader) {
+  test::TempDir dir;
+  write_lighting_asset(dir.path("l.brt"), sample_lighting(), sample_provenance());
+  const std::vector<std::uint8_t> bytes = read_whole_file(dir.path("l.brt"));
+  std::mt19937 rng(1);
+  int refused = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    std::vector<std::uint8_t> corrupt = bytes;
+    for (int k = 0; k < 4; ++k) corrupt[rng() % corrupt.size()] = static_cast<std::uint8_t>(rng());
+    write_bytes(dir.path("c.brt"), corrupt);
+    // Either a clean brt::Error or a structurally valid asset whose fields passed checks.
+    try {
+      const LightingAsset a = read_lighting_asset(dir.path("c.brt"));
+      for (const Lobe& l : a.lobes) EXPECT_GT(l.bandwidth, 0);
+    } catch (const Error&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 0);
+}
+
+TEST(LightingAsset, RefusesWrongIdentifierWrongKindAndNewerMajor) {
+  test::TempDir dir;
+  write_lighting_asset(dir.path("l.brt"), sample_lighting(), sample_provenance());
+  std::vector<std::uint8_t> bytes = read_whole_file(dir.path("l.brt"));
+  bytes[4] = 'X';
+  write_bytes(dir.path("id.brt"), bytes);
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("id.brt")); }).find("file identifier is 'XRT1'"),
+            std::string::npos);
+
+  flatbuffers::FlatBufferBuilder builder;
+  std::vector<fb::Lobe> lobes;
+  const auto payload = fb::CreateSrbfLightingDirect(builder, fb::LobeBasis::Uniform, 0, &lobes);
+  const auto provenance = fb::CreateProvenanceDirect(builder, "brt 9", "", "");
+  fb::FinishAssetBuffer(builder, fb::CreateAsset(builder, 2, 0, provenance, fb::Payload::SrbfLighting,
+                                                 payload.Union()));
+  write_bytes(dir.path("new.brt"), {builder.GetBufferPointer(), builder.GetBufferPointer() + builder.GetSize()});
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("new.brt")); }).find("asset format 2.0 is newer"),
+            std::string::npos);
+
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("missing.brt")); }).find("missing.brt: cannot open"),
+            std::string::npos);
+}
+
+TEST(LightingAsset, RefusesInvalidLobeFields) {
+  test::TempDir dir;
+  LightingAsset bad = sample_lighting();
+  bad.lobes[1].bandwidth = -3;
+  write_lighting_asset(dir.path("b.brt"), bad, sample_provenance());
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("b.brt")); }).find("lobes[1].bandwidth"), std::string::npos);
+  bad = sample_lighting();
+  bad.lobes[0].centre = {0, 2, 0};
+  write_lighting_asset(dir.path("c.brt"), bad, sample_provenance());
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("c.brt")); }).find("lobes[0].centre: expected a unit vector"),
+            std::string::npos);
+}
+
+TEST(AtomicFile, FailedWriteLeavesNothingBehind) {
+  test::TempDir dir;
+  EXPECT_NE(error_of([&] { write_file_atomically(dir.path("no/such/dir/x.brt"), {1, 2, 3}); }), "");
+  {
+    TemporaryOutput output(dir.path("y.brt"));
+    write_bytes(output.path(), {1, 2});
+    // Not committed: removed on scope exit, as when a writer throws half-way.
+  }
+  EXPECT_TRUE(dir.files().empty());
+  write_file_atomically(dir.path("z.brt"), {1, 2, 3});
+  EXPECT_EQ(dir.files(), std::vector<std::string>{"z.brt"});
+}
+
+}  // namespace
+}  // namespace brt
