@@ -1,0 +1,4 @@
+# Benchmarks are built with everything else but run by hand: see README "Benchmarks".
+find_package(benchmark REQUIRED)
+add_executable(brt_light_bench light_bench.cpp)
+target_link_libraries(brt_light_bench PRIVATE brt_compressor benchmark::benchmark)

@@ -2,6 +2,7 @@
 add_library(brt_compressor STATIC
   light/nnls.cpp
   light/lobe_weights.cpp
+  light/adaptive_samples.cpp
   light/refine.cpp
   light/light_fit.cpp
   light/light_command.cpp

@@ -19,6 +19,7 @@ gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(brt_compressor_tests
   compressor/nnls_test.cpp
+  compressor/adaptive_samples_test.cpp
   compressor/light_fit_test.cpp
   compressor/refine_test.cpp
   compressor/sky_model_test.cpp)

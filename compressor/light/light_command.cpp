@@ -84,6 +84,10 @@ Command add_light_command(CLI::App& parent, const Invocation& invocation) {
                   "Levenberg-Marquardt iterations per refinement round (two rounds)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
+  app->add_option("--refine-samples", args->fit.refine_options.sample_budget,
+                  "residual samples for the refinement: a quadtree of the map, at full resolution where it has detail")
+      ->check(CLI::Range(64, 10000000))
+      ->capture_default_str();
   app->add_option("--preview", args->preview, "write the reconstructed map here (EXR)");
   return {app, [args, invocation] { run_light(*args, invocation); }};
 }

@@ -10,14 +10,13 @@ namespace brt {
 
 struct RefineOptions {
   int lobes = 64;
-  int max_iterations = 30;  // per round; two rounds
-  // Residual samples: the map is merged into 8 x 8 pixel blocks, and the blocks whose
-  // merging loses the most energy (the sun, sharp edges) are kept at full resolution
-  // until this many samples are used.
-  int sample_budget = 12288;
+  int max_iterations = 30;  // per round; up to three rounds
+  // Residual samples (see adaptive_samples.h): full resolution where the map has detail.
+  int sample_budget = 8192;
 };
 
 struct RefineStats {
+  int rounds = 0;
   int iterations = 0;
   int samples = 0;
 };

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The README's main command: installs what is missing, builds, and runs the main job on
+# the built-in default scene, leaving everything in out/demo/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+out=out/demo
+mkdir -p "$out"
+compress=build/compressor/brt-compress
+
+echo "== default environment: procedural sky, sun at 30 degrees, radiance 1e5"
+"$compress" sky -o "$out/sky.exr" --size 1024 512 --sun-elevation 30 --turbidity 3
+echo "== SRBF lighting: 642 uniform lobes, then 64 free lobes refined with Ceres"
+"$compress" light "$out/sky.exr" -o "$out/sky_642.brt" --set 642 --preview "$out/sky_642_preview.exr" \
+  | tee "$out/light_642_report.txt"
+"$compress" light "$out/sky.exr" -o "$out/sky_free64.brt" --set 642 --refine 64 \
+  --preview "$out/sky_free64_preview.exr" | tee "$out/light_free64_report.txt"
+"$compress" info "$out/sky_free64.brt" > "$out/sky_free64_info.txt"
+
+echo
+echo "results in $(pwd)/$out:"
+ls -1 "$out" | sed 's/^/  /'

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages brt builds with, if any is missing. Run as root.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make ccache pkg-config
+  libeigen3-dev libceres-dev
+  libopenimageio-dev libopencv-core-dev  # OIIO's CMake config requires OpenCV's core
+  flatbuffers-compiler libflatbuffers-dev
+  libcli11-dev libfmt-dev
+  libgtest-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
