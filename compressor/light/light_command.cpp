@@ -81,7 +81,7 @@ Command add_light_command(CLI::App& parent, const Invocation& invocation) {
                   "then fit this many free lobes (centres, bandwidths, weights) with Ceres; 0 = off")
       ->capture_default_str();
   app->add_option("--refine-iterations", args->fit.refine_options.max_iterations,
-                  "Levenberg-Marquardt iterations per refinement round (two rounds)")
+                  "Levenberg-Marquardt iterations per refinement round (up to three rounds)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   app->add_option("--refine-samples", args->fit.refine_options.sample_budget,
