@@ -41,6 +41,8 @@ void Progress::draw(std::size_t done, bool final) {
   const double fraction = std::min(1.0, double(done) / double(total_));
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const int quarter = static_cast<int>(fraction * 4);
+  // Work that ends within a second is not worth a line.
+  if (elapsed < 1.0) return;
   if (terminal_) {
     if (!final && now - last_draw_ < std::chrono::milliseconds(250)) return;
   } else if (!final && quarter <= last_quarter_) {

@@ -1,7 +1,8 @@
 #pragma once
-// A progress line on stderr for long work: "label  42% ETA 3s". Redrawn in place at most
-// four times a second on a terminal; when stderr is not a terminal (CI, logs) a line is
-// printed at every 25 %. Safe to advance from several threads.
+// A progress line on stderr for long work: "label  42% ETA 3s". Nothing is printed for
+// work that ends within a second. After that it is redrawn in place at most four times a
+// second on a terminal; when stderr is not a terminal (CI, logs) a line is printed at every
+// 25 %. Safe to advance from several threads.
 #include <atomic>
 #include <chrono>
 #include <cstddef>
