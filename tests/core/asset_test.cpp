@@ -8,10 +8,13 @@
 #include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/util/error.h"
+#include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
+
+using test::error_of;
 
 LightingAsset sample_lighting() {
   LightingAsset a;
@@ -31,15 +34,6 @@ LightingAsset sample_lighting() {
 Provenance sample_provenance() {
   const char* argv[] = {"brt-compress", "light", "sky.exr"};
   return make_provenance(3, argv, {{"set", "642"}});
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 void write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {

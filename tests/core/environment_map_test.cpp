@@ -8,19 +8,13 @@
 
 #include "core/image/image_io.h"
 #include "core/util/error.h"
+#include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(EnvironmentMap, RefusesNonFiniteValuesNamingThePixel) {
   Image image(8, 4);
