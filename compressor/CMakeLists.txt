@@ -6,6 +6,10 @@ add_library(brt_compressor STATIC
   light/refine.cpp
   light/light_fit.cpp
   light/light_command.cpp
+  tensor/tucker_fit.cpp
+  tensor/nsvd.cpp
+  tensor/cta.cpp
+  tensor/tensor_command.cpp
   sky/sky_model.cpp
   sky/sky_command.cpp
   info/info_command.cpp)

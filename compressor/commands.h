@@ -19,5 +19,7 @@ struct Command {
 Command add_light_command(CLI::App& parent, const Invocation& invocation);
 Command add_sky_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
+Command add_tensor_command(CLI::App& parent, const Invocation& invocation);
+Command add_decompress_command(CLI::App& parent);
 
 }  // namespace brt

@@ -1,5 +1,5 @@
-// brt-compress: the offline tool. Fits SRBF lighting, and (in later versions) compresses
-// meso-structure and transfer datasets into .brt assets.
+// brt-compress: the offline tool. Fits SRBF lighting and compresses tensors into .brt
+// assets.
 #include <omp.h>
 
 #include <fmt/format.h>
@@ -11,7 +11,7 @@
 #include "core/util/progress.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"brt-compress: fit SRBF lighting and write brt asset files.\n"
+  CLI::App app{"brt-compress: fit SRBF lighting, compress tensors, and write brt asset files.\n"
                "Run 'brt-compress COMMAND --help' for the options of a command."};
   app.require_subcommand(1);
   bool quiet = false;
@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("brt-compress ") + BRT_VERSION);
   const brt::Invocation invocation{argc, argv};
   const std::vector<brt::Command> commands = {brt::add_light_command(app, invocation),
-                                              brt::add_sky_command(app), brt::add_info_command(app)};
+                                              brt::add_sky_command(app), brt::add_info_command(app),
+                                              brt::add_tensor_command(app, invocation),
+                                              brt::add_decompress_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

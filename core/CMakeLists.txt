@@ -6,13 +6,18 @@ add_library(brt_core STATIC
   srbf/gaussian.cpp
   srbf/lobe_set.cpp
   sh/spherical_harmonics.cpp
+  tensor/tensor.cpp
+  tensor/tensor_ops.cpp
+  tensor/npy.cpp
+  tensor/clustered_tucker.cpp
   image/image_io.cpp
   image/environment_map.cpp
   asset/atomic_file.cpp
   asset/asset_file.cpp
-  asset/lighting_asset.cpp)
+  asset/lighting_asset.cpp
+  asset/tensor_asset.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core
-  PUBLIC fmt::fmt OpenMP::OpenMP_CXX
+  PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen
   PRIVATE OpenImageIO::OpenImageIO brt_schema_headers)

@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Shared by every test program: quadrature rules, temporary folders, a main() that
 # silences progress lines.
-add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp)
+add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
+  support/synthetic_tensor.cpp)
 target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brt_test_support PUBLIC brt_core GTest::gtest)
 
@@ -13,7 +14,8 @@ add_executable(brt_core_tests
   core/latlong_test.cpp
   core/spherical_harmonics_test.cpp
   core/environment_map_test.cpp
-  core/asset_test.cpp)
+  core/asset_test.cpp
+  core/tensor_test.cpp)
 target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers)
 gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST)
 

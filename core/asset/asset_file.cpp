@@ -53,6 +53,7 @@ const fb::Asset* root(const std::vector<std::uint8_t>& bytes) { return fb::GetAs
 std::string payload_kind(fb::Payload type) {
   switch (type) {
     case fb::Payload::SrbfLighting: return "SRBF lighting";
+    case fb::Payload::TensorModel: return "a tensor model";
     default: return fmt::format("an unknown payload (type {})", static_cast<int>(type));
   }
 }
@@ -101,6 +102,7 @@ std::string describe_asset(const std::string& path) {
   out += "kind: " + payload_kind(asset->payload_type()) + "\n";
   if (asset->payload_type() == fb::Payload::SrbfLighting)
     out += describe_lighting(*asset->payload_as_SrbfLighting());
+  if (asset->payload_type() == fb::Payload::TensorModel) out += describe_tensor(*asset->payload_as_TensorModel());
   const Provenance p = read_provenance(asset->provenance());
   out += fmt::format("provenance:\n  tool: {}\n  created: {}\n  command: {}\n", p.tool_version,
                      p.created_utc, p.command_line);

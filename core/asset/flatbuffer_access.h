@@ -41,5 +41,6 @@ void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string
 
 // Per-payload descriptions for `brt-compress info`.
 std::string describe_lighting(const fb::SrbfLighting& lighting);
+std::string describe_tensor(const fb::TensorModel& tensor);
 
 }  // namespace brt::asset_detail

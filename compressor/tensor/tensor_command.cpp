@@ -1,0 +1,136 @@
+// brt-compress tensor / decompress: compress a .npy tensor into a .brt model and back.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "compressor/commands.h"
+#include "compressor/tensor/cta.h"
+#include "compressor/tensor/nsvd.h"
+#include "core/asset/tensor_asset.h"
+#include "core/tensor/npy.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+struct TensorArgs {
+  std::string input, output, method = "nsvd";
+  std::vector<std::size_t> ranks;
+  double error_target = 0;
+  int mode = 0, clusters = 8, max_iterations = 50;
+  std::uint64_t seed = 1;
+};
+
+void check_finite(const Tensor& x, const std::string& path) {
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]))
+      throw Error(fmt::format("{}: element {} (flat C-order index) is {}: tensors must be finite", path, i,
+                              std::isnan(x[i]) ? "NaN" : "infinite"));
+}
+
+// Frobenius relative error and PSNR of the model against x.
+std::pair<double, double> measure(const Tensor& x, const ClusteredTucker& model) {
+  const Tensor y = reconstruct(model);
+  double diff = 0, norm = 0, peak = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double d = double(x[i]) - y[i];
+    diff += d * d;
+    norm += double(x[i]) * x[i];
+    peak = std::max(peak, std::abs(double(x[i])));
+  }
+  const double relative = norm > 0 ? std::sqrt(diff / norm) : (diff > 0 ? INFINITY : 0.0);
+  const double rmse = std::sqrt(diff / x.size());
+  const double psnr = rmse > 0 ? 20 * std::log10(peak / rmse) : INFINITY;
+  return {relative, psnr};
+}
+
+std::string ranks_text(const ClusteredTucker& model) {
+  std::string text;
+  for (std::size_t c = 0; c < model.clusters.size() && c < 4; ++c)
+    text += (c ? ", " : "") + shape_text(model.clusters[c].core.shape());
+  if (model.clusters.size() > 4) text += ", ...";
+  return text;
+}
+
+void run_tensor(const TensorArgs& args, const Invocation& invocation) {
+  const Tensor x = read_npy(args.input);
+  check_finite(x, args.input);
+  TuckerOptions tucker;
+  tucker.ranks = args.ranks;
+  tucker.error_target = args.error_target;
+  tucker.max_iterations = args.max_iterations;
+  bool clamped = false;
+  effective_ranks(x, tucker, &clamped);
+  if (clamped) fmt::print(stderr, "warning: --ranks above a mode's extent were clamped to the extent\n");
+  if (args.mode < 0 || args.mode >= x.order())
+    throw Error(fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", args.mode, shape_text(x.shape()), x.order() - 1));
+  const auto start = std::chrono::steady_clock::now();
+  TensorAsset asset;
+  if (args.method == "nsvd") {
+    asset.model = fit_nsvd(x, tucker, args.mode);
+  } else {
+    CtaOptions cta;
+    cta.tucker = tucker;
+    cta.mode = args.mode;
+    cta.clusters = args.clusters;
+    cta.seed = args.seed;
+    asset.model = fit_cta(x, cta);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::tie(asset.relative_error, asset.psnr_db) = measure(x, asset.model);
+  const std::size_t raw = x.size() * sizeof(float), compressed = model_bytes(asset.model);
+  fmt::print("input: {} ({}, {} bytes)\n", args.input, shape_text(x.shape()), raw);
+  fmt::print("method: {}, clustered along mode {}, {} cluster(s), at most {} term(s) per slice\n",
+             method_name(asset.model.method), asset.model.mode, asset.model.clusters.size(), asset.max_terms);
+  fmt::print("core ranks: {}\n", ranks_text(asset.model));
+  fmt::print("relative Frobenius error {:.6g}, PSNR {:.2f} dB\n", asset.relative_error, asset.psnr_db);
+  fmt::print("compressed {} bytes, ratio {:.2f}:1\n", compressed, double(raw) / compressed);
+  fmt::print("fit time {:.2f}s, reconstruction cost {} multiply-adds per element\n", seconds,
+             element_multiply_adds(asset.model));
+  const std::vector<std::pair<std::string, std::string>> parameters = {
+      {"input", args.input},        {"method", args.method},
+      {"ranks", shape_text(args.ranks)}, {"error_target", fmt::format("{}", args.error_target)},
+      {"cluster_mode", std::to_string(args.mode)}, {"clusters", std::to_string(args.clusters)},
+      {"max_iterations", std::to_string(args.max_iterations)}, {"seed", std::to_string(args.seed)}};
+  write_tensor_asset(args.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
+  fmt::print("wrote {}\n", args.output);
+}
+
+}  // namespace
+
+Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
+  CLI::App* app = parent.add_subcommand("tensor", "compress a tensor (.npy) with N-SVD or CTA into a .brt model");
+  auto args = std::make_shared<TensorArgs>();
+  app->add_option("IN", args->input, ".npy tensor: float32 or float64, C order, order 1..5")->required();
+  app->add_option("-o,--output", args->output, "output tensor model (.brt)")->required();
+  app->add_option("--method", args->method, "nsvd (one Tucker model) or cta (clustered)")
+      ->check(CLI::IsMember({"nsvd", "cta"}))
+      ->capture_default_str();
+  app->add_option("--ranks", args->ranks, "core ranks per mode, comma separated (0 = full)")->delimiter(',');
+  app->add_option("--error-target", args->error_target,
+                  "choose ranks (at most --ranks) for this relative error of the HOSVD bound")
+      ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--cluster-mode", args->mode, "mode whose slices are clustered (and carry per-slice coefficients)")
+      ->capture_default_str();
+  app->add_option("--clusters", args->clusters, "clusters for cta")->capture_default_str();
+  app->add_option("--max-iterations", args->max_iterations, "HOOI iterations per Tucker fit")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  app->add_option("--seed", args->seed, "seed of the k-means initialisation")->capture_default_str();
+  return {app, [args, invocation] { run_tensor(*args, invocation); }};
+}
+
+Command add_decompress_command(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand("decompress", "reconstruct the full tensor of a .brt tensor model as .npy");
+  auto args = std::make_shared<std::pair<std::string, std::string>>();
+  app->add_option("IN", args->first, "tensor model (.brt)")->required();
+  app->add_option("-o,--output", args->second, "output .npy (float32, C order)")->required();
+  return {app, [args] {
+            const TensorAsset asset = read_tensor_asset(args->first);
+            write_npy(reconstruct(asset.model), args->second);
+            fmt::print("wrote {} ({})\n", args->second, shape_text(asset.model.shape));
+          }};
+}
+
+}  // namespace brt

@@ -1,0 +1,115 @@
+#include "compressor/tensor/tucker_fit.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/tensor/tensor_ops.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+
+namespace brt {
+namespace {
+
+// Relative error of a Tucker model with orthonormal factors: |x|^2 - |core|^2 = |x - xhat|^2.
+double relative_error_from_core(double x_norm2, const Tensor& core) {
+  if (x_norm2 == 0) return 0;
+  return std::sqrt(std::max(0.0, x_norm2 - core.squared_norm()) / x_norm2);
+}
+
+// Projects x onto every factor except `skip`, smallest results first.
+Tensor project_except(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors, int skip) {
+  Tensor y = x;
+  for (int m = 0; m < x.order(); ++m)
+    if (m != skip) y = mode_product(y, factors[m].transpose(), m);
+  return y;
+}
+
+}  // namespace
+
+Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
+  const Eigen::Index n = symmetric.rows();
+  Eigen::MatrixXd out(n, static_cast<Eigen::Index>(rank));
+  for (std::size_t k = 0; k < rank; ++k) {
+    Eigen::VectorXd v = solver.eigenvectors().col(n - 1 - static_cast<Eigen::Index>(k));  // ascending order
+    Eigen::Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    if (v[largest] < 0) v = -v;
+    out.col(static_cast<Eigen::Index>(k)) = v;
+  }
+  return out;
+}
+
+std::vector<std::size_t> effective_ranks(const Tensor& x, const TuckerOptions& options, bool* clamped) {
+  if (!options.ranks.empty() && options.ranks.size() != static_cast<std::size_t>(x.order()))
+    throw Error("--ranks: " + std::to_string(options.ranks.size()) + " ranks given, the tensor " +
+                shape_text(x.shape()) + " has " + std::to_string(x.order()) + " modes");
+  std::vector<std::size_t> ranks(x.order());
+  bool any_clamped = false;
+  for (int m = 0; m < x.order(); ++m) {
+    const std::size_t asked = options.ranks.empty() || options.ranks[m] == 0 ? x.dim(m) : options.ranks[m];
+    ranks[m] = std::min(asked, x.dim(m));
+    any_clamped = any_clamped || asked > x.dim(m);
+  }
+  if (clamped) *clamped = any_clamped;
+  if (options.error_target <= 0) return ranks;
+  // ST-HOSVD's error is at most the sum over modes of the discarded eigenvalues of the
+  // mode Gram matrices; give each mode an equal share of the squared error target.
+  const double budget = options.error_target * options.error_target * x.squared_norm() / x.order();
+  for (int m = 0; m < x.order(); ++m) {
+    const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(mode_gram(x, m)).eigenvalues();
+    // Eigenvalues ascend; keeping the r largest discards the first I - r of them.
+    const std::size_t extent = x.dim(m);
+    std::size_t keep = ranks[m];
+    double discarded = 0;
+    for (std::size_t k = 0; k < extent - keep; ++k) discarded += std::max(0.0, eigenvalues[Eigen::Index(k)]);
+    while (keep > 1 && discarded + std::max(0.0, eigenvalues[Eigen::Index(extent - keep)]) <= budget) {
+      discarded += std::max(0.0, eigenvalues[Eigen::Index(extent - keep)]);
+      --keep;
+    }
+    ranks[m] = std::max<std::size_t>(1, keep);
+  }
+  return ranks;
+}
+
+Tensor project_onto_factors(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors) {
+  return project_except(x, factors, -1);
+}
+
+TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
+  TuckerModel model;
+  const std::vector<std::size_t> ranks = effective_ranks(x, options, &model.clamped);
+  const double x_norm2 = x.squared_norm();
+  // Sequentially truncated HOSVD: each mode's factor from the Gram matrix of the tensor
+  // already truncated in the previous modes.
+  model.factors.resize(x.order());
+  Tensor partial = x;
+  for (int m = 0; m < x.order(); ++m) {
+    model.factors[m] = leading_eigenvectors(mode_gram(partial, m), ranks[m]);
+    partial = mode_product(partial, model.factors[m].transpose(), m);
+  }
+  model.core = partial;
+  model.hosvd_error = model.relative_error = relative_error_from_core(x_norm2, model.core);
+  // HOOI: each factor becomes the leading left singular vectors of x projected on all the
+  // other factors. Never increases the error.
+  Progress progress("HOOI " + shape_text(ranks), static_cast<std::size_t>(options.max_iterations));
+  for (int iteration = 0; iteration < options.max_iterations && model.relative_error > 0; ++iteration) {
+    std::vector<Eigen::MatrixXd> factors = model.factors;
+    for (int m = 0; m < x.order(); ++m)
+      factors[m] = leading_eigenvectors(mode_gram(project_except(x, factors, m), m), ranks[m]);
+    Tensor core = project_onto_factors(x, factors);
+    const double error = relative_error_from_core(x_norm2, core);
+    progress.advance();
+    if (error > model.relative_error) break;  // rounding: keep the better model
+    const double improvement = model.relative_error - error;
+    model.factors = std::move(factors);
+    model.core = std::move(core);
+    model.relative_error = error;
+    model.iterations = iteration + 1;
+    if (improvement < options.tolerance) break;
+  }
+  return model;
+}
+
+}  // namespace brt

@@ -1,0 +1,44 @@
+#pragma once
+// N-SVD: a Tucker model (core + one orthonormal factor per mode) fitted by sequentially
+// truncated HOSVD and refined by HOOI until the relative error improves by less than a
+// tolerance.
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/tensor/tensor.h"
+
+namespace brt {
+
+struct TuckerOptions {
+  // Ranks per mode; 0 = full. Ranks above a mode's extent are clamped (with a warning
+  // from the caller, which sees `clamped`).
+  std::vector<std::size_t> ranks;
+  // When > 0, ranks are chosen (within `ranks` as upper bounds) as the smallest whose
+  // truncated HOSVD error bound meets this relative error.
+  double error_target = 0;
+  int max_iterations = 50;
+  double tolerance = 1e-6;  // HOOI stops when the relative error improves by less
+};
+
+struct TuckerModel {
+  Tensor core;
+  std::vector<Eigen::MatrixXd> factors;  // I_n x R_n, orthonormal columns
+  double hosvd_error = 0;                // relative error after ST-HOSVD
+  double relative_error = 0;             // after HOOI
+  int iterations = 0;
+  bool clamped = false;
+};
+
+// The ranks actually used for x: clamped to the extents, or chosen from the error target.
+std::vector<std::size_t> effective_ranks(const Tensor& x, const TuckerOptions& options, bool* clamped);
+
+TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options);
+
+// x x_n U_n^T for every mode: the core of x in the given factors.
+Tensor project_onto_factors(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors);
+
+// Leading `rank` eigenvectors of a symmetric matrix, in decreasing eigenvalue order, with
+// a deterministic sign (largest-magnitude entry positive).
+Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank);
+
+}  // namespace brt

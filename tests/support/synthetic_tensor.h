@@ -1,0 +1,19 @@
+#pragma once
+// Tensors of known structure for the tensor tests: exact Tucker tensors and tensors whose
+// slices along a mode come from several distinct Tucker clusters.
+#include <cstdint>
+#include <vector>
+
+#include "core/tensor/tensor.h"
+
+namespace brt::test {
+
+// core (normal random, given ranks) x_m U_m with random orthonormal U_m (shape[m] x ranks[m]).
+Tensor random_tucker(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& ranks, std::uint64_t seed);
+
+// `clusters` Tucker tensors of `slices_per_cluster` slices each, concatenated along mode 0;
+// slice s belongs to cluster s / slices_per_cluster.
+Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster, const std::vector<std::size_t>& other_shape,
+                               const std::vector<std::size_t>& ranks, std::uint64_t seed);
+
+}  // namespace brt::test
