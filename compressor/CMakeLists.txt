@@ -7,8 +7,11 @@ add_library(brt_compressor STATIC
   light/light_fit.cpp
   light/light_command.cpp
   tensor/tucker_fit.cpp
+  tensor/assemble.cpp
   tensor/nsvd.cpp
-  tensor/cta.cpp
+  tensor/slices.cpp
+  tensor/kmeans.cpp
+  tensor/clustered_fit.cpp
   tensor/tensor_command.cpp
   sky/sky_model.cpp
   sky/sky_command.cpp

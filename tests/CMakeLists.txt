@@ -24,7 +24,10 @@ add_executable(brt_compressor_tests
   compressor/adaptive_samples_test.cpp
   compressor/light_fit_test.cpp
   compressor/refine_test.cpp
-  compressor/sky_model_test.cpp)
+  compressor/sky_model_test.cpp
+  compressor/tucker_fit_test.cpp
+  compressor/cta_test.cpp
+  compressor/kcta_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST)
 

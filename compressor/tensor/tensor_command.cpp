@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "compressor/commands.h"
-#include "compressor/tensor/cta.h"
+#include "compressor/tensor/clustered_fit.h"
 #include "compressor/tensor/nsvd.h"
 #include "core/asset/tensor_asset.h"
 #include "core/tensor/npy.h"
@@ -18,7 +18,8 @@ struct TensorArgs {
   std::string input, output, method = "nsvd";
   std::vector<std::size_t> ranks;
   double error_target = 0;
-  int mode = 0, clusters = 8, max_iterations = 50;
+  int mode = 0, clusters = 8, k = 2, max_iterations = 50, cluster_iterations = 20;
+  double threshold = 0;
   std::uint64_t seed = 1;
 };
 
@@ -70,12 +71,19 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
   if (args.method == "nsvd") {
     asset.model = fit_nsvd(x, tucker, args.mode);
   } else {
-    CtaOptions cta;
-    cta.tucker = tucker;
-    cta.mode = args.mode;
-    cta.clusters = args.clusters;
-    cta.seed = args.seed;
-    asset.model = fit_cta(x, cta);
+    ClusteredOptions clustered;
+    clustered.tucker = tucker;
+    clustered.mode = args.mode;
+    clustered.clusters = args.clusters;
+    clustered.k = args.method == "kcta" ? args.k : 1;
+    clustered.threshold = args.method == "kcta" ? args.threshold : 0;
+    clustered.max_iterations = args.cluster_iterations;
+    clustered.seed = args.seed;
+    ClusteredStats stats;
+    asset.model = fit_clustered(x, clustered, args.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta, &stats);
+    asset.max_terms = stats.max_terms;
+    asset.threshold = clustered.threshold;
+    fmt::print("clustering: {} iterations, {:.2f} terms per slice on average\n", stats.iterations, stats.mean_terms);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::tie(asset.relative_error, asset.psnr_db) = measure(x, asset.model);
@@ -92,7 +100,9 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
       {"input", args.input},        {"method", args.method},
       {"ranks", shape_text(args.ranks)}, {"error_target", fmt::format("{}", args.error_target)},
       {"cluster_mode", std::to_string(args.mode)}, {"clusters", std::to_string(args.clusters)},
-      {"max_iterations", std::to_string(args.max_iterations)}, {"seed", std::to_string(args.seed)}};
+      {"k", std::to_string(args.k)},                {"threshold", fmt::format("{}", args.threshold)},
+      {"max_iterations", std::to_string(args.max_iterations)},
+      {"cluster_iterations", std::to_string(args.cluster_iterations)}, {"seed", std::to_string(args.seed)}};
   write_tensor_asset(args.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
   fmt::print("wrote {}\n", args.output);
 }
@@ -100,12 +110,12 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
 }  // namespace
 
 Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
-  CLI::App* app = parent.add_subcommand("tensor", "compress a tensor (.npy) with N-SVD or CTA into a .brt model");
+  CLI::App* app = parent.add_subcommand("tensor", "compress a tensor (.npy) with N-SVD, CTA or K-CTA into a .brt model");
   auto args = std::make_shared<TensorArgs>();
   app->add_option("IN", args->input, ".npy tensor: float32 or float64, C order, order 1..5")->required();
   app->add_option("-o,--output", args->output, "output tensor model (.brt)")->required();
-  app->add_option("--method", args->method, "nsvd (one Tucker model) or cta (clustered)")
-      ->check(CLI::IsMember({"nsvd", "cta"}))
+  app->add_option("--method", args->method, "nsvd (one Tucker model), cta (clustered) or kcta (up to K clusters per slice)")
+      ->check(CLI::IsMember({"nsvd", "cta", "kcta"}))
       ->capture_default_str();
   app->add_option("--ranks", args->ranks, "core ranks per mode, comma separated (0 = full)")->delimiter(',');
   app->add_option("--error-target", args->error_target,
@@ -113,7 +123,13 @@ Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
       ->check(CLI::Range(0.0, 1.0));
   app->add_option("--cluster-mode", args->mode, "mode whose slices are clustered (and carry per-slice coefficients)")
       ->capture_default_str();
-  app->add_option("--clusters", args->clusters, "clusters for cta")->capture_default_str();
+  app->add_option("--clusters", args->clusters, "clusters for cta and kcta")->capture_default_str();
+  app->add_option("--k", args->k, "kcta: most clusters coding one slice (the run-time cost bound)")->capture_default_str();
+  app->add_option("--threshold", args->threshold, "kcta: stop adding terms once a slice's relative residual is this small")
+      ->capture_default_str();
+  app->add_option("--cluster-iterations", args->cluster_iterations, "cta/kcta: most fit-and-code alternations")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app->add_option("--max-iterations", args->max_iterations, "HOOI iterations per Tucker fit")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();

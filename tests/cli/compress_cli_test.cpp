@@ -10,7 +10,10 @@
 
 #include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
+#include "core/asset/tensor_asset.h"
 #include "core/image/image_io.h"
+#include "core/tensor/npy.h"
+#include "tests/support/synthetic_tensor.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
@@ -117,6 +120,58 @@ TEST_F(CompressCli, DamagedAssetsAreRefused) {
   r = run("info " + dir.path("tiny.brt"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("too short"), std::string::npos) << r.output;
+}
+
+TEST_F(CompressCli, TensorCompressDecompressEveryMethod) {
+  const Tensor x = test::clustered_tucker_tensor(3, 4, {6, 5}, {2, 2, 2}, 31);
+  write_npy(x, dir.path("x.npy"));
+  for (const std::string method : {"nsvd", "cta", "kcta"}) {
+    const std::string out = dir.path(method + ".brt");
+    const CliRun r = run("tensor " + dir.path("x.npy") + " -o " + out + " --method " + method +
+                         " --ranks 2,2,2 --clusters 3 --k 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("method: " + method), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("multiply-adds per element"), std::string::npos);
+    const TensorAsset asset = read_tensor_asset(out);
+    EXPECT_EQ(asset.model.shape, x.shape());
+    if (method != "nsvd") {
+      EXPECT_LT(asset.relative_error, 1e-4) << method;  // the clusters are exact
+    }
+    const CliRun d = run("decompress " + out + " -o " + dir.path(method + ".npy"));
+    ASSERT_EQ(d.exit_code, 0) << d.output;
+    const Tensor back = read_npy(dir.path(method + ".npy"));
+    const Tensor expected = reconstruct(asset.model);
+    for (std::size_t i = 0; i < back.size(); ++i) ASSERT_EQ(back[i], expected[i]);
+    EXPECT_NE(run("info " + out).output.find("method: " + method), std::string::npos);
+  }
+}
+
+TEST_F(CompressCli, TensorBadInput) {
+  Tensor x({4, 3});
+  x[5] = std::numeric_limits<float>::quiet_NaN();
+  write_npy(x, dir.path("nan.npy"));
+  CliRun r = run("tensor " + dir.path("nan.npy") + " -o " + dir.path("o.brt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("nan.npy: element 5 (flat C-order index) is NaN"), std::string::npos) << r.output;
+  x[5] = 1;
+  write_npy(x, dir.path("ok.npy"));
+  r = run("tensor " + dir.path("ok.npy") + " -o " + dir.path("o.brt") + " --ranks 1,1,1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("3 ranks given, the tensor 4x3 has 2 modes"), std::string::npos) << r.output;
+  r = run("tensor " + dir.path("ok.npy") + " -o " + dir.path("o.brt") + " --method cta --clusters 9");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--clusters 9: expected 1..4"), std::string::npos) << r.output;
+  r = run("tensor " + dir.path("ok.npy") + " -o " + dir.path("o.brt") + " --method tucker");
+  EXPECT_NE(r.exit_code, 0);
+  r = run("decompress " + dir.path("ok.npy") + " -o " + dir.path("o.npy"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("not a brt asset"), std::string::npos) << r.output;
+  EXPECT_EQ(dir.files(), (std::vector<std::string>{"nan.npy", "ok.npy"}));
+  // A lighting asset is not a tensor model.
+  const std::string map = sky();
+  ASSERT_EQ(run("light " + map + " -o " + dir.path("l.brt") + " --set 12").exit_code, 0);
+  r = run("decompress " + dir.path("l.brt") + " -o " + dir.path("o.npy"));
+  EXPECT_NE(r.output.find("holds SRBF lighting, expected a tensor model"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -1,0 +1,51 @@
+#pragma once
+// CTA and K-CTA: Tucker models clustered along one mode.
+//
+// The slices along `mode` start in k-means clusters. Then two steps alternate while the
+// total error improves:
+//  - fit: each cluster's Tucker model is fitted to what its slices still need from it (the
+//    slice minus its terms from other clusters; for CTA simply its member slices);
+//  - code: each slice chooses up to K clusters greedily by the residual they remove, the
+//    mixing coefficients of all chosen clusters solved jointly by least squares after each
+//    addition; adding stops at K terms, or once the slice's relative residual is at most
+//    `threshold`, or when a term would remove nothing. A cluster left unused is re-seeded
+//    with the worst-coded slice.
+// With K = 1 coding is "move every slice to the cluster that represents it with least
+// error": that is CTA, and one cluster is N-SVD. The coding runs in the clusters' core
+// coordinates, never on full slices.
+#include <cstdint>
+
+#include "compressor/tensor/assemble.h"
+#include "compressor/tensor/tucker_fit.h"
+#include "core/tensor/clustered_tucker.h"
+
+namespace brt {
+
+struct ClusteredOptions {
+  TuckerOptions tucker;  // ranks of every cluster's model; the clustered mode's caps each cluster's terms
+  int mode = 0;
+  int clusters = 8;
+  int k = 1;
+  double threshold = 0;
+  int max_iterations = 20;
+  std::uint64_t seed = 1;
+};
+
+struct ClusteredStats {
+  int iterations = 0;
+  int max_terms = 0;
+  double mean_terms = 0;
+  std::vector<int> first_cluster;  // the first (for CTA the only) cluster of every slice
+};
+
+// Codes every slice by the given cluster models as described above (K terms at most, the
+// threshold); `residual`, when given, receives each slice's squared residual.
+std::vector<std::vector<SliceTerm>> code_slices(const Tensor& x, int mode, const std::vector<TuckerModel>& models,
+                                                int k, double threshold, std::vector<double>* residual = nullptr);
+
+// `method` only labels the result (Cta or Kcta). Throws brt::Error for a mode, cluster
+// count, K or threshold out of range.
+ClusteredTucker fit_clustered(const Tensor& x, const ClusteredOptions& options, TensorMethod method,
+                              ClusteredStats* stats = nullptr);
+
+}  // namespace brt
