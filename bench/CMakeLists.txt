@@ -2,3 +2,6 @@
 find_package(benchmark REQUIRED)
 add_executable(brt_light_bench light_bench.cpp)
 target_link_libraries(brt_light_bench PRIVATE brt_compressor benchmark::benchmark)
+
+add_executable(brt_tensor_bench tensor_bench.cpp)
+target_link_libraries(brt_tensor_bench PRIVATE brt_compressor)

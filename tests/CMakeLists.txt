@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# ctest runs test programs side by side; OpenMP threads that spin while waiting would then
+# starve each other (small parallel regions run 1000x slower), so they sleep instead.
+set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
 # Shared by every test program: quadrature rules, temporary folders, a main() that
 # silences progress lines.
 add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
@@ -17,7 +21,7 @@ add_executable(brt_core_tests
   core/asset_test.cpp
   core/tensor_test.cpp)
 target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers)
-gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_compressor_tests
   compressor/nnls_test.cpp
@@ -29,11 +33,11 @@ add_executable(brt_compressor_tests
   compressor/cta_test.cpp
   compressor/kcta_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
-gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 # End-to-end: runs the brt-compress executable as a user would.
 add_executable(brt_cli_tests cli/compress_cli_test.cpp)
 target_link_libraries(brt_cli_tests PRIVATE brt_test_support brt_schema_headers)
 target_compile_definitions(brt_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_cli_tests brt-compress)
-gtest_discover_tests(brt_cli_tests DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(brt_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

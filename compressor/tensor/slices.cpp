@@ -18,10 +18,11 @@ Tensor gather_slices(const Tensor& x, int mode, const std::vector<int>& members)
 }
 
 Eigen::MatrixXd project_slices(const Tensor& x, int mode, const std::vector<Eigen::MatrixXd>& factors) {
-  Tensor projected = x;
+  // The first product reads x itself: no copy of a possibly huge tensor.
+  Tensor projected;
   for (int m = 0; m < x.order(); ++m)
-    if (m != mode) projected = mode_product(projected, factors[m].transpose(), m);
-  return unfold(projected, mode);
+    if (m != mode) projected = mode_product(projected.size() ? projected : x, factors[m].transpose(), m);
+  return unfold(projected.size() ? projected : x, mode);
 }
 
 }  // namespace brt

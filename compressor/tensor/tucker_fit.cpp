@@ -17,12 +17,13 @@ double relative_error_from_core(double x_norm2, const Tensor& core) {
   return std::sqrt(std::max(0.0, x_norm2 - core.squared_norm()) / x_norm2);
 }
 
-// Projects x onto every factor except `skip`, smallest results first.
+// Projects x onto every factor except `skip`; the first product reads x itself, so x (a
+// possibly huge tensor) is never copied.
 Tensor project_except(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors, int skip) {
-  Tensor y = x;
+  Tensor y;
   for (int m = 0; m < x.order(); ++m)
-    if (m != skip) y = mode_product(y, factors[m].transpose(), m);
-  return y;
+    if (m != skip) y = mode_product(y.size() ? y : x, factors[m].transpose(), m);
+  return y.size() ? y : x;
 }
 
 }  // namespace
@@ -84,10 +85,11 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
   // Sequentially truncated HOSVD: each mode's factor from the Gram matrix of the tensor
   // already truncated in the previous modes.
   model.factors.resize(x.order());
-  Tensor partial = x;
+  Tensor partial;
   for (int m = 0; m < x.order(); ++m) {
-    model.factors[m] = leading_eigenvectors(mode_gram(partial, m), ranks[m]);
-    partial = mode_product(partial, model.factors[m].transpose(), m);
+    const Tensor& current = m == 0 ? x : partial;
+    model.factors[m] = leading_eigenvectors(mode_gram(current, m), ranks[m]);
+    partial = mode_product(current, model.factors[m].transpose(), m);
   }
   model.core = partial;
   model.hosvd_error = model.relative_error = relative_error_from_core(x_norm2, model.core);

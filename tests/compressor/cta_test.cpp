@@ -16,14 +16,7 @@
 namespace brt {
 namespace {
 
-double relative_error(const Tensor& x, const Tensor& y) {
-  double d = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    d += (double(x[i]) - y[i]) * (double(x[i]) - y[i]);
-    n += double(x[i]) * x[i];
-  }
-  return std::sqrt(d / n);
-}
+using test::relative_error;
 
 ClusteredOptions cta_options(int clusters, std::vector<std::size_t> ranks) {
   ClusteredOptions o;

@@ -16,14 +16,7 @@
 namespace brt {
 namespace {
 
-double relative_error(const Tensor& x, const Tensor& y) {
-  double d = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    d += (double(x[i]) - y[i]) * (double(x[i]) - y[i]);
-    n += double(x[i]) * x[i];
-  }
-  return n > 0 ? std::sqrt(d / n) : std::sqrt(d);
-}
+using test::relative_error;
 
 TuckerOptions with_ranks(std::vector<std::size_t> ranks) {
   TuckerOptions o;

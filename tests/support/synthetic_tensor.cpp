@@ -1,6 +1,7 @@
 #include "tests/support/synthetic_tensor.h"
 
 #include <Eigen/QR>
+#include <cmath>
 #include <random>
 
 #include "core/tensor/tensor_ops.h"
@@ -35,6 +36,15 @@ Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster, con
     std::copy_n(part.data(), part_size, x.data() + c * part_size);
   }
   return x;
+}
+
+double relative_error(const Tensor& x, const Tensor& y) {
+  double d = 0, n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    d += (double(x[i]) - y[i]) * (double(x[i]) - y[i]);
+    n += double(x[i]) * x[i];
+  }
+  return n > 0 ? std::sqrt(d / n) : std::sqrt(d);
 }
 
 }  // namespace brt::test

@@ -1,6 +1,6 @@
 #pragma once
-// Tensors of known structure for the tensor tests: exact Tucker tensors and tensors whose
-// slices along a mode come from several distinct Tucker clusters.
+// Tensors of known structure for the tensor tests (exact Tucker tensors, and tensors whose
+// slices along a mode come from several distinct Tucker clusters) and their error measure.
 #include <cstdint>
 #include <vector>
 
@@ -15,5 +15,8 @@ Tensor random_tucker(const std::vector<std::size_t>& shape, const std::vector<st
 // slice s belongs to cluster s / slices_per_cluster.
 Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster, const std::vector<std::size_t>& other_shape,
                                const std::vector<std::size_t>& ranks, std::uint64_t seed);
+
+// |x - y| / |x| (Frobenius); |x - y| when x is zero.
+double relative_error(const Tensor& x, const Tensor& y);
 
 }  // namespace brt::test
