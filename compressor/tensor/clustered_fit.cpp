@@ -212,7 +212,9 @@ ClusteredTucker fit_clustered(const Tensor& x, const ClusteredOptions& options, 
     Terms coded = Coder(x, mode, fitted, norms2).code(options.k, options.threshold, residual);
     double total = 0;
     for (const double r : residual) total += r;
-    progress.advance();
+    const double norm2 = norms2.sum();
+    progress.advance(fmt::format("iteration {} relative error {:.6g}", iterations + 1,
+                                 norm2 > 0 ? std::sqrt(total / norm2) : 0.0));
     if (!(total < error2 * (1 - 1e-9))) break;  // no better: keep the previous models and terms
     reseed_unused(coded, residual, options.clusters, fitted, mode);
     models = std::move(fitted);

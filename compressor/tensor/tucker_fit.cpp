@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "core/tensor/tensor_ops.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
@@ -102,7 +104,7 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
       factors[m] = leading_eigenvectors(mode_gram(project_except(x, factors, m), m), ranks[m]);
     Tensor core = project_onto_factors(x, factors);
     const double error = relative_error_from_core(x_norm2, core);
-    progress.advance();
+    progress.advance(fmt::format("iteration {} relative error {:.6g}", iteration + 1, error));
     if (error > model.relative_error) break;  // rounding: keep the better model
     const double improvement = model.relative_error - error;
     model.factors = std::move(factors);

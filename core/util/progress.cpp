@@ -29,6 +29,14 @@ void Progress::advance(std::size_t steps) {
   if (lock.owns_lock()) draw(done, false);
 }
 
+void Progress::advance(const std::string& status) {
+  const std::size_t done = done_.fetch_add(1) + 1;
+  if (!g_enabled) return;
+  std::lock_guard<std::mutex> lock(draw_mutex_);
+  status_ = status;
+  draw(done, false, true);
+}
+
 void Progress::finish() {
   std::lock_guard<std::mutex> lock(draw_mutex_);
   if (finished_) return;
@@ -36,7 +44,7 @@ void Progress::finish() {
   if (g_enabled && done_ > 0) draw(total_, true);
 }
 
-void Progress::draw(std::size_t done, bool final) {
+void Progress::draw(std::size_t done, bool final, bool status_changed) {
   const auto now = std::chrono::steady_clock::now();
   const double fraction = std::min(1.0, double(done) / double(total_));
   const double elapsed = std::chrono::duration<double>(now - start_).count();
@@ -45,14 +53,15 @@ void Progress::draw(std::size_t done, bool final) {
   if (elapsed < 1.0) return;
   if (terminal_) {
     if (!final && now - last_draw_ < std::chrono::milliseconds(250)) return;
-  } else if (!final && quarter <= last_quarter_) {
+  } else if (!final && !status_changed && quarter <= last_quarter_) {
     return;
   }
   last_draw_ = now;
   last_quarter_ = quarter;
   const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
-  const std::string line = final ? fmt::format("{}  done in {:.1f}s", label_, elapsed)
-                                 : fmt::format("{}  {:3.0f}% ETA {:.0f}s", label_, 100 * fraction, eta);
+  std::string line = final ? fmt::format("{}  done in {:.1f}s", label_, elapsed)
+                           : fmt::format("{}  {:3.0f}% ETA {:.0f}s", label_, 100 * fraction, eta);
+  if (!status_.empty()) line += "  " + status_;
   if (terminal_)
     fmt::print(stderr, "\r\033[K{}{}", line, final ? "\n" : "");
   else

@@ -2,7 +2,7 @@
 // A progress line on stderr for long work: "label  42% ETA 3s". Nothing is printed for
 // work that ends within a second. After that it is redrawn in place at most four times a
 // second on a terminal; when stderr is not a terminal (CI, logs) a line is printed at every
-// 25 %. Safe to advance from several threads.
+// 25 % and at every step that reports a status. Safe to advance from several threads.
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -19,13 +19,16 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
 
   void advance(std::size_t steps = 1);
+  // For iterative work: one step with a status shown after the percentage, e.g.
+  // "error 0.0123"; off a terminal every such step gets its own line.
+  void advance(const std::string& status);
   void finish();
 
   // Globally silences every progress line (tests, --quiet).
   static void set_enabled(bool enabled);
 
  private:
-  void draw(std::size_t done, bool final);
+  void draw(std::size_t done, bool final, bool status_changed = false);
 
   std::string label_;
   std::size_t total_;
@@ -33,6 +36,7 @@ class Progress {
   std::mutex draw_mutex_;
   std::chrono::steady_clock::time_point start_, last_draw_;
   int last_quarter_ = 0;
+  std::string status_;
   bool finished_ = false;
   bool terminal_;
 };

@@ -1,6 +1,7 @@
 // K-CTA (clustered fit with K > 1): K = 1 is CTA; slices that mix two clusters' models are coded far better with
 // K = 2 at equal ranks; the threshold trims terms; degenerate input stays finite.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -74,6 +75,20 @@ TEST(Kcta, ZeroTensorAndBadOptions) {
   const Tensor back = reconstruct(model);
   for (std::size_t i = 0; i < back.size(); ++i) ASSERT_EQ(back[i], 0.0f);
   EXPECT_THROW(fit_kcta(zero, kcta_options(2, 0, {1, 1, 1})), std::runtime_error);
+}
+
+TEST(Kcta, SameModelAtAnyThreadCount) {
+  const Tensor x = mixtures();
+  omp_set_num_threads(1);
+  const ClusteredTucker one = fit_kcta(x, kcta_options(2, 2, {3, 2, 2}));
+  omp_set_num_threads(2);
+  const ClusteredTucker two = fit_kcta(x, kcta_options(2, 2, {3, 2, 2}));
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.coefficients, two.coefficients);
+  EXPECT_EQ(one.term_cluster, two.term_cluster);
+  for (std::size_t c = 0; c < one.clusters.size(); ++c)
+    for (std::size_t i = 0; i < one.clusters[c].core.size(); ++i)
+      ASSERT_EQ(one.clusters[c].core[i], two.clusters[c].core[i]);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "brt_generated.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
+#include "core/asset/tensor_asset.h"
 #include "core/util/error.h"
 #include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
@@ -140,6 +141,44 @@ TEST(AtomicFile, FailedWriteLeavesNothingBehind) {
   EXPECT_TRUE(dir.files().empty());
   write_file_atomically(dir.path("z.brt"), {1, 2, 3});
   EXPECT_EQ(dir.files(), std::vector<std::string>{"z.brt"});
+}
+
+TEST(TensorAsset, RoundTripsAndRefusesTruncationsAndBadIndices) {
+  test::TempDir dir;
+  TensorAsset asset;
+  ClusteredTucker& m = asset.model;
+  m.method = TensorMethod::Cta;
+  m.shape = {2, 3};
+  m.mode = 0;
+  TuckerCluster cluster{Tensor({1, 2}), std::vector<Factor>(2)};
+  cluster.core[0] = 1;
+  cluster.core[1] = 2;
+  cluster.factors[1] = {3, 2, {1, 0, 0, 1, 1, 1}};
+  m.clusters = {cluster};
+  m.term_begin = {0, 1, 2};
+  m.term_cluster = {0, 0};
+  m.term_offset = {0, 1};
+  m.coefficients = {1, -1};
+  asset.relative_error = 0.25;
+  write_tensor_asset(dir.path("t.brt"), asset, sample_provenance());
+  const TensorAsset back = read_tensor_asset(dir.path("t.brt"));
+  EXPECT_EQ(back.model.coefficients, m.coefficients);
+  EXPECT_EQ(back.model.clusters[0].factors[1].values, m.clusters[0].factors[1].values);
+  EXPECT_EQ(back.relative_error, 0.25);
+  const Tensor full = reconstruct(back.model);
+  EXPECT_EQ(full[2], 3.0f);   // slice 0, column 2: 1 * (1*0 + 2*1) + ... = core . row 2 = 1 + 2
+  EXPECT_EQ(full[5], -3.0f);  // slice 1 has coefficient -1
+  const std::vector<std::uint8_t> bytes = read_whole_file(dir.path("t.brt"));
+  for (std::size_t size = 0; size < bytes.size(); ++size) {
+    write_bytes(dir.path("cut.brt"), {bytes.begin(), bytes.begin() + size});
+    EXPECT_NE(error_of([&] { read_tensor_asset(dir.path("cut.brt")); }), "") << size;
+  }
+  m.term_cluster[1] = 3;
+  write_tensor_asset(dir.path("bad.brt"), asset, sample_provenance());
+  EXPECT_NE(error_of([&] { read_tensor_asset(dir.path("bad.brt")); }).find("bad.brt: tensor model: term_cluster[1] = 3"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds a tensor model, expected SRBF lighting"),
+            std::string::npos);
 }
 
 }  // namespace
