@@ -93,8 +93,8 @@ class Coder {
           best_a = a;
         }
       }
-      // A term that removes (next to) nothing would only cost run time.
-      if (best < 0 || (step > 0 && best_explained - explained <= 1e-12 * norm2)) break;
+      // A term that removes less than float32 storage resolves would only cost run time.
+      if (best < 0 || (step > 0 && best_explained - explained <= 1e-8 * norm2)) break;
       chosen.push_back(best);
       explained = best_explained;
       coefficients = best_a;

@@ -53,7 +53,7 @@ const fb::Asset* root(const std::vector<std::uint8_t>& bytes) { return fb::GetAs
 std::string payload_kind(fb::Payload type) {
   switch (type) {
     case fb::Payload::SrbfLighting: return "SRBF lighting";
-    case fb::Payload::TensorModel: return "a tensor model";
+    case fb::Payload::TensorModel: return "tensor model";
     default: return fmt::format("an unknown payload (type {})", static_cast<int>(type));
   }
 }

@@ -177,7 +177,7 @@ TEST(TensorAsset, RoundTripsAndRefusesTruncationsAndBadIndices) {
   write_tensor_asset(dir.path("bad.brt"), asset, sample_provenance());
   EXPECT_NE(error_of([&] { read_tensor_asset(dir.path("bad.brt")); }).find("bad.brt: tensor model: term_cluster[1] = 3"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds a tensor model, expected SRBF lighting"),
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds tensor model, expected SRBF lighting"),
             std::string::npos);
 }
 
