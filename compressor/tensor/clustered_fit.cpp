@@ -128,13 +128,18 @@ Tensor term_contribution(const TuckerModel& model, int mode, const Eigen::Vector
 }
 
 // Cluster c fitted to its slices minus their terms from other clusters. A cluster no slice
-// uses keeps its model.
-TuckerModel fit_cluster(const Tensor& x, int mode, int c, const std::vector<TuckerModel>& models, const Terms& terms,
-                        const TuckerOptions& options) {
+// uses keeps its model. Each fit starts afresh from ST-HOSVD: starting HOOI from the
+// previous factors was measured to settle in worse optima once members change.
+std::vector<int> users_of(const Terms& terms, int c) {
   std::vector<int> members;
   for (int s = 0; s < static_cast<int>(terms.size()); ++s)
     for (const SliceTerm& t : terms[s])
       if (t.cluster == c) members.push_back(s);
+  return members;
+}
+
+TuckerModel fit_cluster(const Tensor& x, int mode, int c, const std::vector<int>& members,
+                        const std::vector<TuckerModel>& models, const Terms& terms, const TuckerOptions& options) {
   if (members.empty()) return models[c];
   Tensor target = gather_slices(x, mode, members);
   const std::size_t outer = target.outer(mode), inner = target.inner(mode), count = members.size();
@@ -201,13 +206,24 @@ ClusteredTucker fit_clustered(const Tensor& x, const ClusteredOptions& options, 
   Terms terms(slices);
   for (int s = 0; s < slices; ++s) terms[s] = {{initial[s], Eigen::VectorXd()}};
   std::vector<TuckerModel> models(options.clusters);
+  std::vector<std::vector<int>> raw_members(options.clusters);  // of fits made from unmodified slices
   double error2 = std::numeric_limits<double>::infinity();
   Progress progress(fmt::format("{} {} clusters", method_name(method), options.clusters),
                     static_cast<std::size_t>(options.max_iterations));
   int iterations = 0;
   for (; iterations < options.max_iterations; ++iterations) {
     std::vector<TuckerModel> fitted(options.clusters);
-    for (int c = 0; c < options.clusters; ++c) fitted[c] = fit_cluster(x, mode, c, models, terms, options.tucker);
+    for (int c = 0; c < options.clusters; ++c) {
+      const std::vector<int> members = users_of(terms, c);
+      const bool raw = std::all_of(members.begin(), members.end(), [&](int s) { return terms[s].size() == 1; });
+      // The same unmodified slices as last time would give the same model again.
+      if (raw && !models[c].factors.empty() && raw_members[c] == members) {
+        fitted[c] = models[c];
+        continue;
+      }
+      fitted[c] = fit_cluster(x, mode, c, members, models, terms, options.tucker);
+      raw_members[c] = raw ? members : std::vector<int>{};
+    }
     std::vector<double> residual;
     Terms coded = Coder(x, mode, fitted, norms2).code(options.k, options.threshold, residual);
     double total = 0;

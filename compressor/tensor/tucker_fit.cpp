@@ -1,6 +1,7 @@
 #include "compressor/tensor/tucker_fit.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 
@@ -28,7 +29,67 @@ Tensor project_except(const Tensor& x, const std::vector<Eigen::MatrixXd>& facto
   return y.size() ? y : x;
 }
 
+// SplitMix64 values in [-1, 1): a fixed stream, so randomized factors are reproducible.
+double random_sign_value(std::uint64_t key) {
+  std::uint64_t z = key * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return double((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
+}
+
+// The unfolding X_(n) is the concatenation over `outer` slabs of (dim x inner) blocks.
+Eigen::MatrixXd slab(const Tensor& x, int mode, std::size_t o) {
+  using RowMajorFloat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const std::size_t dim = x.dim(mode), inner = x.inner(mode);
+  return Eigen::Map<const RowMajorFloat>(x.data() + o * dim * inner, dim, inner).cast<double>();
+}
+
+Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& y) {
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(y);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(y.rows(), y.cols());
+}
+
+// Randomized range finder with two power iterations: Q spans the leading left singular
+// subspace of X_(n); the factor is Q times the leading eigenvectors of (Q'X)(Q'X)'.
+Eigen::MatrixXd randomized_left_vectors(const Tensor& x, int mode, std::size_t rank) {
+  const std::size_t dim = x.dim(mode), outer = x.outer(mode), inner = x.inner(mode);
+  const Eigen::Index k = static_cast<Eigen::Index>(std::min(dim, rank + 10));
+  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(dim, k);
+  for (std::size_t o = 0; o < outer; ++o) {
+    Eigen::MatrixXd omega(inner, k);
+    for (std::size_t r = 0; r < inner; ++r)
+      for (Eigen::Index c = 0; c < k; ++c) omega(r, c) = random_sign_value((o * inner + r) * k + c);
+    y.noalias() += slab(x, mode, o) * omega;
+  }
+  Eigen::MatrixXd q = orthonormal_columns(y);
+  for (int power = 0; power < 2; ++power) {
+    y.setZero();
+    for (std::size_t o = 0; o < outer; ++o) {
+      const Eigen::MatrixXd s = slab(x, mode, o);
+      y.noalias() += s * (s.transpose() * q);
+    }
+    q = orthonormal_columns(y);
+  }
+  Eigen::MatrixXd small = Eigen::MatrixXd::Zero(k, k);
+  for (std::size_t o = 0; o < outer; ++o) {
+    const Eigen::MatrixXd b = q.transpose() * slab(x, mode, o);
+    small.noalias() += b * b.transpose();
+  }
+  return q * leading_eigenvectors(small, rank);
+}
+
 }  // namespace
+
+Eigen::MatrixXd leading_left_vectors(const Tensor& x, int mode, std::size_t rank, std::size_t gram_limit) {
+  if (x.dim(mode) <= gram_limit) return leading_eigenvectors(mode_gram(x, mode), rank);
+  Eigen::MatrixXd u = randomized_left_vectors(x, mode, rank);
+  for (Eigen::Index c = 0; c < u.cols(); ++c) {  // the same sign rule as leading_eigenvectors
+    Eigen::Index largest = 0;
+    u.col(c).cwiseAbs().maxCoeff(&largest);
+    if (u(largest, c) < 0) u.col(c) = -u.col(c);
+  }
+  return u;
+}
 
 Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
@@ -84,13 +145,14 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
   TuckerModel model;
   const std::vector<std::size_t> ranks = effective_ranks(x, options, &model.clamped);
   const double x_norm2 = x.squared_norm();
-  // Sequentially truncated HOSVD: each mode's factor from the Gram matrix of the tensor
-  // already truncated in the previous modes.
+  const std::size_t limit = options.gram_limit;
+  // Sequentially truncated HOSVD: each mode's factor from the tensor already truncated in
+  // the previous modes.
   model.factors.resize(x.order());
   Tensor partial;
   for (int m = 0; m < x.order(); ++m) {
     const Tensor& current = m == 0 ? x : partial;
-    model.factors[m] = leading_eigenvectors(mode_gram(current, m), ranks[m]);
+    model.factors[m] = leading_left_vectors(current, m, ranks[m], limit);
     partial = mode_product(current, model.factors[m].transpose(), m);
   }
   model.core = partial;
@@ -101,7 +163,7 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
   for (int iteration = 0; iteration < options.max_iterations && model.relative_error > 0; ++iteration) {
     std::vector<Eigen::MatrixXd> factors = model.factors;
     for (int m = 0; m < x.order(); ++m)
-      factors[m] = leading_eigenvectors(mode_gram(project_except(x, factors, m), m), ranks[m]);
+      factors[m] = leading_left_vectors(project_except(x, factors, m), m, ranks[m], limit);
     Tensor core = project_onto_factors(x, factors);
     const double error = relative_error_from_core(x_norm2, core);
     progress.advance(fmt::format("iteration {} relative error {:.6g}", iteration + 1, error));

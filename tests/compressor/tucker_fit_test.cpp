@@ -95,5 +95,29 @@ TEST(Nsvd, SameModelAtAnyThreadCount) {
   EXPECT_EQ(one.factors[1], two.factors[1]);
 }
 
+TEST(Nsvd, RandomizedRangeFinderForLongModesMatchesTheGramPath) {
+  Tensor x = test::random_tucker({600, 7, 5}, {4, 3, 2}, 12);
+  TuckerOptions gram = with_ranks({4, 3, 2});
+  TuckerOptions randomized = gram;
+  randomized.gram_limit = 100;  // mode 0 (600 long) takes the randomized path
+  const TuckerModel a = fit_tucker(x, gram), b = fit_tucker(x, randomized);
+  auto full = [](const TuckerModel& t) {
+    Tensor y = t.core;
+    for (int m = 0; m < y.order(); ++m) y = mode_product(y, t.factors[m], m);
+    return y;
+  };
+  EXPECT_LT(relative_error(x, full(a)), 1e-5);
+  EXPECT_LT(relative_error(x, full(b)), 1e-5);
+  // Both factors span the same subspace.
+  const Eigen::MatrixXd pa = a.factors[0] * a.factors[0].transpose(), pb = b.factors[0] * b.factors[0].transpose();
+  EXPECT_LT((pa - pb).norm(), 1e-5);
+  EXPECT_NEAR((b.factors[0].transpose() * b.factors[0] - Eigen::MatrixXd::Identity(4, 4)).norm(), 0, 1e-10);
+  // With noise the randomized factor still captures the dominant subspace.
+  std::mt19937 rng(13);
+  std::normal_distribution<float> noise(0, 1e-3f);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += noise(rng);
+  EXPECT_NEAR(relative_error(x, full(fit_tucker(x, randomized))), relative_error(x, full(fit_tucker(x, gram))), 1e-5);
+}
+
 }  // namespace
 }  // namespace brt
