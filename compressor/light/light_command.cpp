@@ -3,6 +3,7 @@
 
 #include "compressor/commands.h"
 #include "compressor/light/light_fit.h"
+#include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/image/environment_map.h"
 #include "core/image/image_io.h"
@@ -45,6 +46,8 @@ std::vector<std::pair<std::string, std::string>> parameters(const LightArgs& arg
 }
 
 void run_light(const LightArgs& args, const Invocation& invocation) {
+  check_writable_destination(args.output);
+  if (!args.preview.empty()) check_writable_destination(args.preview);
   EnvironmentMap map = load_environment_map(args.input);
   const LightFit fit = fit_lighting(map.image, args.fit);
   print_report(args, map, fit);

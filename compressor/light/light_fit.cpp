@@ -40,7 +40,7 @@ LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
     throw Error(fmt::format("--set {}: expected an icosphere size: 12, 42, 162, 642, 2562 or 10242",
                             options.set_size));
   if (options.refine < 0 || options.refine > options.set_size)
-    throw Error(fmt::format("--refine {}: expected 1..{} (at most the uniform set's size)", options.refine,
+    throw Error(fmt::format("--refine {}: expected 0 (off) .. {} (the uniform set's size)", options.refine,
                             options.set_size));
   auto start = std::chrono::steady_clock::now();
   fit.uniform = fit_lobe_weights(map, uniform_lobes(fit.level));

@@ -5,6 +5,7 @@
 
 #include "compressor/commands.h"
 #include "compressor/sky/sky_model.h"
+#include "core/asset/atomic_file.h"
 #include "core/image/image_io.h"
 
 namespace brt {
@@ -28,6 +29,7 @@ Command add_sky_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--size", args->size, "width and height in pixels (W = 2 H)")->expected(2)->capture_default_str();
   return {app, [args] {
+            check_writable_destination(args->output);
             args->sky.width = args->size[0];
             args->sky.height = args->size[1];
             const Image sky = make_sky(args->sky);

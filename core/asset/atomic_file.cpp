@@ -29,6 +29,13 @@ void TemporaryOutput::commit() {
   committed_ = true;
 }
 
+void check_writable_destination(const std::string& destination) {
+  std::filesystem::path folder = std::filesystem::path(destination).parent_path();
+  if (folder.empty()) folder = ".";
+  if (!std::filesystem::is_directory(folder)) throw Error(destination + ": cannot write: folder " + folder.string() + " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0) throw Error(destination + ": cannot write: folder " + folder.string() + " is not writable");
+}
+
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes) {
   TemporaryOutput output(destination);
   {

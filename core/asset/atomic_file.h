@@ -26,6 +26,10 @@ class TemporaryOutput {
   bool committed_ = false;
 };
 
+// Throws brt::Error unless `destination`'s folder exists and is writable: checked before
+// long work, so that a fit is not lost to a typo in the output path.
+void check_writable_destination(const std::string& destination);
+
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes);
 
 // The whole file; throws brt::Error naming the file when it cannot be read.

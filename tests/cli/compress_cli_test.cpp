@@ -91,6 +91,10 @@ TEST_F(CompressCli, MissingFileWrongAspectAndBadOptions) {
   r = run("light " + map + " -o " + dir.path("out.brt") + " --bogus 3");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--bogus"), std::string::npos) << r.output;
+  r = run("light " + map + " -o " + dir.path("no/such/out.brt") + " --refine 8");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("uniform SRBF fit"), std::string::npos);  // refused before any work
   r = run("sky -o " + dir.path("bad.exr") + " --sun-elevation 120");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--sun-elevation 120: expected 0..90"), std::string::npos) << r.output;
