@@ -5,7 +5,8 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make ccache pkg-config
   libeigen3-dev libceres-dev
-  libopenimageio-dev libopencv-core-dev  # OIIO's CMake config requires OpenCV's core
+  # OIIO's CMake config requires OpenCV's core and the OIIO command-line tools
+  libopenimageio-dev libopencv-core-dev openimageio-tools
   flatbuffers-compiler libflatbuffers-dev
   libcli11-dev libfmt-dev
   libgtest-dev libbenchmark-dev
