@@ -25,8 +25,8 @@ namespace brt {
 namespace {
 
 Tensor btf_like(const std::vector<std::size_t>& shape) {
-  // A sum of a few separable terms per view cluster plus noise: structure like a measured
-  // BTF's, where views fall into groups.
+  // A Tucker tensor with a 6x6x6x6x3 core and smooth (cosine plus noise) factors, then 1 %
+  // noise: low-rank structure of a BTF's size, not a measured BTF.
   std::mt19937_64 rng(1);
   std::normal_distribution<double> normal;
   Tensor core({6, 6, 6, 6, 3});

@@ -27,8 +27,8 @@ void print_report(const LightArgs& args, const EnvironmentMap& map, const LightF
              fit.uniform_sh.order, (fit.uniform_sh.order + 1) * (fit.uniform_sh.order + 1),
              fit.uniform_sh.relative_l2_error);
   if (fit.refined) {
-    fmt::print("refined free SRBFs: {} lobes, {} Ceres iterations on {} samples\n", fit.free_lobes.size(),
-               fit.refine_stats.iterations, fit.refine_stats.samples);
+    fmt::print("refined free SRBFs: {} lobes, {} Ceres iterations in {} round(s) on {} samples\n",
+               fit.free_lobes.size(), fit.refine_stats.iterations, fit.refine_stats.rounds, fit.refine_stats.samples);
     fmt::print("  relative L2 error {:.6f}   fit time {:.2f}s\n", fit.free_error, fit.refine_seconds);
     fmt::print("  spherical harmonics order {} ({} coefficients): relative L2 error {:.6f}\n",
                fit.free_sh.order, (fit.free_sh.order + 1) * (fit.free_sh.order + 1),

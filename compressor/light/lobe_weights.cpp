@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "compressor/light/nnls.h"
 #include "core/sphere/icosphere.h"
 #include "core/sphere/latlong.h"
@@ -48,7 +50,7 @@ std::vector<Rgb> project_onto_lobes(const Image& map, const LobeSet& lobes) {
   return projections;
 }
 
-LobeSet fit_lobe_weights(const Image& map, LobeSet lobes, WeightFitStats* stats) {
+LobeSet fit_lobe_weights(const Image& map, LobeSet lobes) {
   const int n = static_cast<int>(lobes.size());
   Eigen::MatrixXd gram(n, n);
 #pragma omp parallel for schedule(dynamic, 8)
@@ -60,20 +62,18 @@ LobeSet fit_lobe_weights(const Image& map, LobeSet lobes, WeightFitStats* stats)
   // it changes well-posed weights far below the quadrature error.
   gram.diagonal().array() += 1e-12 * gram.diagonal().maxCoeff();
   const std::vector<Rgb> projections = project_onto_lobes(map, lobes);
-  WeightFitStats local;
   for (int channel = 0; channel < 3; ++channel) {
     Eigen::VectorXd b(n);
     for (int k = 0; k < n; ++k)
       b[k] = channel == 0 ? projections[k].r : channel == 1 ? projections[k].g : projections[k].b;
     const NnlsResult solution = solve_nnls(gram, b);
-    local.nnls_iterations += solution.iterations;
-    local.converged = local.converged && solution.converged;
+    if (!solution.converged)
+      fmt::print(stderr, "warning: non-negative least squares stopped at its iteration limit ({} lobes)\n", n);
     for (int k = 0; k < n; ++k) {
       double& w = channel == 0 ? lobes[k].weight.r : channel == 1 ? lobes[k].weight.g : lobes[k].weight.b;
       w = solution.x[k];
     }
   }
-  if (stats) *stats = local;
   return lobes;
 }
 

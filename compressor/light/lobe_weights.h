@@ -16,12 +16,8 @@ LobeSet uniform_lobes(int level);
 // b_k = sum over pixels of solid angle * map * G_k, for every lobe.
 std::vector<Rgb> project_onto_lobes(const Image& map, const LobeSet& lobes);
 
-struct WeightFitStats {
-  int nnls_iterations = 0;  // summed over the three channels
-  bool converged = true;
-};
-
-// `lobes` with their weights replaced by the non-negative least-squares optimum.
-LobeSet fit_lobe_weights(const Image& map, LobeSet lobes, WeightFitStats* stats = nullptr);
+// `lobes` with their weights replaced by the non-negative least-squares optimum (a warning
+// on stderr if the solver hit its iteration limit).
+LobeSet fit_lobe_weights(const Image& map, LobeSet lobes);
 
 }  // namespace brt

@@ -11,7 +11,8 @@
 //    `threshold`, or when a term would remove nothing. A cluster left unused is re-seeded
 //    with the worst-coded slice.
 // With K = 1 coding is "move every slice to the cluster that represents it with least
-// error": that is CTA, and one cluster is N-SVD. The coding runs in the clusters' core
+// error": that is CTA, and one cluster is N-SVD. K-CTA first runs CTA to convergence, then
+// alternates with K terms from there, accepting only improvements: never worse than CTA. The coding runs in the clusters' core
 // coordinates, never on full slices.
 #include <cstdint>
 
@@ -27,7 +28,7 @@ struct ClusteredOptions {
   int clusters = 8;
   int k = 1;
   double threshold = 0;
-  int max_iterations = 20;
+  int max_iterations = 20;  // alternations per phase (CTA, then K-CTA)
   std::uint64_t seed = 1;
 };
 

@@ -47,13 +47,12 @@ std::vector<int> kmeans_slices(const Eigen::MatrixXd& g, int clusters, std::uint
     const int last = seeds.back();
     for (int s = 0; s < n; ++s) nearest[s] = std::min(nearest[s], std::max(0.0, g(s, s) + g(last, last) - 2 * g(s, last)));
     const double total = nearest.sum();
-    int pick = 0;
+    // All slices equal: any distinct slices will do.
+    int pick = static_cast<int>(seeds.size());
     if (total > 0) {
       double target = random.uniform() * total;
-      for (pick = 0; pick < n - 1 && (target -= nearest[pick]) > 0; ++pick) {
-      }
-    } else {  // all slices equal: any distinct slices will do
-      pick = static_cast<int>(seeds.size());
+      pick = 0;
+      while (pick < n - 1 && target >= nearest[pick]) target -= nearest[pick++];
     }
     seeds.push_back(pick);
   }

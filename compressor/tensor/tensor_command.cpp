@@ -64,7 +64,9 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
   tucker.error_target = args.error_target;
   tucker.max_iterations = args.max_iterations;
   bool clamped = false;
-  effective_ranks(x, tucker, &clamped);
+  TuckerOptions fixed = tucker;
+  fixed.error_target = 0;  // only the clamping matters here; the fit searches ranks itself
+  effective_ranks(x, fixed, &clamped);
   if (clamped) fmt::print(stderr, "warning: --ranks above a mode's extent were clamped to the extent\n");
   if (args.mode < 0 || args.mode >= x.order())
     throw Error(fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", args.mode, shape_text(x.shape()), x.order() - 1));
@@ -129,7 +131,7 @@ Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--k", args->k, "kcta: most clusters coding one slice (the run-time cost bound)")->capture_default_str();
   app->add_option("--threshold", args->threshold, "kcta: stop adding terms once a slice's relative residual is this small")
       ->capture_default_str();
-  app->add_option("--cluster-iterations", args->cluster_iterations, "cta/kcta: most fit-and-code alternations")
+  app->add_option("--cluster-iterations", args->cluster_iterations, "cta/kcta: most fit-and-code alternations (per phase: cta, then kcta)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app->add_option("--max-iterations", args->max_iterations, "HOOI iterations per Tucker fit")

@@ -29,6 +29,27 @@ Tensor project_except(const Tensor& x, const std::vector<Eigen::MatrixXd>& facto
   return y.size() ? y : x;
 }
 
+// Leading `rank` eigenvectors of a symmetric matrix, in decreasing eigenvalue order, with
+// a deterministic sign (largest-magnitude entry positive).
+Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
+  const Eigen::Index n = symmetric.rows();
+  Eigen::MatrixXd out(n, static_cast<Eigen::Index>(rank));
+  for (std::size_t k = 0; k < rank; ++k) {
+    Eigen::VectorXd v = solver.eigenvectors().col(n - 1 - static_cast<Eigen::Index>(k));  // ascending order
+    Eigen::Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    if (v[largest] < 0) v = -v;
+    out.col(static_cast<Eigen::Index>(k)) = v;
+  }
+  return out;
+}
+
+// x x_n U_n^T for every mode: the core of x in the given factors.
+Tensor project_onto_factors(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors) {
+  return project_except(x, factors, -1);
+}
+
 // SplitMix64 values in [-1, 1): a fixed stream, so randomized factors are reproducible.
 double random_sign_value(std::uint64_t key) {
   std::uint64_t z = key * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
@@ -91,19 +112,6 @@ Eigen::MatrixXd leading_left_vectors(const Tensor& x, int mode, std::size_t rank
   return u;
 }
 
-Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
-  const Eigen::Index n = symmetric.rows();
-  Eigen::MatrixXd out(n, static_cast<Eigen::Index>(rank));
-  for (std::size_t k = 0; k < rank; ++k) {
-    Eigen::VectorXd v = solver.eigenvectors().col(n - 1 - static_cast<Eigen::Index>(k));  // ascending order
-    Eigen::Index largest = 0;
-    v.cwiseAbs().maxCoeff(&largest);
-    if (v[largest] < 0) v = -v;
-    out.col(static_cast<Eigen::Index>(k)) = v;
-  }
-  return out;
-}
 
 std::vector<std::size_t> effective_ranks(const Tensor& x, const TuckerOptions& options, bool* clamped) {
   if (!options.ranks.empty() && options.ranks.size() != static_cast<std::size_t>(x.order()))
@@ -135,10 +143,6 @@ std::vector<std::size_t> effective_ranks(const Tensor& x, const TuckerOptions& o
     ranks[m] = std::max<std::size_t>(1, keep);
   }
   return ranks;
-}
-
-Tensor project_onto_factors(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors) {
-  return project_except(x, factors, -1);
 }
 
 TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {

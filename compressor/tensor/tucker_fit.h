@@ -43,11 +43,4 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options);
 // The `rank` leading left singular vectors of the mode unfolding of x (deterministic signs).
 Eigen::MatrixXd leading_left_vectors(const Tensor& x, int mode, std::size_t rank, std::size_t gram_limit);
 
-// x x_n U_n^T for every mode: the core of x in the given factors.
-Tensor project_onto_factors(const Tensor& x, const std::vector<Eigen::MatrixXd>& factors);
-
-// Leading `rank` eigenvectors of a symmetric matrix, in decreasing eigenvalue order, with
-// a deterministic sign (largest-magnitude entry positive).
-Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank);
-
 }  // namespace brt

@@ -91,5 +91,18 @@ TEST(Kcta, SameModelAtAnyThreadCount) {
       ASSERT_EQ(one.clusters[c].core[i], two.clusters[c].core[i]);
 }
 
+TEST(Kcta, NeverWorseThanCtaOnExactClusters) {
+  // Exactly clustered data: CTA is exact; more terms per slice must not spoil that,
+  // whatever the k-means seed.
+  const Tensor x = test::clustered_tucker_tensor(3, 4, {6, 5}, {2, 2, 2}, 31);
+  for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    ClusteredOptions cta = kcta_options(3, 1, {2, 2, 2}), kcta = kcta_options(3, 2, {2, 2, 2});
+    cta.seed = kcta.seed = seed;
+    const double cta_error = relative_error(x, reconstruct(fit_clustered(x, cta, TensorMethod::Cta)));
+    const double kcta_error = relative_error(x, reconstruct(fit_kcta(x, kcta)));
+    EXPECT_LE(kcta_error, cta_error + 1e-7) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace brt

@@ -82,18 +82,22 @@ TEST(Npy, RoundTripsAndRefusesMalformedFiles) {
   // float64 is read and converted.
   const std::string f8 = with_header("f8.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), }", 48);
   EXPECT_EQ(read_npy(f8).shape(), (std::vector<std::size_t>{2, 3}));
-  const std::string fortran = with_header("fortran.npy", "{'descr': '<f4', 'fortran_order': True, 'shape': (2, 3), }", 24);
-  EXPECT_NE(error_of([&] { read_npy(fortran); }).find("Fortran order"), std::string::npos);
-  const std::string dtype = with_header("int.npy", "{'descr': '<i4', 'fortran_order': False, 'shape': (2, 3), }", 24);
-  EXPECT_NE(error_of([&] { read_npy(dtype); }).find("dtype '<i4'"), std::string::npos);
-  const std::string big = with_header("big.npy", "{'descr': '>f4', 'fortran_order': False, 'shape': (2, 3), }", 24);
-  EXPECT_NE(error_of([&] { read_npy(big); }).find("dtype '>f4'"), std::string::npos);
-  const std::string size = with_header("size.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }", 20);
-  EXPECT_NE(error_of([&] { read_npy(size); }).find("data is 20 bytes"), std::string::npos);
-  const std::string junk = with_header("junk.npy", "{'descr': '<f4', 'shape': (2, 3), }", 24);
-  EXPECT_NE(error_of([&] { read_npy(junk); }).find("malformed .npy header"), std::string::npos);
-  const std::string scalar = with_header("scalar.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (), }", 4);
-  EXPECT_NE(error_of([&] { read_npy(scalar); }).find("order 0"), std::string::npos);
+  const struct {
+    const char* header;
+    std::size_t data_bytes;
+    const char* expected;
+  } refused[] = {
+      {"{'descr': '<f4', 'fortran_order': True, 'shape': (2, 3), }", 24, "Fortran order"},
+      {"{'descr': '<i4', 'fortran_order': False, 'shape': (2, 3), }", 24, "dtype '<i4'"},
+      {"{'descr': '>f4', 'fortran_order': False, 'shape': (2, 3), }", 24, "dtype '>f4'"},
+      {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }", 20, "data is 20 bytes"},
+      {"{'descr': '<f4', 'shape': (2, 3), }", 24, "malformed .npy header"},
+      {"{'descr': '<f4', 'fortran_order': False, 'shape': (), }", 4, "order 0"},
+  };
+  for (const auto& r : refused) {
+    const std::string path = with_header("bad.npy", r.header, r.data_bytes);
+    EXPECT_NE(error_of([&] { read_npy(path); }).find(r.expected), std::string::npos) << r.header;
+  }
   std::ofstream(dir.path("text.npy")) << "hello";
   EXPECT_NE(error_of([&] { read_npy(dir.path("text.npy")); }).find("not a .npy file"), std::string::npos);
   for (std::size_t cut : {5ul, 9ul, 40ul, bytes.size() - 1}) {
