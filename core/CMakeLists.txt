@@ -15,9 +15,24 @@ add_library(brt_core STATIC
   asset/atomic_file.cpp
   asset/asset_file.cpp
   asset/lighting_asset.cpp
-  asset/tensor_asset.cpp)
+  asset/tensor_asset.cpp
+  image/metrics.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core
   PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen
   PRIVATE OpenImageIO::OpenImageIO brt_schema_headers)
+
+# brt_trace: geometry and ray tracing shared by the renderer and the meso-structure
+# simulator (Embree, OpenVDB, tinyobjloader). The plugin does not link it.
+add_library(brt_trace STATIC
+  geometry/triangle_mesh.cpp
+  geometry/obj_loader.cpp
+  geometry/ply_loader.cpp
+  geometry/displacement.cpp
+  geometry/vdb_mesh.cpp
+  trace/bsdf.cpp
+  trace/embree_device.cpp)
+target_link_libraries(brt_trace
+  PUBLIC brt_core embree
+  PRIVATE OpenVDB::openvdb tinyobjloader::tinyobjloader)

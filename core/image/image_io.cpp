@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -19,6 +20,10 @@ bool is_srgb_encoded(const OIIO::ImageSpec& spec) {
   if (spec.format.is_floating_point()) return false;
   const std::string space = spec.get_string_attribute("oiio:ColorSpace", "sRGB");
   return space == "sRGB" || space.empty();
+}
+
+float linear_to_srgb(float v) {
+  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
 }  // namespace
@@ -53,6 +58,22 @@ void write_image(const Image& image, const std::string& path) {
   const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
   if (!writer->open(output.path(), spec) ||
       !writer->write_image(OIIO::TypeDesc::FLOAT, image.rgb.data()) || !writer->close())
+    throw Error(path + ": cannot write image: " + writer->geterror());
+  output.commit();
+}
+
+void write_preview(const Image& image, const std::string& path, double exposure) {
+  std::vector<unsigned char> bytes(image.rgb.size());
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    const float v = std::clamp(static_cast<float>(image.rgb[i] * exposure), 0.0f, 1.0f);
+    bytes[i] = static_cast<unsigned char>(std::lround(255.0f * linear_to_srgb(std::isnan(v) ? 0.0f : v)));
+  }
+  TemporaryOutput output(path);
+  auto writer = OIIO::ImageOutput::create(output.path());
+  if (!writer) throw Error(path + ": cannot write image of this type: " + OIIO::geterror());
+  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+  if (!writer->open(output.path(), spec) || !writer->write_image(OIIO::TypeDesc::UINT8, bytes.data()) ||
+      !writer->close())
     throw Error(path + ": cannot write image: " + writer->geterror());
   output.commit();
 }

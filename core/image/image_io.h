@@ -14,4 +14,7 @@ Image read_image(const std::string& path);
 // Writes float RGB to a temporary file renamed onto `path` when complete.
 void write_image(const Image& image, const std::string& path);
 
+// An 8-bit sRGB preview (PNG, JPEG, ...): linear values times `exposure`, clamped to [0, 1].
+void write_preview(const Image& image, const std::string& path, double exposure = 1.0);
+
 }  // namespace brt

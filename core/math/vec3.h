@@ -34,7 +34,9 @@ struct Rgb {
 inline Rgb operator+(Rgb a, Rgb b) { return {a.r + b.r, a.g + b.g, a.b + b.b}; }
 inline Rgb operator-(Rgb a, Rgb b) { return {a.r - b.r, a.g - b.g, a.b - b.b}; }
 inline Rgb operator*(double s, Rgb a) { return {s * a.r, s * a.g, s * a.b}; }
+inline Rgb operator*(Rgb a, Rgb b) { return {a.r * b.r, a.g * b.g, a.b * b.b}; }
 inline Rgb& operator+=(Rgb& a, Rgb b) { return a = a + b; }
+inline double max_component(Rgb a) { return a.r > a.g ? (a.r > a.b ? a.r : a.b) : (a.g > a.b ? a.g : a.b); }
 inline double sum_of_squares(Rgb a) { return a.r * a.r + a.g * a.g + a.b * a.b; }
 // Rec. 709 luminance of linear RGB.
 inline double luminance(Rgb a) { return 0.2126 * a.r + 0.7152 * a.g + 0.0722 * a.b; }

@@ -1,0 +1,76 @@
+// OBJ through tinyobjloader: corners with the same (position, normal, uv) triple become one
+// vertex, faces keep their MTL material.
+#include <tiny_obj_loader.h>
+
+#include <filesystem>
+#include <map>
+#include <tuple>
+
+#include "core/geometry/mesh_io.h"
+#include "core/util/error.h"
+
+namespace brt {
+
+LoadedMesh load_obj(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) throw Error(path + ": cannot parse OBJ: " + reader.Error());
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+
+  LoadedMesh out;
+  for (const tinyobj::material_t& m : reader.GetMaterials()) {
+    out.mesh.material_names.push_back(m.name);
+    out.mtl.push_back({m.name, {m.diffuse[0], m.diffuse[1], m.diffuse[2]}, {m.emission[0], m.emission[1], m.emission[2]}});
+  }
+  bool any_default_material = false;
+  const std::uint32_t default_material = static_cast<std::uint32_t>(out.mtl.size());
+
+  std::map<std::tuple<int, int, int>, std::uint32_t> vertex_of;
+  bool has_normals = true, has_uvs = true;
+  std::vector<std::tuple<int, int, int>> corners;
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
+      const int n = shape.mesh.num_face_vertices[f];
+      if (n != 3) throw Error(path + ": face " + std::to_string(f) + " of '" + shape.name + "' is not a triangle");
+      for (int k = 0; k < 3; ++k) {
+        const tinyobj::index_t idx = shape.mesh.indices[offset + k];
+        has_normals = has_normals && idx.normal_index >= 0;
+        has_uvs = has_uvs && idx.texcoord_index >= 0;
+        const auto key = std::make_tuple(idx.vertex_index, idx.normal_index, idx.texcoord_index);
+        auto [it, inserted] = vertex_of.try_emplace(key, static_cast<std::uint32_t>(corners.size()));
+        if (inserted) corners.push_back(key);
+        out.mesh.indices.push_back(it->second);
+      }
+      const int material = shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f];
+      any_default_material = any_default_material || material < 0;
+      out.mesh.triangle_materials.push_back(material < 0 ? default_material : static_cast<std::uint32_t>(material));
+      offset += 3;
+    }
+  }
+  for (const auto& [v, n, t] : corners) {
+    if (v < 0 || 3 * static_cast<std::size_t>(v) + 2 >= attrib.vertices.size())
+      throw Error(path + ": face refers to missing vertex " + std::to_string(v + 1));
+    for (int c = 0; c < 3; ++c) out.mesh.positions.push_back(attrib.vertices[3 * v + c]);
+    if (has_normals)
+      for (int c = 0; c < 3; ++c) out.mesh.normals.push_back(attrib.normals[3 * n + c]);
+    if (has_uvs)
+      for (int c = 0; c < 2; ++c) out.mesh.uvs.push_back(attrib.texcoords[2 * t + c]);
+  }
+  if (out.mtl.empty()) {  // no MTL: the scene must name the material
+    out.mesh.triangle_materials.clear();
+  } else if (any_default_material) {  // faces before the first usemtl get MTL defaults
+    out.mesh.material_names.push_back("");
+    out.mtl.push_back({});
+  }
+  if (out.mtl.size() == 1) out.mesh.triangle_materials.clear();  // one material: no table
+  check_mesh(out.mesh, path);
+  if (out.mesh.normals.empty()) compute_vertex_normals(out.mesh);
+  return out;
+}
+
+}  // namespace brt

@@ -1,0 +1,60 @@
+#include "core/trace/embree_device.h"
+
+#include <algorithm>
+
+#include "core/util/error.h"
+
+namespace brt {
+
+EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice(nullptr)) {
+  if (!device_) throw Error("cannot create an Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
+}
+
+EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
+
+void EmbreeDevice::on_error(void* user, RTCError code, const char* message) {
+  auto* self = static_cast<EmbreeDevice*>(user);
+  std::lock_guard<std::mutex> lock(self->mutex_);
+  if (self->error_.empty()) self->error_ = "Embree error " + std::to_string(code) + ": " + (message ? message : "");
+}
+
+void EmbreeDevice::check(const std::string& what) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (error_.empty()) return;
+  const std::string message = what + ": " + error_;
+  error_.clear();
+  throw Error(message);
+}
+
+EmbreeScene::EmbreeScene(EmbreeDevice& device) : device_(device), scene_(rtcNewScene(device.get())) {
+  // Robust traversal: meso-structure tiles meet edge to edge and must not leak rays.
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+}
+
+EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
+
+unsigned EmbreeScene::add_triangles(const TriangleMesh& mesh, void* user_data) {
+  RTCGeometry geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh.vertex_count()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh.triangle_count()));
+  device_.check("allocating mesh buffers");
+  std::copy(mesh.positions.begin(), mesh.positions.end(), vertices);
+  std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+  rtcSetGeometryUserData(geometry, user_data);
+  rtcCommitGeometry(geometry);
+  const unsigned id = rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);
+  device_.check("adding a triangle mesh");
+  return id;
+}
+
+void EmbreeScene::commit(const std::string& what) {
+  rtcCommitScene(scene_);
+  device_.check(what);
+}
+
+}  // namespace brt

@@ -1,0 +1,49 @@
+#pragma once
+// Owning handles for Embree 3 devices and scenes, with Embree's errors turned into
+// brt::Error (Embree reports them through a callback, which must not throw).
+#include <embree3/rtcore.h>
+
+#include <mutex>
+#include <string>
+
+#include "core/geometry/triangle_mesh.h"
+
+namespace brt {
+
+class EmbreeDevice {
+ public:
+  EmbreeDevice();
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+
+  RTCDevice get() const { return device_; }
+  // Throws brt::Error with Embree's message if Embree reported an error since the last
+  // check; `what` says what was being done.
+  void check(const std::string& what);
+
+ private:
+  static void on_error(void* user, RTCError code, const char* message);
+  RTCDevice device_;
+  std::mutex mutex_;
+  std::string error_;
+};
+
+class EmbreeScene {
+ public:
+  explicit EmbreeScene(EmbreeDevice& device);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  RTCScene get() const { return scene_; }
+  // Copies the mesh into a new triangle geometry; returns its geometry id.
+  unsigned add_triangles(const TriangleMesh& mesh, void* user_data);
+  void commit(const std::string& what);
+
+ private:
+  EmbreeDevice& device_;
+  RTCScene scene_;
+};
+
+}  // namespace brt

@@ -1,0 +1,101 @@
+/* brt shading-plugin ABI: the only contract between brt-render and a shading plugin.
+ *
+ * Plain C, so that a plugin built by any compiler loads into any host. A plugin exports
+ * one symbol, BRT_SHADING_PLUGIN_ENTRY ("brt_shading_plugin_entry"), returning a pointer to
+ * a static brt_shading_plugin table. The host refuses a table whose abi_major differs from
+ * its own or whose struct_size is smaller than the table it was built against; minor
+ * versions only ever append fields, so a newer minor still loads.
+ *
+ * Threading: create, bind_mesh and destroy are called from one thread before/after
+ * rendering; accept_hit and shade are called concurrently from every render thread and
+ * must not modify the instance. accept_hit may be called more than once for the same
+ * primitive and ray, so it must be a pure function of its arguments.
+ *
+ * Errors: functions that can fail return 0 and write a NUL-terminated message of at most
+ * error_size bytes into error; they return 1 on success. */
+#ifndef BRT_SHADING_PLUGIN_H
+#define BRT_SHADING_PLUGIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define BRT_SHADING_ABI_MAJOR 1
+#define BRT_SHADING_ABI_MINOR 0
+#define BRT_SHADING_PLUGIN_ENTRY "brt_shading_plugin_entry"
+
+/* One plugin instance: a material of the scene. Opaque to the host. */
+typedef struct brt_plugin_instance brt_plugin_instance;
+
+/* A triangle mesh in world space, valid only during bind_mesh (copy what you keep).
+ * Arrays are tightly packed floats; normals, uvs and tangents are per vertex.
+ * tangents holds 4 floats per vertex: the unit tangent along +u (orthogonal to the
+ * normal) and the handedness sign, bitangent = sign * cross(normal, tangent).
+ * uvs is NULL when the mesh has none (tangents are then an arbitrary orthonormal frame). */
+typedef struct brt_mesh_view {
+  uint32_t vertex_count;
+  uint32_t triangle_count;
+  const float* positions; /* 3 per vertex */
+  const float* normals;   /* 3 per vertex, unit length */
+  const float* uvs;       /* 2 per vertex, or NULL */
+  const float* tangents;  /* 4 per vertex */
+  const uint32_t* indices; /* 3 per triangle */
+  const char* name;        /* the scene object's name, for messages */
+} brt_mesh_view;
+
+typedef enum brt_ray_kind {
+  BRT_RAY_CAMERA = 0,   /* primary rays from the camera */
+  BRT_RAY_INDIRECT = 1, /* path continuations after a bounce */
+  BRT_RAY_SHADOW = 2    /* visibility tests towards a light */
+} brt_ray_kind;
+
+/* A candidate or final hit on a bound mesh, in world space. */
+typedef struct brt_hit {
+  uint32_t mesh_id;   /* the id bind_mesh received */
+  uint32_t triangle;  /* index into the mesh's triangles */
+  float barycentric[2]; /* b1, b2: p = (1-b1-b2) v0 + b1 v1 + b2 v2 */
+  float position[3];
+  float normal[3];    /* interpolated shading normal, unit, not flipped */
+  float uv[2];        /* interpolated; 0 when the mesh has no uvs */
+  float ray_direction[3]; /* unit, pointing along the ray (away from its origin) */
+  float distance;     /* along the ray */
+  int32_t ray_kind;   /* brt_ray_kind */
+} brt_hit;
+
+typedef struct brt_shading_plugin {
+  uint32_t struct_size; /* sizeof(brt_shading_plugin) the plugin was built with */
+  uint16_t abi_major;   /* BRT_SHADING_ABI_MAJOR */
+  uint16_t abi_minor;   /* BRT_SHADING_ABI_MINOR */
+  const char* name;     /* for messages */
+
+  /* parameters_json: the material's "parameters" object as JSON text. base_dir: the folder
+   * of the scene file, for resolving relative paths. Returns NULL on failure. */
+  brt_plugin_instance* (*create)(const char* parameters_json, const char* base_dir, char* error,
+                                 size_t error_size);
+  void (*destroy)(brt_plugin_instance* instance);
+
+  /* Called once per scene object that uses this instance, before rendering. */
+  int (*bind_mesh)(brt_plugin_instance* instance, uint32_t mesh_id, const brt_mesh_view* mesh,
+                   char* error, size_t error_size);
+
+  /* 1 keeps the hit, 0 rejects it (the ray continues as if the surface were not there).
+   * Called for camera, indirect and shadow rays alike. */
+  int (*accept_hit)(const brt_plugin_instance* instance, const brt_hit* hit);
+
+  /* Outgoing radiance towards view_direction (unit, from the surface to the viewer), RGB.
+   * The path ends at a plugin surface: the plugin does its own lighting. */
+  void (*shade)(const brt_plugin_instance* instance, const brt_hit* hit,
+                const float view_direction[3], float radiance[3]);
+} brt_shading_plugin;
+
+/* The entry symbol every plugin exports. */
+typedef const brt_shading_plugin* (*brt_shading_plugin_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* BRT_SHADING_PLUGIN_H */

@@ -1,0 +1,17 @@
+# brt_renderer: scene loading, the Embree scene, lights, the path tracer and the plugin
+# host, as a library so that tests and benchmarks drive it without the command line.
+add_library(brt_renderer STATIC
+  scene/json_fields.cpp
+  scene/scene_loader.cpp
+  plugin_host/plugin_host.cpp
+  render/distribution.cpp
+  render/environment_light.cpp
+  render/light_set.cpp
+  render/render_scene.cpp
+  render/path_tracer.cpp
+  render/render_loop.cpp)
+target_include_directories(brt_renderer PUBLIC ${PROJECT_SOURCE_DIR}/plugin/include)
+target_link_libraries(brt_renderer PUBLIC brt_trace nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+add_executable(brt-render main.cpp)
+target_link_libraries(brt-render PRIVATE brt_renderer CLI11::CLI11)

@@ -1,0 +1,143 @@
+// brt-render: the host renderer. Path traces a JSON scene (the ground truth), hosting
+// shading plugins for plugin materials, and compares with a reference image.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+
+#include "core/asset/atomic_file.h"
+#include "core/image/image_io.h"
+#include "core/image/metrics.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+#include "renderer/render/render_loop.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string scene, output, reference, variance, env_sampling = "importance";
+  std::vector<std::string> plugin_path;
+  int spp = 16, threads = 0;
+  double time_limit = 0;
+  std::uint64_t seed = 0;
+  bool quiet = false;
+};
+
+std::string with_suffix(const std::string& exr, const std::string& suffix_and_extension) {
+  fs::path p(exr);
+  return (p.parent_path() / (p.stem().string() + suffix_and_extension)).string();
+}
+
+std::string executable_dir() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : self.parent_path().string();
+}
+
+nlohmann::json error_json(const brt::ImageError& e) {
+  return {{"rmse", e.rmse}, {"psnr", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
+          {"relative", e.relative}};
+}
+
+int run(const Options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  if (fs::path(o.output).extension() != ".exr") throw brt::Error(o.output + ": --output must be an .exr file");
+  brt::check_writable_destination(o.output);
+  if (!o.variance.empty()) brt::check_writable_destination(o.variance);
+  brt::Image reference;
+  if (!o.reference.empty()) reference = brt::read_image(o.reference);
+
+  const brt::Scene scene = brt::load_scene(o.scene);
+  if (!o.reference.empty() && (reference.width != scene.camera.width || reference.height != scene.camera.height))
+    throw brt::Error(o.reference + ": reference is " + std::to_string(reference.width) + "x" +
+                     std::to_string(reference.height) + ", the scene renders " + std::to_string(scene.camera.width) +
+                     "x" + std::to_string(scene.camera.height));
+  const brt::RenderScene geometry(scene, o.plugin_path.empty() ? std::vector<std::string>{executable_dir()} : o.plugin_path);
+  const brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
+  const brt::LightSet lights(scene, environment);
+  const brt::PathContext context{geometry, lights, environment, scene.integrator};
+  const brt::RenderResult result = brt::render_image(context, scene.camera, {o.spp, o.time_limit, o.seed});
+
+  brt::write_image(result.mean, o.output);
+  const std::string preview = with_suffix(o.output, ".png");
+  brt::write_preview(result.mean, preview);
+  if (!o.variance.empty()) brt::write_image(result.variance, o.variance);
+  const double rays_per_second = result.seconds > 0 ? static_cast<double>(result.rays) / result.seconds : 0;
+  nlohmann::json stats = {{"scene", o.scene},
+                          {"output", o.output},
+                          {"resolution", {scene.camera.width, scene.camera.height}},
+                          {"samples_per_pixel", result.spp},
+                          {"seed", o.seed},
+                          {"threads", omp_get_max_threads()},
+                          {"render_seconds", result.seconds},
+                          {"rays", result.rays},
+                          {"rays_per_second", rays_per_second},
+                          {"invalid_samples", result.invalid_samples}};
+  fmt::print("{}: {}x{} at {} spp in {:.2f} s, {} rays ({:.2f} Mrays/s)\n", o.output, scene.camera.width,
+             scene.camera.height, result.spp, result.seconds, result.rays, rays_per_second * 1e-6);
+  if (result.invalid_samples > 0)
+    fmt::print(stderr, "brt-render: warning: {} non-finite samples were dropped\n", result.invalid_samples);
+  if (!o.reference.empty()) {
+    const brt::ImageError e = brt::compare_images(result.mean, reference);
+    const std::string error_path = with_suffix(o.output, "_error.exr");
+    brt::write_image(brt::error_image(result.mean, reference), error_path);
+    stats["reference"] = o.reference;
+    stats["error"] = error_json(e);
+    stats["error_image"] = error_path;
+    fmt::print("against {}: RMSE {:.6g}, PSNR {:.2f} dB, relative error {:.6g} (error image {})\n", o.reference, e.rmse,
+               e.psnr, e.relative, error_path);
+  }
+  stats["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string text = stats.dump(2) + "\n";
+  brt::write_file_atomically(with_suffix(o.output, ".json"), std::vector<std::uint8_t>(text.begin(), text.end()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"brt-render: path trace a brt scene (JSON) into a float EXR, a PNG preview and a JSON stats file;\n"
+               "plugin materials are shaded by shading plugins. Writes OUT.exr, OUT.png, OUT.json\n"
+               "(and OUT_error.exr with --reference)."};
+  Options o;
+  app.add_option("scene", o.scene, "scene file (JSON, see schemas/scene.schema.json)")->required()->check(CLI::ExistingFile);
+  app.add_option("-o,--output", o.output, "output image (.exr)")->required();
+  app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--time-limit", o.time_limit, "seconds; stops before a sample pass that would overrun it")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--threads", o.threads, "render threads (default: all cores); the image does not depend on it")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--seed", o.seed, "seed of the random streams")->capture_default_str();
+  app.add_option("--reference", o.reference, "reference image: print RMSE, PSNR and relative error, write OUT_error.exr")
+      ->check(CLI::ExistingFile);
+  app.add_option("--variance", o.variance, "write the per-pixel variance of the mean to this EXR");
+  app.add_option("--plugin-path", o.plugin_path, "folder to look for NAME.so plugins in (repeatable; default: next to brt-render)");
+  app.add_option("--env-sampling", o.env_sampling, "environment light sampling")
+      ->check(CLI::IsMember({"importance", "uniform"}))
+      ->capture_default_str();
+  app.add_flag("-q,--quiet", o.quiet, "no progress line on stderr");
+  app.set_version_flag("--version", std::string("brt-render ") + BRT_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  brt::Progress::set_enabled(!o.quiet);
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  try {
+    return run(o);
+  } catch (const brt::Error& e) {
+    fmt::print(stderr, "brt-render: error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "brt-render: internal error: {}\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,84 @@
+#include "renderer/plugin_host/plugin_host.h"
+
+#include <dlfcn.h>
+
+#include <filesystem>
+
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+std::string find_plugin(const std::string& name, const std::vector<std::string>& search_path) {
+  if (name.find('/') != std::string::npos) {
+    if (!std::filesystem::exists(name)) throw Error("plugin '" + name + "': no such file");
+    return name;
+  }
+  std::string looked;
+  for (const std::string& dir : search_path) {
+    const std::filesystem::path candidate = std::filesystem::path(dir) / (name + ".so");
+    if (std::filesystem::exists(candidate)) return candidate.string();
+    looked += (looked.empty() ? "" : ", ") + dir;
+  }
+  throw Error("plugin '" + name + "' not found: looked for " + name + ".so in " + (looked.empty() ? "(no folders)" : looked) +
+              " (set --plugin-path)");
+}
+
+}  // namespace
+
+std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::string& name, const std::vector<std::string>& search_path) {
+  const std::string path = find_plugin(name, search_path);
+  dlerror();
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) throw Error("plugin '" + name + "': cannot load " + path + ": " + dlerror());
+  auto entry = reinterpret_cast<brt_shading_plugin_entry_fn>(dlsym(handle, BRT_SHADING_PLUGIN_ENTRY));
+  if (!entry) {
+    const std::string message = dlerror();
+    dlclose(handle);
+    throw Error("plugin '" + name + "' (" + path + "): no entry symbol " + BRT_SHADING_PLUGIN_ENTRY + ": " + message);
+  }
+  const brt_shading_plugin* table = entry();
+  auto refuse = [&](const std::string& why) {
+    dlclose(handle);
+    throw Error("plugin '" + name + "' (" + path + "): " + why);
+  };
+  if (!table) refuse("entry returned no function table");
+  if (table->abi_major != BRT_SHADING_ABI_MAJOR)
+    refuse("built for shading ABI " + std::to_string(table->abi_major) + "." + std::to_string(table->abi_minor) +
+           ", this brt-render speaks ABI " + std::to_string(BRT_SHADING_ABI_MAJOR) + "." +
+           std::to_string(BRT_SHADING_ABI_MINOR) + " (major versions must match)");
+  if (table->struct_size < sizeof(brt_shading_plugin))
+    refuse("function table is " + std::to_string(table->struct_size) + " bytes, expected at least " +
+           std::to_string(sizeof(brt_shading_plugin)));
+  if (!table->name || !table->create || !table->destroy || !table->bind_mesh || !table->accept_hit || !table->shade)
+    refuse("function table has a null entry");
+  return std::shared_ptr<PluginLibrary>(new PluginLibrary(handle, table, path));
+}
+
+PluginLibrary::~PluginLibrary() { dlclose(handle_); }
+
+PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std::string& parameters_json,
+                               const std::string& base_dir, const std::string& material_name)
+    : library_(std::move(library)), material_name_(material_name) {
+  char error[1024] = "";
+  instance_ = library_->table().create(parameters_json.c_str(), base_dir.c_str(), error, sizeof error);
+  error[sizeof error - 1] = '\0';
+  if (!instance_)
+    throw Error("material '" + material_name + "': plugin '" + library_->table().name + "' refused its parameters: " +
+                (error[0] ? error : "(no message)"));
+}
+
+PluginInstance::~PluginInstance() {
+  if (instance_) library_->table().destroy(instance_);
+}
+
+void PluginInstance::bind_mesh(std::uint32_t mesh_id, const brt_mesh_view& mesh) {
+  char error[1024] = "";
+  if (!library_->table().bind_mesh(instance_, mesh_id, &mesh, error, sizeof error)) {
+    error[sizeof error - 1] = '\0';
+    throw Error("material '" + material_name_ + "': plugin '" + library_->table().name + "' cannot bind object '" +
+                mesh.name + "': " + (error[0] ? error : "(no message)"));
+  }
+}
+
+}  // namespace brt

@@ -1,0 +1,54 @@
+#pragma once
+// Loading shading plugins (plugin/include/brt/shading_plugin.h) and holding their
+// instances. Every failure — file not found, dlopen or dlsym failure (dlerror() quoted
+// verbatim), ABI mismatch, or the plugin's own error — is a brt::Error; never a crash.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brt/shading_plugin.h"
+
+namespace brt {
+
+class PluginLibrary {
+ public:
+  // `name` is looked up as NAME.so in each folder of `search_path` in order; a name that
+  // contains '/' is used as a path.
+  static std::shared_ptr<PluginLibrary> load(const std::string& name, const std::vector<std::string>& search_path);
+  ~PluginLibrary();
+  PluginLibrary(const PluginLibrary&) = delete;
+  PluginLibrary& operator=(const PluginLibrary&) = delete;
+
+  const brt_shading_plugin& table() const { return *table_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  PluginLibrary(void* handle, const brt_shading_plugin* table, std::string path)
+      : handle_(handle), table_(table), path_(std::move(path)) {}
+  void* handle_;
+  const brt_shading_plugin* table_;
+  std::string path_;
+};
+
+// One plugin material of a scene.
+class PluginInstance {
+ public:
+  PluginInstance(std::shared_ptr<PluginLibrary> library, const std::string& parameters_json,
+                 const std::string& base_dir, const std::string& material_name);
+  ~PluginInstance();
+  PluginInstance(const PluginInstance&) = delete;
+  PluginInstance& operator=(const PluginInstance&) = delete;
+
+  void bind_mesh(std::uint32_t mesh_id, const brt_mesh_view& mesh);
+  bool accept(const brt_hit& hit) const { return library_->table().accept_hit(instance_, &hit) != 0; }
+  void shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
+    library_->table().shade(instance_, &hit, view, radiance);
+  }
+
+ private:
+  std::shared_ptr<PluginLibrary> library_;
+  brt_plugin_instance* instance_ = nullptr;
+  std::string material_name_;
+};
+
+}  // namespace brt

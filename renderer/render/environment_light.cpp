@@ -1,0 +1,72 @@
+#include "renderer/render/environment_light.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace brt {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+EnvironmentLight::EnvironmentLight(const Environment& environment, bool importance)
+    : env_(environment), importance_(importance) {
+  const double r = env_.rotation_degrees * kPi / 180.0;
+  cos_r_ = std::cos(r);
+  sin_r_ = std::sin(r);
+  if (!env_.map) {
+    black_ = env_.scale * max_component(env_.color) <= 0;
+    importance_ = false;
+    return;
+  }
+  grid_ = {env_.map->width, env_.map->height};
+  std::vector<double> weights(static_cast<std::size_t>(grid_.width) * grid_.height);
+  for (int y = 0; y < grid_.height; ++y)
+    for (int x = 0; x < grid_.width; ++x)
+      weights[static_cast<std::size_t>(y) * grid_.width + x] =
+          std::max(0.0, luminance(env_.map->at(x, y))) * grid_.solid_angle(y);
+  distribution_ = Distribution2D(weights, grid_.width, grid_.height);
+  black_ = env_.scale <= 0 || distribution_.empty();
+  if (distribution_.empty()) importance_ = false;
+}
+
+// Rotating the environment by +r about Y turns world directions by -r into the map.
+Vec3 EnvironmentLight::to_map(Vec3 w) const { return {cos_r_ * w.x + sin_r_ * w.z, w.y, -sin_r_ * w.x + cos_r_ * w.z}; }
+Vec3 EnvironmentLight::to_world(Vec3 m) const { return {cos_r_ * m.x - sin_r_ * m.z, m.y, sin_r_ * m.x + cos_r_ * m.z}; }
+
+Rgb EnvironmentLight::radiance(Vec3 w) const {
+  if (!env_.map) return env_.scale * env_.color;
+  int x, y;
+  grid_.pixel_of(to_map(w), x, y);
+  return env_.scale * env_.map->at(x, y);
+}
+
+Vec3 EnvironmentLight::sample(double u1, double u2, double& pdf) const {
+  if (black_) {
+    pdf = 0;
+    return {0, 1, 0};
+  }
+  if (!importance_) {  // uniform over the sphere
+    const double z = 1 - 2 * u1, r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * kPi * u2;
+    pdf = 1 / (4 * kPi);
+    return {r * std::cos(phi), z, r * std::sin(phi)};
+  }
+  int x, y;
+  double ox, oy;
+  distribution_.sample(u1, u2, x, y, ox, oy);
+  // Uniform in solid angle within the texel: linear in cos(theta), linear in phi.
+  const double c0 = std::cos(kPi * y / grid_.height), c1 = std::cos(kPi * (y + 1) / grid_.height);
+  const double cos_t = c0 + oy * (c1 - c0), sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
+  const double phi = 2 * kPi * (x + ox) / grid_.width;
+  pdf = distribution_.probability(x, y) / grid_.solid_angle(y);
+  return to_world({sin_t * std::cos(phi), cos_t, sin_t * std::sin(phi)});
+}
+
+double EnvironmentLight::pdf(Vec3 w) const {
+  if (black_) return 0;
+  if (!importance_) return 1 / (4 * kPi);
+  int x, y;
+  grid_.pixel_of(to_map(w), x, y);
+  return distribution_.probability(x, y) / grid_.solid_angle(y);
+}
+
+}  // namespace brt

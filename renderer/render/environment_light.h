@@ -1,0 +1,35 @@
+#pragma once
+// The environment as a light: radiance from a lat-long map (nearest texel, so that the
+// map is exactly the piecewise-constant function the sampler draws from) or a constant,
+// and importance sampling proportional to luminance times each texel's solid angle.
+#include "core/math/vec3.h"
+#include "core/sphere/latlong.h"
+#include "renderer/render/distribution.h"
+#include "renderer/scene/scene.h"
+
+namespace brt {
+
+class EnvironmentLight {
+ public:
+  // importance: false samples uniformly over the sphere (the baseline the tests compare).
+  EnvironmentLight(const Environment& environment, bool importance = true);
+
+  bool black() const { return black_; }
+  Rgb radiance(Vec3 world_direction) const;
+  // A direction and its solid-angle density; pdf 0 when nothing can be sampled.
+  Vec3 sample(double u1, double u2, double& pdf) const;
+  double pdf(Vec3 world_direction) const;
+
+ private:
+  Vec3 to_map(Vec3 w) const;
+  Vec3 to_world(Vec3 m) const;
+
+  Environment env_;
+  LatLongGrid grid_;
+  Distribution2D distribution_;
+  double cos_r_ = 1, sin_r_ = 0;
+  bool importance_ = true;
+  bool black_ = true;
+};
+
+}  // namespace brt

@@ -1,0 +1,100 @@
+#include "renderer/render/path_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/trace/frame.h"
+
+namespace brt {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+double power_heuristic(double a, double b) { return a * a / (a * a + b * b); }
+
+// Rays leave a surface slightly off it, on the side they travel to, so that they do not
+// hit it again; the offset grows with the coordinates' magnitude (float precision).
+Vec3 offset_origin(Vec3 p, Vec3 side_normal) {
+  const double scale = std::max({1.0, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+  return p + (1e-4 * scale) * side_normal;
+}
+
+}  // namespace
+
+Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays) {
+  Rgb radiance{}, throughput{1, 1, 1};
+  double previous_bsdf_pdf = 0;
+  bool primary = true;
+  brt_ray_kind kind = BRT_RAY_CAMERA;
+  for (int vertex = 1;; ++vertex) {
+    SurfaceHit hit;
+    ++rays;
+    if (!c.geometry.intersect(origin, direction, kInfinity, kind, hit)) {
+      if (!c.environment.black()) {
+        const double w = primary ? 1.0 : power_heuristic(previous_bsdf_pdf, c.lights.environment_pdf(direction));
+        radiance += w * (throughput * c.environment.radiance(direction));
+      }
+      break;
+    }
+    const Material& material = *hit.material;
+    if (material.kind == Material::Kind::plugin) {  // the plugin does its own lighting
+      const brt_hit h = c.geometry.plugin_hit(hit, direction, kind);
+      const float view[3] = {static_cast<float>(-direction.x), static_cast<float>(-direction.y),
+                             static_cast<float>(-direction.z)};
+      float out[3] = {0, 0, 0};
+      c.geometry.plugin_of(hit.material_index)->shade(h, view, out);
+      radiance += throughput * Rgb{out[0], out[1], out[2]};
+      break;
+    }
+    if (max_component(material.emission) > 0 && dot(hit.geometric_normal, direction) < 0) {  // front side only
+      const double w = primary ? 1.0 : power_heuristic(previous_bsdf_pdf, c.lights.emitter_pdf(hit, origin));
+      radiance += w * (throughput * material.emission);
+    }
+    if (vertex >= c.integrator.max_depth || material.kind == Material::Kind::emitter) break;
+
+    // Shade on the side the ray came from; the shading normal follows that side.
+    const Vec3 wo_world = -1.0 * direction;
+    const Vec3 ng = dot(hit.geometric_normal, wo_world) >= 0 ? hit.geometric_normal : -1.0 * hit.geometric_normal;
+    const Vec3 ns = dot(hit.shading_normal, ng) >= 0 ? hit.shading_normal : -1.0 * hit.shading_normal;
+    const Frame frame(ns);
+    const Vec3 wo = frame.to_local(wo_world);
+    const Vec3 from = offset_origin(hit.position, ng);
+
+    if (!c.lights.empty()) {
+      const double u[3] = {sampler.next(), sampler.next(), sampler.next()};
+      const LightSample ls = c.lights.sample(hit.position, u);
+      if (ls.pdf > 0 && max_component(ls.value) > 0 && dot(ls.direction, ng) > 0) {
+        const Vec3 wi = frame.to_local(ls.direction);
+        const Rgb f = bsdf_eval(material.bsdf, wo, wi);
+        if (max_component(f) > 0) {
+          ++rays;
+          const double t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4);
+          if (!c.geometry.occluded(from, ls.direction, t_max)) {
+            const double w = ls.delta ? 1.0 : power_heuristic(ls.pdf, bsdf_pdf(material.bsdf, wo, wi));
+            radiance += (w / ls.pdf) * (throughput * f * ls.value);
+          }
+        }
+      }
+    }
+
+    const double u[3] = {sampler.next(), sampler.next(), sampler.next()};
+    const BsdfSample bs = bsdf_sample(material.bsdf, wo, u);
+    if (!bs.valid) break;
+    direction = frame.to_world(bs.wi);
+    if (dot(direction, ng) <= 0) break;  // below the true surface: shading-normal artefact
+    throughput = throughput * bs.weight;
+    previous_bsdf_pdf = bs.pdf;
+    origin = from;
+    primary = false;
+    kind = BRT_RAY_INDIRECT;
+    if (vertex >= c.integrator.rr_depth) {
+      const double keep = std::min(0.95, max_component(throughput));
+      if (sampler.next() >= keep) break;
+      throughput = (1.0 / keep) * throughput;
+    }
+  }
+  return radiance;
+}
+
+}  // namespace brt

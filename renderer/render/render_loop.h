@@ -1,0 +1,30 @@
+#pragma once
+// Renders a whole image: the image is cut into 16x16 tiles shared among threads, and
+// samples are taken in passes over all pixels. Each pixel keeps a running mean and
+// variance (Welford) of its samples; the random stream of a sample is keyed by (seed,
+// pixel, sample index), so the image is bitwise identical at any thread count.
+#include <cstdint>
+
+#include "core/image/image.h"
+#include "renderer/render/path_tracer.h"
+
+namespace brt {
+
+struct RenderOptions {
+  int spp = 16;             // samples per pixel (the most, with a time limit)
+  double time_limit = 0;    // seconds; 0: none. Stops before a pass that would overrun it.
+  std::uint64_t seed = 0;
+};
+
+struct RenderResult {
+  Image mean;
+  Image variance;  // of the mean: sample variance / samples
+  int spp = 0;
+  std::uint64_t rays = 0;
+  std::uint64_t invalid_samples = 0;  // non-finite path results, counted and dropped as 0
+  double seconds = 0;
+};
+
+RenderResult render_image(const PathContext& context, const Camera& camera, const RenderOptions& options);
+
+}  // namespace brt

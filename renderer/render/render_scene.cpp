@@ -1,0 +1,215 @@
+#include "renderer/render/render_scene.h"
+
+#include <limits>
+#include <map>
+
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+// Embree's context with the ray kind appended, so filter functions know what is asking.
+struct RayContext {
+  RTCIntersectContext base;
+  brt_ray_kind kind;
+};
+
+RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max) {
+  RTCRayHit r{};
+  r.ray.org_x = static_cast<float>(o.x);
+  r.ray.org_y = static_cast<float>(o.y);
+  r.ray.org_z = static_cast<float>(o.z);
+  r.ray.dir_x = static_cast<float>(d.x);
+  r.ray.dir_y = static_cast<float>(d.y);
+  r.ray.dir_z = static_cast<float>(d.z);
+  r.ray.tnear = 0.0f;
+  r.ray.tfar = t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
+  r.ray.mask = 0xFFFFFFFFu;
+  r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return r;
+}
+
+Vec3 interpolate3(const std::vector<float>& data, const std::uint32_t* i, double b1, double b2) {
+  const double b0 = 1 - b1 - b2;
+  auto at = [&](std::uint32_t v) { return Vec3{data[3 * v], data[3 * v + 1], data[3 * v + 2]}; };
+  return b0 * at(i[0]) + b1 * at(i[1]) + b2 * at(i[2]);
+}
+
+void to_floats(Vec3 v, float* out) {
+  out[0] = static_cast<float>(v.x);
+  out[1] = static_cast<float>(v.y);
+  out[2] = static_cast<float>(v.z);
+}
+
+}  // namespace
+
+RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plugin_path)
+    : scene_(scene), top_(std::make_unique<EmbreeScene>(device_)) {
+  std::map<std::string, std::shared_ptr<PluginLibrary>> libraries;
+  for (const Material& m : scene.materials) {
+    if (m.kind != Material::Kind::plugin) {
+      plugins_.emplace_back();
+      continue;
+    }
+    auto& library = libraries[m.plugin];
+    if (!library) library = PluginLibrary::load(m.plugin, plugin_path);
+    plugins_.push_back(std::make_unique<PluginInstance>(library, m.parameters_json, scene.base_dir, m.name));
+  }
+  for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
+    if (scene.objects[i].is_instanced()) add_instanced_object(i);
+    else add_plain_object(i);
+  }
+  top_->commit("building the scene's ray-tracing structure");
+}
+
+RenderScene::~RenderScene() = default;
+
+void RenderScene::add_plain_object(std::uint32_t index) {
+  const SceneObject& object = scene_.objects[index];
+  // Plugin materials apply to whole objects (the scene loader never mixes them per face).
+  const PluginInstance* plugin = object.triangle_materials.empty() ? plugin_of(object.material) : nullptr;
+  FilterBinding* binding = nullptr;
+  if (plugin) {
+    bindings_.push_back(std::make_unique<FilterBinding>(FilterBinding{plugin, &object, index}));
+    binding = bindings_.back().get();
+    const std::vector<float> tangents = compute_tangents(object.mesh);
+    brt_mesh_view view{static_cast<std::uint32_t>(object.mesh.vertex_count()),
+                       static_cast<std::uint32_t>(object.mesh.triangle_count()),
+                       object.mesh.positions.data(),
+                       object.mesh.normals.data(),
+                       object.mesh.uvs.empty() ? nullptr : object.mesh.uvs.data(),
+                       tangents.data(),
+                       object.mesh.indices.data(),
+                       object.name.c_str()};
+    plugins_[object.material]->bind_mesh(index, view);
+  }
+  const unsigned id = top_->add_triangles(object.mesh, binding);
+  if (binding) {
+    RTCGeometry g = rtcGetGeometry(top_->get(), id);
+    rtcSetGeometryIntersectFilterFunction(g, &RenderScene::plugin_filter);
+    rtcSetGeometryOccludedFilterFunction(g, &RenderScene::plugin_filter);
+    rtcCommitGeometry(g);
+  }
+  if (placements_.size() <= id) placements_.resize(id + 1);
+  placements_[id] = {index, nullptr};
+}
+
+void RenderScene::add_instanced_object(std::uint32_t index) {
+  const SceneObject& object = scene_.objects[index];
+  tiles_.push_back(std::make_unique<EmbreeScene>(device_));
+  tiles_.back()->add_triangles(object.mesh, nullptr);
+  tiles_.back()->commit("building meso tile '" + object.name + "'");
+  for (const Affine& a : object.instances) {
+    RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(g, tiles_.back()->get());
+    const float m[12] = {static_cast<float>(a.m[0][0]), static_cast<float>(a.m[0][1]), static_cast<float>(a.m[0][2]),
+                         static_cast<float>(a.t.x),     static_cast<float>(a.m[1][0]), static_cast<float>(a.m[1][1]),
+                         static_cast<float>(a.m[1][2]), static_cast<float>(a.t.y),     static_cast<float>(a.m[2][0]),
+                         static_cast<float>(a.m[2][1]), static_cast<float>(a.m[2][2]), static_cast<float>(a.t.z)};
+    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
+    rtcCommitGeometry(g);
+    const unsigned id = rtcAttachGeometry(top_->get(), g);
+    rtcReleaseGeometry(g);
+    if (placements_.size() <= id) placements_.resize(id + 1);
+    placements_[id] = {index, &a};
+  }
+  device_.check("instancing meso tile '" + object.name + "'");
+}
+
+// Called by Embree for each candidate hit on a plugin object, for camera, indirect and
+// shadow rays; rejecting sets valid to 0 and traversal continues behind the surface.
+void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* binding = static_cast<const FilterBinding*>(args->geometryUserPtr);
+  const auto* context = reinterpret_cast<const RayContext*>(args->context);
+  const TriangleMesh& mesh = binding->object->mesh;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    brt_hit h{};
+    h.mesh_id = binding->mesh_id;
+    h.triangle = RTCHitN_primID(args->hit, args->N, i);
+    h.barycentric[0] = RTCHitN_u(args->hit, args->N, i);
+    h.barycentric[1] = RTCHitN_v(args->hit, args->N, i);
+    const float t = RTCRayN_tfar(args->ray, args->N, i);
+    const float d[3] = {RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                        RTCRayN_dir_z(args->ray, args->N, i)};
+    const float o[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                        RTCRayN_org_z(args->ray, args->N, i)};
+    const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
+    for (int c = 0; c < 3; ++c) {
+      h.position[c] = o[c] + t * d[c];
+      h.ray_direction[c] = static_cast<float>(d[c] / len);
+    }
+    h.distance = static_cast<float>(t * len);
+    const std::uint32_t* tri = &mesh.indices[3 * h.triangle];
+    to_floats(normalized(interpolate3(mesh.normals, tri, h.barycentric[0], h.barycentric[1])), h.normal);
+    if (!mesh.uvs.empty()) {
+      const double b0 = 1.0 - h.barycentric[0] - h.barycentric[1];
+      for (int c = 0; c < 2; ++c)
+        h.uv[c] = static_cast<float>(b0 * mesh.uvs[2 * tri[0] + c] + h.barycentric[0] * mesh.uvs[2 * tri[1] + c] +
+                                     h.barycentric[1] * mesh.uvs[2 * tri[2] + c]);
+    }
+    h.ray_kind = context->kind;
+    if (!binding->plugin->accept(h)) args->valid[i] = 0;
+  }
+}
+
+bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit) const {
+  RayContext context;
+  rtcInitIntersectContext(&context.base);
+  context.kind = kind;
+  RTCRayHit r = make_ray(origin, direction, t_max);
+  rtcIntersect1(top_->get(), &context.base, &r);
+  if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  const unsigned top_id = r.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? r.hit.instID[0] : r.hit.geomID;
+  const Placement& place = placements_[top_id];
+  const SceneObject& object = scene_.objects[place.object];
+  const std::uint32_t* tri = &object.mesh.indices[3 * r.hit.primID];
+  const Affine& a = place.instance ? *place.instance : Affine{};
+  const Vec3 p0 = a.point(object.mesh.position(tri[0])), p1 = a.point(object.mesh.position(tri[1])),
+             p2 = a.point(object.mesh.position(tri[2]));
+  const double b1 = r.hit.u, b2 = r.hit.v;
+  hit.distance = r.ray.tfar;
+  hit.position = (1 - b1 - b2) * p0 + b1 * p1 + b2 * p2;
+  hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
+  const Vec3 ns = a.normal(interpolate3(object.mesh.normals, tri, b1, b2));
+  hit.shading_normal = length(ns) > 0 ? normalized(ns) : hit.geometric_normal;
+  if (!object.mesh.uvs.empty())
+    for (int c = 0; c < 2; ++c)
+      hit.uv[c] = (1 - b1 - b2) * object.mesh.uvs[2 * tri[0] + c] + b1 * object.mesh.uvs[2 * tri[1] + c] +
+                  b2 * object.mesh.uvs[2 * tri[2] + c];
+  hit.barycentric[0] = r.hit.u;
+  hit.barycentric[1] = r.hit.v;
+  hit.object = place.object;
+  hit.triangle = r.hit.primID;
+  hit.material_index = object.material_of(r.hit.primID);
+  hit.material = &scene_.materials[hit.material_index];
+  return true;
+}
+
+bool RenderScene::occluded(Vec3 origin, Vec3 direction, double t_max) const {
+  RayContext context;
+  rtcInitIntersectContext(&context.base);
+  context.kind = BRT_RAY_SHADOW;
+  RTCRayHit r = make_ray(origin, direction, t_max);
+  rtcOccluded1(top_->get(), &context.base, &r.ray);
+  return r.ray.tfar < 0;  // Embree sets tfar to -inf on occlusion
+}
+
+brt_hit RenderScene::plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const {
+  brt_hit h{};
+  h.mesh_id = hit.object;
+  h.triangle = hit.triangle;
+  h.barycentric[0] = hit.barycentric[0];
+  h.barycentric[1] = hit.barycentric[1];
+  to_floats(hit.position, h.position);
+  to_floats(hit.shading_normal, h.normal);
+  h.uv[0] = static_cast<float>(hit.uv[0]);
+  h.uv[1] = static_cast<float>(hit.uv[1]);
+  to_floats(direction, h.ray_direction);
+  h.distance = static_cast<float>(hit.distance);
+  h.ray_kind = kind;
+  return h;
+}
+
+}  // namespace brt

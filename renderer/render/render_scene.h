@@ -1,0 +1,64 @@
+#pragma once
+// The scene as Embree sees it: one triangle geometry per plain object (in world space),
+// one instanced tile scene per meso object with an instance per tile, and plugin
+// materials wired into Embree's intersection and occlusion filter functions so that a
+// plugin's rejected hits are holes for every kind of ray.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brt/shading_plugin.h"
+#include "core/trace/embree_device.h"
+#include "renderer/plugin_host/plugin_host.h"
+#include "renderer/scene/scene.h"
+
+namespace brt {
+
+struct SurfaceHit {
+  double distance = 0;
+  Vec3 position, geometric_normal, shading_normal;  // unit normals, not flipped
+  double uv[2] = {0, 0};
+  float barycentric[2] = {0, 0};
+  std::uint32_t object = 0, triangle = 0;
+  std::uint32_t material_index = 0;
+  const Material* material = nullptr;
+};
+
+class RenderScene {
+ public:
+  // Loads the plugins the scene's materials name (from `plugin_path`) and binds them.
+  RenderScene(const Scene& scene, const std::vector<std::string>& plugin_path);
+  ~RenderScene();
+
+  const Scene& scene() const { return scene_; }
+  bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit) const;
+  bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
+
+  // The plugin instance of a plugin material, else null.
+  const PluginInstance* plugin_of(std::uint32_t material) const { return plugins_[material].get(); }
+  brt_hit plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const;
+
+ private:
+  struct Placement {  // what a top-level geometry id stands for
+    std::uint32_t object;
+    const Affine* instance;  // null for plain objects (already in world space)
+  };
+  struct FilterBinding {
+    const PluginInstance* plugin;
+    const SceneObject* object;
+    std::uint32_t mesh_id;
+  };
+  void add_plain_object(std::uint32_t index);
+  void add_instanced_object(std::uint32_t index);
+  static void plugin_filter(const RTCFilterFunctionNArguments* args);
+
+  const Scene& scene_;
+  EmbreeDevice device_;
+  std::unique_ptr<EmbreeScene> top_;
+  std::vector<std::unique_ptr<EmbreeScene>> tiles_;
+  std::vector<Placement> placements_;
+  std::vector<std::unique_ptr<PluginInstance>> plugins_;  // per material
+  std::vector<std::unique_ptr<FilterBinding>> bindings_;
+};
+
+}  // namespace brt

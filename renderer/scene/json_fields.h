@@ -1,0 +1,48 @@
+#pragma once
+// Strict reading of one JSON object of a scene file: every read names its key path
+// ("objects[2].transform.scale") in errors, and finish() refuses keys nobody read, so a
+// misspelt key is an error instead of a silently ignored setting.
+#include <nlohmann/json.hpp>
+
+#include <set>
+#include <string>
+
+#include "core/math/vec3.h"
+
+namespace brt {
+
+class JsonFields {
+ public:
+  // Throws unless `value` is an object.
+  JsonFields(const nlohmann::json& value, std::string file, std::string path);
+
+  bool has(const std::string& key) const;
+  double number(const std::string& key);
+  double number(const std::string& key, double fallback);
+  int integer(const std::string& key, int fallback);
+  std::string string(const std::string& key);
+  std::string string(const std::string& key, const std::string& fallback);
+  Vec3 vec3(const std::string& key);
+  Vec3 vec3(const std::string& key, Vec3 fallback);
+  Rgb rgb(const std::string& key, Rgb fallback);
+  // Two positive integers, e.g. a resolution.
+  void int_pair(const std::string& key, int& a, int& b);
+  JsonFields object(const std::string& key);
+  const nlohmann::json& array(const std::string& key);
+  // The raw value, marked as read.
+  const nlohmann::json& raw(const std::string& key);
+
+  std::string path_of(const std::string& key) const;
+  const std::string& file() const { return file_; }
+  [[noreturn]] void fail(const std::string& key, const std::string& expectation) const;
+  // Throws naming the first key that was never read.
+  void finish() const;
+
+ private:
+  const nlohmann::json& get(const std::string& key);
+  const nlohmann::json& value_;
+  std::string file_, path_;
+  std::set<std::string> read_;
+};
+
+}  // namespace brt

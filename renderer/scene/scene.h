@@ -1,0 +1,80 @@
+#pragma once
+// A loaded scene: what the JSON file describes, with meshes read, transformed to world
+// space and checked. The file format is documented in schemas/scene.schema.json and the
+// README; scene_loader.cpp is the only place that reads it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/geometry/affine.h"
+#include "core/geometry/triangle_mesh.h"
+#include "core/image/image.h"
+#include "core/trace/bsdf.h"
+
+namespace brt {
+
+struct Camera {
+  Vec3 eye{0, 0, 5}, look_at{0, 0, 0}, up{0, 1, 0};
+  double fov_degrees = 40;  // vertical
+  int width = 512, height = 512;
+};
+
+struct Environment {
+  std::shared_ptr<const Image> map;  // lat-long, +Y up (core/sphere/latlong.h); null: constant
+  Rgb color{};                       // used when map is null
+  double rotation_degrees = 0;       // about +Y
+  double scale = 1;
+};
+
+struct Light {
+  enum class Type { directional, point };
+  Type type = Type::point;
+  Vec3 vector;  // directional: unit direction towards the light; point: position
+  Rgb value;    // directional: irradiance on a perpendicular surface; point: intensity (W/sr)
+};
+
+struct Material {
+  enum class Kind { surface, emitter, plugin };
+  std::string name;
+  Kind kind = Kind::surface;
+  Bsdf bsdf;
+  Rgb emission{};  // radiance leaving the front side (counter-clockwise winding), added to reflection
+  std::string plugin;           // plugin materials: the plugin's name
+  std::string parameters_json;  // and its "parameters" object as JSON text
+};
+
+struct SceneObject {
+  std::string name;
+  TriangleMesh mesh;  // world space (plain objects) or the tile's own space (meso objects)
+  // One material for the whole object, or one per triangle (OBJ with several MTL materials).
+  std::vector<std::uint32_t> triangle_materials;
+  std::uint32_t material = 0;
+  // Meso objects: the tile mesh is instanced once per transform (tile to world).
+  std::vector<Affine> instances;
+  bool is_instanced() const { return !instances.empty(); }
+  std::uint32_t material_of(std::size_t triangle) const {
+    return triangle_materials.empty() ? material : triangle_materials[triangle];
+  }
+};
+
+struct Integrator {
+  int max_depth = 8;  // path vertices whose emission is counted
+  int rr_depth = 4;   // Russian roulette from this vertex on
+};
+
+struct Scene {
+  std::string file, base_dir;
+  Camera camera;
+  Environment environment;
+  std::vector<Light> lights;
+  std::vector<Material> materials;
+  std::vector<SceneObject> objects;
+  Integrator integrator;
+};
+
+// Reads and validates a scene file. Throws brt::Error naming the file and key path for an
+// unknown key, a wrong type or value, or a missing or unreadable referenced file.
+Scene load_scene(const std::string& path);
+Scene parse_scene(const std::string& json_text, const std::string& file, const std::string& base_dir);
+
+}  // namespace brt

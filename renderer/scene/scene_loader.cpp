@@ -1,0 +1,334 @@
+// Scene file → Scene. Every key is read through JsonFields, so unknown keys, wrong types
+// and missing files are errors naming the file and key path.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/geometry/displacement.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/vdb_mesh.h"
+#include "core/image/environment_map.h"
+#include "core/image/image_io.h"
+#include "core/util/error.h"
+#include "renderer/scene/json_fields.h"
+#include "renderer/scene/scene.h"
+
+namespace brt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A path from the scene file, relative to the scene's folder; must exist.
+std::string resolve(JsonFields& f, const std::string& key, const std::string& base_dir) {
+  const std::string value = f.string(key);
+  const fs::path p = fs::path(value).is_absolute() ? fs::path(value) : fs::path(base_dir) / value;
+  if (!fs::exists(p)) f.fail(key, "no such file '" + p.string() + "'");
+  return p.string();
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+Camera read_camera(JsonFields f) {
+  Camera c;
+  c.eye = f.vec3("eye");
+  c.look_at = f.vec3("look_at");
+  c.up = f.vec3("up", c.up);
+  c.fov_degrees = f.number("fov", c.fov_degrees);
+  if (c.fov_degrees <= 0 || c.fov_degrees >= 180) f.fail("fov", "expected degrees in (0, 180)");
+  if (f.has("resolution")) f.int_pair("resolution", c.width, c.height);
+  if (length(c.look_at - c.eye) == 0) f.fail("look_at", "must differ from eye");
+  if (length(cross(c.look_at - c.eye, c.up)) < 1e-9 * length(c.look_at - c.eye) * length(c.up))
+    f.fail("up", "must not be parallel to the viewing direction");
+  f.finish();
+  return c;
+}
+
+Environment read_environment(JsonFields f, const std::string& base_dir) {
+  Environment e;
+  if (f.has("map") == f.has("color")) f.fail("map", "give exactly one of 'map' (lat-long image) and 'color'");
+  if (f.has("map")) {
+    const std::string path = resolve(f, "map", base_dir);
+    e.map = std::make_shared<const Image>(load_environment_map(path).image);
+  } else {
+    e.color = f.rgb("color", {});
+  }
+  e.rotation_degrees = f.number("rotation", 0);
+  e.scale = f.number("scale", 1);
+  if (e.scale < 0) f.fail("scale", "expected a non-negative number");
+  f.finish();
+  return e;
+}
+
+Light read_light(JsonFields f) {
+  Light l;
+  const std::string type = f.string("type");
+  if (type == "directional") {
+    l.type = Light::Type::directional;
+    const Vec3 d = f.vec3("direction");
+    if (length(d) == 0) f.fail("direction", "must not be zero");
+    l.vector = normalized(d);
+    l.value = f.rgb("irradiance", {1, 1, 1});
+  } else if (type == "point") {
+    l.type = Light::Type::point;
+    l.vector = f.vec3("position");
+    l.value = f.rgb("intensity", {1, 1, 1});
+  } else {
+    f.fail("type", "expected 'directional' or 'point', got '" + type + "'");
+  }
+  f.finish();
+  return l;
+}
+
+double roughness_of(JsonFields& f) {
+  const double r = f.number("roughness", 0.2);
+  if (r <= 0 || r > 1) f.fail("roughness", "expected a GGX alpha in (0, 1]");
+  return r;
+}
+
+void check_albedo(JsonFields& f, const char* key, Rgb c) {
+  if (c.r > 1 || c.g > 1 || c.b > 1) f.fail(key, "expected values in [0, 1]");
+}
+
+Material read_material(JsonFields f, const std::string& name) {
+  Material m;
+  m.name = name;
+  const std::string type = f.string("type");
+  if (type == "lambert" || type == "coated") {
+    m.bsdf.type = type == "lambert" ? Bsdf::Type::lambert : Bsdf::Type::coated;
+    m.bsdf.albedo = f.rgb("albedo", m.bsdf.albedo);
+    check_albedo(f, "albedo", m.bsdf.albedo);
+    if (type == "coated") {
+      m.bsdf.roughness = roughness_of(f);
+      m.bsdf.ior = f.number("ior", 1.5);
+      if (m.bsdf.ior < 1 || m.bsdf.ior > 4) f.fail("ior", "expected an index of refraction in [1, 4]");
+    }
+  } else if (type == "conductor") {
+    m.bsdf.type = Bsdf::Type::conductor;
+    m.bsdf.specular = f.rgb("specular", {0.95, 0.93, 0.88});
+    check_albedo(f, "specular", m.bsdf.specular);
+    m.bsdf.roughness = roughness_of(f);
+  } else if (type == "emitter") {
+    m.kind = Material::Kind::emitter;
+    m.bsdf.albedo = {};
+    m.emission = f.rgb("radiance", {1, 1, 1});
+  } else if (type == "plugin") {
+    m.kind = Material::Kind::plugin;
+    m.plugin = f.string("plugin");
+    if (f.has("parameters")) {
+      const nlohmann::json& p = f.raw("parameters");
+      if (!p.is_object()) f.fail("parameters", "expected an object");
+      m.parameters_json = p.dump();
+    } else {
+      m.parameters_json = "{}";
+    }
+  } else {
+    f.fail("type", "expected 'lambert', 'conductor', 'coated', 'emitter' or 'plugin', got '" + type + "'");
+  }
+  if (m.kind == Material::Kind::surface) m.emission = f.rgb("emission", {});
+  f.finish();
+  return m;
+}
+
+Affine read_transform(JsonFields f) {
+  Vec3 s{1, 1, 1};
+  if (f.has("scale")) {
+    if (f.raw("scale").is_number()) {
+      const double k = f.number("scale");
+      s = {k, k, k};
+    } else {
+      s = f.vec3("scale");
+    }
+    if (s.x == 0 || s.y == 0 || s.z == 0) f.fail("scale", "must not be zero");
+  }
+  const Vec3 r = f.vec3("rotate", {});
+  const Vec3 t = f.vec3("translate", {});
+  f.finish();
+  const Affine rotate = compose(rotation_about({0, 0, 1}, r.z),
+                                compose(rotation_about({0, 1, 0}, r.y), rotation_about({1, 0, 0}, r.x)));
+  return compose(translation(t), compose(rotate, scaling(s)));
+}
+
+void transform_mesh(TriangleMesh& mesh, const Affine& a) {
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Vec3 p = a.point(mesh.position(v));
+    mesh.positions[3 * v] = static_cast<float>(p.x);
+    mesh.positions[3 * v + 1] = static_cast<float>(p.y);
+    mesh.positions[3 * v + 2] = static_cast<float>(p.z);
+    const Vec3 n = normalized(a.normal(mesh.normal(v)));
+    mesh.normals[3 * v] = static_cast<float>(n.x);
+    mesh.normals[3 * v + 1] = static_cast<float>(n.y);
+    mesh.normals[3 * v + 2] = static_cast<float>(n.z);
+  }
+}
+
+class SceneReader {
+ public:
+  SceneReader(Scene& scene) : scene_(scene) {}
+
+  void read_materials(JsonFields f) {
+    const nlohmann::json& all = f.raw("materials");
+    if (!all.is_object()) f.fail("materials", "expected an object of named materials");
+    JsonFields materials(all, scene_.file, "materials");
+    for (auto it = all.begin(); it != all.end(); ++it) {
+      material_index_[it.key()] = static_cast<std::uint32_t>(scene_.materials.size());
+      scene_.materials.push_back(read_material(materials.object(it.key()), it.key()));
+    }
+  }
+
+  void read_object(JsonFields f, std::size_t index) {
+    SceneObject object;
+    object.name = f.string("name", "objects[" + std::to_string(index) + "]");
+    const Affine transform = f.has("transform") ? read_transform(f.object("transform")) : Affine{};
+    if (f.has("mesh") == f.has("meso")) f.fail("mesh", "give exactly one of 'mesh' and 'meso'");
+    std::vector<MtlMaterial> mtl;
+    if (f.has("mesh")) {
+      LoadedMesh loaded = load_mesh(resolve(f, "mesh", scene_.base_dir));
+      object.mesh = std::move(loaded.mesh);
+      mtl = std::move(loaded.mtl);
+      if (f.has("displacement")) displace_mesh(f.object("displacement"), object.mesh);
+      transform_mesh(object.mesh, transform);
+    } else {
+      read_meso(f.object("meso"), transform, object);
+    }
+    assign_materials(f, mtl, object);
+    f.finish();
+    scene_.objects.push_back(std::move(object));
+  }
+
+ private:
+  void displace_mesh(JsonFields f, TriangleMesh& mesh) {
+    const std::string height_path = resolve(f, "height", scene_.base_dir);
+    const double scale = f.number("scale");
+    const int subdivisions = f.integer("subdivisions", 4);
+    if (subdivisions < 1 || subdivisions > 64) f.fail("subdivisions", "expected an integer in [1, 64]");
+    f.finish();
+    mesh = displace(mesh, read_image(height_path), scale, subdivisions, scene_.file + ": " + f.path_of("height"));
+  }
+
+  void read_meso(JsonFields f, const Affine& transform, SceneObject& object) {
+    const std::string tile = resolve(f, "tile", scene_.base_dir);
+    if (lower_extension(tile) == ".vdb") {
+      object.mesh = mesh_level_set(tile, f.string("grid", ""));
+    } else {
+      if (f.has("grid")) f.fail("grid", "only for .vdb tiles");
+      object.mesh = load_mesh(tile).mesh;
+    }
+    object.mesh.triangle_materials.clear();
+    const Bounds b = bounds_of(object.mesh);
+    double px = b.extent().x, pz = b.extent().z;
+    if (f.has("period")) {
+      const nlohmann::json& p = f.raw("period");
+      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number() || p[0].get<double>() <= 0 ||
+          p[1].get<double>() <= 0)
+        f.fail("period", "expected 2 positive numbers (tile period along x and z)");
+      px = p[0].get<double>();
+      pz = p[1].get<double>();
+    }
+    if (px <= 0 || pz <= 0) f.fail("tile", "tile has no extent in x or z; give 'period'");
+    int nx = 0, nz = 0;
+    f.int_pair("repeat", nx, nz);
+    if (static_cast<long long>(nx) * nz > 4000000) f.fail("repeat", "at most 4e6 tiles");
+    f.finish();
+    for (int j = 0; j < nz; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const Vec3 offset{(i - nx / 2.0) * px - b.lo.x, 0, (j - nz / 2.0) * pz - b.lo.z};
+        object.instances.push_back(compose(transform, translation(offset)));
+      }
+  }
+
+  void assign_materials(JsonFields& f, const std::vector<MtlMaterial>& mtl, SceneObject& object) {
+    if (f.has("material")) {
+      const std::string name = f.string("material");
+      const auto it = material_index_.find(name);
+      if (it == material_index_.end()) f.fail("material", "no material named '" + name + "' in 'materials'");
+      object.material = it->second;
+    } else if (!mtl.empty() && !object.is_instanced()) {
+      std::vector<std::uint32_t> scene_index;
+      for (const MtlMaterial& m : mtl) scene_index.push_back(mtl_material(m));
+      if (object.mesh.triangle_materials.empty()) {
+        object.material = scene_index[0];
+      } else {
+        for (std::uint32_t t : object.mesh.triangle_materials) object.triangle_materials.push_back(scene_index[t]);
+      }
+    } else {
+      f.fail("material", "missing (required unless an OBJ file brings MTL materials)");
+    }
+    bool emits = false, plugin = false;
+    for (std::size_t t = 0; t < object.mesh.triangle_count(); ++t) {
+      const Material& m = scene_.materials[object.material_of(t)];
+      emits = emits || max_component(m.emission) > 0;
+      plugin = plugin || m.kind == Material::Kind::plugin;
+    }
+    if (object.is_instanced() && (emits || plugin))
+      f.fail("material", "meso objects take surface materials only (no emission, no plugin)");
+  }
+
+  std::uint32_t mtl_material(const MtlMaterial& m) {
+    const std::string name = "mtl:" + m.name;
+    if (auto it = material_index_.find(name); it != material_index_.end()) return it->second;
+    Material material;
+    material.name = name;
+    material.bsdf.albedo = {std::min(m.diffuse.r, 1.0), std::min(m.diffuse.g, 1.0), std::min(m.diffuse.b, 1.0)};
+    material.emission = m.emission;
+    material_index_[name] = static_cast<std::uint32_t>(scene_.materials.size());
+    scene_.materials.push_back(material);
+    return material_index_[name];
+  }
+
+  Scene& scene_;
+  std::map<std::string, std::uint32_t> material_index_;
+};
+
+}  // namespace
+
+Scene parse_scene(const std::string& json_text, const std::string& file, const std::string& base_dir) {
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(file + ": not valid JSON: " + e.what());
+  }
+  Scene scene;
+  scene.file = file;
+  scene.base_dir = base_dir;
+  JsonFields f(root, file, "");
+  scene.camera = read_camera(f.object("camera"));
+  if (f.has("environment")) scene.environment = read_environment(f.object("environment"), base_dir);
+  if (f.has("lights")) {
+    const nlohmann::json& lights = f.array("lights");
+    for (std::size_t i = 0; i < lights.size(); ++i)
+      scene.lights.push_back(read_light(JsonFields(lights[i], file, "lights[" + std::to_string(i) + "]")));
+  }
+  SceneReader reader(scene);
+  if (f.has("materials")) reader.read_materials(f);
+  const nlohmann::json& objects = f.array("objects");
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    reader.read_object(JsonFields(objects[i], file, "objects[" + std::to_string(i) + "]"), i);
+  if (f.has("integrator")) {
+    JsonFields integrator = f.object("integrator");
+    scene.integrator.max_depth = integrator.integer("max_depth", scene.integrator.max_depth);
+    scene.integrator.rr_depth = integrator.integer("rr_depth", scene.integrator.rr_depth);
+    if (scene.integrator.max_depth < 1 || scene.integrator.max_depth > 1024)
+      integrator.fail("max_depth", "expected an integer in [1, 1024]");
+    if (scene.integrator.rr_depth < 1) integrator.fail("rr_depth", "expected a positive integer");
+    integrator.finish();
+  }
+  f.finish();
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string base = fs::path(path).parent_path().string();
+  return parse_scene(text.str(), path, base.empty() ? "." : base);
+}
+
+}  // namespace brt
