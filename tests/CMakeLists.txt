@@ -41,3 +41,22 @@ target_link_libraries(brt_cli_tests PRIVATE brt_test_support brt_schema_headers)
 target_compile_definitions(brt_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_cli_tests brt-compress)
 gtest_discover_tests(brt_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+add_subdirectory(plugins)
+
+add_executable(brt_trace_tests
+  trace/bsdf_test.cpp
+  trace/geometry_test.cpp)
+target_link_libraries(brt_trace_tests PRIVATE brt_test_support brt_trace OpenVDB::openvdb)
+gtest_discover_tests(brt_trace_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+add_executable(brt_renderer_tests
+  renderer/render_helpers.cpp
+  renderer/environment_light_test.cpp
+  renderer/scene_loader_test.cpp
+  renderer/path_tracer_test.cpp
+  renderer/plugin_test.cpp)
+target_link_libraries(brt_renderer_tests PRIVATE brt_test_support brt_renderer)
+target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+add_dependencies(brt_renderer_tests test_checker test_bad_abi test_no_entry)
+gtest_discover_tests(brt_renderer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

@@ -45,6 +45,12 @@ TriangleMesh displace(const TriangleMesh& mesh, const Image& height, double scal
   if (mesh.uvs.empty()) throw Error(source + ": displacement needs a mesh with uvs");
   if (subdivisions < 1) throw Error(source + ": displacement.subdivisions must be at least 1");
   const int n = subdivisions;
+  TriangleMesh smooth;  // displacement follows smooth normals even on a flat-shaded mesh
+  if (mesh.normals.empty()) {
+    smooth = mesh;
+    compute_vertex_normals(smooth);
+  }
+  const TriangleMesh& in = mesh.normals.empty() ? smooth : mesh;
   TriangleMesh out;
   out.material_names = mesh.material_names;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
@@ -56,7 +62,7 @@ TriangleMesh displace(const TriangleMesh& mesh, const Image& height, double scal
         const int weight[3] = {n - i - j, i, j};
         float p[3], nrm[3], uv[2];
         blend<3>(mesh.positions, corner, weight, n, p);
-        blend<3>(mesh.normals, corner, weight, n, nrm);
+        blend<3>(in.normals, corner, weight, n, nrm);
         blend<2>(mesh.uvs, corner, weight, n, uv);
         const Vec3 dir = normalized(Vec3{nrm[0], nrm[1], nrm[2]});
         const double h = scale * sample_height(height, uv[0], uv[1]);

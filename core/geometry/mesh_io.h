@@ -20,7 +20,8 @@ struct LoadedMesh {
   std::vector<MtlMaterial> mtl;  // parallel to mesh.material_names (empty for PLY)
 };
 
-// By extension (.obj or .ply, case-insensitive). Polygons are fan-triangulated. Throws
+// By extension (.obj or .ply, case-insensitive). Polygons are fan-triangulated; meshes
+// without normals keep none (they shade flat). Throws
 // brt::Error naming the file and line or element on malformed input.
 LoadedMesh load_mesh(const std::string& path);
 

@@ -69,7 +69,6 @@ LoadedMesh load_obj(const std::string& path) {
   }
   if (out.mtl.size() == 1) out.mesh.triangle_materials.clear();  // one material: no table
   check_mesh(out.mesh, path);
-  if (out.mesh.normals.empty()) compute_vertex_normals(out.mesh);
   return out;
 }
 

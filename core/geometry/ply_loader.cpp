@@ -187,7 +187,6 @@ TriangleMesh load_ply(const std::string& path) {
         }
   }
   check_mesh(mesh, path);
-  if (mesh.normals.empty()) compute_vertex_normals(mesh);
   return mesh;
 }
 

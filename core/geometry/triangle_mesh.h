@@ -11,7 +11,7 @@ namespace brt {
 
 struct TriangleMesh {
   std::vector<float> positions;   // 3 per vertex
-  std::vector<float> normals;     // 3 per vertex, or empty
+  std::vector<float> normals;     // 3 per vertex, or empty: shade with the face normal
   std::vector<float> uvs;         // 2 per vertex, or empty
   std::vector<std::uint32_t> indices;  // 3 per triangle
   // Per triangle index into material_names, or empty (one material for the mesh).

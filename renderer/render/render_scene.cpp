@@ -172,7 +172,7 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
   hit.distance = r.ray.tfar;
   hit.position = (1 - b1 - b2) * p0 + b1 * p1 + b2 * p2;
   hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
-  const Vec3 ns = a.normal(interpolate3(object.mesh.normals, tri, b1, b2));
+  const Vec3 ns = object.mesh.normals.empty() ? Vec3{} : a.normal(interpolate3(object.mesh.normals, tri, b1, b2));
   hit.shading_normal = length(ns) > 0 ? normalized(ns) : hit.geometric_normal;
   if (!object.mesh.uvs.empty())
     for (int c = 0; c < 2; ++c)

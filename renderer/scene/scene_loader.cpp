@@ -159,6 +159,7 @@ void transform_mesh(TriangleMesh& mesh, const Affine& a) {
     mesh.positions[3 * v] = static_cast<float>(p.x);
     mesh.positions[3 * v + 1] = static_cast<float>(p.y);
     mesh.positions[3 * v + 2] = static_cast<float>(p.z);
+    if (mesh.normals.empty()) continue;
     const Vec3 n = normalized(a.normal(mesh.normal(v)));
     mesh.normals[3 * v] = static_cast<float>(n.x);
     mesh.normals[3 * v + 1] = static_cast<float>(n.y);
@@ -170,7 +171,7 @@ class SceneReader {
  public:
   SceneReader(Scene& scene) : scene_(scene) {}
 
-  void read_materials(JsonFields f) {
+  void read_materials(JsonFields& f) {
     const nlohmann::json& all = f.raw("materials");
     if (!all.is_object()) f.fail("materials", "expected an object of named materials");
     JsonFields materials(all, scene_.file, "materials");
@@ -266,6 +267,7 @@ class SceneReader {
     }
     if (object.is_instanced() && (emits || plugin))
       f.fail("material", "meso objects take surface materials only (no emission, no plugin)");
+    if (plugin && object.mesh.normals.empty()) compute_vertex_normals(object.mesh);  // the ABI passes normals
   }
 
   std::uint32_t mtl_material(const MtlMaterial& m) {

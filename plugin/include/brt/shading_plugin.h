@@ -91,8 +91,15 @@ typedef struct brt_shading_plugin {
                 const float view_direction[3], float radiance[3]);
 } brt_shading_plugin;
 
-/* The entry symbol every plugin exports. */
+/* The entry symbol every plugin exports:
+ *   BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void); */
 typedef const brt_shading_plugin* (*brt_shading_plugin_entry_fn)(void);
+
+#if defined(__GNUC__)
+#define BRT_SHADING_PLUGIN_EXPORT __attribute__((visibility("default")))
+#else
+#define BRT_SHADING_PLUGIN_EXPORT
+#endif
 
 #ifdef __cplusplus
 }

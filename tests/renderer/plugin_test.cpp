@@ -1,0 +1,110 @@
+// The shading-plugin ABI end to end with the test plugins in tests/plugins: a cut-out
+// checkerboard makes holes for camera rays and for shadow rays; bad plugins are refused.
+#include <gtest/gtest.h>
+
+#include "renderer/plugin_host/plugin_host.h"
+#include "renderer/render/camera_rays.h"
+#include "tests/renderer/render_helpers.h"
+#include "tests/support/error_of.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+const std::vector<std::string> kPluginPath = {TEST_PLUGIN_DIR};
+
+class Plugin : public testing::Test {
+ protected:
+  test::TempDir dir;
+  void SetUp() override {
+    test::write_quad_obj(dir.path("checker.obj"), 1, 1);
+    test::write_quad_obj(dir.path("ground.obj"), 20, 0);
+  }
+  // Checker plane (4x4 squares of 0.5) at y = 1 over the ground; light straight down.
+  std::string scene(const std::string& camera) {
+    return R"({"camera": )" + camera + R"(,
+      "lights": [{"type": "directional", "direction": [0, 1, 0], "irradiance": [3.14159265358979, 3.14159265358979, 3.14159265358979]}],
+      "materials": {"checker": {"type": "plugin", "plugin": "test_checker", "parameters": {"color": [0.25, 0.5, 0.75], "checks": 4}},
+                    "ground": {"type": "lambert", "albedo": [1, 1, 1]}},
+      "objects": [{"name": "checker", "mesh": "checker.obj", "material": "checker"},
+                  {"name": "ground", "mesh": "ground.obj", "material": "ground"}],
+      "integrator": {"max_depth": 2}})";
+  }
+};
+
+bool is_plugin_colour(Rgb v) { return std::fabs(v.r - 0.25) < 1e-6 && std::fabs(v.g - 0.5) < 1e-6; }
+
+// Seen from far above, half the checker plane is plugin colour and the other half shows
+// the ground through the holes, lit (radiance 1) because shadow rays pass the same holes.
+// The view spans the plane exactly, so each square covers 8x8 whole pixels.
+TEST_F(Plugin, RejectedHitsAreHolesForCameraRays) {
+  const RenderResult r = test::render_text(
+      scene(R"({"eye": [0, 1000, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 0.114591559, "resolution": [32, 32]})"),
+      dir.path(""), {4, 1, true, kPluginPath});
+  int plugin = 0, lit = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      const Rgb v = r.mean.at(x, y);
+      if (is_plugin_colour(v)) ++plugin;
+      else if (v.r > 0.98) ++lit;  // 1 direct, plus what the plane's underside sends back
+    }
+  EXPECT_NEAR(plugin, 512, 16);
+  // A few samples may straddle a square's edge (perspective makes squares 0.1 % smaller).
+  EXPECT_GE(plugin + lit, 32 * 32 - 4) << "every pixel is the plugin colour or lit ground";
+}
+
+// From below the plane, the ground under it is lit in a checkerboard: shadow rays see the
+// holes too. (Were shadow rays blind to the filter, it would be all dark.)
+TEST_F(Plugin, RejectedHitsAreHolesForShadowRays) {
+  const RenderResult r = test::render_text(
+      scene(R"({"eye": [0, 0.5, 2.5], "look_at": [0, 0, 0], "fov": 60, "resolution": [48, 48]})"), dir.path(""),
+      {4, 2, true, kPluginPath});
+  Camera cam;
+  cam.eye = {0, 0.5, 2.5};
+  cam.fov_degrees = 60;
+  cam.width = cam.height = 48;
+  const CameraRays rays(cam);
+  int lit = 0, dark = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const Vec3 d = rays.direction(x + 0.5, y + 0.5);
+      if (d.y >= 0) continue;
+      const Vec3 q = cam.eye + (-cam.eye.y / d.y) * d;
+      if (std::fabs(q.x) > 0.9 || std::fabs(q.z) > 0.9) continue;  // ground not under the plane
+      const double v = r.mean.at(x, y).r;
+      if (v > 0.99) ++lit;        // direct light 1 (+ light from the plane's underside)
+      else if (v < 0.5) ++dark;  // only light from the underside
+    }
+  ASSERT_GT(lit + dark, 150);
+  EXPECT_GT(lit, (lit + dark) / 3);
+  EXPECT_GT(dark, (lit + dark) / 3);
+}
+
+TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
+  const std::string abi = test::error_of([] { PluginLibrary::load("test_bad_abi", kPluginPath); });
+  EXPECT_NE(abi.find("ABI 2.0"), std::string::npos) << abi;
+  EXPECT_NE(abi.find("major versions must match"), std::string::npos) << abi;
+  const std::string entry = test::error_of([] { PluginLibrary::load("test_no_entry", kPluginPath); });
+  EXPECT_NE(entry.find("brt_shading_plugin_entry"), std::string::npos) << entry;
+  EXPECT_NE(entry.find("undefined symbol"), std::string::npos) << "dlerror() quoted: " << entry;
+  const std::string missing = test::error_of([] { PluginLibrary::load("no_such_plugin", kPluginPath); });
+  EXPECT_NE(missing.find("no_such_plugin.so"), std::string::npos) << missing;
+  const std::string not_elf = test::error_of([] { PluginLibrary::load(TEST_PLUGIN_DIR "/CMakeFiles", kPluginPath); });
+  EXPECT_NE(not_elf.find("cannot load"), std::string::npos) << not_elf;
+}
+
+TEST(PluginHost, PluginErrorsNameTheMaterial) {
+  auto library = PluginLibrary::load("test_checker", kPluginPath);
+  const std::string bad = test::error_of([&] { PluginInstance(library, R"({"colour": [1, 1, 1]})", ".", "tiles"); });
+  EXPECT_NE(bad.find("material 'tiles'"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("parameters.colour"), std::string::npos) << bad;
+  PluginInstance instance(library, "{}", ".", "tiles");
+  const float p[3] = {0, 0, 0};
+  const std::uint32_t tri[3] = {0, 0, 0};
+  const brt_mesh_view no_uvs{1, 1, p, p, nullptr, p, tri, "flat"};
+  const std::string bind = test::error_of([&] { instance.bind_mesh(0, no_uvs); });
+  EXPECT_NE(bind.find("needs a mesh with uvs"), std::string::npos) << bind;
+}
+
+}  // namespace
+}  // namespace brt

@@ -1,0 +1,143 @@
+// Scene files: what loads, and every kind of mistake refused naming file and key path.
+#include <gtest/gtest.h>
+
+#include "core/geometry/mesh_io.h"
+#include "renderer/scene/scene.h"
+#include "tests/renderer/render_helpers.h"
+#include "tests/support/error_of.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+class SceneLoader : public testing::Test {
+ protected:
+  test::TempDir dir;
+  void SetUp() override { test::write_quad_obj(dir.path("quad.obj"), 1, 0); }
+  std::string error(const std::string& json) {
+    return test::error_of([&] { parse_scene(json, "s.json", dir.path("")); });
+  }
+};
+
+const char* kCamera = R"("camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]})";
+
+TEST_F(SceneLoader, ReadsEveryPart) {
+  const Scene s = parse_scene(std::string("{") + kCamera + R"(,
+    "environment": {"color": [0.1, 0.2, 0.3], "scale": 2, "rotation": 90},
+    "lights": [{"type": "point", "position": [1, 2, 3], "intensity": [4, 4, 4]},
+               {"type": "directional", "direction": [0, 2, 0]}],
+    "materials": {"a": {"type": "conductor", "roughness": 0.5}, "b": {"type": "emitter", "radiance": [2, 2, 2]}},
+    "objects": [{"mesh": "quad.obj", "material": "a", "transform": {"scale": [2, 1, 1], "rotate": [0, 90, 0], "translate": [0, 1, 0]}},
+                {"name": "lamp", "mesh": "quad.obj", "material": "b"}],
+    "integrator": {"max_depth": 3, "rr_depth": 2}})",
+                              "s.json", dir.path(""));
+  EXPECT_EQ(s.lights.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.lights[1].vector.y, 1.0);  // normalised
+  EXPECT_EQ(s.materials[0].bsdf.type, Bsdf::Type::conductor);
+  EXPECT_EQ(s.objects[1].name, "lamp");
+  EXPECT_EQ(s.integrator.max_depth, 3);
+  // Scale x by 2, rotate 90 degrees about y (x -> -z), lift by 1: corner (1, 0, 1) -> (1, 1, -2).
+  const Bounds b = bounds_of(s.objects[0].mesh);
+  EXPECT_NEAR(b.lo.z, -2, 1e-6);
+  EXPECT_NEAR(b.hi.z, 2, 1e-6);
+  EXPECT_NEAR(b.hi.x, 1, 1e-6);
+  EXPECT_NEAR(b.lo.y, 1, 1e-6);
+}
+
+TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
+  const std::string objects = R"("objects": [{"mesh": "quad.obj", "material": "m"}])";
+  const std::string materials = R"("materials": {"m": {"type": "lambert"}})";
+  struct Case {
+    std::string json, expected;
+  };
+  const std::vector<Case> cases = {
+      {"{" + objects + "}", "s.json: camera: missing"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "extra": 1})", "s.json: extra: unknown key"},
+      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "quad.obj", "material": "m", "colour": 1}]})",
+       "s.json: objects[0].colour: unknown key"},
+      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "nope.obj", "material": "m"}]})",
+       "objects[0].mesh: no such file"},
+      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "quad.obj", "material": "x"}]})",
+       "objects[0].material: no material named 'x'"},
+      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "quad.obj"}]})",
+       "objects[0].material: missing"},
+      {std::string("{") + kCamera + R"(, "materials": {"m": {"type": "lambert", "albedo": [2, 0, 0]}},)" + objects + "}",
+       "materials.m.albedo: expected values in [0, 1]"},
+      {std::string("{") + kCamera + R"(, "materials": {"m": {"type": "velvet"}},)" + objects + "}",
+       "materials.m.type: expected 'lambert'"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "lights": [{"type": "spot"}]})",
+       "lights[0].type"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "integrator": {"max_depth": "8"}})",
+       "integrator.max_depth: expected an integer"},
+      {R"({"camera": {"eye": [0, 1], "look_at": [0, 0, 0]},)" + materials + "," + objects + "}",
+       "camera.eye: expected an array of 3 numbers"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "environment": {"map": "sky.exr"}})",
+       "environment.map: no such file"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "environment": {}})", "environment.map"},
+      {std::string("{") + kCamera + "," + materials +
+           R"(, "objects": [{"meso": {"tile": "quad.obj", "repeat": [2, 0]}, "material": "m"}]})",
+       "objects[0].meso.repeat: expected an array of 2 positive integers"},
+      {"{ not json", "s.json: not valid JSON"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error(c.json);
+    EXPECT_NE(e.find(c.expected), std::string::npos) << "got: " << e << "\nfor: " << c.json;
+  }
+}
+
+TEST_F(SceneLoader, MesoTilesAreInstancedOverACentredPatch) {
+  const Scene s = parse_scene(std::string("{") + kCamera + R"(,
+    "materials": {"m": {"type": "lambert"}},
+    "objects": [{"meso": {"tile": "quad.obj", "period": [2, 2], "repeat": [3, 2]}, "material": "m",
+                 "transform": {"scale": 0.5}}]})",
+                              "s.json", dir.path(""));
+  const SceneObject& o = s.objects[0];
+  ASSERT_EQ(o.instances.size(), 6u);
+  // The tile spans [-1, 1]; copies start at -3 * 2 / 2 = -3 in tile units, times scale 0.5.
+  EXPECT_NEAR(o.instances[0].point({-1, 0, -1}).x, -1.5, 1e-12);
+  EXPECT_NEAR(o.instances[5].point({1, 0, 1}).x, 1.5, 1e-12);
+  EXPECT_NEAR(o.instances[5].point({1, 0, 1}).z, 1.0, 1e-12);
+  const std::string emissive = error(std::string("{") + kCamera + R"(,
+    "materials": {"m": {"type": "emitter"}},
+    "objects": [{"meso": {"tile": "quad.obj", "repeat": [1, 1]}, "material": "m"}]})");
+  EXPECT_NE(emissive.find("objects[0].material: meso objects take surface materials only"), std::string::npos)
+      << emissive;
+}
+
+TEST_F(SceneLoader, ObjMtlMaterialsBecomeSceneMaterials) {
+  test::write_text(dir.path("two.mtl"), "newmtl red\nKd 0.9 0.1 0.1\nnewmtl lamp\nKd 0 0 0\nKe 5 4 3\n");
+  test::write_text(dir.path("two.obj"),
+                   "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl red\nf 1 2 3\nusemtl lamp\nf 2 4 3\n");
+  const Scene s = parse_scene(std::string("{") + kCamera + R"(, "objects": [{"mesh": "two.obj"}]})", "s.json",
+                              dir.path(""));
+  const SceneObject& o = s.objects[0];
+  ASSERT_EQ(o.triangle_materials.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.materials[o.material_of(0)].bsdf.albedo.r, 0.9f);
+  EXPECT_DOUBLE_EQ(s.materials[o.material_of(1)].emission.g, 4.0f);
+}
+
+TEST_F(SceneLoader, PlyAsciiAndBinaryGiveTheSameMesh) {
+  const std::string header =
+      "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  test::write_text(dir.path("a.ply"), "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + header;
+  const float v[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  binary.append(reinterpret_cast<const char*>(v), sizeof v);
+  binary.push_back(4);
+  const std::int32_t f[4] = {0, 1, 2, 3};
+  binary.append(reinterpret_cast<const char*>(f), sizeof f);
+  test::write_text(dir.path("b.ply"), binary);
+  const TriangleMesh a = load_ply(dir.path("a.ply")), b = load_ply(dir.path("b.ply"));
+  EXPECT_EQ(a.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  EXPECT_EQ(a.indices, b.indices);
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_TRUE(a.normals.empty());  // none in the file: shaded flat
+  test::write_text(dir.path("t.ply"), "ply\nformat binary_little_endian 1.0\n" + header + "abc");
+  EXPECT_NE(test::error_of([&] { load_ply(dir.path("t.ply")); }).find("truncated"), std::string::npos);
+  test::write_text(dir.path("i.ply"), "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 9\n");
+  EXPECT_NE(test::error_of([&] { load_ply(dir.path("i.ply")); }).find("refers to vertex 9"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace brt
