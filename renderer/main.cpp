@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "core/asset/atomic_file.h"
@@ -21,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Options {
-  std::string scene, output, reference, variance, env_sampling = "importance";
+  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto";
   std::vector<std::string> plugin_path;
   int spp = 16, threads = 0;
   double time_limit = 0;
@@ -66,7 +67,8 @@ int run(const Options& o) {
 
   brt::write_image(result.mean, o.output);
   const std::string preview = with_suffix(o.output, ".png");
-  brt::write_preview(result.mean, preview);
+  const double exposure = o.exposure == "auto" ? brt::auto_exposure(result.mean) : std::stod(o.exposure);
+  brt::write_preview(result.mean, preview, exposure);
   if (!o.variance.empty()) brt::write_image(result.variance, o.variance);
   const double rays_per_second = result.seconds > 0 ? static_cast<double>(result.rays) / result.seconds : 0;
   nlohmann::json stats = {{"scene", o.scene},
@@ -78,7 +80,9 @@ int run(const Options& o) {
                           {"render_seconds", result.seconds},
                           {"rays", result.rays},
                           {"rays_per_second", rays_per_second},
-                          {"invalid_samples", result.invalid_samples}};
+                          {"invalid_samples", result.invalid_samples},
+                          {"preview", preview},
+                          {"preview_exposure", exposure}};
   fmt::print("{}: {}x{} at {} spp in {:.2f} s, {} rays ({:.2f} Mrays/s)\n", o.output, scene.camera.width,
              scene.camera.height, result.spp, result.seconds, result.rays, rays_per_second * 1e-6);
   if (result.invalid_samples > 0)
@@ -121,6 +125,18 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-path", o.plugin_path, "folder to look for NAME.so plugins in (repeatable; default: next to brt-render)");
   app.add_option("--env-sampling", o.env_sampling, "environment light sampling")
       ->check(CLI::IsMember({"importance", "uniform"}))
+      ->capture_default_str();
+  app.add_option("--exposure", o.exposure, "PNG preview exposure: 'auto' (log-average to 0.18) or a positive factor")
+      ->check([](const std::string& v) -> std::string {
+        if (v == "auto") return "";
+        try {
+          std::size_t used = 0;
+          const double x = std::stod(v, &used);
+          if (used == v.size() && x > 0 && std::isfinite(x)) return "";
+        } catch (const std::exception&) {
+        }
+        return "expected 'auto' or a positive number, got '" + v + "'";
+      })
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "no progress line on stderr");
   app.set_version_flag("--version", std::string("brt-render ") + BRT_VERSION);

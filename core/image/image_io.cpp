@@ -62,6 +62,18 @@ void write_image(const Image& image, const std::string& path) {
   output.commit();
 }
 
+double auto_exposure(const Image& image) {
+  double log_sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+    const double y = luminance({image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]});
+    if (!(y > 0) || !std::isfinite(y)) continue;
+    log_sum += std::log(y + 1e-6);
+    ++count;
+  }
+  return count == 0 ? 1.0 : 0.18 / std::exp(log_sum / static_cast<double>(count));
+}
+
 void write_preview(const Image& image, const std::string& path, double exposure) {
   std::vector<unsigned char> bytes(image.rgb.size());
   for (std::size_t i = 0; i < bytes.size(); ++i) {

@@ -15,6 +15,10 @@ Image read_image(const std::string& path);
 void write_image(const Image& image, const std::string& path);
 
 // An 8-bit sRGB preview (PNG, JPEG, ...): linear values times `exposure`, clamped to [0, 1].
-void write_preview(const Image& image, const std::string& path, double exposure = 1.0);
+void write_preview(const Image& image, const std::string& path, double exposure);
+
+// The exposure that maps the log-average luminance to middle grey 0.18 (Reinhard's key);
+// 1 for a black image.
+double auto_exposure(const Image& image);
 
 }  // namespace brt

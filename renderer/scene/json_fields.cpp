@@ -44,6 +44,13 @@ int JsonFields::integer(const std::string& key, int fallback) {
   return v.get<int>();
 }
 
+bool JsonFields::boolean(const std::string& key, bool fallback) {
+  if (!has(key)) return fallback;
+  const nlohmann::json& v = get(key);
+  if (!v.is_boolean()) fail(key, "expected true or false");
+  return v.get<bool>();
+}
+
 std::string JsonFields::string(const std::string& key) {
   const nlohmann::json& v = get(key);
   if (!v.is_string()) fail(key, "expected a string");

@@ -20,6 +20,7 @@ class JsonFields {
   double number(const std::string& key);
   double number(const std::string& key, double fallback);
   int integer(const std::string& key, int fallback);
+  bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);
   Vec3 vec3(const std::string& key);

@@ -191,6 +191,7 @@ class SceneReader {
       LoadedMesh loaded = load_mesh(resolve(f, "mesh", scene_.base_dir));
       object.mesh = std::move(loaded.mesh);
       mtl = std::move(loaded.mtl);
+      if (f.boolean("smooth_normals", false)) compute_vertex_normals(object.mesh);
       if (f.has("displacement")) displace_mesh(f.object("displacement"), object.mesh);
       transform_mesh(object.mesh, transform);
     } else {

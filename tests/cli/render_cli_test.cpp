@@ -1,0 +1,143 @@
+// brt-render as a user runs it: outputs, comparison with a reference, and bad input
+// refused with a message naming the problem, a non-zero exit and no output left behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/image/image_io.h"
+#include "tests/renderer/render_helpers.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run(const std::string& arguments) {
+  const std::string command = std::string(BRT_RENDER) + " -q " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+bool exists(const std::string& path) { return std::filesystem::exists(path); }
+
+class RenderCli : public testing::Test {
+ protected:
+  test::TempDir dir;
+  void SetUp() override {
+    test::write_quad_obj(dir.path("floor.obj"), 2, 0);
+    test::write_quad_obj(dir.path("card.obj"), 0.5, 0.5);
+    write_scene("scene.json", R"("material": "white")");
+  }
+  // A lit floor with a floating card; `extra` goes into the card's object.
+  void write_scene(const std::string& name, const std::string& extra, const std::string& materials = "") {
+    test::write_text(dir.path(name), R"({
+      "camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0], "resolution": [24, 16]},
+      "environment": {"color": [0.2, 0.2, 0.2]},
+      "lights": [{"type": "directional", "direction": [0.3, 1, 0.2], "irradiance": [2, 2, 2]}],
+      "materials": {"white": {"type": "lambert"})" + materials + R"(},
+      "objects": [{"mesh": "floor.obj", "material": "white"}, {"mesh": "card.obj", )" + extra + R"(}]})");
+  }
+};
+
+TEST_F(RenderCli, WritesImagePreviewAndStats) {
+  const CliRun r = run(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --spp 4 --variance " + dir.path("var.exr"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("24x16 at 4 spp"), std::string::npos) << r.output;
+  const Image image = read_image(dir.path("out.exr"));
+  EXPECT_EQ(image.width, 24);
+  EXPECT_EQ(read_image(dir.path("out.png")).height, 16);
+  EXPECT_EQ(read_image(dir.path("var.exr")).width, 24);
+  std::ifstream stats_file(dir.path("out.json"));
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  EXPECT_EQ(stats["samples_per_pixel"], 4);
+  EXPECT_GT(stats["rays"].get<double>(), 24 * 16 * 4);
+  EXPECT_GT(stats["rays_per_second"].get<double>(), 0);
+  EXPECT_GT(stats["wall_seconds"].get<double>(), 0);
+}
+
+TEST_F(RenderCli, ComparesWithAReference) {
+  ASSERT_EQ(run(dir.path("scene.json") + " -o " + dir.path("a.exr") + " --spp 4 --seed 1").exit_code, 0);
+  const CliRun same = run(dir.path("scene.json") + " -o " + dir.path("b.exr") + " --spp 4 --seed 1 --threads 1 --reference " +
+                          dir.path("a.exr"));
+  ASSERT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_NE(same.output.find("RMSE 0, PSNR inf dB"), std::string::npos) << "same seed, other thread count: " << same.output;
+  const CliRun other = run(dir.path("scene.json") + " -o " + dir.path("c.exr") + " --spp 4 --seed 2 --reference " + dir.path("a.exr"));
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  const Image a = read_image(dir.path("a.exr")), c = read_image(dir.path("c.exr")), e = read_image(dir.path("c_error.exr"));
+  double diff2 = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+    ASSERT_FLOAT_EQ(e.rgb[i], std::fabs(c.rgb[i] - a.rgb[i]));
+    diff2 += (c.rgb[i] - a.rgb[i]) * (c.rgb[i] - a.rgb[i]);
+  }
+  std::ifstream stats_file(dir.path("c.json"));
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  EXPECT_NEAR(stats["error"]["rmse"].get<double>(), std::sqrt(diff2 / a.rgb.size()), 1e-6);
+  EXPECT_GT(stats["error"]["rmse"].get<double>(), 0);
+}
+
+TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
+  write_scene("typo.json", R"("material": "white", "colour": [1, 0, 0])");
+  write_scene("missing.json", R"("material": "white", "transform": {"scale": "big"})");
+  write_scene("plugin.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "no_such_plugin"})");
+  write_scene("abi.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_bad_abi"})");
+  write_scene("symbol.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_no_entry"})");
+  write_scene("params.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_checker", "parameters": {"checks": -1}})");
+  test::write_text(dir.path("broken.json"), R"({"camera": )");
+  const std::string plugins = std::string(" --plugin-path ") + TEST_PLUGIN_DIR;
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {dir.path("typo.json"), "typo.json: objects[1].colour: unknown key"},
+      {dir.path("missing.json"), "objects[1].transform.scale: expected an array of 3 numbers"},
+      {dir.path("broken.json"), "broken.json: not valid JSON"},
+      {dir.path("plugin.json"), "plugin 'no_such_plugin' not found"},
+      {dir.path("abi.json") + plugins, "major versions must match"},
+      {dir.path("symbol.json") + plugins, "undefined symbol: brt_shading_plugin_entry"},
+      {dir.path("params.json") + plugins, "material 'p': plugin 'test_checker' refused its parameters: parameters.checks"},
+      {dir.path("nope.json"), "nope.json"},
+      {dir.path("scene.json") + " --spp 0", "--spp"},
+      {dir.path("scene.json") + " --reference " + dir.path("floor.obj"), "floor.obj"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(c.arguments + " -o " + dir.path("out.exr"));
+    EXPECT_NE(r.exit_code, 0) << c.arguments;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << "got: " << r.output;
+    EXPECT_FALSE(exists(dir.path("out.exr")) || exists(dir.path("out.json"))) << c.arguments;
+  }
+  const CliRun png = run(dir.path("scene.json") + " -o " + dir.path("out.png"));
+  EXPECT_NE(png.output.find("--output must be an .exr file"), std::string::npos) << png.output;
+  const CliRun folder = run(dir.path("scene.json") + " -o " + dir.path("no/such/out.exr"));
+  EXPECT_NE(folder.exit_code, 0);
+  Image small(4, 4);
+  write_image(small, dir.path("small.exr"));
+  const CliRun size = run(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --reference " + dir.path("small.exr"));
+  EXPECT_NE(size.output.find("reference is 4x4, the scene renders 24x16"), std::string::npos) << size.output;
+  EXPECT_TRUE(dir.files().size() > 0 && !exists(dir.path("out.exr")));
+}
+
+TEST_F(RenderCli, TimeLimitStopsEarly) {
+  const CliRun r = run(dir.path("scene.json") + " -o " + dir.path("t.exr") + " --spp 1000000 --time-limit 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream stats_file(dir.path("t.json"));
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  EXPECT_LT(stats["samples_per_pixel"].get<int>(), 1000000);
+  EXPECT_GE(stats["samples_per_pixel"].get<int>(), 1);
+  EXPECT_LT(stats["render_seconds"].get<double>(), 5.0);
+}
+
+}  // namespace
+}  // namespace brt
