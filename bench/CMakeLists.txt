@@ -5,3 +5,7 @@ target_link_libraries(brt_light_bench PRIVATE brt_compressor benchmark::benchmar
 
 add_executable(brt_tensor_bench tensor_bench.cpp)
 target_link_libraries(brt_tensor_bench PRIVATE brt_compressor)
+
+add_executable(brt_render_bench render_bench.cpp)
+target_link_libraries(brt_render_bench PRIVATE brt_renderer)
+target_compile_definitions(brt_render_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -55,9 +55,11 @@ add_executable(brt_renderer_tests
   renderer/environment_light_test.cpp
   renderer/scene_loader_test.cpp
   renderer/path_tracer_test.cpp
-  renderer/plugin_test.cpp)
+  renderer/plugin_test.cpp
+  renderer/example_scenes_test.cpp)
 target_link_libraries(brt_renderer_tests PRIVATE brt_test_support brt_renderer)
-target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
+  BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_renderer_tests test_checker test_bad_abi test_no_entry)
 gtest_discover_tests(brt_renderer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 

@@ -1,6 +1,7 @@
 #pragma once
 // Piecewise-constant distributions for importance sampling: 1D over n bins, and 2D as a
-// marginal over rows times a conditional over columns.
+// marginal over rows times a conditional over columns. Bins are drawn in constant time
+// with Walker's alias method (a binary search over the CDF was 12 % of a sky render).
 #include <cstddef>
 #include <vector>
 
@@ -14,13 +15,15 @@ class Distribution1D {
 
   bool empty() const { return total_ <= 0; }
   double total() const { return total_; }
-  std::size_t size() const { return cdf_.empty() ? 0 : cdf_.size() - 1; }
-  // Bin chosen for u in [0, 1) and the remaining uniform offset within it.
+  std::size_t size() const { return probability_.size(); }
+  // Bin chosen for u in [0, 1) and a uniform offset in [0, 1) within it (also from u).
   std::size_t sample(double u, double& offset) const;
-  double probability(std::size_t bin) const { return (cdf_[bin + 1] - cdf_[bin]); }
+  double probability(std::size_t bin) const { return probability_[bin]; }
 
  private:
-  std::vector<double> cdf_;  // normalised, cdf_[0] = 0, cdf_.back() = 1
+  std::vector<double> probability_;  // normalised weights
+  std::vector<double> keep_;         // chance that column i yields bin i, not alias_[i]
+  std::vector<std::size_t> alias_;
   double total_ = 0;
 };
 

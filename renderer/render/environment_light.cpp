@@ -19,6 +19,7 @@ EnvironmentLight::EnvironmentLight(const Environment& environment, bool importan
     return;
   }
   grid_ = {env_.map->width, env_.map->height};
+  for (int y = 0; y <= grid_.height; ++y) row_cos_.push_back(std::cos(kPi * y / grid_.height));
   std::vector<double> weights(static_cast<std::size_t>(grid_.width) * grid_.height);
   for (int y = 0; y < grid_.height; ++y)
     for (int x = 0; x < grid_.width; ++x)
@@ -41,24 +42,39 @@ Rgb EnvironmentLight::radiance(Vec3 w) const {
   return env_.scale * env_.map->at(x, y);
 }
 
-Vec3 EnvironmentLight::sample(double u1, double u2, double& pdf) const {
+Rgb EnvironmentLight::evaluate(Vec3 w, double& pdf) const {
+  if (!env_.map) {
+    pdf = black_ ? 0 : 1 / (4 * kPi);
+    return env_.scale * env_.color;
+  }
+  int x, y;
+  grid_.pixel_of(to_map(w), x, y);
+  pdf = black_ ? 0 : importance_ ? distribution_.probability(x, y) / grid_.solid_angle(y) : 1 / (4 * kPi);
+  return env_.scale * env_.map->at(x, y);
+}
+
+Vec3 EnvironmentLight::sample(double u1, double u2, double& pdf, Rgb& radiance) const {
   if (black_) {
     pdf = 0;
+    radiance = {};
     return {0, 1, 0};
   }
   if (!importance_) {  // uniform over the sphere
     const double z = 1 - 2 * u1, r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * kPi * u2;
     pdf = 1 / (4 * kPi);
-    return {r * std::cos(phi), z, r * std::sin(phi)};
+    const Vec3 w{r * std::cos(phi), z, r * std::sin(phi)};
+    radiance = this->radiance(w);
+    return w;
   }
   int x, y;
   double ox, oy;
   distribution_.sample(u1, u2, x, y, ox, oy);
   // Uniform in solid angle within the texel: linear in cos(theta), linear in phi.
-  const double c0 = std::cos(kPi * y / grid_.height), c1 = std::cos(kPi * (y + 1) / grid_.height);
+  const double c0 = row_cos_[y], c1 = row_cos_[y + 1];
   const double cos_t = c0 + oy * (c1 - c0), sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
   const double phi = 2 * kPi * (x + ox) / grid_.width;
   pdf = distribution_.probability(x, y) / grid_.solid_angle(y);
+  radiance = env_.scale * env_.map->at(x, y);
   return to_world({sin_t * std::cos(phi), cos_t, sin_t * std::sin(phi)});
 }
 

@@ -2,6 +2,8 @@
 // The environment as a light: radiance from a lat-long map (nearest texel, so that the
 // map is exactly the piecewise-constant function the sampler draws from) or a constant,
 // and importance sampling proportional to luminance times each texel's solid angle.
+#include <vector>
+
 #include "core/math/vec3.h"
 #include "core/sphere/latlong.h"
 #include "renderer/render/distribution.h"
@@ -16,8 +18,10 @@ class EnvironmentLight {
 
   bool black() const { return black_; }
   Rgb radiance(Vec3 world_direction) const;
-  // A direction and its solid-angle density; pdf 0 when nothing can be sampled.
-  Vec3 sample(double u1, double u2, double& pdf) const;
+  // Radiance and sampling density of a direction, from one texel lookup.
+  Rgb evaluate(Vec3 world_direction, double& pdf) const;
+  // A direction, its solid-angle density (0 when nothing can be sampled) and radiance.
+  Vec3 sample(double u1, double u2, double& pdf, Rgb& radiance) const;
   double pdf(Vec3 world_direction) const;
 
  private:
@@ -27,6 +31,7 @@ class EnvironmentLight {
   Environment env_;
   LatLongGrid grid_;
   Distribution2D distribution_;
+  std::vector<double> row_cos_;  // cos(theta) at the top of each row, and the bottom of the last
   double cos_r_ = 1, sin_r_ = 0;
   bool importance_ = true;
   bool black_ = true;

@@ -77,10 +77,9 @@ LightSample LightSet::sample(Vec3 p, const double u[3]) const {
     return s;
   }
   double pdf;
-  s.direction = environment_.sample(u0, u[1], pdf);
+  s.direction = environment_.sample(u0, u[1], pdf, s.value);
   s.pdf = choice * pdf;
   s.distance = std::numeric_limits<double>::infinity();
-  s.value = s.pdf > 0 ? environment_.radiance(s.direction) : Rgb{};
   return s;
 }
 
@@ -94,11 +93,6 @@ double LightSet::emitter_pdf(const SurfaceHit& hit, Vec3 from) const {
   const double cos_l = -dot(normalized(d), hit.geometric_normal);
   if (cos_l <= 1e-12 || area <= 0) return 0;
   return emitters_[e].triangles.probability(hit.triangle) / area * dist2 / cos_l / static_cast<double>(count_);
-}
-
-double LightSet::environment_pdf(Vec3 w) const {
-  if (environment_.black()) return 0;
-  return environment_.pdf(w) / static_cast<double>(count_);
 }
 
 }  // namespace brt

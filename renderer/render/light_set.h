@@ -28,7 +28,8 @@ class LightSet {
   // Densities of sampling what a BSDF-sampled ray found: an emissive surface seen from
   // `from`, or the environment in direction w.
   double emitter_pdf(const SurfaceHit& hit, Vec3 from) const;
-  double environment_pdf(Vec3 w) const;
+  // Probability of choosing the environment (its density is EnvironmentLight's).
+  double environment_choice() const { return environment_.black() ? 0.0 : 1.0 / static_cast<double>(count_); }
 
  private:
   struct Emitter {

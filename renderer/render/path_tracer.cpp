@@ -32,8 +32,10 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     ++rays;
     if (!c.geometry.intersect(origin, direction, kInfinity, kind, hit)) {
       if (!c.environment.black()) {
-        const double w = primary ? 1.0 : power_heuristic(previous_bsdf_pdf, c.lights.environment_pdf(direction));
-        radiance += w * (throughput * c.environment.radiance(direction));
+        double pdf;
+        const Rgb le = c.environment.evaluate(direction, pdf);
+        const double w = primary ? 1.0 : power_heuristic(previous_bsdf_pdf, pdf * c.lights.environment_choice());
+        radiance += w * (throughput * le);
       }
       break;
     }

@@ -31,6 +31,8 @@ class RenderScene {
   ~RenderScene();
 
   const Scene& scene() const { return scene_; }
+  // The top-level Embree scene, for baselines that cast rays without shading.
+  RTCScene embree_scene() const { return top_->get(); }
   bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit) const;
   bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
 

@@ -42,10 +42,14 @@ TEST(EnvironmentLight, DensityIntegratesToOneAndMatchesSamples) {
     // comes from the black row (theta > 15/16 pi, i.e. y < cos(15 pi / 16)).
     for (int s = 0; s < 20000; ++s) {
       Sampler rng(1, 2, static_cast<std::uint64_t>(s));
-      double pdf;
-      const Vec3 w = light.sample(rng.next(), rng.next(), pdf);
+      double pdf, looked_up_pdf;
+      Rgb radiance;
+      const Vec3 w = light.sample(rng.next(), rng.next(), pdf, radiance);
       ASSERT_NEAR(length(w), 1.0, 1e-12);
       ASSERT_NEAR(pdf, light.pdf(w), 1e-9 * pdf) << s;
+      const Rgb looked_up = light.evaluate(w, looked_up_pdf);
+      ASSERT_EQ(radiance.g, looked_up.g) << s;
+      ASSERT_EQ(looked_up_pdf, light.pdf(w)) << s;
       ASSERT_GT(w.y, std::cos(15 * kPi / 16) - 1e-9);
     }
   }
@@ -66,8 +70,9 @@ TEST(EnvironmentLight, ImportanceAndUniformEstimatesAgreeWithTheExactIntegral) {
     for (int s = 0; s < n; ++s) {
       Sampler rng(9, importance, static_cast<std::uint64_t>(s));
       double pdf;
-      const Vec3 w = light.sample(rng.next(), rng.next(), pdf);
-      sum += light.radiance(w).g / pdf;
+      Rgb radiance;
+      light.sample(rng.next(), rng.next(), pdf, radiance);
+      sum += radiance.g / pdf;
     }
     EXPECT_NEAR(sum / n, exact, 0.02 * exact) << (importance ? "importance" : "uniform");
   }
@@ -82,6 +87,37 @@ TEST(EnvironmentLight, RotationTurnsTheMapAboutUp) {
   const Vec3 w = normalized(Vec3{0.6, 0.3, 0.2});
   const Vec3 turned_w{w.z, w.y, -w.x};
   EXPECT_EQ(turned.radiance(turned_w).r, plain.radiance(w).r);
+}
+
+}  // namespace
+}  // namespace brt
+
+namespace brt {
+namespace {
+
+// The alias table draws each bin with its probability (zero-weight bins never) and the
+// offset within a bin is uniform.
+TEST(Distribution1D, DrawsBinsWithTheirProbabilities) {
+  const std::vector<double> weights = {0, 3, 1, 0, 0, 6, 1e-9, 2};
+  const Distribution1D d(weights);
+  std::vector<double> count(weights.size(), 0);
+  double offset_sum = 0;
+  const int n = 1000000;
+  for (int i = 0; i < n; ++i) {
+    double offset;
+    const std::size_t bin = d.sample((i + 0.5) / n, offset);
+    ASSERT_GE(offset, 0.0);
+    ASSERT_LT(offset, 1.0);
+    count[bin] += 1;
+    offset_sum += offset;
+  }
+  for (std::size_t b = 0; b < weights.size(); ++b) {
+    EXPECT_NEAR(count[b] / n, weights[b] / 12.000000001, 1e-5) << b;
+    EXPECT_DOUBLE_EQ(d.probability(b), weights[b] / 12.000000001);
+  }
+  EXPECT_EQ(count[0] + count[3] + count[4], 0);
+  EXPECT_NEAR(offset_sum / n, 0.5, 1e-4);
+  EXPECT_TRUE(Distribution1D(std::vector<double>{0, 0}).empty());
 }
 
 }  // namespace

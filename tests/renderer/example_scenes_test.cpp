@@ -1,0 +1,83 @@
+// The example scenes under scenes/ load, and every key they use is documented in
+// schemas/scene.schema.json (so the schema, the loader and the examples agree).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "renderer/scene/scene.h"
+
+namespace brt {
+namespace {
+
+using nlohmann::json;
+
+const json& resolve(const json& node, const json& root) {
+  if (!node.contains("$ref")) return node;
+  const std::string ref = node["$ref"];  // "#/$defs/name"
+  return root["$defs"][ref.substr(ref.rfind('/') + 1)];
+}
+
+// Empty when `value` fits `schema`'s keys, else the first undocumented key path.
+std::string undocumented_key(const json& value, const json& schema_node, const json& root, const std::string& path) {
+  const json& s = resolve(schema_node, root);
+  if (s.contains("oneOf")) {
+    std::string first;
+    for (const json& branch : s["oneOf"]) {
+      const json& b = resolve(branch, root);
+      const bool type_matches = !value.is_object() || !b.contains("properties") || !b["properties"].contains("type") ||
+                                !b["properties"]["type"].contains("const") ||
+                                (value.contains("type") && value["type"] == b["properties"]["type"]["const"]);
+      if (!type_matches) continue;
+      const std::string e = undocumented_key(value, b, root, path);
+      if (e.empty()) return "";
+      if (first.empty()) first = e;
+    }
+    return first.empty() ? path + " (no matching alternative)" : first;
+  }
+  if (value.is_array() && s.contains("items")) {
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const std::string e = undocumented_key(value[i], s["items"], root, path + "[" + std::to_string(i) + "]");
+      if (!e.empty()) return e;
+    }
+  }
+  if (value.is_object()) {
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      const std::string key_path = path.empty() ? it.key() : path + "." + it.key();
+      if (s.contains("properties") && s["properties"].contains(it.key())) {
+        const std::string e = undocumented_key(it.value(), s["properties"][it.key()], root, key_path);
+        if (!e.empty()) return e;
+      } else if (s.contains("additionalProperties") && s["additionalProperties"].is_object()) {
+        const std::string e = undocumented_key(it.value(), s["additionalProperties"], root, key_path);
+        if (!e.empty()) return e;
+      } else if (s.contains("properties")) {
+        return key_path;
+      }
+    }
+  }
+  return "";
+}
+
+TEST(ExampleScenes, LoadAndUseOnlyDocumentedKeys) {
+  std::ifstream schema_file(std::string(BRT_SOURCE_DIR) + "/schemas/scene.schema.json");
+  const json schema = json::parse(schema_file);
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(BRT_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    ++scenes;
+    std::ifstream in(entry.path());
+    const json scene = json::parse(in);
+    EXPECT_EQ(undocumented_key(scene, schema, schema, ""), "") << entry.path();
+    EXPECT_NO_THROW(load_scene(entry.path().string())) << entry.path();
+  }
+  EXPECT_GE(scenes, 2);
+  // The checker itself notices an undocumented key.
+  EXPECT_EQ(undocumented_key(json::parse(R"({"camera": {"eye": [0, 0, 1], "zoom": 2}})"), schema, schema, ""),
+            "camera.zoom");
+  EXPECT_EQ(undocumented_key(json::parse(R"({"materials": {"m": {"type": "lambert", "ior": 2}}})"), schema, schema, ""),
+            "materials.m.ior");
+}
+
+}  // namespace
+}  // namespace brt
