@@ -5,24 +5,22 @@
 namespace brt {
 
 // Vose's construction: columns of height 1/n, each holding at most two bins.
-Distribution1D::Distribution1D(const std::vector<double>& weights)
-    : probability_(weights.size(), 0.0), keep_(weights.size(), 1.0), alias_(weights.size()) {
+Distribution1D::Distribution1D(const std::vector<double>& weights) : bins_(weights.size()) {
   for (double w : weights) total_ += w;
-  if (total_ <= 0) return;
   const std::size_t n = weights.size();
   std::vector<double> scaled(n);
-  std::vector<std::size_t> small, large;
-  for (std::size_t i = 0; i < n; ++i) {
-    probability_[i] = weights[i] / total_;
-    scaled[i] = probability_[i] * static_cast<double>(n);
-    alias_[i] = i;
+  std::vector<std::uint32_t> small, large;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    bins_[i] = {total_ > 0 ? weights[i] / total_ : 0.0, 1.0f, i};
+    scaled[i] = bins_[i].probability * static_cast<double>(n);
     (scaled[i] < 1.0 ? small : large).push_back(i);
   }
+  if (total_ <= 0) return;
   while (!small.empty() && !large.empty()) {
-    const std::size_t s = small.back(), l = large.back();
+    const std::uint32_t s = small.back(), l = large.back();
     small.pop_back();
-    keep_[s] = scaled[s];
-    alias_[s] = l;
+    bins_[s].keep = static_cast<float>(scaled[s]);
+    bins_[s].alias = l;
     scaled[l] -= 1.0 - scaled[s];
     if (scaled[l] < 1.0) {
       large.pop_back();
@@ -30,20 +28,19 @@ Distribution1D::Distribution1D(const std::vector<double>& weights)
     }
   }
   // Leftovers are 1 up to rounding; a zero-weight bin must never be kept.
-  for (std::size_t i : small) keep_[i] = probability_[i] > 0 ? 1.0 : 0.0;
-  for (std::size_t i : large) keep_[i] = 1.0;
+  for (std::uint32_t i : small) bins_[i].keep = bins_[i].probability > 0 ? 1.0f : 0.0f;
 }
 
 std::size_t Distribution1D::sample(double u, double& offset) const {
   const double scaled = u * static_cast<double>(size());
   const std::size_t column = std::min(size() - 1, static_cast<std::size_t>(scaled));
-  const double v = scaled - static_cast<double>(column);
-  if (v < keep_[column]) {
-    offset = v / keep_[column];
+  const double v = scaled - static_cast<double>(column), keep = bins_[column].keep;
+  if (v < keep) {
+    offset = v / keep;
     return column;
   }
-  offset = std::min((v - keep_[column]) / (1.0 - keep_[column]), 1.0 - 1e-16);
-  return alias_[column];
+  offset = std::min((v - keep) / (1.0 - keep), 1.0 - 1e-16);
+  return bins_[column].alias;
 }
 
 Distribution2D::Distribution2D(const std::vector<double>& weights, int width, int height) {

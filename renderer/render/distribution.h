@@ -3,6 +3,7 @@
 // marginal over rows times a conditional over columns. Bins are drawn in constant time
 // with Walker's alias method (a binary search over the CDF was 12 % of a sky render).
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace brt {
@@ -15,15 +16,20 @@ class Distribution1D {
 
   bool empty() const { return total_ <= 0; }
   double total() const { return total_; }
-  std::size_t size() const { return probability_.size(); }
+  std::size_t size() const { return bins_.size(); }
   // Bin chosen for u in [0, 1) and a uniform offset in [0, 1) within it (also from u).
   std::size_t sample(double u, double& offset) const;
-  double probability(std::size_t bin) const { return probability_[bin]; }
+  double probability(std::size_t bin) const { return bins_[bin].probability; }
 
  private:
-  std::vector<double> probability_;  // normalised weights
-  std::vector<double> keep_;         // chance that column i yields bin i, not alias_[i]
-  std::vector<std::size_t> alias_;
+  // One record per bin, so that a draw touches one cache line (the tables of a sky map
+  // exceed the caches and are read at random).
+  struct Bin {
+    double probability;   // normalised weight
+    float keep;           // chance that column i yields bin i rather than its alias
+    std::uint32_t alias;
+  };
+  std::vector<Bin> bins_;
   double total_ = 0;
 };
 
