@@ -18,6 +18,19 @@ echo "== SRBF lighting: 642 uniform lobes, then 64 free lobes refined with Ceres
   --preview "$out/sky_free64_preview.exr" | tee "$out/light_free64_report.txt"
 "$compress" info "$out/sky_free64.brt" > "$out/sky_free64_info.txt"
 
+render=build/renderer/brt-render
+echo "== ground truth: path-traced references (256 spp)"
+"$render" scenes/cornell_box.json -o "$out/cornell_ref.exr" --spp 256
+"$render" scenes/bunny_sky.json -o "$out/bunny_ref.exr" --spp 256
+echo "== error against render time"
+{
+  echo "scenes/bunny_sky.json against the 256 spp reference (seed 1 vs seed 0)"
+  for spp in 16 64; do
+    "$render" -q scenes/bunny_sky.json -o "$out/bunny_${spp}spp.exr" --spp "$spp" --seed 1 \
+      --reference "$out/bunny_ref.exr"
+  done
+} | tee "$out/render_report.txt"
+
 echo
 echo "results in $(pwd)/$out:"
 ls -1 "$out" | sed 's/^/  /'
