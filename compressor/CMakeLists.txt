@@ -15,8 +15,16 @@ add_library(brt_compressor STATIC
   tensor/tensor_command.cpp
   sky/sky_model.cpp
   sky/sky_command.cpp
-  info/info_command.cpp)
-target_link_libraries(brt_compressor PUBLIC brt_core Eigen3::Eigen Ceres::ceres CLI11::CLI11)
+  info/info_command.cpp
+  meso/directions.cpp
+  meso/meso_tile.cpp
+  meso/periodic_tracer.cpp
+  meso/signed_distance.cpp
+  meso/simulate.cpp
+  meso/dataset.cpp
+  meso/meso_command.cpp)
+target_link_libraries(brt_compressor PUBLIC brt_core brt_trace Eigen3::Eigen Ceres::ceres CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 
 add_executable(brt-compress main.cpp)
 target_link_libraries(brt-compress PRIVATE brt_compressor)

@@ -21,5 +21,6 @@ Command add_sky_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
 Command add_tensor_command(CLI::App& parent, const Invocation& invocation);
 Command add_decompress_command(CLI::App& parent);
+Command add_meso_command(CLI::App& parent);
 
 }  // namespace brt

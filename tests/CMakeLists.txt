@@ -31,7 +31,8 @@ add_executable(brt_compressor_tests
   compressor/sky_model_test.cpp
   compressor/tucker_fit_test.cpp
   compressor/cta_test.cpp
-  compressor/kcta_test.cpp)
+  compressor/kcta_test.cpp
+  compressor/meso_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 

@@ -1,0 +1,54 @@
+#include "compressor/meso/directions.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/sphere/icosphere.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+Direction direction_from_degrees(double theta, double phi) {
+  const double t = theta * kPi / 180, p = phi * kPi / 180;
+  return {theta, phi, {std::sin(t) * std::cos(p), std::cos(t), std::sin(t) * std::sin(p)}};
+}
+
+std::vector<Direction> direction_set(const std::string& spec, const std::string& option) {
+  std::vector<Direction> out;
+  if (spec == "bonn81") {
+    const int rings[6][2] = {{0, 1}, {15, 6}, {30, 12}, {45, 18}, {60, 20}, {75, 24}};
+    for (const auto& ring : rings)
+      for (int k = 0; k < ring[1]; ++k) out.push_back(direction_from_degrees(ring[0], 360.0 * k / ring[1]));
+    return out;
+  }
+  if (spec.rfind("icosa:", 0) == 0) {
+    int level = -1;
+    try {
+      std::size_t used = 0;
+      level = std::stoi(spec.substr(6), &used);
+      if (used != spec.size() - 6) level = -1;
+    } catch (const std::exception&) {
+    }
+    if (level < 0 || level > 5) throw Error(fmt::format("{} {}: expected icosa:N with N in 0..5", option, spec));
+    for (const Vec3& v : icosphere_directions(level)) {
+      const double theta = std::acos(std::max(-1.0, std::min(1.0, v.y))) * 180 / kPi;
+      if (theta >= 89) continue;
+      double phi = std::atan2(v.z, v.x) * 180 / kPi;
+      if (phi < 0) phi += 360;
+      out.push_back({theta, phi, normalized(v)});
+    }
+    return out;
+  }
+  throw Error(fmt::format("{} {}: expected bonn81 or icosa:N", option, spec));
+}
+
+std::string angle_name(const Direction& d, char kind) {
+  const long theta = std::lround(d.theta_degrees), phi = std::lround(d.phi_degrees) % 360;
+  return fmt::format("t{}{:03d}_p{}{:03d}", kind, theta, kind, phi);
+}
+
+}  // namespace brt

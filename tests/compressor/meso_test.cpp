@@ -1,0 +1,197 @@
+// Meso-structure simulation against geometry: a flat Lambert tile, a box bump's shadow at
+// a grazing light, a hole's coverage at a grazing view, periodicity, energy conservation,
+// and the signed distance's zero crossing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "compressor/meso/signed_distance.h"
+#include "compressor/meso/simulate.h"
+#include "core/sphere/icosphere.h"
+
+namespace brt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Adds the axis-aligned box [lo, hi] (12 triangles, outward winding) to a mesh.
+void add_box(TriangleMesh& m, Vec3 lo, Vec3 hi) {
+  const auto base = static_cast<std::uint32_t>(m.vertex_count());
+  for (int i = 0; i < 8; ++i)
+    m.positions.insert(m.positions.end(), {static_cast<float>(i & 1 ? hi.x : lo.x), static_cast<float>(i & 2 ? hi.y : lo.y),
+                                           static_cast<float>(i & 4 ? hi.z : lo.z)});
+  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces)
+    m.indices.insert(m.indices.end(), {base + f[0], base + f[1], base + f[2], base + f[0], base + f[2], base + f[3]});
+}
+
+TriangleMesh plate() {
+  TriangleMesh m;
+  m.positions = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1};
+  m.indices = {0, 3, 2, 0, 2, 1};
+  return m;
+}
+
+MesoTile lambert_tile(TriangleMesh mesh, double albedo) {
+  MesoTile t;
+  t.mesh = std::move(mesh);
+  t.bsdf.albedo = {albedo, albedo, albedo};
+  return t;
+}
+
+TEST(MesoSimulation, FlatLambertTileIsAlbedoCosOverPiEverywhere) {
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(0, 0), direction_from_degrees(40, 30), direction_from_degrees(80, 200)};
+  o.views = {direction_from_degrees(0, 0), direction_from_degrees(60, 90), direction_from_degrees(85, 10)};
+  o.resolution = 8;
+  o.spp = 2;
+  o.bounces = 3;
+  const MesoDataset d = simulate(lambert_tile(plate(), 0.6), o);
+  for (std::size_t v = 0; v < o.views.size(); ++v) {
+    for (std::size_t l = 0; l < o.lights.size(); ++l) {
+      const double expected = 0.6 * std::cos(o.lights[l].theta_degrees * kPi / 180) / kPi;
+      for (float value : d.image(v, l).rgb) ASSERT_NEAR(value, expected, 1e-6) << "view " << v << " light " << l;
+    }
+    for (float sd : d.votf[v]) ASSERT_EQ(sd, 8.0f) << "covered everywhere";
+  }
+}
+
+// A 0.2 high box over [0.25, 0.75]^2 on the plate, light at 60 degrees from +x: the plate
+// is in shadow for x in [0.25 - 0.2 tan 60, 0.25), which wraps over the tile's edge at x = 0.
+TEST(MesoSimulation, BoxBumpShadowMatchesTheGeometryAcrossTheTileEdge) {
+  TriangleMesh mesh = plate();
+  add_box(mesh, {0.25, 0, 0.25}, {0.75, 0.2, 0.75});
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(60, 0)};
+  o.views = {direction_from_degrees(0, 0)};
+  o.resolution = 40;
+  o.spp = 4;
+  o.bounces = 0;
+  const MesoDataset d = simulate(lambert_tile(mesh, 0.5), o);
+  const double lit = 0.5 * 0.5 / kPi, reach = 0.2 * std::tan(60 * kPi / 180);
+  int shadowed = 0, checked = 0;
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 40; ++i) {
+      const double x = (i + 0.5) / 40, z = (j + 0.5) / 40, margin = 1.5 / 40;
+      const double before_box = std::fmod(0.25 - x + 1.0, 1.0);  // distance towards +x to the box's face
+      const bool z_inside = z > 0.25 + margin && z < 0.75 - margin, z_outside = z < 0.25 - margin || z > 0.75 + margin;
+      const bool in_shadow = z_inside && before_box > margin && before_box < reach - margin;
+      const bool clearly_lit = z_outside || (z_inside && before_box > reach + margin);
+      const double v = d.image(0, 0).at(i, j).r;
+      if (in_shadow) {
+        EXPECT_EQ(v, 0.0) << i << "," << j;
+        ++shadowed;
+      } else if (clearly_lit) {
+        EXPECT_NEAR(v, lit, 1e-6) << i << "," << j;
+      }
+      checked += in_shadow || clearly_lit;
+    }
+  EXPECT_GT(shadowed, 100);
+  EXPECT_GT(checked, 900);
+}
+
+// A 0.1 thick plate with a square hole [0.25, 0.75]^2: seen at 45 degrees towards -x the
+// opening narrows to x in [0.35, 0.75]; the signed distance changes sign there, its linear
+// zero crossing within half a texel of the geometric boundary.
+TEST(MesoSimulation, HoleCoverageAtAGrazingViewMatchesTheGeometry) {
+  TriangleMesh mesh;
+  add_box(mesh, {0, 0, 0}, {0.25, 0.1, 1});
+  add_box(mesh, {0.75, 0, 0}, {1, 0.1, 1});
+  add_box(mesh, {0.25, 0, 0}, {0.75, 0.1, 0.25});
+  add_box(mesh, {0.25, 0, 0.75}, {0.75, 0.1, 1});
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(0, 0)};
+  o.views = {direction_from_degrees(45, 0), direction_from_degrees(0, 0)};
+  o.resolution = 20;
+  o.spp = 1;
+  const MesoDataset d = simulate(lambert_tile(mesh, 0.5), o);
+  const double top = 0.1 + 1e-4;  // the shell's top, where view rays enter
+  for (std::size_t v = 0; v < 2; ++v) {
+    const double shift = top * std::tan(o.views[v].theta_degrees * kPi / 180);
+    const double open_lo = 0.25 + shift, open_hi = 0.75;
+    for (int j = 0; j < 20; ++j)
+      for (int i = 0; i < 20; ++i) {
+        const double x = (i + 0.5) / 20, z = (j + 0.5) / 20;
+        const bool open = x > open_lo && x < open_hi && z > 0.25 && z < 0.75;
+        const float sd = d.votf[v][static_cast<std::size_t>(j) * 20 + i];
+        EXPECT_EQ(sd < 0, open) << "view " << v << " texel " << i << "," << j;
+        // Zero crossings along the row, in texel units, against the boundaries.
+        if (i > 0 && z > 0.3 && z < 0.7) {
+          const float prev = d.votf[v][static_cast<std::size_t>(j) * 20 + i - 1];
+          if ((prev < 0) != (sd < 0)) {
+            const double crossing = (i - 1 + 0.5) + prev / (prev - sd);  // texel units
+            const double boundary = (sd < 0 ? open_lo : open_hi) * 20;
+            EXPECT_NEAR(crossing, boundary, 0.5) << "view " << v << " row " << j;
+          }
+        }
+      }
+  }
+}
+
+// Shifting the tile's geometry by half a period rolls the BTF images by half their width.
+TEST(MesoSimulation, PeriodicTileShiftRollsTheImages) {
+  TriangleMesh a = plate(), b = plate();
+  add_box(a, {0.25, 0, 0.25}, {0.75, 0.2, 0.75});
+  add_box(b, {0.75, 0, 0.25}, {1, 0.2, 0.75});  // the same bump, split by the tile edge
+  add_box(b, {0, 0, 0.25}, {0.25, 0.2, 0.75});
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(50, 20)};
+  o.views = {direction_from_degrees(30, 200)};
+  o.resolution = 16;
+  o.spp = 64;
+  o.bounces = 2;
+  const MesoDataset da = simulate(lambert_tile(a, 0.7), o), db = simulate(lambert_tile(b, 0.7), o);
+  double diff = 0, sum = 0;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      diff += std::fabs(db.image(0, 0).at((i + 8) % 16, j).g - da.image(0, 0).at(i, j).g);
+      sum += da.image(0, 0).at(i, j).g;
+    }
+  EXPECT_LT(diff / sum, 0.05) << "mean relative difference (Monte Carlo noise only)";
+  for (std::size_t k = 0; k < da.votf[0].size(); ++k) {
+    const std::size_t i = k % 16, j = k / 16;
+    EXPECT_EQ(db.votf[0][j * 16 + (i + 8) % 16], da.votf[0][k]);
+  }
+}
+
+// An albedo-1 structure reflects at most what it receives: the exitant flux per unit tile
+// area, integrated over the hemisphere of views, is at most cos(theta_l) (unit irradiance).
+TEST(MesoSimulation, WhiteFurnaceNeverReflectsMoreThanItReceives) {
+  TriangleMesh mesh = plate();
+  add_box(mesh, {0.3, 0, 0.2}, {0.6, 0.5, 0.5});
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(30, 45)};
+  o.views = direction_set("icosa:3", "--views");
+  o.resolution = 8;
+  o.spp = 8;
+  o.bounces = 12;
+  const MesoDataset d = simulate(lambert_tile(mesh, 1.0), o);
+  const double weight = 4 * kPi / icosphere_size(3);  // solid angle per direction
+  double flux = 0;
+  for (std::size_t v = 0; v < o.views.size(); ++v) {
+    double mean = 0;
+    for (float value : d.image(v, 0).rgb) mean += value;
+    mean /= static_cast<double>(d.image(v, 0).rgb.size());
+    flux += mean * std::cos(o.views[v].theta_degrees * kPi / 180) * weight;
+  }
+  const double incident = std::cos(30 * kPi / 180);
+  EXPECT_LT(flux, incident * 1.03);
+  EXPECT_GT(flux, incident * 0.85);
+}
+
+TEST(SignedDistance, IsPeriodicAndSignedByCoverage) {
+  // A covered column x = 2 on a 6 x 3 grid.
+  std::vector<bool> mask(18, false);
+  for (int y = 0; y < 3; ++y) mask[y * 6 + 2] = true;
+  const std::vector<float> sd = periodic_signed_distance(mask, 6, 3, 100);
+  EXPECT_FLOAT_EQ(sd[2], 0.5f);
+  EXPECT_FLOAT_EQ(sd[3], -0.5f);
+  EXPECT_FLOAT_EQ(sd[4], -1.5f);
+  EXPECT_FLOAT_EQ(sd[5], -2.5f);  // periodic: x = 5 is 3 from x = 2 either way
+  EXPECT_FLOAT_EQ(sd[0], -1.5f);  // through the edge
+  EXPECT_EQ(periodic_signed_distance(std::vector<bool>(4, true), 2, 2, 7)[0], 7.0f);
+  EXPECT_EQ(periodic_signed_distance(std::vector<bool>(4, false), 2, 2, 7)[0], -7.0f);
+}
+
+}  // namespace
+}  // namespace brt
