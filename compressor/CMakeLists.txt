@@ -16,13 +16,17 @@ add_library(brt_compressor STATIC
   sky/sky_model.cpp
   sky/sky_command.cpp
   info/info_command.cpp
-  meso/directions.cpp
+  dataset/directions.cpp
   meso/meso_tile.cpp
   meso/periodic_tracer.cpp
   meso/signed_distance.cpp
   meso/simulate.cpp
-  meso/dataset.cpp
-  meso/meso_command.cpp)
+  dataset/dataset.cpp
+  dataset/image_set_import.cpp
+  dataset/dfmf_import.cpp
+  dataset/import_command.cpp
+  meso/meso_command.cpp
+  material/material_command.cpp)
 target_link_libraries(brt_compressor PUBLIC brt_core brt_trace Eigen3::Eigen Ceres::ceres CLI11::CLI11
   nlohmann_json::nlohmann_json)
 

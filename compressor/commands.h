@@ -22,5 +22,7 @@ Command add_info_command(CLI::App& parent);
 Command add_tensor_command(CLI::App& parent, const Invocation& invocation);
 Command add_decompress_command(CLI::App& parent);
 Command add_meso_command(CLI::App& parent);
+Command add_import_command(CLI::App& parent);
+Command add_material_command(CLI::App& parent, const Invocation& invocation);
 
 }  // namespace brt

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   const std::vector<brt::Command> commands = {brt::add_light_command(app, invocation),
                                               brt::add_sky_command(app), brt::add_info_command(app),
                                               brt::add_tensor_command(app, invocation),
-                                              brt::add_decompress_command(app), brt::add_meso_command(app)};
+                                              brt::add_decompress_command(app), brt::add_meso_command(app), brt::add_import_command(app),
+                                              brt::add_material_command(app, invocation)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

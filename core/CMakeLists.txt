@@ -16,6 +16,7 @@ add_library(brt_core STATIC
   asset/asset_file.cpp
   asset/lighting_asset.cpp
   asset/tensor_asset.cpp
+  asset/material_asset.cpp
   image/metrics.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")

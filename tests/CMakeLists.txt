@@ -32,7 +32,8 @@ add_executable(brt_compressor_tests
   compressor/tucker_fit_test.cpp
   compressor/cta_test.cpp
   compressor/kcta_test.cpp
-  compressor/meso_test.cpp)
+  compressor/meso_test.cpp
+  compressor/dataset_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
@@ -70,3 +71,9 @@ target_compile_definitions(brt_render_cli_tests PRIVATE BRT_RENDER="$<TARGET_FIL
   TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_dependencies(brt_render_cli_tests brt-render test_checker test_bad_abi test_no_entry)
 gtest_discover_tests(brt_render_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+add_executable(brt_meso_cli_tests cli/meso_cli_test.cpp)
+target_link_libraries(brt_meso_cli_tests PRIVATE brt_test_support brt_compressor OpenVDB::openvdb)
+target_compile_definitions(brt_meso_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
+add_dependencies(brt_meso_cli_tests brt-compress)
+gtest_discover_tests(brt_meso_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

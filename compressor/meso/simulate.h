@@ -11,7 +11,7 @@
 // depend on the thread count.
 #include <cstdint>
 
-#include "compressor/meso/dataset.h"
+#include "compressor/dataset/dataset.h"
 #include "compressor/meso/meso_tile.h"
 
 namespace brt {

@@ -54,6 +54,7 @@ std::string payload_kind(fb::Payload type) {
   switch (type) {
     case fb::Payload::SrbfLighting: return "SRBF lighting";
     case fb::Payload::TensorModel: return "tensor model";
+    case fb::Payload::Material: return "meso-structure material";
     default: return fmt::format("an unknown payload (type {})", static_cast<int>(type));
   }
 }
@@ -103,6 +104,7 @@ std::string describe_asset(const std::string& path) {
   if (asset->payload_type() == fb::Payload::SrbfLighting)
     out += describe_lighting(*asset->payload_as_SrbfLighting());
   if (asset->payload_type() == fb::Payload::TensorModel) out += describe_tensor(*asset->payload_as_TensorModel());
+  if (asset->payload_type() == fb::Payload::Material) out += describe_material(*asset->payload_as_Material());
   const Provenance p = read_provenance(asset->provenance());
   out += fmt::format("provenance:\n  tool: {}\n  created: {}\n  command: {}\n", p.tool_version,
                      p.created_utc, p.command_line);

@@ -9,7 +9,7 @@
 namespace brt {
 
 constexpr std::uint16_t kAssetFormatMajor = 1;
-constexpr std::uint16_t kAssetFormatMinor = 0;
+constexpr std::uint16_t kAssetFormatMinor = 1;  // 1.1 added the Material payload
 
 struct Provenance {
   std::string tool_version;

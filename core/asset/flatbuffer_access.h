@@ -7,6 +7,7 @@
 
 #include "brt_generated.h"
 #include "core/asset/asset_file.h"
+#include "core/asset/tensor_asset.h"
 #include "core/util/error.h"
 
 namespace brt::asset_detail {
@@ -42,5 +43,11 @@ void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string
 // Per-payload descriptions for `brt-compress info`.
 std::string describe_lighting(const fb::SrbfLighting& lighting);
 std::string describe_tensor(const fb::TensorModel& tensor);
+std::string describe_material(const fb::Material& material);
+
+// A tensor model table, alone or inside a material; `field` names it in messages.
+flatbuffers::Offset<fb::TensorModel> build_tensor_model(flatbuffers::FlatBufferBuilder& builder,
+                                                        const TensorAsset& asset);
+TensorAsset read_tensor_model(const fb::TensorModel& model, const std::string& path, const std::string& field);
 
 }  // namespace brt::asset_detail

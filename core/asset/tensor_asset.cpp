@@ -34,9 +34,10 @@ TuckerCluster read_cluster(const fb::TuckerCluster& in, std::size_t index, const
 
 }  // namespace
 
-void write_tensor_asset(const std::string& path, const TensorAsset& asset, const Provenance& provenance) {
+namespace asset_detail {
+
+flatbuffers::Offset<fb::TensorModel> build_tensor_model(flatbuffers::FlatBufferBuilder& builder, const TensorAsset& asset) {
   const ClusteredTucker& m = asset.model;
-  flatbuffers::FlatBufferBuilder builder;
   std::vector<flatbuffers::Offset<fb::TuckerCluster>> clusters;
   for (const TuckerCluster& c : m.clusters) {
     std::vector<flatbuffers::Offset<fb::Factor>> factors;
@@ -48,30 +49,44 @@ void write_tensor_asset(const std::string& path, const TensorAsset& asset, const
     clusters.push_back(fb::CreateTuckerClusterDirect(builder, &core_shape, &core, &factors));
   }
   const std::vector<std::uint64_t> shape(m.shape.begin(), m.shape.end());
-  const auto payload = fb::CreateTensorModelDirect(builder, to_fb(m.method), &shape, m.mode, &clusters, &m.term_begin,
-                                                   &m.term_cluster, &m.term_offset, &m.coefficients,
-                                                   asset.relative_error, asset.psnr_db, asset.max_terms, asset.threshold);
+  return fb::CreateTensorModelDirect(builder, to_fb(m.method), &shape, m.mode, &clusters, &m.term_begin,
+                                     &m.term_cluster, &m.term_offset, &m.coefficients, asset.relative_error,
+                                     asset.psnr_db, asset.max_terms, asset.threshold);
+}
+
+TensorAsset read_tensor_model(const fb::TensorModel& model, const std::string& path, const std::string& field) {
+  const fb::TensorModel* in = &model;
+  const std::string where = field.empty() ? path : path + ": " + field;
+  TensorAsset out;
+  ClusteredTucker& m = out.model;
+  m.method = from_fb(in->method());
+  m.shape.assign(in->shape()->begin(), in->shape()->end());
+  m.mode = in->cluster_mode();
+  for (const fb::TuckerCluster* c : *in->clusters()) m.clusters.push_back(read_cluster(*c, m.clusters.size(), where));
+  m.term_begin.assign(in->term_begin()->begin(), in->term_begin()->end());
+  m.term_cluster.assign(in->term_cluster()->begin(), in->term_cluster()->end());
+  m.term_offset.assign(in->term_offset()->begin(), in->term_offset()->end());
+  m.coefficients.assign(in->coefficients()->begin(), in->coefficients()->end());
+  check_model(m, where);
+  out.relative_error = in->relative_error();
+  out.psnr_db = in->psnr_db();
+  out.max_terms = in->max_terms();
+  out.threshold = in->threshold();
+  return out;
+}
+
+}  // namespace asset_detail
+
+void write_tensor_asset(const std::string& path, const TensorAsset& asset, const Provenance& provenance) {
+  flatbuffers::FlatBufferBuilder builder;
+  const auto payload = asset_detail::build_tensor_model(builder, asset);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::TensorModel, payload.Union());
 }
 
 TensorAsset read_tensor_asset(const std::string& path, Provenance* provenance) {
   const std::vector<std::uint8_t> bytes = asset_detail::read_verified(path);
   const fb::TensorModel* in = asset_detail::payload_as<fb::TensorModel>(bytes, path, "a tensor model");
-  TensorAsset out;
-  ClusteredTucker& m = out.model;
-  m.method = from_fb(in->method());
-  m.shape.assign(in->shape()->begin(), in->shape()->end());
-  m.mode = in->cluster_mode();
-  for (const fb::TuckerCluster* c : *in->clusters()) m.clusters.push_back(read_cluster(*c, m.clusters.size(), path));
-  m.term_begin.assign(in->term_begin()->begin(), in->term_begin()->end());
-  m.term_cluster.assign(in->term_cluster()->begin(), in->term_cluster()->end());
-  m.term_offset.assign(in->term_offset()->begin(), in->term_offset()->end());
-  m.coefficients.assign(in->coefficients()->begin(), in->coefficients()->end());
-  check_model(m, path);
-  out.relative_error = in->relative_error();
-  out.psnr_db = in->psnr_db();
-  out.max_terms = in->max_terms();
-  out.threshold = in->threshold();
+  TensorAsset out = asset_detail::read_tensor_model(*in, path, "");
   if (provenance) *provenance = asset_detail::read_provenance(asset_detail::root(bytes)->provenance());
   return out;
 }

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "compressor/meso/directions.h"
+#include "compressor/dataset/directions.h"
 #include "core/image/image.h"
 #include "core/tensor/tensor.h"
 

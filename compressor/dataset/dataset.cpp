@@ -1,10 +1,11 @@
-#include "compressor/meso/dataset.h"
+#include "compressor/dataset/dataset.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "core/image/image_io.h"
@@ -58,8 +59,21 @@ void check_dataset_destination(const std::string& dir) {
   if (access(parent.c_str(), W_OK) != 0) throw Error(dir + ": folder " + parent.string() + " is not writable");
 }
 
+// Two directions whose names round to the same whole degrees would overwrite each other.
+void check_unique_names(const std::vector<Direction>& ds, char kind) {
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < ds.size(); ++i) {
+    const std::string name = angle_name(ds[i], kind);
+    if (!seen.emplace(name, i).second)
+      throw Error(fmt::format("{} directions {} and {} both round to {} in whole degrees; use a coarser direction set",
+                              kind == 'v' ? "view" : "light", seen[name], i, name));
+  }
+}
+
 void write_dataset(const MesoDataset& d, const std::string& dir) {
   check_dataset_destination(dir);
+  check_unique_names(d.views, 'v');
+  check_unique_names(d.lights, 'l');
   const fs::path temporary = fs::path(dir).string() + fmt::format(".partial-{}", getpid());
   fs::remove_all(temporary);
   try {

@@ -1,4 +1,4 @@
-#include "compressor/meso/directions.h"
+#include "compressor/dataset/directions.h"
 
 #include <fmt/format.h>
 

@@ -1,0 +1,155 @@
+// brt-compress material: compress a BTF (+ VOTF) dataset into one material asset.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "compressor/commands.h"
+#include "compressor/dataset/dataset.h"
+#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/nsvd.h"
+#include "core/asset/atomic_file.h"
+#include "core/asset/material_asset.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+struct MaterialArgs {
+  std::string dataset, output, method = "cta";
+  std::vector<std::size_t> btf_ranks = {16, 16, 16, 16, 3}, votf_ranks = {16, 16, 16};
+  int clusters = 8, k = 2, max_iterations = 20, cluster_iterations = 20;
+  double threshold = 0;
+  std::uint64_t seed = 1;
+};
+
+// Relative Frobenius error and PSNR of a model against the tensor it approximates.
+void measure(const Tensor& x, TensorAsset& asset) {
+  const Tensor y = reconstruct(asset.model);
+  double diff = 0, norm = 0, peak = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double d = double(x[i]) - y[i];
+    diff += d * d;
+    norm += double(x[i]) * x[i];
+    peak = std::max(peak, std::fabs(double(x[i])));
+  }
+  asset.relative_error = norm > 0 ? std::sqrt(diff / norm) : (diff > 0 ? INFINITY : 0.0);
+  const double rmse = std::sqrt(diff / static_cast<double>(x.size()));
+  asset.psnr_db = rmse > 0 ? 20 * std::log10(peak / rmse) : INFINITY;
+}
+
+TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_mode, const MaterialArgs& a) {
+  for (std::size_t m = 0; m < ranks.size(); ++m) ranks[m] = std::min(ranks[m] == 0 ? x.shape()[m] : ranks[m], x.shape()[m]);
+  TuckerOptions tucker;
+  tucker.ranks = ranks;
+  tucker.max_iterations = a.max_iterations;
+  TensorAsset asset;
+  if (a.method == "nsvd") {
+    asset.model = fit_nsvd(x, tucker, view_mode);
+  } else {
+    ClusteredOptions c;
+    c.tucker = tucker;
+    c.mode = view_mode;
+    c.clusters = std::min<int>(a.clusters, static_cast<int>(x.shape()[view_mode]));
+    c.k = a.method == "kcta" ? a.k : 1;
+    c.threshold = a.method == "kcta" ? a.threshold : 0;
+    c.max_iterations = a.cluster_iterations;
+    c.seed = a.seed;
+    ClusteredStats stats;
+    asset.model = fit_clustered(x, c, a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta, &stats);
+    asset.max_terms = stats.max_terms;
+    asset.threshold = c.threshold;
+  }
+  measure(x, asset);
+  return asset;
+}
+
+bool coverage_complete(const MesoDataset& d) {
+  for (const std::vector<float>& view : d.votf)
+    for (float sd : view)
+      if (sd <= 0) return false;
+  return true;
+}
+
+std::string report_line(const char* what, const Tensor& x, const TensorAsset& t) {
+  const std::size_t raw = x.size() * sizeof(float), compressed = model_bytes(t.model);
+  return fmt::format("{}: {} -> {} clusters, relative error {:.6g}, PSNR {:.2f} dB, {} -> {} bytes ({:.1f}:1)", what,
+                     shape_text(x.shape()), t.model.clusters.size(), t.relative_error, t.psnr_db, raw, compressed,
+                     double(raw) / compressed);
+}
+
+void run_material(const MaterialArgs& a, const Invocation& invocation) {
+  check_writable_destination(a.output);
+  if (a.btf_ranks.size() != 5) throw Error("--btf-ranks: expected 5 ranks (light, view, x, y, rgb)");
+  if (a.votf_ranks.size() != 3) throw Error("--votf-ranks: expected 3 ranks (view, x, y)");
+  const MesoDataset d = read_dataset(a.dataset);
+  MaterialAsset m;
+  for (const Direction& l : d.lights) m.lights.push_back(l.vector);
+  for (const Direction& v : d.views) m.views.push_back(v.vector);
+  m.width = d.width;
+  m.height = d.height;
+  m.tile_size[0] = d.tile_size[0];
+  m.tile_size[1] = d.tile_size[1];
+  m.units = d.units;
+  m.cosine_included = d.cosine_included;
+  const auto start = std::chrono::steady_clock::now();
+  const Tensor btf = btf_tensor(d);
+  m.btf = compress(btf, a.btf_ranks, 1, a);
+  fmt::print("{}\n", report_line("BTF", btf, m.btf));
+  std::string votf_note;
+  if (d.votf.empty()) {
+    votf_note = "none in the dataset";
+  } else if (coverage_complete(d)) {
+    votf_note = "not stored: coverage is complete (no holes or silhouettes at any view)";
+  } else {
+    const Tensor votf = votf_tensor(d);
+    m.votf = compress(votf, a.votf_ranks, 0, a);
+    fmt::print("{}\n", report_line("VOTF", votf, *m.votf));
+    votf_note = fmt::format("relative error {:.6g}", m.votf->relative_error);
+  }
+  if (!m.votf) fmt::print("VOTF: {}\n", votf_note);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("method {}, compressed in {:.2f}s\n", a.method, seconds);
+  std::vector<std::pair<std::string, std::string>> parameters = {
+      {"dataset", a.dataset}, {"method", a.method}, {"btf_ranks", shape_text(a.btf_ranks)},
+      {"votf_ranks", shape_text(a.votf_ranks)}, {"clusters", std::to_string(a.clusters)}, {"k", std::to_string(a.k)},
+      {"threshold", fmt::format("{}", a.threshold)}, {"seed", std::to_string(a.seed)},
+      {"btf_relative_error", fmt::format("{:.6g}", m.btf.relative_error)}, {"votf", votf_note}};
+  for (const auto& [key, value] : d.generation) parameters.emplace_back("dataset." + key, value);
+  write_material_asset(a.output, m, make_provenance(invocation.argc, invocation.argv, parameters));
+  fmt::print("wrote {}\n", a.output);
+}
+
+}  // namespace
+
+Command add_material_command(CLI::App& parent, const Invocation& invocation) {
+  CLI::App* app = parent.add_subcommand("material", "compress a BTF + VOTF dataset into a material asset (.brt)");
+  auto a = std::make_shared<MaterialArgs>();
+  app->add_option("DATASET_DIR", a->dataset, "dataset folder (from brt-compress meso or import)")->required();
+  app->add_option("-o,--output", a->output, "material asset (.brt)")->required();
+  app->add_option("--method", a->method, "nsvd, cta or kcta (clustered along the view mode)")
+      ->check(CLI::IsMember({"nsvd", "cta", "kcta"}))
+      ->capture_default_str();
+  app->add_option("--btf-ranks", a->btf_ranks, "BTF core ranks: light,view,x,y,rgb (0 = full; clamped to the extents)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app->add_option("--votf-ranks", a->votf_ranks, "VOTF core ranks: view,x,y")->delimiter(',')->capture_default_str();
+  app->add_option("--clusters", a->clusters, "cta/kcta: clusters of views (at most the view count)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app->add_option("--k", a->k, "kcta: most clusters per view")->check(CLI::Range(1, 64))->capture_default_str();
+  app->add_option("--threshold", a->threshold, "kcta: relative residual at which a view stops adding clusters")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--cluster-iterations", a->cluster_iterations, "cta/kcta: most fit-and-code alternations")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app->add_option("--max-iterations", a->max_iterations, "HOOI iterations per Tucker fit")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  app->add_option("--seed", a->seed, "seed of the k-means initialisation")->capture_default_str();
+  return {app, [a, invocation] { run_material(*a, invocation); }};
+}
+
+}  // namespace brt

@@ -1,0 +1,80 @@
+#include "core/asset/material_asset.h"
+
+#include <fmt/format.h>
+
+#include "core/asset/flatbuffer_access.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+std::vector<float> flatten(const std::vector<Vec3>& ds) {
+  std::vector<float> out;
+  for (const Vec3& d : ds) out.insert(out.end(), {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)});
+  return out;
+}
+
+std::vector<Vec3> unflatten(const flatbuffers::Vector<float>* v, const std::string& path, const char* field) {
+  if (v->size() == 0 || v->size() % 3 != 0)
+    throw Error(fmt::format("{}: {} has {} values, expected a positive multiple of 3", path, field, v->size()));
+  std::vector<Vec3> out;
+  for (flatbuffers::uoffset_t i = 0; i < v->size(); i += 3) out.push_back({v->Get(i), v->Get(i + 1), v->Get(i + 2)});
+  return out;
+}
+
+void check_shape(const TensorAsset& t, const std::vector<std::size_t>& expected, const std::string& path, const char* field) {
+  if (t.model.shape != expected)
+    throw Error(fmt::format("{}: {}.shape is {}, the material's directions and resolution need {}", path, field,
+                            shape_text(t.model.shape), shape_text(expected)));
+}
+
+}  // namespace
+
+void write_material_asset(const std::string& path, const MaterialAsset& m, const Provenance& provenance) {
+  flatbuffers::FlatBufferBuilder builder;
+  const auto btf = asset_detail::build_tensor_model(builder, m.btf);
+  const auto votf = m.votf ? asset_detail::build_tensor_model(builder, *m.votf) : flatbuffers::Offset<fb::TensorModel>();
+  const std::vector<float> lights = flatten(m.lights), views = flatten(m.views);
+  const std::vector<double> tile = {m.tile_size[0], m.tile_size[1]};
+  const auto payload = fb::CreateMaterialDirect(builder, btf, votf, &lights, &views, static_cast<std::uint32_t>(m.width),
+                                                static_cast<std::uint32_t>(m.height), &tile, m.units.c_str(),
+                                                m.cosine_included);
+  asset_detail::finish_and_write(builder, path, provenance, fb::Payload::Material, payload.Union());
+}
+
+MaterialAsset read_material_asset(const std::string& path, Provenance* provenance) {
+  const std::vector<std::uint8_t> bytes = asset_detail::read_verified(path);
+  const fb::Material* in = asset_detail::payload_as<fb::Material>(bytes, path, "a meso-structure material");
+  MaterialAsset m;
+  m.btf = asset_detail::read_tensor_model(*in->btf(), path, "btf");
+  if (in->votf()) m.votf = asset_detail::read_tensor_model(*in->votf(), path, "votf");
+  m.lights = unflatten(in->light_directions(), path, "light_directions");
+  m.views = unflatten(in->view_directions(), path, "view_directions");
+  m.width = static_cast<int>(in->width());
+  m.height = static_cast<int>(in->height());
+  if (in->tile_size() && in->tile_size()->size() == 2) {
+    m.tile_size[0] = in->tile_size()->Get(0);
+    m.tile_size[1] = in->tile_size()->Get(1);
+  }
+  m.units = in->units() ? in->units()->str() : "";
+  m.cosine_included = in->cosine_included();
+  const std::size_t L = m.lights.size(), V = m.views.size(), W = m.width, H = m.height;
+  check_shape(m.btf, {L, V, W, H, 3}, path, "btf");
+  if (m.votf) check_shape(*m.votf, {V, W, H}, path, "votf");
+  if (provenance) *provenance = asset_detail::read_provenance(asset_detail::root(bytes)->provenance());
+  return m;
+}
+
+namespace asset_detail {
+
+std::string describe_material(const fb::Material& in) {
+  std::string out = fmt::format("{} lights x {} views, {}x{} texels, values: {}\n", in.light_directions()->size() / 3,
+                                in.view_directions()->size() / 3, in.width(), in.height(),
+                                in.units() ? in.units()->str() : "");
+  out += "BTF:\n" + describe_tensor(*in.btf());
+  out += in.votf() ? "VOTF:\n" + describe_tensor(*in.votf()) : "VOTF: none (coverage is complete at every view)\n";
+  return out;
+}
+
+}  // namespace asset_detail
+}  // namespace brt

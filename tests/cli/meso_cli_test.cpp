@@ -1,0 +1,140 @@
+// brt-compress meso, import and material as a user runs them: datasets from procedural
+// tiles, level sets and height fields, compressed into materials whose reconstruction
+// matches the reported error; bad input refused with the problem named.
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetSphere.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "compressor/dataset/dataset.h"
+#include "core/asset/material_asset.h"
+#include "core/image/image_io.h"
+#include "core/tensor/clustered_tucker.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string output;
+};
+
+CliRun run(const std::string& arguments) {
+  const std::string command = std::string(BRT_COMPRESS) + " -q " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+double relative_error(const Tensor& x, const Tensor& y) {
+  double d = 0, n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    d += (double(x[i]) - y[i]) * (double(x[i]) - y[i]);
+    n += double(x[i]) * x[i];
+  }
+  return std::sqrt(d / n);
+}
+
+const char* kSmall = " --lights icosa:0 --views icosa:0 --res 16 --spp 2 --bounces 1";
+
+TEST(MesoCli, RoughholeMaterialReconstructsWithinTheReportedError) {
+  test::TempDir dir;
+  const CliRun meso = run("meso --procedural roughhole --param radius=0.3 -o " + dir.path("hole") + kSmall);
+  ASSERT_EQ(meso.exit_code, 0) << meso.output;
+  const MesoDataset d = read_dataset(dir.path("hole"));
+  ASSERT_EQ(d.votf.size(), d.views.size());
+  for (const char* method : {"nsvd", "cta", "kcta"}) {
+    const std::string out = dir.path(std::string(method) + ".brt");
+    const CliRun material = run("material " + dir.path("hole") + " -o " + out + " --method " + method +
+                                " --btf-ranks 4,4,8,8,3 --votf-ranks 4,8,8 --clusters 2");
+    ASSERT_EQ(material.exit_code, 0) << material.output;
+    const MaterialAsset m = read_material_asset(out);
+    ASSERT_TRUE(m.votf.has_value()) << "the hole is visible from above";
+    EXPECT_NEAR(relative_error(btf_tensor(d), reconstruct(m.btf.model)), m.btf.relative_error, 1e-4) << method;
+    EXPECT_NEAR(relative_error(votf_tensor(d), reconstruct(m.votf->model)), m.votf->relative_error, 1e-4) << method;
+    EXPECT_LT(m.btf.relative_error, 0.5) << method;
+    EXPECT_NE(material.output.find("VOTF: "), std::string::npos);
+    EXPECT_EQ(m.views.size(), d.views.size());
+  }
+}
+
+TEST(MesoCli, CompleteCoverageStoresNoVotf) {
+  test::TempDir dir;
+  Image bumps(8, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) bumps.set(x, y, {0.5 + 0.5 * std::sin(x), 0.5, 0.5});
+  write_image(bumps, dir.path("height.exr"));
+  ASSERT_EQ(run("meso " + dir.path("height.exr") + " --height-scale 0.05 -o " + dir.path("hf") + kSmall).exit_code, 0);
+  const CliRun material = run("material " + dir.path("hf") + " -o " + dir.path("hf.brt") + " --method nsvd");
+  ASSERT_EQ(material.exit_code, 0) << material.output;
+  EXPECT_NE(material.output.find("not stored: coverage is complete"), std::string::npos) << material.output;
+  EXPECT_FALSE(read_material_asset(dir.path("hf.brt")).votf.has_value());
+}
+
+// A sphere level set: its bounding box is the tile, so from straight above the corners
+// outside the inscribed circle are holes (a fraction 1 - pi/4).
+TEST(MesoCli, LevelSetTileCoverageMatchesItsShape) {
+  test::TempDir dir;
+  openvdb::initialize();
+  auto sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(1.0f, {0, 0, 0}, 0.02f);
+  sphere->setName("ball");
+  openvdb::io::File(dir.path("ball.vdb")).write({sphere});
+  const CliRun meso = run("meso " + dir.path("ball.vdb") + " --grid ball -o " + dir.path("ball") +
+                          " --lights icosa:0 --views bonn81 --res 32 --spp 1 --bounces 0");
+  ASSERT_EQ(meso.exit_code, 0) << meso.output;
+  const MesoDataset d = read_dataset(dir.path("ball"));
+  EXPECT_NEAR(d.tile_size[0], 2.0, 0.05);
+  std::size_t top = 0;
+  for (std::size_t v = 0; v < d.views.size(); ++v)
+    if (d.views[v].theta_degrees < d.views[top].theta_degrees) top = v;
+  ASSERT_LT(d.views[top].theta_degrees, 1.0);
+  double open = 0;
+  for (float sd : d.votf[top]) open += sd < 0;
+  EXPECT_NEAR(open / d.votf[top].size(), 1 - M_PI / 4, 0.03);
+  const CliRun wrong = run("meso " + dir.path("ball.vdb") + " --grid density -o " + dir.path("x"));
+  EXPECT_NE(wrong.output.find("no grid named 'density' (grids: ball)"), std::string::npos) << wrong.output;
+}
+
+TEST(MesoCli, BadInputIsRefused) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir.path("exists"));
+  std::filesystem::create_directories(dir.path("empty"));
+  std::ofstream(dir.path("broken/manifest.json")) << "";
+  std::filesystem::create_directories(dir.path("broken"));
+  std::ofstream(dir.path("broken/manifest.json")) << "{\"format\": \"brt-meso-dataset\", \"version\": 1}";
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {"meso --procedural sponge " + dir.path("h.exr") + " -o " + dir.path("a"), "exactly one of SOURCE"},
+      {"meso -o " + dir.path("a"), "exactly one of SOURCE"},
+      {"meso --procedural sponge --param holes=3 -o " + dir.path("a"), "--param holes: 'sponge' takes"},
+      {"meso --procedural sponge --param height -o " + dir.path("a"), "--param height: expected NAME=NUMBER"},
+      {"meso --procedural fiber -o " + dir.path("exists"), "already exists"},
+      {"meso --procedural fiber --views icosa:9 -o " + dir.path("a"), "--views icosa:9"},
+      {"meso --procedural fiber --lights sphere -o " + dir.path("a"), "--lights sphere: expected bonn81 or icosa:N"},
+      {"meso " + dir.path("nope.exr") + " -o " + dir.path("a"), "nope.exr"},
+      {"material " + dir.path("empty") + " -o " + dir.path("m.brt"), "manifest.json: no such file"},
+      {"material " + dir.path("broken") + " -o " + dir.path("m.brt"), "manifest.json: resolution"},
+      {"import " + dir.path("nothing") + " -o " + dir.path("b"), "nothing: no such file or folder"},
+      {"import " + dir.path("empty") + " -o " + dir.path("b"), "no view folders"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(c.arguments);
+    EXPECT_NE(r.exit_code, 0) << c.arguments;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << "got: " << r.output << "\nfor: " << c.arguments;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path("a")));
+  EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
+}
+
+}  // namespace
+}  // namespace brt
