@@ -9,3 +9,6 @@ target_link_libraries(brt_tensor_bench PRIVATE brt_compressor)
 add_executable(brt_render_bench render_bench.cpp)
 target_link_libraries(brt_render_bench PRIVATE brt_renderer)
 target_compile_definitions(brt_render_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(brt_meso_bench meso_bench.cpp)
+target_link_libraries(brt_meso_bench PRIVATE brt_compressor)

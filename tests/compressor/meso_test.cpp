@@ -2,6 +2,7 @@
 // a grazing light, a hole's coverage at a grazing view, periodicity, energy conservation,
 // and the signed distance's zero crossing.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -177,6 +178,52 @@ TEST(MesoSimulation, WhiteFurnaceNeverReflectsMoreThanItReceives) {
   const double incident = std::cos(30 * kPi / 180);
   EXPECT_LT(flux, incident * 1.03);
   EXPECT_GT(flux, incident * 0.85);
+}
+
+// Every generator is a periodic tile: across the tile's edges (last column to first, last
+// row to first) the image changes no more than between neighbouring texels inside it.
+TEST(MesoSimulation, ProceduralTilesContinueAcrossOppositeEdges) {
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(30, 40)};
+  o.views = {direction_from_degrees(20, 200)};
+  o.resolution = 32;
+  o.spp = 4;
+  o.bounces = 0;
+  for (const char* name : {"sponge", "fiber", "wool", "roughhole"}) {
+    MesoTile tile;
+    tile.mesh = procedural_tile(name, {}, 1.0 / 64);
+    const MesoDataset d = simulate(tile, o);
+    const Image& im = d.image(0, 0);
+    double inner = 0, edge = 0;
+    for (int j = 0; j < 32; ++j) {
+      for (int i = 0; i + 1 < 32; ++i) inner += std::fabs(im.at(i + 1, j).g - im.at(i, j).g) + std::fabs(im.at(j, i + 1).g - im.at(j, i).g);
+      edge += std::fabs(im.at(0, j).g - im.at(31, j).g) + std::fabs(im.at(j, 0).g - im.at(j, 31).g);
+    }
+    inner /= 2 * 31 * 32;
+    edge /= 2 * 32;
+    EXPECT_LT(edge, 1.5 * inner + 1e-3) << name;
+    double mean = 0;
+    for (float v : im.rgb) mean += v;
+    EXPECT_GT(mean, 0) << name << " reflects light";
+  }
+}
+
+TEST(MesoSimulation, IdenticalAtAnyThreadCount) {
+  TriangleMesh mesh = plate();
+  add_box(mesh, {0.1, 0, 0.2}, {0.5, 0.3, 0.6});
+  SimulationOptions o;
+  o.lights = direction_set("icosa:0", "--lights");
+  o.views = direction_set("icosa:0", "--views");
+  o.resolution = 8;
+  o.spp = 3;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const MesoDataset one = simulate(lambert_tile(mesh, 0.8), o);
+  omp_set_num_threads(2);
+  const MesoDataset two = simulate(lambert_tile(mesh, 0.8), o);
+  omp_set_num_threads(threads);
+  for (std::size_t k = 0; k < one.btf.size(); ++k) ASSERT_EQ(one.btf[k].rgb, two.btf[k].rgb) << k;
+  EXPECT_EQ(one.votf, two.votf);
 }
 
 TEST(SignedDistance, IsPeriodicAndSignedByCoverage) {
