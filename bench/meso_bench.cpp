@@ -15,6 +15,7 @@
 #include "compressor/meso/periodic_tracer.h"
 #include "compressor/meso/simulate.h"
 #include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/model_error.h"
 #include "compressor/tensor/nsvd.h"
 #include "core/tensor/clustered_tucker.h"
 #include "core/tensor/tensor_ops.h"
@@ -43,22 +44,13 @@ double primary_rays_seconds(const MesoTile& tile, const SimulationOptions& o) {
   return hits >= 0 ? seconds_since(start) : 0;
 }
 
-double relative_error(const Tensor& x, const ClusteredTucker& m) {
-  const Tensor y = reconstruct(m);
-  double d = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    d += (double(x[i]) - y[i]) * (double(x[i]) - y[i]);
-    n += double(x[i]) * x[i];
-  }
-  return std::sqrt(d / n);
-}
-
 }  // namespace
 }  // namespace brt
 
 int main(int argc, char** argv) {
   using namespace brt;
   const bool small = argc > 1 && std::strcmp(argv[1], "--small") == 0;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as they are measured, even into a file
   Progress::set_enabled(false);
   SimulationOptions o;
   o.lights = direction_set(small ? "icosa:1" : "bonn81", "--lights");
@@ -106,7 +98,7 @@ int main(int argc, char** argv) {
     }
     const double fit_s = seconds_since(t0);
     std::printf("| %s | 16,16,16,16,3 | %.1f | %.1fx | %.4f | %.1f:1 |\n", method, fit_s, fit_s / pass_s,
-                relative_error(x, m), double(x.size() * 4) / model_bytes(m));
+                model_error(x, m).relative, double(x.size() * 4) / model_bytes(m));
   }
   return 0;
 }

@@ -18,6 +18,13 @@ echo "== SRBF lighting: 642 uniform lobes, then 64 free lobes refined with Ceres
   --preview "$out/sky_free64_preview.exr" | tee "$out/light_free64_report.txt"
 "$compress" info "$out/sky_free64.brt" > "$out/sky_free64_info.txt"
 
+echo "== meso-structure: simulate a rough plate with holes, compress it into a material"
+rm -rf "$out/roughhole_dataset"
+"$compress" meso --procedural roughhole -o "$out/roughhole_dataset" --lights icosa:1 --views icosa:1 \
+  --res 32 --spp 8 --bounces 3 --specular 0.04 --tint 0.9 0.7 0.5 | tee "$out/meso_report.txt"
+"$compress" material "$out/roughhole_dataset" -o "$out/roughhole.brt" --method kcta --clusters 6 \
+  | tee -a "$out/meso_report.txt"
+
 render=build/renderer/brt-render
 echo "== ground truth: path-traced references (256 spp)"
 "$render" scenes/cornell_box.json -o "$out/cornell_ref.exr" --spp 256

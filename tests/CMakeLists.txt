@@ -8,7 +8,7 @@ set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # Shared by every test program: quadrature rules, temporary folders, a main() that
 # silences progress lines.
 add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
-  support/synthetic_tensor.cpp)
+  support/synthetic_tensor.cpp support/run_command.cpp)
 target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brt_test_support PUBLIC brt_core GTest::gtest)
 

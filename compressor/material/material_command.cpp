@@ -8,6 +8,7 @@
 #include "compressor/commands.h"
 #include "compressor/dataset/dataset.h"
 #include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/model_error.h"
 #include "compressor/tensor/nsvd.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/material_asset.h"
@@ -23,21 +24,6 @@ struct MaterialArgs {
   double threshold = 0;
   std::uint64_t seed = 1;
 };
-
-// Relative Frobenius error and PSNR of a model against the tensor it approximates.
-void measure(const Tensor& x, TensorAsset& asset) {
-  const Tensor y = reconstruct(asset.model);
-  double diff = 0, norm = 0, peak = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double d = double(x[i]) - y[i];
-    diff += d * d;
-    norm += double(x[i]) * x[i];
-    peak = std::max(peak, std::fabs(double(x[i])));
-  }
-  asset.relative_error = norm > 0 ? std::sqrt(diff / norm) : (diff > 0 ? INFINITY : 0.0);
-  const double rmse = std::sqrt(diff / static_cast<double>(x.size()));
-  asset.psnr_db = rmse > 0 ? 20 * std::log10(peak / rmse) : INFINITY;
-}
 
 TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_mode, const MaterialArgs& a) {
   for (std::size_t m = 0; m < ranks.size(); ++m) ranks[m] = std::min(ranks[m] == 0 ? x.shape()[m] : ranks[m], x.shape()[m]);
@@ -61,7 +47,9 @@ TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_m
     asset.max_terms = stats.max_terms;
     asset.threshold = c.threshold;
   }
-  measure(x, asset);
+  const ModelError error = model_error(x, asset.model);
+  asset.relative_error = error.relative;
+  asset.psnr_db = error.psnr_db;
   return asset;
 }
 

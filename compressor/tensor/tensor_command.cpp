@@ -6,6 +6,7 @@
 
 #include "compressor/commands.h"
 #include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/model_error.h"
 #include "compressor/tensor/nsvd.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/tensor_asset.h"
@@ -29,22 +30,6 @@ void check_finite(const Tensor& x, const std::string& path) {
     if (!std::isfinite(x[i]))
       throw Error(fmt::format("{}: element {} (flat C-order index) is {}: tensors must be finite", path, i,
                               std::isnan(x[i]) ? "NaN" : "infinite"));
-}
-
-// Frobenius relative error and PSNR of the model against x.
-std::pair<double, double> measure(const Tensor& x, const ClusteredTucker& model) {
-  const Tensor y = reconstruct(model);
-  double diff = 0, norm = 0, peak = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double d = double(x[i]) - y[i];
-    diff += d * d;
-    norm += double(x[i]) * x[i];
-    peak = std::max(peak, std::abs(double(x[i])));
-  }
-  const double relative = norm > 0 ? std::sqrt(diff / norm) : (diff > 0 ? INFINITY : 0.0);
-  const double rmse = std::sqrt(diff / x.size());
-  const double psnr = rmse > 0 ? 20 * std::log10(peak / rmse) : INFINITY;
-  return {relative, psnr};
 }
 
 std::string ranks_text(const ClusteredTucker& model) {
@@ -90,7 +75,9 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
     fmt::print("clustering: {} iterations, {:.2f} terms per slice on average\n", stats.iterations, stats.mean_terms);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::tie(asset.relative_error, asset.psnr_db) = measure(x, asset.model);
+  const ModelError error = model_error(x, asset.model);
+  asset.relative_error = error.relative;
+  asset.psnr_db = error.psnr_db;
   const std::size_t raw = x.size() * sizeof(float), compressed = model_bytes(asset.model);
   fmt::print("input: {} ({}, {} bytes)\n", args.input, shape_text(x.shape()), raw);
   fmt::print("method: {}, clustered along mode {}, {} cluster(s), at most {} term(s) per slice\n",

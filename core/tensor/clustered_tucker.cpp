@@ -56,6 +56,49 @@ const double* contract_term(const ClusteredTucker& model, std::uint32_t t, const
   return current;
 }
 
+// y[a, i, b] = sum_r u(i, r) x[a, r, b] for x of shape (outer, rank, inner): one factor
+// applied to one mode of a dense array.
+std::vector<double> apply_factor(const std::vector<double>& x, std::size_t outer, std::size_t rank, std::size_t inner,
+                                 const Factor& u) {
+  std::vector<double> y(outer * u.rows * inner, 0.0);
+  for (std::size_t a = 0; a < outer; ++a)
+    for (std::size_t i = 0; i < u.rows; ++i) {
+      double* out = y.data() + (a * u.rows + i) * inner;
+      for (std::size_t r = 0; r < rank; ++r) {
+        const double w = u.row(i)[r];
+        const double* in = x.data() + (a * rank + r) * inner;
+        for (std::size_t b = 0; b < inner; ++b) out[b] += w * in[b];
+      }
+    }
+  return y;
+}
+
+// One term over its whole slice: the core contracted with the term's coefficients along the
+// clustered mode, then expanded mode by mode by the factors (sequential mode products: a
+// few multiply-adds per output element and rank, instead of a full core contraction per
+// fibre).
+std::vector<double> expand_term(const ClusteredTucker& model, std::uint32_t t) {
+  const TuckerCluster& cluster = model.clusters[model.term_cluster[t]];
+  std::vector<std::size_t> dims = cluster.core.shape();  // becomes the slice's shape
+  const int order = static_cast<int>(dims.size());
+  std::size_t outer = 1, inner = 1;
+  for (int m = 0; m < model.mode; ++m) outer *= dims[m];
+  for (int m = model.mode + 1; m < order; ++m) inner *= dims[m];
+  std::vector<double> x(outer * inner);
+  contract(cluster.core.data(), outer, dims[model.mode], inner, model.coefficients.data() + model.term_offset[t],
+           x.data());
+  dims[model.mode] = 1;
+  for (int m = 0; m < order; ++m) {
+    if (m == model.mode) continue;
+    std::size_t before = 1, after = 1;
+    for (int k = 0; k < m; ++k) before *= dims[k];
+    for (int k = m + 1; k < order; ++k) after *= dims[k];
+    x = apply_factor(x, before, dims[m], after, cluster.factors[m]);
+    dims[m] = cluster.factors[m].rows;
+  }
+  return x;
+}
+
 std::size_t term_cost(const TuckerCluster& cluster) {
   std::size_t cost = 0, size = cluster.core.size();
   for (int m = cluster.core.order() - 1; m >= 0; --m) {
@@ -155,26 +198,12 @@ Tensor reconstruct_slice(const ClusteredTucker& model, std::size_t s) {
     if (static_cast<int>(m) != model.mode) shape.push_back(model.shape[m]);
   if (shape.empty()) shape.push_back(1);
   Tensor slice(shape);
-  // Fibres along the last non-clustered mode (or elements for an order-1 tensor).
-  const int order = static_cast<int>(model.shape.size());
-  std::vector<double> scratch(reconstruction_scratch_size(model));
-  std::size_t index[kMaxTensorOrder] = {};
-  index[model.mode] = s;
-  if (order == 1) {
-    slice[0] = reconstruct_element(model, index, scratch.data());
-    return slice;
+  std::vector<double> sum(slice.size(), 0.0);
+  for (std::uint32_t t = model.term_begin[s]; t < model.term_begin[s + 1]; ++t) {
+    const std::vector<double> term = expand_term(model, t);
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += term[i];
   }
-  const int last = model.mode == order - 1 ? order - 2 : order - 1;
-  const std::size_t fibre = model.shape[last];
-  for (std::size_t f = 0; f < slice.size() / fibre; ++f) {
-    std::size_t rest = f;
-    for (int m = order - 1; m >= 0; --m) {
-      if (m == model.mode || m == last) continue;
-      index[m] = rest % model.shape[m];
-      rest /= model.shape[m];
-    }
-    reconstruct_fibre(model, index, last, slice.data() + f * fibre, scratch.data());
-  }
+  for (std::size_t i = 0; i < sum.size(); ++i) slice[i] = static_cast<float>(sum[i]);
   return slice;
 }
 

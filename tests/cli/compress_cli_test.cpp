@@ -1,7 +1,6 @@
 // brt-compress as a user runs it: the happy path, and every kind of bad input refused
 // with a message naming the problem, a non-zero exit and no output file left behind.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -14,25 +13,15 @@
 #include "core/image/image_io.h"
 #include "core/tensor/npy.h"
 #include "tests/support/synthetic_tensor.h"
+#include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using CliRun = test::CommandRun;
 
-CliRun run(const std::string& arguments) {
-  const std::string command = std::string(BRT_COMPRESS) + " -q " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+CliRun run(const std::string& arguments) { return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments); }
 
 class CompressCli : public testing::Test {
  protected:

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetSphere.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,34 +13,16 @@
 #include "core/asset/material_asset.h"
 #include "core/image/image_io.h"
 #include "core/tensor/clustered_tucker.h"
+#include "tests/support/run_command.h"
+#include "tests/support/synthetic_tensor.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
+using CliRun = test::CommandRun;
 
-CliRun run(const std::string& arguments) {
-  const std::string command = std::string(BRT_COMPRESS) + " -q " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-double relative_error(const Tensor& x, const Tensor& y) {
-  double d = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    d += (double(x[i]) - y[i]) * (double(x[i]) - y[i]);
-    n += double(x[i]) * x[i];
-  }
-  return std::sqrt(d / n);
-}
+CliRun run(const std::string& arguments) { return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments); }
 
 const char* kSmall = " --lights icosa:0 --views icosa:0 --res 16 --spp 2 --bounces 1";
 
@@ -58,8 +39,8 @@ TEST(MesoCli, RoughholeMaterialReconstructsWithinTheReportedError) {
     ASSERT_EQ(material.exit_code, 0) << material.output;
     const MaterialAsset m = read_material_asset(out);
     ASSERT_TRUE(m.votf.has_value()) << "the hole is visible from above";
-    EXPECT_NEAR(relative_error(btf_tensor(d), reconstruct(m.btf.model)), m.btf.relative_error, 1e-4) << method;
-    EXPECT_NEAR(relative_error(votf_tensor(d), reconstruct(m.votf->model)), m.votf->relative_error, 1e-4) << method;
+    EXPECT_NEAR(test::relative_error(btf_tensor(d), reconstruct(m.btf.model)), m.btf.relative_error, 1e-4) << method;
+    EXPECT_NEAR(test::relative_error(votf_tensor(d), reconstruct(m.votf->model)), m.votf->relative_error, 1e-4) << method;
     EXPECT_LT(m.btf.relative_error, 0.5) << method;
     EXPECT_NE(material.output.find("VOTF: "), std::string::npos);
     EXPECT_EQ(m.views.size(), d.views.size());

@@ -1,7 +1,6 @@
 // brt-render as a user runs it: outputs, comparison with a reference, and bad input
 // refused with a message naming the problem, a non-zero exit and no output left behind.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,25 +10,15 @@
 
 #include "core/image/image_io.h"
 #include "tests/renderer/render_helpers.h"
+#include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using CliRun = test::CommandRun;
 
-CliRun run(const std::string& arguments) {
-  const std::string command = std::string(BRT_RENDER) + " -q " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+CliRun run(const std::string& arguments) { return test::run_command(std::string(BRT_RENDER) + " -q " + arguments); }
 
 bool exists(const std::string& path) { return std::filesystem::exists(path); }
 

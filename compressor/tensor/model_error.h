@@ -1,0 +1,15 @@
+#pragma once
+// How well a compressed model reproduces its tensor, by explicit reconstruction (the cheap
+// |x|^2 - |core|^2 estimate is float-limited near 1e-4).
+#include "core/tensor/clustered_tucker.h"
+
+namespace brt {
+
+struct ModelError {
+  double relative = 0;  // Frobenius |x - xhat| / |x| (infinite when x = 0 and xhat != 0)
+  double psnr_db = 0;   // 20 log10(max |x| / RMSE), infinite when exact
+};
+
+ModelError model_error(const Tensor& x, const ClusteredTucker& model);
+
+}  // namespace brt
