@@ -23,6 +23,7 @@ rm -rf "$out/roughhole_dataset"
 "$compress" meso --procedural roughhole -o "$out/roughhole_dataset" --lights icosa:1 --views icosa:1 \
   --res 32 --spp 8 --bounces 3 --specular 0.04 --tint 0.9 0.7 0.5 | tee "$out/meso_report.txt"
 "$compress" material "$out/roughhole_dataset" -o "$out/roughhole.brt" --method kcta --clusters 6 \
+  --btf-ranks 8,6,12,12,3 --votf-ranks 6,12,12 \
   | tee -a "$out/meso_report.txt"
 
 render=build/renderer/brt-render
