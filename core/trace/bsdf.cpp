@@ -30,9 +30,9 @@ Vec3 sample_visible_normal(Vec3 wo, double a, double u1, double u2) {
   const double len2 = vh.x * vh.x + vh.y * vh.y;
   const Vec3 t1 = len2 > 0 ? (1.0 / std::sqrt(len2)) * Vec3{-vh.y, vh.x, 0} : Vec3{1, 0, 0};
   const Vec3 t2 = cross(vh, t1);
-  const double r = std::sqrt(u1), phi = 2 * kPi * u2;
-  const double p1 = r * std::cos(phi), s = 0.5 * (1.0 + vh.z);
-  const double p2 = (1.0 - s) * std::sqrt(std::max(0.0, 1.0 - p1 * p1)) + s * r * std::sin(phi);
+  const double r = std::sqrt(u1), phi = 2 * kPi * u2, cos_phi = std::cos(phi), sin_phi = std::sin(phi);
+  const double p1 = r * cos_phi, s = 0.5 * (1.0 + vh.z);
+  const double p2 = (1.0 - s) * std::sqrt(std::max(0.0, 1.0 - p1 * p1)) + s * r * sin_phi;
   const Vec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
   return normalized(Vec3{a * nh.x, a * nh.y, std::max(1e-12, nh.z)});
 }

@@ -5,14 +5,15 @@
 namespace brt {
 
 // Vose's construction: columns of height 1/n, each holding at most two bins.
-Distribution1D::Distribution1D(const std::vector<double>& weights) : bins_(weights.size()) {
+Distribution1D::Distribution1D(const std::vector<double>& weights) : bins_(weights.size()), probability_(weights.size()) {
   for (double w : weights) total_ += w;
   const std::size_t n = weights.size();
   std::vector<double> scaled(n);
   std::vector<std::uint32_t> small, large;
   for (std::uint32_t i = 0; i < n; ++i) {
-    bins_[i] = {total_ > 0 ? weights[i] / total_ : 0.0, 1.0f, i};
-    scaled[i] = bins_[i].probability * static_cast<double>(n);
+    probability_[i] = total_ > 0 ? weights[i] / total_ : 0.0;
+    bins_[i] = {1.0f, i};
+    scaled[i] = probability_[i] * static_cast<double>(n);
     (scaled[i] < 1.0 ? small : large).push_back(i);
   }
   if (total_ <= 0) return;
@@ -28,10 +29,14 @@ Distribution1D::Distribution1D(const std::vector<double>& weights) : bins_(weigh
     }
   }
   // Leftovers are 1 up to rounding; a zero-weight bin must never be kept.
-  for (std::uint32_t i : small) bins_[i].keep = bins_[i].probability > 0 ? 1.0f : 0.0f;
+  for (std::uint32_t i : small) bins_[i].keep = probability_[i] > 0 ? 1.0f : 0.0f;
 }
 
 std::size_t Distribution1D::sample(double u, double& offset) const {
+  if (size() == 0) {
+    offset = 0.5;
+    return 0;
+  }
   const double scaled = u * static_cast<double>(size());
   const std::size_t column = std::min(size() - 1, static_cast<std::size_t>(scaled));
   const double v = scaled - static_cast<double>(column), keep = bins_[column].keep;

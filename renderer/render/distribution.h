@@ -19,17 +19,17 @@ class Distribution1D {
   std::size_t size() const { return bins_.size(); }
   // Bin chosen for u in [0, 1) and a uniform offset in [0, 1) within it (also from u).
   std::size_t sample(double u, double& offset) const;
-  double probability(std::size_t bin) const { return bins_[bin].probability; }
+  double probability(std::size_t bin) const { return probability_[bin]; }
 
  private:
-  // One record per bin, so that a draw touches one cache line (the tables of a sky map
-  // exceed the caches and are read at random).
+  // A draw reads one 8-byte record (the tables of a sky map exceed the caches and are
+  // read at random); the probabilities are only read for densities.
   struct Bin {
-    double probability;   // normalised weight
-    float keep;           // chance that column i yields bin i rather than its alias
+    float keep;  // chance that column i yields bin i rather than its alias
     std::uint32_t alias;
   };
   std::vector<Bin> bins_;
+  std::vector<double> probability_;  // normalised weights
   double total_ = 0;
 };
 

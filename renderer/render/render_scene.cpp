@@ -165,14 +165,20 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
   const Placement& place = placements_[top_id];
   const SceneObject& object = scene_.objects[place.object];
   const std::uint32_t* tri = &object.mesh.indices[3 * r.hit.primID];
-  const Affine& a = place.instance ? *place.instance : Affine{};
-  const Vec3 p0 = a.point(object.mesh.position(tri[0])), p1 = a.point(object.mesh.position(tri[1])),
-             p2 = a.point(object.mesh.position(tri[2]));
+  // Plain objects are stored in world space; only instances need their transform.
+  const Affine* a = place.instance;
+  Vec3 p0 = object.mesh.position(tri[0]), p1 = object.mesh.position(tri[1]), p2 = object.mesh.position(tri[2]);
+  if (a) {
+    p0 = a->point(p0);
+    p1 = a->point(p1);
+    p2 = a->point(p2);
+  }
   const double b1 = r.hit.u, b2 = r.hit.v;
   hit.distance = r.ray.tfar;
   hit.position = (1 - b1 - b2) * p0 + b1 * p1 + b2 * p2;
   hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
-  const Vec3 ns = object.mesh.normals.empty() ? Vec3{} : a.normal(interpolate3(object.mesh.normals, tri, b1, b2));
+  Vec3 ns = object.mesh.normals.empty() ? Vec3{} : interpolate3(object.mesh.normals, tri, b1, b2);
+  if (a && !object.mesh.normals.empty()) ns = a->normal(ns);
   hit.shading_normal = length(ns) > 0 ? normalized(ns) : hit.geometric_normal;
   if (!object.mesh.uvs.empty())
     for (int c = 0; c < 2; ++c)
