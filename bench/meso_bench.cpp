@@ -14,9 +14,8 @@
 #include "compressor/dataset/dataset.h"
 #include "compressor/meso/periodic_tracer.h"
 #include "compressor/meso/simulate.h"
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "compressor/tensor/nsvd.h"
 #include "core/tensor/clustered_tucker.h"
 #include "core/tensor/tensor_ops.h"
 #include "core/trace/sampler.h"
@@ -39,9 +38,12 @@ double primary_rays_seconds(const MesoTile& tile, const SimulationOptions& o) {
   for (long long k = 0; k < static_cast<long long>(o.views.size()) * per_view; ++k) {
     Sampler s(3, static_cast<std::uint64_t>(k), 0);
     TileHit hit;
-    hits += tracer.intersect({s.next(), tracer.top(), s.next()}, -1.0 * o.views[k / per_view].vector, hit);
+    hits += tracer.intersect({s.next(), tracer.top(), s.next()}, -o.views[k / per_view].vector, hit);
   }
-  return hits >= 0 ? seconds_since(start) : 0;
+  const double seconds = seconds_since(start);
+  std::printf("baseline: %.0f %% of the view rays hit the structure\n",
+              100.0 * static_cast<double>(hits) / (static_cast<double>(o.views.size()) * per_view));
+  return seconds;
 }
 
 }  // namespace
@@ -85,17 +87,12 @@ int main(int argc, char** argv) {
   tucker.max_iterations = 20;
   for (const char* method : {"nsvd", "cta", "kcta"}) {
     t0 = std::chrono::steady_clock::now();
-    ClusteredTucker m;
-    if (std::strcmp(method, "nsvd") == 0) {
-      m = fit_nsvd(x, tucker, 1);
-    } else {
-      ClusteredOptions c;
-      c.tucker = tucker;
-      c.mode = 1;
-      c.clusters = 16;
-      c.k = std::strcmp(method, "kcta") == 0 ? 2 : 1;
-      m = fit_clustered(x, c, c.k > 1 ? TensorMethod::Kcta : TensorMethod::Cta);
-    }
+    CompressionSettings settings;
+    settings.method = method;
+    settings.tucker = tucker;
+    settings.mode = 1;
+    settings.clusters = 16;
+    const ClusteredTucker m = compress_tensor(x, settings).model;
     const double fit_s = seconds_since(t0);
     std::printf("| %s | 16,16,16,16,3 | %.1f | %.1fx | %.4f | %.1f:1 |\n", method, fit_s, fit_s / pass_s,
                 model_error(x, m).relative, double(x.size() * 4) / model_bytes(m));

@@ -12,6 +12,7 @@ add_library(brt_compressor STATIC
   tensor/slices.cpp
   tensor/kmeans.cpp
   tensor/clustered_fit.cpp
+  tensor/compress.cpp
   tensor/model_error.cpp
   tensor/tensor_command.cpp
   sky/sky_model.cpp

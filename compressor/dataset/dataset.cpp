@@ -105,7 +105,9 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
                            {"lights", directions_json(d.lights)},
                            {"votf", votf},
                            {"generation", generation}};
-    std::ofstream((temporary / "manifest.json").string()) << manifest.dump(2) << "\n";
+    std::ofstream out((temporary / "manifest.json").string());
+    out << manifest.dump(2) << "\n";
+    if (!out.flush()) throw Error(dir + ": cannot write manifest.json");
     fs::rename(temporary, dir);
   } catch (...) {
     std::error_code ignored;
@@ -114,23 +116,20 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
   }
 }
 
-MesoDataset read_dataset(const std::string& dir) {
-  const std::string file = (fs::path(dir) / "manifest.json").string();
-  std::ifstream in(file);
-  if (!in) throw Error(file + ": no such file (is " + dir + " a dataset folder?)");
-  json m;
-  try {
-    m = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw Error(file + ": not valid JSON: " + e.what());
-  }
+namespace {
+
+// The manifest's fields (not the images). nlohmann's type errors (a string where a number
+// belongs, ...) become messages naming the file.
+MesoDataset read_manifest(const json& m, const std::string& file) {
+  if (!m.is_object()) throw Error(file + ": expected a JSON object");
   if (m.value("format", "") != "brt-meso-dataset") throw Error(file + ": format: expected \"brt-meso-dataset\"");
   if (m.value("version", 0) != 1) throw Error(file + ": version: expected 1");
   MesoDataset d;
-  if (!m.contains("resolution") || !m["resolution"].is_array() || m["resolution"].size() != 2)
-    throw Error(file + ": resolution: expected [width, height]");
-  d.width = m["resolution"][0];
-  d.height = m["resolution"][1];
+  const json& r = m.contains("resolution") ? m["resolution"] : json();
+  if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() || r[0] < 1 || r[1] < 1)
+    throw Error(file + ": resolution: expected [width, height], positive integers");
+  d.width = r[0];
+  d.height = r[1];
   if (m.contains("tile_size") && m["tile_size"].is_array() && m["tile_size"].size() == 2) {
     d.tile_size[0] = m["tile_size"][0];
     d.tile_size[1] = m["tile_size"][1];
@@ -142,6 +141,27 @@ MesoDataset read_dataset(const std::string& dir) {
   if (m.contains("generation") && m["generation"].is_object())
     for (auto it = m["generation"].begin(); it != m["generation"].end(); ++it)
       d.generation.emplace_back(it.key(), it->is_string() ? it->get<std::string>() : it->dump());
+  return d;
+}
+
+}  // namespace
+
+MesoDataset read_dataset(const std::string& dir) {
+  const std::string file = (fs::path(dir) / "manifest.json").string();
+  std::ifstream in(file);
+  if (!in) throw Error(file + ": no such file (is " + dir + " a dataset folder?)");
+  json m;
+  try {
+    m = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error(file + ": not valid JSON: " + e.what());
+  }
+  MesoDataset d;
+  try {
+    d = read_manifest(m, file);
+  } catch (const json::exception& e) {
+    throw Error(file + ": a field has the wrong type: " + e.what());
+  }
   Progress progress("reading images", d.views.size() * d.lights.size());
   for (const Direction& v : d.views)
     for (const Direction& l : d.lights) {

@@ -7,9 +7,8 @@
 
 #include "compressor/commands.h"
 #include "compressor/dataset/dataset.h"
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "compressor/tensor/nsvd.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/material_asset.h"
 #include "core/util/error.h"
@@ -27,26 +26,17 @@ struct MaterialArgs {
 
 TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_mode, const MaterialArgs& a) {
   for (std::size_t m = 0; m < ranks.size(); ++m) ranks[m] = std::min(ranks[m] == 0 ? x.shape()[m] : ranks[m], x.shape()[m]);
-  TuckerOptions tucker;
-  tucker.ranks = ranks;
-  tucker.max_iterations = a.max_iterations;
-  TensorAsset asset;
-  if (a.method == "nsvd") {
-    asset.model = fit_nsvd(x, tucker, view_mode);
-  } else {
-    ClusteredOptions c;
-    c.tucker = tucker;
-    c.mode = view_mode;
-    c.clusters = std::min<int>(a.clusters, static_cast<int>(x.shape()[view_mode]));
-    c.k = a.method == "kcta" ? a.k : 1;
-    c.threshold = a.method == "kcta" ? a.threshold : 0;
-    c.max_iterations = a.cluster_iterations;
-    c.seed = a.seed;
-    ClusteredStats stats;
-    asset.model = fit_clustered(x, c, a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta, &stats);
-    asset.max_terms = stats.max_terms;
-    asset.threshold = c.threshold;
-  }
+  CompressionSettings s;
+  s.method = a.method;
+  s.tucker.ranks = ranks;
+  s.tucker.max_iterations = a.max_iterations;
+  s.mode = view_mode;
+  s.clusters = std::min<int>(a.clusters, static_cast<int>(x.shape()[view_mode]));
+  s.k = a.k;
+  s.threshold = a.threshold;
+  s.cluster_iterations = a.cluster_iterations;
+  s.seed = a.seed;
+  TensorAsset asset = compress_tensor(x, s);
   const ModelError error = model_error(x, asset.model);
   asset.relative_error = error.relative;
   asset.psnr_db = error.psnr_db;

@@ -24,11 +24,10 @@ Rgb trace(const PeriodicTracer& tracer, const Bsdf& bsdf, Vec3 origin, Vec3 dire
   for (int bounce = 0;; ++bounce) {
     TileHit hit;
     if (!tracer.intersect(origin, direction, hit)) break;
-    const Vec3 wo_world = -1.0 * direction;
-    const Vec3 ng = dot(hit.geometric_normal, wo_world) >= 0 ? hit.geometric_normal : -1.0 * hit.geometric_normal;
-    const Vec3 ns = dot(hit.normal, ng) >= 0 ? hit.normal : -1.0 * hit.normal;
-    const Frame frame(ns);
-    const Vec3 wo = frame.to_local(wo_world);
+    const SurfaceSide side = surface_side(hit.geometric_normal, hit.normal, -direction);
+    const Vec3 ng = side.geometric_normal;
+    const Frame& frame = side.frame;
+    const Vec3 wo = frame.to_local(-direction);
     const Vec3 from = hit.position + kOffset * ng;
     if (dot(light, ng) > 0) {
       const Rgb f = bsdf_eval(bsdf, wo, frame.to_local(light));  // unit irradiance: f cos is the radiance
@@ -58,7 +57,7 @@ Image render_btf_image(const PeriodicTracer& tracer, const MesoTile& tile, const
       for (int s = 0; s < o.spp; ++s) {
         Sampler rng(o.seed, stream + static_cast<std::uint64_t>(j) * res + i, static_cast<std::uint64_t>(s));
         const Vec3 origin{(i + rng.next()) / res, tracer.top(), (j + rng.next()) / res};
-        sum += trace(tracer, tile.bsdf, origin, -1.0 * view, light, o.bounces, rng);
+        sum += trace(tracer, tile.bsdf, origin, -view, light, o.bounces, rng);
       }
       image.set(i, j, (1.0 / o.spp) * sum);
     }
@@ -71,7 +70,7 @@ std::vector<float> render_votf(const PeriodicTracer& tracer, const SimulationOpt
   for (int j = 0; j < res; ++j)
     for (int i = 0; i < res; ++i)
       mask[static_cast<std::size_t>(j) * res + i] =
-          tracer.occluded({(i + 0.5) / res, tracer.top(), (j + 0.5) / res}, -1.0 * o.views[v].vector);
+          tracer.occluded({(i + 0.5) / res, tracer.top(), (j + 0.5) / res}, -o.views[v].vector);
   return periodic_signed_distance(mask, res, res, static_cast<float>(res));
 }
 

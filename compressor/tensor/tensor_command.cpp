@@ -5,9 +5,8 @@
 #include <cmath>
 
 #include "compressor/commands.h"
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "compressor/tensor/nsvd.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/tensor_asset.h"
 #include "core/tensor/npy.h"
@@ -56,24 +55,12 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
   if (args.mode < 0 || args.mode >= x.order())
     throw Error(fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", args.mode, shape_text(x.shape()), x.order() - 1));
   const auto start = std::chrono::steady_clock::now();
-  TensorAsset asset;
-  if (args.method == "nsvd") {
-    asset.model = fit_nsvd(x, tucker, args.mode);
-  } else {
-    ClusteredOptions clustered;
-    clustered.tucker = tucker;
-    clustered.mode = args.mode;
-    clustered.clusters = args.clusters;
-    clustered.k = args.method == "kcta" ? args.k : 1;
-    clustered.threshold = args.method == "kcta" ? args.threshold : 0;
-    clustered.max_iterations = args.cluster_iterations;
-    clustered.seed = args.seed;
-    ClusteredStats stats;
-    asset.model = fit_clustered(x, clustered, args.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta, &stats);
-    asset.max_terms = stats.max_terms;
-    asset.threshold = clustered.threshold;
+  const CompressionSettings settings{args.method, tucker,     args.mode, args.clusters, args.k, args.cluster_iterations,
+                                     args.threshold, args.seed};
+  ClusteredStats stats;
+  TensorAsset asset = compress_tensor(x, settings, &stats);
+  if (args.method != "nsvd")
     fmt::print("clustering: {} iterations, {:.2f} terms per slice on average\n", stats.iterations, stats.mean_terms);
-  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const ModelError error = model_error(x, asset.model);
   asset.relative_error = error.relative;

@@ -50,16 +50,24 @@ Image read_image(const std::string& path) {
   return image;
 }
 
-void write_image(const Image& image, const std::string& path) {
+namespace {
+
+// RGB pixels of `type` through a temporary file renamed onto `path` when complete.
+void write_rgb(const std::string& path, int width, int height, OIIO::TypeDesc type, const void* pixels) {
   TemporaryOutput output(path);
   auto writer = OIIO::ImageOutput::create(output.path());
   if (!writer) throw Error(path + ": cannot write image of this type: " + OIIO::geterror());
-  // Always float: HDR values up to 1e5 exceed half's 65504.
-  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
-  if (!writer->open(output.path(), spec) ||
-      !writer->write_image(OIIO::TypeDesc::FLOAT, image.rgb.data()) || !writer->close())
+  const OIIO::ImageSpec spec(width, height, 3, type);
+  if (!writer->open(output.path(), spec) || !writer->write_image(type, pixels) || !writer->close())
     throw Error(path + ": cannot write image: " + writer->geterror());
   output.commit();
+}
+
+}  // namespace
+
+void write_image(const Image& image, const std::string& path) {
+  // Always float: HDR values up to 1e5 exceed half's 65504.
+  write_rgb(path, image.width, image.height, OIIO::TypeDesc::FLOAT, image.rgb.data());
 }
 
 double auto_exposure(const Image& image) {
@@ -80,14 +88,7 @@ void write_preview(const Image& image, const std::string& path, double exposure)
     const float v = std::clamp(static_cast<float>(image.rgb[i] * exposure), 0.0f, 1.0f);
     bytes[i] = static_cast<unsigned char>(std::lround(255.0f * linear_to_srgb(std::isnan(v) ? 0.0f : v)));
   }
-  TemporaryOutput output(path);
-  auto writer = OIIO::ImageOutput::create(output.path());
-  if (!writer) throw Error(path + ": cannot write image of this type: " + OIIO::geterror());
-  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-  if (!writer->open(output.path(), spec) || !writer->write_image(OIIO::TypeDesc::UINT8, bytes.data()) ||
-      !writer->close())
-    throw Error(path + ": cannot write image: " + writer->geterror());
-  output.commit();
+  write_rgb(path, image.width, image.height, OIIO::TypeDesc::UINT8, bytes.data());
 }
 
 }  // namespace brt

@@ -20,4 +20,18 @@ struct Frame {
   Vec3 to_world(Vec3 v) const { return v.x * s + v.y * t + v.z * n; }
 };
 
+// The side of a surface a ray arrives on: the geometric normal turned towards wo (the
+// direction back along the ray), the shading normal turned to the same side, and the
+// shading frame around it. Both tracers shade two-sided surfaces this way.
+struct SurfaceSide {
+  Vec3 geometric_normal;
+  Frame frame;
+};
+
+inline SurfaceSide surface_side(Vec3 geometric_normal, Vec3 shading_normal, Vec3 wo) {
+  const Vec3 ng = dot(geometric_normal, wo) >= 0 ? geometric_normal : -geometric_normal;
+  const Vec3 ns = dot(shading_normal, ng) >= 0 ? shading_normal : -shading_normal;
+  return {ng, Frame(ns)};
+}
+
 }  // namespace brt

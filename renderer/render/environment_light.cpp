@@ -36,10 +36,8 @@ Vec3 EnvironmentLight::to_world(Vec3 m) const { return {cos_r_ * m.x + sin_r_ * 
 Vec3 EnvironmentLight::to_map(Vec3 w) const { return {cos_r_ * w.x - sin_r_ * w.z, w.y, sin_r_ * w.x + cos_r_ * w.z}; }
 
 Rgb EnvironmentLight::radiance(Vec3 w) const {
-  if (!env_.map) return env_.scale * env_.color;
-  int x, y;
-  grid_.pixel_of(to_map(w), x, y);
-  return env_.scale * env_.map->at(x, y);
+  double unused;
+  return evaluate(w, unused);
 }
 
 Rgb EnvironmentLight::evaluate(Vec3 w, double& pdf) const {
@@ -79,11 +77,9 @@ Vec3 EnvironmentLight::sample(double u1, double u2, double& pdf, Rgb& radiance) 
 }
 
 double EnvironmentLight::pdf(Vec3 w) const {
-  if (black_) return 0;
-  if (!importance_) return 1 / (4 * kPi);
-  int x, y;
-  grid_.pixel_of(to_map(w), x, y);
-  return distribution_.probability(x, y) / grid_.solid_angle(y);
+  double p;
+  evaluate(w, p);
+  return p;
 }
 
 }  // namespace brt

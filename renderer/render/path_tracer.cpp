@@ -55,12 +55,11 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     }
     if (vertex >= c.integrator.max_depth || material.kind == Material::Kind::emitter) break;
 
-    // Shade on the side the ray came from; the shading normal follows that side.
-    const Vec3 wo_world = -1.0 * direction;
-    const Vec3 ng = dot(hit.geometric_normal, wo_world) >= 0 ? hit.geometric_normal : -1.0 * hit.geometric_normal;
-    const Vec3 ns = dot(hit.shading_normal, ng) >= 0 ? hit.shading_normal : -1.0 * hit.shading_normal;
-    const Frame frame(ns);
-    const Vec3 wo = frame.to_local(wo_world);
+    // Shade on the side the ray came from.
+    const SurfaceSide side = surface_side(hit.geometric_normal, hit.shading_normal, -direction);
+    const Vec3 ng = side.geometric_normal;
+    const Frame& frame = side.frame;
+    const Vec3 wo = frame.to_local(-direction);
     const Vec3 from = offset_origin(hit.position, ng);
 
     if (!c.lights.empty()) {

@@ -88,9 +88,11 @@ TEST(MesoCli, BadInputIsRefused) {
   test::TempDir dir;
   std::filesystem::create_directories(dir.path("exists"));
   std::filesystem::create_directories(dir.path("empty"));
-  std::ofstream(dir.path("broken/manifest.json")) << "";
-  std::filesystem::create_directories(dir.path("broken"));
-  std::ofstream(dir.path("broken/manifest.json")) << "{\"format\": \"brt-meso-dataset\", \"version\": 1}";
+  for (const char* name : {"broken", "strings", "typed"}) std::filesystem::create_directories(dir.path(name));
+  const std::string header = "{\"format\": \"brt-meso-dataset\", \"version\": 1";
+  std::ofstream(dir.path("broken/manifest.json")) << header << "}";
+  std::ofstream(dir.path("strings/manifest.json")) << header << ", \"resolution\": [\"64\", 64]}";
+  std::ofstream(dir.path("typed/manifest.json")) << header << ", \"resolution\": [4, 4], \"units\": 5}";
   struct Case {
     std::string arguments, expected;
   };
@@ -105,6 +107,8 @@ TEST(MesoCli, BadInputIsRefused) {
       {"meso " + dir.path("nope.exr") + " -o " + dir.path("a"), "nope.exr"},
       {"material " + dir.path("empty") + " -o " + dir.path("m.brt"), "manifest.json: no such file"},
       {"material " + dir.path("broken") + " -o " + dir.path("m.brt"), "manifest.json: resolution"},
+      {"material " + dir.path("strings") + " -o " + dir.path("m.brt"), "manifest.json: resolution: expected"},
+      {"material " + dir.path("typed") + " -o " + dir.path("m.brt"), "manifest.json: a field has the wrong type"},
       {"import " + dir.path("nothing") + " -o " + dir.path("b"), "nothing: no such file or folder"},
       {"import " + dir.path("empty") + " -o " + dir.path("b"), "no view folders"},
   };
