@@ -15,7 +15,7 @@
 #include <random>
 #include <string>
 
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/cta.h"
 #include "compressor/tensor/nsvd.h"
 #include "core/tensor/clustered_tucker.h"
 #include "core/tensor/tensor_ops.h"

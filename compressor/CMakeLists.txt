@@ -11,7 +11,8 @@ add_library(brt_compressor STATIC
   tensor/nsvd.cpp
   tensor/slices.cpp
   tensor/kmeans.cpp
-  tensor/clustered_fit.cpp
+  tensor/cta.cpp
+  tensor/slice_coder.cpp
   tensor/compress.cpp
   tensor/model_error.cpp
   tensor/tensor_command.cpp

@@ -50,11 +50,15 @@ bool coverage_complete(const MesoDataset& d) {
   return true;
 }
 
-std::string report_line(const char* what, const Tensor& x, const TensorAsset& t) {
+std::string report_line(const char* what, const Tensor& x, const TensorAsset& t, const MaterialArgs& a) {
   const std::size_t raw = x.size() * sizeof(float), compressed = model_bytes(t.model);
-  return fmt::format("{}: {} -> {} clusters, relative error {:.6g}, PSNR {:.2f} dB, {} -> {} bytes ({:.1f}:1)", what,
-                     shape_text(x.shape()), t.model.clusters.size(), t.relative_error, t.psnr_db, raw, compressed,
-                     double(raw) / compressed);
+  const std::size_t requested = a.method == "nsvd" ? 1 : std::min<std::size_t>(a.clusters, x.shape()[t.model.mode]);
+  std::string line = fmt::format("{}: {} -> {} clusters, relative error {:.6g}, PSNR {:.2f} dB, {} -> {} bytes ({:.1f}:1)",
+                                 what, shape_text(x.shape()), t.model.clusters.size(), t.relative_error, t.psnr_db,
+                                 raw, compressed, double(raw) / compressed);
+  if (t.model.clusters.size() < requested)
+    line += fmt::format(" ({} clusters requested: only {} distinct views)", requested, t.model.clusters.size());
+  return line;
 }
 
 void run_material(const MaterialArgs& a, const Invocation& invocation) {
@@ -74,7 +78,7 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   const auto start = std::chrono::steady_clock::now();
   const Tensor btf = btf_tensor(d);
   m.btf = compress(btf, a.btf_ranks, 1, a);
-  fmt::print("{}\n", report_line("BTF", btf, m.btf));
+  fmt::print("{}\n", report_line("BTF", btf, m.btf, a));
   std::string votf_note;
   if (d.votf.empty()) {
     votf_note = "none in the dataset";
@@ -83,7 +87,7 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   } else {
     const Tensor votf = votf_tensor(d);
     m.votf = compress(votf, a.votf_ranks, 0, a);
-    fmt::print("{}\n", report_line("VOTF", votf, *m.votf));
+    fmt::print("{}\n", report_line("VOTF", votf, *m.votf, a));
     votf_note = fmt::format("relative error {:.6g}", m.votf->relative_error);
   }
   if (!m.votf) fmt::print("VOTF: {}\n", votf_note);

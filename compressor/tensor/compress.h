@@ -4,7 +4,7 @@
 // term per slice) or "kcta" (up to k terms per slice, stopping at `threshold`).
 #include <string>
 
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/cta.h"
 #include "core/asset/tensor_asset.h"
 
 namespace brt {

@@ -3,19 +3,17 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/math/random.h"
+
 namespace brt {
 namespace {
 
-// SplitMix64: a fixed, portable stream (std:: distributions differ between libraries).
-struct Random {
-  std::uint64_t state;
-  double uniform() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  }
-};
+// Squared distance between slices s and t from the Gram matrix (never negative).
+double distance2(const Eigen::MatrixXd& g, int s, int t) { return std::max(0.0, g(s, s) + g(t, t) - 2 * g(s, t)); }
+
+// Slices closer than this (relative to the largest slice energy) count as identical: the
+// Gram-matrix distance of two equal slices is rounding noise of that size.
+double identical_below(const Eigen::MatrixXd& g) { return 1e-12 * std::max(1e-300, g.diagonal().maxCoeff()); }
 
 // Squared distance of every slice to the mean of each cluster, from the slice Gram matrix.
 Eigen::MatrixXd distances_to_means(const Eigen::MatrixXd& g, const std::vector<int>& assignment, int clusters) {
@@ -23,7 +21,7 @@ Eigen::MatrixXd distances_to_means(const Eigen::MatrixXd& g, const std::vector<i
   Eigen::MatrixXd member = Eigen::MatrixXd::Zero(n, clusters);
   for (Eigen::Index s = 0; s < n; ++s) member(s, assignment[s]) = 1;
   const Eigen::VectorXd counts = member.colwise().sum().transpose();
-  Eigen::MatrixXd cross = g * member;                      // sum over members of <x_s, x_t>
+  Eigen::MatrixXd cross = g * member;                                // sum over members of <x_s, x_t>
   Eigen::VectorXd within = (member.transpose() * cross).diagonal();  // sum of <x_t, x_u>
   Eigen::MatrixXd d(n, clusters);
   for (int c = 0; c < clusters; ++c)
@@ -33,38 +31,66 @@ Eigen::MatrixXd distances_to_means(const Eigen::MatrixXd& g, const std::vector<i
   return d;
 }
 
+// k-means++: each next seed is drawn among the slices not yet identical to a seed, with
+// probability proportional to its squared distance to the nearest seed. Stops early when
+// every slice is identical to some seed.
+std::vector<int> seed_clusters(const Eigen::MatrixXd& g, int clusters, std::uint64_t seed) {
+  const int n = static_cast<int>(g.rows());
+  const double same = identical_below(g);
+  SplitMix64 random{seed};
+  std::vector<int> seeds = {std::min(n - 1, static_cast<int>(random.uniform() * n))};
+  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  while (static_cast<int>(seeds.size()) < clusters) {
+    for (int s = 0; s < n; ++s) {
+      nearest[s] = std::min(nearest[s], distance2(g, s, seeds.back()));
+      if (nearest[s] <= same) nearest[s] = 0;  // a seed, or identical to one: never drawn
+    }
+    const double total = nearest.sum();
+    if (total <= 0) break;
+    double target = random.uniform() * total;
+    int pick = -1;
+    for (int s = 0; s < n; ++s) {
+      if (nearest[s] <= 0) continue;
+      pick = s;  // the last candidate takes whatever rounding leaves of the target
+      if (target < nearest[s]) break;
+      target -= nearest[s];
+    }
+    seeds.push_back(pick);
+  }
+  return seeds;
+}
+
+// Gives every empty cluster the slice farthest from its own cluster's mean, taken from a
+// cluster that keeps other members.
+void fill_empty_clusters(const Eigen::MatrixXd& g, std::vector<int>& assignment, int clusters) {
+  std::vector<int> count(clusters, 0);
+  for (const int c : assignment) ++count[c];
+  for (int c = 0; c < clusters; ++c) {
+    if (count[c] > 0) continue;
+    const Eigen::MatrixXd d = distances_to_means(g, assignment, clusters);
+    int worst = -1;
+    for (int s = 0; s < static_cast<int>(assignment.size()); ++s)
+      if (count[assignment[s]] > 1 && (worst < 0 || d(s, assignment[s]) > d(worst, assignment[worst]))) worst = s;
+    --count[assignment[worst]];
+    assignment[worst] = c;
+    count[c] = 1;
+  }
+}
+
 }  // namespace
 
 std::vector<int> kmeans_slices(const Eigen::MatrixXd& g, int clusters, std::uint64_t seed) {
   const int n = static_cast<int>(g.rows());
-  clusters = std::min(clusters, n);
-  Random random{seed};
-  // k-means++: each next seed drawn with probability proportional to its squared distance
-  // to the nearest seed so far.
-  std::vector<int> seeds = {static_cast<int>(random.uniform() * n)};
-  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  while (static_cast<int>(seeds.size()) < clusters) {
-    const int last = seeds.back();
-    for (int s = 0; s < n; ++s) nearest[s] = std::min(nearest[s], std::max(0.0, g(s, s) + g(last, last) - 2 * g(s, last)));
-    const double total = nearest.sum();
-    // All slices equal: any distinct slices will do.
-    int pick = static_cast<int>(seeds.size());
-    if (total > 0) {
-      double target = random.uniform() * total;
-      pick = 0;
-      while (pick < n - 1 && target >= nearest[pick]) target -= nearest[pick++];
-    }
-    seeds.push_back(pick);
-  }
+  const std::vector<int> seeds = seed_clusters(g, std::min(clusters, n), seed);
+  clusters = static_cast<int>(seeds.size());
   std::vector<int> assignment(n);
   for (int s = 0; s < n; ++s) {
     int best = 0;
     for (int c = 1; c < clusters; ++c)
-      if (g(s, s) + g(seeds[c], seeds[c]) - 2 * g(s, seeds[c]) < g(s, s) + g(seeds[best], seeds[best]) - 2 * g(s, seeds[best]))
-        best = c;
+      if (distance2(g, s, seeds[c]) < distance2(g, s, seeds[best])) best = c;
     assignment[s] = best;
   }
-  for (int s = 0; s < clusters; ++s) assignment[seeds[s]] = s;  // every cluster starts non-empty
+  for (int c = 0; c < clusters; ++c) assignment[seeds[c]] = c;  // every cluster starts non-empty
   for (int iteration = 0; iteration < 100; ++iteration) {
     const Eigen::MatrixXd d = distances_to_means(g, assignment, clusters);
     bool moved = false;
@@ -78,6 +104,8 @@ std::vector<int> kmeans_slices(const Eigen::MatrixXd& g, int clusters, std::uint
     }
     if (!moved) break;
   }
+  // Lloyd steps can empty a cluster; its model would have no slices to be fitted to.
+  fill_empty_clusters(g, assignment, clusters);
   return assignment;
 }
 

@@ -7,8 +7,10 @@
 
 namespace brt {
 
-// A cluster index per slice, every cluster non-empty (clusters is clamped to the slice
-// count). k-means++ seeding from a portable random stream keyed by `seed`.
+// A cluster index per slice; every cluster is non-empty. The cluster count is the
+// requested one capped at the number of distinct slices (identical slices cannot seed two
+// clusters), so it can be smaller than `clusters`: it is 1 + the largest index.
+// k-means++ seeding from a portable random stream keyed by `seed`.
 std::vector<int> kmeans_slices(const Eigen::MatrixXd& slice_gram, int clusters, std::uint64_t seed);
 
 }  // namespace brt

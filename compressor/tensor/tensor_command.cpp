@@ -59,8 +59,12 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
                                      args.threshold, args.seed};
   ClusteredStats stats;
   TensorAsset asset = compress_tensor(x, settings, &stats);
-  if (args.method != "nsvd")
+  if (args.method != "nsvd") {
     fmt::print("clustering: {} iterations, {:.2f} terms per slice on average\n", stats.iterations, stats.mean_terms);
+    if (stats.clusters < args.clusters)
+      fmt::print("clusters: {} requested, {} used (the slices along mode {} have only {} distinct values)\n",
+                 args.clusters, stats.clusters, args.mode, stats.clusters);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const ModelError error = model_error(x, asset.model);
   asset.relative_error = error.relative;

@@ -4,9 +4,11 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
+#include "core/math/random.h"
 #include "core/tensor/tensor_ops.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
@@ -52,10 +54,7 @@ Tensor project_onto_factors(const Tensor& x, const std::vector<Eigen::MatrixXd>&
 
 // SplitMix64 values in [-1, 1): a fixed stream, so randomized factors are reproducible.
 double random_sign_value(std::uint64_t key) {
-  std::uint64_t z = key * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return double((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
+  return 2 * unit_double(splitmix64_finalize(key * kGoldenGamma + 0x632be59bd9b4e019ULL)) - 1.0;
 }
 
 // The unfolding X_(n) is the concatenation over `outer` slabs of (dim x inner) blocks.
@@ -164,6 +163,7 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
   // HOOI: each factor becomes the leading left singular vectors of x projected on all the
   // other factors. Never increases the error.
   Progress progress("HOOI " + shape_text(ranks), static_cast<std::size_t>(options.max_iterations));
+  double previous_improvement = std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < options.max_iterations && model.relative_error > 0; ++iteration) {
     std::vector<Eigen::MatrixXd> factors = model.factors;
     for (int m = 0; m < x.order(); ++m)
@@ -178,6 +178,9 @@ TuckerModel fit_tucker(const Tensor& x, const TuckerOptions& options) {
     model.relative_error = error;
     model.iterations = iteration + 1;
     if (improvement < options.tolerance) break;
+    progress.set_remaining(iterations_until_converged(previous_improvement, improvement, options.tolerance,
+                                                      options.max_iterations - iteration - 1));
+    previous_improvement = improvement;
   }
   return model;
 }

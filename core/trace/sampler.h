@@ -5,14 +5,9 @@
 // generator).
 #include <cstdint>
 
-namespace brt {
+#include "core/math/random.h"
 
-inline std::uint64_t mix64(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+namespace brt {
 
 class Sampler {
  public:
@@ -20,7 +15,7 @@ class Sampler {
       : key_(mix64(mix64(mix64(seed) ^ stream) ^ sample)) {}
 
   // Uniform in [0, 1): the next dimension of this sample's stream.
-  double next() { return static_cast<double>(mix64(key_ ^ mix64(dimension_++)) >> 11) * 0x1.0p-53; }
+  double next() { return unit_double(mix64(key_ ^ mix64(dimension_++))); }
 
  private:
   std::uint64_t key_;

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -42,6 +44,17 @@ void Progress::finish() {
   if (finished_) return;
   finished_ = true;
   if (g_enabled && done_ > 0) draw(total_, true);
+}
+
+void Progress::set_remaining(std::size_t left) { total_ = std::max<std::size_t>(1, done_ + left); }
+
+std::size_t iterations_until_converged(double previous_improvement, double improvement, double tolerance,
+                                       std::size_t cap) {
+  if (!(improvement > tolerance)) return 0;
+  const double ratio = improvement / previous_improvement;
+  if (!(ratio > 0 && ratio < 1)) return cap;
+  const double n = std::ceil(std::log(tolerance / improvement) / std::log(ratio));
+  return std::min<std::size_t>(cap, static_cast<std::size_t>(std::max(1.0, n)));
 }
 
 void Progress::draw(std::size_t done, bool final, bool status_changed) {

@@ -23,6 +23,9 @@ class Progress {
   // "error 0.0123"; off a terminal every such step gets its own line.
   void advance(const std::string& status);
   void finish();
+  // Iterative work that stops early: the total becomes what is now known to be left
+  // (done + `left`), so the ETA is based on work actually left, not on an iteration cap.
+  void set_remaining(std::size_t left);
 
   // Globally silences every progress line (tests, --quiet).
   static void set_enabled(bool enabled);
@@ -31,7 +34,7 @@ class Progress {
   void draw(std::size_t done, bool final, bool status_changed = false);
 
   std::string label_;
-  std::size_t total_;
+  std::atomic<std::size_t> total_;
   std::atomic<std::size_t> done_{0};
   std::mutex draw_mutex_;
   std::chrono::steady_clock::time_point start_, last_draw_;
@@ -40,5 +43,10 @@ class Progress {
   bool finished_ = false;
   bool terminal_;
 };
+
+// Iterations until one improves by less than `tolerance`, if the improvement keeps
+// shrinking by the ratio of the last two; `cap` when it does not shrink.
+std::size_t iterations_until_converged(double previous_improvement, double improvement, double tolerance,
+                                       std::size_t cap);
 
 }  // namespace brt

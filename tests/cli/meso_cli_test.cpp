@@ -47,6 +47,27 @@ TEST(MesoCli, RoughholeMaterialReconstructsWithinTheReportedError) {
   }
 }
 
+// A small hole seen from few views: many views are fully covered, so many VOTF slices are
+// identical. The default cta and kcta materials cap their clusters at the distinct views.
+TEST(MesoCli, MaterialWithRepeatedViewsCapsItsClusters) {
+  test::TempDir dir;
+  const CliRun meso = run("meso --procedural roughhole --param radius=0.08 --views icosa:1 --lights icosa:0 --res 8 "
+                          "--spp 1 --bounces 0 -o " + dir.path("hole"));
+  ASSERT_EQ(meso.exit_code, 0) << meso.output;
+  for (const char* method : {"cta", "kcta"}) {
+    for (const char* seed : {"1", "2", "3"}) {
+      const std::string out = dir.path(std::string(method) + seed + ".brt");
+      const CliRun material = run("material " + dir.path("hole") + " -o " + out + " --method " + method + " --seed " + seed);
+      ASSERT_EQ(material.exit_code, 0) << method << " seed " << seed << ": " << material.output;
+      const MaterialAsset m = read_material_asset(out);
+      ASSERT_TRUE(m.votf.has_value());
+      EXPECT_LT(m.votf->model.clusters.size(), 8u);
+      EXPECT_NE(material.output.find("distinct views"), std::string::npos) << material.output;
+      EXPECT_LT(m.votf->relative_error, 1e-3) << method;
+    }
+  }
+}
+
 TEST(MesoCli, CompleteCoverageStoresNoVotf) {
   test::TempDir dir;
   Image bumps(8, 8);

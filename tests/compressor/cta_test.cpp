@@ -3,10 +3,11 @@
 // single-slice clusters; determinism; k-means.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/cta.h"
 #include "compressor/tensor/kmeans.h"
 #include "compressor/tensor/nsvd.h"
 #include "core/tensor/clustered_tucker.h"
@@ -68,6 +69,46 @@ TEST(Cta, KmeansSeparatesObviousGroups) {
   EXPECT_EQ(a[1], a[2]);
   EXPECT_EQ(a[3], a[4]);
   EXPECT_NE(a[0], a[3]);
+}
+
+// Slices A, A, B (and variants): identical slices cannot seed two clusters.
+Tensor slices_of(const std::vector<std::vector<float>>& rows) {
+  Tensor x({rows.size(), rows[0].size()});
+  for (std::size_t s = 0; s < rows.size(); ++s)
+    for (std::size_t j = 0; j < rows[s].size(); ++j) x[s * rows[s].size() + j] = rows[s][j];
+  return x;
+}
+
+TEST(Cta, RepeatedSlicesCapTheClusterCount) {
+  const Tensor aab = slices_of({{1, 2, 0}, {1, 2, 0}, {0, 1, 3}});
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const std::vector<int> a = kmeans_slices(mode_gram(aab, 0), 3, seed);
+    EXPECT_EQ(a[0], a[1]) << seed;
+    EXPECT_NE(a[0], a[2]) << seed;
+    EXPECT_EQ(*std::max_element(a.begin(), a.end()), 1) << seed;  // two clusters, both used
+    ClusteredStats stats;
+    ClusteredOptions o = cta_options(3, {1, 3});
+    o.seed = seed;
+    const ClusteredTucker cta = fit_clustered(aab, o, TensorMethod::Cta, &stats);
+    EXPECT_EQ(stats.clusters, 2) << seed;
+    EXPECT_LT(relative_error(aab, reconstruct(cta)), 1e-6) << seed;
+    o.k = 3;
+    EXPECT_LT(relative_error(aab, reconstruct(fit_clustered(aab, o, TensorMethod::Kcta))), 1e-6) << seed;
+  }
+}
+
+TEST(Cta, AllIdenticalSlicesGiveOneCluster) {
+  const Tensor same = slices_of({{0.5f, 1, 2}, {0.5f, 1, 2}, {0.5f, 1, 2}, {0.5f, 1, 2}});
+  const std::vector<int> a = kmeans_slices(mode_gram(same, 0), 4, 7);
+  EXPECT_EQ(std::set<int>(a.begin(), a.end()), std::set<int>{0});
+  ClusteredStats stats;
+  ClusteredOptions o = cta_options(4, {1, 3});
+  o.k = 2;
+  const ClusteredTucker kcta = fit_clustered(same, o, TensorMethod::Kcta, &stats);
+  EXPECT_EQ(stats.clusters, 1);
+  EXPECT_LT(relative_error(same, reconstruct(kcta)), 1e-6);
+  const Tensor zero({3, 4});
+  EXPECT_EQ(fit_clustered(zero, cta_options(3, {1, 4}), TensorMethod::Cta, &stats).clusters.size(), 1u);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "compressor/tensor/clustered_fit.h"
+#include "compressor/tensor/cta.h"
 #include "core/tensor/clustered_tucker.h"
 #include "tests/support/synthetic_tensor.h"
 

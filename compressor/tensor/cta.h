@@ -1,22 +1,18 @@
 #pragma once
-// CTA and K-CTA: Tucker models clustered along one mode.
+// CTA and K-CTA (clustered and K-clustered tensor approximation): Tucker models clustered
+// along one mode.
 //
-// The slices along `mode` start in k-means clusters. Then two steps alternate while the
-// total error improves:
+// The slices along `mode` start in k-means clusters (kmeans.h). Then two steps alternate
+// while the total error improves:
 //  - fit: each cluster's Tucker model is fitted to what its slices still need from it (the
 //    slice minus its terms from other clusters; for CTA simply its member slices);
-//  - code: each slice chooses up to K clusters greedily by the residual they remove, the
-//    mixing coefficients of all chosen clusters solved jointly by least squares after each
-//    addition; adding stops at K terms, or once the slice's relative residual is at most
-//    `threshold`, or when a term would remove nothing. A cluster left unused is re-seeded
-//    with the worst-coded slice.
+//  - code: each slice chooses up to K clusters (slice_coder.h). A cluster left unused is
+//    re-seeded with the worst-coded slice.
 // With K = 1 coding is "move every slice to the cluster that represents it with least
 // error": that is CTA, and one cluster is N-SVD. K-CTA first runs CTA to convergence, then
-// alternates with K terms from there, accepting only improvements: never worse than CTA. The coding runs in the clusters' core
-// coordinates, never on full slices.
+// alternates with K terms from there, accepting only improvements: never worse than CTA.
 #include <cstdint>
 
-#include "compressor/tensor/assemble.h"
 #include "compressor/tensor/tucker_fit.h"
 #include "core/tensor/clustered_tucker.h"
 
@@ -33,16 +29,12 @@ struct ClusteredOptions {
 };
 
 struct ClusteredStats {
+  int clusters = 0;  // used: the requested count capped at the number of distinct slices
   int iterations = 0;
   int max_terms = 0;
   double mean_terms = 0;
   std::vector<int> first_cluster;  // the first (for CTA the only) cluster of every slice
 };
-
-// Codes every slice by the given cluster models as described above (K terms at most, the
-// threshold); `residual`, when given, receives each slice's squared residual.
-std::vector<std::vector<SliceTerm>> code_slices(const Tensor& x, int mode, const std::vector<TuckerModel>& models,
-                                                int k, double threshold, std::vector<double>* residual = nullptr);
 
 // `method` only labels the result (Cta or Kcta). Throws brt::Error for a mode, cluster
 // count, K or threshold out of range.
