@@ -5,6 +5,7 @@ add_library(brt_compressor STATIC
   light/adaptive_samples.cpp
   light/refine.cpp
   light/light_fit.cpp
+  light/light_quality.cpp
   light/light_command.cpp
   tensor/tucker_fit.cpp
   tensor/assemble.cpp

@@ -11,12 +11,10 @@ compress=build/compressor/brt-compress
 
 echo "== default environment: procedural sky, sun at 30 degrees, radiance 1e5"
 "$compress" sky -o "$out/sky.exr" --size 1024 512 --sun-elevation 30 --turbidity 3
-echo "== SRBF lighting: 642 uniform lobes, then 64 free lobes refined with Ceres"
-"$compress" light "$out/sky.exr" -o "$out/sky_642.brt" --set 642 --preview "$out/sky_642_preview.exr" \
-  | tee "$out/light_642_report.txt"
-"$compress" light "$out/sky.exr" -o "$out/sky_free64.brt" --set 642 --refine 64 \
-  --preview "$out/sky_free64_preview.exr" | tee "$out/light_free64_report.txt"
-"$compress" info "$out/sky_free64.brt" > "$out/sky_free64_info.txt"
+echo "== SRBF lighting: 642 uniform lobes + 64 free lobes refined with Ceres, energy kept"
+"$compress" light "$out/sky.exr" -o "$out/sky_hybrid.brt" --set 642 --free 64 \
+  --preview "$out/sky_hybrid_preview.exr" | tee "$out/light_report.txt"
+"$compress" info "$out/sky_hybrid.brt" > "$out/sky_hybrid_info.txt"
 
 echo "== meso-structure: simulate a rough plate with holes, compress it into a material"
 rm -rf "$out/roughhole_dataset"

@@ -17,30 +17,42 @@ struct LightArgs {
   LightFitOptions fit;
 };
 
+void print_quality_row(const std::string& name, const LightingQuality& q, double seconds) {
+  fmt::print("  {:<34} {:>10.6f} {:>10.6f} {:>11.6f} {:>10.6f} {:>8.2f}\n", name, q.l2, q.energy_ratio,
+             q.irradiance_error, q.glossy_error, seconds);
+}
+
 void print_report(const LightArgs& args, const EnvironmentMap& map, const LightFit& fit) {
   fmt::print("input: {} ({} x {}), {} negative values clamped to 0\n", args.input, map.image.width,
              map.image.height, map.negative_values_clamped);
-  fmt::print("uniform SRBF fit: {} lobes (icosphere level {}, bandwidth {:.4g})\n", fit.uniform.size(),
-             fit.level, icosphere_bandwidth(fit.level));
-  fmt::print("  relative L2 error {:.6f}   fit time {:.2f}s\n", fit.uniform_error, fit.uniform_seconds);
-  fmt::print("  spherical harmonics order {} ({} coefficients): relative L2 error {:.6f}\n",
-             fit.uniform_sh.order, (fit.uniform_sh.order + 1) * (fit.uniform_sh.order + 1),
-             fit.uniform_sh.relative_l2_error);
-  if (fit.refined) {
-    fmt::print("refined free SRBFs: {} lobes, {} Ceres iterations in {} round(s) on {} samples\n",
-               fit.free_lobes.size(), fit.refine_stats.iterations, fit.refine_stats.rounds, fit.refine_stats.samples);
-    fmt::print("  relative L2 error {:.6f}   fit time {:.2f}s\n", fit.free_error, fit.refine_seconds);
-    fmt::print("  spherical harmonics order {} ({} coefficients): relative L2 error {:.6f}\n",
-               fit.free_sh.order, (fit.free_sh.order + 1) * (fit.free_sh.order + 1),
-               fit.free_sh.relative_l2_error);
-  }
+  fmt::print("uniform set: {} lobes (icosphere level {}, bandwidth {:.4g})", fit.uniform.size(), fit.level,
+             icosphere_bandwidth(fit.level));
+  if (fit.free_count > 0)
+    fmt::print("; {} free lobes refined with Ceres ({} iterations in {} round(s) on {} samples)", fit.free_count,
+               fit.refine_stats.iterations, fit.refine_stats.rounds, fit.refine_stats.samples);
+  fmt::print("\nerrors against the map (relative L2 over the sphere; irradiance and glossy (lambda {:g}) over 512 "
+             "normals):\n",
+             kGlossyBandwidth);
+  fmt::print("  {:<34} {:>10} {:>10} {:>11} {:>10} {:>8}\n", "fit", "L2", "energy", "irradiance", "glossy", "time s");
+  print_quality_row(fmt::format("uniform {} (NNLS, energy kept)", fit.uniform.size()), fit.uniform_quality,
+                    fit.uniform_seconds);
+  if (fit.free_count > 0)
+    print_quality_row(fmt::format("hybrid {} + {} free", fit.uniform.size(), fit.free_count), fit.quality,
+                      fit.seconds);
+  const int coefficients = (fit.sh.order + 1) * (fit.sh.order + 1);
+  print_quality_row(fmt::format("spherical harmonics L={} ({})", fit.sh.order, coefficients), fit.sh.quality,
+                    fit.sh.seconds);
+}
+
+LightingErrors errors_of(const LightingQuality& q) {
+  return {q.l2, q.energy_ratio, q.irradiance_error, q.glossy_error};
 }
 
 std::vector<std::pair<std::string, std::string>> parameters(const LightArgs& args, const Image& map) {
   return {{"input", args.input},
           {"input_size", fmt::format("{}x{}", map.width, map.height)},
           {"set", std::to_string(args.fit.set_size)},
-          {"refine", std::to_string(args.fit.refine)},
+          {"free", args.fit.free < 0 ? "default" : std::to_string(args.fit.free)},
           {"refine_max_iterations", std::to_string(args.fit.refine_options.max_iterations)},
           {"refine_sample_budget", std::to_string(args.fit.refine_options.sample_budget)}};
 }
@@ -52,21 +64,22 @@ void run_light(const LightArgs& args, const Invocation& invocation) {
   const LightFit fit = fit_lighting(map.image, args.fit);
   print_report(args, map, fit);
   LightingAsset asset;
-  asset.basis = fit.refined ? LobeBasis::Free : LobeBasis::Uniform;
+  asset.basis = fit.free_count > 0 ? LobeBasis::Hybrid : LobeBasis::Uniform;
   asset.icosphere_level = fit.level;
-  asset.lobes = fit.final_lobes();
+  asset.free_lobes = fit.free_count;
+  asset.lobes = fit.lobes;
   asset.source_width = map.image.width;
   asset.source_height = map.image.height;
-  asset.relative_l2_error = fit.final_error();
-  asset.uniform_relative_l2_error = fit.uniform_error;
-  asset.sh_order = fit.final_sh().order;
-  asset.sh_relative_l2_error = fit.final_sh().relative_l2_error;
+  asset.errors = errors_of(fit.quality);
+  asset.uniform_relative_l2_error = fit.uniform_quality.l2;
+  asset.sh_order = fit.sh.order;
+  asset.sh_errors = errors_of(fit.sh.quality);
   asset.negative_pixels_clamped = map.negative_values_clamped;
   write_lighting_asset(args.output, asset,
                        make_provenance(invocation.argc, invocation.argv, parameters(args, map.image)));
   fmt::print("wrote {}\n", args.output);
   if (!args.preview.empty()) {
-    write_image(render_latlong(fit.final_lobes(), map.image.width, map.image.height), args.preview);
+    write_image(render_latlong_average(fit.lobes, map.image.width, map.image.height), args.preview);
     fmt::print("wrote {}\n", args.preview);
   }
 }
@@ -80,18 +93,19 @@ Command add_light_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("-o,--output", args->output, "output lighting asset (.brt)")->required();
   app->add_option("--set", args->fit.set_size, "uniform SRBF set size: 12, 42, 162, 642, 2562 or 10242")
       ->capture_default_str();
-  app->add_option("--refine", args->fit.refine,
-                  "then fit this many free lobes (centres, bandwidths, weights) with Ceres; 0 = off")
-      ->capture_default_str();
+  app->add_option("--free", args->fit.free,
+                  "free lobes (centres, bandwidths, weights fitted with Ceres) on top of the uniform set, for the "
+                  "concentrated light (sun, lamps); 0 = the uniform set alone; default 64 (at most the set size)")
+      ->check(CLI::Range(0, 10242));
   app->add_option("--refine-iterations", args->fit.refine_options.max_iterations,
-                  "Levenberg-Marquardt iterations per refinement round (up to three rounds)")
+                  "Levenberg-Marquardt iterations per refinement round")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   app->add_option("--refine-samples", args->fit.refine_options.sample_budget,
                   "residual samples for the refinement: a quadtree of the map, at full resolution where it has detail")
       ->check(CLI::Range(64, 10000000))
       ->capture_default_str();
-  app->add_option("--preview", args->preview, "write the reconstructed map here (EXR)");
+  app->add_option("--preview", args->preview, "write the fit here (float EXR): each pixel the average of the fitted function over it");
   return {app, [args, invocation] { run_light(*args, invocation); }};
 }
 

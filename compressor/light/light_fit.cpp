@@ -1,5 +1,6 @@
 #include "compressor/light/light_fit.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <fmt/format.h>
@@ -17,21 +18,40 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-double lobe_error(const Image& map, const LobeSet& lobes) {
-  return latlong_relative_l2_error(map, render_latlong(lobes, map.width, map.height));
-}
-
-}  // namespace
-
-ShComparison compare_with_sh(const Image& map, int coefficients) {
+ShComparison compare_with_sh(const Image& map, const LightingReference& reference, int coefficients) {
   const auto start = std::chrono::steady_clock::now();
   ShComparison out;
   out.order = sh_order_for_count(coefficients);
   const ShCoefficients sh = sh_project_latlong(map, out.order);
   out.seconds = seconds_since(start);
-  out.relative_l2_error = latlong_relative_l2_error(map, sh_render_latlong(sh, map.width, map.height));
+  out.quality = reference.of_sh(sh);
   return out;
 }
+
+LobeSet joined(const LobeSet& a, const LobeSet& b) {
+  LobeSet out = a;
+  out.insert(out.end(), b.begin(), b.end());
+  return out;
+}
+
+// Step 3: the joint energy-preserving weights of the uniform set and the free lobes.
+LobeSet solve_jointly(const Image& map, const LobeSet& uniform, const std::vector<Rgb>& uniform_projections,
+                      const LobeSet& free, const Rgb& energy) {
+  const LobeSet lobes = joined(uniform, free);
+  std::vector<Rgb> projections = uniform_projections;
+  const std::vector<Rgb> free_projections = project_onto_lobes(map, free);
+  projections.insert(projections.end(), free_projections.begin(), free_projections.end());
+  return solve_lobe_weights(lobes, lobe_gram(lobes, map.width, map.height), projections, &energy);
+}
+
+// What the uniform part of `lobes` (the first `count`) leaves of the map.
+Image residual_of_uniform(const Image& map, const LobeSet& lobes, std::size_t count) {
+  Image residual = render_latlong({lobes.begin(), lobes.begin() + count}, map.width, map.height);
+  for (std::size_t i = 0; i < residual.rgb.size(); ++i) residual.rgb[i] = map.rgb[i] - residual.rgb[i];
+  return residual;
+}
+
+}  // namespace
 
 LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
   LightFit fit;
@@ -39,24 +59,40 @@ LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
   if (fit.level < 0)
     throw Error(fmt::format("--set {}: expected an icosphere size: 12, 42, 162, 642, 2562 or 10242",
                             options.set_size));
-  if (options.refine < 0 || options.refine > options.set_size)
-    throw Error(fmt::format("--refine {}: expected 0 (off) .. {} (the uniform set's size)", options.refine,
+  const int free_lobes = options.free == -1 ? std::min(64, options.set_size) : options.free;
+  if (free_lobes < 0 || free_lobes > options.set_size)
+    throw Error(fmt::format("--free {}: expected 0 (uniform set only) .. {} (the uniform set's size)", options.free,
                             options.set_size));
-  auto start = std::chrono::steady_clock::now();
-  fit.uniform = fit_lobe_weights(map, uniform_lobes(fit.level));
+  const auto start = std::chrono::steady_clock::now();
+  const LightingReference reference(map);
+  const Rgb energy = latlong_energy(map);
+  const LobeSet uniform_set = uniform_lobes(fit.level);
+  const std::vector<Rgb> uniform_projections = project_onto_lobes(map, uniform_set);
+  fit.uniform = solve_lobe_weights(uniform_set, lobe_gram(uniform_set, map.width, map.height), uniform_projections, &energy);
   fit.uniform_seconds = seconds_since(start);
-  fit.uniform_error = lobe_error(map, fit.uniform);
-  fit.uniform_sh = compare_with_sh(map, options.set_size);
-  if (options.refine > 0) {
-    RefineOptions refine = options.refine_options;
-    refine.lobes = options.refine;
-    start = std::chrono::steady_clock::now();
-    fit.free_lobes = refine_lobes(map, fit.uniform, refine, &fit.refine_stats);
-    fit.refine_seconds = seconds_since(start);
-    fit.refined = true;
-    fit.free_error = lobe_error(map, fit.free_lobes);
-    fit.free_sh = compare_with_sh(map, options.refine);
+  fit.uniform_quality = reference.of_lobes(fit.uniform);
+  fit.lobes = fit.uniform;
+  fit.quality = fit.uniform_quality;
+  if (free_lobes > 0) {
+    RefineOptions first = options.refine_options;
+    RefineStats stats;
+    LobeSet free = refine_lobes(map, brightest_lobes(fit.uniform, free_lobes), fit.uniform, first, &stats);
+    fit.refine_stats = stats;
+    fit.lobes = solve_jointly(map, uniform_set, uniform_projections, free, energy);
+    // Once more against what the uniform set leaves: the free lobes no longer need to
+    // cover the broad sky.
+    RefineOptions again = first;
+    again.rounds = 1;
+    const Image residual = residual_of_uniform(map, fit.lobes, uniform_set.size());
+    free = refine_lobes(residual, {fit.lobes.begin() + uniform_set.size(), fit.lobes.end()}, fit.uniform, again, &stats);
+    fit.refine_stats.rounds += stats.rounds;
+    fit.refine_stats.iterations += stats.iterations;
+    fit.lobes = solve_jointly(map, uniform_set, uniform_projections, free, energy);
+    fit.free_count = free_lobes;
+    fit.quality = reference.of_lobes(fit.lobes);
   }
+  fit.seconds = seconds_since(start);
+  fit.sh = compare_with_sh(map, reference, static_cast<int>(fit.lobes.size()));
   return fit;
 }
 

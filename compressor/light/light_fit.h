@@ -1,7 +1,17 @@
 #pragma once
-// The whole lighting fit behind `brt-compress light`: a uniform SRBF set by non-negative
-// least squares, optionally refined into free lobes, each compared with spherical
-// harmonics of the nearest coefficient count. Errors are relative L2 over the sphere.
+// The whole lighting fit behind `brt-compress light`: the energy-preserving hybrid of a
+// uniform SRBF set and free lobes, judged against spherical harmonics of the nearest
+// coefficient count (light_quality.h).
+//
+// 1. Uniform fit: non-negative least squares onto the uniform set, constrained to the
+//    map's total energy per channel.
+// 2. Free lobes (--free N): N lobes started at the brightest lobes of that fit and refined
+//    with Ceres against the whole map (centres, bandwidths, weights), so that they take the
+//    concentrated energy (sun, lamps) that wide uniform lobes cannot localise.
+// 3. The weights of the uniform set and the free lobes are solved jointly (non-negative,
+//    the energy constraint again); the free lobes are then refined once more against what
+//    the uniform set leaves (map - uniform part), and the joint weights solved a last time.
+#include "compressor/light/light_quality.h"
 #include "compressor/light/refine.h"
 #include "core/image/image.h"
 #include "core/srbf/lobe_set.h"
@@ -10,40 +20,35 @@ namespace brt {
 
 struct LightFitOptions {
   int set_size = 642;  // an icosphere size: 12, 42, 162, 642, 2562, 10242
-  int refine = 0;      // free lobes to refine into; 0 = none
+  // Free lobes on top of the uniform set; 0 = the uniform set alone; -1 = the default,
+  // 64 or the set size when that is smaller.
+  int free = -1;
   RefineOptions refine_options;
 };
 
 struct ShComparison {
   int order = 0;
-  double relative_l2_error = 0;
+  LightingQuality quality;
   double seconds = 0;
 };
 
 struct LightFit {
   int level = 0;
-  LobeSet uniform;
-  double uniform_error = 0;
+  LobeSet uniform;  // the uniform set alone (step 1)
+  LightingQuality uniform_quality;
   double uniform_seconds = 0;
-  ShComparison uniform_sh;
 
-  bool refined = false;
-  LobeSet free_lobes;
-  double free_error = 0;
-  double refine_seconds = 0;
+  LobeSet lobes;       // the result: the uniform set's lobes first, then `free_count` free lobes
+  int free_count = 0;  // 0: lobes == uniform
+  LightingQuality quality;
+  double seconds = 0;  // the whole fit
   RefineStats refine_stats;
-  ShComparison free_sh;
 
-  const LobeSet& final_lobes() const { return refined ? free_lobes : uniform; }
-  double final_error() const { return refined ? free_error : uniform_error; }
-  const ShComparison& final_sh() const { return refined ? free_sh : uniform_sh; }
+  ShComparison sh;  // spherical harmonics with the coefficient count nearest to lobes.size()
 };
 
-// Throws brt::Error for a set size that is no icosphere level, or a refine count outside
-// 1..set size.
+// Throws brt::Error for a set size that is no icosphere level, or a free-lobe count out of
+// 0..set size.
 LightFit fit_lighting(const Image& map, const LightFitOptions& options);
-
-// Spherical harmonics with the coefficient count nearest to `coefficients` (order <= 30).
-ShComparison compare_with_sh(const Image& map, int coefficients);
 
 }  // namespace brt

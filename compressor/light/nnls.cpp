@@ -75,4 +75,54 @@ NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   return result;
 }
 
+NnlsResult solve_nnls_with_sum(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& g,
+                               double total) {
+  if (!(total > 0)) return solve_nnls(A, Eigen::VectorXd::Zero(b.size()));  // x = 0
+  auto solve_at = [&](double mu, double& sum) {
+    NnlsResult r = solve_nnls(A, b + mu * g);
+    sum = g.dot(r.x);
+    return r;
+  };
+  const double tolerance = 1e-9 * total;
+  double sum0 = 0;
+  NnlsResult at0 = solve_at(0, sum0);
+  if (std::abs(sum0 - total) <= tolerance) return at0;
+  // Bracket [mu_lo, mu_hi] with sum(mu_lo) < total <= sum(mu_hi), moving away from 0 in
+  // doubling steps; one step changes b by about its own size. Far enough below, x = 0.
+  const double step = std::max(1e-300, b.cwiseAbs().maxCoeff() / g.maxCoeff());
+  double mu_lo = 0, mu_hi = 0, lo_sum = sum0, hi_sum = sum0;
+  NnlsResult lo = at0, hi = at0;
+  const bool raise = sum0 < total;
+  for (double d = step; d < 1e300; d *= 2) {
+    double sum = 0;
+    NnlsResult r = solve_at(raise ? d : -d, sum);
+    const bool passed = raise ? sum >= total : sum < total;
+    if (passed == raise) {
+      mu_hi = raise ? d : -d, hi_sum = sum, hi = std::move(r);
+    } else {
+      mu_lo = raise ? d : -d, lo_sum = sum, lo = std::move(r);
+    }
+    if (passed) break;
+  }
+  // Illinois: regula falsi that halves the retained end's offset when one end is kept twice.
+  int last_moved = 0;  // +1: lo moved last, -1: hi moved last
+  for (int iteration = 0; iteration < 200 && hi_sum > lo_sum; ++iteration) {
+    double mu = mu_lo + (total - lo_sum) * (mu_hi - mu_lo) / (hi_sum - lo_sum);
+    if (!(mu > mu_lo && mu < mu_hi)) mu = 0.5 * (mu_lo + mu_hi);
+    double sum = 0;
+    NnlsResult r = solve_at(mu, sum);
+    if (std::abs(sum - total) <= tolerance || !(mu_hi - mu_lo > 1e-15 * std::abs(mu))) return r;
+    if (sum < total) {
+      mu_lo = mu, lo_sum = sum, lo = std::move(r);
+      if (last_moved == 1) hi_sum = total + 0.5 * (hi_sum - total);
+      last_moved = 1;
+    } else {
+      mu_hi = mu, hi_sum = sum, hi = std::move(r);
+      if (last_moved == -1) lo_sum = total - 0.5 * (total - lo_sum);
+      last_moved = -1;
+    }
+  }
+  return std::abs(g.dot(lo.x) - total) < std::abs(g.dot(hi.x) - total) ? lo : hi;
+}
+
 }  // namespace brt

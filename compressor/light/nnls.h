@@ -16,4 +16,11 @@ struct NnlsResult {
 
 NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b);
 
+// The same problem with the equality g'x = total (g > 0, total >= 0), which is how lighting
+// fits keep the map's energy. Solved through its Lagrange multiplier mu: x(mu), the
+// solution for b + mu g, has g'x(mu) non-decreasing and piecewise linear in mu, so mu is
+// found by bracketing and the Illinois variant of regula falsi to a relative 1e-9 of total.
+NnlsResult solve_nnls_with_sum(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& g,
+                               double total);
+
 }  // namespace brt

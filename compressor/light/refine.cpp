@@ -9,6 +9,7 @@
 
 #include "compressor/light/adaptive_samples.h"
 #include "compressor/light/lobe_weights.h"
+#include "core/math/constants.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
 #include "core/util/progress.h"
@@ -93,7 +94,7 @@ class ProgressCallback final : public ceres::IterationCallback {
 // sample's own extent).
 bool lobe_reaches(const LobeParameters& lobe, const SphereSample& sample) {
   const double angle = gaussian_srbf_support_angle(0.5 * lobe.bandwidth(), 1e-8) + 2 * sample.radius;
-  return angle >= M_PI || angle_between(lobe.centre(), sample.direction) <= angle;
+  return angle >= kPi || angle_between(lobe.centre(), sample.direction) <= angle;
 }
 
 int solve_round(const std::vector<SphereSample>& samples, std::vector<LobeParameters>& lobes,
@@ -206,25 +207,25 @@ int reseed_dead_lobes(const Image& map, const LobeSet& uniform_fit, LobeSet& lob
 
 }  // namespace
 
-LobeSet refine_lobes(const Image& map, const LobeSet& uniform_fit, const RefineOptions& options,
-                     RefineStats* stats) {
-  LobeSet lobes = fit_lobe_weights(map, brightest_lobes(uniform_fit, options.lobes));
+LobeSet refine_lobes(const Image& map, const LobeSet& initial, const LobeSet& uniform_fit,
+                     const RefineOptions& options, RefineStats* stats) {
+  LobeSet lobes = fit_lobe_weights(map, initial);
   const double norm = latlong_squared_norm(map);
   RefineStats local;
   if (norm > 0) {
     // Values are scaled to unit RMS radiance so that the solver's tolerances mean the same
     // for a dim interior and a 1e5 sun.
-    const double scale = std::sqrt(norm / (4 * M_PI));
+    const double scale = std::sqrt(norm / (4 * kPi));
     Image scaled = map;
     for (float& v : scaled.rgb) v = static_cast<float>(v / scale);
     const std::vector<SphereSample> samples = adaptive_samples(scaled, options.sample_budget);
     local.samples = static_cast<int>(samples.size());
     // Each round re-derives which lobes reach which samples, and starts lobes that died in
     // the previous one afresh where the fit misses most.
-    constexpr int kRounds = 3;
+    const int rounds = options.rounds;
     Progress progress("refining " + std::to_string(lobes.size()) + " free lobes (Ceres)",
-                      static_cast<std::size_t>(kRounds) * (options.max_iterations + 1));
-    for (int round = 0; round < kRounds; ++round) {
+                      static_cast<std::size_t>(rounds) * (options.max_iterations + 1));
+    for (int round = 0; round < rounds; ++round) {
       if (round > 0 && reseed_dead_lobes(map, uniform_fit, lobes) == 0) break;
       lobes = fit_lobe_weights(map, lobes);
       std::vector<LobeParameters> parameters = to_parameters(lobes, scale);

@@ -9,7 +9,7 @@
 namespace brt {
 
 constexpr std::uint16_t kAssetFormatMajor = 1;
-constexpr std::uint16_t kAssetFormatMinor = 1;  // 1.1 added the Material payload
+constexpr std::uint16_t kAssetFormatMinor = 2;  // 1.1 added the Material payload, 1.2 hybrid lighting
 
 struct Provenance {
   std::string tool_version;

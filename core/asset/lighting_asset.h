@@ -8,17 +8,28 @@
 
 namespace brt {
 
-enum class LobeBasis { Uniform, Free };
+// Uniform: an icosphere set. Free: free lobes only (assets written before format 1.2).
+// Hybrid: the icosphere set followed by `free_lobes` free lobes.
+enum class LobeBasis { Uniform, Free, Hybrid };
+
+// What images need from a fit, against the map (see compressor/light/light_quality.h).
+struct LightingErrors {
+  double relative_l2 = 0;
+  double energy_ratio = 0;
+  double irradiance = 0;
+  double glossy = 0;
+};
 
 struct LightingAsset {
   LobeBasis basis = LobeBasis::Uniform;
   int icosphere_level = -1;
+  int free_lobes = 0;
   LobeSet lobes;
   int source_width = 0, source_height = 0;
-  double relative_l2_error = 0;
+  LightingErrors errors;
   double uniform_relative_l2_error = 0;
   int sh_order = 0;
-  double sh_relative_l2_error = 0;
+  LightingErrors sh_errors;
   std::uint64_t negative_pixels_clamped = 0;
 };
 

@@ -24,6 +24,13 @@ double gaussian_srbf_integral(double bandwidth);
 double gaussian_srbf_product_integral(Vec3 centre1, double bandwidth1, Vec3 centre2,
                                       double bandwidth2);
 
+// The integral over the sphere of G(w; xi, lambda) max(0, w.n), where cos_angle = n.xi: a
+// lobe of light seen by a clamped cosine (irradiance at normal n). The azimuth about xi is
+// integrated in closed form; the polar angle by Gauss-Legendre panels in sqrt(lambda (1 - w.xi)),
+// split where the horizon of n enters the rings. Relative accuracy 1e-6 or better for lambda
+// in [1e-6, 1e6]; tends to 2 pi max(0, cos_angle) / lambda for sharp lobes and to pi for flat ones.
+double gaussian_srbf_clamped_cosine_integral(double cos_angle, double bandwidth);
+
 // The angle from the centre beyond which G < `threshold` (pi when G never gets that small).
 double gaussian_srbf_support_angle(double bandwidth, double threshold);
 

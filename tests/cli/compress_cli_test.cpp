@@ -9,6 +9,7 @@
 
 #include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
+#include "core/sphere/latlong.h"
 #include "core/asset/tensor_asset.h"
 #include "core/image/image_io.h"
 #include "core/tensor/npy.h"
@@ -35,21 +36,32 @@ class CompressCli : public testing::Test {
 
 TEST_F(CompressCli, SkyLightInfo) {
   const std::string map = sky();
-  const CliRun light = run("light " + map + " -o " + dir.path("sky.brt") + " --set 162 --refine 8 --preview " +
+  const CliRun light = run("light " + map + " -o " + dir.path("sky.brt") + " --set 162 --free 8 --preview " +
                         dir.path("preview.exr"));
   ASSERT_EQ(light.exit_code, 0) << light.output;
-  EXPECT_NE(light.output.find("uniform SRBF fit: 162 lobes"), std::string::npos) << light.output;
-  EXPECT_NE(light.output.find("refined free SRBFs: 8 lobes"), std::string::npos);
-  EXPECT_NE(light.output.find("spherical harmonics order 12 (169 coefficients)"), std::string::npos);
+  EXPECT_NE(light.output.find("uniform set: 162 lobes"), std::string::npos) << light.output;
+  EXPECT_NE(light.output.find("8 free lobes refined with Ceres"), std::string::npos);
+  EXPECT_NE(light.output.find("hybrid 162 + 8 free"), std::string::npos);
+  EXPECT_NE(light.output.find("spherical harmonics L=12 (169)"), std::string::npos);  // nearest to 170
   const LightingAsset asset = read_lighting_asset(dir.path("sky.brt"));
-  EXPECT_EQ(asset.lobes.size(), 8u);
-  EXPECT_EQ(asset.basis, LobeBasis::Free);
-  EXPECT_LT(asset.relative_l2_error, asset.sh_relative_l2_error);
-  EXPECT_EQ(read_image(dir.path("preview.exr")).width, 128);
+  EXPECT_EQ(asset.lobes.size(), 170u);
+  EXPECT_EQ(asset.free_lobes, 8);
+  EXPECT_EQ(asset.basis, LobeBasis::Hybrid);
+  EXPECT_LT(asset.errors.relative_l2, asset.sh_errors.relative_l2);
+  EXPECT_NEAR(asset.errors.energy_ratio, 1.0, 1e-6);
+  // The preview is the fit's pixel averages: its energy is the asset's.
+  const Image preview = read_image(dir.path("preview.exr"));
+  EXPECT_EQ(preview.width, 128);
+  const LatLongGrid grid{preview.width, preview.height};
+  double preview_energy = 0;
+  for (int y = 0; y < preview.height; ++y)
+    for (int x = 0; x < preview.width; ++x) preview_energy += grid.solid_angle(y) * luminance(preview.at(x, y));
+  EXPECT_NEAR(preview_energy, luminance(integrate(asset.lobes)), 5e-3 * preview_energy);
   const CliRun info = run("info " + dir.path("sky.brt"));
   EXPECT_EQ(info.exit_code, 0);
   EXPECT_NE(info.output.find("kind: SRBF lighting"), std::string::npos);
-  EXPECT_NE(info.output.find("--refine 8"), std::string::npos);  // provenance keeps the command
+  EXPECT_NE(info.output.find("--free 8"), std::string::npos);
+  EXPECT_NE(info.output.find("icosphere level 2 + 8 free lobes"), std::string::npos) << info.output;  // provenance keeps the command
   EXPECT_EQ(dir.files(), (std::vector<std::string>{"preview.exr", "sky.brt", "sky.exr"}));
 }
 
@@ -80,7 +92,7 @@ TEST_F(CompressCli, MissingFileWrongAspectAndBadOptions) {
   r = run("light " + map + " -o " + dir.path("out.brt") + " --bogus 3");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--bogus"), std::string::npos) << r.output;
-  r = run("light " + map + " -o " + dir.path("no/such/out.brt") + " --refine 8");
+  r = run("light " + map + " -o " + dir.path("no/such/out.brt") + " --free 8");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("uniform SRBF fit"), std::string::npos);  // refused before any work
@@ -92,7 +104,7 @@ TEST_F(CompressCli, MissingFileWrongAspectAndBadOptions) {
 
 TEST_F(CompressCli, DamagedAssetsAreRefused) {
   const std::string map = sky();
-  ASSERT_EQ(run("light " + map + " -o " + dir.path("good.brt") + " --set 42").exit_code, 0);
+  ASSERT_EQ(run("light " + map + " -o " + dir.path("good.brt") + " --set 42 --free 0").exit_code, 0);
   const std::vector<std::uint8_t> bytes = read_whole_file(dir.path("good.brt"));
   auto write = [&](const std::string& name, const std::vector<std::uint8_t>& b) {
     std::ofstream(dir.path(name), std::ios::binary).write(reinterpret_cast<const char*>(b.data()), b.size());
@@ -162,7 +174,7 @@ TEST_F(CompressCli, TensorBadInput) {
   EXPECT_EQ(dir.files(), (std::vector<std::string>{"nan.npy", "ok.npy"}));
   // A lighting asset is not a tensor model.
   const std::string map = sky();
-  ASSERT_EQ(run("light " + map + " -o " + dir.path("l.brt") + " --set 12").exit_code, 0);
+  ASSERT_EQ(run("light " + map + " -o " + dir.path("l.brt") + " --set 12 --free 0").exit_code, 0);
   r = run("decompress " + dir.path("l.brt") + " -o " + dir.path("o.npy"));
   EXPECT_NE(r.output.find("holds SRBF lighting, expected a tensor model"), std::string::npos) << r.output;
 }

@@ -1,14 +1,18 @@
-// The uniform SRBF fit of lat-long maps: known lobes recovered, constant and black maps,
-// a 1e5 sun, and the same weights at any thread count.
+// The lighting fit of lat-long maps: known lobes recovered, constant and black maps, energy
+// kept, the quality measures against independent quadrature, and the same weights at any
+// thread count.
 #include "compressor/light/light_fit.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "compressor/light/light_quality.h"
 #include "compressor/light/lobe_weights.h"
+#include "compressor/light/refine.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
 
@@ -30,34 +34,46 @@ TEST(UniformFit, RecoversAMapMadeOfItsOwnLobes) {
   const Image map = render_latlong(truth, 512, 256);
   LightFitOptions options;
   options.set_size = 162;
+  options.free = 0;
   const LightFit fit = fit_lighting(map, options);
-  EXPECT_LT(fit.uniform_error, 1e-3);
+  EXPECT_LT(fit.uniform_quality.l2, 1e-3);
   EXPECT_LT(latlong_relative_l2_error(map, render_latlong(fit.uniform, 512, 256)), 1e-3);
 }
 
 TEST(UniformFit, ConstantMap) {
   const Image map = constant_map(256, 128, {2.0, 1.0, 0.5});
-  const LightFit fit = fit_lighting(map, {});
-  EXPECT_LT(fit.uniform_error, 1e-2);
-  // The fitted function keeps the map's total: 4 pi times the constant.
-  EXPECT_NEAR(integrate(fit.uniform).r, 4 * M_PI * 2.0, 1e-2 * 4 * M_PI * 2.0);
+  LightFitOptions options;
+  options.free = 0;
+  const LightFit fit = fit_lighting(map, options);
+  EXPECT_LT(fit.uniform_quality.l2, 1e-2);
+  // The fitted function keeps the map's total exactly: 4 pi times the constant.
+  EXPECT_NEAR(integrate(fit.uniform).r, 4 * M_PI * 2.0, 1e-8 * 4 * M_PI * 2.0);
+  EXPECT_NEAR(integrate(fit.uniform).b, 4 * M_PI * 0.5, 1e-8 * 4 * M_PI * 0.5);
+  EXPECT_NEAR(fit.uniform_quality.energy_ratio, 1.0, 1e-8);
+  // A constant's irradiance is pi times it at every normal.
+  EXPECT_LT(fit.uniform_quality.irradiance_error, 1e-2);
   // Spherical harmonics represent a constant exactly; what remains is the pixel-centre
   // quadrature's leakage into higher even zonal bands.
-  EXPECT_LT(fit.uniform_sh.relative_l2_error, 1e-3);
+  EXPECT_LT(fit.sh.quality.l2, 1e-3);
+  EXPECT_NEAR(fit.sh.quality.energy_ratio, 1.0, 1e-6);
+  EXPECT_LT(fit.sh.quality.irradiance_error, 1e-4);
 }
 
 TEST(UniformFit, BlackMapGivesZeroWeights) {
   const Image map(128, 64);
   LightFitOptions options;
-  options.refine = 8;
+  options.set_size = 42;
+  options.free = 8;
   const LightFit fit = fit_lighting(map, options);
   for (const Lobe& l : fit.uniform) EXPECT_EQ(sum_of_squares(l.weight), 0.0);
-  for (const Lobe& l : fit.free_lobes) {
+  ASSERT_EQ(fit.lobes.size(), 50u);
+  for (const Lobe& l : fit.lobes) {
     EXPECT_EQ(sum_of_squares(l.weight), 0.0);
     EXPECT_TRUE(std::isfinite(l.bandwidth));
   }
-  EXPECT_EQ(fit.uniform_error, 0.0);
-  EXPECT_EQ(fit.free_error, 0.0);
+  EXPECT_EQ(fit.quality.l2, 0.0);
+  EXPECT_EQ(fit.quality.irradiance_error, 0.0);
+  EXPECT_EQ(fit.quality.energy_ratio, 1.0);
 }
 
 TEST(UniformFit, RefusesSizesThatAreNoIcosphereLevel) {
@@ -65,7 +81,7 @@ TEST(UniformFit, RefusesSizesThatAreNoIcosphereLevel) {
   options.set_size = 100;
   EXPECT_THROW(fit_lighting(Image(16, 8), options), std::runtime_error);
   options.set_size = 42;
-  options.refine = 43;
+  options.free = 43;
   EXPECT_THROW(fit_lighting(Image(16, 8), options), std::runtime_error);
 }
 
@@ -82,6 +98,69 @@ TEST(UniformFit, SameWeightsAtAnyThreadCount) {
     EXPECT_EQ(one[k].weight.r, two[k].weight.r);
     EXPECT_EQ(one[k].weight.b, two[k].weight.b);
   }
+}
+
+// The quality measures: for a map made of known lobes, the analytic irradiance and glossy
+// convolutions of those lobes agree with pixel quadrature of the map, and the map's own SH
+// projection agrees with both for a smooth map.
+TEST(LightQuality, AnalyticConvolutionsMatchPixelQuadrature) {
+  const LobeSet truth = {{normalized({0.2, 1, 0.3}), 8, {3, 2, 1}}, {normalized({-1, 0.1, 0.4}), 40, {1, 1, 2}}};
+  const Image map = render_latlong_average(truth, 1024, 512);
+  const LightingReference reference(map);
+  const LightingQuality exact = reference.of_lobes(truth);
+  EXPECT_LT(exact.l2, 1e-9);
+  EXPECT_NEAR(exact.energy_ratio, 1.0, 1e-4);
+  EXPECT_LT(exact.irradiance_error, 1e-4);
+  EXPECT_LT(exact.glossy_error, 1e-4);
+  const LightingQuality sh = reference.of_sh(sh_project_latlong(map, 20));
+  EXPECT_LT(sh.irradiance_error, 1e-4);  // irradiance is nearly all in bands 0..2
+  EXPECT_LT(sh.glossy_error, 2e-2);
+  EXPECT_NEAR(sh.energy_ratio, 1.0, 1e-6);
+  // A fit that is off by a known factor: every measure sees exactly that factor.
+  LobeSet brighter = truth;
+  for (Lobe& l : brighter) l.weight = 1.1 * l.weight;
+  const LightingQuality off = reference.of_lobes(brighter);
+  EXPECT_NEAR(off.energy_ratio, 1.1, 1e-4);
+  EXPECT_NEAR(off.irradiance_error, 0.1, 1e-4);
+  EXPECT_NEAR(off.glossy_error, 0.1, 1e-4);
+  EXPECT_NEAR(off.l2, 0.1, 1e-6);
+}
+
+// A sky with a sun of radiance 1e5 (a lobe of bandwidth 5e4, narrower than a pixel, stored
+// as pixel averages): the uniform set alone cannot localise it, the hybrid takes it with
+// free lobes; both keep the energy exactly.
+TEST(LightFit, HybridKeepsTheSunsEnergyAndItsIrradiance) {
+  const Vec3 sun = normalized({0.3, 0.6, -0.5});
+  Image map = render_latlong_average({{sun, 5e4, {1e5, 0.9e5, 0.8e5}}}, 512, 256);
+  const LatLongGrid grid{map.width, map.height};
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      const double sky = grid.direction(x, y).y > 0 ? 0.5 + 0.3 * grid.direction(x, y).x : 0.1;
+      map.set(x, y, map.at(x, y) + Rgb{sky, sky, 1.2 * sky});
+    }
+  LightFitOptions options;
+  options.set_size = 642;
+  options.free = 8;
+  const LightFit fit = fit_lighting(map, options);
+  ASSERT_EQ(fit.lobes.size(), 650u);
+  for (const Lobe& l : fit.lobes) {
+    ASSERT_TRUE(std::isfinite(l.weight.r) && std::isfinite(l.bandwidth));
+    ASSERT_GE(std::min({l.weight.r, l.weight.g, l.weight.b}), 0);
+  }
+  for (const LightingQuality& q : {fit.uniform_quality, fit.quality}) EXPECT_NEAR(q.energy_ratio, 1.0, 1e-6);
+  // The uniform set alone smears the sun over its lobes' width; the hybrid localises it.
+  // (Measured: L2 0.996 -> 0.062, irradiance 0.166 -> 0.042, glossy 0.47 -> 0.068; SH 0.99,
+  // 0.003, 0.041. Ceres places the sun's lobes by point samples while a sun narrower than a
+  // pixel is seen through pixel averages, so its energy comes out ~7 % high.)
+  EXPECT_GT(fit.uniform_quality.l2, 0.9);
+  EXPECT_LT(fit.quality.l2, 0.1);
+  EXPECT_LT(fit.quality.l2, 0.2 * fit.sh.quality.l2);
+  EXPECT_LT(fit.quality.irradiance_error, 0.5 * fit.uniform_quality.irradiance_error);
+  EXPECT_LT(fit.quality.glossy_error, 0.2 * fit.uniform_quality.glossy_error);
+  // One free lobe became the sun.
+  const Lobe brightest = brightest_lobes({fit.lobes.end() - 8, fit.lobes.end()}, 1).front();
+  EXPECT_LT(angle_between(brightest.centre, sun), 2e-3);
+  EXPECT_NEAR(std::log(brightest.bandwidth), std::log(5e4), std::log(1.5));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <random>
 
 namespace brt {
@@ -107,6 +108,62 @@ TEST(Nnls, HandlesZeroAndSingularProblems) {
   EXPECT_TRUE(r.x.allFinite());
   EXPECT_NEAR(objective(singular, b, r.x), objective(singular, b, Eigen::VectorXd::Constant(6, 0.5)),
               1e-8 * std::abs(objective(singular, b, Eigen::VectorXd::Constant(6, 0.5))));
+}
+
+// The optimum with g'x = total by trying every passive set: the KKT system of the equality
+// on that set, kept when feasible.
+Eigen::VectorXd brute_force_with_sum(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& g,
+                                     double total) {
+  const int n = static_cast<int>(b.size());
+  Eigen::VectorXd best;
+  double best_value = INFINITY;
+  for (int mask = 1; mask < (1 << n); ++mask) {
+    std::vector<int> set;
+    for (int i = 0; i < n; ++i)
+      if (mask & (1 << i)) set.push_back(i);
+    const int m = static_cast<int>(set.size());
+    Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m + 1, m + 1);
+    Eigen::VectorXd rhs(m + 1);
+    for (int i = 0; i < m; ++i) {
+      rhs[i] = b[set[i]];
+      k(i, m) = k(m, i) = g[set[i]];
+      for (int j = 0; j < m; ++j) k(i, j) = A(set[i], set[j]);
+    }
+    rhs[m] = total;
+    const Eigen::VectorXd y = k.fullPivLu().solve(rhs);
+    if ((y.head(m).array() < 0).any()) continue;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < m; ++i) x[set[i]] = y[i];
+    if (objective(A, b, x) < best_value) {
+      best_value = objective(A, b, x);
+      best = x;
+    }
+  }
+  return best;
+}
+
+TEST(Nnls, EnergyConstraintMatchesExhaustiveSearch) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> positive(0.1, 2);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 6;
+    const Eigen::MatrixXd A = random_spd(n, rng, n) + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd b(n), g(n);
+    for (int i = 0; i < n; ++i) b[i] = normal(rng), g[i] = positive(rng);
+    // Totals below, near and above what the unconstrained optimum holds.
+    const double free_total = g.dot(solve_nnls(A, b).x);
+    for (const double total : {0.2 * free_total + 0.1, free_total, 3 * free_total + 1}) {
+      const NnlsResult r = solve_nnls_with_sum(A, b, g, total);
+      EXPECT_NEAR(g.dot(r.x), total, 1e-8 * total) << trial;
+      EXPECT_GE(r.x.minCoeff(), 0.0);
+      const Eigen::VectorXd expected = brute_force_with_sum(A, b, g, total);
+      EXPECT_LT((r.x - expected).norm(), 1e-6 * (1 + expected.norm())) << "trial " << trial << " total " << total;
+    }
+  }
+  // A zero total forces x = 0.
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
+  EXPECT_EQ(solve_nnls_with_sum(A, Eigen::VectorXd::Ones(3), Eigen::VectorXd::Ones(3), 0).x.norm(), 0.0);
 }
 
 }  // namespace

@@ -19,15 +19,16 @@ using test::error_of;
 
 LightingAsset sample_lighting() {
   LightingAsset a;
-  a.basis = LobeBasis::Free;
+  a.basis = LobeBasis::Hybrid;
   a.icosphere_level = 3;
+  a.free_lobes = 1;
   a.lobes = {{{0, 1, 0}, 72.5, {1, 2, 3}}, {normalized({1, 1, 0}), 5e4, {1e5, 9e4, 8e4}}};
   a.source_width = 1024;
   a.source_height = 512;
-  a.relative_l2_error = 0.1;
+  a.errors = {0.1, 1.001, 0.004, 0.02};
   a.uniform_relative_l2_error = 0.9;
   a.sh_order = 1;
-  a.sh_relative_l2_error = 0.99;
+  a.sh_errors = {0.99, 1.0, 0.3, 0.5};
   a.negative_pixels_clamped = 5;
   return a;
 }
@@ -51,9 +52,12 @@ TEST(LightingAsset, RoundTrips) {
   EXPECT_EQ(back.lobes[1].bandwidth, 5e4);
   EXPECT_EQ(back.lobes[1].weight.r, 1e5);
   EXPECT_EQ(back.lobes[1].centre.x, expected.lobes[1].centre.x);
-  EXPECT_EQ(back.basis, LobeBasis::Free);
+  EXPECT_EQ(back.basis, LobeBasis::Hybrid);
   EXPECT_EQ(back.icosphere_level, 3);
-  EXPECT_EQ(back.relative_l2_error, 0.1);
+  EXPECT_EQ(back.free_lobes, 1);
+  EXPECT_EQ(back.errors.relative_l2, 0.1);
+  EXPECT_EQ(back.errors.irradiance, 0.004);
+  EXPECT_EQ(back.sh_errors.glossy, 0.5);
   EXPECT_EQ(back.negative_pixels_clamped, 5u);
   EXPECT_EQ(provenance.command_line, "brt-compress light sky.exr");
   EXPECT_EQ(provenance.parameters.at(0).second, "642");

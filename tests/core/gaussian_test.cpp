@@ -142,5 +142,46 @@ TEST(GaussianSrbf, SupportAngleIsWhereTheLobeMeetsTheThreshold) {
   }
 }
 
+TEST(GaussianSrbf, ClampedCosineIntegralMatchesQuadrature) {
+  const Vec3 xi = normalized({0.3, 0.8, -0.2});
+  for (double lambda : {1e-6, 0.5, 7.0, 100.0, 1e4, 1e6})
+    for (double separation : {0.0, 0.5, M_PI / 2, 2.0, M_PI}) {
+      const Vec3 n = direction_at_angle(xi, separation);
+      const double closed = gaussian_srbf_clamped_cosine_integral(dot(n, xi), lambda);
+      ASSERT_TRUE(std::isfinite(closed));
+      const double quadrature = test::integrate_cap(
+          [&](Vec3 w) { return gaussian_srbf(w, xi, lambda) * std::max(0.0, dot(w, n)); }, xi, cap_angle(lambda),
+          128, 1024);
+      // The quadrature's trapezoid rule in phi meets the cosine's kink: ~1e-5 relative.
+      EXPECT_NEAR(closed, quadrature, 1e-4 * quadrature + 1e-9 * gaussian_srbf_integral(lambda))
+          << "lambda " << lambda << " separation " << separation;
+    }
+  // Limits: a flat lobe sees the cosine's integral pi; a sharp one 2 pi cos / lambda.
+  EXPECT_NEAR(gaussian_srbf_clamped_cosine_integral(0.3, 1e-9), M_PI, 1e-6 * M_PI);
+  EXPECT_NEAR(gaussian_srbf_clamped_cosine_integral(0.5, 1e6), 2 * M_PI * 0.5 / 1e6, 1e-5 * 2 * M_PI * 0.5 / 1e6);
+  EXPECT_EQ(gaussian_srbf_clamped_cosine_integral(-0.5, 1e6), 0.0);
+}
+
+// Pixel averages: the energy of a lobe far narrower than a pixel stays whole wherever it
+// sits; wide lobes are sampled at pixel centres as before.
+TEST(LobeSet, PixelAveragesKeepTheEnergyOfNarrowLobes) {
+  const int width = 256, height = 128;
+  std::vector<double> solid_angle(height);
+  for (int y = 0; y < height; ++y)
+    solid_angle[y] = 2 * M_PI / width * (std::cos(M_PI * y / height) - std::cos(M_PI * (y + 1) / height));
+  for (double lambda : {1e3, 1e4, 1e5, 1e6})
+    for (Vec3 centre : {normalized({0.3, 0.5, 0.1}), normalized({1, 1e-3, 0}), normalized({0.01, 1, 0.02})}) {
+      const Lobe lobe{centre, lambda, {1, 1, 1}};
+      const Image average = render_latlong_average({lobe}, width, height);
+      double energy = 0;
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) energy += solid_angle[y] * average.at(x, y).r;
+      EXPECT_NEAR(energy, gaussian_srbf_integral(lambda), 5e-3 * gaussian_srbf_integral(lambda))
+          << "lambda " << lambda << " centre y " << centre.y;
+    }
+  const LobeSet wide = {{normalized({1, 2, 3}), 20, {1, 2, 3}}};
+  EXPECT_EQ(render_latlong_average(wide, width, height).rgb, render_latlong(wide, width, height).rgb);
+}
+
 }  // namespace
 }  // namespace brt
