@@ -81,7 +81,8 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   fmt::print("{}\n", report_line("BTF", btf, m.btf, a));
   std::string votf_note;
   if (d.votf.empty()) {
-    votf_note = "none in the dataset";
+    votf_note = "none: the dataset has no VOTF";
+    m.dataset_had_votf = false;
   } else if (coverage_complete(d)) {
     votf_note = "not stored: coverage is complete (no holes or silhouettes at any view)";
   } else {

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -60,6 +61,10 @@ MesoTile make_tile(const MesoArgs& a) {
     tile.source = a.source;
   }
   if (a.tile_size.size() == 2) {
+    // The simulated cell is a unit square in tile units: its world size has one scale.
+    if (!(a.tile_size[0] > 0 && std::isfinite(a.tile_size[0]) && a.tile_size[0] == a.tile_size[1]))
+      throw Error(fmt::format("--tile-size {} {}: expected two equal positive finite numbers (the simulated tile is "
+                              "square)", a.tile_size[0], a.tile_size[1]));
     tile.tile_size[0] = a.tile_size[0];
     tile.tile_size[1] = a.tile_size[1];
   }

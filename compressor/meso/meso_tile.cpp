@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/geometry/displacement.h"
+#include "core/math/constants.h"
 #include "core/geometry/vdb_mesh.h"
 #include "core/image/image_io.h"
 #include "core/trace/sampler.h"
@@ -14,7 +15,7 @@
 namespace brt {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
+
 
 // Periodic difference in [-0.5, 0.5).
 double wrap(double d) { return d - std::floor(d + 0.5); }
@@ -132,10 +133,14 @@ TriangleMesh level_set_tile(const std::string& path, const std::string& grid, do
   const Bounds b = bounds_of(mesh);
   const double sx = b.extent().x, sz = b.extent().z;
   if (sx <= 0 || sz <= 0) throw Error(path + ": the level set has no extent in x or z");
+  // The periodic tracer and the texel grid assume a square cell.
+  if (std::abs(sx - sz) > 1e-6 * std::max(sx, sz))
+    throw Error(fmt::format("{}: the level set's x-z extent is {:g} x {:g}: expected a square tile (equal extents)",
+                            path, sx, sz));
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     mesh.positions[3 * v] = static_cast<float>((mesh.positions[3 * v] - b.lo.x) / sx);
     mesh.positions[3 * v + 1] = static_cast<float>((mesh.positions[3 * v + 1] - b.lo.y) / sx);
-    mesh.positions[3 * v + 2] = static_cast<float>((mesh.positions[3 * v + 2] - b.lo.z) / sz);
+    mesh.positions[3 * v + 2] = static_cast<float>((mesh.positions[3 * v + 2] - b.lo.z) / sx);
   }
   compute_vertex_normals(mesh);
   tile_size[0] = sx;

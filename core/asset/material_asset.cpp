@@ -38,7 +38,9 @@ void write_material_asset(const std::string& path, const MaterialAsset& m, const
   const std::vector<double> tile = {m.tile_size[0], m.tile_size[1]};
   const auto payload = fb::CreateMaterialDirect(builder, btf, votf, &lights, &views, static_cast<std::uint32_t>(m.width),
                                                 static_cast<std::uint32_t>(m.height), &tile, m.units.c_str(),
-                                                m.cosine_included);
+                                                m.cosine_included,
+                                                m.dataset_had_votf ? fb::VotfAbsence::CompleteCoverage
+                                                                   : fb::VotfAbsence::NotInDataset);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::Material, payload.Union());
 }
 
@@ -48,6 +50,7 @@ MaterialAsset read_material_asset(const std::string& path, Provenance* provenanc
   MaterialAsset m;
   m.btf = asset_detail::read_tensor_model(*in->btf(), path, "btf");
   if (in->votf()) m.votf = asset_detail::read_tensor_model(*in->votf(), path, "votf");
+  m.dataset_had_votf = in->votf() || in->votf_absence() != fb::VotfAbsence::NotInDataset;
   m.lights = unflatten(in->light_directions(), path, "light_directions");
   m.views = unflatten(in->view_directions(), path, "view_directions");
   m.width = static_cast<int>(in->width());
@@ -72,7 +75,9 @@ std::string describe_material(const fb::Material& in) {
                                 in.view_directions()->size() / 3, in.width(), in.height(),
                                 in.units() ? in.units()->str() : "");
   out += "BTF:\n" + describe_tensor(*in.btf());
-  out += in.votf() ? "VOTF:\n" + describe_tensor(*in.votf()) : "VOTF: none (coverage is complete at every view)\n";
+  out += in.votf()                                          ? "VOTF:\n" + describe_tensor(*in.votf())
+         : in.votf_absence() == fb::VotfAbsence::NotInDataset ? "VOTF: none (the dataset has no VOTF)\n"
+                                                              : "VOTF: none (coverage is complete at every view)\n";
   return out;
 }
 

@@ -24,6 +24,9 @@ class LightSet {
   LightSet(const Scene& scene, const EnvironmentLight& environment);
 
   bool empty() const { return count_ == 0; }
+  // Whether a BSDF-sampled ray can reach any light: an emissive surface or the environment
+  // (with delta lights only, it cannot).
+  bool reachable_by_rays() const { return !emitters_.empty() || !environment_.black(); }
   LightSample sample(Vec3 point, const double u[3]) const;
   // Densities of sampling what a BSDF-sampled ray found: an emissive surface seen from
   // `from`, or the environment in direction w.

@@ -23,6 +23,10 @@ Vec3 offset_origin(Vec3 p, Vec3 side_normal) {
 }  // namespace
 
 Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays) {
+  // The last segment of a path only gathers light a ray can find (emitters, the
+  // environment, plugin surfaces, which shade themselves): with delta lights alone it would
+  // be a wasted ray per path.
+  const bool last_segment_finds_light = c.lights.reachable_by_rays() || c.geometry.has_plugins();
   Rgb radiance{}, throughput{1, 1, 1};
   double previous_bsdf_pdf = 0;
   bool primary = true;
@@ -79,6 +83,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
       }
     }
 
+    if (vertex + 1 >= c.integrator.max_depth && !last_segment_finds_light) break;
     const double u[3] = {sampler.next(), sampler.next(), sampler.next()};
     const BsdfSample bs = bsdf_sample(material.bsdf, wo, u);
     if (!bs.valid) break;

@@ -38,6 +38,11 @@ class RenderScene {
 
   // The plugin instance of a plugin material, else null.
   const PluginInstance* plugin_of(std::uint32_t material) const { return plugins_[material].get(); }
+  bool has_plugins() const {
+    for (const auto& p : plugins_)
+      if (p) return true;
+    return false;
+  }
   brt_hit plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const;
 
  private:

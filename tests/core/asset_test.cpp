@@ -7,6 +7,7 @@
 #include "brt_generated.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
+#include "core/asset/material_asset.h"
 #include "core/asset/tensor_asset.h"
 #include "core/util/error.h"
 #include "tests/support/error_of.h"
@@ -183,6 +184,36 @@ TEST(TensorAsset, RoundTripsAndRefusesTruncationsAndBadIndices) {
             std::string::npos);
   EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds tensor model, expected SRBF lighting"),
             std::string::npos);
+}
+
+// A material without a VOTF says why: complete coverage, or a dataset that never had one.
+TEST(MaterialAsset, SaysWhyThereIsNoVotf) {
+  test::TempDir dir;
+  MaterialAsset m;
+  ClusteredTucker& b = m.btf.model;
+  b.method = TensorMethod::Nsvd;
+  b.shape = {1, 1, 1, 1, 3};
+  b.mode = 1;
+  TuckerCluster cluster{Tensor({1, 1, 1, 1, 1}), std::vector<Factor>(5)};
+  cluster.core[0] = 0.5f;
+  for (int mode : {0, 2, 3}) cluster.factors[mode] = {1, 1, {1}};
+  cluster.factors[4] = {3, 1, {1, 1, 1}};
+  b.clusters = {cluster};
+  b.term_begin = {0, 1};
+  b.term_cluster = {0};
+  b.term_offset = {0};
+  b.coefficients = {1};
+  m.lights = m.views = {{0, 1, 0}};
+  m.width = m.height = 1;
+  for (const bool had : {true, false}) {
+    m.dataset_had_votf = had;
+    write_material_asset(dir.path("m.brt"), m, sample_provenance());
+    EXPECT_EQ(read_material_asset(dir.path("m.brt")).dataset_had_votf, had);
+    const std::string info = describe_asset(dir.path("m.brt"));
+    EXPECT_NE(info.find(had ? "VOTF: none (coverage is complete at every view)" : "VOTF: none (the dataset has no VOTF)"),
+              std::string::npos)
+        << info;
+  }
 }
 
 }  // namespace
