@@ -121,11 +121,16 @@ LobeSet solve_lobe_weights(LobeSet lobes, const Eigen::MatrixXd& gram_in, const 
   if (n > 0) gram.diagonal().array() += 1e-12 * gram.diagonal().maxCoeff();
   Eigen::VectorXd integrals(n);
   for (int k = 0; k < n; ++k) integrals[k] = gaussian_srbf_integral(lobes[k].bandwidth);
+  Progress progress(fmt::format("solving the weights of {} lobes", n), 3);
+  Eigen::VectorXd previous;  // the channels' solutions are alike: each starts from the last
   for (int channel = 0; channel < 3; ++channel) {
     Eigen::VectorXd b(n);
     for (int k = 0; k < n; ++k) b[k] = channel_of(projections[k], channel);
-    const NnlsResult solution = energy ? solve_nnls_with_sum(gram, b, integrals, channel_of(*energy, channel))
-                                       : solve_nnls(gram, b);
+    const Eigen::VectorXd* start = channel > 0 ? &previous : nullptr;
+    const NnlsResult solution = energy ? solve_nnls_with_sum(gram, b, integrals, channel_of(*energy, channel), start)
+                                       : solve_nnls(gram, b, start);
+    previous = solution.x;
+    progress.advance();
     if (!solution.converged)
       fmt::print(stderr, "warning: non-negative least squares stopped at its iteration limit ({} lobes)\n", n);
     for (int k = 0; k < n; ++k) channel_of(lobes[k].weight, channel) = solution.x[k];

@@ -27,7 +27,7 @@ Eigen::VectorXd solve_passive(const Eigen::MatrixXd& A, const Eigen::VectorXd& b
 
 }  // namespace
 
-NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd* start) {
   const int n = static_cast<int>(b.size());
   NnlsResult result;
   result.x = Eigen::VectorXd::Zero(n);
@@ -40,6 +40,14 @@ NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   const double gradient_tolerance = 1e-12 * scale;
   std::vector<char> is_passive(n, 0);
   Eigen::VectorXd gradient = -b;
+  if (start) {
+    std::vector<int> passive;
+    for (int i = 0; i < n; ++i)
+      if ((*start)[i] > 0) passive.push_back(i), is_passive[i] = 1;
+    result.x = solve_passive(A, b, passive);
+    gradient = A * result.x - b;
+    for (const int i : passive) gradient[i] = 0;
+  }
   int best_infeasible = n + 1, full_exchanges_left = 3;
   const int max_iterations = 10 * n + 100;
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
@@ -76,53 +84,39 @@ NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
 }
 
 NnlsResult solve_nnls_with_sum(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& g,
-                               double total) {
+                               double total, const Eigen::VectorXd* start) {
   if (!(total > 0)) return solve_nnls(A, Eigen::VectorXd::Zero(b.size()));  // x = 0
+  // Each solve starts from the previous one's passive set: nearby multipliers share most
+  // of it.
+  Eigen::VectorXd previous = start ? *start : Eigen::VectorXd();
   auto solve_at = [&](double mu, double& sum) {
-    NnlsResult r = solve_nnls(A, b + mu * g);
+    NnlsResult r = solve_nnls(A, b + mu * g, previous.size() ? &previous : nullptr);
     sum = g.dot(r.x);
+    previous = r.x;
     return r;
   };
   const double tolerance = 1e-9 * total;
-  double sum0 = 0;
-  NnlsResult at0 = solve_at(0, sum0);
-  if (std::abs(sum0 - total) <= tolerance) return at0;
-  // Bracket [mu_lo, mu_hi] with sum(mu_lo) < total <= sum(mu_hi), moving away from 0 in
-  // doubling steps; one step changes b by about its own size. Far enough below, x = 0.
-  const double step = std::max(1e-300, b.cwiseAbs().maxCoeff() / g.maxCoeff());
-  double mu_lo = 0, mu_hi = 0, lo_sum = sum0, hi_sum = sum0;
-  NnlsResult lo = at0, hi = at0;
-  const bool raise = sum0 < total;
-  for (double d = step; d < 1e300; d *= 2) {
-    double sum = 0;
-    NnlsResult r = solve_at(raise ? d : -d, sum);
-    const bool passed = raise ? sum >= total : sum < total;
-    if (passed == raise) {
-      mu_hi = raise ? d : -d, hi_sum = sum, hi = std::move(r);
-    } else {
-      mu_lo = raise ? d : -d, lo_sum = sum, lo = std::move(r);
-    }
-    if (passed) break;
+  // Newton on the multiplier: while the passive set F stays, the sum is linear in mu with
+  // slope g_F' A_FF^-1 g_F, so each step solves for where the current piece meets total.
+  // Steps are kept inside the bracket [mu_lo, mu_hi] found so far (bisection otherwise).
+  double mu_lo = -INFINITY, mu_hi = INFINITY, mu = 0, sum = 0;
+  NnlsResult best = solve_at(0, sum);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    if (std::abs(sum - total) <= tolerance) break;
+    (sum < total ? mu_lo : mu_hi) = mu;
+    std::vector<int> passive;
+    for (int i = 0; i < static_cast<int>(b.size()); ++i)
+      if (best.x[i] > 0) passive.push_back(i);
+    const double slope = passive.empty() ? 0.0 : g.dot(solve_passive(A, g, passive));
+    // With nothing passive, step far enough to bring the first variable in.
+    double next = slope > 0 ? mu + (total - sum) / slope : mu + std::abs(mu) + b.cwiseAbs().maxCoeff() / g.maxCoeff();
+    if (!(next > mu_lo && next < mu_hi))
+      next = std::isfinite(mu_lo) && std::isfinite(mu_hi) ? 0.5 * (mu_lo + mu_hi) : 2 * next - mu;
+    if (!(std::abs(next - mu) > 1e-15 * std::abs(mu))) break;
+    mu = next;
+    best = solve_at(mu, sum);
   }
-  // Illinois: regula falsi that halves the retained end's offset when one end is kept twice.
-  int last_moved = 0;  // +1: lo moved last, -1: hi moved last
-  for (int iteration = 0; iteration < 200 && hi_sum > lo_sum; ++iteration) {
-    double mu = mu_lo + (total - lo_sum) * (mu_hi - mu_lo) / (hi_sum - lo_sum);
-    if (!(mu > mu_lo && mu < mu_hi)) mu = 0.5 * (mu_lo + mu_hi);
-    double sum = 0;
-    NnlsResult r = solve_at(mu, sum);
-    if (std::abs(sum - total) <= tolerance || !(mu_hi - mu_lo > 1e-15 * std::abs(mu))) return r;
-    if (sum < total) {
-      mu_lo = mu, lo_sum = sum, lo = std::move(r);
-      if (last_moved == 1) hi_sum = total + 0.5 * (hi_sum - total);
-      last_moved = 1;
-    } else {
-      mu_hi = mu, hi_sum = sum, hi = std::move(r);
-      if (last_moved == -1) lo_sum = total - 0.5 * (total - lo_sum);
-      last_moved = -1;
-    }
-  }
-  return std::abs(g.dot(lo.x) - total) < std::abs(g.dot(hi.x) - total) ? lo : hi;
+  return best;
 }
 
 }  // namespace brt

@@ -14,13 +14,16 @@ struct NnlsResult {
   bool converged = false;
 };
 
-NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b);
+// `start`, when given, is a guess of the solution: its positive entries start as the
+// passive set (a near guess ends in one or two factorisations instead of many).
+NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd* start = nullptr);
 
 // The same problem with the equality g'x = total (g > 0, total >= 0), which is how lighting
 // fits keep the map's energy. Solved through its Lagrange multiplier mu: x(mu), the
 // solution for b + mu g, has g'x(mu) non-decreasing and piecewise linear in mu, so mu is
-// found by bracketing and the Illinois variant of regula falsi to a relative 1e-9 of total.
+// found by Newton steps on the current linear piece (kept inside a bracket) to a relative
+// 1e-9 of total; each solve is warm-started from the previous one, and `start` seeds the first.
 NnlsResult solve_nnls_with_sum(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& g,
-                               double total);
+                               double total, const Eigen::VectorXd* start = nullptr);
 
 }  // namespace brt
