@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -9,6 +10,8 @@
 #include "core/sh/spherical_harmonics.h"
 #include "core/sphere/icosphere.h"
 #include "core/sphere/latlong.h"
+#include "core/math/constants.h"
+#include "core/srbf/gaussian.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -42,6 +45,36 @@ LobeSet solve_jointly(const Image& map, const LobeSet& uniform, const std::vecto
   const std::vector<Rgb> free_projections = project_onto_lobes(map, free);
   projections.insert(projections.end(), free_projections.begin(), free_projections.end());
   return solve_lobe_weights(lobes, lobe_gram(lobes, map.width, map.height), projections, &energy);
+}
+
+// Step 4: free lobes the joint solve left without energy move onto the pixels the fit
+// misses most (largest positive residual energy), one per pixel, as lobes far narrower
+// than a pixel: through its pixel average such a lobe puts its energy in that pixel alone,
+// so a few of them draw a sun of a few pixels as the map has it. Returns how many moved.
+int move_dead_lobes_to_pixels(const Image& map, LobeSet& lobes, std::size_t first_free) {
+  const double total = luminance(integrate(lobes));
+  std::vector<std::size_t> dead;
+  for (std::size_t k = first_free; k < lobes.size(); ++k)
+    if (luminance(lobes[k].weight) * gaussian_srbf_integral(lobes[k].bandwidth) <= 1e-6 * total) dead.push_back(k);
+  if (dead.empty()) return 0;
+  const Image fit = render_latlong_average(lobes, map.width, map.height);
+  const LatLongGrid grid{map.width, map.height};
+  std::vector<std::pair<double, std::size_t>> missed;  // (residual energy, pixel)
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      const double e = grid.solid_angle(y) * (luminance(map.at(x, y)) - luminance(fit.at(x, y)));
+      if (e > 0) missed.push_back({e, static_cast<std::size_t>(y) * map.width + x});
+    }
+  const std::size_t count = std::min(dead.size(), missed.size());
+  std::partial_sort(missed.begin(), missed.begin() + count, missed.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  // Eight sub-cells per lobe width across a pixel: its pixel average is all in that pixel.
+  const double bandwidth = std::min(kMaxBandwidth, std::pow(8 * map.height / kPi, 2));
+  for (std::size_t i = 0; i < count; ++i) {
+    const int x = static_cast<int>(missed[i].second % map.width), y = static_cast<int>(missed[i].second / map.width);
+    lobes[dead[i]] = {grid.direction(x, y), bandwidth, {}};
+  }
+  return static_cast<int>(count);
 }
 
 // What the uniform part of `lobes` (the first `count`) leaves of the map.
@@ -88,6 +121,9 @@ LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
     fit.refine_stats.rounds += stats.rounds;
     fit.refine_stats.iterations += stats.iterations;
     fit.lobes = solve_jointly(map, uniform_set, uniform_projections, free, energy);
+    if (move_dead_lobes_to_pixels(map, fit.lobes, uniform_set.size()) > 0)
+      fit.lobes = solve_jointly(map, uniform_set, uniform_projections,
+                                {fit.lobes.begin() + uniform_set.size(), fit.lobes.end()}, energy);
     fit.free_count = free_lobes;
     fit.quality = reference.of_lobes(fit.lobes);
   }

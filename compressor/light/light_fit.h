@@ -10,7 +10,10 @@
 //    concentrated energy (sun, lamps) that wide uniform lobes cannot localise.
 // 3. The weights of the uniform set and the free lobes are solved jointly (non-negative,
 //    the energy constraint again); the free lobes are then refined once more against what
-//    the uniform set leaves (map - uniform part), and the joint weights solved a last time.
+//    the uniform set leaves (map - uniform part), and the joint weights solved again.
+// 4. Free lobes left without energy become pixel lobes (far narrower than a pixel) on the
+//    pixels the fit misses most, and the joint weights are solved a last time: a sun of a
+//    few pixels is then drawn as the map has it.
 #include "compressor/light/light_quality.h"
 #include "compressor/light/refine.h"
 #include "core/image/image.h"

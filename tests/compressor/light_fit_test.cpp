@@ -128,7 +128,8 @@ TEST(LightQuality, AnalyticConvolutionsMatchPixelQuadrature) {
 
 // A sky with a sun of radiance 1e5 (a lobe of bandwidth 5e4, narrower than a pixel, stored
 // as pixel averages): the uniform set alone cannot localise it, the hybrid takes it with
-// free lobes; both keep the energy exactly.
+// free lobes (Ceres-fitted, then pixel lobes where lobes were left without energy); both
+// keep the energy exactly.
 TEST(LightFit, HybridKeepsTheSunsEnergyAndItsIrradiance) {
   const Vec3 sun = normalized({0.3, 0.6, -0.5});
   Image map = render_latlong_average({{sun, 5e4, {1e5, 0.9e5, 0.8e5}}}, 512, 256);
@@ -140,27 +141,27 @@ TEST(LightFit, HybridKeepsTheSunsEnergyAndItsIrradiance) {
     }
   LightFitOptions options;
   options.set_size = 642;
-  options.free = 8;
+  options.free = 16;
   const LightFit fit = fit_lighting(map, options);
-  ASSERT_EQ(fit.lobes.size(), 650u);
+  ASSERT_EQ(fit.lobes.size(), 658u);
   for (const Lobe& l : fit.lobes) {
     ASSERT_TRUE(std::isfinite(l.weight.r) && std::isfinite(l.bandwidth));
     ASSERT_GE(std::min({l.weight.r, l.weight.g, l.weight.b}), 0);
   }
   for (const LightingQuality& q : {fit.uniform_quality, fit.quality}) EXPECT_NEAR(q.energy_ratio, 1.0, 1e-6);
-  // The uniform set alone smears the sun over its lobes' width; the hybrid localises it.
-  // (Measured: L2 0.996 -> 0.062, irradiance 0.166 -> 0.042, glossy 0.47 -> 0.068; SH 0.99,
-  // 0.003, 0.041. Ceres places the sun's lobes by point samples while a sun narrower than a
-  // pixel is seen through pixel averages, so its energy comes out ~7 % high.)
+  // The uniform set alone smears the sun over its lobes' width; the hybrid localises it
+  // and meets the targets of the light report (measured: L2 0.020, irradiance 0.0071,
+  // glossy 0.013; uniform 0.996, 0.166, 0.472; SH L=25 0.989, 0.0033, 0.032).
   EXPECT_GT(fit.uniform_quality.l2, 0.9);
-  EXPECT_LT(fit.quality.l2, 0.1);
   EXPECT_LT(fit.quality.l2, 0.2 * fit.sh.quality.l2);
-  EXPECT_LT(fit.quality.irradiance_error, 0.5 * fit.uniform_quality.irradiance_error);
-  EXPECT_LT(fit.quality.glossy_error, 0.2 * fit.uniform_quality.glossy_error);
-  // One free lobe became the sun.
-  const Lobe brightest = brightest_lobes({fit.lobes.end() - 8, fit.lobes.end()}, 1).front();
-  EXPECT_LT(angle_between(brightest.centre, sun), 2e-3);
-  EXPECT_NEAR(std::log(brightest.bandwidth), std::log(5e4), std::log(1.5));
+  EXPECT_LT(fit.quality.irradiance_error, 0.01);
+  EXPECT_LT(fit.quality.glossy_error, 2 * fit.sh.quality.glossy_error);
+  // The sun's energy sits in free lobes within a pixel or two of it.
+  double near_sun = 0;
+  for (auto it = fit.lobes.end() - 16; it != fit.lobes.end(); ++it)
+    if (angle_between(it->centre, sun) < 0.03) near_sun += it->weight.r * gaussian_srbf_integral(it->bandwidth);
+  const double sun_energy = 1e5 * gaussian_srbf_integral(5e4);
+  EXPECT_NEAR(near_sun, sun_energy, 0.02 * sun_energy);
 }
 
 }  // namespace
