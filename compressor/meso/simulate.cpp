@@ -7,15 +7,13 @@
 #include "compressor/meso/periodic_tracer.h"
 #include "compressor/meso/signed_distance.h"
 #include "core/trace/frame.h"
+#include "core/trace/ray_offset.h"
 #include "core/trace/sampler.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
 
 namespace brt {
 namespace {
-
-// Offset of secondary rays off the surface, in tile units.
-constexpr double kOffset = 1e-5;
 
 // Radiance towards -direction of the view ray (origin, direction), lit from `light`.
 Rgb trace(const PeriodicTracer& tracer, const Bsdf& bsdf, Vec3 origin, Vec3 direction, Vec3 light, int bounces,
@@ -28,7 +26,7 @@ Rgb trace(const PeriodicTracer& tracer, const Bsdf& bsdf, Vec3 origin, Vec3 dire
     const Vec3 ng = side.geometric_normal;
     const Frame& frame = side.frame;
     const Vec3 wo = frame.to_local(-direction);
-    const Vec3 from = hit.position + kOffset * ng;
+    const Vec3 from = offset_ray_origin(hit.position, ng);
     if (dot(light, ng) > 0) {
       const Rgb f = bsdf_eval(bsdf, wo, frame.to_local(light));  // unit irradiance: f cos is the radiance
       if (max_component(f) > 0 && !tracer.occluded(from, light)) radiance += throughput * f;

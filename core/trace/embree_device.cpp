@@ -1,6 +1,7 @@
 #include "core/trace/embree_device.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/util/error.h"
 
@@ -50,6 +51,15 @@ unsigned EmbreeScene::add_triangles(const TriangleMesh& mesh, void* user_data) {
   rtcReleaseGeometry(geometry);
   device_.check("adding a triangle mesh");
   return id;
+}
+
+double EmbreeScene::scale() const {
+  RTCBounds b;
+  rtcGetSceneBounds(scene_, &b);
+  double s = 0;
+  for (const float v : {b.lower_x, b.lower_y, b.lower_z, b.upper_x, b.upper_y, b.upper_z})
+    if (std::isfinite(v)) s = std::max(s, static_cast<double>(std::fabs(v)));
+  return s > 0 ? s : 1.0;
 }
 
 void EmbreeScene::commit(const std::string& what) {

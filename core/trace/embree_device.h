@@ -40,6 +40,8 @@ class EmbreeScene {
   // Copies the mesh into a new triangle geometry; returns its geometry id.
   unsigned add_triangles(const TriangleMesh& mesh, void* user_data);
   void commit(const std::string& what);
+  // The largest coordinate magnitude of the committed scene's bounds (1 when empty).
+  double scale() const;
 
  private:
   EmbreeDevice& device_;

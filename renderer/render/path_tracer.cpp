@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/trace/frame.h"
+#include "core/trace/ray_offset.h"
 
 namespace brt {
 namespace {
@@ -12,13 +13,6 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 double power_heuristic(double a, double b) { return a * a / (a * a + b * b); }
-
-// Rays leave a surface slightly off it, on the side they travel to, so that they do not
-// hit it again; the offset grows with the coordinates' magnitude (float precision).
-Vec3 offset_origin(Vec3 p, Vec3 side_normal) {
-  const double scale = std::max({1.0, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-  return p + (1e-4 * scale) * side_normal;
-}
 
 }  // namespace
 
@@ -64,7 +58,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const Vec3 ng = side.geometric_normal;
     const Frame& frame = side.frame;
     const Vec3 wo = frame.to_local(-direction);
-    const Vec3 from = offset_origin(hit.position, ng);
+    const Vec3 from = offset_ray_origin(hit.position, ng, c.geometry.scale());  // on the side the ray leaves to
 
     if (!c.lights.empty()) {
       const double u[3] = {sampler.next(), sampler.next(), sampler.next()};

@@ -61,6 +61,7 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
     else add_plain_object(i);
   }
   top_->commit("building the scene's ray-tracing structure");
+  scale_ = top_->scale();
 }
 
 RenderScene::~RenderScene() = default;

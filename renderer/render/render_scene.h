@@ -38,6 +38,8 @@ class RenderScene {
 
   // The plugin instance of a plugin material, else null.
   const PluginInstance* plugin_of(std::uint32_t material) const { return plugins_[material].get(); }
+  // The largest coordinate magnitude of the scene: the scale of ray offsets near 0.
+  double scale() const { return scale_; }
   bool has_plugins() const {
     for (const auto& p : plugins_)
       if (p) return true;
@@ -65,6 +67,7 @@ class RenderScene {
   std::vector<std::unique_ptr<EmbreeScene>> tiles_;
   std::vector<Placement> placements_;
   std::vector<std::unique_ptr<PluginInstance>> plugins_;  // per material
+  double scale_ = 1;
   std::vector<std::unique_ptr<FilterBinding>> bindings_;
 };
 

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/image/image_io.h"
@@ -234,6 +235,47 @@ TEST_F(PathTracer, ImageIsBitwiseIdenticalAtAnyThreadCount) {
   EXPECT_EQ(one.rays, two.rays);
   const RenderResult other_seed = test::render_text(scene, dir.path(""), {8, 6, true, {}});
   EXPECT_NE(0, std::memcmp(one.mean.rgb.data(), other_seed.mean.rgb.data(), one.mean.rgb.size() * sizeof(float)));
+}
+
+// Rays leave surfaces by an offset relative to float precision, not a fixed distance: a
+// meso patch of box bumps over a ground plane, scaled as a whole by 1, 1e-2 and 1e-4
+// (camera included), renders the same image. With a fixed offset of 1e-4 the smallest
+// patch leaked light through its bumps and the ground.
+TEST_F(PathTracer, MesoPatchRendersTheSameAtAnyScale) {
+  std::vector<Image> images;
+  for (const double scale : {1.0, 1e-2, 1e-4}) {
+    const std::string tag = std::to_string(images.size());
+    test::write_quad_obj(dir.path("ground" + tag + ".obj"), 3 * scale, 0);
+    auto at = [&](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", v * scale);
+      return std::string(text);
+    };
+    const std::string scene = R"({
+      "camera": {"eye": [0, )" + at(1.2) + ", " + at(1.6) + R"(], "look_at": [0, 0, 0], "fov": 40, "resolution": [48, 36]},
+      "environment": {"color": [0.2, 0.25, 0.3]},
+      "lights": [{"type": "directional", "direction": [0.6, 0.5, 0.3], "irradiance": [2, 2, 2]}],
+      "materials": {"plaster": {"type": "lambert", "albedo": [0.7, 0.68, 0.62]},
+                    "ground": {"type": "lambert", "albedo": [0.3, 0.3, 0.3]}},
+      "objects": [
+        {"meso": {"tile": ")" + std::string(BRT_SOURCE_DIR) + R"(/scenes/meshes/bump_tile.obj", "period": [1, 1], "repeat": [12, 12]},
+         "material": "plaster", "transform": {"scale": )" + at(0.1) + R"(, "translate": [)" + at(-0.6) + ", " + at(0.001) +
+                             ", " + at(-0.6) + R"(]}},
+        {"mesh": "ground)" + tag + R"(.obj", "material": "ground"}],
+      "integrator": {"max_depth": 3}
+    })";
+    images.push_back(test::render_text(scene, dir.path(""), {16, 3, true, {}}).mean);
+  }
+  double norm = 0;
+  for (const float v : images[0].rgb) norm += double(v) * v;
+  for (std::size_t k = 1; k < images.size(); ++k) {
+    double difference = 0;
+    for (std::size_t i = 0; i < images[0].rgb.size(); ++i) {
+      const double d = images[k].rgb[i] - images[0].rgb[i];
+      difference += d * d;
+    }
+    EXPECT_LT(std::sqrt(difference / norm), 0.02) << "scale index " << k;
+  }
 }
 
 }  // namespace
