@@ -8,6 +8,7 @@
 #include "core/math/constants.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
+#include "core/util/parallel.h"
 
 namespace brt {
 namespace {
@@ -61,7 +62,7 @@ std::vector<Rgb> lobe_irradiance(const LobeSet& lobes, const std::vector<Vec3>& 
     for (int i = 0; i <= kTable; ++i) t[i] = gaussian_srbf_clamped_cosine_integral(std::cos(kPi * i / kTable), bandwidth);
   }
   std::vector<Rgb> out(normals.size());
-#pragma omp parallel for schedule(static) if (normals.size() * lobes.size() > 100000)
+#pragma omp parallel for schedule(static) if (worth_parallel(normals.size() * lobes.size()))
   for (std::size_t n = 0; n < normals.size(); ++n) {
     Rgb sum;
     for (const Lobe& l : lobes) {

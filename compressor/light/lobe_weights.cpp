@@ -10,6 +10,7 @@
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
 #include "core/util/progress.h"
+#include "core/util/parallel.h"
 
 namespace brt {
 namespace {
@@ -47,7 +48,7 @@ LobeSet uniform_lobes(int level) {
 Eigen::MatrixXd lobe_gram(const LobeSet& lobes, int width, int height) {
   const int n = static_cast<int>(lobes.size());
   Eigen::MatrixXd gram(n, n);
-#pragma omp parallel for schedule(dynamic, 8) if (n > 64)
+#pragma omp parallel for schedule(dynamic, 8) if (worth_parallel(std::size_t(n) * n))
   for (int i = 0; i < n; ++i)
     for (int j = 0; j <= i; ++j)
       gram(i, j) = gram(j, i) = gaussian_srbf_product_integral(lobes[i].centre, lobes[i].bandwidth,
@@ -96,7 +97,7 @@ std::vector<Rgb> project_onto_lobes(const Image& map, const LobeSet& lobes) {
   std::vector<Rgb> projections(lobes.size());
   Progress progress("projecting map onto " + std::to_string(lobes.size()) + " lobes", lobes.size());
   // One lobe per task with a fixed summation order inside: the same result at any thread count.
-#pragma omp parallel for schedule(dynamic, 8) if (lobes.size() > 8)
+#pragma omp parallel for schedule(dynamic, 8) if (worth_parallel(lobes.size() * map.rgb.size() / 8))
   for (std::size_t k = 0; k < lobes.size(); ++k) {
     const Lobe& lobe = lobes[k];
     if (lobe_subsamples(lobe.bandwidth, map.height) == 1) {

@@ -5,6 +5,7 @@
 
 #include "compressor/tensor/slices.h"
 #include "core/tensor/tensor_ops.h"
+#include "core/util/parallel.h"
 
 namespace brt {
 namespace {
@@ -38,7 +39,10 @@ class Coder {
     const int slices = static_cast<int>(norms2_.size());
     SliceTerms terms(slices);
     residual.assign(slices, 0.0);
-#pragma omp parallel for schedule(dynamic)
+    // Each slice tries every cluster for each of its k terms: a small joint solve each.
+    const std::size_t rank = static_cast<std::size_t>(gram_[0][0].rows());
+    const std::size_t work = static_cast<std::size_t>(slices) * gram_.size() * k * (rank * rank * rank + 1);
+#pragma omp parallel for schedule(dynamic) if (worth_parallel(work))
     for (int s = 0; s < slices; ++s) residual[s] = code_slice(s, k, threshold, terms[s]);
     return terms;
   }

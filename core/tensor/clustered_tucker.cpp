@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 
 namespace brt {
 namespace {
@@ -210,7 +211,7 @@ Tensor reconstruct_slice(const ClusteredTucker& model, std::size_t s) {
 Tensor reconstruct(const ClusteredTucker& model) {
   Tensor full(model.shape);
   const std::size_t outer = full.outer(model.mode), inner = full.inner(model.mode), slices = model.slices();
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (worth_parallel(full.size() * (model.clusters.empty() ? 1 : model.clusters.front().core.size())))
   for (std::size_t s = 0; s < slices; ++s) {
     const Tensor slice = reconstruct_slice(model, s);
     for (std::size_t o = 0; o < outer; ++o)
