@@ -12,7 +12,12 @@
 //   per channel: u8 scalar size (2: half, 4: float), u32 components, u32 rows (= L V),
 //                u32 cols (= width height), S[components], U[rows][components],
 //                SxV[cols][components]
-// Row index = light + L * view, column index = y + height * x; value(c) = U_c[row] . SxV_c[col].
+// Row index = light + L * view, column index = x + width * y (texels row by row, x
+// fastest); value(c) = U_c[row] . SxV_c[col]. The texel order is that of the University of
+// Bonn's own reader, btflib (decode_dfmf_texture reshapes a column into [width, height] and
+// transposes; decode_dfmf_texel indexes sub2ind([w, h], x, y)); its 2014 texel decoder
+// used y + height * x, which its texture decoder contradicts. No format document states it.
+#include <Imath/half.h>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -67,15 +72,6 @@ class Reader {
   std::uint64_t size_ = 0;
 };
 
-float half_to_float(std::uint16_t h) {
-  const int sign = h >> 15, exponent = (h >> 10) & 31, mantissa = h & 1023;
-  double v;
-  if (exponent == 0) v = std::ldexp(mantissa, -24);
-  else if (exponent == 31) v = mantissa ? NAN : INFINITY;
-  else v = std::ldexp(mantissa + 1024, exponent - 25);
-  return static_cast<float>(sign ? -v : v);
-}
-
 std::vector<float> read_scalars(Reader& r, std::uint64_t n, int scalar_size, const char* field) {
   std::vector<float> out(n);
   if (scalar_size == 4) {
@@ -83,7 +79,11 @@ std::vector<float> read_scalars(Reader& r, std::uint64_t n, int scalar_size, con
   } else {
     std::vector<std::uint16_t> h(n);
     r.bytes(h.data(), n * 2, field);
-    for (std::uint64_t i = 0; i < n; ++i) out[i] = half_to_float(h[i]);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      half value;
+      value.setBits(h[i]);
+      out[i] = static_cast<float>(value);
+    }
   }
   return out;
 }
@@ -180,9 +180,9 @@ MesoDataset import_dfmf(const std::string& path) {
     for (std::size_t l = 0; l < d.lights.size(); ++l) {
       Image& image = d.btf[v * d.lights.size() + l];
       const std::size_t row = l + d.lights.size() * v;
-      for (int x = 0; x < d.width; ++x)
-        for (int y = 0; y < d.height; ++y) {
-          const std::size_t col = static_cast<std::size_t>(y) + static_cast<std::size_t>(d.height) * x;
+      for (int y = 0; y < d.height; ++y)
+        for (int x = 0; x < d.width; ++x) {
+          const std::size_t col = static_cast<std::size_t>(x) + static_cast<std::size_t>(d.width) * y;
           float channel[3];
           for (int c = 0; c < 3; ++c) {
             double sum = 0;

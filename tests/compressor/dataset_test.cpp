@@ -202,7 +202,7 @@ TEST(DfmfImport, ReconstructsTheFactorisation) {
         for (int x = 0; x < kWidth; ++x)
           for (int y = 0; y < kHeight; ++y)
             for (int c = 0; c < 3; ++c) {
-              const std::size_t row = l + 3 * v, col = y + kHeight * x;
+              const std::size_t row = l + 3 * v, col = x + kWidth * y;
               const double expected = u[c][row * 2] * sxv[c][col * 2] + u[c][row * 2 + 1] * sxv[c][col * 2 + 1];
               ASSERT_NEAR(d.image(v, l).rgb[(y * kWidth + x) * 3 + c], expected, 1e-6) << scalar;
             }
