@@ -22,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Options {
+  std::string command_line;
   std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto";
   std::vector<std::string> plugin_path;
   int spp = 16, threads = 0;
@@ -71,11 +72,19 @@ int run(const Options& o) {
   brt::write_preview(result.mean, preview, exposure);
   if (!o.variance.empty()) brt::write_image(result.variance, o.variance);
   const double rays_per_second = result.seconds > 0 ? static_cast<double>(result.rays) / result.seconds : 0;
-  nlohmann::json stats = {{"scene", o.scene},
+  nlohmann::json stats = {{"tool_version", std::string("brt-render ") + BRT_VERSION},
+                          {"command_line", o.command_line},
+                          {"scene", o.scene},
                           {"output", o.output},
                           {"resolution", {scene.camera.width, scene.camera.height}},
                           {"samples_per_pixel", result.spp},
                           {"seed", o.seed},
+                          {"max_depth", scene.integrator.max_depth},
+                          {"rr_depth", scene.integrator.rr_depth},
+                          {"sampling", {{"environment", o.env_sampling},
+                                        {"lights", "next-event estimation, one light chosen uniformly"},
+                                        {"mis", "power heuristic"},
+                                        {"time_limit_seconds", o.time_limit}}},
                           {"threads", omp_get_max_threads()},
                           {"render_seconds", result.seconds},
                           {"rays", result.rays},
@@ -110,6 +119,7 @@ int main(int argc, char** argv) {
                "plugin materials are shaded by shading plugins. Writes OUT.exr, OUT.png, OUT.json\n"
                "(and OUT_error.exr with --reference)."};
   Options o;
+  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   app.add_option("scene", o.scene, "scene file (JSON, see schemas/scene.schema.json)")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", o.output, "output image (.exr)")->required();
   app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")->check(CLI::Range(1, 1 << 20))

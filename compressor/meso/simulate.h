@@ -1,5 +1,5 @@
 #pragma once
-// Simulating a meso-structure tile into a BTF and a VOTF (DESIGN.md "VOTF").
+// Simulating a meso-structure tile into a BTF and a VOTF (docs/design.md, "Meso-structure").
 //  BTF(l, v, x, y): radiance leaving towards view v from the tile seen orthographically,
 //    the view ray entering the top of the shell at texel (x, y) in direction -v, lit by a
 //    directional light from l of unit irradiance (on a surface facing it), with global

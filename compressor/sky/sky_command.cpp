@@ -12,14 +12,14 @@ namespace brt {
 
 Command add_sky_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
-      "sky", "write a procedural HDR sky (Preetham clear sky, sun disc peaking at 1e5) as a lat-long map");
+      "sky", "write a procedural HDR sky (Preetham clear sky, sun disc of radiance 1e5) as a lat-long map");
   struct Args {
     std::string output;
     SkyOptions sky;
     std::vector<int> size{1024, 512};
   };
   auto args = std::make_shared<Args>();
-  app->add_option("-o,--output", args->output, "output image, e.g. sky.exr (float EXR or HDR)")->required();
+  app->add_option("-o,--output", args->output, "output image, e.g. sky.exr: float EXR, or any format OpenImageIO writes by the extension (.hdr keeps floats)")->required();
   app->add_option("--sun-elevation", args->sky.sun_elevation_deg, "sun elevation above the horizon, degrees (0..90)")
       ->capture_default_str();
   app->add_option("--sun-azimuth", args->sky.sun_azimuth_deg, "sun azimuth phi, degrees (lat-long convention)")

@@ -55,6 +55,12 @@ TEST_F(RenderCli, WritesImagePreviewAndStats) {
   EXPECT_GT(stats["rays"].get<double>(), 24 * 16 * 4);
   EXPECT_GT(stats["rays_per_second"].get<double>(), 0);
   EXPECT_GT(stats["wall_seconds"].get<double>(), 0);
+  // The sidecar says how the image was made.
+  EXPECT_EQ(stats["tool_version"].get<std::string>().rfind("brt-render ", 0), 0u);
+  EXPECT_NE(stats["command_line"].get<std::string>().find("--spp 4 --variance"), std::string::npos);
+  EXPECT_EQ(stats["max_depth"], 8);
+  EXPECT_EQ(stats["rr_depth"], 4);
+  EXPECT_EQ(stats["sampling"]["environment"], "importance");
 }
 
 TEST_F(RenderCli, ComparesWithAReference) {
