@@ -1,7 +1,6 @@
 # brt_renderer: scene loading, the Embree scene, lights, the path tracer and the plugin
 # host, as a library so that tests and benchmarks drive it without the command line.
 add_library(brt_renderer STATIC
-  scene/json_fields.cpp
   scene/scene_loader.cpp
   plugin_host/plugin_host.cpp
   render/distribution.cpp

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/image/image_io.h"
+#include "core/json/json_fields.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
 
@@ -29,17 +30,20 @@ json directions_json(const std::vector<Direction>& ds) {
   return out;
 }
 
-std::vector<Direction> read_directions(const json& j, const std::string& file, const char* key) {
-  if (!j.contains(key) || !j[key].is_array() || j[key].empty())
-    throw Error(fmt::format("{}: {}: expected a non-empty array of directions", file, key));
+std::vector<Direction> read_directions(JsonFields& manifest, const char* key) {
+  const json& list = manifest.array(key);
+  if (list.empty()) manifest.fail(key, "expected a non-empty array of directions");
   std::vector<Direction> out;
-  for (std::size_t i = 0; i < j[key].size(); ++i) {
-    const json& d = j[key][i];
-    if (!d.is_object() || !d.contains("theta") || !d.contains("phi") || !d["theta"].is_number() || !d["phi"].is_number())
-      throw Error(fmt::format("{}: {}[{}]: expected {{\"theta\", \"phi\", \"direction\"}}", file, key, i));
-    out.push_back(direction_from_degrees(d["theta"], d["phi"]));
-    if (d.contains("direction") && d["direction"].is_array() && d["direction"].size() == 3)
-      out.back().vector = normalized({d["direction"][0], d["direction"][1], d["direction"][2]});
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    JsonFields d = manifest.element(key, i);
+    out.push_back(direction_from_degrees(d.number("theta"), d.number("phi")));
+    // The exact unit vector (the angles are rounded for names); absent: from the angles.
+    if (d.has("direction")) {
+      const Vec3 v = d.vec3("direction");
+      if (!(length(v) > 0)) d.fail("direction", "expected a non-zero vector");
+      out.back().vector = normalized(v);
+    }
+    d.finish();
   }
   return out;
 }
@@ -118,29 +122,37 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
 
 namespace {
 
-// The manifest's fields (not the images). nlohmann's type errors (a string where a number
-// belongs, ...) become messages naming the file.
-MesoDataset read_manifest(const json& m, const std::string& file) {
-  if (!m.is_object()) throw Error(file + ": expected a JSON object");
-  if (m.value("format", "") != "brt-meso-dataset") throw Error(file + ": format: expected \"brt-meso-dataset\"");
-  if (m.value("version", 0) != 1) throw Error(file + ": version: expected 1");
+// The manifest's fields (not the images), strictly: every key known, every value checked.
+MesoDataset read_manifest(const json& m, const std::string& file, bool& has_votf) {
+  JsonFields f(m, file, "");
+  if (f.string("format") != "brt-meso-dataset") f.fail("format", "expected \"brt-meso-dataset\"");
+  if (f.integer("version") != 1) f.fail("version", "expected 1");
   MesoDataset d;
-  const json& r = m.contains("resolution") ? m["resolution"] : json();
-  if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() || r[0] < 1 || r[1] < 1)
-    throw Error(file + ": resolution: expected [width, height], positive integers");
-  d.width = r[0];
-  d.height = r[1];
-  if (m.contains("tile_size") && m["tile_size"].is_array() && m["tile_size"].size() == 2) {
-    d.tile_size[0] = m["tile_size"][0];
-    d.tile_size[1] = m["tile_size"][1];
+  f.int_pair("resolution", d.width, d.height);
+  if (f.has("tile_size")) {
+    f.number_pair("tile_size", d.tile_size[0], d.tile_size[1]);
+    if (!(d.tile_size[0] > 0 && d.tile_size[1] > 0)) f.fail("tile_size", "expected 2 positive numbers");
   }
-  d.units = m.value("units", "");
-  d.cosine_included = m.value("cosine_included", true);
-  d.views = read_directions(m, file, "views");
-  d.lights = read_directions(m, file, "lights");
-  if (m.contains("generation") && m["generation"].is_object())
-    for (auto it = m["generation"].begin(); it != m["generation"].end(); ++it)
+  f.string("frame", "");  // a description for readers of the file
+  d.units = f.string("units", "");
+  d.cosine_included = f.boolean("cosine_included", true);
+  d.views = read_directions(f, "views");
+  d.lights = read_directions(f, "lights");
+  has_votf = f.has("votf") && !f.raw("votf").is_null();
+  if (has_votf) {
+    JsonFields votf = f.object("votf");
+    if (votf.string("folder") != "votf") votf.fail("folder", "expected \"votf\"");
+    votf.string("units", "");
+    votf.string("meaning", "");
+    votf.finish();
+  }
+  if (f.has("generation")) {
+    const json& raw = f.raw("generation");  // free-form: how the dataset was made
+    if (!raw.is_object()) f.fail("generation", "expected an object");
+    for (auto it = raw.begin(); it != raw.end(); ++it)
       d.generation.emplace_back(it.key(), it->is_string() ? it->get<std::string>() : it->dump());
+  }
+  f.finish();
   return d;
 }
 
@@ -156,12 +168,8 @@ MesoDataset read_dataset(const std::string& dir) {
   } catch (const json::parse_error& e) {
     throw Error(file + ": not valid JSON: " + e.what());
   }
-  MesoDataset d;
-  try {
-    d = read_manifest(m, file);
-  } catch (const json::exception& e) {
-    throw Error(file + ": a field has the wrong type: " + e.what());
-  }
+  bool has_votf = false;
+  MesoDataset d = read_manifest(m, file, has_votf);
   Progress progress("reading images", d.views.size() * d.lights.size());
   for (const Direction& v : d.views)
     for (const Direction& l : d.lights) {
@@ -173,7 +181,7 @@ MesoDataset read_dataset(const std::string& dir) {
       progress.advance();
     }
   progress.finish();
-  if (m.contains("votf") && m["votf"].is_object()) {
+  if (has_votf) {
     for (const Direction& v : d.views) {
       const std::string path = (fs::path(dir) / "votf" / (angle_name(v, 'v') + ".exr")).string();
       const Image sd = read_image(path);

@@ -11,7 +11,7 @@
 #include "core/image/environment_map.h"
 #include "core/image/image_io.h"
 #include "core/util/error.h"
-#include "renderer/scene/json_fields.h"
+#include "core/json/json_fields.h"
 #include "renderer/scene/scene.h"
 
 namespace brt {

@@ -109,11 +109,15 @@ TEST(MesoCli, BadInputIsRefused) {
   test::TempDir dir;
   std::filesystem::create_directories(dir.path("exists"));
   std::filesystem::create_directories(dir.path("empty"));
-  for (const char* name : {"broken", "strings", "typed"}) std::filesystem::create_directories(dir.path(name));
+  for (const char* name : {"broken", "strings", "typed", "unknown", "wide"})
+    std::filesystem::create_directories(dir.path(name));
   const std::string header = "{\"format\": \"brt-meso-dataset\", \"version\": 1";
   std::ofstream(dir.path("broken/manifest.json")) << header << "}";
   std::ofstream(dir.path("strings/manifest.json")) << header << ", \"resolution\": [\"64\", 64]}";
   std::ofstream(dir.path("typed/manifest.json")) << header << ", \"resolution\": [4, 4], \"units\": 5}";
+  std::ofstream(dir.path("unknown/manifest.json"))
+      << header << R"(, "resolution": [4, 4], "colour": 1, "views": [{"theta": 0, "phi": 0}], "lights": [{"theta": 0, "phi": 0}]})";
+  std::ofstream(dir.path("wide/manifest.json")) << header << ", \"resolution\": [4294967312, 4]}";
   struct Case {
     std::string arguments, expected;
   };
@@ -131,7 +135,9 @@ TEST(MesoCli, BadInputIsRefused) {
       {"material " + dir.path("empty") + " -o " + dir.path("m.brt"), "manifest.json: no such file"},
       {"material " + dir.path("broken") + " -o " + dir.path("m.brt"), "manifest.json: resolution"},
       {"material " + dir.path("strings") + " -o " + dir.path("m.brt"), "manifest.json: resolution: expected"},
-      {"material " + dir.path("typed") + " -o " + dir.path("m.brt"), "manifest.json: a field has the wrong type"},
+      {"material " + dir.path("typed") + " -o " + dir.path("m.brt"), "manifest.json: units: expected a string"},
+      {"material " + dir.path("unknown") + " -o " + dir.path("m.brt"), "manifest.json: colour: unknown key"},
+      {"material " + dir.path("wide") + " -o " + dir.path("m.brt"), "manifest.json: resolution: expected an array of 2"},
       {"import " + dir.path("nothing") + " -o " + dir.path("b"), "nothing: no such file or folder"},
       {"import " + dir.path("empty") + " -o " + dir.path("b"), "no view folders"},
   };

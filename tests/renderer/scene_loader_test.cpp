@@ -69,6 +69,11 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
        "lights[0].type"},
       {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "integrator": {"max_depth": "8"}})",
        "integrator.max_depth: expected an integer"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "integrator": {"max_depth": 4294967297}})",
+       "integrator.max_depth: expected an integer in"},
+      {R"({"camera": {"eye": [0, 1, 2], "look_at": [0, 0, 0], "resolution": [4294967312, 12]},)" + materials + "," +
+           objects + "}",
+       "camera.resolution: expected an array of 2 positive integers"},
       {R"({"camera": {"eye": [0, 1], "look_at": [0, 0, 0]},)" + materials + "," + objects + "}",
        "camera.eye: expected an array of 3 numbers"},
       {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "environment": {"map": "sky.exr"}})",

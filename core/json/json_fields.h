@@ -1,7 +1,8 @@
 #pragma once
-// Strict reading of one JSON object of a scene file: every read names its key path
-// ("objects[2].transform.scale") in errors, and finish() refuses keys nobody read, so a
-// misspelt key is an error instead of a silently ignored setting.
+// Strict reading of one JSON object of a file the user brings (scene files, dataset
+// manifests): every read names the file and its key path ("objects[2].transform.scale") in
+// errors, numbers are checked for type, finiteness and range, and finish() refuses keys
+// nobody read, so a misspelt key is an error instead of a silently ignored setting.
 #include <nlohmann/json.hpp>
 
 #include <set>
@@ -19,6 +20,7 @@ class JsonFields {
   bool has(const std::string& key) const;
   double number(const std::string& key);
   double number(const std::string& key, double fallback);
+  int integer(const std::string& key);
   int integer(const std::string& key, int fallback);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
@@ -28,7 +30,11 @@ class JsonFields {
   Rgb rgb(const std::string& key, Rgb fallback);
   // Two positive integers, e.g. a resolution.
   void int_pair(const std::string& key, int& a, int& b);
+  // Two finite numbers.
+  void number_pair(const std::string& key, double& a, double& b);
   JsonFields object(const std::string& key);
+  // The object at index i of an array read by array(key), with path key[i].
+  JsonFields element(const std::string& key, std::size_t i);
   const nlohmann::json& array(const std::string& key);
   // The raw value, marked as read.
   const nlohmann::json& raw(const std::string& key);

@@ -1,6 +1,10 @@
-#include "renderer/scene/json_fields.h"
+#include "core/json/json_fields.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <fmt/format.h>
 
 #include "core/util/error.h"
 
@@ -37,12 +41,32 @@ double JsonFields::number(const std::string& key) {
 
 double JsonFields::number(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
 
-int JsonFields::integer(const std::string& key, int fallback) {
-  if (!has(key)) return fallback;
-  const nlohmann::json& v = get(key);
-  if (!v.is_number_integer()) fail(key, "expected an integer");
-  return v.get<int>();
+namespace {
+
+// An integer value that fits an int (nlohmann's get<int> would wrap 2^32 + 16 to 16).
+bool as_int(const nlohmann::json& v, int& out) {
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) return false;
+  } else if (v.is_number_integer()) {
+    const std::int64_t i = v.get<std::int64_t>();
+    if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) return false;
+  } else {
+    return false;
+  }
+  out = static_cast<int>(v.get<std::int64_t>());
+  return true;
 }
+
+}  // namespace
+
+int JsonFields::integer(const std::string& key) {
+  int out = 0;
+  if (!as_int(get(key), out)) fail(key, fmt::format("expected an integer in {}..{}", std::numeric_limits<int>::min(),
+                                                    std::numeric_limits<int>::max()));
+  return out;
+}
+
+int JsonFields::integer(const std::string& key, int fallback) { return has(key) ? integer(key) : fallback; }
 
 bool JsonFields::boolean(const std::string& key, bool fallback) {
   if (!has(key)) return fallback;
@@ -68,6 +92,7 @@ Vec3 JsonFields::vec3(const std::string& key) {
   for (int i = 0; i < 3; ++i) {
     if (!v[i].is_number()) fail(key, "expected an array of 3 numbers");
     c[i] = v[i].get<double>();
+    if (!std::isfinite(c[i])) fail(key, "expected an array of 3 finite numbers");
   }
   return {c[0], c[1], c[2]};
 }
@@ -83,14 +108,23 @@ Rgb JsonFields::rgb(const std::string& key, Rgb fallback) {
 
 void JsonFields::int_pair(const std::string& key, int& a, int& b) {
   const nlohmann::json& v = get(key);
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer() ||
-      v[0].get<int>() < 1 || v[1].get<int>() < 1)
+  if (!v.is_array() || v.size() != 2 || !as_int(v[0], a) || !as_int(v[1], b) || a < 1 || b < 1)
     fail(key, "expected an array of 2 positive integers");
-  a = v[0].get<int>();
-  b = v[1].get<int>();
+}
+
+void JsonFields::number_pair(const std::string& key, double& a, double& b) {
+  const nlohmann::json& v = get(key);
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) fail(key, "expected an array of 2 numbers");
+  a = v[0].get<double>();
+  b = v[1].get<double>();
+  if (!std::isfinite(a) || !std::isfinite(b)) fail(key, "expected an array of 2 finite numbers");
 }
 
 JsonFields JsonFields::object(const std::string& key) { return JsonFields(get(key), file_, path_of(key)); }
+
+JsonFields JsonFields::element(const std::string& key, std::size_t i) {
+  return JsonFields(get(key).at(i), file_, fmt::format("{}[{}]", path_of(key), i));
+}
 
 const nlohmann::json& JsonFields::array(const std::string& key) {
   const nlohmann::json& v = get(key);
