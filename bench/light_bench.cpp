@@ -46,11 +46,10 @@ void print_row(const char* sky, const std::string& fit, const LightingQuality& q
 }
 
 void print_error_table() {
-  std::printf("Lighting fits of 1024x512 skies (relative L2 over the sphere; irradiance and glossy over 512 normals)\n");
+  std::printf(
+      "Lighting fits of 1024x512 skies (relative L2 over the sphere; irradiance and glossy over 512 normals)\n");
   std::printf("%-22s %-22s %9s %9s %10s %9s %8s\n", "sky", "fit", "L2", "energy", "irradiance", "glossy", "time s");
-  const struct {
-    double elevation, turbidity;
-  } skies[] = {{10, 2}, {30, 3}, {60, 6}, {45, 10}};
+  const struct { double elevation, turbidity; } skies[] = {{10, 2}, {30, 3}, {60, 6}, {45, 10}};
   for (const auto& s : skies) {
     SkyOptions options;
     options.sun_elevation_deg = s.elevation;

@@ -71,10 +71,11 @@ int main(int argc, char** argv) {
   const MesoDataset d = simulate(tile, o);
   const double sim_s = seconds_since(t0);
   const double paths = double(o.views.size()) * o.lights.size() * o.resolution * o.resolution * o.spp;
-  std::printf("simulation %zu x %zu directions, %d^2 texels, %d spp, %d bounces: %.1f s (%.2f M paths/s), "
-              "%.1fx the unshaded view rays (%.1f s)\n",
-              o.lights.size(), o.views.size(), o.resolution, o.spp, o.bounces, sim_s, paths / sim_s * 1e-6,
-              sim_s / baseline, baseline);
+  std::printf(
+      "simulation %zu x %zu directions, %d^2 texels, %d spp, %d bounces: %.1f s (%.2f M paths/s), "
+      "%.1fx the unshaded view rays (%.1f s)\n",
+      o.lights.size(), o.views.size(), o.resolution, o.spp, o.bounces, sim_s, paths / sim_s * 1e-6, sim_s / baseline,
+      baseline);
   const Tensor x = btf_tensor(d);
   t0 = std::chrono::steady_clock::now();
   const Eigen::MatrixXd gram = mode_gram(x, 1);

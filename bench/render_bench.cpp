@@ -1,8 +1,8 @@
 // Path-tracer throughput against plain Embree ray casting on the same scene, same run,
 // same threads. The baseline casts incoherent rays (origins uniform in the scene's bounding
 // box clipped to a cube around the camera's look-at point with half-size |eye - look_at|,
-// directions uniform on the sphere) with rtcIntersect1 and no shading; the path tracer's rays include camera, bounce and
-// shadow rays with all shading, sampling and accumulation. Target: ratio >= 0.5.
+// directions uniform on the sphere) with rtcIntersect1 and no shading; the path tracer's rays include camera, bounce
+// and shadow rays with all shading, sampling and accumulation. Target: ratio >= 0.5.
 //   brt_render_bench [SCENE.json ...]   (default: scenes/cornell_box.json, scenes/bunny_sky.json)
 #include <omp.h>
 
@@ -79,8 +79,9 @@ void run(const std::string& path) {
     }
     raw = std::max(raw, raw_rays_per_second(geometry, scene.camera, r.rays));
   }
-  std::printf("%-28s %dx%d 32 spp: path tracer %.2f Mrays/s (%.2f s), raw Embree %.2f Mrays/s, ratio %.2f (best of 3)\n",
-              path.c_str(), scene.camera.width, scene.camera.height, pt * 1e-6, r.seconds, raw * 1e-6, pt / raw);
+  std::printf(
+      "%-28s %dx%d 32 spp: path tracer %.2f Mrays/s (%.2f s), raw Embree %.2f Mrays/s, ratio %.2f (best of 3)\n",
+      path.c_str(), scene.camera.width, scene.camera.height, pt * 1e-6, r.seconds, raw * 1e-6, pt / raw);
 }
 
 }  // namespace

@@ -52,8 +52,8 @@ double relative_error(const Tensor& x, const ClusteredTucker& model) {
 
 // One method in this process: prints its figures as one line.
 void run_method(const std::string& method, bool small) {
-  const std::vector<std::size_t> shape = small ? std::vector<std::size_t>{27, 27, 32, 32, 3}
-                                               : std::vector<std::size_t>{81, 81, 64, 64, 3};
+  const std::vector<std::size_t> shape =
+      small ? std::vector<std::size_t>{27, 27, 32, 32, 3} : std::vector<std::size_t>{81, 81, 64, 64, 3};
   const Tensor x = btf_like(shape);
   const double raw_mb = x.size() * sizeof(float) / 1048576.0;
   TuckerOptions tucker;
@@ -68,15 +68,17 @@ void run_method(const std::string& method, bool small) {
   const Eigen::MatrixXd gram = mode_gram(x, 1);
   const double pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   start = std::chrono::steady_clock::now();
-  const ClusteredTucker model = method == "nsvd" ? fit_nsvd(x, tucker, 1)
-                                : fit_clustered(x, clustered, method == "cta" ? TensorMethod::Cta : TensorMethod::Kcta);
+  const ClusteredTucker model =
+      method == "nsvd" ? fit_nsvd(x, tucker, 1)
+                       : fit_clustered(x, clustered, method == "cta" ? TensorMethod::Cta : TensorMethod::Kcta);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   const double peak_mb = usage.ru_maxrss / 1024.0;
-  std::printf("%-6s %-14s %8.2f %9.1f %11.6f %8.1f %8.0f %6.2f %10zu\n", method.c_str(), shape_text(model.clusters[0].core.shape()).c_str(),
-              seconds, seconds / pass, relative_error(x, model), double(x.size() * sizeof(float)) / model_bytes(model),
-              peak_mb, peak_mb / raw_mb, element_multiply_adds(model));
+  std::printf("%-6s %-14s %8.2f %9.1f %11.6f %8.1f %8.0f %6.2f %10zu\n", method.c_str(),
+              shape_text(model.clusters[0].core.shape()).c_str(), seconds, seconds / pass, relative_error(x, model),
+              double(x.size() * sizeof(float)) / model_bytes(model), peak_mb, peak_mb / raw_mb,
+              element_multiply_adds(model));
 }
 
 }  // namespace

@@ -11,8 +11,9 @@
 #include "core/util/progress.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"brt-compress: fit SRBF lighting, compress tensors, and write brt asset files.\n"
-               "Run 'brt-compress COMMAND --help' for the options of a command."};
+  CLI::App app{
+      "brt-compress: fit SRBF lighting, compress tensors, and write brt asset files.\n"
+      "Run 'brt-compress COMMAND --help' for the options of a command."};
   app.require_subcommand(1);
   bool quiet = false;
   int threads = 0;
@@ -22,9 +23,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("brt-compress ") + BRT_VERSION);
   const brt::Invocation invocation{argc, argv};
   const std::vector<brt::Command> commands = {brt::add_light_command(app, invocation),
-                                              brt::add_sky_command(app), brt::add_info_command(app),
+                                              brt::add_sky_command(app),
+                                              brt::add_info_command(app),
                                               brt::add_tensor_command(app, invocation),
-                                              brt::add_decompress_command(app), brt::add_meso_command(app), brt::add_import_command(app),
+                                              brt::add_decompress_command(app),
+                                              brt::add_meso_command(app),
+                                              brt::add_import_command(app),
                                               brt::add_material_command(app, invocation)};
   try {
     app.parse(argc, argv);

@@ -2,8 +2,8 @@
 // shading plugins for plugin materials, and compares with a reference image.
 #include <omp.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -43,7 +43,8 @@ std::string executable_dir() {
 }
 
 nlohmann::json error_json(const brt::ImageError& e) {
-  return {{"rmse", e.rmse}, {"psnr", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
+  return {{"rmse", e.rmse},
+          {"psnr", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
           {"relative", e.relative}};
 }
 
@@ -60,7 +61,8 @@ int run(const Options& o) {
     throw brt::Error(o.reference + ": reference is " + std::to_string(reference.width) + "x" +
                      std::to_string(reference.height) + ", the scene renders " + std::to_string(scene.camera.width) +
                      "x" + std::to_string(scene.camera.height));
-  const brt::RenderScene geometry(scene, o.plugin_path.empty() ? std::vector<std::string>{executable_dir()} : o.plugin_path);
+  const brt::RenderScene geometry(scene,
+                                  o.plugin_path.empty() ? std::vector<std::string>{executable_dir()} : o.plugin_path);
   const brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
   const brt::PathContext context{geometry, lights, environment, scene.integrator};
@@ -81,10 +83,11 @@ int run(const Options& o) {
                           {"seed", o.seed},
                           {"max_depth", scene.integrator.max_depth},
                           {"rr_depth", scene.integrator.rr_depth},
-                          {"sampling", {{"environment", o.env_sampling},
-                                        {"lights", "next-event estimation, one light chosen uniformly"},
-                                        {"mis", "power heuristic"},
-                                        {"time_limit_seconds", o.time_limit}}},
+                          {"sampling",
+                           {{"environment", o.env_sampling},
+                            {"lights", "next-event estimation, one light chosen uniformly"},
+                            {"mis", "power heuristic"},
+                            {"time_limit_seconds", o.time_limit}}},
                           {"threads", omp_get_max_threads()},
                           {"render_seconds", result.seconds},
                           {"rays", result.rays},
@@ -115,24 +118,30 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"brt-render: path trace a brt scene (JSON) into a float EXR, a PNG preview and a JSON stats file;\n"
-               "plugin materials are shaded by shading plugins. Writes OUT.exr, OUT.png, OUT.json\n"
-               "(and OUT_error.exr with --reference)."};
+  CLI::App app{
+      "brt-render: path trace a brt scene (JSON) into a float EXR, a PNG preview and a JSON stats file;\n"
+      "plugin materials are shaded by shading plugins. Writes OUT.exr, OUT.png, OUT.json\n"
+      "(and OUT_error.exr with --reference)."};
   Options o;
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
-  app.add_option("scene", o.scene, "scene file (JSON, see schemas/scene.schema.json)")->required()->check(CLI::ExistingFile);
+  app.add_option("scene", o.scene, "scene file (JSON, see schemas/scene.schema.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("-o,--output", o.output, "output image (.exr)")->required();
-  app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")->check(CLI::Range(1, 1 << 20))
+  app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")
+      ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   app.add_option("--time-limit", o.time_limit, "seconds; stops before a sample pass that would overrun it")
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", o.threads, "render threads (default: all cores); the image does not depend on it")
       ->check(CLI::Range(1, 1024));
   app.add_option("--seed", o.seed, "seed of the random streams")->capture_default_str();
-  app.add_option("--reference", o.reference, "reference image: print RMSE, PSNR and relative error, write OUT_error.exr")
+  app.add_option("--reference", o.reference,
+                 "reference image: print RMSE, PSNR and relative error, write OUT_error.exr")
       ->check(CLI::ExistingFile);
   app.add_option("--variance", o.variance, "write the per-pixel variance of the mean to this EXR");
-  app.add_option("--plugin-path", o.plugin_path, "folder to look for NAME.so plugins in (repeatable; default: next to brt-render)");
+  app.add_option("--plugin-path", o.plugin_path,
+                 "folder to look for NAME.so plugins in (repeatable; default: next to brt-render)");
   app.add_option("--env-sampling", o.env_sampling, "environment light sampling")
       ->check(CLI::IsMember({"importance", "uniform"}))
       ->capture_default_str();

@@ -26,7 +26,8 @@ std::string image_name(const Direction& light, const Direction& view) {
 json directions_json(const std::vector<Direction>& ds) {
   json out = json::array();
   for (const Direction& d : ds)
-    out.push_back({{"theta", d.theta_degrees}, {"phi", d.phi_degrees}, {"direction", {d.vector.x, d.vector.y, d.vector.z}}});
+    out.push_back(
+        {{"theta", d.theta_degrees}, {"phi", d.phi_degrees}, {"direction", {d.vector.x, d.vector.y, d.vector.z}}});
   return out;
 }
 
@@ -93,8 +94,11 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
     if (!d.votf.empty()) {
       fs::create_directories(temporary / "votf");
       for (std::size_t v = 0; v < d.views.size(); ++v)
-        write_image(votf_image(d.votf[v], d.width, d.height), (temporary / "votf" / (angle_name(d.views[v], 'v') + ".exr")).string());
-      votf = {{"folder", "votf"}, {"units", "texels"}, {"meaning", "signed distance to the coverage boundary, positive where covered"}};
+        write_image(votf_image(d.votf[v], d.width, d.height),
+                    (temporary / "votf" / (angle_name(d.views[v], 'v') + ".exr")).string());
+      votf = {{"folder", "votf"},
+              {"units", "texels"},
+              {"meaning", "signed distance to the coverage boundary, positive where covered"}};
     }
     json generation = json::object();
     for (const auto& [k, v] : d.generation) generation[k] = v;

@@ -17,11 +17,11 @@ namespace brt {
 struct MesoDataset {
   int width = 0, height = 0;
   std::vector<Direction> lights, views;
-  std::vector<Image> btf;                 // index view * lights.size() + light
-  std::vector<std::vector<float>> votf;   // per view, width * height row-major; empty: none
+  std::vector<Image> btf;                // index view * lights.size() + light
+  std::vector<std::vector<float>> votf;  // per view, width * height row-major; empty: none
   double tile_size[2] = {1, 1};
-  std::string units;                      // what a BTF value is
-  bool cosine_included = true;            // values include cos(theta_light)
+  std::string units;                                            // what a BTF value is
+  bool cosine_included = true;                                  // values include cos(theta_light)
   std::vector<std::pair<std::string, std::string>> generation;  // how it was made
 
   const Image& image(std::size_t view, std::size_t light) const { return btf[view * lights.size() + light]; }

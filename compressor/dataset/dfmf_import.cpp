@@ -92,16 +92,22 @@ std::vector<float> read_scalars(Reader& r, std::uint64_t n, int scalar_size, con
 // 4: YCoCg, 12: log RGB).
 Rgb to_rgb(const float c[3], int model, const float mean[3], const float transform[9], const std::string& path) {
   switch (model) {
-    case 0: return {c[0], c[1], c[2]};
-    case 1: return {c[0] + 1.13983 * c[2], c[0] - 0.39465 * c[1] - 0.5806 * c[2], c[0] + 2.03211 * c[1]};
+    case 0:
+      return {c[0], c[1], c[2]};
+    case 1:
+      return {c[0] + 1.13983 * c[2], c[0] - 0.39465 * c[1] - 0.5806 * c[2], c[0] + 2.03211 * c[1]};
     case 3: {
       double out[3];
-      for (int j = 0; j < 3; ++j) out[j] = c[0] * transform[0 * 3 + j] + c[1] * transform[1 * 3 + j] + c[2] * transform[2 * 3 + j] + mean[j];
+      for (int j = 0; j < 3; ++j)
+        out[j] = c[0] * transform[0 * 3 + j] + c[1] * transform[1 * 3 + j] + c[2] * transform[2 * 3 + j] + mean[j];
       return {out[0], out[1], out[2]};
     }
-    case 4: return {c[0] + c[1] - c[2], c[0] + c[2], c[0] - c[1] - c[2]};
-    case 12: return {std::exp(c[0]) - 1e-5, std::exp(c[1]) - 1e-5, std::exp(c[2]) - 1e-5};
-    default: throw Error(fmt::format("{}: colour model {} is not supported (0, 1, 3, 4 and 12 are)", path, model));
+    case 4:
+      return {c[0] + c[1] - c[2], c[0] + c[2], c[0] - c[1] - c[2]};
+    case 12:
+      return {std::exp(c[0]) - 1e-5, std::exp(c[1]) - 1e-5, std::exp(c[2]) - 1e-5};
+    default:
+      throw Error(fmt::format("{}: colour model {} is not supported (0, 1, 3, 4 and 12 are)", path, model));
   }
 }
 
@@ -131,7 +137,8 @@ MesoDataset import_dfmf(const std::string& path) {
     for (int c = 0; c < channels; ++c) r.skip(r.count("meta.channel_name size", 1), "meta.channel_name");
   }
   if (r.position() != meta_start + meta_size)
-    throw Error(fmt::format("{}: meta.size is {} but the meta block holds {} bytes", path, meta_size, r.position() - meta_start));
+    throw Error(fmt::format("{}: meta.size is {} but the meta block holds {} bytes", path, meta_size,
+                            r.position() - meta_start));
   if (channels != 3) throw Error(fmt::format("{}: {} colour channels, only 3 (RGB) are supported", path, channels));
   // Directions: one light list per view, all equal.
   MesoDataset d;
@@ -144,9 +151,11 @@ MesoDataset import_dfmf(const std::string& path) {
     const std::uint32_t lights = r.count("lights", 8);
     std::vector<float> list(2 * static_cast<std::size_t>(lights));
     r.bytes(list.data(), list.size() * 4, "light directions");
-    if (v == 0) first_lights = list;
+    if (v == 0)
+      first_lights = list;
     else if (list != first_lights)
-      throw Error(fmt::format("{}: view {} has a different light list from view 0 (all views must share one)", path, v));
+      throw Error(
+          fmt::format("{}: view {} has a different light list from view 0 (all views must share one)", path, v));
   }
   for (std::size_t l = 0; l < first_lights.size() / 2; ++l)
     d.lights.push_back(direction_from_degrees(first_lights[2 * l] * kDegrees, first_lights[2 * l + 1] * kDegrees));
@@ -165,12 +174,14 @@ MesoDataset import_dfmf(const std::string& path) {
   std::vector<std::uint32_t> components(3);
   for (int c = 0; c < 3; ++c) {
     const int scalar = r.read<std::uint8_t>("scalar size");
-    if (scalar != 2 && scalar != 4) throw Error(fmt::format("{}: channel {}: scalar size {}, expected 2 or 4", path, c, scalar));
+    if (scalar != 2 && scalar != 4)
+      throw Error(fmt::format("{}: channel {}: scalar size {}, expected 2 or 4", path, c, scalar));
     components[c] = r.count("channel components", scalar);
     const auto n_rows = r.read<std::uint32_t>("rows"), n_cols = r.read<std::uint32_t>("cols");
     if (n_rows != rows || n_cols != cols)
-      throw Error(fmt::format("{}: channel {}: matrix is {}x{}, expected lights*views = {} rows and width*height = {} columns",
-                              path, c, n_rows, n_cols, rows, cols));
+      throw Error(
+          fmt::format("{}: channel {}: matrix is {}x{}, expected lights*views = {} rows and width*height = {} columns",
+                      path, c, n_rows, n_cols, rows, cols));
     read_scalars(r, components[c], scalar, "S");
     u[c] = read_scalars(r, rows * components[c], scalar, "U");
     sxv[c] = read_scalars(r, cols * components[c], scalar, "SxV");

@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 using Angles = std::pair<int, int>;  // theta, phi in whole degrees
 
 const std::regex kViewFolder(R"(tv(\d{1,3})[ _]?pv(\d{1,3}))", std::regex::icase);
-const std::regex kImage(R"(tl(\d{1,3})[ _]?pl(\d{1,3})[ _]?tv(\d{1,3})[ _]?pv(\d{1,3})\.(png|exr|hdr|jpg|jpeg|tif|tiff))",
-                        std::regex::icase);
+const std::regex kImage(
+    R"(tl(\d{1,3})[ _]?pl(\d{1,3})[ _]?tv(\d{1,3})[ _]?pv(\d{1,3})\.(png|exr|hdr|jpg|jpeg|tif|tiff))",
+    std::regex::icase);
 
 Direction to_direction(Angles a) { return direction_from_degrees(a.first, a.second); }
 

@@ -11,7 +11,8 @@
 namespace brt {
 
 Command add_import_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("import", "import a measured BTF (UTIA/Bonn image set folder or UBO2014 .btf DFMF file)");
+  CLI::App* app =
+      parent.add_subcommand("import", "import a measured BTF (UTIA/Bonn image set folder or UBO2014 .btf DFMF file)");
   struct Args {
     std::string source, output;
     std::vector<double> tile_size;
@@ -23,7 +24,8 @@ Command add_import_command(CLI::App& parent) {
   return {app, [a] {
             check_dataset_destination(a->output);
             if (!std::filesystem::exists(a->source)) throw Error(a->source + ": no such file or folder");
-            MesoDataset d = std::filesystem::is_directory(a->source) ? import_image_set(a->source) : import_dfmf(a->source);
+            MesoDataset d =
+                std::filesystem::is_directory(a->source) ? import_image_set(a->source) : import_dfmf(a->source);
             if (a->tile_size.size() == 2) {
               d.tile_size[0] = a->tile_size[0];
               d.tile_size[1] = a->tile_size[1];

@@ -72,7 +72,8 @@ std::vector<SphereSample> adaptive_samples(const Image& map, int budget) {
   std::vector<Node> nodes;
   for (int y = 0; y < map.height; y += kRootSize)
     for (int x = 0; x < map.width; x += kRootSize)
-      nodes.push_back(make_node(map, grid, x, y, std::min(x + kRootSize, map.width), std::min(y + kRootSize, map.height)));
+      nodes.push_back(
+          make_node(map, grid, x, y, std::min(x + kRootSize, map.width), std::min(y + kRootSize, map.height)));
   const int roots = static_cast<int>(nodes.size());
   // Largest loss first; among equal losses the earlier node, for determinism.
   auto lower_priority = [&](int a, int b) {

@@ -23,22 +23,22 @@ void print_quality_row(const std::string& name, const LightingQuality& q, double
 }
 
 void print_report(const LightArgs& args, const EnvironmentMap& map, const LightFit& fit) {
-  fmt::print("input: {} ({} x {}), {} negative values clamped to 0\n", args.input, map.image.width,
-             map.image.height, map.negative_values_clamped);
+  fmt::print("input: {} ({} x {}), {} negative values clamped to 0\n", args.input, map.image.width, map.image.height,
+             map.negative_values_clamped);
   fmt::print("uniform set: {} lobes (icosphere level {}, bandwidth {:.4g})", fit.uniform.size(), fit.level,
              icosphere_bandwidth(fit.level));
   if (fit.free_count > 0)
     fmt::print("; {} free lobes refined with Ceres ({} iterations in {} round(s) on {} samples)", fit.free_count,
                fit.refine_stats.iterations, fit.refine_stats.rounds, fit.refine_stats.samples);
-  fmt::print("\nerrors against the map (relative L2 over the sphere; irradiance and glossy (lambda {:g}) over 512 "
-             "normals):\n",
-             kGlossyBandwidth);
+  fmt::print(
+      "\nerrors against the map (relative L2 over the sphere; irradiance and glossy (lambda {:g}) over 512 "
+      "normals):\n",
+      kGlossyBandwidth);
   fmt::print("  {:<34} {:>10} {:>10} {:>11} {:>10} {:>8}\n", "fit", "L2", "energy", "irradiance", "glossy", "time s");
   print_quality_row(fmt::format("uniform {} (NNLS, energy kept)", fit.uniform.size()), fit.uniform_quality,
                     fit.uniform_seconds);
   if (fit.free_count > 0)
-    print_quality_row(fmt::format("hybrid {} + {} free", fit.uniform.size(), fit.free_count), fit.quality,
-                      fit.seconds);
+    print_quality_row(fmt::format("hybrid {} + {} free", fit.uniform.size(), fit.free_count), fit.quality, fit.seconds);
   const int coefficients = (fit.sh.order + 1) * (fit.sh.order + 1);
   print_quality_row(fmt::format("spherical harmonics L={} ({})", fit.sh.order, coefficients), fit.sh.quality,
                     fit.sh.seconds);
@@ -105,7 +105,8 @@ Command add_light_command(CLI::App& parent, const Invocation& invocation) {
                   "residual samples for the refinement: a quadtree of the map, at full resolution where it has detail")
       ->check(CLI::Range(64, 10000000))
       ->capture_default_str();
-  app->add_option("--preview", args->preview, "write the fit here (float EXR): each pixel the average of the fitted function over it");
+  app->add_option("--preview", args->preview,
+                  "write the fit here (float EXR): each pixel the average of the fitted function over it");
   return {app, [args, invocation] { run_light(*args, invocation); }};
 }
 

@@ -7,10 +7,10 @@
 #include <fmt/format.h>
 
 #include "compressor/light/lobe_weights.h"
+#include "core/math/constants.h"
 #include "core/sh/spherical_harmonics.h"
 #include "core/sphere/icosphere.h"
 #include "core/sphere/latlong.h"
-#include "core/math/constants.h"
 #include "core/srbf/gaussian.h"
 #include "core/util/error.h"
 
@@ -66,8 +66,9 @@ int move_dead_lobes_to_pixels(const Image& map, LobeSet& lobes, std::size_t firs
       if (e > 0) missed.push_back({e, static_cast<std::size_t>(y) * map.width + x});
     }
   const std::size_t count = std::min(dead.size(), missed.size());
-  std::partial_sort(missed.begin(), missed.begin() + count, missed.end(),
-                    [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::partial_sort(missed.begin(), missed.begin() + count, missed.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
   // Eight sub-cells per lobe width across a pixel: its pixel average is all in that pixel.
   const double bandwidth = std::min(kMaxBandwidth, std::pow(8 * map.height / kPi, 2));
   for (std::size_t i = 0; i < count; ++i) {
@@ -90,8 +91,7 @@ LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
   LightFit fit;
   fit.level = icosphere_level_for_size(options.set_size);
   if (fit.level < 0)
-    throw Error(fmt::format("--set {}: expected an icosphere size: 12, 42, 162, 642, 2562 or 10242",
-                            options.set_size));
+    throw Error(fmt::format("--set {}: expected an icosphere size: 12, 42, 162, 642, 2562 or 10242", options.set_size));
   const int free_lobes = options.free == -1 ? std::min(64, options.set_size) : options.free;
   if (free_lobes < 0 || free_lobes > options.set_size)
     throw Error(fmt::format("--free {}: expected 0 (uniform set only) .. {} (the uniform set's size)", options.free,
@@ -101,7 +101,8 @@ LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
   const Rgb energy = latlong_energy(map);
   const LobeSet uniform_set = uniform_lobes(fit.level);
   const std::vector<Rgb> uniform_projections = project_onto_lobes(map, uniform_set);
-  fit.uniform = solve_lobe_weights(uniform_set, lobe_gram(uniform_set, map.width, map.height), uniform_projections, &energy);
+  fit.uniform =
+      solve_lobe_weights(uniform_set, lobe_gram(uniform_set, map.width, map.height), uniform_projections, &energy);
   fit.uniform_seconds = seconds_since(start);
   fit.uniform_quality = reference.of_lobes(fit.uniform);
   fit.lobes = fit.uniform;
@@ -117,7 +118,8 @@ LightFit fit_lighting(const Image& map, const LightFitOptions& options) {
     RefineOptions again = first;
     again.rounds = 1;
     const Image residual = residual_of_uniform(map, fit.lobes, uniform_set.size());
-    free = refine_lobes(residual, {fit.lobes.begin() + uniform_set.size(), fit.lobes.end()}, fit.uniform, again, &stats);
+    free =
+        refine_lobes(residual, {fit.lobes.begin() + uniform_set.size(), fit.lobes.end()}, fit.uniform, again, &stats);
     fit.refine_stats.rounds += stats.rounds;
     fit.refine_stats.iterations += stats.iterations;
     fit.lobes = solve_jointly(map, uniform_set, uniform_projections, free, energy);

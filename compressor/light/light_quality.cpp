@@ -59,7 +59,8 @@ std::vector<Rgb> lobe_irradiance(const LobeSet& lobes, const std::vector<Vec3>& 
     if (count < 8) continue;
     std::vector<double>& t = tables[bandwidth];
     t.resize(kTable + 1);
-    for (int i = 0; i <= kTable; ++i) t[i] = gaussian_srbf_clamped_cosine_integral(std::cos(kPi * i / kTable), bandwidth);
+    for (int i = 0; i <= kTable; ++i)
+      t[i] = gaussian_srbf_clamped_cosine_integral(std::cos(kPi * i / kTable), bandwidth);
   }
   std::vector<Rgb> out(normals.size());
 #pragma omp parallel for schedule(static) if (worth_parallel(normals.size() * lobes.size()))

@@ -9,8 +9,8 @@
 #include "core/sphere/icosphere.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
-#include "core/util/progress.h"
 #include "core/util/parallel.h"
+#include "core/util/progress.h"
 
 namespace brt {
 namespace {
@@ -51,8 +51,8 @@ Eigen::MatrixXd lobe_gram(const LobeSet& lobes, int width, int height) {
 #pragma omp parallel for schedule(dynamic, 8) if (worth_parallel(std::size_t(n) * n))
   for (int i = 0; i < n; ++i)
     for (int j = 0; j <= i; ++j)
-      gram(i, j) = gram(j, i) = gaussian_srbf_product_integral(lobes[i].centre, lobes[i].bandwidth,
-                                                               lobes[j].centre, lobes[j].bandwidth);
+      gram(i, j) = gram(j, i) =
+          gaussian_srbf_product_integral(lobes[i].centre, lobes[i].bandwidth, lobes[j].centre, lobes[j].bandwidth);
   // Narrow lobes: their pixel averages against every lobe's value on those pixels (its own
   // pixel average when it is narrow too, else its value at the pixel centre).
   const LatLongGrid grid{width, height};

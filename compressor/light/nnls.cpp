@@ -7,8 +7,7 @@ namespace brt {
 namespace {
 
 // Solves A_FF x_F = b_F on the passive set F; the rest of x is zero.
-Eigen::VectorXd solve_passive(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
-                              const std::vector<int>& passive) {
+Eigen::VectorXd solve_passive(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const std::vector<int>& passive) {
   const int m = static_cast<int>(passive.size());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
   if (m == 0) return x;
@@ -54,8 +53,7 @@ NnlsResult solve_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const 
     const double value_tolerance = 1e-14 * std::max(1.0, result.x.cwiseAbs().maxCoeff());
     std::vector<int> infeasible;
     for (int i = 0; i < n; ++i)
-      if (is_passive[i] ? result.x[i] < -value_tolerance : gradient[i] < -gradient_tolerance)
-        infeasible.push_back(i);
+      if (is_passive[i] ? result.x[i] < -value_tolerance : gradient[i] < -gradient_tolerance) infeasible.push_back(i);
     result.iterations = iteration;
     if (infeasible.empty()) {
       result.converged = true;

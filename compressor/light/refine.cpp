@@ -97,8 +97,8 @@ bool lobe_reaches(const LobeParameters& lobe, const SphereSample& sample) {
   return angle >= kPi || angle_between(lobe.centre(), sample.direction) <= angle;
 }
 
-int solve_round(const std::vector<SphereSample>& samples, std::vector<LobeParameters>& lobes,
-                int max_iterations, Progress& progress) {
+int solve_round(const std::vector<SphereSample>& samples, std::vector<LobeParameters>& lobes, int max_iterations,
+                Progress& progress) {
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
@@ -148,8 +148,7 @@ std::vector<LobeParameters> to_parameters(const LobeSet& lobes, double scale) {
 
 LobeSet to_lobes(const std::vector<LobeParameters>& parameters) {
   LobeSet out;
-  for (const LobeParameters& p : parameters)
-    out.push_back({normalized(p.centre()), p.bandwidth(), {}});
+  for (const LobeParameters& p : parameters) out.push_back({normalized(p.centre()), p.bandwidth(), {}});
   return out;
 }
 
@@ -185,9 +184,8 @@ int reseed_dead_lobes(const Image& map, const LobeSet& uniform_fit, LobeSet& lob
   const std::vector<Rgb> correlation = project_onto_lobes(residual, uniform_fit);
   std::vector<std::size_t> order(uniform_fit.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return luminance(correlation[a]) > luminance(correlation[b]);
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return luminance(correlation[a]) > luminance(correlation[b]); });
   std::vector<Vec3> taken;
   std::size_t next = 0;
   int moved = 0;
@@ -207,8 +205,8 @@ int reseed_dead_lobes(const Image& map, const LobeSet& uniform_fit, LobeSet& lob
 
 }  // namespace
 
-LobeSet refine_lobes(const Image& map, const LobeSet& initial, const LobeSet& uniform_fit,
-                     const RefineOptions& options, RefineStats* stats) {
+LobeSet refine_lobes(const Image& map, const LobeSet& initial, const LobeSet& uniform_fit, const RefineOptions& options,
+                     RefineStats* stats) {
   LobeSet lobes = fit_lobe_weights(map, initial);
   const double norm = latlong_squared_norm(map);
   RefineStats local;

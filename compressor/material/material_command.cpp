@@ -25,7 +25,8 @@ struct MaterialArgs {
 };
 
 TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_mode, const MaterialArgs& a) {
-  for (std::size_t m = 0; m < ranks.size(); ++m) ranks[m] = std::min(ranks[m] == 0 ? x.shape()[m] : ranks[m], x.shape()[m]);
+  for (std::size_t m = 0; m < ranks.size(); ++m)
+    ranks[m] = std::min(ranks[m] == 0 ? x.shape()[m] : ranks[m], x.shape()[m]);
   CompressionSettings s;
   s.method = a.method;
   s.tucker.ranks = ranks;
@@ -53,9 +54,10 @@ bool coverage_complete(const MesoDataset& d) {
 std::string report_line(const char* what, const Tensor& x, const TensorAsset& t, const MaterialArgs& a) {
   const std::size_t raw = x.size() * sizeof(float), compressed = model_bytes(t.model);
   const std::size_t requested = a.method == "nsvd" ? 1 : std::min<std::size_t>(a.clusters, x.shape()[t.model.mode]);
-  std::string line = fmt::format("{}: {} -> {} clusters, relative error {:.6g}, PSNR {:.2f} dB, {} -> {} bytes ({:.1f}:1)",
-                                 what, shape_text(x.shape()), t.model.clusters.size(), t.relative_error, t.psnr_db,
-                                 raw, compressed, double(raw) / compressed);
+  std::string line =
+      fmt::format("{}: {} -> {} clusters, relative error {:.6g}, PSNR {:.2f} dB, {} -> {} bytes ({:.1f}:1)", what,
+                  shape_text(x.shape()), t.model.clusters.size(), t.relative_error, t.psnr_db, raw, compressed,
+                  double(raw) / compressed);
   if (t.model.clusters.size() < requested)
     line += fmt::format(" ({} clusters requested: only {} distinct views)", requested, t.model.clusters.size());
   return line;
@@ -95,10 +97,16 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("method {}, compressed in {:.2f}s\n", a.method, seconds);
   std::vector<std::pair<std::string, std::string>> parameters = {
-      {"dataset", a.dataset}, {"method", a.method}, {"btf_ranks", shape_text(a.btf_ranks)},
-      {"votf_ranks", shape_text(a.votf_ranks)}, {"clusters", std::to_string(a.clusters)}, {"k", std::to_string(a.k)},
-      {"threshold", fmt::format("{}", a.threshold)}, {"seed", std::to_string(a.seed)},
-      {"btf_relative_error", fmt::format("{:.6g}", m.btf.relative_error)}, {"votf", votf_note}};
+      {"dataset", a.dataset},
+      {"method", a.method},
+      {"btf_ranks", shape_text(a.btf_ranks)},
+      {"votf_ranks", shape_text(a.votf_ranks)},
+      {"clusters", std::to_string(a.clusters)},
+      {"k", std::to_string(a.k)},
+      {"threshold", fmt::format("{}", a.threshold)},
+      {"seed", std::to_string(a.seed)},
+      {"btf_relative_error", fmt::format("{:.6g}", m.btf.relative_error)},
+      {"votf", votf_note}};
   for (const auto& [key, value] : d.generation) parameters.emplace_back("dataset." + key, value);
   write_material_asset(a.output, m, make_provenance(invocation.argc, invocation.argv, parameters));
   fmt::print("wrote {}\n", a.output);

@@ -63,8 +63,10 @@ MesoTile make_tile(const MesoArgs& a) {
   if (a.tile_size.size() == 2) {
     // The simulated cell is a unit square in tile units: its world size has one scale.
     if (!(a.tile_size[0] > 0 && std::isfinite(a.tile_size[0]) && a.tile_size[0] == a.tile_size[1]))
-      throw Error(fmt::format("--tile-size {} {}: expected two equal positive finite numbers (the simulated tile is "
-                              "square)", a.tile_size[0], a.tile_size[1]));
+      throw Error(
+          fmt::format("--tile-size {} {}: expected two equal positive finite numbers (the simulated tile is "
+                      "square)",
+                      a.tile_size[0], a.tile_size[1]));
     tile.tile_size[0] = a.tile_size[0];
     tile.tile_size[1] = a.tile_size[1];
   }
@@ -110,28 +112,39 @@ void run_meso(const MesoArgs& a) {
 }  // namespace
 
 Command add_meso_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("meso", "simulate a periodic meso-structure tile into a BTF + VOTF dataset (Embree)");
+  CLI::App* app =
+      parent.add_subcommand("meso", "simulate a periodic meso-structure tile into a BTF + VOTF dataset (Embree)");
   auto a = std::make_shared<MesoArgs>();
   app->add_option("SOURCE", a->source, "OpenVDB level set (.vdb) or height field (EXR, PNG)");
   app->add_option("--procedural", a->procedural, "built-in tile: sponge, fiber, wool or roughhole")
       ->check(CLI::IsMember({"sponge", "fiber", "wool", "roughhole"}));
   app->add_option("--param", a->params, "generator parameter NAME=VALUE (repeatable; see README)");
   app->add_option("--grid", a->grid, ".vdb: grid name (default: the first float grid)");
-  app->add_option("--height-scale", a->height_scale, "height field: tile units per unit of luminance")->capture_default_str();
-  app->add_option("--tile-size", a->tile_size, "tile size in world units along x and z (default: 1 1, or the level set's extent)")
+  app->add_option("--height-scale", a->height_scale, "height field: tile units per unit of luminance")
+      ->capture_default_str();
+  app->add_option("--tile-size", a->tile_size,
+                  "tile size in world units along x and z (default: 1 1, or the level set's extent)")
       ->expected(2);
   app->add_option("-o,--output", a->output, "dataset folder to create")->required();
   app->add_option("--lights", a->lights, "light directions: bonn81 or icosa:N")->capture_default_str();
   app->add_option("--views", a->views, "view directions: bonn81 or icosa:N")->capture_default_str();
   app->add_option("--res", a->resolution, "texels along each side")->check(CLI::Range(1, 4096))->capture_default_str();
   app->add_option("--spp", a->spp, "rays per texel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
-  app->add_option("--bounces", a->bounces, "indirect bounces inside the structure")->check(CLI::Range(0, 64))->capture_default_str();
+  app->add_option("--bounces", a->bounces, "indirect bounces inside the structure")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   app->add_option("--seed", a->seed, "seed of the random streams")->capture_default_str();
-  app->add_option("--albedo", a->reflectance.albedo, "Lambert albedo")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app->add_option("--albedo", a->reflectance.albedo, "Lambert albedo")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app->add_option("--tint", a->tint, "RGB tint multiplying the albedo")->expected(3)->check(CLI::Range(0.0, 1.0));
-  app->add_option("--specular", a->reflectance.specular, "normal-incidence reflectance of a rough specular coat (0: none)")
-      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
-  app->add_option("--roughness", a->reflectance.roughness, "GGX alpha of the coat")->check(CLI::Range(1e-3, 1.0))->capture_default_str();
+  app->add_option("--specular", a->reflectance.specular,
+                  "normal-incidence reflectance of a rough specular coat (0: none)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  app->add_option("--roughness", a->reflectance.roughness, "GGX alpha of the coat")
+      ->check(CLI::Range(1e-3, 1.0))
+      ->capture_default_str();
   return {app, [a] { run_meso(*a); }};
 }
 

@@ -6,16 +6,14 @@
 #include <cmath>
 
 #include "core/geometry/displacement.h"
-#include "core/math/constants.h"
 #include "core/geometry/vdb_mesh.h"
 #include "core/image/image_io.h"
+#include "core/math/constants.h"
 #include "core/trace/sampler.h"
 #include "core/util/error.h"
 
 namespace brt {
 namespace {
-
-
 
 // Periodic difference in [-0.5, 0.5).
 double wrap(double d) { return d - std::floor(d + 0.5); }
@@ -74,7 +72,8 @@ double wool(Vec3 p, const std::map<std::string, double>& k) {
     d = std::min(d, std::hypot(wrap(p.z - 0.5 - ply * std::sin(turn)), p.y - y_axis - ply * std::cos(turn)) - strand);
     const double turn_z = kTwoPi * (twist * p.z + strand_index / 3.0);
     const double y_axis_z = c + loop * std::cos(kTwoPi * p.z * 2);
-    d = std::min(d, std::hypot(wrap(p.x - 0.5 - ply * std::sin(turn_z)), p.y - y_axis_z - ply * std::cos(turn_z)) - strand);
+    d = std::min(
+        d, std::hypot(wrap(p.x - 0.5 - ply * std::sin(turn_z)), p.y - y_axis_z - ply * std::cos(turn_z)) - strand);
   }
   return d;
 }
@@ -119,8 +118,10 @@ TriangleMesh procedural_tile(const std::string& name, const std::map<std::string
     }
     k[key] = value;
   }
-  double (*f)(Vec3, const std::map<std::string, double>&) =
-      name == "sponge" ? sponge : name == "fiber" ? fiber : name == "wool" ? wool : roughhole;
+  double (*f)(Vec3, const std::map<std::string, double>&) = name == "sponge"  ? sponge
+                                                            : name == "fiber" ? fiber
+                                                            : name == "wool"  ? wool
+                                                                              : roughhole;
   // A margin of two voxels beyond the cell: the mesh then holds every surface inside it.
   const double m = 2 * voxel;
   TriangleMesh mesh = mesh_implicit([&](Vec3 p) { return f(p, k); }, {-m, -0.1, -m}, {1 + m, 1.2, 1 + m}, voxel);
@@ -155,13 +156,15 @@ TriangleMesh height_field_tile(const std::string& path, double scale) {
   for (int j = 0; j <= h; ++j)
     for (int i = 0; i <= w; ++i) {
       const double u = static_cast<double>(i) / w, v = static_cast<double>(j) / h;
-      mesh.positions.insert(mesh.positions.end(), {static_cast<float>(u), static_cast<float>(scale * sample_height(height, u, v)),
-                                                   static_cast<float>(v)});
+      mesh.positions.insert(
+          mesh.positions.end(),
+          {static_cast<float>(u), static_cast<float>(scale * sample_height(height, u, v)), static_cast<float>(v)});
     }
   auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * (w + 1) + i); };
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i)  // counter-clockwise seen from +y
-      mesh.indices.insert(mesh.indices.end(), {id(i, j), id(i, j + 1), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i + 1, j)});
+      mesh.indices.insert(mesh.indices.end(),
+                          {id(i, j), id(i, j + 1), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i + 1, j)});
   compute_vertex_normals(mesh);
   return mesh;
 }

@@ -67,8 +67,10 @@ bool PeriodicTracer::intersect(Vec3 o, Vec3 d, TileHit& hit) const {
     }
     if (axis == 1 || axis < 0) return false;  // left the shell
     o = o + t_exit * d;
-    if (axis == 0) cx += d.x > 0 ? 1 : -1;
-    else cz += d.z > 0 ? 1 : -1;
+    if (axis == 0)
+      cx += d.x > 0 ? 1 : -1;
+    else
+      cz += d.z > 0 ? 1 : -1;
   }
   return false;
 }

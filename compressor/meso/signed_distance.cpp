@@ -40,7 +40,8 @@ std::vector<double> distance_to(const std::vector<bool>& mask, int w, int h, boo
   const double inf = 1e20;
   std::vector<double> grid(static_cast<std::size_t>(W) * H);
   for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) grid[static_cast<std::size_t>(y) * W + x] = mask[(y % h) * w + (x % w)] == target ? 0 : inf;
+    for (int x = 0; x < W; ++x)
+      grid[static_cast<std::size_t>(y) * W + x] = mask[(y % h) * w + (x % w)] == target ? 0 : inf;
   std::vector<double> f, d;
   for (int x = 0; x < W; ++x) {  // columns
     f.resize(H);
@@ -57,7 +58,8 @@ std::vector<double> distance_to(const std::vector<bool>& mask, int w, int h, boo
   }
   std::vector<double> out(static_cast<std::size_t>(w) * h);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) out[static_cast<std::size_t>(y) * w + x] = std::sqrt(grid[static_cast<std::size_t>(y + h) * W + x + w]);
+    for (int x = 0; x < w; ++x)
+      out[static_cast<std::size_t>(y) * w + x] = std::sqrt(grid[static_cast<std::size_t>(y + h) * W + x + w]);
   return out;
 }
 

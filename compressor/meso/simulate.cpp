@@ -91,8 +91,10 @@ MesoDataset simulate(const MesoTile& tile, const SimulationOptions& o) {
   Progress progress("simulating", images + o.views.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < images + o.views.size(); ++k) {
-    if (k < images) d.btf[k] = render_btf_image(tracer, tile, o, k / o.lights.size(), k % o.lights.size());
-    else d.votf[k - images] = render_votf(tracer, o, k - images);
+    if (k < images)
+      d.btf[k] = render_btf_image(tracer, tile, o, k / o.lights.size(), k % o.lights.size());
+    else
+      d.votf[k - images] = render_votf(tracer, o, k - images);
     progress.advance();
   }
   progress.finish();

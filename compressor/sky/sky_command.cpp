@@ -19,7 +19,10 @@ Command add_sky_command(CLI::App& parent) {
     std::vector<int> size{1024, 512};
   };
   auto args = std::make_shared<Args>();
-  app->add_option("-o,--output", args->output, "output image, e.g. sky.exr: float EXR, or any format OpenImageIO writes by the extension (.hdr keeps floats)")->required();
+  app->add_option(
+         "-o,--output", args->output,
+         "output image, e.g. sky.exr: float EXR, or any format OpenImageIO writes by the extension (.hdr keeps floats)")
+      ->required();
   app->add_option("--sun-elevation", args->sky.sun_elevation_deg, "sun elevation above the horizon, degrees (0..90)")
       ->capture_default_str();
   app->add_option("--sun-azimuth", args->sky.sun_azimuth_deg, "sun azimuth phi, degrees (lat-long convention)")
@@ -36,8 +39,8 @@ Command add_sky_command(CLI::App& parent) {
             write_image(sky, args->output);
             const Vec3 sun = sun_direction(args->sky);
             const float peak = *std::max_element(sky.rgb.begin(), sky.rgb.end());
-            fmt::print("wrote {} ({} x {}): sun at ({:.4f}, {:.4f}, {:.4f}), peak radiance {:.4g}\n",
-                       args->output, sky.width, sky.height, sun.x, sun.y, sun.z, peak);
+            fmt::print("wrote {} ({} x {}): sun at ({:.4f}, {:.4f}, {:.4f}), peak radiance {:.4g}\n", args->output,
+                       sky.width, sky.height, sun.x, sun.y, sun.z, peak);
           }};
 }
 

@@ -27,16 +27,13 @@ struct Perez {
 };
 
 Perez luminance_coefficients(double t) {
-  return {0.1787 * t - 1.4630, -0.3554 * t + 0.4275, -0.0227 * t + 5.3251, 0.1206 * t - 2.5771,
-          -0.0670 * t + 0.3703};
+  return {0.1787 * t - 1.4630, -0.3554 * t + 0.4275, -0.0227 * t + 5.3251, 0.1206 * t - 2.5771, -0.0670 * t + 0.3703};
 }
 Perez x_coefficients(double t) {
-  return {-0.0193 * t - 0.2592, -0.0665 * t + 0.0008, -0.0004 * t + 0.2125, -0.0641 * t - 0.8989,
-          -0.0033 * t + 0.0452};
+  return {-0.0193 * t - 0.2592, -0.0665 * t + 0.0008, -0.0004 * t + 0.2125, -0.0641 * t - 0.8989, -0.0033 * t + 0.0452};
 }
 Perez y_coefficients(double t) {
-  return {-0.0167 * t - 0.2608, -0.0950 * t + 0.0092, -0.0079 * t + 0.2102, -0.0441 * t - 1.6537,
-          -0.0109 * t + 0.0529};
+  return {-0.0167 * t - 0.2608, -0.0950 * t + 0.0092, -0.0079 * t + 0.2102, -0.0441 * t - 1.6537, -0.0109 * t + 0.0529};
 }
 
 // Zenith luminance (kcd/m^2) and chromaticity for sun zenith angle theta_s (Preetham, A.2).
@@ -59,8 +56,7 @@ Zenith zenith_values(double t, double theta_s) {
 
 Rgb xyY_to_rgb(double x, double y, double luminance) {
   const double X = x / y * luminance, Z = (1 - x - y) / y * luminance, Y = luminance;
-  return {std::max(0.0, 3.2406 * X - 1.5372 * Y - 0.4986 * Z),
-          std::max(0.0, -0.9689 * X + 1.8758 * Y + 0.0415 * Z),
+  return {std::max(0.0, 3.2406 * X - 1.5372 * Y - 0.4986 * Z), std::max(0.0, -0.9689 * X + 1.8758 * Y + 0.0415 * Z),
           std::max(0.0, 0.0557 * X - 0.2040 * Y + 1.0570 * Z)};
 }
 
@@ -114,8 +110,7 @@ double sun_coverage(const LatLongGrid& grid, int x, int y, Vec3 sun, double radi
 void check_sky_options(const SkyOptions& o) {
   if (!(o.sun_elevation_deg >= 0 && o.sun_elevation_deg <= 90))
     throw Error(fmt::format("--sun-elevation {}: expected 0..90 degrees", o.sun_elevation_deg));
-  if (!std::isfinite(o.sun_azimuth_deg))
-    throw Error("--sun-azimuth: expected a finite angle in degrees");
+  if (!std::isfinite(o.sun_azimuth_deg)) throw Error("--sun-azimuth: expected a finite angle in degrees");
   if (!(o.turbidity >= 1.7 && o.turbidity <= 10))
     throw Error(fmt::format("--turbidity {}: expected 1.7..10", o.turbidity));
   if (!(o.sun_radius_deg > 0 && o.sun_radius_deg <= 10))

@@ -78,12 +78,14 @@ void reseed_unused(Terms& terms, const std::vector<double>& residual, int cluste
 
 void check_options(const Tensor& x, const ClusteredOptions& o) {
   if (o.mode < 0 || o.mode >= x.order())
-    throw Error(fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", o.mode, shape_text(x.shape()), x.order() - 1));
+    throw Error(
+        fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", o.mode, shape_text(x.shape()), x.order() - 1));
   const int slices = static_cast<int>(x.dim(o.mode));
   if (o.clusters < 1 || o.clusters > slices)
     throw Error(fmt::format("--clusters {}: expected 1..{} (the slices along mode {})", o.clusters, slices, o.mode));
   if (o.k < 1 || o.k > o.clusters) throw Error(fmt::format("--k {}: expected 1..{} (the clusters)", o.k, o.clusters));
-  if (!(o.threshold >= 0 && o.threshold < 1)) throw Error(fmt::format("--threshold {}: expected 0 <= T < 1", o.threshold));
+  if (!(o.threshold >= 0 && o.threshold < 1))
+    throw Error(fmt::format("--threshold {}: expected 0 <= T < 1", o.threshold));
 }
 
 // The alternation of CTA and K-CTA, one named step per method. State: every cluster's
@@ -92,8 +94,13 @@ void check_options(const Tensor& x, const ClusteredOptions& o) {
 class Alternation {
  public:
   Alternation(const Tensor& x, const ClusteredOptions& options, const std::vector<int>& initial, int clusters)
-      : x_(x), options_(options), clusters_(clusters), norms2_(mode_gram(x, options.mode).diagonal()),
-        terms_(initial.size()), models_(clusters), raw_members_(clusters) {
+      : x_(x),
+        options_(options),
+        clusters_(clusters),
+        norms2_(mode_gram(x, options.mode).diagonal()),
+        terms_(initial.size()),
+        models_(clusters),
+        raw_members_(clusters) {
     for (std::size_t s = 0; s < initial.size(); ++s) terms_[s] = {{initial[s], Eigen::VectorXd()}};
   }
 
@@ -108,15 +115,15 @@ class Alternation {
       Terms coded = code_slices(x_, options_.mode, fitted, norms2_, k, threshold, residual);
       const double total = sum(residual);
       ++iterations_;
-      progress.advance(fmt::format("iteration {} relative error {:.6g}", iterations_,
-                                   norm2 > 0 ? std::sqrt(total / norm2) : 0.0));
+      progress.advance(
+          fmt::format("iteration {} relative error {:.6g}", iterations_, norm2 > 0 ? std::sqrt(total / norm2) : 0.0));
       if (!(total < error2_ * (1 - 1e-9))) {  // no better: keep the previous models and terms
         progress.set_remaining(later_rounds);
         return;
       }
       const double gain = norm2 > 0 && std::isfinite(error2_) ? (error2_ - total) / norm2 : 1.0;
-      progress.set_remaining(later_rounds + iterations_until_converged(previous_gain, gain, 1e-9,
-                                                                       options_.max_iterations - round - 1));
+      progress.set_remaining(
+          later_rounds + iterations_until_converged(previous_gain, gain, 1e-9, options_.max_iterations - round - 1));
       previous_gain = gain;
       reseed_unused(coded, residual, clusters_, fitted, options_.mode);
       models_ = std::move(fitted);

@@ -114,8 +114,8 @@ class Coder {
 
 }  // namespace
 
-SliceTerms code_slices(const Tensor& x, int mode, const std::vector<TuckerModel>& models,
-                       const Eigen::VectorXd& norms2, int k, double threshold, std::vector<double>& residual) {
+SliceTerms code_slices(const Tensor& x, int mode, const std::vector<TuckerModel>& models, const Eigen::VectorXd& norms2,
+                       int k, double threshold, std::vector<double>& residual) {
   return Coder(x, mode, models, norms2).code(k, threshold, residual);
 }
 

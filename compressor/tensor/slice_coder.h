@@ -16,7 +16,7 @@ using SliceTerms = std::vector<std::vector<SliceTerm>>;
 
 // `norms2` holds each slice's squared norm (the diagonal of mode_gram); `residual`
 // receives each slice's squared residual. Every model must have been fitted.
-SliceTerms code_slices(const Tensor& x, int mode, const std::vector<TuckerModel>& models,
-                       const Eigen::VectorXd& norms2, int k, double threshold, std::vector<double>& residual);
+SliceTerms code_slices(const Tensor& x, int mode, const std::vector<TuckerModel>& models, const Eigen::VectorXd& norms2,
+                       int k, double threshold, std::vector<double>& residual);
 
 }  // namespace brt

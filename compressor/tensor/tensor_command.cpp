@@ -53,10 +53,11 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
   effective_ranks(x, fixed, &clamped);
   if (clamped) fmt::print(stderr, "warning: --ranks above a mode's extent were clamped to the extent\n");
   if (args.mode < 0 || args.mode >= x.order())
-    throw Error(fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", args.mode, shape_text(x.shape()), x.order() - 1));
+    throw Error(fmt::format("--cluster-mode {}: the tensor {} has modes 0..{}", args.mode, shape_text(x.shape()),
+                            x.order() - 1));
   const auto start = std::chrono::steady_clock::now();
-  const CompressionSettings settings{args.method, tucker,     args.mode, args.clusters, args.k, args.cluster_iterations,
-                                     args.threshold, args.seed};
+  const CompressionSettings settings{
+      args.method, tucker, args.mode, args.clusters, args.k, args.cluster_iterations, args.threshold, args.seed};
   ClusteredStats stats;
   TensorAsset asset = compress_tensor(x, settings, &stats);
   if (args.method != "nsvd") {
@@ -79,12 +80,17 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
   fmt::print("fit time {:.2f}s, reconstruction cost {} multiply-adds per element\n", seconds,
              element_multiply_adds(asset.model));
   const std::vector<std::pair<std::string, std::string>> parameters = {
-      {"input", args.input},        {"method", args.method},
-      {"ranks", shape_text(args.ranks)}, {"error_target", fmt::format("{}", args.error_target)},
-      {"cluster_mode", std::to_string(args.mode)}, {"clusters", std::to_string(args.clusters)},
-      {"k", std::to_string(args.k)},                {"threshold", fmt::format("{}", args.threshold)},
+      {"input", args.input},
+      {"method", args.method},
+      {"ranks", shape_text(args.ranks)},
+      {"error_target", fmt::format("{}", args.error_target)},
+      {"cluster_mode", std::to_string(args.mode)},
+      {"clusters", std::to_string(args.clusters)},
+      {"k", std::to_string(args.k)},
+      {"threshold", fmt::format("{}", args.threshold)},
       {"max_iterations", std::to_string(args.max_iterations)},
-      {"cluster_iterations", std::to_string(args.cluster_iterations)}, {"seed", std::to_string(args.seed)}};
+      {"cluster_iterations", std::to_string(args.cluster_iterations)},
+      {"seed", std::to_string(args.seed)}};
   write_tensor_asset(args.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
   fmt::print("wrote {}\n", args.output);
 }
@@ -92,11 +98,13 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
 }  // namespace
 
 Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
-  CLI::App* app = parent.add_subcommand("tensor", "compress a tensor (.npy) with N-SVD, CTA or K-CTA into a .brt model");
+  CLI::App* app =
+      parent.add_subcommand("tensor", "compress a tensor (.npy) with N-SVD, CTA or K-CTA into a .brt model");
   auto args = std::make_shared<TensorArgs>();
   app->add_option("IN", args->input, ".npy tensor: float32 or float64, C order, order 1..5")->required();
   app->add_option("-o,--output", args->output, "output tensor model (.brt)")->required();
-  app->add_option("--method", args->method, "nsvd (one Tucker model), cta (clustered) or kcta (up to K clusters per slice)")
+  app->add_option("--method", args->method,
+                  "nsvd (one Tucker model), cta (clustered) or kcta (up to K clusters per slice)")
       ->check(CLI::IsMember({"nsvd", "cta", "kcta"}))
       ->capture_default_str();
   app->add_option("--ranks", args->ranks, "core ranks per mode, comma separated (0 = full)")->delimiter(',');
@@ -106,10 +114,13 @@ Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--cluster-mode", args->mode, "mode whose slices are clustered (and carry per-slice coefficients)")
       ->capture_default_str();
   app->add_option("--clusters", args->clusters, "clusters for cta and kcta")->capture_default_str();
-  app->add_option("--k", args->k, "kcta: most clusters coding one slice (the run-time cost bound)")->capture_default_str();
-  app->add_option("--threshold", args->threshold, "kcta: stop adding terms once a slice's relative residual is this small")
+  app->add_option("--k", args->k, "kcta: most clusters coding one slice (the run-time cost bound)")
       ->capture_default_str();
-  app->add_option("--cluster-iterations", args->cluster_iterations, "cta/kcta: most fit-and-code alternations (per phase: cta, then kcta)")
+  app->add_option("--threshold", args->threshold,
+                  "kcta: stop adding terms once a slice's relative residual is this small")
+      ->capture_default_str();
+  app->add_option("--cluster-iterations", args->cluster_iterations,
+                  "cta/kcta: most fit-and-code alternations (per phase: cta, then kcta)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app->add_option("--max-iterations", args->max_iterations, "HOOI iterations per Tucker fit")

@@ -111,7 +111,6 @@ Eigen::MatrixXd leading_left_vectors(const Tensor& x, int mode, std::size_t rank
   return u;
 }
 
-
 std::vector<std::size_t> effective_ranks(const Tensor& x, const TuckerOptions& options, bool* clamped) {
   if (!options.ranks.empty() && options.ranks.size() != static_cast<std::size_t>(x.order()))
     throw Error("--ranks: " + std::to_string(options.ranks.size()) + " ranks given, the tensor " +

@@ -14,8 +14,8 @@ namespace brt {
 
 TemporaryOutput::TemporaryOutput(std::string destination) : destination_(std::move(destination)) {
   const std::filesystem::path target(destination_);
-  const std::string name = "." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                           target.extension().string();
+  const std::string name =
+      "." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string();
   temporary_ = (target.parent_path() / name).string();
 }
 
@@ -32,8 +32,10 @@ void TemporaryOutput::commit() {
 void check_writable_destination(const std::string& destination) {
   std::filesystem::path folder = std::filesystem::path(destination).parent_path();
   if (folder.empty()) folder = ".";
-  if (!std::filesystem::is_directory(folder)) throw Error(destination + ": cannot write: folder " + folder.string() + " does not exist");
-  if (::access(folder.c_str(), W_OK) != 0) throw Error(destination + ": cannot write: folder " + folder.string() + " is not writable");
+  if (!std::filesystem::is_directory(folder))
+    throw Error(destination + ": cannot write: folder " + folder.string() + " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw Error(destination + ": cannot write: folder " + folder.string() + " is not writable");
 }
 
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes) {

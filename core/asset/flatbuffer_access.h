@@ -22,8 +22,7 @@ const fb::Asset* root(const std::vector<std::uint8_t>& bytes);
 // The payload of the expected kind, or brt::Error naming what the file holds instead.
 std::string payload_kind(fb::Payload type);
 template <typename T>
-const T* payload_as(const std::vector<std::uint8_t>& bytes, const std::string& path,
-                    const char* expected_kind) {
+const T* payload_as(const std::vector<std::uint8_t>& bytes, const std::string& path, const char* expected_kind) {
   const fb::Asset* asset = root(bytes);
   const T* payload = asset->payload_as<T>();
   if (payload == nullptr)
@@ -36,9 +35,8 @@ flatbuffers::Offset<fb::Provenance> build_provenance(flatbuffers::FlatBufferBuil
 Provenance read_provenance(const fb::Provenance* provenance);
 
 // Finishes the Asset table with the identifier and writes it atomically.
-void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string& path,
-                      const Provenance& provenance, fb::Payload type,
-                      flatbuffers::Offset<void> payload);
+void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string& path, const Provenance& provenance,
+                      fb::Payload type, flatbuffers::Offset<void> payload);
 
 // Per-payload descriptions for `brt-compress info`.
 std::string describe_lighting(const fb::SrbfLighting& lighting);

@@ -13,8 +13,7 @@ namespace {
 
 void check_lobe(const Lobe& lobe, std::size_t index, const std::string& path) {
   const auto field = [&](const char* name) { return fmt::format("{}: lobes[{}].{}", path, index, name); };
-  if (!(std::abs(length(lobe.centre) - 1.0) < 1e-6))
-    throw Error(field("centre") + ": expected a unit vector");
+  if (!(std::abs(length(lobe.centre) - 1.0) < 1e-6)) throw Error(field("centre") + ": expected a unit vector");
   if (!(lobe.bandwidth > 0 && lobe.bandwidth <= kMaxBandwidth))
     throw Error(field("bandwidth") + fmt::format(": {} is outside (0, {:g}]", lobe.bandwidth, kMaxBandwidth));
   if (!std::isfinite(lobe.weight.r) || !std::isfinite(lobe.weight.g) || !std::isfinite(lobe.weight.b))
@@ -23,8 +22,7 @@ void check_lobe(const Lobe& lobe, std::size_t index, const std::string& path) {
 
 }  // namespace
 
-void write_lighting_asset(const std::string& path, const LightingAsset& lighting,
-                          const Provenance& provenance) {
+void write_lighting_asset(const std::string& path, const LightingAsset& lighting, const Provenance& provenance) {
   flatbuffers::FlatBufferBuilder builder;
   std::vector<fb::Lobe> lobes;
   lobes.reserve(lighting.lobes.size());
@@ -36,10 +34,9 @@ void write_lighting_asset(const std::string& path, const LightingAsset& lighting
   const LightingErrors& e = lighting.errors;
   const LightingErrors& sh = lighting.sh_errors;
   const auto payload = fb::CreateSrbfLightingDirect(
-      builder, basis, lighting.icosphere_level, &lobes, lighting.source_width, lighting.source_height,
-      e.relative_l2, lighting.uniform_relative_l2_error, lighting.sh_order, sh.relative_l2,
-      lighting.negative_pixels_clamped, lighting.free_lobes, e.energy_ratio, e.irradiance, e.glossy,
-      sh.energy_ratio, sh.irradiance, sh.glossy);
+      builder, basis, lighting.icosphere_level, &lobes, lighting.source_width, lighting.source_height, e.relative_l2,
+      lighting.uniform_relative_l2_error, lighting.sh_order, sh.relative_l2, lighting.negative_pixels_clamped,
+      lighting.free_lobes, e.energy_ratio, e.irradiance, e.glossy, sh.energy_ratio, sh.irradiance, sh.glossy);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::SrbfLighting, payload.Union());
 }
 
@@ -53,11 +50,11 @@ LightingAsset read_lighting_asset(const std::string& path, Provenance* provenanc
   out.icosphere_level = in->icosphere_level();
   out.free_lobes = in->free_lobes();
   if (out.free_lobes < 0 || out.free_lobes > static_cast<int>(in->lobes()->size()))
-    throw Error(fmt::format("{}: free_lobes: {} is outside 0..{} (the lobe count)", path, out.free_lobes,
-                            in->lobes()->size()));
+    throw Error(
+        fmt::format("{}: free_lobes: {} is outside 0..{} (the lobe count)", path, out.free_lobes, in->lobes()->size()));
   for (const fb::Lobe* l : *in->lobes()) {
-    out.lobes.push_back({{l->centre_x(), l->centre_y(), l->centre_z()}, l->bandwidth(),
-                         {l->weight_r(), l->weight_g(), l->weight_b()}});
+    out.lobes.push_back(
+        {{l->centre_x(), l->centre_y(), l->centre_z()}, l->bandwidth(), {l->weight_r(), l->weight_g(), l->weight_b()}});
     check_lobe(out.lobes.back(), out.lobes.size() - 1, path);
   }
   out.source_width = in->source_width();
@@ -65,8 +62,7 @@ LightingAsset read_lighting_asset(const std::string& path, Provenance* provenanc
   out.errors = {in->relative_l2_error(), in->energy_ratio(), in->irradiance_error(), in->glossy_error()};
   out.uniform_relative_l2_error = in->uniform_relative_l2_error();
   out.sh_order = in->sh_order();
-  out.sh_errors = {in->sh_relative_l2_error(), in->sh_energy_ratio(), in->sh_irradiance_error(),
-                   in->sh_glossy_error()};
+  out.sh_errors = {in->sh_relative_l2_error(), in->sh_energy_ratio(), in->sh_irradiance_error(), in->sh_glossy_error()};
   out.negative_pixels_clamped = in->negative_pixels_clamped();
   if (provenance) *provenance = asset_detail::read_provenance(asset_detail::root(bytes)->provenance());
   return out;
@@ -81,24 +77,25 @@ std::string describe_lighting(const fb::SrbfLighting& lighting) {
     max_bandwidth = std::max(max_bandwidth, l->bandwidth());
   }
   const std::string basis =
-      lighting.basis() == fb::LobeBasis::Free     ? fmt::format("free, refined from icosphere level {}", lighting.icosphere_level())
-      : lighting.basis() == fb::LobeBasis::Hybrid ? fmt::format("icosphere level {} + {} free lobes",
-                                                                lighting.icosphere_level(), lighting.free_lobes())
-                                                  : fmt::format("uniform, icosphere level {}", lighting.icosphere_level());
+      lighting.basis() == fb::LobeBasis::Free
+          ? fmt::format("free, refined from icosphere level {}", lighting.icosphere_level())
+      : lighting.basis() == fb::LobeBasis::Hybrid
+          ? fmt::format("icosphere level {} + {} free lobes", lighting.icosphere_level(), lighting.free_lobes())
+          : fmt::format("uniform, icosphere level {}", lighting.icosphere_level());
   std::string out = fmt::format("lobes: {} ({}), bandwidth {:.4g} .. {:.4g}\n", lighting.lobes()->size(), basis,
                                 lighting.lobes()->size() ? min_bandwidth : 0.0, max_bandwidth);
-  out += fmt::format("fitted to: {} x {} lat-long map ({} negative values clamped)\n",
-                     lighting.source_width(), lighting.source_height(), lighting.negative_pixels_clamped());
+  out += fmt::format("fitted to: {} x {} lat-long map ({} negative values clamped)\n", lighting.source_width(),
+                     lighting.source_height(), lighting.negative_pixels_clamped());
   out += fmt::format("relative L2 error: {:.6g}, energy ratio {:.6g}, irradiance error {:.6g}, glossy error {:.6g}\n",
                      lighting.relative_l2_error(), lighting.energy_ratio(), lighting.irradiance_error(),
                      lighting.glossy_error());
   if (lighting.basis() != fb::LobeBasis::Uniform)
     out += fmt::format("uniform fit relative L2 error: {:.6g}\n", lighting.uniform_relative_l2_error());
-  out += fmt::format("spherical harmonics order {} ({} coefficients): relative L2 error {:.6g}, energy ratio {:.6g}, "
-                     "irradiance error {:.6g}, glossy error {:.6g}\n",
-                     lighting.sh_order(), (lighting.sh_order() + 1) * (lighting.sh_order() + 1),
-                     lighting.sh_relative_l2_error(), lighting.sh_energy_ratio(), lighting.sh_irradiance_error(),
-                     lighting.sh_glossy_error());
+  out += fmt::format(
+      "spherical harmonics order {} ({} coefficients): relative L2 error {:.6g}, energy ratio {:.6g}, "
+      "irradiance error {:.6g}, glossy error {:.6g}\n",
+      lighting.sh_order(), (lighting.sh_order() + 1) * (lighting.sh_order() + 1), lighting.sh_relative_l2_error(),
+      lighting.sh_energy_ratio(), lighting.sh_irradiance_error(), lighting.sh_glossy_error());
   return out;
 }
 

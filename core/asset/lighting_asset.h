@@ -33,8 +33,7 @@ struct LightingAsset {
   std::uint64_t negative_pixels_clamped = 0;
 };
 
-void write_lighting_asset(const std::string& path, const LightingAsset& lighting,
-                          const Provenance& provenance);
+void write_lighting_asset(const std::string& path, const LightingAsset& lighting, const Provenance& provenance);
 
 // Throws brt::Error naming the file and field when the file is not a valid lighting asset
 // (for example lobes[3].bandwidth outside (0, 1e6] or a centre that is not a unit vector).

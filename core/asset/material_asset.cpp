@@ -10,7 +10,8 @@ namespace {
 
 std::vector<float> flatten(const std::vector<Vec3>& ds) {
   std::vector<float> out;
-  for (const Vec3& d : ds) out.insert(out.end(), {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)});
+  for (const Vec3& d : ds)
+    out.insert(out.end(), {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)});
   return out;
 }
 
@@ -22,7 +23,8 @@ std::vector<Vec3> unflatten(const flatbuffers::Vector<float>* v, const std::stri
   return out;
 }
 
-void check_shape(const TensorAsset& t, const std::vector<std::size_t>& expected, const std::string& path, const char* field) {
+void check_shape(const TensorAsset& t, const std::vector<std::size_t>& expected, const std::string& path,
+                 const char* field) {
   if (t.model.shape != expected)
     throw Error(fmt::format("{}: {}.shape is {}, the material's directions and resolution need {}", path, field,
                             shape_text(t.model.shape), shape_text(expected)));
@@ -33,14 +35,14 @@ void check_shape(const TensorAsset& t, const std::vector<std::size_t>& expected,
 void write_material_asset(const std::string& path, const MaterialAsset& m, const Provenance& provenance) {
   flatbuffers::FlatBufferBuilder builder;
   const auto btf = asset_detail::build_tensor_model(builder, m.btf);
-  const auto votf = m.votf ? asset_detail::build_tensor_model(builder, *m.votf) : flatbuffers::Offset<fb::TensorModel>();
+  const auto votf =
+      m.votf ? asset_detail::build_tensor_model(builder, *m.votf) : flatbuffers::Offset<fb::TensorModel>();
   const std::vector<float> lights = flatten(m.lights), views = flatten(m.views);
   const std::vector<double> tile = {m.tile_size[0], m.tile_size[1]};
-  const auto payload = fb::CreateMaterialDirect(builder, btf, votf, &lights, &views, static_cast<std::uint32_t>(m.width),
-                                                static_cast<std::uint32_t>(m.height), &tile, m.units.c_str(),
-                                                m.cosine_included,
-                                                m.dataset_had_votf ? fb::VotfAbsence::CompleteCoverage
-                                                                   : fb::VotfAbsence::NotInDataset);
+  const auto payload =
+      fb::CreateMaterialDirect(builder, btf, votf, &lights, &views, static_cast<std::uint32_t>(m.width),
+                               static_cast<std::uint32_t>(m.height), &tile, m.units.c_str(), m.cosine_included,
+                               m.dataset_had_votf ? fb::VotfAbsence::CompleteCoverage : fb::VotfAbsence::NotInDataset);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::Material, payload.Union());
 }
 
@@ -71,11 +73,11 @@ MaterialAsset read_material_asset(const std::string& path, Provenance* provenanc
 namespace asset_detail {
 
 std::string describe_material(const fb::Material& in) {
-  std::string out = fmt::format("{} lights x {} views, {}x{} texels, values: {}\n", in.light_directions()->size() / 3,
-                                in.view_directions()->size() / 3, in.width(), in.height(),
-                                in.units() ? in.units()->str() : "");
+  std::string out =
+      fmt::format("{} lights x {} views, {}x{} texels, values: {}\n", in.light_directions()->size() / 3,
+                  in.view_directions()->size() / 3, in.width(), in.height(), in.units() ? in.units()->str() : "");
   out += "BTF:\n" + describe_tensor(*in.btf());
-  out += in.votf()                                          ? "VOTF:\n" + describe_tensor(*in.votf())
+  out += in.votf()                                            ? "VOTF:\n" + describe_tensor(*in.votf())
          : in.votf_absence() == fb::VotfAbsence::NotInDataset ? "VOTF: none (the dataset has no VOTF)\n"
                                                               : "VOTF: none (coverage is complete at every view)\n";
   return out;

@@ -14,7 +14,7 @@ namespace brt {
 struct MaterialAsset {
   TensorAsset btf;
   std::optional<TensorAsset> votf;
-  bool dataset_had_votf = true;  // without votf: false = the dataset had none, true = complete coverage
+  bool dataset_had_votf = true;     // without votf: false = the dataset had none, true = complete coverage
   std::vector<Vec3> lights, views;  // unit vectors in the tile frame (+Y the normal)
   int width = 0, height = 0;
   double tile_size[2] = {1, 1};

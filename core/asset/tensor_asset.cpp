@@ -9,11 +9,15 @@ namespace brt {
 namespace {
 
 fb::TensorMethod to_fb(TensorMethod m) {
-  return m == TensorMethod::Nsvd ? fb::TensorMethod::Nsvd : m == TensorMethod::Cta ? fb::TensorMethod::Cta : fb::TensorMethod::Kcta;
+  return m == TensorMethod::Nsvd  ? fb::TensorMethod::Nsvd
+         : m == TensorMethod::Cta ? fb::TensorMethod::Cta
+                                  : fb::TensorMethod::Kcta;
 }
 
 TensorMethod from_fb(fb::TensorMethod m) {
-  return m == fb::TensorMethod::Nsvd ? TensorMethod::Nsvd : m == fb::TensorMethod::Cta ? TensorMethod::Cta : TensorMethod::Kcta;
+  return m == fb::TensorMethod::Nsvd  ? TensorMethod::Nsvd
+         : m == fb::TensorMethod::Cta ? TensorMethod::Cta
+                                      : TensorMethod::Kcta;
 }
 
 TuckerCluster read_cluster(const fb::TuckerCluster& in, std::size_t index, const std::string& path) {
@@ -36,7 +40,8 @@ TuckerCluster read_cluster(const fb::TuckerCluster& in, std::size_t index, const
 
 namespace asset_detail {
 
-flatbuffers::Offset<fb::TensorModel> build_tensor_model(flatbuffers::FlatBufferBuilder& builder, const TensorAsset& asset) {
+flatbuffers::Offset<fb::TensorModel> build_tensor_model(flatbuffers::FlatBufferBuilder& builder,
+                                                        const TensorAsset& asset) {
   const ClusteredTucker& m = asset.model;
   std::vector<flatbuffers::Offset<fb::TuckerCluster>> clusters;
   for (const TuckerCluster& c : m.clusters) {
@@ -95,8 +100,8 @@ namespace asset_detail {
 
 std::string describe_tensor(const fb::TensorModel& in) {
   const std::vector<std::size_t> shape(in.shape()->begin(), in.shape()->end());
-  std::string out = fmt::format("method: {}\nshape: {}, clustered along mode {}\n",
-                                method_name(from_fb(in.method())), shape_text(shape), in.cluster_mode());
+  std::string out = fmt::format("method: {}\nshape: {}, clustered along mode {}\n", method_name(from_fb(in.method())),
+                                shape_text(shape), in.cluster_mode());
   out += fmt::format("clusters: {}, at most {} terms per slice\n", in.clusters()->size(), in.max_terms());
   for (std::size_t c = 0; c < in.clusters()->size() && c < 8; ++c) {
     const auto* core = in.clusters()->Get(static_cast<flatbuffers::uoffset_t>(c))->core_shape();

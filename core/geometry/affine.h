@@ -14,8 +14,7 @@ struct Affine {
             m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
   }
   double determinant() const {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   }
   // Normals transform by the inverse transpose; the cofactor matrix is that times the

@@ -66,16 +66,17 @@ TriangleMesh displace(const TriangleMesh& mesh, const Image& height, double scal
         blend<2>(mesh.uvs, corner, weight, n, uv);
         const Vec3 dir = normalized(Vec3{nrm[0], nrm[1], nrm[2]});
         const double h = scale * sample_height(height, uv[0], uv[1]);
-        out.positions.insert(out.positions.end(), {static_cast<float>(p[0] + h * dir.x),
-                                                   static_cast<float>(p[1] + h * dir.y),
-                                                   static_cast<float>(p[2] + h * dir.z)});
+        out.positions.insert(out.positions.end(),
+                             {static_cast<float>(p[0] + h * dir.x), static_cast<float>(p[1] + h * dir.y),
+                              static_cast<float>(p[2] + h * dir.z)});
         out.uvs.insert(out.uvs.end(), {uv[0], uv[1]});
       }
     auto index = [&](int i, int j) { return base + static_cast<std::uint32_t>(i * (n + 1) - i * (i - 1) / 2 + j); };
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n - i; ++j) {
         out.indices.insert(out.indices.end(), {index(i, j), index(i + 1, j), index(i, j + 1)});
-        if (j + 1 < n - i) out.indices.insert(out.indices.end(), {index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
+        if (j + 1 < n - i)
+          out.indices.insert(out.indices.end(), {index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
       }
     if (!mesh.triangle_materials.empty())
       out.triangle_materials.insert(out.triangle_materials.end(), static_cast<std::size_t>(n) * n,

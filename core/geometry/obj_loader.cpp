@@ -24,7 +24,8 @@ LoadedMesh load_obj(const std::string& path) {
   LoadedMesh out;
   for (const tinyobj::material_t& m : reader.GetMaterials()) {
     out.mesh.material_names.push_back(m.name);
-    out.mtl.push_back({m.name, {m.diffuse[0], m.diffuse[1], m.diffuse[2]}, {m.emission[0], m.emission[1], m.emission[2]}});
+    out.mtl.push_back(
+        {m.name, {m.diffuse[0], m.diffuse[1], m.diffuse[2]}, {m.emission[0], m.emission[1], m.emission[2]}});
   }
   bool any_default_material = false;
   const std::uint32_t default_material = static_cast<std::uint32_t>(out.mtl.size());

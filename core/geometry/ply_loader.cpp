@@ -98,8 +98,10 @@ std::vector<Element> read_header(std::istream& in, const std::string& path, std:
       Property p;
       std::string type;
       words >> type;
-      if (type == "list") words >> p.count_type >> p.type;
-      else p.type = type;
+      if (type == "list")
+        words >> p.count_type >> p.type;
+      else
+        p.type = type;
       if (!(words >> p.name)) throw Error(path + ": malformed PLY line '" + line + "'");
       type_size(p.type, path);
       elements.back().properties.push_back(p);
@@ -127,14 +129,22 @@ void read_vertices(PlyReader& reader, const Element& e, TriangleMesh& mesh, cons
       }
       const double value = reader.read(prop.type);
       const std::string& name = prop.name;
-      if (name == "x") p[0] = value;
-      else if (name == "y") p[1] = value;
-      else if (name == "z") p[2] = value;
-      else if (name == "nx") n[0] = value;
-      else if (name == "ny") n[1] = value;
-      else if (name == "nz") n[2] = value;
-      else if (u_name && name == u_name) uv[0] = value;
-      else if (v_name && name == v_name) uv[1] = value;
+      if (name == "x")
+        p[0] = value;
+      else if (name == "y")
+        p[1] = value;
+      else if (name == "z")
+        p[2] = value;
+      else if (name == "nx")
+        n[0] = value;
+      else if (name == "ny")
+        n[1] = value;
+      else if (name == "nz")
+        n[2] = value;
+      else if (u_name && name == u_name)
+        uv[0] = value;
+      else if (v_name && name == v_name)
+        uv[1] = value;
     }
     for (double c : p) mesh.positions.push_back(static_cast<float>(c));
     if (normals)
@@ -177,8 +187,10 @@ TriangleMesh load_ply(const std::string& path) {
   PlyReader reader(in, path, format);
   TriangleMesh mesh;
   for (const Element& e : elements) {
-    if (e.name == "vertex") read_vertices(reader, e, mesh, path);
-    else if (e.name == "face") read_faces(reader, e, mesh, path);
+    if (e.name == "vertex")
+      read_vertices(reader, e, mesh, path);
+    else if (e.name == "face")
+      read_faces(reader, e, mesh, path);
     else
       for (std::size_t i = 0; i < e.count; ++i)
         for (const Property& p : e.properties) {

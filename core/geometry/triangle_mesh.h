@@ -10,9 +10,9 @@
 namespace brt {
 
 struct TriangleMesh {
-  std::vector<float> positions;   // 3 per vertex
-  std::vector<float> normals;     // 3 per vertex, or empty: shade with the face normal
-  std::vector<float> uvs;         // 2 per vertex, or empty
+  std::vector<float> positions;        // 3 per vertex
+  std::vector<float> normals;          // 3 per vertex, or empty: shade with the face normal
+  std::vector<float> uvs;              // 2 per vertex, or empty
   std::vector<std::uint32_t> indices;  // 3 per triangle
   // Per triangle index into material_names, or empty (one material for the mesh).
   std::vector<std::uint32_t> triangle_materials;
@@ -20,9 +20,7 @@ struct TriangleMesh {
 
   std::size_t vertex_count() const { return positions.size() / 3; }
   std::size_t triangle_count() const { return indices.size() / 3; }
-  Vec3 position(std::size_t v) const {
-    return {positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]};
-  }
+  Vec3 position(std::size_t v) const { return {positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]}; }
   Vec3 normal(std::size_t v) const { return {normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]}; }
 };
 

@@ -30,8 +30,7 @@ TriangleMesh mesh_grid(const openvdb::FloatGrid& grid) {
   TriangleMesh mesh;
   for (const openvdb::Vec3s& p : points) mesh.positions.insert(mesh.positions.end(), {p.x(), p.y(), p.z()});
   for (const openvdb::Vec3I& t : triangles) mesh.indices.insert(mesh.indices.end(), {t.x(), t.y(), t.z()});
-  for (const openvdb::Vec4I& q : quads)
-    mesh.indices.insert(mesh.indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+  for (const openvdb::Vec4I& q : quads) mesh.indices.insert(mesh.indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
   if (!mesh.indices.empty()) compute_vertex_normals(mesh);
   return mesh;
 }
@@ -54,8 +53,10 @@ TriangleMesh mesh_implicit(const std::function<double(Vec3)>& f, Vec3 lo, Vec3 h
       for (int k = a.z(); k <= b.z(); ++k) {
         const double v = f({i * voxel, j * voxel, k * voxel});
         // Outside the band the grid keeps its background (+band: outside); inside, -band.
-        if (std::fabs(v) < band) accessor.setValue({i, j, k}, static_cast<float>(v));
-        else if (v < 0) accessor.setValue({i, j, k}, -band);
+        if (std::fabs(v) < band)
+          accessor.setValue({i, j, k}, static_cast<float>(v));
+        else if (v < 0)
+          accessor.setValue({i, j, k}, -band);
       }
   return mesh_grid(*grid);
 }

@@ -11,8 +11,8 @@ namespace brt {
 
 void check_latlong_shape(const Image& image, const std::string& source) {
   if (image.width != 2 * image.height || image.height < 2)
-    throw Error(fmt::format("{}: not a lat-long map: {} x {} pixels, expected width = 2 x height",
-                            source, image.width, image.height));
+    throw Error(fmt::format("{}: not a lat-long map: {} x {} pixels, expected width = 2 x height", source, image.width,
+                            image.height));
 }
 
 std::size_t check_finite_and_clamp(Image& image, const std::string& source) {
@@ -22,8 +22,8 @@ std::size_t check_finite_and_clamp(Image& image, const std::string& source) {
     float& v = image.rgb[i];
     if (!std::isfinite(v)) {
       const std::size_t pixel = i / 3;
-      throw Error(fmt::format("{}: pixel (x={}, y={}) channel {} is {}: environment maps must be finite",
-                              source, pixel % image.width, pixel / image.width, kChannel[i % 3],
+      throw Error(fmt::format("{}: pixel (x={}, y={}) channel {} is {}: environment maps must be finite", source,
+                              pixel % image.width, pixel / image.width, kChannel[i % 3],
                               std::isnan(v) ? "NaN" : "infinite"));
     }
     if (v < 0) {

@@ -12,9 +12,7 @@
 namespace brt {
 namespace {
 
-float srgb_to_linear(float v) {
-  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-}
+float srgb_to_linear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
 
 bool is_srgb_encoded(const OIIO::ImageSpec& spec) {
   if (spec.format.is_floating_point()) return false;
@@ -22,9 +20,7 @@ bool is_srgb_encoded(const OIIO::ImageSpec& spec) {
   return space == "sRGB" || space.empty();
 }
 
-float linear_to_srgb(float v) {
-  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-}
+float linear_to_srgb(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; }
 
 }  // namespace
 
@@ -33,8 +29,7 @@ Image read_image(const std::string& path) {
   auto input = OIIO::ImageInput::open(path);
   if (!input) throw Error(path + ": cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec spec = input->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw Error(path + ": image has no pixels");
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw Error(path + ": image has no pixels");
   const int channels = spec.nchannels;
   std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * channels);
   if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))

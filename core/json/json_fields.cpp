@@ -61,8 +61,9 @@ bool as_int(const nlohmann::json& v, int& out) {
 
 int JsonFields::integer(const std::string& key) {
   int out = 0;
-  if (!as_int(get(key), out)) fail(key, fmt::format("expected an integer in {}..{}", std::numeric_limits<int>::min(),
-                                                    std::numeric_limits<int>::max()));
+  if (!as_int(get(key), out))
+    fail(key, fmt::format("expected an integer in {}..{}", std::numeric_limits<int>::min(),
+                          std::numeric_limits<int>::max()));
   return out;
 }
 
@@ -114,7 +115,8 @@ void JsonFields::int_pair(const std::string& key, int& a, int& b) {
 
 void JsonFields::number_pair(const std::string& key, double& a, double& b) {
   const nlohmann::json& v = get(key);
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) fail(key, "expected an array of 2 numbers");
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+    fail(key, "expected an array of 2 numbers");
   a = v[0].get<double>();
   b = v[1].get<double>();
   if (!std::isfinite(a) || !std::isfinite(b)) fail(key, "expected an array of 2 finite numbers");

@@ -15,17 +15,13 @@ inline Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
 inline Vec3 operator*(double s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
 inline Vec3 operator*(Vec3 a, double s) { return s * a; }
 inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 cross(Vec3 a, Vec3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
+inline Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 inline double length_squared(Vec3 a) { return dot(a, a); }
 inline double length(Vec3 a) { return std::sqrt(dot(a, a)); }
 inline Vec3 normalized(Vec3 a) { return (1.0 / length(a)) * a; }
 
 // Angle between two unit vectors, accurate near 0 and pi (unlike acos of the dot).
-inline double angle_between(Vec3 a, Vec3 b) {
-  return 2.0 * std::atan2(length(a - b), length(a + b));
-}
+inline double angle_between(Vec3 a, Vec3 b) { return 2.0 * std::atan2(length(a - b), length(a + b)); }
 
 // Linear RGB radiance or weights.
 struct Rgb {

@@ -13,8 +13,7 @@ inline int legendre_index(int l, int m) { return l * (l + 1) / 2 + m; }
 
 void check_order(int order) {
   if (order < 0 || order > kMaxShOrder)
-    throw Error("spherical harmonics order " + std::to_string(order) + ": expected 0.." +
-                std::to_string(kMaxShOrder));
+    throw Error("spherical harmonics order " + std::to_string(order) + ": expected 0.." + std::to_string(kMaxShOrder));
 }
 
 // cos(m phi_x) and sin(m phi_x) for every column x and m <= order: [m * width + x].
@@ -49,10 +48,8 @@ void sh_legendre(int order, double cos_theta, double sin_theta, std::vector<doub
     out[legendre_index(m + 1, m)] = std::sqrt(2.0 * m + 3.0) * cos_theta * diagonal;
     for (int l = m + 2; l <= order; ++l) {
       const double a = std::sqrt((4.0 * l * l - 1.0) / (double(l) * l - double(m) * m));
-      const double b = std::sqrt((double(l - 1) * (l - 1) - double(m) * m) /
-                                 (4.0 * (l - 1) * (l - 1) - 1.0));
-      out[legendre_index(l, m)] =
-          a * (cos_theta * out[legendre_index(l - 1, m)] - b * out[legendre_index(l - 2, m)]);
+      const double b = std::sqrt((double(l - 1) * (l - 1) - double(m) * m) / (4.0 * (l - 1) * (l - 1) - 1.0));
+      out[legendre_index(l, m)] = a * (cos_theta * out[legendre_index(l - 1, m)] - b * out[legendre_index(l - 2, m)]);
     }
   }
 }

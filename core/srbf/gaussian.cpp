@@ -32,18 +32,14 @@ double gaussian_srbf(Vec3 w, Vec3 centre, double bandwidth) {
   return std::exp(-0.5 * bandwidth * length_squared(w - centre));
 }
 
-double gaussian_srbf_integral(double bandwidth) {
-  return kTwoPi * one_minus_exp_neg2x_over_x(bandwidth);
-}
+double gaussian_srbf_integral(double bandwidth) { return kTwoPi * one_minus_exp_neg2x_over_x(bandwidth); }
 
-double gaussian_srbf_product_integral(Vec3 centre1, double bandwidth1, Vec3 centre2,
-                                      double bandwidth2) {
+double gaussian_srbf_product_integral(Vec3 centre1, double bandwidth1, Vec3 centre2, double bandwidth2) {
   const double sum = bandwidth1 + bandwidth2;
   const double r = length(bandwidth1 * centre1 + bandwidth2 * centre2);
   // r - (l1 + l2) cancels catastrophically when the centres nearly coincide. Since
   // r^2 - (l1 + l2)^2 = -l1 l2 |xi1 - xi2|^2, the difference is computed directly.
-  const double exponent =
-      -bandwidth1 * bandwidth2 * length_squared(centre1 - centre2) / (r + sum);
+  const double exponent = -bandwidth1 * bandwidth2 * length_squared(centre1 - centre2) / (r + sum);
   // 2 pi e^{-(l1+l2)} (e^r - e^{-r}) / r = 2 pi e^{r - l1 - l2} (1 - e^{-2r}) / r.
   return kTwoPi * std::exp(exponent) * one_minus_exp_neg2x_over_x(r);
 }

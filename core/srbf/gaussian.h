@@ -21,8 +21,7 @@ double gaussian_srbf_integral(double bandwidth);
 
 // The integral over the sphere of G1 * G2, r = |l1 xi1 + l2 xi2|:
 // 2 pi (e^{r - l1 - l2} - e^{-r - l1 - l2}) / r.
-double gaussian_srbf_product_integral(Vec3 centre1, double bandwidth1, Vec3 centre2,
-                                      double bandwidth2);
+double gaussian_srbf_product_integral(Vec3 centre1, double bandwidth1, Vec3 centre2, double bandwidth2);
 
 // The integral over the sphere of G(w; xi, lambda) max(0, w.n), where cos_angle = n.xi: a
 // lobe of light seen by a clamped cosine (irradiance at normal n). The azimuth about xi is

@@ -41,8 +41,8 @@ const double* contract_term(const ClusteredTucker& model, std::uint32_t t, const
       inner *= ranks[m];
       continue;
     }
-    const float* coefficients = m == model.mode ? model.coefficients.data() + model.term_offset[t]
-                                                : cluster.factors[m].row(index[m]);
+    const float* coefficients =
+        m == model.mode ? model.coefficients.data() + model.term_offset[t] : cluster.factors[m].row(index[m]);
     if (current == nullptr)
       contract(first, outer, ranks[m], inner, coefficients, buffers[next]);
     else
@@ -113,9 +113,12 @@ std::size_t term_cost(const TuckerCluster& cluster) {
 
 const char* method_name(TensorMethod method) {
   switch (method) {
-    case TensorMethod::Nsvd: return "nsvd";
-    case TensorMethod::Cta: return "cta";
-    case TensorMethod::Kcta: return "kcta";
+    case TensorMethod::Nsvd:
+      return "nsvd";
+    case TensorMethod::Cta:
+      return "cta";
+    case TensorMethod::Kcta:
+      return "kcta";
   }
   return "?";
 }
@@ -127,8 +130,10 @@ void check_model(const ClusteredTucker& model, const std::string& source) {
   if (model.mode < 0 || model.mode >= order) fail(fmt::format("cluster_mode {} outside 0..{}", model.mode, order - 1));
   for (std::size_t c = 0; c < model.clusters.size(); ++c) {
     const TuckerCluster& cluster = model.clusters[c];
-    if (cluster.core.order() != order) fail(fmt::format("clusters[{}].core has order {}, expected {}", c, cluster.core.order(), order));
-    if (cluster.factors.size() != static_cast<std::size_t>(order)) fail(fmt::format("clusters[{}].factors: expected {}", c, order));
+    if (cluster.core.order() != order)
+      fail(fmt::format("clusters[{}].core has order {}, expected {}", c, cluster.core.order(), order));
+    if (cluster.factors.size() != static_cast<std::size_t>(order))
+      fail(fmt::format("clusters[{}].factors: expected {}", c, order));
     for (int m = 0; m < order; ++m) {
       if (m == model.mode) continue;
       const Factor& f = cluster.factors[m];
@@ -142,7 +147,8 @@ void check_model(const ClusteredTucker& model, const std::string& source) {
     fail(fmt::format("term_begin has {} entries, expected {} starting at 0", model.term_begin.size(), slices + 1));
   const std::size_t terms = model.term_begin.back();
   if (model.term_cluster.size() != terms || model.term_offset.size() != terms)
-    fail(fmt::format("{} terms but {} clusters and {} offsets", terms, model.term_cluster.size(), model.term_offset.size()));
+    fail(fmt::format("{} terms but {} clusters and {} offsets", terms, model.term_cluster.size(),
+                     model.term_offset.size()));
   for (std::size_t s = 0; s < slices; ++s)
     if (model.term_begin[s + 1] < model.term_begin[s]) fail(fmt::format("term_begin[{}] decreases", s + 1));
   for (std::size_t t = 0; t < terms; ++t) {
@@ -211,7 +217,8 @@ Tensor reconstruct_slice(const ClusteredTucker& model, std::size_t s) {
 Tensor reconstruct(const ClusteredTucker& model) {
   Tensor full(model.shape);
   const std::size_t outer = full.outer(model.mode), inner = full.inner(model.mode), slices = model.slices();
-#pragma omp parallel for schedule(dynamic) if (worth_parallel(full.size() * (model.clusters.empty() ? 1 : model.clusters.front().core.size())))
+#pragma omp parallel for schedule( \
+    dynamic) if (worth_parallel(full.size() * (model.clusters.empty() ? 1 : model.clusters.front().core.size())))
   for (std::size_t s = 0; s < slices; ++s) {
     const Tensor slice = reconstruct_slice(model, s);
     for (std::size_t o = 0; o < outer; ++o)

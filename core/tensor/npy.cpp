@@ -63,8 +63,8 @@ Tensor read_npy(const std::string& path) {
     throw Error(fmt::format("{}: .npy format version {}.{}: expected 1.0, 2.0 or 3.0", path, major, bytes[7]));
   }
   if (header_start + header_length > bytes.size()) throw Error(path + ": truncated .npy header");
-  const Header h = parse_header(
-      std::string(reinterpret_cast<const char*>(bytes.data()) + header_start, header_length), path);
+  const Header h =
+      parse_header(std::string(reinterpret_cast<const char*>(bytes.data()) + header_start, header_length), path);
   if (h.fortran_order)
     throw Error(path + ": .npy array is in Fortran order: expected C order (numpy.ascontiguousarray)");
   if (h.descr != "<f4" && h.descr != "<f8")
@@ -106,8 +106,8 @@ void write_npy(const Tensor& tensor, const std::string& path) {
   header.append((64 - total % 64) % 64, ' ');
   header += '\n';
   std::vector<std::uint8_t> bytes(kMagic, kMagic + 6);
-  bytes.insert(bytes.end(), {1, 0, static_cast<std::uint8_t>(header.size() & 0xff),
-                             static_cast<std::uint8_t>(header.size() >> 8)});
+  bytes.insert(bytes.end(),
+               {1, 0, static_cast<std::uint8_t>(header.size() & 0xff), static_cast<std::uint8_t>(header.size() >> 8)});
   bytes.insert(bytes.end(), header.begin(), header.end());
   const auto* data = reinterpret_cast<const std::uint8_t*>(tensor.data());
   bytes.insert(bytes.end(), data, data + tensor.size() * sizeof(float));

@@ -56,7 +56,8 @@ Tensor fold(const Eigen::MatrixXd& unfolded, int mode, const std::vector<std::si
     throw Error("fold: matrix size does not match shape " + shape_text(shape));
   for (std::size_t o = 0; o < outer; ++o)
     for (std::size_t i = 0; i < dim; ++i)
-      for (std::size_t r = 0; r < inner; ++r) x[(o * dim + i) * inner + r] = static_cast<float>(unfolded(i, o * inner + r));
+      for (std::size_t r = 0; r < inner; ++r)
+        x[(o * dim + i) * inner + r] = static_cast<float>(unfolded(i, o * inner + r));
   return x;
 }
 

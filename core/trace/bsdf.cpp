@@ -43,9 +43,7 @@ Rgb schlick(Rgb f0, double cos_d) {
 }
 
 // D G2 / (4 cos_o cos_i) * cos_i, without Fresnel.
-double microfacet_term(Vec3 wo, Vec3 wi, Vec3 h, double a) {
-  return ggx_d(h, a) * smith_g2(wo, wi, a) / (4.0 * wo.z);
-}
+double microfacet_term(Vec3 wo, Vec3 wi, Vec3 h, double a) { return ggx_d(h, a) * smith_g2(wo, wi, a) / (4.0 * wo.z); }
 
 double microfacet_pdf(Vec3 wo, Vec3 h, double a) { return ggx_d(h, a) * smith_g1(wo, a) / (4.0 * wo.z); }
 

@@ -8,7 +8,8 @@
 namespace brt {
 
 EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice(nullptr)) {
-  if (!device_) throw Error("cannot create an Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  if (!device_)
+    throw Error("cannot create an Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
   rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
 }
 

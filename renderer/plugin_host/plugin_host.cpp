@@ -20,13 +20,14 @@ std::string find_plugin(const std::string& name, const std::vector<std::string>&
     if (std::filesystem::exists(candidate)) return candidate.string();
     looked += (looked.empty() ? "" : ", ") + dir;
   }
-  throw Error("plugin '" + name + "' not found: looked for " + name + ".so in " + (looked.empty() ? "(no folders)" : looked) +
-              " (set --plugin-path)");
+  throw Error("plugin '" + name + "' not found: looked for " + name + ".so in " +
+              (looked.empty() ? "(no folders)" : looked) + " (set --plugin-path)");
 }
 
 }  // namespace
 
-std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::string& name, const std::vector<std::string>& search_path) {
+std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::string& name,
+                                                   const std::vector<std::string>& search_path) {
   const std::string path = find_plugin(name, search_path);
   dlerror();
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -64,8 +65,8 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
   instance_ = library_->table().create(parameters_json.c_str(), base_dir.c_str(), error, sizeof error);
   error[sizeof error - 1] = '\0';
   if (!instance_)
-    throw Error("material '" + material_name + "': plugin '" + library_->table().name + "' refused its parameters: " +
-                (error[0] ? error : "(no message)"));
+    throw Error("material '" + material_name + "': plugin '" + library_->table().name +
+                "' refused its parameters: " + (error[0] ? error : "(no message)"));
 }
 
 PluginInstance::~PluginInstance() {

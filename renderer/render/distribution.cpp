@@ -5,7 +5,8 @@
 namespace brt {
 
 // Vose's construction: columns of height 1/n, each holding at most two bins.
-Distribution1D::Distribution1D(const std::vector<double>& weights) : bins_(weights.size()), probability_(weights.size()) {
+Distribution1D::Distribution1D(const std::vector<double>& weights)
+    : bins_(weights.size()), probability_(weights.size()) {
   for (double w : weights) total_ += w;
   const std::size_t n = weights.size();
   std::vector<double> scaled(n);

@@ -32,7 +32,9 @@ EnvironmentLight::EnvironmentLight(const Environment& environment, bool importan
 
 // The map is turned by +r about +Y (right-handed: +X goes towards -Z); world directions
 // are turned back by -r to look it up.
-Vec3 EnvironmentLight::to_world(Vec3 m) const { return {cos_r_ * m.x + sin_r_ * m.z, m.y, -sin_r_ * m.x + cos_r_ * m.z}; }
+Vec3 EnvironmentLight::to_world(Vec3 m) const {
+  return {cos_r_ * m.x + sin_r_ * m.z, m.y, -sin_r_ * m.x + cos_r_ * m.z};
+}
 Vec3 EnvironmentLight::to_map(Vec3 w) const { return {cos_r_ * w.x - sin_r_ * w.z, w.y, sin_r_ * w.x + cos_r_ * w.z}; }
 
 Rgb EnvironmentLight::radiance(Vec3 w) const {

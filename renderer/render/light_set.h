@@ -12,10 +12,10 @@
 namespace brt {
 
 struct LightSample {
-  Vec3 direction;      // unit, from the shaded point towards the light
-  double distance = 0; // to the light (infinity for directional and environment)
-  Rgb value;           // radiance, or for delta lights the irradiance at normal incidence
-  double pdf = 0;      // solid-angle density (delta lights: the choice probability alone)
+  Vec3 direction;       // unit, from the shaded point towards the light
+  double distance = 0;  // to the light (infinity for directional and environment)
+  Rgb value;            // radiance, or for delta lights the irradiance at normal incidence
+  double pdf = 0;       // solid-angle density (delta lights: the choice probability alone)
   bool delta = false;
 };
 

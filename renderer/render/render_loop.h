@@ -11,8 +11,8 @@
 namespace brt {
 
 struct RenderOptions {
-  int spp = 16;             // samples per pixel (the most, with a time limit)
-  double time_limit = 0;    // seconds; 0: none. Stops before a pass that would overrun it.
+  int spp = 16;           // samples per pixel (the most, with a time limit)
+  double time_limit = 0;  // seconds; 0: none. Stops before a pass that would overrun it.
   std::uint64_t seed = 0;
 };
 

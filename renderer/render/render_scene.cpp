@@ -23,7 +23,8 @@ RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max) {
   r.ray.dir_y = static_cast<float>(d.y);
   r.ray.dir_z = static_cast<float>(d.z);
   r.ray.tnear = 0.0f;
-  r.ray.tfar = t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
+  r.ray.tfar =
+      t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
   r.ray.mask = 0xFFFFFFFFu;
   r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -57,8 +58,10 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
     plugins_.push_back(std::make_unique<PluginInstance>(library, m.parameters_json, scene.base_dir, m.name));
   }
   for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
-    if (scene.objects[i].is_instanced()) add_instanced_object(i);
-    else add_plain_object(i);
+    if (scene.objects[i].is_instanced())
+      add_instanced_object(i);
+    else
+      add_plain_object(i);
   }
   top_->commit("building the scene's ray-tracing structure");
   scale_ = top_->scale();

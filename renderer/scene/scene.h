@@ -38,7 +38,7 @@ struct Material {
   std::string name;
   Kind kind = Kind::surface;
   Bsdf bsdf;
-  Rgb emission{};  // radiance leaving the front side (counter-clockwise winding), added to reflection
+  Rgb emission{};               // radiance leaving the front side (counter-clockwise winding), added to reflection
   std::string plugin;           // plugin materials: the plugin's name
   std::string parameters_json;  // and its "parameters" object as JSON text
 };

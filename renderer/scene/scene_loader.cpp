@@ -10,8 +10,8 @@
 #include "core/geometry/vdb_mesh.h"
 #include "core/image/environment_map.h"
 #include "core/image/image_io.h"
-#include "core/util/error.h"
 #include "core/json/json_fields.h"
+#include "core/util/error.h"
 #include "renderer/scene/scene.h"
 
 namespace brt {
@@ -148,8 +148,8 @@ Affine read_transform(JsonFields f) {
   const Vec3 r = f.vec3("rotate", {});
   const Vec3 t = f.vec3("translate", {});
   f.finish();
-  const Affine rotate = compose(rotation_about({0, 0, 1}, r.z),
-                                compose(rotation_about({0, 1, 0}, r.y), rotation_about({1, 0, 0}, r.x)));
+  const Affine rotate =
+      compose(rotation_about({0, 0, 1}, r.z), compose(rotation_about({0, 1, 0}, r.y), rotation_about({1, 0, 0}, r.x)));
   return compose(translation(t), compose(rotate, scaling(s)));
 }
 

@@ -9,12 +9,12 @@
 
 #include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
-#include "core/sphere/latlong.h"
 #include "core/asset/tensor_asset.h"
 #include "core/image/image_io.h"
+#include "core/sphere/latlong.h"
 #include "core/tensor/npy.h"
-#include "tests/support/synthetic_tensor.h"
 #include "tests/support/run_command.h"
+#include "tests/support/synthetic_tensor.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
@@ -36,8 +36,8 @@ class CompressCli : public testing::Test {
 
 TEST_F(CompressCli, SkyLightInfo) {
   const std::string map = sky();
-  const CliRun light = run("light " + map + " -o " + dir.path("sky.brt") + " --set 162 --free 8 --preview " +
-                        dir.path("preview.exr"));
+  const CliRun light =
+      run("light " + map + " -o " + dir.path("sky.brt") + " --set 162 --free 8 --preview " + dir.path("preview.exr"));
   ASSERT_EQ(light.exit_code, 0) << light.output;
   EXPECT_NE(light.output.find("uniform set: 162 lobes"), std::string::npos) << light.output;
   EXPECT_NE(light.output.find("8 free lobes refined with Ceres"), std::string::npos);
@@ -61,7 +61,8 @@ TEST_F(CompressCli, SkyLightInfo) {
   EXPECT_EQ(info.exit_code, 0);
   EXPECT_NE(info.output.find("kind: SRBF lighting"), std::string::npos);
   EXPECT_NE(info.output.find("--free 8"), std::string::npos);
-  EXPECT_NE(info.output.find("icosphere level 2 + 8 free lobes"), std::string::npos) << info.output;  // provenance keeps the command
+  EXPECT_NE(info.output.find("icosphere level 2 + 8 free lobes"), std::string::npos)
+      << info.output;  // provenance keeps the command
   EXPECT_EQ(dir.files(), (std::vector<std::string>{"preview.exr", "sky.brt", "sky.exr"}));
 }
 
@@ -132,8 +133,8 @@ TEST_F(CompressCli, TensorCompressDecompressEveryMethod) {
   write_npy(x, dir.path("x.npy"));
   for (const std::string method : {"nsvd", "cta", "kcta"}) {
     const std::string out = dir.path(method + ".brt");
-    const CliRun r = run("tensor " + dir.path("x.npy") + " -o " + out + " --method " + method +
-                         " --ranks 2,2,2 --clusters 3 --k 2");
+    const CliRun r =
+        run("tensor " + dir.path("x.npy") + " -o " + out + " --method " + method + " --ranks 2,2,2 --clusters 3 --k 2");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("method: " + method), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("multiply-adds per element"), std::string::npos);

@@ -40,7 +40,8 @@ TEST(MesoCli, RoughholeMaterialReconstructsWithinTheReportedError) {
     const MaterialAsset m = read_material_asset(out);
     ASSERT_TRUE(m.votf.has_value()) << "the hole is visible from above";
     EXPECT_NEAR(test::relative_error(btf_tensor(d), reconstruct(m.btf.model)), m.btf.relative_error, 1e-4) << method;
-    EXPECT_NEAR(test::relative_error(votf_tensor(d), reconstruct(m.votf->model)), m.votf->relative_error, 1e-4) << method;
+    EXPECT_NEAR(test::relative_error(votf_tensor(d), reconstruct(m.votf->model)), m.votf->relative_error, 1e-4)
+        << method;
     EXPECT_LT(m.btf.relative_error, 0.5) << method;
     EXPECT_NE(material.output.find("VOTF: "), std::string::npos);
     EXPECT_EQ(m.views.size(), d.views.size());
@@ -51,13 +52,16 @@ TEST(MesoCli, RoughholeMaterialReconstructsWithinTheReportedError) {
 // identical. The default cta and kcta materials cap their clusters at the distinct views.
 TEST(MesoCli, MaterialWithRepeatedViewsCapsItsClusters) {
   test::TempDir dir;
-  const CliRun meso = run("meso --procedural roughhole --param radius=0.08 --views icosa:1 --lights icosa:0 --res 8 "
-                          "--spp 1 --bounces 0 -o " + dir.path("hole"));
+  const CliRun meso =
+      run("meso --procedural roughhole --param radius=0.08 --views icosa:1 --lights icosa:0 --res 8 "
+          "--spp 1 --bounces 0 -o " +
+          dir.path("hole"));
   ASSERT_EQ(meso.exit_code, 0) << meso.output;
   for (const char* method : {"cta", "kcta"}) {
     for (const char* seed : {"1", "2", "3"}) {
       const std::string out = dir.path(std::string(method) + seed + ".brt");
-      const CliRun material = run("material " + dir.path("hole") + " -o " + out + " --method " + method + " --seed " + seed);
+      const CliRun material =
+          run("material " + dir.path("hole") + " -o " + out + " --method " + method + " --seed " + seed);
       ASSERT_EQ(material.exit_code, 0) << method << " seed " << seed << ": " << material.output;
       const MaterialAsset m = read_material_asset(out);
       ASSERT_TRUE(m.votf.has_value());
@@ -116,7 +120,8 @@ TEST(MesoCli, BadInputIsRefused) {
   std::ofstream(dir.path("strings/manifest.json")) << header << ", \"resolution\": [\"64\", 64]}";
   std::ofstream(dir.path("typed/manifest.json")) << header << ", \"resolution\": [4, 4], \"units\": 5}";
   std::ofstream(dir.path("unknown/manifest.json"))
-      << header << R"(, "resolution": [4, 4], "colour": 1, "views": [{"theta": 0, "phi": 0}], "lights": [{"theta": 0, "phi": 0}]})";
+      << header
+      << R"(, "resolution": [4, 4], "colour": 1, "views": [{"theta": 0, "phi": 0}], "lights": [{"theta": 0, "phi": 0}]})";
   std::ofstream(dir.path("wide/manifest.json")) << header << ", \"resolution\": [4294967312, 4]}";
   struct Case {
     std::string arguments, expected;
@@ -137,7 +142,8 @@ TEST(MesoCli, BadInputIsRefused) {
       {"material " + dir.path("strings") + " -o " + dir.path("m.brt"), "manifest.json: resolution: expected"},
       {"material " + dir.path("typed") + " -o " + dir.path("m.brt"), "manifest.json: units: expected a string"},
       {"material " + dir.path("unknown") + " -o " + dir.path("m.brt"), "manifest.json: colour: unknown key"},
-      {"material " + dir.path("wide") + " -o " + dir.path("m.brt"), "manifest.json: resolution: expected an array of 2"},
+      {"material " + dir.path("wide") + " -o " + dir.path("m.brt"),
+       "manifest.json: resolution: expected an array of 2"},
       {"import " + dir.path("nothing") + " -o " + dir.path("b"), "nothing: no such file or folder"},
       {"import " + dir.path("empty") + " -o " + dir.path("b"), "no view folders"},
   };

@@ -36,13 +36,16 @@ class RenderCli : public testing::Test {
       "camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0], "resolution": [24, 16]},
       "environment": {"color": [0.2, 0.2, 0.2]},
       "lights": [{"type": "directional", "direction": [0.3, 1, 0.2], "irradiance": [2, 2, 2]}],
-      "materials": {"white": {"type": "lambert"})" + materials + R"(},
-      "objects": [{"mesh": "floor.obj", "material": "white"}, {"mesh": "card.obj", )" + extra + R"(}]})");
+      "materials": {"white": {"type": "lambert"})" +
+                                         materials + R"(},
+      "objects": [{"mesh": "floor.obj", "material": "white"}, {"mesh": "card.obj", )" +
+                                         extra + R"(}]})");
   }
 };
 
 TEST_F(RenderCli, WritesImagePreviewAndStats) {
-  const CliRun r = run(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --spp 4 --variance " + dir.path("var.exr"));
+  const CliRun r =
+      run(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --spp 4 --variance " + dir.path("var.exr"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("24x16 at 4 spp"), std::string::npos) << r.output;
   const Image image = read_image(dir.path("out.exr"));
@@ -65,13 +68,16 @@ TEST_F(RenderCli, WritesImagePreviewAndStats) {
 
 TEST_F(RenderCli, ComparesWithAReference) {
   ASSERT_EQ(run(dir.path("scene.json") + " -o " + dir.path("a.exr") + " --spp 4 --seed 1").exit_code, 0);
-  const CliRun same = run(dir.path("scene.json") + " -o " + dir.path("b.exr") + " --spp 4 --seed 1 --threads 1 --reference " +
-                          dir.path("a.exr"));
+  const CliRun same = run(dir.path("scene.json") + " -o " + dir.path("b.exr") +
+                          " --spp 4 --seed 1 --threads 1 --reference " + dir.path("a.exr"));
   ASSERT_EQ(same.exit_code, 0) << same.output;
-  EXPECT_NE(same.output.find("RMSE 0, PSNR inf dB"), std::string::npos) << "same seed, other thread count: " << same.output;
-  const CliRun other = run(dir.path("scene.json") + " -o " + dir.path("c.exr") + " --spp 4 --seed 2 --reference " + dir.path("a.exr"));
+  EXPECT_NE(same.output.find("RMSE 0, PSNR inf dB"), std::string::npos)
+      << "same seed, other thread count: " << same.output;
+  const CliRun other =
+      run(dir.path("scene.json") + " -o " + dir.path("c.exr") + " --spp 4 --seed 2 --reference " + dir.path("a.exr"));
   ASSERT_EQ(other.exit_code, 0) << other.output;
-  const Image a = read_image(dir.path("a.exr")), c = read_image(dir.path("c.exr")), e = read_image(dir.path("c_error.exr"));
+  const Image a = read_image(dir.path("a.exr")), c = read_image(dir.path("c.exr")),
+              e = read_image(dir.path("c_error.exr"));
   double diff2 = 0;
   for (std::size_t i = 0; i < a.rgb.size(); ++i) {
     ASSERT_FLOAT_EQ(e.rgb[i], std::fabs(c.rgb[i] - a.rgb[i]));
@@ -89,7 +95,8 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
   write_scene("plugin.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "no_such_plugin"})");
   write_scene("abi.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_bad_abi"})");
   write_scene("symbol.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_no_entry"})");
-  write_scene("params.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_checker", "parameters": {"checks": -1}})");
+  write_scene("params.json", R"("material": "p")",
+              R"(, "p": {"type": "plugin", "plugin": "test_checker", "parameters": {"checks": -1}})");
   test::write_text(dir.path("broken.json"), R"({"camera": )");
   const std::string plugins = std::string(" --plugin-path ") + TEST_PLUGIN_DIR;
   struct Case {
@@ -102,7 +109,8 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
       {dir.path("plugin.json"), "plugin 'no_such_plugin' not found"},
       {dir.path("abi.json") + plugins, "major versions must match"},
       {dir.path("symbol.json") + plugins, "undefined symbol: brt_shading_plugin_entry"},
-      {dir.path("params.json") + plugins, "material 'p': plugin 'test_checker' refused its parameters: parameters.checks"},
+      {dir.path("params.json") + plugins,
+       "material 'p': plugin 'test_checker' refused its parameters: parameters.checks"},
       {dir.path("nope.json"), "nope.json"},
       {dir.path("scene.json") + " --spp 0", "--spp"},
       {dir.path("scene.json") + " --reference " + dir.path("floor.obj"), "floor.obj"},
@@ -119,7 +127,8 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
   EXPECT_NE(folder.exit_code, 0);
   Image small(4, 4);
   write_image(small, dir.path("small.exr"));
-  const CliRun size = run(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --reference " + dir.path("small.exr"));
+  const CliRun size =
+      run(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --reference " + dir.path("small.exr"));
   EXPECT_NE(size.output.find("reference is 4x4, the scene renders 24x16"), std::string::npos) << size.output;
   EXPECT_TRUE(dir.files().size() > 0 && !exists(dir.path("out.exr")));
 }

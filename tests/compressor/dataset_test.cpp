@@ -38,8 +38,10 @@ void write_image_set(const std::string& root, bool with_votf) {
     for (std::size_t l = 0; l < kLights.size(); ++l) {
       Image image(kWidth, kHeight);
       for (int y = 0; y < kHeight; ++y)
-        for (int x = 0; x < kWidth; ++x) image.set(x, y, {value(l, v, x, y, 0), value(l, v, x, y, 1), value(l, v, x, y, 2)});
-      write_image(image, root + "/" + name("v", kViews[v]) + "/" + name("l", kLights[l]) + "_" + name("v", kViews[v]) + ".exr");
+        for (int x = 0; x < kWidth; ++x)
+          image.set(x, y, {value(l, v, x, y, 0), value(l, v, x, y, 1), value(l, v, x, y, 2)});
+      write_image(
+          image, root + "/" + name("v", kViews[v]) + "/" + name("l", kLights[l]) + "_" + name("v", kViews[v]) + ".exr");
     }
   }
   if (!with_votf) return;
@@ -103,7 +105,8 @@ TEST(ImageSetImport, CorruptSetsAreRefused) {
       {[](const std::string& r) { fs::remove(r + "/tv030_pv090/tl015_pl060_tv030_pv090.exr"); }, "missing image"},
       {[](const std::string& r) { write_image(Image(3, 3), r + "/tv030_pv090/tl015_pl060_tv030_pv090.exr"); },
        "inconsistent sizes"},
-      {[](const std::string& r) { std::ofstream(r + "/tv030_pv090/light7.exr") << "x"; }, "light7.exr: file name is not"},
+      {[](const std::string& r) { std::ofstream(r + "/tv030_pv090/light7.exr") << "x"; },
+       "light7.exr: file name is not"},
       {[](const std::string& r) { fs::create_directories(r + "/view2"); }, "view2: folder name is not"},
       {[](const std::string& r) {
          fs::copy_file(r + "/tv000_pv000/tl000_pl000_tv000_pv000.exr", r + "/tv030_pv090/tl000_pl000_tv000_pv000.exr");

@@ -49,7 +49,8 @@ TEST(Kcta, OneTermIsCta) {
 
 TEST(Kcta, MixturesOfTwoClustersNeedTwoTerms) {
   const Tensor x = mixtures();
-  const double cta_error = relative_error(x, reconstruct(fit_clustered(x, kcta_options(2, 1, {3, 2, 2}), TensorMethod::Cta)));
+  const double cta_error =
+      relative_error(x, reconstruct(fit_clustered(x, kcta_options(2, 1, {3, 2, 2}), TensorMethod::Cta)));
   ClusteredStats stats;
   const ClusteredTucker kcta = fit_kcta(x, kcta_options(2, 2, {3, 2, 2}), &stats);
   const double kcta_error = relative_error(x, reconstruct(kcta));

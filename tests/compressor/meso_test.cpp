@@ -19,9 +19,11 @@ constexpr double kPi = 3.14159265358979323846;
 void add_box(TriangleMesh& m, Vec3 lo, Vec3 hi) {
   const auto base = static_cast<std::uint32_t>(m.vertex_count());
   for (int i = 0; i < 8; ++i)
-    m.positions.insert(m.positions.end(), {static_cast<float>(i & 1 ? hi.x : lo.x), static_cast<float>(i & 2 ? hi.y : lo.y),
-                                           static_cast<float>(i & 4 ? hi.z : lo.z)});
-  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    m.positions.insert(m.positions.end(),
+                       {static_cast<float>(i & 1 ? hi.x : lo.x), static_cast<float>(i & 2 ? hi.y : lo.y),
+                        static_cast<float>(i & 4 ? hi.z : lo.z)});
+  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces)
     m.indices.insert(m.indices.end(), {base + f[0], base + f[1], base + f[2], base + f[0], base + f[2], base + f[3]});
 }
@@ -196,7 +198,8 @@ TEST(MesoSimulation, ProceduralTilesContinueAcrossOppositeEdges) {
     const Image& im = d.image(0, 0);
     double inner = 0, edge = 0;
     for (int j = 0; j < 32; ++j) {
-      for (int i = 0; i + 1 < 32; ++i) inner += std::fabs(im.at(i + 1, j).g - im.at(i, j).g) + std::fabs(im.at(j, i + 1).g - im.at(j, i).g);
+      for (int i = 0; i + 1 < 32; ++i)
+        inner += std::fabs(im.at(i + 1, j).g - im.at(i, j).g) + std::fabs(im.at(j, i + 1).g - im.at(j, i).g);
       edge += std::fabs(im.at(0, j).g - im.at(31, j).g) + std::fabs(im.at(j, 0).g - im.at(j, 31).g);
     }
     inner /= 2 * 31 * 32;

@@ -112,8 +112,8 @@ TEST(LightingAsset, RefusesWrongIdentifierWrongKindAndNewerMajor) {
   std::vector<fb::Lobe> lobes;
   const auto payload = fb::CreateSrbfLightingDirect(builder, fb::LobeBasis::Uniform, 0, &lobes);
   const auto provenance = fb::CreateProvenanceDirect(builder, "brt 9", "", "");
-  fb::FinishAssetBuffer(builder, fb::CreateAsset(builder, 2, 0, provenance, fb::Payload::SrbfLighting,
-                                                 payload.Union()));
+  fb::FinishAssetBuffer(builder,
+                        fb::CreateAsset(builder, 2, 0, provenance, fb::Payload::SrbfLighting, payload.Union()));
   write_bytes(dir.path("new.brt"), {builder.GetBufferPointer(), builder.GetBufferPointer() + builder.GetSize()});
   EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("new.brt")); }).find("asset format 2.0 is newer"),
             std::string::npos);
@@ -180,10 +180,12 @@ TEST(TensorAsset, RoundTripsAndRefusesTruncationsAndBadIndices) {
   }
   m.term_cluster[1] = 3;
   write_tensor_asset(dir.path("bad.brt"), asset, sample_provenance());
-  EXPECT_NE(error_of([&] { read_tensor_asset(dir.path("bad.brt")); }).find("bad.brt: tensor model: term_cluster[1] = 3"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds tensor model, expected SRBF lighting"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_tensor_asset(dir.path("bad.brt")); }).find("bad.brt: tensor model: term_cluster[1] = 3"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds tensor model, expected SRBF lighting"),
+      std::string::npos);
 }
 
 // A material without a VOTF says why: complete coverage, or a dataset that never had one.
@@ -210,8 +212,9 @@ TEST(MaterialAsset, SaysWhyThereIsNoVotf) {
     write_material_asset(dir.path("m.brt"), m, sample_provenance());
     EXPECT_EQ(read_material_asset(dir.path("m.brt")).dataset_had_votf, had);
     const std::string info = describe_asset(dir.path("m.brt"));
-    EXPECT_NE(info.find(had ? "VOTF: none (coverage is complete at every view)" : "VOTF: none (the dataset has no VOTF)"),
-              std::string::npos)
+    EXPECT_NE(
+        info.find(had ? "VOTF: none (coverage is complete at every view)" : "VOTF: none (the dataset has no VOTF)"),
+        std::string::npos)
         << info;
   }
 }

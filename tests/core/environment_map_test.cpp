@@ -53,8 +53,7 @@ TEST(EnvironmentMap, LoadsFilesAndReportsMissingOnes) {
   EXPECT_EQ(map.image.width, 16);
   EXPECT_EQ(map.negative_values_clamped, (image.rgb.size() + 4) / 5);
   EXPECT_EQ(map.image.rgb[1], 1e5f);  // float EXR keeps HDR values beyond half's range
-  EXPECT_NE(error_of([&] { load_environment_map(dir.path("nope.exr")); }).find("no such file"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { load_environment_map(dir.path("nope.exr")); }).find("no such file"), std::string::npos);
   EXPECT_EQ(dir.files(), std::vector<std::string>{"env.exr"});  // no temporaries left
 }
 

@@ -40,8 +40,8 @@ TEST(GaussianSrbf, PeakIsOneAndValueMatchesDefinition) {
 TEST(GaussianSrbf, IntegralMatchesQuadrature) {
   const Vec3 xi = normalized({-0.2, 0.7, 0.4});
   for (double lambda : kBandwidths) {
-    const double quadrature = test::integrate_cap([&](Vec3 w) { return gaussian_srbf(w, xi, lambda); }, xi,
-                                                  cap_angle(lambda));
+    const double quadrature =
+        test::integrate_cap([&](Vec3 w) { return gaussian_srbf(w, xi, lambda); }, xi, cap_angle(lambda));
     const double closed = gaussian_srbf_integral(lambda);
     EXPECT_TRUE(std::isfinite(closed));
     EXPECT_NEAR(closed, quadrature, 1e-10 * quadrature) << "lambda " << lambda;
@@ -69,12 +69,11 @@ TEST(GaussianSrbf, ProductIntegralMatchesQuadrature) {
         const double r = length(sum);
         // The product peaks on the axis of l1 a + l2 b; integrate around it.
         const Vec3 pole = r > 1e-9 * (l1 + l2) ? normalized(sum) : a;
-        const double quadrature = test::integrate_cap(
-            [&](Vec3 w) { return gaussian_srbf(w, a, l1) * gaussian_srbf(w, b, l2); }, pole,
-            r > 1e-9 * (l1 + l2) ? cap_angle(r) : M_PI);
+        const double quadrature =
+            test::integrate_cap([&](Vec3 w) { return gaussian_srbf(w, a, l1) * gaussian_srbf(w, b, l2); }, pole,
+                                r > 1e-9 * (l1 + l2) ? cap_angle(r) : M_PI);
         const double tolerance = 1e-9 * quadrature + 1e-280;
-        EXPECT_NEAR(closed, quadrature, tolerance)
-            << "l1 " << l1 << " l2 " << l2 << " separation " << separation;
+        EXPECT_NEAR(closed, quadrature, tolerance) << "l1 " << l1 << " l2 " << l2 << " separation " << separation;
       }
 }
 
@@ -85,8 +84,7 @@ TEST(GaussianSrbf, ProductIntegralInAGenericFrame) {
   for (double l1 : {1e-6, 0.3, 2.0, 9.0})
     for (double l2 : {1e-3, 1.0, 5.0}) {
       const double quadrature = test::integrate_cap(
-          [&](Vec3 w) { return gaussian_srbf(w, a, l1) * gaussian_srbf(w, b, l2); }, Vec3{0, 1, 0}, M_PI, 256,
-          256);
+          [&](Vec3 w) { return gaussian_srbf(w, a, l1) * gaussian_srbf(w, b, l2); }, Vec3{0, 1, 0}, M_PI, 256, 256);
       EXPECT_NEAR(gaussian_srbf_product_integral(a, l1, b, l2), quadrature, 1e-9 * quadrature);
     }
 }
@@ -149,9 +147,9 @@ TEST(GaussianSrbf, ClampedCosineIntegralMatchesQuadrature) {
       const Vec3 n = direction_at_angle(xi, separation);
       const double closed = gaussian_srbf_clamped_cosine_integral(dot(n, xi), lambda);
       ASSERT_TRUE(std::isfinite(closed));
-      const double quadrature = test::integrate_cap(
-          [&](Vec3 w) { return gaussian_srbf(w, xi, lambda) * std::max(0.0, dot(w, n)); }, xi, cap_angle(lambda),
-          128, 1024);
+      const double quadrature =
+          test::integrate_cap([&](Vec3 w) { return gaussian_srbf(w, xi, lambda) * std::max(0.0, dot(w, n)); }, xi,
+                              cap_angle(lambda), 128, 1024);
       // The quadrature's trapezoid rule in phi meets the cosine's kink: ~1e-5 relative.
       EXPECT_NEAR(closed, quadrature, 1e-4 * quadrature + 1e-9 * gaussian_srbf_integral(lambda))
           << "lambda " << lambda << " separation " << separation;

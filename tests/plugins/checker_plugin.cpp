@@ -19,7 +19,8 @@ void set_error(char* error, size_t size, const char* message) { std::snprintf(er
 
 brt_plugin_instance* create(const char* parameters, const char*, char* error, size_t error_size) {
   const nlohmann::json p = nlohmann::json::parse(parameters, nullptr, false);
-  if (p.is_discarded() || !p.is_object()) return set_error(error, error_size, "parameters are not a JSON object"), nullptr;
+  if (p.is_discarded() || !p.is_object())
+    return set_error(error, error_size, "parameters are not a JSON object"), nullptr;
   auto* instance = new brt_plugin_instance;
   for (auto it = p.begin(); it != p.end(); ++it) {
     if (it.key() == "color" && it->is_array() && it->size() == 3) {
@@ -43,7 +44,8 @@ int bind_mesh(brt_plugin_instance*, uint32_t, const brt_mesh_view* mesh, char* e
 }
 
 int accept_hit(const brt_plugin_instance* instance, const brt_hit* hit) {
-  const long sum = std::lround(std::floor(hit->uv[0] * instance->checks)) + std::lround(std::floor(hit->uv[1] * instance->checks));
+  const long sum =
+      std::lround(std::floor(hit->uv[0] * instance->checks)) + std::lround(std::floor(hit->uv[1] * instance->checks));
   return sum % 2 == 0;
 }
 
@@ -51,8 +53,15 @@ void shade(const brt_plugin_instance* instance, const brt_hit*, const float*, fl
   for (int c = 0; c < 3; ++c) radiance[c] = instance->color[c];
 }
 
-const brt_shading_plugin table = {sizeof(brt_shading_plugin), BRT_SHADING_ABI_MAJOR, BRT_SHADING_ABI_MINOR,
-                                  "test_checker", create, destroy, bind_mesh, accept_hit, shade};
+const brt_shading_plugin table = {sizeof(brt_shading_plugin),
+                                  BRT_SHADING_ABI_MAJOR,
+                                  BRT_SHADING_ABI_MINOR,
+                                  "test_checker",
+                                  create,
+                                  destroy,
+                                  bind_mesh,
+                                  accept_hit,
+                                  shade};
 
 }  // namespace
 

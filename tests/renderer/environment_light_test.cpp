@@ -16,7 +16,7 @@ Environment test_environment(double rotation) {
   auto map = std::make_shared<Image>(32, 16);
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 32; ++x) map->set(x, y, {0.1 + x * 0.01, 0.2, 0.1 * y});
-  map->set(5, 3, {1e5, 1e5, 1e5});  // HDR sun texel
+  map->set(5, 3, {1e5, 1e5, 1e5});                          // HDR sun texel
   for (int x = 0; x < 32; ++x) map->set(x, 15, {0, 0, 0});  // a black row is never sampled
   Environment e;
   e.map = map;

@@ -70,7 +70,8 @@ TEST_F(PathTracer, WhiteFurnaceSphereReflectsItsAlbedo) {
 std::string closed_box(const std::string& material) {
   return R"({
     "camera": {"eye": [0.1, -0.2, 0.6], "look_at": [0.3, 0.1, -1], "fov": 90, "resolution": [16, 16]},
-    "materials": {"walls": )" + material + R"(},
+    "materials": {"walls": )" +
+         material + R"(},
     "objects": [{"mesh": "box.obj", "material": "walls"}],
     "integrator": {"max_depth": 5, "rr_depth": 100}
   })";
@@ -89,10 +90,9 @@ TEST_F(PathTracer, ClosedEmittingBoxMatchesTheGeometricSeries) {
   test::write_inward_box_obj(dir.path("box.obj"));
   for (double a : {1.0, 0.5}) {
     const std::string albedo = std::to_string(a);
-    const RenderResult r = test::render_text(
-        closed_box(R"({"type": "lambert", "albedo": [)" + albedo + "," + albedo + "," + albedo +
-                   R"(], "emission": [1, 1, 1]})"),
-        dir.path(""), {32, 2, true, {}});
+    const RenderResult r = test::render_text(closed_box(R"({"type": "lambert", "albedo": [)" + albedo + "," + albedo +
+                                                        "," + albedo + R"(], "emission": [1, 1, 1]})"),
+                                             dir.path(""), {32, 2, true, {}});
     const double expected = a == 1.0 ? 5.0 : (1 - std::pow(a, 5)) / (1 - a);
     EXPECT_NEAR(image_mean(r.mean), expected, 0.01 * expected) << "albedo " << a;
     for (std::size_t i = 0; i < r.mean.rgb.size(); ++i)
@@ -131,9 +131,12 @@ double series(double a, int terms) {
 TEST_F(PathTracer, ClosedBoxOfGlossyWallsNeverGainsEnergy) {
   test::write_inward_box_obj(dir.path("box.obj"));
   const std::vector<std::pair<Bsdf, const char*>> walls = {
-      {{Bsdf::Type::conductor, {}, {1, 1, 1}, 0.3, 1.5}, R"({"type": "conductor", "specular": [1, 1, 1], "roughness": 0.3, "emission": [1, 1, 1]})"},
-      {{Bsdf::Type::conductor, {}, {1, 1, 1}, 1.0, 1.5}, R"({"type": "conductor", "specular": [1, 1, 1], "roughness": 1.0, "emission": [1, 1, 1]})"},
-      {{Bsdf::Type::coated, {1, 1, 1}, {}, 0.1, 1.5}, R"({"type": "coated", "albedo": [1, 1, 1], "roughness": 0.1, "ior": 1.5, "emission": [1, 1, 1]})"}};
+      {{Bsdf::Type::conductor, {}, {1, 1, 1}, 0.3, 1.5},
+       R"({"type": "conductor", "specular": [1, 1, 1], "roughness": 0.3, "emission": [1, 1, 1]})"},
+      {{Bsdf::Type::conductor, {}, {1, 1, 1}, 1.0, 1.5},
+       R"({"type": "conductor", "specular": [1, 1, 1], "roughness": 1.0, "emission": [1, 1, 1]})"},
+      {{Bsdf::Type::coated, {1, 1, 1}, {}, 0.1, 1.5},
+       R"({"type": "coated", "albedo": [1, 1, 1], "roughness": 0.1, "ior": 1.5, "emission": [1, 1, 1]})"}};
   for (const auto& [bsdf, material] : walls) {
     double lo, hi;
     albedo_range(bsdf, lo, hi);
@@ -252,16 +255,20 @@ TEST_F(PathTracer, MesoPatchRendersTheSameAtAnyScale) {
       return std::string(text);
     };
     const std::string scene = R"({
-      "camera": {"eye": [0, )" + at(1.2) + ", " + at(1.6) + R"(], "look_at": [0, 0, 0], "fov": 40, "resolution": [48, 36]},
+      "camera": {"eye": [0, )" +
+                              at(1.2) + ", " + at(1.6) + R"(], "look_at": [0, 0, 0], "fov": 40, "resolution": [48, 36]},
       "environment": {"color": [0.2, 0.25, 0.3]},
       "lights": [{"type": "directional", "direction": [0.6, 0.5, 0.3], "irradiance": [2, 2, 2]}],
       "materials": {"plaster": {"type": "lambert", "albedo": [0.7, 0.68, 0.62]},
                     "ground": {"type": "lambert", "albedo": [0.3, 0.3, 0.3]}},
       "objects": [
-        {"meso": {"tile": ")" + std::string(BRT_SOURCE_DIR) + R"(/scenes/meshes/bump_tile.obj", "period": [1, 1], "repeat": [12, 12]},
-         "material": "plaster", "transform": {"scale": )" + at(0.1) + R"(, "translate": [)" + at(-0.6) + ", " + at(0.001) +
-                             ", " + at(-0.6) + R"(]}},
-        {"mesh": "ground)" + tag + R"(.obj", "material": "ground"}],
+        {"meso": {"tile": ")" +
+                              std::string(BRT_SOURCE_DIR) +
+                              R"(/scenes/meshes/bump_tile.obj", "period": [1, 1], "repeat": [12, 12]},
+         "material": "plaster", "transform": {"scale": )" +
+                              at(0.1) + R"(, "translate": [)" + at(-0.6) + ", " + at(0.001) + ", " + at(-0.6) + R"(]}},
+        {"mesh": "ground)" + tag +
+                              R"(.obj", "material": "ground"}],
       "integrator": {"max_depth": 3}
     })";
     images.push_back(test::render_text(scene, dir.path(""), {16, 3, true, {}}).mean);

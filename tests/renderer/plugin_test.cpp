@@ -39,14 +39,17 @@ bool is_plugin_colour(Rgb v) { return std::fabs(v.r - 0.25) < 1e-6 && std::fabs(
 // The view spans the plane exactly, so each square covers 8x8 whole pixels.
 TEST_F(Plugin, RejectedHitsAreHolesForCameraRays) {
   const RenderResult r = test::render_text(
-      scene(R"({"eye": [0, 1000, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 0.114591559, "resolution": [32, 32]})"),
+      scene(
+          R"({"eye": [0, 1000, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 0.114591559, "resolution": [32, 32]})"),
       dir.path(""), {4, 1, true, kPluginPath});
   int plugin = 0, lit = 0;
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) {
       const Rgb v = r.mean.at(x, y);
-      if (is_plugin_colour(v)) ++plugin;
-      else if (v.r > 0.98) ++lit;  // 1 direct, plus what the plane's underside sends back
+      if (is_plugin_colour(v))
+        ++plugin;
+      else if (v.r > 0.98)
+        ++lit;  // 1 direct, plus what the plane's underside sends back
     }
   EXPECT_NEAR(plugin, 512, 16);
   // A few samples may straddle a square's edge (perspective makes squares 0.1 % smaller).
@@ -56,9 +59,9 @@ TEST_F(Plugin, RejectedHitsAreHolesForCameraRays) {
 // From below the plane, the ground under it is lit in a checkerboard: shadow rays see the
 // holes too. (Were shadow rays blind to the filter, it would be all dark.)
 TEST_F(Plugin, RejectedHitsAreHolesForShadowRays) {
-  const RenderResult r = test::render_text(
-      scene(R"({"eye": [0, 0.5, 2.5], "look_at": [0, 0, 0], "fov": 60, "resolution": [48, 48]})"), dir.path(""),
-      {4, 2, true, kPluginPath});
+  const RenderResult r =
+      test::render_text(scene(R"({"eye": [0, 0.5, 2.5], "look_at": [0, 0, 0], "fov": 60, "resolution": [48, 48]})"),
+                        dir.path(""), {4, 2, true, kPluginPath});
   Camera cam;
   cam.eye = {0, 0.5, 2.5};
   cam.fov_degrees = 60;
@@ -72,8 +75,10 @@ TEST_F(Plugin, RejectedHitsAreHolesForShadowRays) {
       const Vec3 q = cam.eye + (-cam.eye.y / d.y) * d;
       if (std::fabs(q.x) > 0.9 || std::fabs(q.z) > 0.9) continue;  // ground not under the plane
       const double v = r.mean.at(x, y).r;
-      if (v > 0.99) ++lit;        // direct light 1 (+ light from the plane's underside)
-      else if (v < 0.5) ++dark;  // only light from the underside
+      if (v > 0.99)
+        ++lit;  // direct light 1 (+ light from the plane's underside)
+      else if (v < 0.5)
+        ++dark;  // only light from the underside
     }
   ASSERT_GT(lit + dark, 150);
   EXPECT_GT(lit, (lit + dark) / 3);

@@ -24,7 +24,8 @@ void write_quad_obj(const std::string& path, double h, double y) {
 
 void write_inward_box_obj(const std::string& path) {
   std::ofstream out(path);
-  for (int i = 0; i < 8; ++i) out << "v " << (i & 1 ? 1 : -1) << " " << (i & 2 ? 1 : -1) << " " << (i & 4 ? 1 : -1) << "\n";
+  for (int i = 0; i < 8; ++i)
+    out << "v " << (i & 1 ? 1 : -1) << " " << (i & 2 ? 1 : -1) << " " << (i & 4 ? 1 : -1) << "\n";
   // Each face listed counter-clockwise as seen from inside the box.
   out << "f 1 2 4 3\nf 5 7 8 6\n"   // z = -1, z = +1
       << "f 1 5 6 2\nf 3 4 8 7\n"   // y = -1, y = +1

@@ -53,7 +53,8 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
   const std::vector<Case> cases = {
       {"{" + objects + "}", "s.json: camera: missing"},
       {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "extra": 1})", "s.json: extra: unknown key"},
-      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "quad.obj", "material": "m", "colour": 1}]})",
+      {std::string("{") + kCamera + "," + materials +
+           R"(, "objects": [{"mesh": "quad.obj", "material": "m", "colour": 1}]})",
        "s.json: objects[0].colour: unknown key"},
       {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "nope.obj", "material": "m"}]})",
        "objects[0].mesh: no such file"},
@@ -61,7 +62,8 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
        "objects[0].material: no material named 'x'"},
       {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "quad.obj"}]})",
        "objects[0].material: missing"},
-      {std::string("{") + kCamera + R"(, "materials": {"m": {"type": "lambert", "albedo": [2, 0, 0]}},)" + objects + "}",
+      {std::string("{") + kCamera + R"(, "materials": {"m": {"type": "lambert", "albedo": [2, 0, 0]}},)" + objects +
+           "}",
        "materials.m.albedo: expected values in [0, 1]"},
       {std::string("{") + kCamera + R"(, "materials": {"m": {"type": "velvet"}},)" + objects + "}",
        "materials.m.type: expected 'lambert'"},
@@ -113,8 +115,8 @@ TEST_F(SceneLoader, ObjMtlMaterialsBecomeSceneMaterials) {
   test::write_text(dir.path("two.mtl"), "newmtl red\nKd 0.9 0.1 0.1\nnewmtl lamp\nKd 0 0 0\nKe 5 4 3\n");
   test::write_text(dir.path("two.obj"),
                    "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl red\nf 1 2 3\nusemtl lamp\nf 2 4 3\n");
-  const Scene s = parse_scene(std::string("{") + kCamera + R"(, "objects": [{"mesh": "two.obj"}]})", "s.json",
-                              dir.path(""));
+  const Scene s =
+      parse_scene(std::string("{") + kCamera + R"(, "objects": [{"mesh": "two.obj"}]})", "s.json", dir.path(""));
   const SceneObject& o = s.objects[0];
   ASSERT_EQ(o.triangle_materials.size(), 2u);
   EXPECT_DOUBLE_EQ(s.materials[o.material_of(0)].bsdf.albedo.r, 0.9f);

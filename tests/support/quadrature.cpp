@@ -26,8 +26,7 @@ QuadratureRule gauss_legendre(int n) {
   return rule;
 }
 
-double integrate_cap(const std::function<double(Vec3)>& f, Vec3 pole, double theta_max, int panels,
-                     int phi_steps) {
+double integrate_cap(const std::function<double(Vec3)>& f, Vec3 pole, double theta_max, int panels, int phi_steps) {
   const Vec3 helper = std::abs(pole.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   const Vec3 t = normalized(cross(helper, pole)), b = cross(pole, t);
   static const QuadratureRule rule = gauss_legendre(16);

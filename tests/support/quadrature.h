@@ -17,7 +17,7 @@ QuadratureRule gauss_legendre(int n);
 
 // The integral of f over the cap of half-angle theta_max around the unit vector `pole`:
 // composite Gauss-Legendre in theta (panels x 16 nodes), trapezoid in phi (phi_steps).
-double integrate_cap(const std::function<double(Vec3)>& f, Vec3 pole, double theta_max,
-                     int panels = 64, int phi_steps = 64);
+double integrate_cap(const std::function<double(Vec3)>& f, Vec3 pole, double theta_max, int panels = 64,
+                     int phi_steps = 64);
 
 }  // namespace brt::test

@@ -16,15 +16,16 @@ Tensor random_tucker(const std::vector<std::size_t>& shape, const std::vector<st
   for (std::size_t m = 0; m < shape.size(); ++m) {
     Eigen::MatrixXd a(shape[m], ranks[m]);
     for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
-    const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(a).householderQ() *
-                              Eigen::MatrixXd::Identity(shape[m], ranks[m]);
+    const Eigen::MatrixXd q =
+        Eigen::HouseholderQR<Eigen::MatrixXd>(a).householderQ() * Eigen::MatrixXd::Identity(shape[m], ranks[m]);
     x = mode_product(x, q, static_cast<int>(m));
   }
   return x;
 }
 
-Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster, const std::vector<std::size_t>& other_shape,
-                               const std::vector<std::size_t>& ranks, std::uint64_t seed) {
+Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster,
+                               const std::vector<std::size_t>& other_shape, const std::vector<std::size_t>& ranks,
+                               std::uint64_t seed) {
   std::vector<std::size_t> part_shape = {slices_per_cluster};
   part_shape.insert(part_shape.end(), other_shape.begin(), other_shape.end());
   std::vector<std::size_t> shape = part_shape;

@@ -13,8 +13,9 @@ Tensor random_tucker(const std::vector<std::size_t>& shape, const std::vector<st
 
 // `clusters` Tucker tensors of `slices_per_cluster` slices each, concatenated along mode 0;
 // slice s belongs to cluster s / slices_per_cluster.
-Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster, const std::vector<std::size_t>& other_shape,
-                               const std::vector<std::size_t>& ranks, std::uint64_t seed);
+Tensor clustered_tucker_tensor(int clusters, std::size_t slices_per_cluster,
+                               const std::vector<std::size_t>& other_shape, const std::vector<std::size_t>& ranks,
+                               std::uint64_t seed);
 
 // |x - y| / |x| (Frobenius); |x - y| when x is zero.
 double relative_error(const Tensor& x, const Tensor& y);

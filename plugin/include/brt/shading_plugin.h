@@ -38,10 +38,10 @@ typedef struct brt_plugin_instance brt_plugin_instance;
 typedef struct brt_mesh_view {
   uint32_t vertex_count;
   uint32_t triangle_count;
-  const float* positions; /* 3 per vertex */
-  const float* normals;   /* 3 per vertex, unit length */
-  const float* uvs;       /* 2 per vertex, or NULL */
-  const float* tangents;  /* 4 per vertex */
+  const float* positions;  /* 3 per vertex */
+  const float* normals;    /* 3 per vertex, unit length */
+  const float* uvs;        /* 2 per vertex, or NULL */
+  const float* tangents;   /* 4 per vertex */
   const uint32_t* indices; /* 3 per triangle */
   const char* name;        /* the scene object's name, for messages */
 } brt_mesh_view;
@@ -54,15 +54,15 @@ typedef enum brt_ray_kind {
 
 /* A candidate or final hit on a bound mesh, in world space. */
 typedef struct brt_hit {
-  uint32_t mesh_id;   /* the id bind_mesh received */
-  uint32_t triangle;  /* index into the mesh's triangles */
+  uint32_t mesh_id;     /* the id bind_mesh received */
+  uint32_t triangle;    /* index into the mesh's triangles */
   float barycentric[2]; /* b1, b2: p = (1-b1-b2) v0 + b1 v1 + b2 v2 */
   float position[3];
-  float normal[3];    /* interpolated shading normal, unit, not flipped */
-  float uv[2];        /* interpolated; 0 when the mesh has no uvs */
+  float normal[3];        /* interpolated shading normal, unit, not flipped */
+  float uv[2];            /* interpolated; 0 when the mesh has no uvs */
   float ray_direction[3]; /* unit, pointing along the ray (away from its origin) */
-  float distance;     /* along the ray */
-  int32_t ray_kind;   /* brt_ray_kind */
+  float distance;         /* along the ray */
+  int32_t ray_kind;       /* brt_ray_kind */
 } brt_hit;
 
 typedef struct brt_shading_plugin {
@@ -73,13 +73,12 @@ typedef struct brt_shading_plugin {
 
   /* parameters_json: the material's "parameters" object as JSON text. base_dir: the folder
    * of the scene file, for resolving relative paths. Returns NULL on failure. */
-  brt_plugin_instance* (*create)(const char* parameters_json, const char* base_dir, char* error,
-                                 size_t error_size);
+  brt_plugin_instance* (*create)(const char* parameters_json, const char* base_dir, char* error, size_t error_size);
   void (*destroy)(brt_plugin_instance* instance);
 
   /* Called once per scene object that uses this instance, before rendering. */
-  int (*bind_mesh)(brt_plugin_instance* instance, uint32_t mesh_id, const brt_mesh_view* mesh,
-                   char* error, size_t error_size);
+  int (*bind_mesh)(brt_plugin_instance* instance, uint32_t mesh_id, const brt_mesh_view* mesh, char* error,
+                   size_t error_size);
 
   /* 1 keeps the hit, 0 rejects it (the ray continues as if the surface were not there).
    * Called for camera, indirect and shadow rays alike. */
@@ -87,8 +86,8 @@ typedef struct brt_shading_plugin {
 
   /* Outgoing radiance towards view_direction (unit, from the surface to the viewer), RGB.
    * The path ends at a plugin surface: the plugin does its own lighting. */
-  void (*shade)(const brt_plugin_instance* instance, const brt_hit* hit,
-                const float view_direction[3], float radiance[3]);
+  void (*shade)(const brt_plugin_instance* instance, const brt_hit* hit, const float view_direction[3],
+                float radiance[3]);
 } brt_shading_plugin;
 
 /* The entry symbol every plugin exports:
