@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/math/constants.h"
+
 namespace brt {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
 
 EnvironmentLight::EnvironmentLight(const Environment& environment, bool importance)
     : env_(environment), importance_(importance) {
@@ -20,11 +19,12 @@ EnvironmentLight::EnvironmentLight(const Environment& environment, bool importan
   }
   grid_ = {env_.map->width, env_.map->height};
   for (int y = 0; y <= grid_.height; ++y) row_cos_.push_back(std::cos(kPi * y / grid_.height));
+  for (int y = 0; y < grid_.height; ++y) row_solid_angle_.push_back(grid_.solid_angle(y));
   std::vector<double> weights(static_cast<std::size_t>(grid_.width) * grid_.height);
   for (int y = 0; y < grid_.height; ++y)
     for (int x = 0; x < grid_.width; ++x)
       weights[static_cast<std::size_t>(y) * grid_.width + x] =
-          std::max(0.0, luminance(env_.map->at(x, y))) * grid_.solid_angle(y);
+          std::max(0.0, luminance(env_.map->at(x, y))) * row_solid_angle_[y];
   distribution_ = Distribution2D(weights, grid_.width, grid_.height);
   black_ = env_.scale <= 0 || distribution_.empty();
   if (distribution_.empty()) importance_ = false;
@@ -49,7 +49,7 @@ Rgb EnvironmentLight::evaluate(Vec3 w, double& pdf) const {
   }
   int x, y;
   grid_.pixel_of(to_map(w), x, y);
-  pdf = black_ ? 0 : importance_ ? distribution_.probability(x, y) / grid_.solid_angle(y) : 1 / (4 * kPi);
+  pdf = black_ ? 0 : importance_ ? distribution_.probability(x, y) / row_solid_angle_[y] : 1 / (4 * kPi);
   return env_.scale * env_.map->at(x, y);
 }
 
@@ -73,7 +73,7 @@ Vec3 EnvironmentLight::sample(double u1, double u2, double& pdf, Rgb& radiance) 
   const double c0 = row_cos_[y], c1 = row_cos_[y + 1];
   const double cos_t = c0 + oy * (c1 - c0), sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
   const double phi = 2 * kPi * (x + ox) / grid_.width;
-  pdf = distribution_.probability(x, y) / grid_.solid_angle(y);
+  pdf = distribution_.probability(x, y) / row_solid_angle_[y];
   radiance = env_.scale * env_.map->at(x, y);
   return to_world({sin_t * std::cos(phi), cos_t, sin_t * std::sin(phi)});
 }
