@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/math/constants.h"
 #include "core/trace/sampler.h"
 #include "core/util/progress.h"
 #include "renderer/render/render_loop.h"
@@ -40,7 +41,7 @@ double raw_rays_per_second(const RenderScene& geometry, const Camera& camera, st
 #pragma omp parallel for schedule(static) reduction(+ : hits)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(rays); ++i) {
     Sampler s(99, static_cast<std::uint64_t>(i), 0);
-    const double z = 1 - 2 * s.next(), r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 6.283185307179586 * s.next();
+    const double z = 1 - 2 * s.next(), r = std::sqrt(std::max(0.0, 1 - z * z)), phi = kTwoPi * s.next();
     RTCRayHit rh{};
     rh.ray.org_x = static_cast<float>(lo.x + (hi.x - lo.x) * s.next());
     rh.ray.org_y = static_cast<float>(lo.y + (hi.y - lo.y) * s.next());

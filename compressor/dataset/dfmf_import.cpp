@@ -25,12 +25,11 @@
 #include <fstream>
 
 #include "compressor/dataset/importers.h"
+#include "core/math/constants.h"
 #include "core/util/error.h"
 
 namespace brt {
 namespace {
-
-constexpr double kDegrees = 180.0 / 3.14159265358979323846;
 
 class Reader {
  public:

@@ -4,13 +4,12 @@
 
 #include <cmath>
 
+#include "core/math/constants.h"
 #include "core/sphere/icosphere.h"
 #include "core/util/error.h"
 
 namespace brt {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
 Direction direction_from_degrees(double theta, double phi) {
   const double t = theta * kPi / 180, p = phi * kPi / 180;

@@ -8,6 +8,7 @@
 #include "core/math/constants.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
+#include "core/util/progress.h"
 #include "core/util/parallel.h"
 
 namespace brt {
@@ -105,6 +106,7 @@ LightingReference::LightingReference(const Image& map)
   irradiance_.resize(kNormals);
   glossy_.resize(kNormals);
   const double glossy_cos = 1 + std::log(1e-16) / kGlossyBandwidth;  // beyond it the lobe is < 1e-16
+  Progress progress("convolving the map for the fit report", kNormals);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int n = 0; n < kNormals; ++n) {
     Rgb e, g;
@@ -116,6 +118,7 @@ LightingReference::LightingReference(const Image& map)
     }
     irradiance_[n] = e;
     glossy_[n] = g;
+    progress.advance();
   }
 }
 

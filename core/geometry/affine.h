@@ -1,5 +1,6 @@
 #pragma once
 // Affine transforms of points, vectors and normals (3x3 linear part plus translation).
+#include "core/math/constants.h"
 #include "core/math/vec3.h"
 
 namespace brt {
@@ -57,7 +58,7 @@ inline Affine scaling(Vec3 s) {
 
 // Rotation by `degrees` about a unit axis (right-handed).
 inline Affine rotation_about(Vec3 axis, double degrees) {
-  const double a = degrees * 3.14159265358979323846 / 180.0, c = std::cos(a), s = std::sin(a), k = 1 - c;
+  const double a = degrees / kDegrees, c = std::cos(a), s = std::sin(a), k = 1 - c;
   const Vec3 u = normalized(axis);
   Affine r;
   r.m[0][0] = c + u.x * u.x * k;

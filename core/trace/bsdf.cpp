@@ -1,4 +1,5 @@
 #include "core/trace/bsdf.h"
+#include "core/math/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,6 @@
 namespace brt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Directions this close to the horizon carry no measurable energy and make 1/cos blow up.
 constexpr double kMinCos = 1e-9;
 

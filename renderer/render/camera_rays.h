@@ -2,6 +2,7 @@
 // Pinhole camera rays: pixel (0, 0) is the top-left corner of the image.
 #include <cmath>
 
+#include "core/math/constants.h"
 #include "renderer/scene/scene.h"
 
 namespace brt {
@@ -12,7 +13,7 @@ class CameraRays {
     forward_ = normalized(c.look_at - c.eye);
     right_ = normalized(cross(forward_, c.up));
     up_ = cross(right_, forward_);
-    tan_half_ = std::tan(c.fov_degrees * 3.14159265358979323846 / 360.0);
+    tan_half_ = std::tan(c.fov_degrees / (2 * kDegrees));
     aspect_ = static_cast<double>(c.width) / c.height;
     width_ = c.width;
     height_ = c.height;

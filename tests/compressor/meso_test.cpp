@@ -8,12 +8,11 @@
 
 #include "compressor/meso/signed_distance.h"
 #include "compressor/meso/simulate.h"
+#include "core/math/constants.h"
 #include "core/sphere/icosphere.h"
 
 namespace brt {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Adds the axis-aligned box [lo, hi] (12 triangles, outward winding) to a mesh.
 void add_box(TriangleMesh& m, Vec3 lo, Vec3 hi) {

@@ -4,13 +4,12 @@
 
 #include <cmath>
 
+#include "core/math/constants.h"
 #include "core/trace/sampler.h"
 #include "renderer/render/environment_light.h"
 
 namespace brt {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Environment test_environment(double rotation) {
   auto map = std::make_shared<Image>(32, 16);

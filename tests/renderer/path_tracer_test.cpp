@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/image/image_io.h"
+#include "core/math/constants.h"
 #include "core/trace/bsdf.h"
 #include "renderer/render/camera_rays.h"
 #include "tests/renderer/render_helpers.h"
@@ -15,8 +16,6 @@
 
 namespace brt {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 class PathTracer : public testing::Test {
  protected:

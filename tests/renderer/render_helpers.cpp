@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/math/constants.h"
 #include "core/util/error.h"
 
 namespace brt::test {
@@ -34,10 +35,9 @@ void write_inward_box_obj(const std::string& path) {
 
 void write_sphere_obj(const std::string& path, int segments, int rings) {
   std::ofstream out(path);
-  const double pi = 3.14159265358979323846;
   for (int r = 0; r <= rings; ++r)
     for (int s = 0; s <= segments; ++s) {
-      const double theta = pi * r / rings, phi = 2 * pi * s / segments;
+      const double theta = kPi * r / rings, phi = 2 * kPi * s / segments;
       const double x = std::sin(theta) * std::cos(phi), y = std::cos(theta), z = std::sin(theta) * std::sin(phi);
       out << "v " << x << " " << y << " " << z << "\nvn " << x << " " << y << " " << z << "\n";
     }

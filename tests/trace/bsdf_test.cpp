@@ -5,13 +5,12 @@
 
 #include <cmath>
 
+#include "core/math/constants.h"
 #include "core/trace/bsdf.h"
 #include "core/trace/sampler.h"
 
 namespace brt {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Vec3 direction_at(double theta) { return {std::sin(theta), 0, std::cos(theta)}; }
 
