@@ -8,6 +8,7 @@
 
 #include "compressor/commands.h"
 #include "core/util/error.h"
+#include "core/util/interrupt.h"
 #include "core/util/progress.h"
 
 int main(int argc, char** argv) {
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   brt::Progress::set_enabled(!quiet);
+  brt::install_interrupt_cleanup("brt-compress");
   if (threads > 0) omp_set_num_threads(threads);
   try {
     for (const brt::Command& command : commands)

@@ -1,6 +1,7 @@
 # brt_core: what all three programs share. No Ceres, no OpenVDB: the plugin links this.
 add_library(brt_core STATIC
   util/progress.cpp
+  util/interrupt.cpp
   sphere/icosphere.cpp
   sphere/latlong.cpp
   srbf/gaussian.cpp

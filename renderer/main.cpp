@@ -14,6 +14,7 @@
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
 #include "core/util/error.h"
+#include "core/util/interrupt.h"
 #include "core/util/progress.h"
 #include "renderer/render/render_loop.h"
 
@@ -51,8 +52,12 @@ nlohmann::json error_json(const brt::ImageError& e) {
 int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   if (fs::path(o.output).extension() != ".exr") throw brt::Error(o.output + ": --output must be an .exr file");
-  brt::check_writable_destination(o.output);
-  if (!o.variance.empty()) brt::check_writable_destination(o.variance);
+  const std::string preview = with_suffix(o.output, ".png"), stats_path = with_suffix(o.output, ".json"),
+                    error_path = with_suffix(o.output, "_error.exr");
+  std::vector<std::string> inputs = {o.scene}, outputs = {o.output, preview, stats_path};
+  if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
+  if (!o.variance.empty()) outputs.push_back(o.variance);
+  brt::check_output_paths(inputs, outputs);
   brt::Image reference;
   if (!o.reference.empty()) reference = brt::read_image(o.reference);
 
@@ -68,11 +73,12 @@ int run(const Options& o) {
   const brt::PathContext context{geometry, lights, environment, scene.integrator};
   const brt::RenderResult result = brt::render_image(context, scene.camera, {o.spp, o.time_limit, o.seed});
 
-  brt::write_image(result.mean, o.output);
-  const std::string preview = with_suffix(o.output, ".png");
+  // The image, its preview, sidecar, error image and variance appear together or not at all.
+  brt::OutputGroup files;
+  brt::write_image(result.mean, files.add(o.output));
   const double exposure = o.exposure == "auto" ? brt::auto_exposure(result.mean) : std::stod(o.exposure);
-  brt::write_preview(result.mean, preview, exposure);
-  if (!o.variance.empty()) brt::write_image(result.variance, o.variance);
+  brt::write_preview(result.mean, files.add(preview), exposure);
+  if (!o.variance.empty()) brt::write_image(result.variance, files.add(o.variance));
   const double rays_per_second = result.seconds > 0 ? static_cast<double>(result.rays) / result.seconds : 0;
   nlohmann::json stats = {{"tool_version", std::string("brt-render ") + BRT_VERSION},
                           {"command_line", o.command_line},
@@ -101,8 +107,7 @@ int run(const Options& o) {
     fmt::print(stderr, "brt-render: warning: {} non-finite samples were dropped\n", result.invalid_samples);
   if (!o.reference.empty()) {
     const brt::ImageError e = brt::compare_images(result.mean, reference);
-    const std::string error_path = with_suffix(o.output, "_error.exr");
-    brt::write_image(brt::error_image(result.mean, reference), error_path);
+    brt::write_image(brt::error_image(result.mean, reference), files.add(error_path));
     stats["reference"] = o.reference;
     stats["error"] = error_json(e);
     stats["error_image"] = error_path;
@@ -111,7 +116,8 @@ int run(const Options& o) {
   }
   stats["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string text = stats.dump(2) + "\n";
-  brt::write_file_atomically(with_suffix(o.output, ".json"), std::vector<std::uint8_t>(text.begin(), text.end()));
+  brt::write_file_atomically(files.add(stats_path), std::vector<std::uint8_t>(text.begin(), text.end()));
+  files.commit();
   return 0;
 }
 
@@ -165,6 +171,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   brt::Progress::set_enabled(!o.quiet);
+  brt::install_interrupt_cleanup("brt-render");
   if (o.threads > 0) omp_set_num_threads(o.threads);
   try {
     return run(o);

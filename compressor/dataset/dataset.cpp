@@ -11,6 +11,7 @@
 #include "core/image/image_io.h"
 #include "core/json/json_fields.h"
 #include "core/util/error.h"
+#include "core/util/interrupt.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -80,6 +81,7 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
   check_unique_names(d.views, 'v');
   check_unique_names(d.lights, 'l');
   const fs::path temporary = fs::path(dir).string() + fmt::format(".partial-{}", getpid());
+  const int interrupt_slot = register_temporary(temporary.string(), true);
   fs::remove_all(temporary);
   try {
     for (const Direction& v : d.views) fs::create_directories(temporary / angle_name(v, 'v'));
@@ -116,10 +118,13 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
     std::ofstream out((temporary / "manifest.json").string());
     out << manifest.dump(2) << "\n";
     if (!out.flush()) throw Error(dir + ": cannot write manifest.json");
+    const DeferInterrupts deferred;  // renamed and unregistered as one step
     fs::rename(temporary, dir);
+    unregister_temporary(interrupt_slot);
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(temporary, ignored);
+    unregister_temporary(interrupt_slot);
     throw;
   }
 }

@@ -7,6 +7,7 @@
 #include "compressor/commands.h"
 #include "compressor/dataset/importers.h"
 #include "core/util/error.h"
+#include "core/asset/atomic_file.h"
 
 namespace brt {
 
@@ -23,6 +24,7 @@ Command add_import_command(CLI::App& parent) {
   app->add_option("--tile-size", a->tile_size, "tile size in world units along x and z (default 1 1)")->expected(2);
   return {app, [a] {
             check_dataset_destination(a->output);
+            check_output_paths({a->source}, {a->output});
             if (!std::filesystem::exists(a->source)) throw Error(a->source + ": no such file or folder");
             MesoDataset d =
                 std::filesystem::is_directory(a->source) ? import_image_set(a->source) : import_dfmf(a->source);

@@ -58,8 +58,12 @@ std::vector<std::pair<std::string, std::string>> parameters(const LightArgs& arg
 }
 
 void run_light(const LightArgs& args, const Invocation& invocation) {
-  check_writable_destination(args.output);
-  if (!args.preview.empty()) check_writable_destination(args.preview);
+  std::vector<std::string> outputs = {args.output};
+  if (!args.preview.empty()) {
+    check_image_format(args.preview);
+    outputs.push_back(args.preview);
+  }
+  check_output_paths({args.input}, outputs);
   EnvironmentMap map = load_environment_map(args.input);
   const LightFit fit = fit_lighting(map.image, args.fit);
   print_report(args, map, fit);

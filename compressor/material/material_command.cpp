@@ -64,7 +64,7 @@ std::string report_line(const char* what, const Tensor& x, const TensorAsset& t,
 }
 
 void run_material(const MaterialArgs& a, const Invocation& invocation) {
-  check_writable_destination(a.output);
+  check_output_paths({a.dataset}, {a.output});
   if (a.btf_ranks.size() != 5) throw Error("--btf-ranks: expected 5 ranks (light, view, x, y, rgb)");
   if (a.votf_ranks.size() != 3) throw Error("--votf-ranks: expected 3 ranks (view, x, y)");
   const MesoDataset d = read_dataset(a.dataset);

@@ -9,6 +9,7 @@
 #include "compressor/commands.h"
 #include "compressor/meso/simulate.h"
 #include "core/util/error.h"
+#include "core/asset/atomic_file.h"
 
 namespace brt {
 namespace {
@@ -78,6 +79,7 @@ MesoTile make_tile(const MesoArgs& a) {
 
 void run_meso(const MesoArgs& a) {
   check_dataset_destination(a.output);
+  if (!a.source.empty()) check_output_paths({a.source}, {a.output});
   SimulationOptions o;
   o.lights = direction_set(a.lights, "--lights");
   o.views = direction_set(a.views, "--views");

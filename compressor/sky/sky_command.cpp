@@ -32,7 +32,8 @@ Command add_sky_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--size", args->size, "width and height in pixels (W = 2 H)")->expected(2)->capture_default_str();
   return {app, [args] {
-            check_writable_destination(args->output);
+            check_image_format(args->output);
+            check_output_paths({}, {args->output});
             args->sky.width = args->size[0];
             args->sky.height = args->size[1];
             const Image sky = make_sky(args->sky);

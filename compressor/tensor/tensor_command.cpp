@@ -40,7 +40,7 @@ std::string ranks_text(const ClusteredTucker& model) {
 }
 
 void run_tensor(const TensorArgs& args, const Invocation& invocation) {
-  check_writable_destination(args.output);
+  check_output_paths({args.input}, {args.output});
   const Tensor x = read_npy(args.input);
   check_finite(x, args.input);
   TuckerOptions tucker;
@@ -136,7 +136,7 @@ Command add_decompress_command(CLI::App& parent) {
   app->add_option("IN", args->first, "tensor model (.brt)")->required();
   app->add_option("-o,--output", args->second, "output .npy (float32, C order)")->required();
   return {app, [args] {
-            check_writable_destination(args->second);
+            check_output_paths({args->first}, {args->second});
             const TensorAsset asset = read_tensor_asset(args->first);
             write_npy(reconstruct(asset.model), args->second);
             fmt::print("wrote {} ({})\n", args->second, shape_text(asset.model.shape));

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/util/error.h"
+#include "core/util/interrupt.h"
 
 namespace brt {
 
@@ -17,16 +18,65 @@ TemporaryOutput::TemporaryOutput(std::string destination) : destination_(std::mo
   const std::string name =
       "." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string();
   temporary_ = (target.parent_path() / name).string();
+  interrupt_slot_ = register_temporary(temporary_, false);
 }
 
 TemporaryOutput::~TemporaryOutput() {
   if (!committed_) std::remove(temporary_.c_str());
+  unregister_temporary(interrupt_slot_);
 }
 
 void TemporaryOutput::commit() {
   if (std::rename(temporary_.c_str(), destination_.c_str()) != 0)
     throw Error(destination_ + ": cannot write: " + std::strerror(errno));
   committed_ = true;
+  unregister_temporary(interrupt_slot_);
+  interrupt_slot_ = -1;
+}
+
+const std::string& OutputGroup::add(const std::string& destination) {
+  outputs_.push_back(std::make_unique<TemporaryOutput>(destination));
+  return outputs_.back()->path();
+}
+
+void OutputGroup::commit() {
+  const DeferInterrupts deferred;
+  for (const auto& output : outputs_) output->commit();
+}
+
+namespace {
+
+// The path with its folder resolved (links, "..", relative parts); the name kept as is.
+std::filesystem::path resolved(const std::string& path) {
+  const std::filesystem::path p = std::filesystem::absolute(path);
+  std::error_code ec;
+  const std::filesystem::path folder = std::filesystem::weakly_canonical(p.parent_path(), ec);
+  return (ec ? p.parent_path() : folder) / p.filename();
+}
+
+bool inside(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  auto f = folder.begin(), p = path.begin();
+  for (; f != folder.end(); ++f, ++p)
+    if (p == path.end() || *p != *f) return false;
+  return p != path.end();
+}
+
+}  // namespace
+
+void check_output_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    check_writable_destination(outputs[i]);
+    const std::filesystem::path out = resolved(outputs[i]);
+    for (const std::string& input : inputs) {
+      const std::filesystem::path in = resolved(input);
+      if (out == in) throw Error(outputs[i] + ": is also an input (" + input + "); refusing to overwrite it");
+      if (std::filesystem::is_directory(input) && inside(out, in))
+        throw Error(outputs[i] + ": lies inside the input folder " + input + "; refusing to write there");
+    }
+    for (std::size_t j = 0; j < i; ++j)
+      if (out == resolved(outputs[j]))
+        throw Error(outputs[i] + ": is the same file as the output " + outputs[j]);
+  }
 }
 
 void check_writable_destination(const std::string& destination) {

@@ -2,13 +2,15 @@
 // Outputs appear whole or not at all: everything is written to a temporary file in the
 // destination's folder and renamed over the destination only once it is complete.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace brt {
 
 // A temporary path next to `destination`, keeping its extension (image writers choose the
-// format by extension). The file is removed on destruction unless commit() succeeded.
+// format by extension). The file is removed on destruction unless commit() succeeded, and
+// by the interrupt handler (core/util/interrupt.h) if the program is stopped first.
 class TemporaryOutput {
  public:
   explicit TemporaryOutput(std::string destination);
@@ -24,7 +26,27 @@ class TemporaryOutput {
   std::string destination_;
   std::string temporary_;
   bool committed_ = false;
+  int interrupt_slot_ = -1;
 };
+
+// Outputs that belong together (an image and its sidecar): each is written to its
+// temporary path, and commit() renames them all with interrupts held back, so they appear
+// together or not at all.
+class OutputGroup {
+ public:
+  // The temporary path to write `destination` to.
+  const std::string& add(const std::string& destination);
+  void commit();
+
+ private:
+  std::vector<std::unique_ptr<TemporaryOutput>> outputs_;
+};
+
+// Checked before any work: every output's folder exists and is writable, no output is one
+// of the inputs or lies inside an input folder, and no two outputs are the same file
+// (paths compared after resolving the folders, links and "..": a.json and ./x/../a.json
+// are the same). Throws brt::Error naming both paths.
+void check_output_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
 
 // Throws brt::Error unless `destination`'s folder exists and is writable: checked before
 // long work, so that a fit is not lost to a typo in the output path.

@@ -60,6 +60,12 @@ void write_rgb(const std::string& path, int width, int height, OIIO::TypeDesc ty
 
 }  // namespace
 
+void check_image_format(const std::string& path) {
+  if (!OIIO::ImageOutput::create(path))
+    throw Error(path + ": cannot write images with extension '" + std::filesystem::path(path).extension().string() +
+                "' (expected .exr, .hdr, .png, .tif, ...)");
+}
+
 void write_image(const Image& image, const std::string& path) {
   // Always float: HDR values up to 1e5 exceed half's 65504.
   write_rgb(path, image.width, image.height, OIIO::TypeDesc::FLOAT, image.rgb.data());

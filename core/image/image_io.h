@@ -14,6 +14,10 @@ Image read_image(const std::string& path);
 // Writes float RGB to a temporary file renamed onto `path` when complete.
 void write_image(const Image& image, const std::string& path);
 
+// Throws brt::Error naming the path unless OpenImageIO can write files of its extension:
+// checked before any work, so that a bad preview name does not fail after the main output.
+void check_image_format(const std::string& path);
+
 // An 8-bit sRGB preview (PNG, JPEG, ...): linear values times `exposure`, clamped to [0, 1].
 void write_preview(const Image& image, const std::string& path, double exposure);
 

@@ -180,5 +180,32 @@ TEST_F(CompressCli, TensorBadInput) {
   EXPECT_NE(r.output.find("holds SRBF lighting, expected a tensor model"), std::string::npos) << r.output;
 }
 
+// No command overwrites its input or writes into an input dataset; a preview of an unknown
+// format is refused before the main output is written.
+TEST_F(CompressCli, OutputsThatWouldOverwriteAnInputAreRefused) {
+  const std::string map = sky();
+  ASSERT_EQ(run("light " + map + " -o " + dir.path("l.brt") + " --set 12 --free 0").exit_code, 0);
+  const std::vector<std::string> before = dir.files();
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {"light " + map + " -o " + map + " --set 12 --free 0", "is also an input"},
+      {"light " + map + " -o " + dir.path("x.brt") + " --set 12 --free 0 --preview " + map, "is also an input"},
+      {"light " + map + " -o " + dir.path("x.exr") + " --set 12 --free 0 --preview " + dir.path("x.exr"),
+       "is the same file as the output"},
+      {"light " + map + " -o " + dir.path("x.brt") + " --set 12 --free 0 --preview " + dir.path("p.xyz"),
+       "p.xyz: cannot write images with extension '.xyz'"},
+      {"decompress " + dir.path("l.brt") + " -o " + dir.path("./l.brt"), "is also an input"},
+      {"sky -o " + dir.path("s.xyz"), "s.xyz: cannot write images with extension"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(c.arguments);
+    EXPECT_EQ(r.exit_code, 1) << c.arguments;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.arguments << ": " << r.output;
+    EXPECT_EQ(dir.files(), before) << c.arguments;
+  }
+}
+
 }  // namespace
 }  // namespace brt

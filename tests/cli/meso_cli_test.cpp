@@ -156,5 +156,23 @@ TEST(MesoCli, BadInputIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
 }
 
+// material into its own dataset, and an interrupted simulation: the dataset stays as it
+// was, and an interrupted meso run leaves no partial folder.
+TEST(MesoCli, DatasetsAreNeverDamagedOrLeftHalfWritten) {
+  test::TempDir dir;
+  ASSERT_EQ(run("meso --procedural fiber -o " + dir.path("d") + kSmall).exit_code, 0);
+  const std::vector<std::string> before = dir.files();
+  const CliRun into = run("material " + dir.path("d") + " -o " + dir.path("d/manifest.json"));
+  EXPECT_EQ(into.exit_code, 1);
+  EXPECT_NE(into.output.find("lies inside the input folder"), std::string::npos) << into.output;
+  EXPECT_NO_THROW(read_dataset(dir.path("d")));
+  for (const char* after : {"0.5", "2"}) {
+    const CliRun r = test::run_command("timeout --preserve-status -s INT " + std::string(after) + " " + BRT_COMPRESS +
+                                       " -q meso --procedural sponge --res 64 --spp 16 -o " + dir.path("big"));
+    EXPECT_EQ(r.exit_code, 130) << r.output;
+    EXPECT_EQ(dir.files(), before) << "interrupted after " << after << " s";
+  }
+}
+
 }  // namespace
 }  // namespace brt

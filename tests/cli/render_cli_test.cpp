@@ -143,5 +143,45 @@ TEST_F(RenderCli, TimeLimitStopsEarly) {
   EXPECT_LT(stats["render_seconds"].get<double>(), 5.0);
 }
 
+// Outputs never overwrite inputs or each other; the refusal comes before any work and
+// leaves the folder as it was.
+TEST_F(RenderCli, OutputsThatWouldOverwriteAnInputAreRefused) {
+  ASSERT_EQ(run(dir.path("scene.json") + " -o " + dir.path("ref.exr") + " --spp 1").exit_code, 0);
+  const std::vector<std::string> before = dir.files();
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {" -o " + dir.path("scene.exr"), "scene.json: is also an input"},
+      {" -o " + dir.path("v.exr") + " --variance " + dir.path("v.exr"), "v.exr: is the same file as the output"},
+      {" -o " + dir.path("ref.exr") + " --reference " + dir.path("ref.exr"), "ref.exr: is also an input"},
+      {" -o " + dir.path("x.exr") + " --reference " + dir.path("ref.exr") + " --variance " + dir.path("x_error.exr"),
+       "x_error.exr: is the same file as the output"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(dir.path("scene.json") + c.arguments);
+    EXPECT_EQ(r.exit_code, 1) << c.arguments;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
+    EXPECT_EQ(dir.files(), before) << c.arguments;
+  }
+}
+
+// SIGINT or SIGTERM at any point (starting, rendering): exit 130 / 143, and nothing but
+// complete outputs (here: none) is left.
+TEST_F(RenderCli, InterruptedRenderLeavesNothingBehind) {
+  const std::vector<std::string> before = dir.files();
+  for (const char* signal : {"INT", "TERM"})
+    for (const char* after : {"0.3", "1.5"}) {
+      const CliRun r = test::run_command("timeout --preserve-status -s " + std::string(signal) + " " + after + " " +
+                                         BRT_RENDER + " -q " + dir.path("scene.json") + " -o " + dir.path("out.exr") +
+                                         " --spp 1000000 --variance " + dir.path("var.exr"));
+      EXPECT_EQ(r.exit_code, std::string(signal) == "INT" ? 130 : 143) << signal << " " << after << ": " << r.output;
+      // Within the first half second the program may still be starting (before its handler).
+      if (std::string(after) != "0.3")
+        EXPECT_NE(r.output.find(std::string(signal) == "INT" ? "interrupted" : "terminated"), std::string::npos);
+      EXPECT_EQ(dir.files(), before) << signal << " after " << after << "s";
+    }
+}
+
 }  // namespace
 }  // namespace brt
