@@ -6,8 +6,8 @@
 
 #include "compressor/commands.h"
 #include "compressor/dataset/importers.h"
-#include "core/util/error.h"
 #include "core/asset/atomic_file.h"
+#include "core/util/error.h"
 
 namespace brt {
 

@@ -8,8 +8,8 @@
 #include "core/math/constants.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
-#include "core/util/progress.h"
 #include "core/util/parallel.h"
+#include "core/util/progress.h"
 
 namespace brt {
 namespace {

@@ -8,8 +8,8 @@
 
 #include "compressor/commands.h"
 #include "compressor/meso/simulate.h"
-#include "core/util/error.h"
 #include "core/asset/atomic_file.h"
+#include "core/util/error.h"
 
 namespace brt {
 namespace {

@@ -74,8 +74,7 @@ void check_output_paths(const std::vector<std::string>& inputs, const std::vecto
         throw Error(outputs[i] + ": lies inside the input folder " + input + "; refusing to write there");
     }
     for (std::size_t j = 0; j < i; ++j)
-      if (out == resolved(outputs[j]))
-        throw Error(outputs[i] + ": is the same file as the output " + outputs[j]);
+      if (out == resolved(outputs[j])) throw Error(outputs[i] + ": is the same file as the output " + outputs[j]);
   }
 }
 

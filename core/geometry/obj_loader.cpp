@@ -2,6 +2,8 @@
 // vertex, faces keep their MTL material.
 #include <tiny_obj_loader.h>
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <map>
 #include <tuple>
@@ -53,9 +55,17 @@ LoadedMesh load_obj(const std::string& path) {
       offset += 3;
     }
   }
+  // tinyobjloader passes indices through unchecked: a face naming the 99th normal of a file
+  // with 3 would read out of bounds.
+  auto check_index = [&](int index, std::size_t values, std::size_t per_item, const char* what) {
+    if (index < 0 || per_item * static_cast<std::size_t>(index) + per_item > values)
+      throw Error(
+          fmt::format("{}: a face refers to {} {}, but the file has {}", path, what, index + 1, values / per_item));
+  };
   for (const auto& [v, n, t] : corners) {
-    if (v < 0 || 3 * static_cast<std::size_t>(v) + 2 >= attrib.vertices.size())
-      throw Error(path + ": face refers to missing vertex " + std::to_string(v + 1));
+    check_index(v, attrib.vertices.size(), 3, "vertex");
+    if (has_normals) check_index(n, attrib.normals.size(), 3, "normal");
+    if (has_uvs) check_index(t, attrib.texcoords.size(), 2, "texture coordinate");
     for (int c = 0; c < 3; ++c) out.mesh.positions.push_back(attrib.vertices[3 * v + c]);
     if (has_normals)
       for (int c = 0; c < 3; ++c) out.mesh.normals.push_back(attrib.normals[3 * n + c]);

@@ -2,6 +2,7 @@
 // and "face" (a list of vertex indices) elements in ASCII or binary; other elements and
 // properties are skipped.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -166,7 +167,10 @@ void read_faces(PlyReader& reader, const Element& e, TriangleMesh& mesh, const s
       std::vector<std::uint32_t> polygon;
       for (int k = 0; k < static_cast<int>(count); ++k) {
         const double index = reader.read(prop.type);
-        if (index < 0) throw Error(path + ": PLY face " + std::to_string(i) + " has a negative index");
+        // Converting 1e30 or NaN to an index is undefined behaviour (it came out as 0).
+        if (!(index >= 0 && index < 4294967295.0 && index == std::floor(index)))
+          throw Error(path + ": PLY face " + std::to_string(i) + " has index " + std::to_string(index) +
+                      ", expected a whole number in 0..4294967294");
         polygon.push_back(static_cast<std::uint32_t>(index));
       }
       if (prop.name != "vertex_indices" && prop.name != "vertex_index") continue;

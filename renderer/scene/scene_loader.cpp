@@ -1,5 +1,7 @@
 // Scene file → Scene. Every key is read through JsonFields, so unknown keys, wrong types
 // and missing files are errors naming the file and key path.
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -33,6 +35,14 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+// Coordinates beyond this (after every transform) are refused: Embree's rays and float32
+// vertices lose all precision long before its own limit (1.8e18) is reached.
+constexpr double kMaxCoordinate = 1e15;
+
+bool within_extent(Vec3 p) {
+  return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;
+}
+
 Camera read_camera(JsonFields f) {
   Camera c;
   c.eye = f.vec3("eye");
@@ -41,8 +51,14 @@ Camera read_camera(JsonFields f) {
   c.fov_degrees = f.number("fov", c.fov_degrees);
   if (c.fov_degrees <= 0 || c.fov_degrees >= 180) f.fail("fov", "expected degrees in (0, 180)");
   if (f.has("resolution")) f.int_pair("resolution", c.width, c.height);
-  if (length(c.look_at - c.eye) == 0) f.fail("look_at", "must differ from eye");
-  if (length(cross(c.look_at - c.eye, c.up)) < 1e-9 * length(c.look_at - c.eye) * length(c.up))
+  if (!within_extent(c.eye)) f.fail("eye", "expected coordinates within +-1e15");
+  if (!within_extent(c.look_at)) f.fail("look_at", "expected coordinates within +-1e15");
+  const Vec3 view = c.look_at - c.eye;
+  // The basis is built from normalised vectors: a zero, tiny or denormal 'up', or one along
+  // the view, has no well-defined right vector.
+  if (!(length(view) > 1e-12 * std::max(1.0, length(c.eye)))) f.fail("look_at", "must differ from eye");
+  if (!(length(c.up) > 1e-30)) f.fail("up", "expected a non-zero vector");
+  if (!(length(cross(normalized(view), normalized(c.up))) > 1e-6))
     f.fail("up", "must not be parallel to the viewing direction");
   f.finish();
   return c;
@@ -194,6 +210,7 @@ class SceneReader {
       if (f.boolean("smooth_normals", false)) compute_vertex_normals(object.mesh);
       if (f.has("displacement")) displace_mesh(f.object("displacement"), object.mesh);
       transform_mesh(object.mesh, transform);
+      check_extent(f, f.has("transform") ? "transform" : "mesh", object.mesh, Affine{});
     } else {
       read_meso(f.object("meso"), transform, object);
     }
@@ -241,6 +258,22 @@ class SceneReader {
         const Vec3 offset{(i - nx / 2.0) * px - b.lo.x, 0, (j - nz / 2.0) * pz - b.lo.z};
         object.instances.push_back(compose(transform, translation(offset)));
       }
+    // The outermost instances bound the patch.
+    check_extent(f, "tile", object.mesh, object.instances.front());
+    check_extent(f, "tile", object.mesh, object.instances.back());
+  }
+
+  // Every vertex (through `placement`) finite and within kMaxCoordinate: a scale of 1e300,
+  // a huge translation or NaN heights would otherwise make the object vanish silently.
+  static void check_extent(const JsonFields& f, const std::string& key, const TriangleMesh& mesh,
+                           const Affine& placement) {
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      const Vec3 p = placement.point(mesh.position(v));
+      if (!within_extent(p))
+        f.fail(key, fmt::format("vertex {} lies at ({:g}, {:g}, {:g}) after the transform: expected finite "
+                                "coordinates within +-1e15",
+                                v, p.x, p.y, p.z));
+    }
   }
 
   void assign_materials(JsonFields& f, const std::vector<MtlMaterial>& mtl, SceneObject& object) {

@@ -85,7 +85,33 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
            R"(, "objects": [{"meso": {"tile": "quad.obj", "repeat": [2, 0]}, "material": "m"}]})",
        "objects[0].meso.repeat: expected an array of 2 positive integers"},
       {"{ not json", "s.json: not valid JSON"},
+      // Camera bases Embree would assert on, and geometry beyond what float32 rays resolve.
+      {R"({"camera": {"eye": [0, 1, 2], "look_at": [0, 0, 0], "up": [0, 0, 0]},)" + materials + "," + objects + "}",
+       "camera.up: expected a non-zero vector"},
+      {R"({"camera": {"eye": [0, 1, 2], "look_at": [0, 0, 0], "up": [1e-320, 0, 0]},)" + materials + "," + objects +
+           "}",
+       "camera.up: expected a non-zero vector"},
+      {R"({"camera": {"eye": [0, 2e-9, 4e-9], "look_at": [0, 0, 0], "up": [0, 1, 2]},)" + materials + "," + objects +
+           "}",
+       "camera.up: must not be parallel"},
+      {R"({"camera": {"eye": [1e30, 1, 2], "look_at": [0, 0, 0]},)" + materials + "," + objects + "}",
+       "camera.eye: expected coordinates within"},
+      {std::string("{") + kCamera + "," + materials +
+           R"(, "objects": [{"mesh": "quad.obj", "material": "m", "transform": {"scale": 1e300}}]})",
+       "objects[0].transform: vertex 0 lies at"},
+      {std::string("{") + kCamera + "," + materials +
+           R"(, "objects": [{"mesh": "quad.obj", "material": "m", "transform": {"translate": [1e20, 0, 0]}}]})",
+       "objects[0].transform: vertex 0 lies at"},
+      {std::string("{") + kCamera + "," + materials +
+           R"(, "objects": [{"meso": {"tile": "quad.obj", "repeat": [2, 2]}, "material": "m", "transform": {"scale": 1e300}}]})",
+       "objects[0].meso.tile: vertex 0 lies at"},
+      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "bad_normal.obj", "material": "m"}]})",
+       "bad_normal.obj: a face refers to normal 99, but the file has 1"},
+      {std::string("{") + kCamera + "," + materials + R"(, "objects": [{"mesh": "bad_uv.obj", "material": "m"}]})",
+       "bad_uv.obj: a face refers to texture coordinate 7, but the file has 1"},
   };
+  test::write_text(dir.path("bad_normal.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//99 2//1 3//1\n");
+  test::write_text(dir.path("bad_uv.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/7 3/1\n");
   for (const Case& c : cases) {
     const std::string e = error(c.json);
     EXPECT_NE(e.find(c.expected), std::string::npos) << "got: " << e << "\nfor: " << c.json;
@@ -144,6 +170,8 @@ TEST_F(SceneLoader, PlyAsciiAndBinaryGiveTheSameMesh) {
   EXPECT_NE(test::error_of([&] { load_ply(dir.path("t.ply")); }).find("truncated"), std::string::npos);
   test::write_text(dir.path("i.ply"), "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 9\n");
   EXPECT_NE(test::error_of([&] { load_ply(dir.path("i.ply")); }).find("refers to vertex 9"), std::string::npos);
+  test::write_text(dir.path("h.ply"), "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 1e30\n");
+  EXPECT_NE(test::error_of([&] { load_ply(dir.path("h.ply")); }).find("expected a whole number"), std::string::npos);
 }
 
 }  // namespace
