@@ -8,6 +8,7 @@
 
 #include "compressor/commands.h"
 #include "core/util/error.h"
+#include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
 #include "core/util/progress.h"
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
                                               brt::add_meso_command(app),
                                               brt::add_import_command(app),
                                               brt::add_material_command(app, invocation)};
+  brt::refuse_non_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
 #include "core/util/error.h"
+#include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
 #include "core/util/progress.h"
 #include "renderer/render/render_loop.h"
@@ -138,10 +139,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   app.add_option("--time-limit", o.time_limit, "seconds; stops before a sample pass that would overrun it")
-      ->check(CLI::PositiveNumber);
+      ->check(brt::kPositive);
   app.add_option("--threads", o.threads, "render threads (default: all cores); the image does not depend on it")
       ->check(CLI::Range(1, 1024));
-  app.add_option("--seed", o.seed, "seed of the random streams")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the random streams")->check(brt::kWholeNumber)->capture_default_str();
   app.add_option("--reference", o.reference,
                  "reference image: print RMSE, PSNR and relative error, write OUT_error.exr")
       ->check(CLI::ExistingFile);
@@ -165,6 +166,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "no progress line on stderr");
   app.set_version_flag("--version", std::string("brt-render ") + BRT_VERSION);
+  brt::refuse_non_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

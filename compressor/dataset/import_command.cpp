@@ -8,6 +8,7 @@
 #include "compressor/dataset/importers.h"
 #include "core/asset/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/finite_options.h"
 
 namespace brt {
 
@@ -21,7 +22,9 @@ Command add_import_command(CLI::App& parent) {
   auto a = std::make_shared<Args>();
   app->add_option("SRC", a->source, "image-set folder, or .btf file (DFMF)")->required();
   app->add_option("-o,--output", a->output, "dataset folder to create")->required();
-  app->add_option("--tile-size", a->tile_size, "tile size in world units along x and z (default 1 1)")->expected(2);
+  app->add_option("--tile-size", a->tile_size, "tile size in world units along x and z (default 1 1)")
+      ->expected(2)
+      ->check(kPositive);
   return {app, [a] {
             check_dataset_destination(a->output);
             check_output_paths({a->source}, {a->output});

@@ -12,6 +12,7 @@
 #include "core/asset/atomic_file.h"
 #include "core/asset/material_asset.h"
 #include "core/util/error.h"
+#include "core/util/finite_options.h"
 
 namespace brt {
 namespace {
@@ -124,8 +125,12 @@ Command add_material_command(CLI::App& parent, const Invocation& invocation) {
       ->capture_default_str();
   app->add_option("--btf-ranks", a->btf_ranks, "BTF core ranks: light,view,x,y,rgb (0 = full; clamped to the extents)")
       ->delimiter(',')
+      ->check(kWholeNumber)
       ->capture_default_str();
-  app->add_option("--votf-ranks", a->votf_ranks, "VOTF core ranks: view,x,y")->delimiter(',')->capture_default_str();
+  app->add_option("--votf-ranks", a->votf_ranks, "VOTF core ranks: view,x,y")
+      ->delimiter(',')
+      ->check(kWholeNumber)
+      ->capture_default_str();
   app->add_option("--clusters", a->clusters, "cta/kcta: clusters of views (at most the view count)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -139,7 +144,7 @@ Command add_material_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--max-iterations", a->max_iterations, "HOOI iterations per Tucker fit")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
-  app->add_option("--seed", a->seed, "seed of the k-means initialisation")->capture_default_str();
+  app->add_option("--seed", a->seed, "seed of the k-means initialisation")->check(kWholeNumber)->capture_default_str();
   return {app, [a, invocation] { run_material(*a, invocation); }};
 }
 

@@ -10,6 +10,7 @@
 #include "compressor/meso/simulate.h"
 #include "core/asset/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/finite_options.h"
 
 namespace brt {
 namespace {
@@ -135,7 +136,7 @@ Command add_meso_command(CLI::App& parent) {
   app->add_option("--bounces", a->bounces, "indirect bounces inside the structure")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
-  app->add_option("--seed", a->seed, "seed of the random streams")->capture_default_str();
+  app->add_option("--seed", a->seed, "seed of the random streams")->check(kWholeNumber)->capture_default_str();
   app->add_option("--albedo", a->reflectance.albedo, "Lambert albedo")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();

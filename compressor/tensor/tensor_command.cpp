@@ -11,6 +11,7 @@
 #include "core/asset/tensor_asset.h"
 #include "core/tensor/npy.h"
 #include "core/util/error.h"
+#include "core/util/finite_options.h"
 
 namespace brt {
 namespace {
@@ -107,7 +108,9 @@ Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
                   "nsvd (one Tucker model), cta (clustered) or kcta (up to K clusters per slice)")
       ->check(CLI::IsMember({"nsvd", "cta", "kcta"}))
       ->capture_default_str();
-  app->add_option("--ranks", args->ranks, "core ranks per mode, comma separated (0 = full)")->delimiter(',');
+  app->add_option("--ranks", args->ranks, "core ranks per mode, comma separated (0 = full)")
+      ->delimiter(',')
+      ->check(kWholeNumber);
   app->add_option("--error-target", args->error_target,
                   "choose ranks (at most --ranks) for this relative error of the HOSVD bound")
       ->check(CLI::Range(0.0, 1.0));
@@ -126,7 +129,9 @@ Command add_tensor_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--max-iterations", args->max_iterations, "HOOI iterations per Tucker fit")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
-  app->add_option("--seed", args->seed, "seed of the k-means initialisation")->capture_default_str();
+  app->add_option("--seed", args->seed, "seed of the k-means initialisation")
+      ->check(kWholeNumber)
+      ->capture_default_str();
   return {app, [args, invocation] { run_tensor(*args, invocation); }};
 }
 

@@ -207,5 +207,29 @@ TEST_F(CompressCli, OutputsThatWouldOverwriteAnInputAreRefused) {
   }
 }
 
+// Numbers on the command line: NaN, infinities and signs where none belongs are refused by
+// the option parser (exit >= 100), before anything is read or written.
+TEST_F(CompressCli, NonFiniteAndNegativeNumbersAreRefused) {
+  const std::string npy = dir.path("t.npy");
+  write_npy(test::random_tucker({4, 3, 3}, {2, 2, 2}, 1), npy);
+  const std::vector<std::string> before = dir.files();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"tensor " + npy + " -o " + dir.path("x.brt") + " --ranks -1,2,2", "--ranks: expected a whole number >= 0, got '-1'"},
+      {"tensor " + npy + " -o " + dir.path("x.brt") + " --seed -1", "--seed: expected a whole number >= 0"},
+      {"tensor " + npy + " -o " + dir.path("x.brt") + " --error-target nan", "--error-target: expected a finite number"},
+      {"tensor " + npy + " -o " + dir.path("x.brt") + " --threshold 1e999", "--threshold: expected a finite number"},
+      {"meso --procedural fiber --tint nan 1 1 -o " + dir.path("m"), "--tint: expected a finite number, got 'nan'"},
+      {"meso --procedural fiber --albedo inf -o " + dir.path("m"), "--albedo: "},
+      {"import " + dir.path("") + " -o " + dir.path("i") + " --tile-size nan 1", "--tile-size: expected a"},
+      {"import " + dir.path("") + " -o " + dir.path("i") + " --tile-size -1 0", "--tile-size: expected a positive"},
+  };
+  for (const auto& [arguments, expected] : cases) {
+    const CliRun r = run(arguments);
+    EXPECT_GE(r.exit_code, 100) << arguments;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << arguments << ": " << r.output;
+    EXPECT_EQ(dir.files(), before) << arguments;
+  }
+}
+
 }  // namespace
 }  // namespace brt

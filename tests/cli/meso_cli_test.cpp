@@ -136,7 +136,7 @@ TEST(MesoCli, BadInputIsRefused) {
       {"meso --procedural fiber --lights sphere -o " + dir.path("a"), "--lights sphere: expected bonn81 or icosa:N"},
       {"meso " + dir.path("nope.exr") + " -o " + dir.path("a"), "nope.exr"},
       {"meso --procedural fiber --tile-size 1 2 -o " + dir.path("a"), "--tile-size 1 2: expected two equal positive"},
-      {"meso --procedural fiber --tile-size nan nan -o " + dir.path("a"), "--tile-size nan nan: expected"},
+      {"meso --procedural fiber --tile-size nan nan -o " + dir.path("a"), "--tile-size: expected a finite number"},
       {"material " + dir.path("empty") + " -o " + dir.path("m.brt"), "manifest.json: no such file"},
       {"material " + dir.path("broken") + " -o " + dir.path("m.brt"), "manifest.json: resolution"},
       {"material " + dir.path("strings") + " -o " + dir.path("m.brt"), "manifest.json: resolution: expected"},
