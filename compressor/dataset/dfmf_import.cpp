@@ -25,6 +25,7 @@
 #include <fstream>
 
 #include "compressor/dataset/importers.h"
+#include "core/image/image_io.h"
 #include "core/math/constants.h"
 #include "core/util/error.h"
 
@@ -203,6 +204,7 @@ MesoDataset import_dfmf(const std::string& path) {
           const Rgb rgb = to_rgb(channel, model, mean, transform, path);
           image.set(x, y, {rgb.r * scale[0], rgb.g * scale[1], rgb.b * scale[2]});
         }
+      check_finite_image(image, fmt::format("{} (view {}, light {})", path, v, l));
     }
   d.units = fmt::format("as stored (DFMF colour model {}, times the RGB scale factor)", model);
   d.cosine_included = cosine;

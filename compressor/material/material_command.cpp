@@ -39,7 +39,7 @@ TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_m
   s.cluster_iterations = a.cluster_iterations;
   s.seed = a.seed;
   TensorAsset asset = compress_tensor(x, s);
-  const ModelError error = model_error(x, asset.model);
+  const ModelError error = checked_model_error(x, asset.model, a.dataset);
   asset.relative_error = error.relative;
   asset.psnr_db = error.psnr_db;
   return asset;

@@ -68,7 +68,7 @@ void run_tensor(const TensorArgs& args, const Invocation& invocation) {
                  args.clusters, stats.clusters, args.mode, stats.clusters);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const ModelError error = model_error(x, asset.model);
+  const ModelError error = checked_model_error(x, asset.model, args.input);
   asset.relative_error = error.relative;
   asset.psnr_db = error.psnr_db;
   const std::size_t raw = x.size() * sizeof(float), compressed = model_bytes(asset.model);

@@ -16,16 +16,9 @@ void check_latlong_shape(const Image& image, const std::string& source) {
 }
 
 std::size_t check_finite_and_clamp(Image& image, const std::string& source) {
-  static const char* const kChannel[3] = {"R", "G", "B"};
+  check_finite_image(image, source);
   std::size_t clamped = 0;
-  for (std::size_t i = 0; i < image.rgb.size(); ++i) {
-    float& v = image.rgb[i];
-    if (!std::isfinite(v)) {
-      const std::size_t pixel = i / 3;
-      throw Error(fmt::format("{}: pixel (x={}, y={}) channel {} is {}: environment maps must be finite", source,
-                              pixel % image.width, pixel / image.width, kChannel[i % 3],
-                              std::isnan(v) ? "NaN" : "infinite"));
-    }
+  for (float& v : image.rgb) {
     if (v < 0) {
       v = 0;
       ++clamped;

@@ -1,6 +1,7 @@
 #include "core/image/image_io.h"
 
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -42,7 +43,19 @@ Image read_image(const std::string& path) {
       const float v = pixels[p * channels + (channels >= 3 ? c : 0)];
       image.rgb[p * 3 + c] = linearise ? srgb_to_linear(v) : v;
     }
+  check_finite_image(image, path);
   return image;
+}
+
+void check_finite_image(const Image& image, const std::string& source) {
+  static const char* const kChannel[3] = {"R", "G", "B"};
+  for (std::size_t i = 0; i < image.rgb.size(); ++i)
+    if (!std::isfinite(image.rgb[i])) {
+      const std::size_t pixel = i / 3;
+      throw Error(fmt::format("{}: pixel (x={}, y={}) channel {} is {}: expected finite values", source,
+                              pixel % image.width, pixel / image.width, kChannel[i % 3],
+                              std::isnan(image.rgb[i]) ? "NaN" : "infinite"));
+    }
 }
 
 namespace {

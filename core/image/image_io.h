@@ -9,7 +9,12 @@ namespace brt {
 // Reads any image OpenImageIO understands as linear RGB: grey is replicated, alpha and
 // extra channels are dropped, 8/16-bit sRGB-encoded files are linearised.
 // Throws brt::Error naming the file on any failure.
+// Refuses images with a NaN or infinite value (naming the first pixel and channel): no
+// image input of brt has a use for them.
 Image read_image(const std::string& path);
+
+// Throws brt::Error naming `source`, the first non-finite pixel and its channel.
+void check_finite_image(const Image& image, const std::string& source);
 
 // Writes float RGB to a temporary file renamed onto `path` when complete.
 void write_image(const Image& image, const std::string& path);

@@ -28,6 +28,11 @@ ImageError compare_images(const Image& image, const Image& reference) {
     peak = std::max(peak, static_cast<double>(reference.rgb[i]));
   }
   ImageError e;
+  // A non-finite pixel on either side makes every measure NaN, never a plausible number.
+  if (!std::isfinite(diff2) || !std::isfinite(ref2)) {
+    e.rmse = e.psnr = e.relative = std::numeric_limits<double>::quiet_NaN();
+    return e;
+  }
   e.rmse = std::sqrt(diff2 / static_cast<double>(std::max<std::size_t>(1, image.rgb.size())));
   e.psnr = e.rmse > 0 ? 20 * std::log10(peak / e.rmse) : std::numeric_limits<double>::infinity();
   e.relative = ref2 > 0 ? std::sqrt(diff2 / ref2) : (diff2 > 0 ? std::numeric_limits<double>::infinity() : 0.0);

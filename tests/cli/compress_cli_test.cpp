@@ -214,9 +214,11 @@ TEST_F(CompressCli, NonFiniteAndNegativeNumbersAreRefused) {
   write_npy(test::random_tucker({4, 3, 3}, {2, 2, 2}, 1), npy);
   const std::vector<std::string> before = dir.files();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"tensor " + npy + " -o " + dir.path("x.brt") + " --ranks -1,2,2", "--ranks: expected a whole number >= 0, got '-1'"},
+      {"tensor " + npy + " -o " + dir.path("x.brt") + " --ranks -1,2,2",
+       "--ranks: expected a whole number >= 0, got '-1'"},
       {"tensor " + npy + " -o " + dir.path("x.brt") + " --seed -1", "--seed: expected a whole number >= 0"},
-      {"tensor " + npy + " -o " + dir.path("x.brt") + " --error-target nan", "--error-target: expected a finite number"},
+      {"tensor " + npy + " -o " + dir.path("x.brt") + " --error-target nan",
+       "--error-target: expected a finite number"},
       {"tensor " + npy + " -o " + dir.path("x.brt") + " --threshold 1e999", "--threshold: expected a finite number"},
       {"meso --procedural fiber --tint nan 1 1 -o " + dir.path("m"), "--tint: expected a finite number, got 'nan'"},
       {"meso --procedural fiber --albedo inf -o " + dir.path("m"), "--albedo: "},

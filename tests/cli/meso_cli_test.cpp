@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "compressor/dataset/dataset.h"
 #include "core/asset/material_asset.h"
@@ -172,6 +173,24 @@ TEST(MesoCli, DatasetsAreNeverDamagedOrLeftHalfWritten) {
     EXPECT_EQ(r.exit_code, 130) << r.output;
     EXPECT_EQ(dir.files(), before) << "interrupted after " << after << " s";
   }
+}
+
+// A NaN in a dataset image is refused by material, naming the image and the pixel, and no
+// asset is written.
+TEST(MesoCli, MaterialRefusesNonFiniteImages) {
+  test::TempDir dir;
+  ASSERT_EQ(run("meso --procedural fiber -o " + dir.path("d") + kSmall).exit_code, 0);
+  const MesoDataset d = read_dataset(dir.path("d"));
+  Image image = d.image(0, 0);
+  image.rgb[3 * 5 + 1] = std::numeric_limits<float>::quiet_NaN();
+  const std::string name = dir.path("d/" + angle_name(d.views[0], 'v') + "/" + angle_name(d.lights[0], 'l') + "_" +
+                                    angle_name(d.views[0], 'v') + ".exr");
+  ASSERT_TRUE(std::filesystem::exists(name)) << name;
+  write_image(image, name);
+  const CliRun r = run("material " + dir.path("d") + " -o " + dir.path("m.brt"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("pixel (x=5, y=0) channel G is NaN"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "compressor/dataset/importers.h"
 #include "core/image/image_io.h"
@@ -227,6 +228,12 @@ TEST(DfmfImport, CorruptFilesAreRefused) {
   wrong_meta[10] = 1;  // meta.size
   EXPECT_NE(error_for(wrong_meta).find("meta.size"), std::string::npos);
   EXPECT_NE(test::error_of([&] { import_dfmf(dir.path("none.btf")); }).find("cannot open"), std::string::npos);
+  // A NaN in the last float of the file (SxV of the blue channel) reaches the images.
+  std::string nan_value = good;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&nan_value[nan_value.size() - 4], &nan, 4);
+  EXPECT_NE(error_for(nan_value).find("channel B is NaN: expected finite values"), std::string::npos)
+      << error_for(nan_value);
 }
 
 }  // namespace
