@@ -8,7 +8,7 @@ PACKAGES=(
   # OIIO's CMake config requires OpenCV's core and the OIIO command-line tools
   libopenimageio-dev libopencv-core-dev openimageio-tools
   flatbuffers-compiler libflatbuffers-dev
-  libcli11-dev libfmt-dev nlohmann-json3-dev
+  libcli11-dev libfmt-dev nlohmann-json3-dev zlib1g-dev
   # ray tracing, meso-structure level sets and meshes
   libembree-dev libopenvdb-dev libboost-iostreams-dev libtinyobjloader-dev
   libgtest-dev libbenchmark-dev

@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/asset/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/json/json_fields.h"
 #include "core/util/error.h"
@@ -169,12 +170,14 @@ MesoDataset read_manifest(const json& m, const std::string& file, bool& has_votf
 
 MesoDataset read_dataset(const std::string& dir) {
   const std::string file = (fs::path(dir) / "manifest.json").string();
+  if (!fs::exists(file)) throw Error(file + ": no such file (is " + dir + " a dataset folder?)");
+  check_input_file(file);
   std::ifstream in(file);
   if (!in) throw Error(file + ": no such file (is " + dir + " a dataset folder?)");
   json m;
   try {
     m = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax, or a number like 1e999 out of range
     throw Error(file + ": not valid JSON: " + e.what());
   }
   bool has_votf = false;

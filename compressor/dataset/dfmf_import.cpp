@@ -25,6 +25,7 @@
 #include <fstream>
 
 #include "compressor/dataset/importers.h"
+#include "core/asset/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/math/constants.h"
 #include "core/util/error.h"
@@ -34,7 +35,7 @@ namespace {
 
 class Reader {
  public:
-  Reader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+  Reader(const std::string& path) : path_((check_input_file(path), path)), in_(path, std::ios::binary) {
     if (!in_) throw Error(path + ": cannot open");
     in_.seekg(0, std::ios::end);
     size_ = static_cast<std::uint64_t>(in_.tellg());
@@ -177,6 +178,8 @@ MesoDataset import_dfmf(const std::string& path) {
     if (scalar != 2 && scalar != 4)
       throw Error(fmt::format("{}: channel {}: scalar size {}, expected 2 or 4", path, c, scalar));
     components[c] = r.count("channel components", scalar);
+    // Without components the texel count would be bounded by nothing in the file.
+    if (components[c] == 0) throw Error(fmt::format("{}: channel {}: 0 components, expected at least 1", path, c));
     const auto n_rows = r.read<std::uint32_t>("rows"), n_cols = r.read<std::uint32_t>("cols");
     if (n_rows != rows || n_cols != cols)
       throw Error(

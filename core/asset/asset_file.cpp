@@ -1,5 +1,9 @@
 #include "core/asset/asset_file.h"
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <cstring>
 #include <ctime>
 
 #include <fmt/format.h>
@@ -25,6 +29,34 @@ Provenance make_provenance(int argc, const char* const* argv,
   return p;
 }
 
+namespace {
+
+// Since format 1.2 every asset ends with "BRTC" and the CRC-32 (zlib's, little-endian) of
+// all bytes before it: a flipped byte anywhere is found before the data is used.
+constexpr char kTrailerMagic[4] = {'B', 'R', 'T', 'C'};
+
+std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  for (std::size_t done = 0; done < size;) {  // zlib takes 32-bit lengths
+    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(size - done, 1u << 30));
+    crc = crc32(crc, data + done, chunk);
+    done += chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+// Bytes as text for a message: printable ASCII as is, everything else as \xNN (a PNG's
+// \r\n\032 must not reach the terminal, an EXR's \0 must not cut the message).
+std::string printable(const std::uint8_t* bytes, std::size_t n) {
+  std::string out;
+  for (std::size_t i = 0; i < n; ++i)
+    out += bytes[i] >= 32 && bytes[i] < 127 && bytes[i] != '\\' ? std::string(1, char(bytes[i]))
+                                                                : fmt::format("\\x{:02x}", bytes[i]);
+  return out;
+}
+
+}  // namespace
+
 namespace asset_detail {
 
 std::vector<std::uint8_t> read_verified(const std::string& path) {
@@ -33,7 +65,17 @@ std::vector<std::uint8_t> read_verified(const std::string& path) {
     throw Error(fmt::format("{}: not a brt asset: {} bytes, too short for a header", path, bytes.size()));
   if (!fb::AssetBufferHasIdentifier(bytes.data()))
     throw Error(fmt::format("{}: not a brt asset: file identifier is '{}', expected '{}'", path,
-                            std::string(reinterpret_cast<const char*>(bytes.data()) + 4, 4), fb::AssetIdentifier()));
+                            printable(bytes.data() + 4, 4), fb::AssetIdentifier()));
+  const bool has_trailer = bytes.size() >= 16 && std::memcmp(&bytes[bytes.size() - 8], kTrailerMagic, 4) == 0;
+  if (has_trailer) {
+    std::uint32_t stored = 0;
+    for (int i = 0; i < 4; ++i) stored |= std::uint32_t(bytes[bytes.size() - 4 + i]) << (8 * i);
+    const std::uint32_t computed = crc32_of(bytes.data(), bytes.size() - 8);
+    if (stored != computed)
+      throw Error(fmt::format("{}: checksum mismatch (stored {:08x}, computed {:08x}): the file is damaged", path,
+                              stored, computed));
+    bytes.resize(bytes.size() - 8);
+  }
   flatbuffers::Verifier verifier(bytes.data(), bytes.size());
   if (!fb::VerifyAssetBuffer(verifier))
     throw Error(path + ": corrupt or truncated brt asset: FlatBuffers verification failed");
@@ -42,6 +84,8 @@ std::vector<std::uint8_t> read_verified(const std::string& path) {
     throw Error(fmt::format("{}: asset format {}.{} is newer than this brt reads ({}.{}); upgrade brt", path,
                             asset->format_major(), asset->format_minor(), kAssetFormatMajor, kAssetFormatMinor));
   if (asset->format_major() == 0) throw Error(path + ": asset format_major is 0, expected 1 or later");
+  if (!has_trailer && (asset->format_major() > 1 || asset->format_minor() >= 2))
+    throw Error(path + ": no checksum trailer (format 1.2 and later have one): the file is truncated or damaged");
   return bytes;
 }
 
@@ -87,7 +131,11 @@ void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string
   const auto asset = fb::CreateAsset(builder, kAssetFormatMajor, kAssetFormatMinor, provenance_offset, type, payload);
   fb::FinishAssetBuffer(builder, asset);
   const std::uint8_t* data = builder.GetBufferPointer();
-  write_file_atomically(path, std::vector<std::uint8_t>(data, data + builder.GetSize()));
+  std::vector<std::uint8_t> bytes(data, data + builder.GetSize());
+  const std::uint32_t crc = crc32_of(bytes.data(), bytes.size());
+  bytes.insert(bytes.end(), kTrailerMagic, kTrailerMagic + 4);
+  for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
+  write_file_atomically(path, bytes);
 }
 
 }  // namespace asset_detail

@@ -99,11 +99,22 @@ void write_file_atomically(const std::string& destination, const std::vector<std
   output.commit();
 }
 
+void check_input_file(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw Error(path + ": no such file");
+  if (std::filesystem::is_directory(status)) throw Error(path + ": is a folder, expected a file");
+  if (!std::filesystem::is_regular_file(status)) throw Error(path + ": is not a regular file (a device or a pipe?)");
+}
+
 std::vector<std::uint8_t> read_whole_file(const std::string& path) {
+  check_input_file(path);
   std::ifstream file(path, std::ios::binary);
   if (!file) throw Error(path + ": cannot open: " + std::strerror(errno));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) throw Error(path + ": read failed");
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  std::vector<std::uint8_t> bytes(size);
+  file.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (static_cast<std::uintmax_t>(file.gcount()) != size) throw Error(path + ": read failed");
   return bytes;
 }
 

@@ -54,7 +54,12 @@ void check_writable_destination(const std::string& destination);
 
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes);
 
-// The whole file; throws brt::Error naming the file when it cannot be read.
+// Throws brt::Error naming `path` unless it is an existing regular file: a folder, a device
+// (/dev/zero never ends) or a pipe is refused before anything is read.
+void check_input_file(const std::string& path);
+
+// The whole file, bounded by its size; throws brt::Error naming the file when it cannot be
+// read.
 std::vector<std::uint8_t> read_whole_file(const std::string& path);
 
 }  // namespace brt

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/asset/atomic_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/util/error.h"
 
@@ -183,6 +184,7 @@ void read_faces(PlyReader& reader, const Element& e, TriangleMesh& mesh, const s
 }  // namespace
 
 TriangleMesh load_ply(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open");
   std::string format;

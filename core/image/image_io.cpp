@@ -26,7 +26,7 @@ float linear_to_srgb(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * s
 }  // namespace
 
 Image read_image(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+  check_input_file(path);
   auto input = OIIO::ImageInput::open(path);
   if (!input) throw Error(path + ": cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec spec = input->spec();

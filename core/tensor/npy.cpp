@@ -2,9 +2,12 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <regex>
 
 #include <fmt/format.h>
+#include <cerrno>
+#include <cstdlib>
 
 #include "core/asset/atomic_file.h"
 #include "core/util/error.h"
@@ -39,7 +42,10 @@ Header parse_header(const std::string& text, const std::string& path) {
     if (item.find_first_not_of(" \t") == std::string::npos) continue;  // trailing comma: "(5,)"
     std::smatch n;
     if (!std::regex_match(item, n, number)) throw Error(path + ": .npy shape: '" + item + "' is not a size");
-    h.shape.push_back(std::stoull(n[1]));
+    errno = 0;
+    const unsigned long long size = std::strtoull(n[1].str().c_str(), nullptr, 10);
+    if (errno == ERANGE) throw Error(path + ": .npy shape: '" + item + "' is too large");
+    h.shape.push_back(size);
   }
   return h;
 }
@@ -74,9 +80,15 @@ Tensor read_npy(const std::string& path) {
   for (const std::size_t d : h.shape)
     if (d == 0) throw Error(path + ": .npy shape " + shape_text(h.shape) + " has an empty mode");
   const std::size_t item = h.descr == "<f4" ? 4 : 8;
-  std::size_t count = 1;
-  for (const std::size_t d : h.shape) count *= d;
+  // The element count, without overflow ((2^32, 2^32) of float32 wraps to 0 bytes); it is
+  // compared with the file's data before anything is allocated.
   const std::size_t data_start = header_start + header_length;
+  std::size_t count = 1;
+  for (const std::size_t d : h.shape) {
+    if (count > std::numeric_limits<std::size_t>::max() / item / d)
+      throw Error(fmt::format("{}: .npy shape {} of '{}' is larger than any file", path, shape_text(h.shape), h.descr));
+    count *= d;
+  }
   if (bytes.size() - data_start != count * item)
     throw Error(fmt::format("{}: .npy data is {} bytes, shape {} of '{}' needs {}", path, bytes.size() - data_start,
                             shape_text(h.shape), h.descr, count * item));

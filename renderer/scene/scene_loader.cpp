@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/asset/atomic_file.h"
 #include "core/geometry/displacement.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/vdb_mesh.h"
@@ -51,6 +52,8 @@ Camera read_camera(JsonFields f) {
   c.fov_degrees = f.number("fov", c.fov_degrees);
   if (c.fov_degrees <= 0 || c.fov_degrees >= 180) f.fail("fov", "expected degrees in (0, 180)");
   if (f.has("resolution")) f.int_pair("resolution", c.width, c.height);
+  if (c.width > 32768 || c.height > 32768 || static_cast<long long>(c.width) * c.height > (1LL << 28))
+    f.fail("resolution", "expected at most 32768 pixels per side and 2^28 pixels in all");
   if (!within_extent(c.eye)) f.fail("eye", "expected coordinates within +-1e15");
   if (!within_extent(c.look_at)) f.fail("look_at", "expected coordinates within +-1e15");
   const Vec3 view = c.look_at - c.eye;
@@ -326,7 +329,7 @@ Scene parse_scene(const std::string& json_text, const std::string& file, const s
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number like 1e999 out of range
     throw Error(file + ": not valid JSON: " + e.what());
   }
   Scene scene;
@@ -359,6 +362,7 @@ Scene parse_scene(const std::string& json_text, const std::string& file, const s
 }
 
 Scene load_scene(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot open scene file");
   std::stringstream text;

@@ -233,5 +233,23 @@ TEST_F(CompressCli, NonFiniteAndNegativeNumbersAreRefused) {
   }
 }
 
+// Inputs that are folders or devices are refused before anything is read (/dev/zero would
+// otherwise be read forever).
+TEST_F(CompressCli, InputsThatAreNoRegularFilesAreRefused) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"light /dev/zero -o " + dir.path("l.brt"), "/dev/zero: is not a regular file"},
+      {"light " + dir.path("") + " -o " + dir.path("l.brt"), "is a folder, expected a file"},
+      {"tensor /dev/zero -o " + dir.path("t.brt"), "/dev/zero: is not a regular file"},
+      {"info /dev/zero", "/dev/zero: is not a regular file"},
+      {"decompress " + dir.path("") + " -o " + dir.path("x.npy"), "is a folder, expected a file"},
+  };
+  for (const auto& [arguments, expected] : cases) {
+    const CliRun r = run(arguments);
+    EXPECT_EQ(r.exit_code, 1) << arguments;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << arguments << ": " << r.output;
+  }
+  EXPECT_EQ(dir.files(), std::vector<std::string>{});
+}
+
 }  // namespace
 }  // namespace brt

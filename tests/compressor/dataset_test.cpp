@@ -227,7 +227,8 @@ TEST(DfmfImport, CorruptFilesAreRefused) {
   std::string wrong_meta = good;
   wrong_meta[10] = 1;  // meta.size
   EXPECT_NE(error_for(wrong_meta).find("meta.size"), std::string::npos);
-  EXPECT_NE(test::error_of([&] { import_dfmf(dir.path("none.btf")); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(test::error_of([&] { import_dfmf(dir.path("none.btf")); }).find("none.btf: no such file"),
+            std::string::npos);
   // A NaN in the last float of the file (SxV of the blue channel) reaches the images.
   std::string nan_value = good;
   const float nan = std::numeric_limits<float>::quiet_NaN();

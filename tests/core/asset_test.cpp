@@ -96,7 +96,44 @@ TEST(LightingAsset, CorruptBytesNeverCrashTheReader) {
       ++refused;
     }
   }
-  EXPECT_GT(refused, 0);
+  EXPECT_EQ(refused, 500);  // the checksum catches every change
+}
+
+// Every single-byte change anywhere in an asset is refused, by the reader and by info
+// (describe_asset) alike, naming the damage.
+TEST(LightingAsset, EverySingleByteFlipIsRefused) {
+  test::TempDir dir;
+  write_lighting_asset(dir.path("l.brt"), sample_lighting(), sample_provenance());
+  const std::vector<std::uint8_t> bytes = read_whole_file(dir.path("l.brt"));
+  ASSERT_EQ(std::string(bytes.end() - 8, bytes.end() - 4), "BRTC");
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    std::vector<std::uint8_t> flipped = bytes;
+    flipped[i] ^= 0x10;
+    write_bytes(dir.path("f.brt"), flipped);
+    EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("f.brt")); }), "") << "byte " << i;
+    EXPECT_NE(error_of([&] { describe_asset(dir.path("f.brt")); }), "") << "byte " << i;
+  }
+  std::vector<std::uint8_t> body = bytes;
+  body[20] ^= 1;
+  write_bytes(dir.path("b.brt"), body);
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("b.brt")); }).find("checksum mismatch"), std::string::npos);
+  write_bytes(dir.path("t.brt"), {bytes.begin(), bytes.end() - 8});
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("no checksum trailer"), std::string::npos);
+}
+
+// Inputs that are no regular file, and identifiers that are no text.
+TEST(AssetFile, RefusesFoldersDevicesAndNamesForeignFilesPrintably) {
+  test::TempDir dir;
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("")); }).find("is a folder, expected a file"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_lighting_asset("/dev/zero"); }).find("/dev/zero: is not a regular file"),
+            std::string::npos);
+  write_bytes(dir.path("png.brt"), {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 0});
+  const std::string message = error_of([&] { read_lighting_asset(dir.path("png.brt")); });
+  EXPECT_NE(message.find("file identifier is '\\x0d\\x0a\\x1a\\x0a'"), std::string::npos) << message;
+  write_bytes(dir.path("exr.brt"), {0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0, 0, 0, 0, 0});
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("exr.brt")); }).find("'\\x02\\x00\\x00\\x00', expected"),
+            std::string::npos);
 }
 
 TEST(LightingAsset, RefusesWrongIdentifierWrongKindAndNewerMajor) {
@@ -118,7 +155,7 @@ TEST(LightingAsset, RefusesWrongIdentifierWrongKindAndNewerMajor) {
   EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("new.brt")); }).find("asset format 2.0 is newer"),
             std::string::npos);
 
-  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("missing.brt")); }).find("missing.brt: cannot open"),
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("missing.brt")); }).find("missing.brt: no such file"),
             std::string::npos);
 }
 

@@ -93,6 +93,8 @@ TEST(Npy, RoundTripsAndRefusesMalformedFiles) {
       {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }", 20, "data is 20 bytes"},
       {"{'descr': '<f4', 'shape': (2, 3), }", 24, "malformed .npy header"},
       {"{'descr': '<f4', 'fortran_order': False, 'shape': (), }", 4, "order 0"},
+      {"{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296), }", 24, "larger than any file"},
+      {"{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999999, 2), }", 24, "is too large"},
   };
   for (const auto& r : refused) {
     const std::string path = with_header("bad.npy", r.header, r.data_bytes);

@@ -85,6 +85,11 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
            R"(, "objects": [{"meso": {"tile": "quad.obj", "repeat": [2, 0]}, "material": "m"}]})",
        "objects[0].meso.repeat: expected an array of 2 positive integers"},
       {"{ not json", "s.json: not valid JSON"},
+      {std::string("{") + kCamera + "," + materials + "," + objects + R"(, "integrator": {"max_depth": 1e999}})",
+       "s.json: not valid JSON"},
+      {R"({"camera": {"eye": [0, 1, 2], "look_at": [0, 0, 0], "resolution": [100000, 100000]},)" + materials + "," +
+           objects + "}",
+       "camera.resolution: expected at most 32768 pixels per side"},
       // Camera bases Embree would assert on, and geometry beyond what float32 rays resolve.
       {R"({"camera": {"eye": [0, 1, 2], "look_at": [0, 0, 0], "up": [0, 0, 0]},)" + materials + "," + objects + "}",
        "camera.up: expected a non-zero vector"},
