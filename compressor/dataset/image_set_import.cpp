@@ -23,19 +23,40 @@ const std::regex kImage(
 
 Direction to_direction(Angles a) { return direction_from_degrees(a.first, a.second); }
 
+// Angles of a name, checked: theta on the upper hemisphere (0..90 degrees), phi in 0..359.
+Angles checked_angles(const std::string& theta, const std::string& phi, const fs::path& where) {
+  const Angles a{std::stoi(theta), std::stoi(phi)};
+  if (a.first > 90 || a.second >= 360)
+    throw Error(fmt::format("{}: theta {} phi {}: expected theta in 0..90 and phi in 0..359 degrees", where.string(),
+                            a.first, a.second));
+  return a;
+}
+
 }  // namespace
 
 MesoDataset import_image_set(const std::string& folder) {
   if (!fs::is_directory(folder)) throw Error(folder + ": not a folder");
   std::map<Angles, std::map<Angles, fs::path>> images;  // view -> light -> file
-  for (const auto& entry : fs::directory_iterator(folder)) {
+  std::map<Angles, fs::path> view_folders;
+  // Sorted, so that which of two conflicting names is reported first does not depend on the
+  // file system's order.
+  std::vector<fs::directory_entry> entries(fs::directory_iterator(folder), fs::directory_iterator{});
+  std::sort(entries.begin(), entries.end());
+  for (const auto& entry : entries) {
     const std::string name = entry.path().filename().string();
     std::smatch m;
     if (!entry.is_directory() || name == "votf") continue;
     if (!std::regex_match(name, m, kViewFolder))
       throw Error(fmt::format("{}: folder name is not tvTTT_pvPPP (a view)", entry.path().string()));
-    const Angles view{std::stoi(m[1]), std::stoi(m[2])};
-    for (const auto& file : fs::directory_iterator(entry.path())) {
+    const Angles view = checked_angles(m[1], m[2], entry.path());
+    const auto [known, fresh] = view_folders.emplace(view, entry.path());
+    if (!fresh)
+      throw Error(fmt::format("{} and {}: both name view theta {} phi {}", known->second.string(), entry.path().string(),
+                              view.first, view.second));
+    std::map<Angles, fs::path>& lights = images[view];
+    std::vector<fs::directory_entry> files(fs::directory_iterator(entry.path()), fs::directory_iterator{});
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
       const std::string fname = file.path().filename().string();
       if (fname.empty() || fname[0] == '.') continue;
       std::smatch f;
@@ -44,12 +65,16 @@ MesoDataset import_image_set(const std::string& folder) {
       if (Angles{std::stoi(f[3]), std::stoi(f[4])} != view)
         throw Error(fmt::format("{}: names view tv{}_pv{} but lies in the folder of view {}", file.path().string(),
                                 f[3].str(), f[4].str(), name));
-      images[view][{std::stoi(f[1]), std::stoi(f[2])}] = file.path();
+      const Angles light = checked_angles(f[1], f[2], file.path());
+      const auto [other, added] = lights.emplace(light, file.path());
+      if (!added)
+        throw Error(fmt::format("{} and {}: both are the image of light theta {} phi {}", other->second.string(),
+                                file.path().string(), light.first, light.second));
     }
+    if (lights.empty()) throw Error(entry.path().string() + ": view folder holds no images");
   }
   if (images.empty()) throw Error(folder + ": no view folders (tvTTT_pvPPP) found");
   const std::map<Angles, fs::path>& first = images.begin()->second;
-  if (first.empty()) throw Error(folder + ": the first view folder holds no images");
   MesoDataset d;
   for (const auto& [light, path] : first) d.lights.push_back(to_direction(light));
   for (const auto& [view, lights] : images) {

@@ -115,6 +115,15 @@ TEST(ImageSetImport, CorruptSetsAreRefused) {
        "lies in the folder of view"},
       {[](const std::string& r) { std::ofstream(r + "/tv030_pv090/tl015_pl060_tv030_pv090.exr") << "not an image"; },
        "tl015_pl060_tv030_pv090.exr"},
+      // Nothing is merged or dropped silently: the conflicting names are both named.
+      {[](const std::string& r) { fs::create_directories(r + "/tv045_pv000"); }, "tv045_pv000: view folder holds no"},
+      {[](const std::string& r) { fs::copy(r + "/tv030_pv090", r + "/tv30_pv90"); },
+       "tv030_pv090 and " + std::string("")},
+      {[](const std::string& r) {
+         fs::copy_file(r + "/tv030_pv090/tl015_pl060_tv030_pv090.exr", r + "/tv030_pv090/tl015_pl060_tv030_pv090.png");
+       },
+       "tl015_pl060_tv030_pv090.exr and "},
+      {[](const std::string& r) { fs::create_directories(r + "/tv999_pv999"); }, "theta 999 phi 999: expected theta"},
   };
   for (const Case& c : cases) {
     test::TempDir dir;
