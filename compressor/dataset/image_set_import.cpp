@@ -51,8 +51,8 @@ MesoDataset import_image_set(const std::string& folder) {
     const Angles view = checked_angles(m[1], m[2], entry.path());
     const auto [known, fresh] = view_folders.emplace(view, entry.path());
     if (!fresh)
-      throw Error(fmt::format("{} and {}: both name view theta {} phi {}", known->second.string(), entry.path().string(),
-                              view.first, view.second));
+      throw Error(fmt::format("{} and {}: both name view theta {} phi {}", known->second.string(),
+                              entry.path().string(), view.first, view.second));
     std::map<Angles, fs::path>& lights = images[view];
     std::vector<fs::directory_entry> files(fs::directory_iterator(entry.path()), fs::directory_iterator{});
     std::sort(files.begin(), files.end());

@@ -104,8 +104,7 @@ void run_meso(const MesoArgs& a) {
                   {"albedo", fmt::format("{}", a.reflectance.albedo)},
                   {"tint", fmt::format("{} {} {}", tile.bsdf.albedo.r, tile.bsdf.albedo.g, tile.bsdf.albedo.b)},
                   {"specular", fmt::format("{}", a.reflectance.specular)},
-                  {"roughness", fmt::format("{}", a.reflectance.roughness)},
-                  {"simulation_seconds", fmt::format("{:.2f}", seconds)}};
+                  {"roughness", fmt::format("{}", a.reflectance.roughness)}};
   for (const std::string& p : a.params) d.generation.emplace_back("param", p);
   write_dataset(d, a.output);
   fmt::print("simulated in {:.2f}s; wrote {} ({} images, VOTF for {} views)\n", seconds, a.output, d.btf.size(),

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <ctime>
 
 #include <fmt/format.h>
 
@@ -19,12 +18,8 @@ Provenance make_provenance(int argc, const char* const* argv,
   Provenance p;
   p.tool_version = std::string("brt ") + BRT_VERSION;
   for (int i = 0; i < argc; ++i) p.command_line += (i ? " " : "") + std::string(argv[i]);
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  p.created_utc = stamp;
+  // No creation time: the same inputs and settings give the same bytes (cmp of two runs
+  // succeeds); when a file was made is the file system's to say, timings are in the reports.
   p.parameters = std::move(parameters);
   return p;
 }
@@ -151,8 +146,8 @@ std::string describe_asset(const std::string& path) {
   if (asset->payload_type() == fb::Payload::TensorModel) out += describe_tensor(*asset->payload_as_TensorModel());
   if (asset->payload_type() == fb::Payload::Material) out += describe_material(*asset->payload_as_Material());
   const Provenance p = read_provenance(asset->provenance());
-  out += fmt::format("provenance:\n  tool: {}\n  created: {}\n  command: {}\n", p.tool_version, p.created_utc,
-                     p.command_line);
+  out += fmt::format("provenance:\n  tool: {}\n  created: {}\n  command: {}\n", p.tool_version,
+                     p.created_utc.empty() ? "not recorded (assets are reproducible)" : p.created_utc, p.command_line);
   if (!p.parameters.empty()) out += "  parameters:\n";
   for (const auto& [key, value] : p.parameters) out += fmt::format("    {} = {}\n", key, value);
   return out;

@@ -65,7 +65,10 @@ void write_rgb(const std::string& path, int width, int height, OIIO::TypeDesc ty
   TemporaryOutput output(path);
   auto writer = OIIO::ImageOutput::create(output.path());
   if (!writer) throw Error(path + ": cannot write image of this type: " + OIIO::geterror());
-  const OIIO::ImageSpec spec(width, height, 3, type);
+  OIIO::ImageSpec spec(width, height, 3, type);
+  // OpenImageIO stamps the write time (EXR capDate) unless told otherwise: without it the
+  // same pixels give the same bytes.
+  spec.attribute("DateTime", "");
   if (!writer->open(output.path(), spec) || !writer->write_image(type, pixels) || !writer->close())
     throw Error(path + ": cannot write image: " + writer->geterror());
   output.commit();

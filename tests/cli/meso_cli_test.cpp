@@ -193,5 +193,39 @@ TEST(MesoCli, MaterialRefusesNonFiniteImages) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
 }
 
+// Two runs with the same inputs and settings write byte-identical files (no times inside),
+// whatever the thread count of the simulation.
+TEST(MesoCli, OutputsAreByteIdenticalAcrossRuns) {
+  test::TempDir dir;
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  std::vector<std::string> first;
+  for (const char* threads : {"1", "2"}) {
+    std::filesystem::remove_all(dir.path("d"));
+    std::filesystem::remove(dir.path("m.brt"));
+    ASSERT_EQ(test::run_command(std::string(BRT_COMPRESS) + " -q --threads " + threads +
+                                " meso --procedural roughhole -o " + dir.path("d") + kSmall)
+                  .exit_code,
+              0);
+    ASSERT_EQ(run("material " + dir.path("d") + " -o " + dir.path("m.brt")).exit_code, 0);
+    const MesoDataset d = read_dataset(dir.path("d"));
+    const std::string image = "d/" + angle_name(d.views[0], 'v') + "/" + angle_name(d.lights[0], 'l') + "_" +
+                              angle_name(d.views[0], 'v') + ".exr";
+    const std::vector<std::string> files = {dir.path("d/manifest.json"), dir.path(image), dir.path("m.brt")};
+    std::vector<std::string> contents;
+    for (const std::string& f : files) {
+      ASSERT_TRUE(std::filesystem::exists(f)) << f;
+      contents.push_back(bytes(f));
+    }
+    if (first.empty()) {
+      first = contents;
+    } else {
+      for (std::size_t i = 0; i < files.size(); ++i) EXPECT_TRUE(contents[i] == first[i]) << files[i] << " differs";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace brt
