@@ -8,7 +8,7 @@ set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # Shared by every test program: quadrature rules, temporary folders, a main() that
 # silences progress lines.
 add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
-  support/synthetic_tensor.cpp support/run_command.cpp)
+  support/synthetic_tensor.cpp support/run_command.cpp support/dfmf_file.cpp)
 target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brt_test_support PUBLIC brt_core GTest::gtest)
 
@@ -78,3 +78,10 @@ target_link_libraries(brt_meso_cli_tests PRIVATE brt_test_support brt_compressor
 target_compile_definitions(brt_meso_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_meso_cli_tests brt-compress)
 gtest_discover_tests(brt_meso_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+# Seeded mutation fuzzing of every reader (tests/fuzz/reader_fuzz.cpp): a short pass here;
+# scripts/fuzz.sh runs 100000 inputs per reader under ASan and UBSan.
+add_executable(brt_reader_fuzz fuzz/reader_fuzz.cpp)
+target_link_libraries(brt_reader_fuzz PRIVATE brt_test_support brt_compressor brt_renderer ZLIB::ZLIB)
+add_test(NAME ReaderFuzz.EveryReaderReadsOrRefuses COMMAND brt_reader_fuzz --iterations 1500)
+set_tests_properties(ReaderFuzz.EveryReaderReadsOrRefuses PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

@@ -10,6 +10,7 @@
 
 #include "compressor/dataset/importers.h"
 #include "core/image/image_io.h"
+#include "tests/support/dfmf_file.h"
 #include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
 
@@ -23,7 +24,7 @@ float value(std::size_t l, std::size_t v, int x, int y, int c) {
   return static_cast<float>(0.01 * l + 0.1 * v + 0.001 * x + 0.0001 * y + 0.5 * c + 0.03);
 }
 
-const int kWidth = 6, kHeight = 4;
+const int kWidth = test::kDfmfWidth, kHeight = test::kDfmfHeight;
 const std::vector<std::pair<int, int>> kViews = {{0, 0}, {30, 90}};
 const std::vector<std::pair<int, int>> kLights = {{0, 0}, {15, 60}, {45, 300}};
 
@@ -134,76 +135,11 @@ TEST(ImageSetImport, CorruptSetsAreRefused) {
   }
 }
 
-// A DFMF file with known factors, written the way the format describes.
-class DfmfWriter {
- public:
-  template <typename T>
-  void put(T v) {
-    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  std::string bytes = "!DFMF08FCR";
-};
-
-std::string dfmf_file(int scalar_size, std::vector<std::vector<float>>& u, std::vector<std::vector<float>>& sxv) {
-  DfmfWriter w;
-  // Meta, version 3: size, version, 3 x 80 chars, ppmm, scale[3], cosine flag, xml.
-  const std::uint32_t meta_size = 4 + 4 + 240 + 4 + 12 + 4 + 4 + 5;
-  w.put(meta_size);
-  w.put(std::uint32_t{3});
-  w.bytes.append(240, '\0');
-  w.put(1.0f);
-  for (int c = 0; c < 3; ++c) w.put(1.0f);
-  w.put(std::uint32_t{1});
-  w.put(std::uint32_t{5});
-  w.bytes += "<x/>\n";
-  const float lights[3][2] = {{0, 0}, {0.5f, 1}, {1, 4}};
-  w.put(std::uint32_t{2});  // views
-  for (int v = 0; v < 2; ++v) {
-    w.put(0.25f * v);
-    w.put(1.5f * v);
-    w.put(std::uint32_t{3});
-    for (const auto& l : lights) {
-      w.put(l[0]);
-      w.put(l[1]);
-    }
-  }
-  w.put(std::uint32_t{kWidth});
-  w.put(std::uint32_t{kHeight});
-  w.put(std::uint32_t{0});  // rotations
-  w.put(std::uint32_t{2});  // components
-  w.put(std::int32_t{0});   // RGB
-  for (int i = 0; i < 12; ++i) w.put(0.0f);
-  const std::uint32_t rows = 6, cols = kWidth * kHeight, k = 2;
-  u.assign(3, {});
-  sxv.assign(3, {});
-  for (int c = 0; c < 3; ++c) {
-    w.put(static_cast<std::uint8_t>(scalar_size));
-    w.put(k);
-    w.put(rows);
-    w.put(cols);
-    auto put_value = [&](float v) {
-      if (scalar_size == 4) {
-        w.put(v);
-      } else {  // values k/8 in [0, 2): exactly representable as halves
-        const int e = v == 0 ? 0 : static_cast<int>(std::floor(std::log2(v)));
-        const auto mantissa = static_cast<std::uint16_t>(std::lround((v / std::ldexp(1.0, e) - 1) * 1024));
-        w.put(v == 0 ? std::uint16_t{0} : static_cast<std::uint16_t>(((e + 15) << 10) | mantissa));
-      }
-    };
-    for (std::uint32_t i = 0; i < k; ++i) put_value(1.0f);  // S (already folded into SxV)
-    for (std::uint32_t i = 0; i < rows * k; ++i) u[c].push_back(static_cast<float>((i * 3 + c) % 13 + 1) / 8);
-    for (float v : u[c]) put_value(v);
-    for (std::uint32_t i = 0; i < cols * k; ++i) sxv[c].push_back(static_cast<float>((i * 5 + c) % 11 + 1) / 8);
-    for (float v : sxv[c]) put_value(v);
-  }
-  return w.bytes;
-}
-
 TEST(DfmfImport, ReconstructsTheFactorisation) {
   for (int scalar : {4, 2}) {
     test::TempDir dir;
     std::vector<std::vector<float>> u, sxv;
-    const std::string bytes = dfmf_file(scalar, u, sxv);
+    const std::string bytes = test::dfmf_file(scalar, u, sxv);
     std::ofstream(dir.path("m.btf"), std::ios::binary) << bytes;
     const MesoDataset d = import_dfmf(dir.path("m.btf"));
     ASSERT_EQ(d.views.size(), 2u);
@@ -225,7 +161,7 @@ TEST(DfmfImport, ReconstructsTheFactorisation) {
 TEST(DfmfImport, CorruptFilesAreRefused) {
   test::TempDir dir;
   std::vector<std::vector<float>> u, sxv;
-  const std::string good = dfmf_file(4, u, sxv);
+  const std::string good = test::dfmf_file(4, u, sxv);
   auto error_for = [&](const std::string& bytes) {
     std::ofstream(dir.path("bad.btf"), std::ios::binary | std::ios::trunc) << bytes;
     return test::error_of([&] { import_dfmf(dir.path("bad.btf")); });

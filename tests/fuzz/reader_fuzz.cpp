@@ -1,0 +1,232 @@
+// Seeded mutation fuzzing of every reader of user files: .brt assets (lighting, tensor,
+// material), .npy, DFMF .btf, scene JSON and dataset manifests. Each reader starts from a
+// valid file made here, and gets mutated copies (bit flips, random bytes, boundary values,
+// deleted and duplicated runs, truncation). Every input must either be read or be refused
+// with brt::Error; anything else (another exception, a crash, a sanitizer report) fails.
+//
+//   reader_fuzz [--iterations N] [--seed S] [--reader NAME]
+//
+// ctest runs a short pass of every reader; scripts/fuzz.sh builds it with ASan and UBSan
+// and runs 100000 inputs per reader.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <zlib.h>
+
+#include "compressor/dataset/dataset.h"
+#include "compressor/dataset/importers.h"
+#include "core/asset/lighting_asset.h"
+#include "core/asset/material_asset.h"
+#include "core/asset/tensor_asset.h"
+#include "core/image/image_io.h"
+#include "core/math/random.h"
+#include "core/tensor/npy.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+#include "renderer/scene/scene.h"
+#include "tests/support/dfmf_file.h"
+#include "tests/support/synthetic_tensor.h"
+
+namespace brt {
+namespace {
+
+namespace fs = std::filesystem;
+using Bytes = std::string;
+
+Bytes file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void write_bytes(const std::string& path, const Bytes& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// One mutation of `seed`: 1 to 8 edits of random kinds.
+Bytes mutate(const Bytes& seed, SplitMix64& rng) {
+  Bytes b = seed;
+  auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng.uniform() * n); };
+  const int edits = 1 + static_cast<int>(pick(8));
+  for (int e = 0; e < edits && !b.empty(); ++e) {
+    const std::size_t at = pick(b.size());
+    switch (pick(6)) {
+      case 0:  // bit flip
+        b[at] = static_cast<char>(b[at] ^ (1 << pick(8)));
+        break;
+      case 1:  // random byte
+        b[at] = static_cast<char>(pick(256));
+        break;
+      case 2: {  // boundary value of 4 bytes: 0, -1, INT_MAX, a huge count
+        static const std::uint32_t values[] = {0u, 0xffffffffu, 0x7fffffffu, 0x40000000u, 20000u};
+        const std::uint32_t v = values[pick(5)];
+        if (at + 4 <= b.size()) std::memcpy(&b[at], &v, 4);
+        break;
+      }
+      case 3:  // delete a run
+        b.erase(at, 1 + pick(std::min<std::size_t>(64, b.size() - at)));
+        break;
+      case 4:  // duplicate a run
+        b.insert(at, b.substr(at, 1 + pick(64)));
+        break;
+      default:  // truncate
+        b.resize(at);
+        break;
+    }
+  }
+  return b;
+}
+
+struct Target {
+  std::string name;
+  std::string file;                               // the path the reader reads
+  Bytes seed;                                     // a valid file
+  std::function<void(const std::string&)> read;  // throws brt::Error on refusal
+  bool checksummed = false;                       // a .brt asset: see reseal
+};
+
+// Half the mutants of an asset get a valid checksum trailer again, so that the FlatBuffers
+// verifier and the field checks behind the checksum are fuzzed too.
+void reseal(Bytes& b) {
+  if (b.size() >= 16 && b.compare(b.size() - 8, 4, "BRTC") == 0) b.resize(b.size() - 8);
+  const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(b.data()),
+                                                    static_cast<uInt>(b.size())));
+  b += "BRTC";
+  for (int i = 0; i < 4; ++i) b += static_cast<char>(crc >> (8 * i));
+}
+
+std::vector<Target> make_targets(const fs::path& dir) {
+  std::vector<Target> targets;
+  const Provenance provenance = make_provenance(0, nullptr, {{"fuzz", "seed"}});
+  {
+    LightingAsset l;
+    l.basis = LobeBasis::Hybrid;
+    l.icosphere_level = 0;
+    l.free_lobes = 1;
+    l.lobes = {{{0, 1, 0}, 5, {1, 2, 3}}, {{1, 0, 0}, 5e4, {1e5, 1e5, 1e5}}};
+    write_lighting_asset((dir / "seed_l.brt").string(), l, provenance);
+    targets.push_back({"lighting", (dir / "l.brt").string(), file_bytes((dir / "seed_l.brt").string()),
+                       [](const std::string& p) { read_lighting_asset(p); }, true});
+  }
+  {
+    TensorAsset t;
+    ClusteredTucker& m = t.model;
+    m.method = TensorMethod::Kcta;
+    m.shape = {2, 3};
+    m.mode = 0;
+    TuckerCluster cluster{Tensor({1, 2}), std::vector<Factor>(2)};
+    cluster.core[0] = 1;
+    cluster.core[1] = 2;
+    cluster.factors[1] = {3, 2, {1, 0, 0, 1, 1, 1}};
+    m.clusters = {cluster, cluster};
+    m.term_begin = {0, 2, 3};
+    m.term_cluster = {0, 1, 1};
+    m.term_offset = {0, 1, 2};
+    m.coefficients = {1, -1, 0.5};
+    write_tensor_asset((dir / "seed_t.brt").string(), t, provenance);
+    targets.push_back({"tensor", (dir / "t.brt").string(), file_bytes((dir / "seed_t.brt").string()),
+                       [](const std::string& p) { reconstruct(read_tensor_asset(p).model); }, true});
+  }
+  {
+    write_npy(test::random_tucker({4, 3, 2}, {2, 2, 2}, 1), (dir / "seed.npy").string());
+    targets.push_back({"npy", (dir / "x.npy").string(), file_bytes((dir / "seed.npy").string()),
+                       [](const std::string& p) { read_npy(p); }});
+  }
+  {
+    std::vector<std::vector<float>> u, sxv;
+    targets.push_back({"dfmf", (dir / "x.btf").string(), test::dfmf_file(4, u, sxv),
+                       [](const std::string& p) { import_dfmf(p); }});
+  }
+  {
+    std::ofstream((dir / "quad.obj").string()) << "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvt 0 0\nf 1/1 2/1 3/1\nf 1 3 4\n";
+    const Bytes scene = R"({"camera": {"eye": [0, 2, 3], "look_at": [0, 0, 0], "fov": 40, "resolution": [8, 6]},
+      "environment": {"color": [0.5, 0.5, 0.5], "rotation": 30},
+      "lights": [{"type": "point", "position": [0, 2, 0], "intensity": [1, 1, 1]}],
+      "materials": {"m": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+      "objects": [{"mesh": "quad.obj", "material": "m", "transform": {"scale": 2, "rotate": [0, 30, 0]}},
+                  {"meso": {"tile": "quad.obj", "period": [2, 2], "repeat": [2, 2]}, "material": "m"}],
+      "integrator": {"max_depth": 4, "rr_depth": 2}})";
+    targets.push_back({"scene", (dir / "s.json").string(), scene, [](const std::string& p) { load_scene(p); }});
+  }
+  {
+    MesoDataset d;
+    d.width = d.height = 2;
+    d.views = {direction_from_degrees(0, 0)};
+    d.lights = {direction_from_degrees(0, 0), direction_from_degrees(30, 90)};
+    d.btf.assign(2, Image(2, 2));
+    d.votf = {{1, -1, 2, 0.5}};
+    d.units = "test";
+    d.generation = {{"source", "fuzz"}};
+    write_dataset(d, (dir / "dataset").string());
+    const std::string manifest = (dir / "dataset" / "manifest.json").string();
+    targets.push_back({"manifest", manifest, file_bytes(manifest), [dir](const std::string&) {
+                         read_dataset((dir / "dataset").string());
+                       }});
+  }
+  return targets;
+}
+
+struct Counts {
+  std::size_t read = 0, refused = 0, failed = 0;
+};
+
+Counts fuzz(const Target& t, std::size_t iterations, std::uint64_t seed) {
+  SplitMix64 rng{seed ^ std::hash<std::string>{}(t.name)};
+  Counts c;
+  for (std::size_t i = 0; i < iterations; ++i) {
+    Bytes input = i == 0 ? t.seed : mutate(t.seed, rng);
+    if (t.checksummed && i % 2 == 1) reseal(input);
+    write_bytes(t.file, input);
+    try {
+      t.read(t.file);
+      ++c.read;
+    } catch (const Error&) {
+      ++c.refused;
+    } catch (const std::exception& e) {
+      ++c.failed;
+      const std::string kept = t.file + fmt::format(".failure{}", c.failed);
+      write_bytes(kept, input);
+      fmt::print(stderr, "{}: input {} escaped as {} (kept as {})\n", t.name, i, e.what(), kept);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+}  // namespace brt
+
+int main(int argc, char** argv) {
+  std::size_t iterations = 2000;
+  std::uint64_t seed = 1;
+  std::string only;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i];
+    if (key == "--iterations") iterations = std::stoull(argv[i + 1]);
+    else if (key == "--seed") seed = std::stoull(argv[i + 1]);
+    else if (key == "--reader") only = argv[i + 1];
+  }
+  brt::Progress::set_enabled(false);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / fmt::format("brt-fuzz-{}", ::getpid());
+  std::filesystem::create_directories(dir);
+  int status = 0;
+  std::size_t total = 0;
+  for (const brt::Target& t : brt::make_targets(dir)) {
+    if (!only.empty() && t.name != only) continue;
+    const brt::Counts c = brt::fuzz(t, iterations, seed);
+    total += c.read + c.refused + c.failed;
+    fmt::print("{:<9} {} inputs: {} read, {} refused with a message, {} failed\n", t.name, iterations, c.read,
+               c.refused, c.failed);
+    // The seed itself must be read, and mutations must be refused at least sometimes.
+    if (c.failed > 0 || c.read == 0 || c.refused == 0) status = 1;
+  }
+  std::filesystem::remove_all(dir);
+  fmt::print("{} mutated inputs: {}\n", total, status == 0 ? "every one read or refused with a message" : "FAILURES");
+  return status;
+}
