@@ -11,8 +11,8 @@ namespace brt {
 
 void check_latlong_shape(const Image& image, const std::string& source) {
   if (image.width != 2 * image.height || image.height < 2)
-    throw Error(fmt::format("{}: not a lat-long map: {} x {} pixels, expected width = 2 x height", source, image.width,
-                            image.height));
+    throw Error(fmt::format("{}: not a lat-long map: {} x {} pixels, expected width = 2 x height and at least 2 rows",
+                            source, image.width, image.height));
 }
 
 std::size_t check_finite_and_clamp(Image& image, const std::string& source) {

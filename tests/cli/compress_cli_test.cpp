@@ -251,5 +251,19 @@ TEST_F(CompressCli, InputsThatAreNoRegularFilesAreRefused) {
   EXPECT_EQ(dir.files(), std::vector<std::string>{});
 }
 
+// An interrupted fit leaves no asset and no temporary behind.
+TEST_F(CompressCli, InterruptedLightFitLeavesNothingBehind) {
+  const std::string map = dir.path("big.exr");
+  ASSERT_EQ(run("sky -o " + map + " --size 1024 512").exit_code, 0);
+  const std::vector<std::string> before = dir.files();
+  for (const char* after : {"0.3", "2", "5"}) {
+    const CliRun r = test::run_command("timeout --preserve-status -s INT " + std::string(after) + " " + BRT_COMPRESS +
+                                       " -q light " + map + " -o " + dir.path("l.brt") + " --preview " +
+                                       dir.path("p.exr"));
+    EXPECT_EQ(r.exit_code, 130) << after << ": " << r.output;
+    EXPECT_EQ(dir.files(), before) << "interrupted after " << after << " s";
+  }
+}
+
 }  // namespace
 }  // namespace brt
