@@ -257,9 +257,9 @@ TEST_F(CompressCli, InterruptedLightFitLeavesNothingBehind) {
   ASSERT_EQ(run("sky -o " + map + " --size 1024 512").exit_code, 0);
   const std::vector<std::string> before = dir.files();
   for (const char* after : {"0.3", "2", "5"}) {
-    const CliRun r = test::run_command("timeout --preserve-status -s INT " + std::string(after) + " " + BRT_COMPRESS +
-                                       " -q light " + map + " -o " + dir.path("l.brt") + " --preview " +
-                                       dir.path("p.exr"));
+    const CliRun r =
+        test::run_command("timeout --preserve-status -s INT " + std::string(after) + " " + BRT_COMPRESS + " -q light " +
+                          map + " -o " + dir.path("l.brt") + " --preview " + dir.path("p.exr"));
     EXPECT_EQ(r.exit_code, 130) << after << ": " << r.output;
     EXPECT_EQ(dir.files(), before) << "interrupted after " << after << " s";
   }

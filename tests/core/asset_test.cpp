@@ -11,6 +11,7 @@
 #include "core/asset/tensor_asset.h"
 #include "core/util/error.h"
 #include "tests/support/error_of.h"
+#include "tests/support/synthetic_tensor.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
@@ -188,19 +189,8 @@ TEST(AtomicFile, FailedWriteLeavesNothingBehind) {
 TEST(TensorAsset, RoundTripsAndRefusesTruncationsAndBadIndices) {
   test::TempDir dir;
   TensorAsset asset;
+  asset.model = test::small_cta_model();
   ClusteredTucker& m = asset.model;
-  m.method = TensorMethod::Cta;
-  m.shape = {2, 3};
-  m.mode = 0;
-  TuckerCluster cluster{Tensor({1, 2}), std::vector<Factor>(2)};
-  cluster.core[0] = 1;
-  cluster.core[1] = 2;
-  cluster.factors[1] = {3, 2, {1, 0, 0, 1, 1, 1}};
-  m.clusters = {cluster};
-  m.term_begin = {0, 1, 2};
-  m.term_cluster = {0, 0};
-  m.term_offset = {0, 1};
-  m.coefficients = {1, -1};
   asset.relative_error = 0.25;
   write_tensor_asset(dir.path("t.brt"), asset, sample_provenance());
   const TensorAsset back = read_tensor_asset(dir.path("t.brt"));

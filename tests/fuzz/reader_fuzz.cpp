@@ -8,10 +8,10 @@
 //
 // ctest runs a short pass of every reader; scripts/fuzz.sh builds it with ASan and UBSan
 // and runs 100000 inputs per reader.
+#include <unistd.h>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -86,18 +86,18 @@ Bytes mutate(const Bytes& seed, SplitMix64& rng) {
 
 struct Target {
   std::string name;
-  std::string file;                               // the path the reader reads
-  Bytes seed;                                     // a valid file
+  std::string file;                              // the path the reader reads
+  Bytes seed;                                    // a valid file
   std::function<void(const std::string&)> read;  // throws brt::Error on refusal
-  bool checksummed = false;                       // a .brt asset: see reseal
+  bool checksummed = false;                      // a .brt asset: see reseal
 };
 
 // Half the mutants of an asset get a valid checksum trailer again, so that the FlatBuffers
 // verifier and the field checks behind the checksum are fuzzed too.
 void reseal(Bytes& b) {
   if (b.size() >= 16 && b.compare(b.size() - 8, 4, "BRTC") == 0) b.resize(b.size() - 8);
-  const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(b.data()),
-                                                    static_cast<uInt>(b.size())));
+  const auto crc =
+      static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(b.data()), static_cast<uInt>(b.size())));
   b += "BRTC";
   for (int i = 0; i < 4; ++i) b += static_cast<char>(crc >> (8 * i));
 }
@@ -117,15 +117,11 @@ std::vector<Target> make_targets(const fs::path& dir) {
   }
   {
     TensorAsset t;
+    t.model = test::small_cta_model();
+    // A second cluster and a K-CTA slice with two terms, for the term bookkeeping.
     ClusteredTucker& m = t.model;
     m.method = TensorMethod::Kcta;
-    m.shape = {2, 3};
-    m.mode = 0;
-    TuckerCluster cluster{Tensor({1, 2}), std::vector<Factor>(2)};
-    cluster.core[0] = 1;
-    cluster.core[1] = 2;
-    cluster.factors[1] = {3, 2, {1, 0, 0, 1, 1, 1}};
-    m.clusters = {cluster, cluster};
+    m.clusters.push_back(m.clusters[0]);
     m.term_begin = {0, 2, 3};
     m.term_cluster = {0, 1, 1};
     m.term_offset = {0, 1, 2};
@@ -141,11 +137,12 @@ std::vector<Target> make_targets(const fs::path& dir) {
   }
   {
     std::vector<std::vector<float>> u, sxv;
-    targets.push_back({"dfmf", (dir / "x.btf").string(), test::dfmf_file(4, u, sxv),
-                       [](const std::string& p) { import_dfmf(p); }});
+    targets.push_back(
+        {"dfmf", (dir / "x.btf").string(), test::dfmf_file(4, u, sxv), [](const std::string& p) { import_dfmf(p); }});
   }
   {
-    std::ofstream((dir / "quad.obj").string()) << "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvt 0 0\nf 1/1 2/1 3/1\nf 1 3 4\n";
+    std::ofstream((dir / "quad.obj").string())
+        << "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvt 0 0\nf 1/1 2/1 3/1\nf 1 3 4\n";
     const Bytes scene = R"({"camera": {"eye": [0, 2, 3], "look_at": [0, 0, 0], "fov": 40, "resolution": [8, 6]},
       "environment": {"color": [0.5, 0.5, 0.5], "rotation": 30},
       "lights": [{"type": "point", "position": [0, 2, 0], "intensity": [1, 1, 1]}],
@@ -166,9 +163,8 @@ std::vector<Target> make_targets(const fs::path& dir) {
     d.generation = {{"source", "fuzz"}};
     write_dataset(d, (dir / "dataset").string());
     const std::string manifest = (dir / "dataset" / "manifest.json").string();
-    targets.push_back({"manifest", manifest, file_bytes(manifest), [dir](const std::string&) {
-                         read_dataset((dir / "dataset").string());
-                       }});
+    targets.push_back({"manifest", manifest, file_bytes(manifest),
+                       [dir](const std::string&) { read_dataset((dir / "dataset").string()); }});
   }
   return targets;
 }
@@ -208,9 +204,12 @@ int main(int argc, char** argv) {
   std::string only;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
-    if (key == "--iterations") iterations = std::stoull(argv[i + 1]);
-    else if (key == "--seed") seed = std::stoull(argv[i + 1]);
-    else if (key == "--reader") only = argv[i + 1];
+    if (key == "--iterations")
+      iterations = std::stoull(argv[i + 1]);
+    else if (key == "--seed")
+      seed = std::stoull(argv[i + 1]);
+    else if (key == "--reader")
+      only = argv[i + 1];
   }
   brt::Progress::set_enabled(false);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / fmt::format("brt-fuzz-{}", ::getpid());

@@ -48,4 +48,21 @@ double relative_error(const Tensor& x, const Tensor& y) {
   return n > 0 ? std::sqrt(d / n) : std::sqrt(d);
 }
 
+ClusteredTucker small_cta_model() {
+  ClusteredTucker m;
+  m.method = TensorMethod::Cta;
+  m.shape = {2, 3};
+  m.mode = 0;
+  TuckerCluster cluster{Tensor({1, 2}), std::vector<Factor>(2)};
+  cluster.core[0] = 1;
+  cluster.core[1] = 2;
+  cluster.factors[1] = {3, 2, {1, 0, 0, 1, 1, 1}};
+  m.clusters = {cluster};
+  m.term_begin = {0, 1, 2};
+  m.term_cluster = {0, 0};
+  m.term_offset = {0, 1};
+  m.coefficients = {1, -1};
+  return m;
+}
+
 }  // namespace brt::test
