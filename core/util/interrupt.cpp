@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstring>
 
 namespace brt {
@@ -20,6 +21,11 @@ struct Slot {
 };
 Slot g_slots[kSlots];
 const char* g_program = "brt";
+// While a DeferInterrupts is alive (on any thread) a signal only records itself; the last
+// DeferInterrupts to end handles it. A signal mask would only cover the calling thread,
+// and any idle OpenMP worker can receive a process-directed signal.
+std::atomic<int> g_deferred{0};
+std::atomic<int> g_pending{0};
 
 void say(const char* text) {
   const ssize_t ignored = ::write(STDERR_FILENO, text, std::strlen(text));
@@ -39,6 +45,10 @@ void remove_folder(const char* path) {
 }
 
 extern "C" void on_interrupt(int signal) {
+  if (g_deferred.load() > 0) {
+    g_pending.store(signal);
+    return;
+  }
   int removed = 0;
   for (Slot& slot : g_slots) {
     if (slot.state.load() != 2) continue;
@@ -84,14 +94,13 @@ void unregister_temporary(int slot) {
   if (slot >= 0 && slot < kSlots) g_slots[slot].state.store(0);
 }
 
-DeferInterrupts::DeferInterrupts() {
-  sigset_t block;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  ::pthread_sigmask(SIG_BLOCK, &block, &previous_);
-}
+DeferInterrupts::DeferInterrupts() { ++g_deferred; }
 
-DeferInterrupts::~DeferInterrupts() { ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+DeferInterrupts::~DeferInterrupts() {
+  if (--g_deferred == 0) {
+    const int signal = g_pending.exchange(0);
+    if (signal != 0) on_interrupt(signal);
+  }
+}
 
 }  // namespace brt

@@ -4,7 +4,6 @@
 // what is registered, says so on stderr and exits with 130 (SIGINT) or 143 (SIGTERM).
 // Files are removed with unlink(), folders by running rm -rf in a child process: both are
 // safe to do from a signal handler, unlike walking a folder tree with the C++ library.
-#include <csignal>
 #include <string>
 
 namespace brt {
@@ -17,17 +16,14 @@ void install_interrupt_cleanup(const char* program);
 int register_temporary(const std::string& path, bool is_folder);
 void unregister_temporary(int slot);
 
-// Holds SIGINT and SIGTERM back while in scope (delivered when it ends): for the renames
-// that make a group of outputs appear together.
+// Holds SIGINT and SIGTERM back while in scope, on every thread (handled when it ends):
+// for the renames that make a group of outputs appear together.
 class DeferInterrupts {
  public:
   DeferInterrupts();
   ~DeferInterrupts();
   DeferInterrupts(const DeferInterrupts&) = delete;
   DeferInterrupts& operator=(const DeferInterrupts&) = delete;
-
- private:
-  sigset_t previous_;
 };
 
 }  // namespace brt
