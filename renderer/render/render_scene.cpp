@@ -65,6 +65,7 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
   }
   top_->commit("building the scene's ray-tracing structure");
   scale_ = top_->scale();
+  for (const auto& plugin : plugins_) has_plugins_ = has_plugins_ || plugin != nullptr;
 }
 
 RenderScene::~RenderScene() = default;

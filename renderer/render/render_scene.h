@@ -40,11 +40,7 @@ class RenderScene {
   const PluginInstance* plugin_of(std::uint32_t material) const { return plugins_[material].get(); }
   // The largest coordinate magnitude of the scene: the scale of ray offsets near 0.
   double scale() const { return scale_; }
-  bool has_plugins() const {
-    for (const auto& p : plugins_)
-      if (p) return true;
-    return false;
-  }
+  bool has_plugins() const { return has_plugins_; }
   brt_hit plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const;
 
  private:
@@ -68,6 +64,7 @@ class RenderScene {
   std::vector<Placement> placements_;
   std::vector<std::unique_ptr<PluginInstance>> plugins_;  // per material
   double scale_ = 1;
+  bool has_plugins_ = false;
   std::vector<std::unique_ptr<FilterBinding>> bindings_;
 };
 
