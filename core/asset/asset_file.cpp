@@ -50,6 +50,25 @@ std::string printable(const std::uint8_t* bytes, std::size_t n) {
   return out;
 }
 
+// Vectors of 8-byte values (lobes, tensor shapes, tile sizes) must be 8-byte aligned in
+// the buffer, as the builder writes them: reading a misaligned double is undefined
+// behaviour, and the FlatBuffers verifier checks only the 4-byte length in front.
+template <typename V>
+void check_aligned(const V* vector, const std::string& path, const char* field) {
+  if (vector && reinterpret_cast<std::uintptr_t>(vector->Data()) % 8 != 0)
+    throw Error(path + ": " + field + ": misaligned data: the file is damaged");
+}
+
+void check_alignment(const fb::Asset* asset, const std::string& path) {
+  if (const fb::SrbfLighting* l = asset->payload_as_SrbfLighting()) check_aligned(l->lobes(), path, "lobes");
+  if (const fb::TensorModel* t = asset->payload_as_TensorModel()) check_aligned(t->shape(), path, "shape");
+  if (const fb::Material* m = asset->payload_as_Material()) {
+    check_aligned(m->btf()->shape(), path, "btf.shape");
+    if (m->votf()) check_aligned(m->votf()->shape(), path, "votf.shape");
+    check_aligned(m->tile_size(), path, "tile_size");
+  }
+}
+
 }  // namespace
 
 namespace asset_detail {
@@ -81,6 +100,7 @@ std::vector<std::uint8_t> read_verified(const std::string& path) {
   if (asset->format_major() == 0) throw Error(path + ": asset format_major is 0, expected 1 or later");
   if (!has_trailer && (asset->format_major() > 1 || asset->format_minor() >= 2))
     throw Error(path + ": no checksum trailer (format 1.2 and later have one): the file is truncated or damaged");
+  check_alignment(asset, path);
   return bytes;
 }
 
