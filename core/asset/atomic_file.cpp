@@ -54,6 +54,17 @@ std::filesystem::path resolved(const std::string& path) {
   return (ec ? p.parent_path() : folder) / p.filename();
 }
 
+// The destination's folder exists and is writable: checked before long work, so that a
+// fit is not lost to a typo in the output path.
+void check_writable_destination(const std::string& destination) {
+  std::filesystem::path folder = std::filesystem::path(destination).parent_path();
+  if (folder.empty()) folder = ".";
+  if (!std::filesystem::is_directory(folder))
+    throw Error(destination + ": cannot write: folder " + folder.string() + " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw Error(destination + ": cannot write: folder " + folder.string() + " is not writable");
+}
+
 bool inside(const std::filesystem::path& path, const std::filesystem::path& folder) {
   auto f = folder.begin(), p = path.begin();
   for (; f != folder.end(); ++f, ++p)
@@ -78,14 +89,6 @@ void check_output_paths(const std::vector<std::string>& inputs, const std::vecto
   }
 }
 
-void check_writable_destination(const std::string& destination) {
-  std::filesystem::path folder = std::filesystem::path(destination).parent_path();
-  if (folder.empty()) folder = ".";
-  if (!std::filesystem::is_directory(folder))
-    throw Error(destination + ": cannot write: folder " + folder.string() + " does not exist");
-  if (::access(folder.c_str(), W_OK) != 0)
-    throw Error(destination + ": cannot write: folder " + folder.string() + " is not writable");
-}
 
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes) {
   TemporaryOutput output(destination);

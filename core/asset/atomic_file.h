@@ -48,9 +48,6 @@ class OutputGroup {
 // are the same). Throws brt::Error naming both paths.
 void check_output_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
 
-// Throws brt::Error unless `destination`'s folder exists and is writable: checked before
-// long work, so that a fit is not lost to a typo in the output path.
-void check_writable_destination(const std::string& destination);
 
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes);
 
