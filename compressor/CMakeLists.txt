@@ -21,7 +21,6 @@ add_library(brt_compressor STATIC
   sky/sky_command.cpp
   info/info_command.cpp
   dataset/directions.cpp
-  meso/meso_tile.cpp
   meso/periodic_tracer.cpp
   meso/signed_distance.cpp
   meso/simulate.cpp

@@ -34,8 +34,11 @@ add_library(brt_trace STATIC
   geometry/ply_loader.cpp
   geometry/displacement.cpp
   geometry/vdb_mesh.cpp
+  geometry/procedural_meshes.cpp
+  meso/tile_geometry.cpp
+  meso/shell_mapping.cpp
   trace/bsdf.cpp
   trace/embree_device.cpp)
 target_link_libraries(brt_trace
   PUBLIC brt_core embree
-  PRIVATE OpenVDB::openvdb tinyobjloader::tinyobjloader)
+  PRIVATE OpenVDB::openvdb tinyobjloader::tinyobjloader ZLIB::ZLIB)

@@ -49,7 +49,8 @@ add_subdirectory(plugins)
 
 add_executable(brt_trace_tests
   trace/bsdf_test.cpp
-  trace/geometry_test.cpp)
+  trace/geometry_test.cpp
+  trace/shell_mapping_test.cpp)
 target_link_libraries(brt_trace_tests PRIVATE brt_test_support brt_trace OpenVDB::openvdb)
 gtest_discover_tests(brt_trace_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 

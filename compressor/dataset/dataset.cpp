@@ -57,6 +57,66 @@ Image votf_image(const std::vector<float>& sd, int w, int h) {
   return image;
 }
 
+json tile_json(const TileSource& t) {
+  json out = {{"kind", kind_name(t.kind)}};
+  if (t.kind == TileSource::Kind::measured) return out;
+  if (t.kind == TileSource::Kind::procedural) {
+    out["name"] = t.name;
+    out["parameters"] = t.parameters;
+    out["voxel"] = t.voxel;
+  } else {
+    out["path"] = t.path;
+    if (t.kind == TileSource::Kind::level_set) out["grid"] = t.grid;
+    if (t.kind == TileSource::Kind::height_field) out["height_scale"] = t.height_scale;
+  }
+  const Reflectance& r = t.reflectance;
+  out["reflectance"] = {{"albedo", r.albedo},
+                        {"tint", {r.tint.r, r.tint.g, r.tint.b}},
+                        {"specular", r.specular},
+                        {"roughness", r.roughness}};
+  out["shell"] = {t.shell_bottom, t.shell_top};
+  out["mesh_crc32"] = fmt::format("{:08x}", t.mesh_crc);
+  return out;
+}
+
+TileSource read_tile(JsonFields f) {
+  TileSource t;
+  const std::string kind = f.string("kind");
+  if (kind == "measured") {
+    f.finish();
+    return t;
+  }
+  if (kind == "procedural") {
+    t.kind = TileSource::Kind::procedural;
+    t.name = f.string("name");
+    const json& p = f.raw("parameters");
+    if (!p.is_object()) f.fail("parameters", "expected an object of numbers");
+    JsonFields params(p, f.file(), f.path_of("parameters"));
+    for (auto it = p.begin(); it != p.end(); ++it) t.parameters[it.key()] = params.number(it.key());
+    t.voxel = f.number("voxel");
+  } else if (kind == "level_set" || kind == "height_field") {
+    t.kind = kind == "level_set" ? TileSource::Kind::level_set : TileSource::Kind::height_field;
+    t.path = f.string("path");
+    if (t.kind == TileSource::Kind::level_set) t.grid = f.string("grid", "");
+    if (t.kind == TileSource::Kind::height_field) t.height_scale = f.number("height_scale");
+  } else {
+    f.fail("kind", "expected measured, procedural, level_set or height_field, got '" + kind + "'");
+  }
+  JsonFields r = f.object("reflectance");
+  t.reflectance.albedo = r.number("albedo");
+  t.reflectance.tint = r.rgb("tint", {1, 1, 1});
+  t.reflectance.specular = r.number("specular");
+  t.reflectance.roughness = r.number("roughness");
+  r.finish();
+  f.number_pair("shell", t.shell_bottom, t.shell_top);
+  const std::string crc = f.string("mesh_crc32");
+  char* end = nullptr;
+  t.mesh_crc = static_cast<std::uint32_t>(std::strtoul(crc.c_str(), &end, 16));
+  if (crc.empty() || *end != '\0') f.fail("mesh_crc32", "expected 8 hexadecimal digits");
+  f.finish();
+  return t;
+}
+
 }  // namespace
 
 void check_dataset_destination(const std::string& dir) {
@@ -115,7 +175,8 @@ void write_dataset(const MesoDataset& d, const std::string& dir) {
                            {"views", directions_json(d.views)},
                            {"lights", directions_json(d.lights)},
                            {"votf", votf},
-                           {"generation", generation}};
+                           {"generation", generation},
+                           {"tile", tile_json(d.tile)}};
     std::ofstream out((temporary / "manifest.json").string());
     out << manifest.dump(2) << "\n";
     if (!out.flush()) throw Error(dir + ": cannot write manifest.json");
@@ -156,6 +217,7 @@ MesoDataset read_manifest(const json& m, const std::string& file, bool& has_votf
     votf.string("meaning", "");
     votf.finish();
   }
+  if (f.has("tile")) d.tile = read_tile(f.object("tile"));
   if (f.has("generation")) {
     const json& raw = f.raw("generation");  // free-form: how the dataset was made
     if (!raw.is_object()) f.fail("generation", "expected an object");

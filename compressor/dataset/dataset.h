@@ -10,6 +10,7 @@
 
 #include "compressor/dataset/directions.h"
 #include "core/image/image.h"
+#include "core/meso/tile_source.h"
 #include "core/tensor/tensor.h"
 
 namespace brt {
@@ -23,6 +24,7 @@ struct MesoDataset {
   std::string units;                                            // what a BTF value is
   bool cosine_included = true;                                  // values include cos(theta_light)
   std::vector<std::pair<std::string, std::string>> generation;  // how it was made
+  TileSource tile;  // the geometry it was simulated from; path relative to the dataset folder
 
   const Image& image(std::size_t view, std::size_t light) const { return btf[view * lights.size() + light]; }
 };

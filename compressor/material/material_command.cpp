@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "compressor/commands.h"
@@ -11,6 +12,7 @@
 #include "compressor/tensor/model_error.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/material_asset.h"
+#include "core/meso/tile_geometry.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 
@@ -78,6 +80,10 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   m.tile_size[1] = d.tile_size[1];
   m.units = d.units;
   m.cosine_included = d.cosine_included;
+  m.tile = d.tile;
+  m.tile.path = m.tile.path.empty()
+                    ? ""
+                    : rebase_tile_path(d.tile.path, a.dataset, std::filesystem::path(a.output).parent_path().string());
   const auto start = std::chrono::steady_clock::now();
   const Tensor btf = btf_tensor(d);
   m.btf = compress(btf, a.btf_ranks, 1, a);

@@ -18,7 +18,7 @@ namespace {
 struct MesoArgs {
   std::string source, procedural, grid, output, lights = "bonn81", views = "bonn81";
   std::vector<std::string> params;
-  double height_scale = 0.1;
+  double height_scale = 0.1, voxel = 1.0 / 128;
   std::vector<double> tile_size;
   int resolution = 64, spp = 16, bounces = 3;
   std::uint64_t seed = 1;
@@ -44,24 +44,35 @@ std::map<std::string, double> parse_params(const std::vector<std::string>& param
   return out;
 }
 
-MesoTile make_tile(const MesoArgs& a) {
-  MesoTile tile;
+TileSource tile_source(const MesoArgs& a) {
   if (a.procedural.empty() == a.source.empty())
     throw Error("give exactly one of SOURCE (.vdb level set or height-field image) and --procedural NAME");
+  TileSource s;
   if (!a.procedural.empty()) {
-    tile.mesh = procedural_tile(a.procedural, parse_params(a.params));
-    tile.source = "procedural:" + a.procedural;
-  } else {
-    if (!a.params.empty()) throw Error("--param only applies to --procedural generators");
-    const std::string ext = std::filesystem::path(a.source).extension().string();
-    if (ext == ".vdb") {
-      tile.mesh = level_set_tile(a.source, a.grid, tile.tile_size);
-    } else {
-      if (!a.grid.empty()) throw Error("--grid only applies to .vdb sources");
-      tile.mesh = height_field_tile(a.source, a.height_scale);
-    }
-    tile.source = a.source;
+    s.kind = TileSource::Kind::procedural;
+    s.name = a.procedural;
+    s.parameters = procedural_parameters(a.procedural, parse_params(a.params));
+    s.voxel = a.voxel;
+    return s;
   }
+  if (!a.params.empty()) throw Error("--param only applies to --procedural generators");
+  s.path = a.source;
+  if (std::filesystem::path(a.source).extension() == ".vdb") {
+    s.kind = TileSource::Kind::level_set;
+    s.grid = a.grid;
+  } else {
+    if (!a.grid.empty()) throw Error("--grid only applies to .vdb sources");
+    s.kind = TileSource::Kind::height_field;
+    s.height_scale = a.height_scale;
+  }
+  return s;
+}
+
+MesoTile make_tile(const MesoArgs& a) {
+  MesoTile tile;
+  tile.source = tile_source(a);
+  tile.mesh = build_tile_mesh(tile.source, "", tile.tile_size);
+  record_geometry(tile.source, tile.mesh);
   if (a.tile_size.size() == 2) {
     // The simulated cell is a unit square in tile units: its world size has one scale.
     if (!(a.tile_size[0] > 0 && std::isfinite(a.tile_size[0]) && a.tile_size[0] == a.tile_size[1]))
@@ -72,10 +83,15 @@ MesoTile make_tile(const MesoArgs& a) {
     tile.tile_size[0] = a.tile_size[0];
     tile.tile_size[1] = a.tile_size[1];
   }
-  Reflectance r = a.reflectance;
-  if (a.tint.size() == 3) r.tint = {a.tint[0], a.tint[1], a.tint[2]};
-  tile.bsdf = make_bsdf(r);
+  tile.source.reflectance = a.reflectance;
+  if (a.tint.size() == 3) tile.source.reflectance.tint = {a.tint[0], a.tint[1], a.tint[2]};
+  tile.bsdf = make_bsdf(tile.source.reflectance);
   return tile;
+}
+
+std::string describe(const TileSource& s) {
+  if (s.kind == TileSource::Kind::procedural) return fmt::format("procedural {} (voxel 1/{:g})", s.name, 1 / s.voxel);
+  return s.path;
 }
 
 void run_meso(const MesoArgs& a) {
@@ -89,23 +105,19 @@ void run_meso(const MesoArgs& a) {
   o.bounces = a.bounces;
   o.seed = a.seed;
   const MesoTile tile = make_tile(a);
-  fmt::print("tile: {} ({} triangles), {} lights x {} views, {}x{} texels, {} spp, {} bounces\n", tile.source,
+  fmt::print("tile: {} ({} triangles), {} lights x {} views, {}x{} texels, {} spp, {} bounces\n", describe(tile.source),
              tile.mesh.triangle_count(), o.lights.size(), o.views.size(), o.resolution, o.resolution, o.spp, o.bounces);
   const auto start = std::chrono::steady_clock::now();
   MesoDataset d = simulate(tile, o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  d.generation = {{"source", tile.source},
-                  {"lights", a.lights},
+  d.generation = {{"lights", a.lights},
                   {"views", a.views},
                   {"resolution", std::to_string(a.resolution)},
                   {"spp", std::to_string(a.spp)},
                   {"bounces", std::to_string(a.bounces)},
-                  {"seed", std::to_string(a.seed)},
-                  {"albedo", fmt::format("{}", a.reflectance.albedo)},
-                  {"tint", fmt::format("{} {} {}", tile.bsdf.albedo.r, tile.bsdf.albedo.g, tile.bsdf.albedo.b)},
-                  {"specular", fmt::format("{}", a.reflectance.specular)},
-                  {"roughness", fmt::format("{}", a.reflectance.roughness)}};
-  for (const std::string& p : a.params) d.generation.emplace_back("param", p);
+                  {"seed", std::to_string(a.seed)}};
+  d.tile = tile.source;
+  if (!d.tile.path.empty()) d.tile.path = rebase_tile_path(d.tile.path, "", a.output);
   write_dataset(d, a.output);
   fmt::print("simulated in {:.2f}s; wrote {} ({} images, VOTF for {} views)\n", seconds, a.output, d.btf.size(),
              d.votf.size());
@@ -122,6 +134,9 @@ Command add_meso_command(CLI::App& parent) {
       ->check(CLI::IsMember({"sponge", "fiber", "wool", "roughhole"}));
   app->add_option("--param", a->params, "generator parameter NAME=VALUE (repeatable; see README)");
   app->add_option("--grid", a->grid, ".vdb: grid name (default: the first float grid)");
+  app->add_option("--voxel", a->voxel, "procedural: meshing resolution in tile units (ground truth uses the same)")
+      ->check(CLI::Range(1.0 / 1024, 0.25))
+      ->capture_default_str();
   app->add_option("--height-scale", a->height_scale, "height field: tile units per unit of luminance")
       ->capture_default_str();
   app->add_option("--tile-size", a->tile_size,

@@ -12,7 +12,7 @@
 #include <cstdint>
 
 #include "compressor/dataset/dataset.h"
-#include "compressor/meso/meso_tile.h"
+#include "core/meso/tile_geometry.h"
 
 namespace brt {
 

@@ -9,7 +9,7 @@
 namespace brt {
 
 constexpr std::uint16_t kAssetFormatMajor = 1;
-constexpr std::uint16_t kAssetFormatMinor = 2;  // 1.1 added the Material payload, 1.2 hybrid lighting
+constexpr std::uint16_t kAssetFormatMinor = 3;  // 1.1 Material payload, 1.2 hybrid lighting, 1.3 tile source
 
 struct Provenance {
   std::string tool_version;

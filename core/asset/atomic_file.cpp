@@ -89,7 +89,6 @@ void check_output_paths(const std::vector<std::string>& inputs, const std::vecto
   }
 }
 
-
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes) {
   TemporaryOutput output(destination);
   {

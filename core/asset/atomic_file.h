@@ -48,7 +48,6 @@ class OutputGroup {
 // are the same). Throws brt::Error naming both paths.
 void check_output_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
 
-
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes);
 
 // Throws brt::Error naming `path` unless it is an existing regular file: a folder, a device

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
+
 #include "core/asset/flatbuffer_access.h"
 #include "core/util/error.h"
 
@@ -30,6 +32,48 @@ void check_shape(const TensorAsset& t, const std::vector<std::size_t>& expected,
                             shape_text(t.model.shape), shape_text(expected)));
 }
 
+flatbuffers::Offset<fb::TileSource> build_tile_source(flatbuffers::FlatBufferBuilder& b, const TileSource& t) {
+  std::vector<flatbuffers::Offset<fb::Parameter>> parameters;
+  for (const auto& [key, value] : t.parameters)
+    parameters.push_back(fb::CreateParameterDirect(b, key.c_str(), fmt::format("{:.17g}", value).c_str()));
+  const std::vector<double> tint = {t.reflectance.tint.r, t.reflectance.tint.g, t.reflectance.tint.b};
+  return fb::CreateTileSourceDirect(b, static_cast<fb::TileKind>(static_cast<int>(t.kind)), t.name.c_str(), &parameters,
+                                    t.voxel, t.path.c_str(), t.grid.c_str(), t.height_scale, t.reflectance.albedo,
+                                    &tint, t.reflectance.specular, t.reflectance.roughness, t.shell_bottom, t.shell_top,
+                                    t.mesh_crc);
+}
+
+TileSource read_tile_source(const fb::TileSource* in, const std::string& path) {
+  TileSource t;
+  if (!in) return t;
+  const int kind = static_cast<int>(in->kind());
+  if (kind < 0 || kind > 3) throw Error(fmt::format("{}: tile.kind is {}, expected 0..3", path, kind));
+  t.kind = static_cast<TileSource::Kind>(kind);
+  t.name = in->name() ? in->name()->str() : "";
+  if (in->parameters())
+    for (const fb::Parameter* p : *in->parameters()) {
+      char* end = nullptr;
+      const double value = std::strtod(p->value()->c_str(), &end);
+      if (end == p->value()->c_str() || *end != '\0')
+        throw Error(
+            fmt::format("{}: tile.parameters.{} is '{}', expected a number", path, p->key()->str(), p->value()->str()));
+      t.parameters[p->key()->str()] = value;
+    }
+  t.voxel = in->voxel();
+  t.path = in->path() ? in->path()->str() : "";
+  t.grid = in->grid() ? in->grid()->str() : "";
+  t.height_scale = in->height_scale();
+  t.reflectance.albedo = in->albedo();
+  if (in->tint() && in->tint()->size() == 3)
+    t.reflectance.tint = {in->tint()->Get(0), in->tint()->Get(1), in->tint()->Get(2)};
+  t.reflectance.specular = in->specular();
+  t.reflectance.roughness = in->roughness();
+  t.shell_bottom = in->shell_bottom();
+  t.shell_top = in->shell_top();
+  t.mesh_crc = in->mesh_crc();
+  return t;
+}
+
 }  // namespace
 
 void write_material_asset(const std::string& path, const MaterialAsset& m, const Provenance& provenance) {
@@ -39,10 +83,11 @@ void write_material_asset(const std::string& path, const MaterialAsset& m, const
       m.votf ? asset_detail::build_tensor_model(builder, *m.votf) : flatbuffers::Offset<fb::TensorModel>();
   const std::vector<float> lights = flatten(m.lights), views = flatten(m.views);
   const std::vector<double> tile = {m.tile_size[0], m.tile_size[1]};
-  const auto payload =
-      fb::CreateMaterialDirect(builder, btf, votf, &lights, &views, static_cast<std::uint32_t>(m.width),
-                               static_cast<std::uint32_t>(m.height), &tile, m.units.c_str(), m.cosine_included,
-                               m.dataset_had_votf ? fb::VotfAbsence::CompleteCoverage : fb::VotfAbsence::NotInDataset);
+  const auto source = build_tile_source(builder, m.tile);
+  const auto payload = fb::CreateMaterialDirect(
+      builder, btf, votf, &lights, &views, static_cast<std::uint32_t>(m.width), static_cast<std::uint32_t>(m.height),
+      &tile, m.units.c_str(), m.cosine_included,
+      m.dataset_had_votf ? fb::VotfAbsence::CompleteCoverage : fb::VotfAbsence::NotInDataset, source);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::Material, payload.Union());
 }
 
@@ -63,6 +108,7 @@ MaterialAsset read_material_asset(const std::string& path, Provenance* provenanc
   }
   m.units = in->units() ? in->units()->str() : "";
   m.cosine_included = in->cosine_included();
+  m.tile = read_tile_source(in->tile(), path);
   const std::size_t L = m.lights.size(), V = m.views.size(), W = m.width, H = m.height;
   check_shape(m.btf, {L, V, W, H, 3}, path, "btf");
   if (m.votf) check_shape(*m.votf, {V, W, H}, path, "votf");
@@ -80,6 +126,15 @@ std::string describe_material(const fb::Material& in) {
   out += in.votf()                                            ? "VOTF:\n" + describe_tensor(*in.votf())
          : in.votf_absence() == fb::VotfAbsence::NotInDataset ? "VOTF: none (the dataset has no VOTF)\n"
                                                               : "VOTF: none (coverage is complete at every view)\n";
+  const fb::TileSource* t = in.tile();
+  if (!t || t->kind() == fb::TileKind::Measured) {
+    out += "tile geometry: none (measured data)\n";
+  } else {
+    out += fmt::format("tile geometry: {}{}{}, shell [{:g}, {:g}] tile units, mesh CRC-32 {:08x}\n",
+                       fb::EnumNameTileKind(t->kind()), t->name() && t->name()->size() ? " " + t->name()->str() : "",
+                       t->path() && t->path()->size() ? " " + t->path()->str() : "", t->shell_bottom(), t->shell_top(),
+                       t->mesh_crc());
+  }
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/asset/tensor_asset.h"
 #include "core/math/vec3.h"
+#include "core/meso/tile_source.h"
 
 namespace brt {
 
@@ -20,6 +21,7 @@ struct MaterialAsset {
   double tile_size[2] = {1, 1};
   std::string units;
   bool cosine_included = true;
+  TileSource tile;  // what the tile geometry was built from (kind measured: nothing)
 };
 
 void write_material_asset(const std::string& path, const MaterialAsset& material, const Provenance& provenance);

@@ -1,11 +1,12 @@
-#include "compressor/meso/meso_tile.h"
+#include "core/meso/tile_geometry.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
-#include "core/geometry/displacement.h"
 #include "core/geometry/vdb_mesh.h"
 #include "core/image/image_io.h"
 #include "core/math/constants.h"
@@ -108,7 +109,8 @@ std::map<std::string, double> procedural_defaults(const std::string& name) {
   throw Error("--procedural " + name + ": expected sponge, fiber, wool or roughhole");
 }
 
-TriangleMesh procedural_tile(const std::string& name, const std::map<std::string, double>& parameters, double voxel) {
+std::map<std::string, double> procedural_parameters(const std::string& name,
+                                                    const std::map<std::string, double>& parameters) {
   std::map<std::string, double> k = procedural_defaults(name);
   for (const auto& [key, value] : parameters) {
     if (!k.count(key)) {
@@ -116,8 +118,16 @@ TriangleMesh procedural_tile(const std::string& name, const std::map<std::string
       for (const auto& kv : k) known += (known.empty() ? "" : ", ") + kv.first;
       throw Error(fmt::format("--param {}: '{}' takes {}", key, name, known));
     }
+    if (!std::isfinite(value)) throw Error(fmt::format("--param {}: expected a finite number", key));
     k[key] = value;
   }
+  return k;
+}
+
+TriangleMesh procedural_tile(const std::string& name, const std::map<std::string, double>& parameters, double voxel) {
+  const std::map<std::string, double> k = procedural_parameters(name, parameters);
+  if (!(voxel >= 1.0 / 1024 && voxel <= 0.25))
+    throw Error(fmt::format("--voxel {:g}: expected a meshing resolution in [1/1024, 1/4] tile units", voxel));
   double (*f)(Vec3, const std::map<std::string, double>&) = name == "sponge"  ? sponge
                                                             : name == "fiber" ? fiber
                                                             : name == "wool"  ? wool
@@ -153,20 +163,62 @@ TriangleMesh height_field_tile(const std::string& path, double scale) {
   const Image height = read_image(path);
   const int w = height.width, h = height.height;
   TriangleMesh mesh;
-  for (int j = 0; j <= h; ++j)
-    for (int i = 0; i <= w; ++i) {
-      const double u = static_cast<double>(i) / w, v = static_cast<double>(j) / h;
-      mesh.positions.insert(
-          mesh.positions.end(),
-          {static_cast<float>(u), static_cast<float>(scale * sample_height(height, u, v)), static_cast<float>(v)});
+  // Vertices at texel centres, one ring beyond the cell on every side (wrapped), so the
+  // triangles cover the whole cell [0, 1)^2 and the geometry is periodic.
+  for (int j = -1; j <= h; ++j)
+    for (int i = -1; i <= w; ++i) {
+      const Rgb texel = height.at((i + w) % w, (j + h) % h);
+      mesh.positions.insert(mesh.positions.end(),
+                            {static_cast<float>((i + 0.5) / w), static_cast<float>(scale * luminance(texel)),
+                             static_cast<float>((j + 0.5) / h)});
     }
-  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * (w + 1) + i); };
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i)  // counter-clockwise seen from +y
+  auto id = [&](int i, int j) { return static_cast<std::uint32_t>((j + 1) * (w + 2) + i + 1); };
+  for (int j = -1; j < h; ++j)
+    for (int i = -1; i < w; ++i)  // counter-clockwise seen from +y
       mesh.indices.insert(mesh.indices.end(),
                           {id(i, j), id(i, j + 1), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i + 1, j)});
   compute_vertex_normals(mesh);
   return mesh;
+}
+
+TriangleMesh build_tile_mesh(const TileSource& source, const std::string& base_dir, double tile_size[2]) {
+  const std::filesystem::path p(source.path);
+  const std::string file =
+      p.is_absolute() || base_dir.empty() ? p.string() : (std::filesystem::path(base_dir) / p).string();
+  switch (source.kind) {
+    case TileSource::Kind::procedural:
+      return procedural_tile(source.name, source.parameters, source.voxel);
+    case TileSource::Kind::level_set:
+      return level_set_tile(file, source.grid, tile_size);
+    case TileSource::Kind::height_field:
+      return height_field_tile(file, source.height_scale);
+    case TileSource::Kind::measured:
+      break;
+  }
+  throw Error("the material comes from measured (imported) data: it has no tile geometry to rebuild");
+}
+
+std::string rebase_tile_path(const std::string& path, const std::string& from_dir, const std::string& to_dir) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  if (p.is_absolute()) return path;
+  const fs::path absolute = fs::absolute(from_dir.empty() ? p : fs::path(from_dir) / p).lexically_normal();
+  return absolute.lexically_relative(fs::absolute(to_dir.empty() ? fs::path(".") : fs::path(to_dir)).lexically_normal())
+      .string();
+}
+
+std::uint32_t mesh_crc(const TriangleMesh& mesh) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(mesh.positions.data()), mesh.positions.size() * sizeof(float));
+  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(mesh.indices.data()), mesh.indices.size() * sizeof(std::uint32_t));
+  return static_cast<std::uint32_t>(crc);
+}
+
+void record_geometry(TileSource& source, const TriangleMesh& mesh) {
+  const Bounds b = bounds_of(mesh);
+  source.shell_bottom = b.lo.y;
+  source.shell_top = b.hi.y;
+  source.mesh_crc = mesh_crc(mesh);
 }
 
 }  // namespace brt
