@@ -2,6 +2,7 @@
 # host, as a library so that tests and benchmarks drive it without the command line.
 add_library(brt_renderer STATIC
   scene/scene_loader.cpp
+  bi_scale/ground_truth.cpp
   plugin_host/plugin_host.cpp
   render/distribution.cpp
   render/environment_light.cpp

@@ -17,6 +17,7 @@
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
 #include "core/util/progress.h"
+#include "renderer/bi_scale/ground_truth.h"
 #include "renderer/render/render_loop.h"
 
 namespace {
@@ -25,7 +26,8 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string command_line;
-  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto";
+  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto",
+                                                 mode = "ground-truth";
   std::vector<std::string> plugin_path;
   int spp = 16, threads = 0;
   double time_limit = 0;
@@ -62,7 +64,19 @@ int run(const Options& o) {
   brt::Image reference;
   if (!o.reference.empty()) reference = brt::read_image(o.reference);
 
-  const brt::Scene scene = brt::load_scene(o.scene);
+  brt::Scene scene = brt::load_scene(o.scene);
+  nlohmann::json bi_scale = nlohmann::json::array();
+  for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
+    fmt::print("ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
+               "triangles in {:.2f} s\n",
+               g.name, g.macro_triangles, g.tile_triangles, g.tiles_across, g.triangles, g.seconds);
+    bi_scale.push_back({{"object", g.name},
+                        {"macro_triangles", g.macro_triangles},
+                        {"tile_triangles", g.tile_triangles},
+                        {"tiles_across", g.tiles_across},
+                        {"triangles", g.triangles},
+                        {"build_seconds", g.seconds}});
+  }
   if (!o.reference.empty() && (reference.width != scene.camera.width || reference.height != scene.camera.height))
     throw brt::Error(o.reference + ": reference is " + std::to_string(reference.width) + "x" +
                      std::to_string(reference.height) + ", the scene renders " + std::to_string(scene.camera.width) +
@@ -88,6 +102,8 @@ int run(const Options& o) {
                           {"resolution", {scene.camera.width, scene.camera.height}},
                           {"samples_per_pixel", result.spp},
                           {"seed", o.seed},
+                          {"mode", o.mode},
+                          {"bi_scale_objects", bi_scale},
                           {"max_depth", scene.integrator.max_depth},
                           {"rr_depth", scene.integrator.rr_depth},
                           {"sampling",
@@ -135,6 +151,10 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", o.output, "output image (.exr)")->required();
+  app.add_option("--mode", o.mode,
+                 "how bi_scale materials are rendered: ground-truth = their tiles' real geometry in the shell")
+      ->check(CLI::IsMember({"ground-truth"}))
+      ->capture_default_str();
   app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();

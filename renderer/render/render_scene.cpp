@@ -1,5 +1,7 @@
 #include "renderer/render/render_scene.h"
 
+#include <fmt/format.h>
+
 #include <limits>
 #include <map>
 
@@ -57,6 +59,11 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
     if (!library) library = PluginLibrary::load(m.plugin, plugin_path);
     plugins_.push_back(std::make_unique<PluginInstance>(library, m.parameters_json, scene.base_dir, m.name));
   }
+  for (const SceneObject& object : scene.objects)
+    if (scene.materials[object.material].kind == Material::Kind::bi_scale)
+      throw Error(fmt::format("{}: object '{}' has the bi_scale material '{}', which the path tracer renders only "
+                              "as explicit geometry (brt-render --mode ground-truth)",
+                              scene.file, object.name, scene.materials[object.material].name));
   for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
     if (scene.objects[i].is_instanced())
       add_instanced_object(i);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/geometry/affine.h"
+#include "core/asset/material_asset.h"
 #include "core/geometry/triangle_mesh.h"
 #include "core/image/image.h"
 #include "core/trace/bsdf.h"
@@ -33,14 +34,23 @@ struct Light {
   Rgb value;    // directional: irradiance on a perpendicular surface; point: intensity (W/sr)
 };
 
+// A meso-structure material over an object (docs/design.md, "Bi-scale radiance transfer"):
+// rendered by --mode ground-truth as its tile's real geometry (renderer/bi_scale).
+struct BiScaleMaterial {
+  std::string asset;  // the material asset (.brt) from brt-compress material
+  std::shared_ptr<const MaterialAsset> material;
+  double tile_size = 0;  // world length of one tile
+};
+
 struct Material {
-  enum class Kind { surface, emitter, plugin };
+  enum class Kind { surface, emitter, plugin, bi_scale };
   std::string name;
   Kind kind = Kind::surface;
   Bsdf bsdf;
   Rgb emission{};               // radiance leaving the front side (counter-clockwise winding), added to reflection
   std::string plugin;           // plugin materials: the plugin's name
   std::string parameters_json;  // and its "parameters" object as JSON text
+  BiScaleMaterial bi_scale;     // bi_scale materials
 };
 
 struct SceneObject {

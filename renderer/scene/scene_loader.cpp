@@ -2,12 +2,14 @@
 // and missing files are errors naming the file and key path.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/asset/atomic_file.h"
+#include "core/asset/material_asset.h"
 #include "core/geometry/displacement.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/vdb_mesh.h"
@@ -113,7 +115,7 @@ void check_albedo(JsonFields& f, const char* key, Rgb c) {
   if (c.r > 1 || c.g > 1 || c.b > 1) f.fail(key, "expected values in [0, 1]");
 }
 
-Material read_material(JsonFields f, const std::string& name) {
+Material read_material(JsonFields f, const std::string& name, const std::string& base_dir) {
   Material m;
   m.name = name;
   const std::string type = f.string("type");
@@ -145,8 +147,18 @@ Material read_material(JsonFields f, const std::string& name) {
     } else {
       m.parameters_json = "{}";
     }
+  } else if (type == "bi_scale") {
+    m.kind = Material::Kind::bi_scale;
+    m.bi_scale.asset = resolve(f, "asset", base_dir);
+    m.bi_scale.tile_size = f.number("tile_size");
+    if (!(m.bi_scale.tile_size > 0)) f.fail("tile_size", "expected a positive world length (one tile)");
+    try {
+      m.bi_scale.material = std::make_shared<const MaterialAsset>(read_material_asset(m.bi_scale.asset));
+    } catch (const Error& e) {
+      f.fail("asset", e.what());
+    }
   } else {
-    f.fail("type", "expected 'lambert', 'conductor', 'coated', 'emitter' or 'plugin', got '" + type + "'");
+    f.fail("type", "expected 'lambert', 'conductor', 'coated', 'emitter', 'plugin' or 'bi_scale', got '" + type + "'");
   }
   if (m.kind == Material::Kind::surface) m.emission = f.rgb("emission", {});
   f.finish();
@@ -196,7 +208,7 @@ class SceneReader {
     JsonFields materials(all, scene_.file, "materials");
     for (auto it = all.begin(); it != all.end(); ++it) {
       material_index_[it.key()] = static_cast<std::uint32_t>(scene_.materials.size());
-      scene_.materials.push_back(read_material(materials.object(it.key()), it.key()));
+      scene_.materials.push_back(read_material(materials.object(it.key()), it.key(), scene_.base_dir));
     }
   }
 
@@ -206,6 +218,7 @@ class SceneReader {
     const Affine transform = f.has("transform") ? read_transform(f.object("transform")) : Affine{};
     if (f.has("mesh") == f.has("meso")) f.fail("mesh", "give exactly one of 'mesh' and 'meso'");
     std::vector<MtlMaterial> mtl;
+    double uv_scale = 1;
     if (f.has("mesh")) {
       LoadedMesh loaded = load_mesh(resolve(f, "mesh", scene_.base_dir));
       object.mesh = std::move(loaded.mesh);
@@ -213,11 +226,13 @@ class SceneReader {
       if (f.boolean("smooth_normals", false)) compute_vertex_normals(object.mesh);
       if (f.has("displacement")) displace_mesh(f.object("displacement"), object.mesh);
       transform_mesh(object.mesh, transform);
+      uv_scale = uniform_scale(transform);
       check_extent(f, f.has("transform") ? "transform" : "mesh", object.mesh, Affine{});
     } else {
       read_meso(f.object("meso"), transform, object);
     }
     assign_materials(f, mtl, object);
+    if (scene_.materials[object.material].kind == Material::Kind::bi_scale) prepare_bi_scale(f, uv_scale, object);
     f.finish();
     scene_.objects.push_back(std::move(object));
   }
@@ -264,6 +279,27 @@ class SceneReader {
     // The outermost instances bound the patch.
     check_extent(f, "tile", object.mesh, object.instances.front());
     check_extent(f, "tile", object.mesh, object.instances.back());
+  }
+
+  // A bi-scale object's uvs are world lengths: they scale with the object, which must
+  // therefore scale uniformly; it needs normals for its shell.
+  void prepare_bi_scale(JsonFields& f, double uv_scale, SceneObject& object) {
+    const std::string key = f.has("mesh") ? "mesh" : "meso";
+    if (object.is_instanced()) f.fail("material", "a bi_scale material needs a 'mesh' object with uvs");
+    if (!object.triangle_materials.empty()) f.fail("material", "a bi_scale material covers the whole object");
+    if (object.mesh.uvs.empty())
+      f.fail(key, "the mesh has no uvs, which a bi_scale material needs: parametrise it with brt-compress mesh");
+    if (!(uv_scale > 0)) f.fail("transform", "a bi_scale object takes a uniform scale only (uvs are world lengths)");
+    for (float& uv : object.mesh.uvs) uv = static_cast<float>(uv * uv_scale);
+    if (object.mesh.normals.empty()) compute_vertex_normals(object.mesh);
+  }
+
+  // The transform's uniform scale factor, or 0 when it scales unevenly.
+  static double uniform_scale(const Affine& a) {
+    double lengths[3];
+    for (int c = 0; c < 3; ++c) lengths[c] = std::sqrt(a.m[0][c] * a.m[0][c] + a.m[1][c] * a.m[1][c] + a.m[2][c] * a.m[2][c]);
+    const double s = lengths[0];
+    return std::fabs(lengths[1] - s) <= 1e-9 * s && std::fabs(lengths[2] - s) <= 1e-9 * s ? s : 0;
   }
 
   // Every vertex (through `placement`) finite and within kMaxCoordinate: a scale of 1e300,
