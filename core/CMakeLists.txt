@@ -31,6 +31,7 @@ target_link_libraries(brt_core
 add_library(brt_trace STATIC
   geometry/triangle_mesh.cpp
   geometry/obj_loader.cpp
+  geometry/obj_writer.cpp
   geometry/ply_loader.cpp
   geometry/displacement.cpp
   geometry/vdb_mesh.cpp

@@ -26,8 +26,7 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string command_line;
-  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto",
-                                                 mode = "ground-truth";
+  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto", mode = "ground-truth";
   std::vector<std::string> plugin_path;
   int spp = 16, threads = 0;
   double time_limit = 0;
@@ -67,9 +66,10 @@ int run(const Options& o) {
   brt::Scene scene = brt::load_scene(o.scene);
   nlohmann::json bi_scale = nlohmann::json::array();
   for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
-    fmt::print("ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
-               "triangles in {:.2f} s\n",
-               g.name, g.macro_triangles, g.tile_triangles, g.tiles_across, g.triangles, g.seconds);
+    fmt::print(
+        "ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
+        "triangles in {:.2f} s\n",
+        g.name, g.macro_triangles, g.tile_triangles, g.tiles_across, g.triangles, g.seconds);
     bi_scale.push_back({{"object", g.name},
                         {"macro_triangles", g.macro_triangles},
                         {"tile_triangles", g.tile_triangles},

@@ -86,3 +86,12 @@ add_executable(brt_reader_fuzz fuzz/reader_fuzz.cpp)
 target_link_libraries(brt_reader_fuzz PRIVATE brt_test_support brt_compressor brt_renderer ZLIB::ZLIB)
 add_test(NAME ReaderFuzz.EveryReaderReadsOrRefuses COMMAND brt_reader_fuzz --iterations 1500)
 set_tests_properties(ReaderFuzz.EveryReaderReadsOrRefuses PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+# Bi-scale scenes end to end: materials made by brt-compress, rendered by brt-render and
+# through the library.
+add_executable(brt_ground_truth_tests cli/ground_truth_cli_test.cpp renderer/render_helpers.cpp)
+target_link_libraries(brt_ground_truth_tests PRIVATE brt_test_support brt_renderer)
+target_compile_definitions(brt_ground_truth_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
+  BRT_RENDER="$<TARGET_FILE:brt-render>")
+add_dependencies(brt_ground_truth_tests brt-compress brt-render)
+gtest_discover_tests(brt_ground_truth_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

@@ -17,11 +17,12 @@ namespace {
 // The tile a material was simulated from, rebuilt and checked.
 TriangleMesh rebuild_tile(const Scene& scene, const SceneObject& object, const Material& m) {
   const MaterialAsset& asset = *m.bi_scale.material;
-  const std::string where = fmt::format("{}: object '{}', material '{}' ({})", scene.file, object.name, m.name,
-                                        m.bi_scale.asset);
+  const std::string where =
+      fmt::format("{}: object '{}', material '{}' ({})", scene.file, object.name, m.name, m.bi_scale.asset);
   if (asset.tile.kind == TileSource::Kind::measured)
-    throw Error(where + ": the material comes from measured (imported) data and has no tile geometry, so it "
-                        "has no explicit-geometry ground truth");
+    throw Error(where +
+                ": the material comes from measured (imported) data and has no tile geometry, so it "
+                "has no explicit-geometry ground truth");
   double tile_size[2] = {1, 1};
   TriangleMesh tile;
   try {
@@ -31,9 +32,10 @@ TriangleMesh rebuild_tile(const Scene& scene, const SceneObject& object, const M
   }
   const std::uint32_t crc = mesh_crc(tile);
   if (crc != asset.tile.mesh_crc)
-    throw Error(fmt::format("{}: the rebuilt tile geometry (CRC-32 {:08x}) is not the one the BTF was simulated "
-                            "from ({:08x}): its source changed since; simulate the material again",
-                            where, crc, asset.tile.mesh_crc));
+    throw Error(
+        fmt::format("{}: the rebuilt tile geometry (CRC-32 {:08x}) is not the one the BTF was simulated "
+                    "from ({:08x}): its source changed since; simulate the material again",
+                    where, crc, asset.tile.mesh_crc));
   return tile;
 }
 
@@ -75,8 +77,10 @@ std::vector<GroundTruthObject> expand_ground_truth(Scene& scene) {
       throw Error(fmt::format("{}: object '{}', material '{}': {}", scene.file, object.name, m.name, e.what()));
     }
     if (object.mesh.triangle_count() == 0)
-      throw Error(fmt::format("{}: object '{}', material '{}': no tile geometry falls inside the object's uv "
-                              "footprint", scene.file, object.name, m.name));
+      throw Error(
+          fmt::format("{}: object '{}', material '{}': no tile geometry falls inside the object's uv "
+                      "footprint",
+                      scene.file, object.name, m.name));
     object.material = replacement[index];
     entry.triangles = object.mesh.triangle_count();
     entry.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

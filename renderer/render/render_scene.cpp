@@ -61,9 +61,10 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
   }
   for (const SceneObject& object : scene.objects)
     if (scene.materials[object.material].kind == Material::Kind::bi_scale)
-      throw Error(fmt::format("{}: object '{}' has the bi_scale material '{}', which the path tracer renders only "
-                              "as explicit geometry (brt-render --mode ground-truth)",
-                              scene.file, object.name, scene.materials[object.material].name));
+      throw Error(
+          fmt::format("{}: object '{}' has the bi_scale material '{}', which the path tracer renders only "
+                      "as explicit geometry (brt-render --mode ground-truth)",
+                      scene.file, object.name, scene.materials[object.material].name));
   for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
     if (scene.objects[i].is_instanced())
       add_instanced_object(i);

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry/affine.h"
 #include "core/asset/material_asset.h"
+#include "core/geometry/affine.h"
 #include "core/geometry/triangle_mesh.h"
 #include "core/image/image.h"
 #include "core/trace/bsdf.h"

@@ -297,7 +297,8 @@ class SceneReader {
   // The transform's uniform scale factor, or 0 when it scales unevenly.
   static double uniform_scale(const Affine& a) {
     double lengths[3];
-    for (int c = 0; c < 3; ++c) lengths[c] = std::sqrt(a.m[0][c] * a.m[0][c] + a.m[1][c] * a.m[1][c] + a.m[2][c] * a.m[2][c]);
+    for (int c = 0; c < 3; ++c)
+      lengths[c] = std::sqrt(a.m[0][c] * a.m[0][c] + a.m[1][c] * a.m[1][c] + a.m[2][c] * a.m[2][c]);
     const double s = lengths[0];
     return std::fabs(lengths[1] - s) <= 1e-9 * s && std::fabs(lengths[2] - s) <= 1e-9 * s ? s : 0;
   }

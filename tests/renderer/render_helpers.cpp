@@ -1,5 +1,7 @@
 #include "tests/renderer/render_helpers.h"
 
+#include "renderer/bi_scale/ground_truth.h"
+
 #include <cmath>
 #include <fstream>
 
@@ -50,7 +52,8 @@ void write_sphere_obj(const std::string& path, int segments, int rings) {
 }
 
 RenderResult render_text(const std::string& json, const std::string& dir, const RenderSettings& s) {
-  const Scene scene = parse_scene(json, "test.json", dir);
+  Scene scene = parse_scene(json, "test.json", dir);
+  expand_ground_truth(scene);  // as brt-render's default --mode does
   const RenderScene geometry(scene, s.plugin_path);
   const EnvironmentLight environment(scene.environment, s.env_importance);
   const LightSet lights(scene, environment);
