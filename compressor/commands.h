@@ -24,5 +24,6 @@ Command add_decompress_command(CLI::App& parent);
 Command add_meso_command(CLI::App& parent);
 Command add_import_command(CLI::App& parent);
 Command add_material_command(CLI::App& parent, const Invocation& invocation);
+Command add_mesh_command(CLI::App& parent, const Invocation& invocation);
 
 }  // namespace brt

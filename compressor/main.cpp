@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
                                               brt::add_decompress_command(app),
                                               brt::add_meso_command(app),
                                               brt::add_import_command(app),
-                                              brt::add_material_command(app, invocation)};
+                                              brt::add_material_command(app, invocation),
+                                              brt::add_mesh_command(app, invocation)};
   brt::refuse_non_finite_numbers(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,174 @@
+// brt-compress mesh: a macro mesh ready for bi-scale materials: Loop subdivision, an
+// automatic atlas (or the mesh's own uvs) with world-length uvs, smooth normals, written
+// as OBJ with its parametrisation report.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <memory>
+#include <numeric>
+
+#include "compressor/commands.h"
+#include "compressor/mesh/atlas.h"
+#include "compressor/mesh/atlas_quality.h"
+#include "compressor/mesh/mesh_topology.h"
+#include "compressor/mesh/subdivide.h"
+#include "core/asset/asset_file.h"
+#include "core/asset/atomic_file.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/obj_writer.h"
+#include "core/geometry/procedural_meshes.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+struct MeshArgs {
+  std::string input, output, procedural, charts;
+  int subdivide = 0, plane_quads = 16;
+  double max_chart_angle = 40, plane_size = 10;
+};
+
+// Area-weighted normals of the welded surface, shared by every copy of a seam vertex.
+void smooth_normals(TriangleMesh& mesh, const std::vector<std::uint32_t>& welded_of) {
+  TriangleMesh welded;
+  welded.positions.resize(3 * (*std::max_element(welded_of.begin(), welded_of.end()) + 1));
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    std::copy(&mesh.positions[3 * v], &mesh.positions[3 * v + 3], &welded.positions[3 * welded_of[v]]);
+  for (std::uint32_t i : mesh.indices) welded.indices.push_back(welded_of[i]);
+  compute_vertex_normals(welded);
+  mesh.normals.resize(mesh.positions.size());
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    std::copy(&welded.normals[3 * welded_of[v]], &welded.normals[3 * welded_of[v] + 3], &mesh.normals[3 * v]);
+}
+
+struct Prepared {
+  TriangleMesh mesh;
+  std::vector<std::uint32_t> welded_of;
+  std::size_t degenerate = 0;
+};
+
+// --charts keep: the mesh's uvs (face-varying through subdivision), untouched at level 0.
+Prepared keep_uvs(const TriangleMesh& in, int levels, const std::string& source) {
+  if (in.uvs.empty())
+    throw Error(source + ": --charts keep needs a mesh with uvs (vt); --charts auto makes them");
+  Prepared p;
+  if (levels == 0) {
+    p.mesh = in;
+    weld_positions(in, p.welded_of);
+    if (p.mesh.normals.empty()) smooth_normals(p.mesh, p.welded_of);
+    return p;
+  }
+  SubdivisionInput s;
+  std::vector<std::uint32_t> welded_of;
+  s.mesh = weld_positions(in, welded_of);
+  s.uvs = in.uvs;
+  s.uv_index = in.indices;
+  p.mesh = loop_subdivide(s, levels, source);
+  weld_positions(p.mesh, p.welded_of);
+  smooth_normals(p.mesh, p.welded_of);
+  return p;
+}
+
+// --charts auto: welded, checked, subdivided, then charted and flattened.
+Prepared auto_charts(const TriangleMesh& in, int levels, double max_angle, const std::string& source,
+                     std::size_t& charts) {
+  Prepared p;
+  std::vector<std::uint32_t> welded_of;
+  TriangleMesh welded = weld_positions(in, welded_of);
+  p.degenerate = remove_degenerate_triangles(welded);
+  check_manifold(welded, source);
+  if (levels > 0) welded = loop_subdivide({welded, {}, {}}, levels, source);
+  compute_vertex_normals(welded);
+  Atlas atlas = build_atlas(welded, max_angle);
+  charts = atlas.charts;
+  p.mesh = std::move(atlas.mesh);
+  p.welded_of = std::move(atlas.welded_of);
+  return p;
+}
+
+TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
+  if (a.input.empty() == a.procedural.empty()) throw Error("give exactly one of IN (.obj or .ply) and --procedural");
+  if (a.procedural == "cloth") {
+    // One chart: the sheet flattened conformally (its uvs from the undraped sheet stretch
+    // where the drape is not isometric).
+    source = "procedural cloth";
+    TriangleMesh cloth = draped_cloth(234);
+    std::vector<std::uint32_t> all(cloth.triangle_count());
+    std::iota(all.begin(), all.end(), 0u);
+    std::vector<double> uv(2 * cloth.vertex_count());
+    if (!lscm(cloth, all, uv)) throw Error("procedural cloth: its conformal map flipped a triangle");
+    cloth.uvs.assign(uv.begin(), uv.end());
+    return cloth;
+  }
+  if (a.procedural == "plane") {
+    source = fmt::format("procedural plane {:g} x {:g}", a.plane_size, a.plane_size);
+    return ground_plane(a.plane_size, a.plane_quads);
+  }
+  check_input_file(a.input);
+  source = a.input;
+  TriangleMesh mesh = load_mesh(a.input).mesh;
+  check_mesh(mesh, a.input);
+  return mesh;
+}
+
+void run_mesh(const MeshArgs& a, const Invocation& invocation) {
+  if (!a.input.empty()) check_output_paths({a.input}, {a.output});
+  std::string source;
+  const auto start = std::chrono::steady_clock::now();
+  const TriangleMesh in = input_mesh(a, source);
+  const std::string charts = a.charts.empty() ? (in.uvs.empty() ? "auto" : "keep") : a.charts;
+  std::size_t chart_count = 0;
+  Prepared p = charts == "keep" ? keep_uvs(in, a.subdivide, source)
+                                : auto_charts(in, a.subdivide, a.max_chart_angle, source, chart_count);
+  const AtlasQuality q = measure_atlas(p.mesh, p.welded_of);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<std::string> report = {
+      fmt::format("{}: {} vertices, {} triangles after {} levels of Loop subdivision", source, p.mesh.vertex_count(),
+                  p.mesh.triangle_count(), a.subdivide),
+      fmt::format("uvs: {} ({} charts), seams {:.2f} % of the edge length, uv per world length {:.4g}",
+                  charts == "keep" ? "kept" : fmt::format("automatic atlas, charts within {:g} degrees",
+                                                          a.max_chart_angle),
+                  q.charts, 100 * q.seam_fraction, q.uv_per_world),
+      fmt::format("stretch (sigma_max / sigma_min, area-weighted): mean {:.4f}, 95th percentile {:.4f}; flipped "
+                  "triangles {}",
+                  q.stretch_mean, q.stretch_p95, q.flipped),
+      fmt::format("uv scale (uv length per world length, area-weighted): 5th percentile {:.4f}, 95th {:.4f}",
+                  q.scale_p05, q.scale_p95)};
+  if (p.degenerate > 0) report.push_back(fmt::format("removed {} degenerate (zero-area) triangles", p.degenerate));
+  for (const std::string& line : report) fmt::print("{}\n", line);
+  std::vector<std::string> comments = {std::string("brt-compress ") + BRT_VERSION + " mesh",
+                                       "command: " + make_provenance(invocation.argc, invocation.argv, {}).command_line};
+  comments.insert(comments.end(), report.begin(), report.end());
+  comments.push_back("uvs are world lengths (tile coordinates = uv / tile_size); tangent frames follow from the uvs");
+  write_obj(p.mesh, a.output, comments);
+  fmt::print("wrote {} in {:.2f} s\n", a.output, seconds);
+}
+
+}  // namespace
+
+Command add_mesh_command(CLI::App& parent, const Invocation& invocation) {
+  CLI::App* app = parent.add_subcommand(
+      "mesh", "prepare a macro mesh for bi-scale materials: subdivision, world-length uvs, normals (OBJ)");
+  auto a = std::make_shared<MeshArgs>();
+  app->add_option("IN", a->input, "input mesh (.obj or .ply)");
+  app->add_option("--procedural", a->procedural, "generated mesh instead of IN: cloth (draped sheet) or plane")
+      ->check(CLI::IsMember({"cloth", "plane"}));
+  app->add_option("-o,--output", a->output, "output mesh (.obj)")->required();
+  app->add_option("--subdivide", a->subdivide, "levels of Loop subdivision")
+      ->check(CLI::Range(0, 6))
+      ->capture_default_str();
+  app->add_option("--charts", a->charts, "keep: the mesh's own uvs; auto: an automatic atlas (default: keep if the "
+                                         "mesh has uvs, else auto)")
+      ->check(CLI::IsMember({"auto", "keep"}));
+  app->add_option("--max-chart-angle", a->max_chart_angle,
+                  "auto: largest angle between a triangle's normal and its chart's mean normal, degrees")
+      ->check(CLI::Range(1.0, 89.0))
+      ->capture_default_str();
+  app->add_option("--size", a->plane_size, "plane: side length")->check(CLI::PositiveNumber)->capture_default_str();
+  app->add_option("--quads", a->plane_quads, "plane: quads along each side")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  return {app, [a, invocation] { run_mesh(*a, invocation); }};
+}
+
+}  // namespace brt

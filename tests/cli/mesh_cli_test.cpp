@@ -1,0 +1,123 @@
+// brt-compress mesh as a user runs it: Loop subdivision sizes, the automatic atlas on the
+// npm bunny (stretch, flips, world scale, tangent frames), kept uvs, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+
+#include "compressor/mesh/mesh_topology.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/obj_writer.h"
+#include "core/geometry/procedural_meshes.h"
+#include "core/math/constants.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+test::CommandRun compress(const std::string& arguments) {
+  return test::run_command(std::string(BRT_COMPRESS) + " " + arguments);
+}
+
+const std::string kBunny = std::string(BRT_SOURCE_DIR) + "/scenes/meshes/bunny.obj";
+
+double number_after(const std::string& text, const std::string& label) {
+  std::smatch m;
+  const std::regex re(label + " ([0-9.e+-]+)");
+  if (!std::regex_search(text, m, re)) return std::nan("");
+  return std::stod(m[1]);
+}
+
+double signed_uv_area(const TriangleMesh& m, std::size_t t) {
+  const std::uint32_t* i = &m.indices[3 * t];
+  const float* a = &m.uvs[2 * i[0]];
+  const float* b = &m.uvs[2 * i[1]];
+  const float* c = &m.uvs[2 * i[2]];
+  return 0.5 * ((double(b[0]) - a[0]) * (double(c[1]) - a[1]) - (double(b[1]) - a[1]) * (double(c[0]) - a[0]));
+}
+
+class MeshCli : public testing::Test {
+ protected:
+  test::TempDir dir;
+};
+
+TEST_F(MeshCli, BunnyAtlasHasLowStretchNoFlipsAndWorldScale) {
+  const test::CommandRun r = compress("mesh " + kBunny + " --subdivide 2 -o " + dir.path("bunny.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_LE(number_after(r.output, "95th percentile"), 1.25) << r.output;
+  EXPECT_EQ(number_after(r.output, "flipped triangles"), 0) << r.output;
+  const TriangleMesh out = load_mesh(dir.path("bunny.obj")).mesh;
+  // Loop subdivision of a closed mesh adds one vertex per edge: V' = V + E, E' = 2E + 3F.
+  const TriangleMesh in = load_mesh(kBunny).mesh;
+  std::vector<std::uint32_t> welded_in, welded_out;
+  const TriangleMesh base = weld_positions(in, welded_in);
+  const double v0 = base.vertex_count(), f0 = base.triangle_count(), e0 = edge_triangles(base).size();
+  const double e1 = 2 * e0 + 3 * f0, v2 = v0 + e0 + e1;
+  EXPECT_EQ(weld_positions(out, welded_out).vertex_count(), static_cast<std::size_t>(v2));
+  EXPECT_EQ(out.triangle_count(), static_cast<std::size_t>(16 * f0));
+  // Independent checks of the written file: every triangle counter-clockwise in uv, uv
+  // area equal to surface area (world-length uvs).
+  double area3d = 0, area_uv = 0;
+  std::size_t clockwise = 0;
+  for (std::size_t t = 0; t < out.triangle_count(); ++t) {
+    const std::uint32_t* i = &out.indices[3 * t];
+    area3d += 0.5 * length(cross(out.position(i[1]) - out.position(i[0]), out.position(i[2]) - out.position(i[0])));
+    const double a = signed_uv_area(out, t);
+    area_uv += a;
+    clockwise += !(a > 0);
+  }
+  EXPECT_EQ(clockwise, 0u);
+  EXPECT_NEAR(area_uv / area3d, 1.0, 1e-3);
+  // Tangent frames (recomputed from the uvs as every reader does): orthonormal, and
+  // continuous inside charts (neighbouring vertices of one chart turn little).
+  const std::vector<float> frames = compute_tangents(out);
+  for (std::size_t v = 0; v < out.vertex_count(); ++v) {
+    const Vec3 t{frames[4 * v], frames[4 * v + 1], frames[4 * v + 2]};
+    ASSERT_NEAR(length(t), 1.0, 1e-5);
+    ASSERT_NEAR(dot(t, normalized(out.normal(v))), 0.0, 1e-4);
+    ASSERT_EQ(std::fabs(frames[4 * v + 3]), 1.0f);
+  }
+  std::vector<double> turns;
+  for (const auto& [edge, triangles] : edge_triangles(out)) {
+    const Vec3 ta{frames[4 * edge.first], frames[4 * edge.first + 1], frames[4 * edge.first + 2]};
+    const Vec3 tb{frames[4 * edge.second], frames[4 * edge.second + 1], frames[4 * edge.second + 2]};
+    turns.push_back(angle_between(ta, tb) * kDegrees);
+    ASSERT_EQ(frames[4 * edge.first + 3], frames[4 * edge.second + 3]) << "handedness changes inside a chart";
+  }
+  std::sort(turns.begin(), turns.end());
+  EXPECT_LT(turns[turns.size() * 99 / 100], 15.0);
+  EXPECT_LT(turns.back(), 45.0) << "median " << turns[turns.size() / 2];
+}
+
+TEST_F(MeshCli, UvSphereKeepsItsUvsExactly) {
+  write_obj(uv_sphere(1, 32, 16), dir.path("sphere.obj"), {});
+  const test::CommandRun r = compress("mesh " + dir.path("sphere.obj") + " -o " + dir.path("out.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("uvs: kept"), std::string::npos) << r.output;
+  const TriangleMesh in = load_mesh(dir.path("sphere.obj")).mesh, out = load_mesh(dir.path("out.obj")).mesh;
+  EXPECT_EQ(in.uvs, out.uvs);
+  EXPECT_EQ(in.positions, out.positions);
+  EXPECT_EQ(in.indices, out.indices);
+}
+
+TEST_F(MeshCli, NonManifoldMeshesAndMissingUvsAreRefused) {
+  std::ofstream(dir.path("fin.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+                                        "f 1 2 3\nf 2 1 4\nf 1 2 5\n";
+  const test::CommandRun r = compress("mesh " + dir.path("fin.obj") + " -o " + dir.path("fin_out.obj"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("fin.obj: 1 non-manifold edges"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("fin_out.obj")));
+  const test::CommandRun keep = compress("mesh " + kBunny + " --charts keep -o " + dir.path("keep.obj"));
+  EXPECT_NE(keep.exit_code, 0);
+  EXPECT_NE(keep.output.find("--charts keep needs a mesh with uvs"), std::string::npos) << keep.output;
+  const test::CommandRun both = compress("mesh " + kBunny + " --procedural cloth -o " + dir.path("both.obj"));
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_NE(both.output.find("exactly one of IN"), std::string::npos) << both.output;
+}
+
+}  // namespace
+}  // namespace brt
