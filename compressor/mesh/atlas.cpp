@@ -220,9 +220,11 @@ Atlas build_atlas(const TriangleMesh& welded, double max_chart_angle_degrees) {
         const std::uint32_t v = welded.indices[3 * t + k];
         auto [it, added] = split.try_emplace({v, c}, static_cast<std::uint32_t>(atlas.mesh.vertex_count()));
         if (added) {
-          atlas.mesh.positions.insert(atlas.mesh.positions.end(), &welded.positions[3 * v], &welded.positions[3 * v + 3]);
+          atlas.mesh.positions.insert(atlas.mesh.positions.end(), &welded.positions[3 * v],
+                                      &welded.positions[3 * v + 3]);
           atlas.mesh.normals.insert(atlas.mesh.normals.end(), &welded.normals[3 * v], &welded.normals[3 * v + 3]);
-          atlas.mesh.uvs.insert(atlas.mesh.uvs.end(), {static_cast<float>(uv[2 * v]), static_cast<float>(uv[2 * v + 1])});
+          atlas.mesh.uvs.insert(atlas.mesh.uvs.end(),
+                                {static_cast<float>(uv[2 * v]), static_cast<float>(uv[2 * v + 1])});
           atlas.welded_of.push_back(v);
         }
       }

@@ -87,12 +87,14 @@ AtlasQuality measure_atlas(const TriangleMesh& m, const std::vector<std::uint32_
   q.seam_fraction = total > 0 ? seams / total : 0;
   // Orientation per chart by its signed uv area; stretch per triangle.
   std::map<std::uint32_t, double> chart_area;
-  for (std::size_t t = 0; t < n; ++t) chart_area[components.find(static_cast<std::uint32_t>(t))] += signed_uv_area(m, t);
+  for (std::size_t t = 0; t < n; ++t)
+    chart_area[components.find(static_cast<std::uint32_t>(t))] += signed_uv_area(m, t);
   q.charts = chart_area.size();
   std::vector<std::pair<double, double>> stretch_area, scale_area;  // (value, surface area)
   double area3d = 0, area_uv = 0, stretch_sum = 0;
   for (std::size_t t = 0; t < n; ++t) {
-    const double a = signed_uv_area(m, t), sign = chart_area[components.find(static_cast<std::uint32_t>(t))] >= 0 ? 1 : -1;
+    const double a = signed_uv_area(m, t),
+                 sign = chart_area[components.find(static_cast<std::uint32_t>(t))] >= 0 ? 1 : -1;
     if (!(a * sign > 0)) ++q.flipped;
     const std::uint32_t* i = &m.indices[3 * t];
     const double area = 0.5 * length(cross(m.position(i[1]) - m.position(i[0]), m.position(i[2]) - m.position(i[0])));

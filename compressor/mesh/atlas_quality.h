@@ -9,8 +9,8 @@
 namespace brt {
 
 struct AtlasQuality {
-  std::size_t charts = 0;  // uv-connected components
-  std::size_t flipped = 0;  // triangles whose uv orientation disagrees with their chart's (or zero uv area)
+  std::size_t charts = 0;    // uv-connected components
+  std::size_t flipped = 0;   // triangles whose uv orientation disagrees with their chart's (or zero uv area)
   double seam_fraction = 0;  // seam length / total edge length
   double stretch_mean = 0;   // area-weighted mean of sigma_max / sigma_min of the 3D -> uv Jacobian
   double stretch_p95 = 0;    // its area-weighted 95th percentile

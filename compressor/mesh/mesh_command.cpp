@@ -49,8 +49,7 @@ struct Prepared {
 
 // --charts keep: the mesh's uvs (face-varying through subdivision), untouched at level 0.
 Prepared keep_uvs(const TriangleMesh& in, int levels, const std::string& source) {
-  if (in.uvs.empty())
-    throw Error(source + ": --charts keep needs a mesh with uvs (vt); --charts auto makes them");
+  if (in.uvs.empty()) throw Error(source + ": --charts keep needs a mesh with uvs (vt); --charts auto makes them");
   Prepared p;
   if (levels == 0) {
     p.mesh = in;
@@ -125,10 +124,10 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   std::vector<std::string> report = {
       fmt::format("{}: {} vertices, {} triangles after {} levels of Loop subdivision", source, p.mesh.vertex_count(),
                   p.mesh.triangle_count(), a.subdivide),
-      fmt::format("uvs: {} ({} charts), seams {:.2f} % of the edge length, uv per world length {:.4g}",
-                  charts == "keep" ? "kept" : fmt::format("automatic atlas, charts within {:g} degrees",
-                                                          a.max_chart_angle),
-                  q.charts, 100 * q.seam_fraction, q.uv_per_world),
+      fmt::format(
+          "uvs: {} ({} charts), seams {:.2f} % of the edge length, uv per world length {:.4g}",
+          charts == "keep" ? "kept" : fmt::format("automatic atlas, charts within {:g} degrees", a.max_chart_angle),
+          q.charts, 100 * q.seam_fraction, q.uv_per_world),
       fmt::format("stretch (sigma_max / sigma_min, area-weighted): mean {:.4f}, 95th percentile {:.4f}; flipped "
                   "triangles {}",
                   q.stretch_mean, q.stretch_p95, q.flipped),
@@ -136,8 +135,9 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
                   q.scale_p05, q.scale_p95)};
   if (p.degenerate > 0) report.push_back(fmt::format("removed {} degenerate (zero-area) triangles", p.degenerate));
   for (const std::string& line : report) fmt::print("{}\n", line);
-  std::vector<std::string> comments = {std::string("brt-compress ") + BRT_VERSION + " mesh",
-                                       "command: " + make_provenance(invocation.argc, invocation.argv, {}).command_line};
+  std::vector<std::string> comments = {
+      std::string("brt-compress ") + BRT_VERSION + " mesh",
+      "command: " + make_provenance(invocation.argc, invocation.argv, {}).command_line};
   comments.insert(comments.end(), report.begin(), report.end());
   comments.push_back("uvs are world lengths (tile coordinates = uv / tile_size); tangent frames follow from the uvs");
   write_obj(p.mesh, a.output, comments);
@@ -157,8 +157,9 @@ Command add_mesh_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--subdivide", a->subdivide, "levels of Loop subdivision")
       ->check(CLI::Range(0, 6))
       ->capture_default_str();
-  app->add_option("--charts", a->charts, "keep: the mesh's own uvs; auto: an automatic atlas (default: keep if the "
-                                         "mesh has uvs, else auto)")
+  app->add_option("--charts", a->charts,
+                  "keep: the mesh's own uvs; auto: an automatic atlas (default: keep if the "
+                  "mesh has uvs, else auto)")
       ->check(CLI::IsMember({"auto", "keep"}));
   app->add_option("--max-chart-angle", a->max_chart_angle,
                   "auto: largest angle between a triangle's normal and its chart's mean normal, degrees")

@@ -11,8 +11,7 @@ namespace brt {
 std::map<Edge, std::vector<std::uint32_t>> edge_triangles(const TriangleMesh& mesh) {
   std::map<Edge, std::vector<std::uint32_t>> edges;
   for (std::uint32_t t = 0; t < mesh.triangle_count(); ++t)
-    for (int k = 0; k < 3; ++k)
-      edges[edge_of(mesh.indices[3 * t + k], mesh.indices[3 * t + (k + 1) % 3])].push_back(t);
+    for (int k = 0; k < 3; ++k) edges[edge_of(mesh.indices[3 * t + k], mesh.indices[3 * t + (k + 1) % 3])].push_back(t);
   return edges;
 }
 
@@ -34,7 +33,8 @@ std::size_t remove_degenerate_triangles(TriangleMesh& mesh) {
   std::vector<std::uint32_t> kept;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     const std::uint32_t* i = &mesh.indices[3 * t];
-    const double area = length(cross(mesh.position(i[1]) - mesh.position(i[0]), mesh.position(i[2]) - mesh.position(i[0])));
+    const double area =
+        length(cross(mesh.position(i[1]) - mesh.position(i[0]), mesh.position(i[2]) - mesh.position(i[0])));
     if (i[0] != i[1] && i[1] != i[2] && i[0] != i[2] && area > 0) kept.insert(kept.end(), i, i + 3);
   }
   const std::size_t removed = mesh.triangle_count() - kept.size() / 3;
@@ -50,12 +50,12 @@ void check_manifold(const TriangleMesh& mesh, const std::string& source) {
       if (bad++ == 0) first = edge;
     }
   if (bad > 0)
-    throw Error(fmt::format("{}: {} non-manifold edges (more than two triangles share them; the first joins "
-                            "({:g}, {:g}, {:g}) and ({:g}, {:g}, {:g})): --charts auto needs a manifold mesh; repair "
-                            "it, or give it uvs and use --charts keep",
-                            source, bad, mesh.position(first.first).x, mesh.position(first.first).y,
-                            mesh.position(first.first).z, mesh.position(first.second).x,
-                            mesh.position(first.second).y, mesh.position(first.second).z));
+    throw Error(fmt::format(
+        "{}: {} non-manifold edges (more than two triangles share them; the first joins "
+        "({:g}, {:g}, {:g}) and ({:g}, {:g}, {:g})): --charts auto needs a manifold mesh; repair "
+        "it, or give it uvs and use --charts keep",
+        source, bad, mesh.position(first.first).x, mesh.position(first.first).y, mesh.position(first.first).z,
+        mesh.position(first.second).x, mesh.position(first.second).y, mesh.position(first.second).z));
 }
 
 }  // namespace brt

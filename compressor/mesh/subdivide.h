@@ -9,8 +9,8 @@ namespace brt {
 // (3 per triangle, into `uvs`, 2 floats each) may be empty. The result is welded again:
 // with uvs, vertices are split only where the face-varying uvs differ.
 struct SubdivisionInput {
-  TriangleMesh mesh;                   // positions and indices; normals and uvs ignored
-  std::vector<float> uvs;              // face-varying uv values
+  TriangleMesh mesh;                    // positions and indices; normals and uvs ignored
+  std::vector<float> uvs;               // face-varying uv values
   std::vector<std::uint32_t> uv_index;  // per triangle corner into uvs, or empty
 };
 

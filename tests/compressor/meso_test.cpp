@@ -8,8 +8,10 @@
 
 #include "compressor/meso/signed_distance.h"
 #include "compressor/meso/simulate.h"
+#include "core/image/image_io.h"
 #include "core/math/constants.h"
 #include "core/sphere/icosphere.h"
+#include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
@@ -240,6 +242,57 @@ TEST(SignedDistance, IsPeriodicAndSignedByCoverage) {
   EXPECT_FLOAT_EQ(sd[0], -1.5f);  // through the edge
   EXPECT_EQ(periodic_signed_distance(std::vector<bool>(4, true), 2, 2, 7)[0], 7.0f);
   EXPECT_EQ(periodic_signed_distance(std::vector<bool>(4, false), 2, 2, 7)[0], -7.0f);
+}
+
+}  // namespace
+}  // namespace brt
+
+namespace brt {
+namespace {
+
+// One tile-coordinate convention (core/meso/tile_coordinates.h): texel (i, j) of a height
+// field image, counted from the image's top, is BTF texel (i, j) of the simulated tile.
+// Seen and lit from straight above, a Lambert height field sends albedo / pi times the
+// shading normal's y, averaged over the texel: integrated here over the height field's own
+// triangles, independently of the ray tracer. The field is asymmetric, so a flip or a
+// transpose of either side fails.
+TEST(MesoSimulation, HeightFieldTexelsAreBtfTexels) {
+  test::TempDir dir;
+  constexpr int kW = 8;
+  Image height(kW, kW);
+  for (int j = 0; j < kW; ++j)
+    for (int i = 0; i < kW; ++i) {
+      const double v = (i == 2 && j == 5 ? 1.0 : 0.0) + 0.3 * std::sin(kTwoPi * i / kW) + 0.1 * j / kW;
+      height.set(i, j, {v, v, v});
+    }
+  write_image(height, dir.path("field.exr"));
+  const MesoTile tile = lambert_tile(height_field_tile(dir.path("field.exr"), 0.3), 0.7);
+  SimulationOptions o;
+  o.lights = o.views = {direction_from_degrees(0, 0)};
+  o.resolution = kW;
+  o.spp = 1024;
+  o.bounces = 0;
+  const MesoDataset d = simulate(tile, o);
+  // Vertex (i, j) of the grid (i, j from -1) is texel (i, j)'s centre.
+  auto normal = [&](int i, int j) { return tile.mesh.normal(static_cast<std::size_t>((j + 1) * (kW + 2) + i + 1)); };
+  for (int j = 0; j < kW; ++j)
+    for (int i = 0; i < kW; ++i) {
+      double sum = 0;
+      const int n = 32;
+      for (int b = 0; b < n; ++b)
+        for (int a = 0; a < n; ++a) {
+          const double x = i + (a + 0.5) / n - 0.5, z = j + (b + 0.5) / n - 0.5;  // in texel-centre units
+          const int i0 = static_cast<int>(std::floor(x)), j0 = static_cast<int>(std::floor(z));
+          const double fx = x - i0, fz = z - j0;
+          // The triangles height_field_tile builds: (i,j)-(i,j+1)-(i+1,j+1) and (i,j)-(i+1,j+1)-(i+1,j).
+          const Vec3 nv =
+              fz >= fx ? (1 - fz) * normal(i0, j0) + (fz - fx) * normal(i0, j0 + 1) + fx * normal(i0 + 1, j0 + 1)
+                       : (1 - fx) * normal(i0, j0) + fz * normal(i0 + 1, j0 + 1) + (fx - fz) * normal(i0 + 1, j0);
+          sum += normalized(nv).y;
+        }
+      const double expected = 0.7 / kPi * sum / (n * n);
+      EXPECT_NEAR(d.image(0, 0).at(i, j).r, expected, 0.01 * expected) << "texel " << i << ", " << j;
+    }
 }
 
 }  // namespace
