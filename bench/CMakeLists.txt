@@ -6,9 +6,17 @@ target_link_libraries(brt_light_bench PRIVATE brt_compressor benchmark::benchmar
 add_executable(brt_tensor_bench tensor_bench.cpp)
 target_link_libraries(brt_tensor_bench PRIVATE brt_compressor)
 
+add_library(brt_bench_baseline STATIC embree_baseline.cpp)
+target_include_directories(brt_bench_baseline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brt_bench_baseline PUBLIC brt_renderer)
+
 add_executable(brt_render_bench render_bench.cpp)
-target_link_libraries(brt_render_bench PRIVATE brt_renderer)
+target_link_libraries(brt_render_bench PRIVATE brt_bench_baseline)
 target_compile_definitions(brt_render_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(brt_ground_truth_bench ground_truth_bench.cpp)
+target_link_libraries(brt_ground_truth_bench PRIVATE brt_bench_baseline)
+target_compile_definitions(brt_ground_truth_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(brt_meso_bench meso_bench.cpp)
 target_link_libraries(brt_meso_bench PRIVATE brt_compressor)

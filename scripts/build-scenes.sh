@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # Builds the assets (macro meshes and bi-scale materials) that committed scenes refer to:
 #   bash scripts/build-scenes.sh [SCENE.json ...]      (default: every scene in scenes/)
-# Assets go to scenes/assets/ (not committed). An asset whose recipe (the brt-compress
+# Assets go to assets/ next to the scene (scenes/assets/, not committed). An asset whose recipe (the brt-compress
 # commands below) has not changed since it was built is skipped; a changed recipe rebuilds
 # it. Needs a built brt-compress (bash scripts/build.sh).
 set -euo pipefail
+scene_args=()
+for a in "$@"; do scene_args+=("$(realpath -m "$a")"); done
+compress_arg="$(realpath -m "${BRT_COMPRESS:-$(dirname "$0")/../build/compressor/brt-compress}")"
 cd "$(dirname "$0")/.."
-COMPRESS="$(realpath -m "${BRT_COMPRESS:-build/compressor/brt-compress}")"
+COMPRESS="$compress_arg"
 [[ -x "$COMPRESS" ]] || { echo "build-scenes: $COMPRESS not found: run bash scripts/build.sh first" >&2; exit 1; }
 
-# Recipes: asset path (relative to scenes/) -> brt-compress commands, run from scenes/.
+# Recipes: asset path (relative to the scene's folder) -> brt-compress commands, run there.
 # Materials used against a ground truth are simulated from the tile geometry the ground
 # truth rebuilds (--voxel is recorded in the material).
 declare -A RECIPE
@@ -33,36 +36,39 @@ RECIPE[assets/sponge_small.brt]="meso --procedural sponge --voxel 0.0625 --albed
 --lights icosa:1 --views icosa:1 --res 16 --spp 4 --bounces 1 -o assets/sponge_small_dataset
 material assets/sponge_small_dataset --clusters 4 --btf-ranks 8,6,8,8,3 --votf-ranks 6,8,8 -o assets/sponge_small.brt"
 
-scenes=("$@")
-((${#scenes[@]})) || scenes=(scenes/*.json)
-assets=()
+scenes=("${scene_args[@]+"${scene_args[@]}"}")
+((${#scenes[@]})) || scenes=("$PWD"/scenes/*.json)
+# Assets are built in the folder of the scene that refers to them (recipes read meshes/
+# from there too), so a copy of a scene folder builds its own.
+declare -A folder_of
 for scene in "${scenes[@]}"; do
   [[ -f "$scene" ]] || { echo "build-scenes: $scene: no such scene file" >&2; exit 1; }
-  while read -r asset; do assets+=("$asset"); done < <(grep -o '"assets/[^"]*"' "$scene" | tr -d '"' | sort -u)
+  dir=$(dirname "$scene")
+  while read -r asset; do folder_of["$dir/$asset"]="$dir"; done < <(grep -o '"assets/[^"]*"' "$scene" | tr -d '"' | sort -u)
 done
-((${#assets[@]})) || { echo "build-scenes: the scenes refer to no assets/ files"; exit 0; }
-mapfile -t assets < <(printf '%s\n' "${assets[@]}" | sort -u)
+((${#folder_of[@]})) || { echo "build-scenes: the scenes refer to no assets/ files"; exit 0; }
 
-mkdir -p scenes/assets/.recipes
 version=$("$COMPRESS" --version)
-for asset in "${assets[@]}"; do
+for path in $(printf '%s\n' "${!folder_of[@]}" | sort); do
+  dir="${folder_of[$path]}"
+  asset="${path#"$dir"/}"
   recipe="${RECIPE[$asset]:-}"
   [[ -n "$recipe" ]] || { echo "build-scenes: no recipe for $asset (add one to $0)" >&2; exit 1; }
-  stamp="scenes/assets/.recipes/$(basename "$asset").txt"
+  mkdir -p "$dir/assets/.recipes"
+  stamp="$dir/assets/.recipes/$(basename "$asset").txt"
   wanted="$version"$'\n'"$recipe"
-  if [[ -e "scenes/$asset" && -f "$stamp" && "$(cat "$stamp")" == "$wanted" ]]; then
-    echo "build-scenes: $asset is up to date"
+  if [[ -e "$path" && -f "$stamp" && "$(cat "$stamp")" == "$wanted" ]]; then
+    echo "build-scenes: $path is up to date"
     continue
   fi
-  echo "build-scenes: building $asset"
+  echo "build-scenes: building $path"
   start=$SECONDS
   rm -f "$stamp"
   while read -r command; do
     # Outputs of an older recipe are replaced (brt-compress refuses to overwrite).
-    for out in $(grep -o -- '-o [^ ]*' <<<"$command" | cut -c4-); do rm -rf "scenes/$out"; done
-    (cd scenes && eval "\"$COMPRESS\" $command")
+    for out in $(grep -o -- '-o [^ ]*' <<<"$command" | cut -c4-); do rm -rf "${dir:?}/$out"; done
+    (cd "$dir" && eval "\"$COMPRESS\" $command")
   done <<<"$recipe"
   printf '%s' "$wanted" >"$stamp"
-  echo "build-scenes: $asset built in $((SECONDS - start)) s"
+  echo "build-scenes: $path built in $((SECONDS - start)) s"
 done
-echo "build-scenes: assets are in scenes/assets/"

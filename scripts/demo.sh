@@ -28,6 +28,9 @@ render=build/renderer/brt-render
 echo "== ground truth: path-traced references (256 spp)"
 "$render" scenes/cornell_box.json -o "$out/cornell_ref.exr" --spp 256
 "$render" scenes/bunny_sky.json -o "$out/bunny_ref.exr" --spp 256
+echo "== bi-scale ground truth: a sponge mapped over the bunny as real geometry (scenes/bunny_sponge_small.json)"
+bash scripts/build-scenes.sh scenes/bunny_sponge_small.json
+"$render" scenes/bunny_sponge_small.json --mode ground-truth -o "$out/bunny_sponge_small_gt.exr" --spp 128
 echo "== error against render time"
 {
   echo "scenes/bunny_sky.json against the 256 spp reference (seed 1 vs seed 0)"

@@ -92,7 +92,7 @@ set_tests_properties(ReaderFuzz.EveryReaderReadsOrRefuses PROPERTIES ENVIRONMENT
 add_executable(brt_ground_truth_tests cli/ground_truth_cli_test.cpp renderer/render_helpers.cpp)
 target_link_libraries(brt_ground_truth_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_ground_truth_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
-  BRT_RENDER="$<TARGET_FILE:brt-render>")
+  BRT_RENDER="$<TARGET_FILE:brt-render>" BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_ground_truth_tests brt-compress brt-render)
 gtest_discover_tests(brt_ground_truth_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 

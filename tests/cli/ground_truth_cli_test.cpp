@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
@@ -135,6 +137,37 @@ TEST_F(GroundTruth, MeasuredMaterialsHaveNoGroundTruth) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("object 'cloth', material 'bumps'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("measured (imported) data and has no tile geometry"), std::string::npos) << r.output;
+}
+
+// The small committed scene end to end in a copy of the scenes folder: its assets built
+// by scripts/build-scenes.sh (and skipped when built again), rendered as ground truth.
+TEST(GroundTruthScenes, SmallBunnySpongeSceneBuildsAndRenders) {
+  test::TempDir dir;
+  const std::string source = BRT_SOURCE_DIR;
+  std::filesystem::create_directory_symlink(source + "/scenes/meshes", dir.path("meshes"));
+  std::filesystem::create_directory_symlink(source + "/scenes/env", dir.path("env"));
+  std::filesystem::copy_file(source + "/scenes/bunny_sponge_small.json", dir.path("small.json"));
+  const std::string build = "BRT_COMPRESS=" + std::string(BRT_COMPRESS) + " bash " + source +
+                            "/scripts/build-scenes.sh " + dir.path("small.json");
+  const test::CommandRun first = test::run_command(build);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("building " + dir.path("assets/sponge_small.brt")), std::string::npos) << first.output;
+  const test::CommandRun again = test::run_command(build);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find(dir.path("assets/sponge_small.brt") + " is up to date"), std::string::npos)
+      << again.output;
+  EXPECT_EQ(again.output.find("building"), std::string::npos) << again.output;
+  const test::CommandRun r = render(dir.path("small.json") + " --spp 4 -o " + dir.path("gt.exr"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream sidecar(dir.path("gt.json"));
+  const nlohmann::json stats = nlohmann::json::parse(sidecar);
+  ASSERT_EQ(stats["bi_scale_objects"].size(), 1u);
+  EXPECT_GT(stats["bi_scale_objects"][0]["triangles"].get<double>(), 1e5);
+  EXPECT_NEAR(stats["bi_scale_objects"][0]["tiles_across"].get<double>(), 9.7, 0.5);
+  const Image image = read_image(dir.path("gt.exr"));
+  double sum = 0;
+  for (float v : image.rgb) sum += v;
+  EXPECT_GT(sum / image.rgb.size(), 0.1);
 }
 
 }  // namespace
