@@ -66,11 +66,7 @@ AtlasQuality measure_atlas(const TriangleMesh& m, const std::vector<std::uint32_
   for (const auto& [edge, triangles] : edge_triangles(m))
     for (std::size_t k = 1; k < triangles.size(); ++k) components.join(triangles[0], triangles[k]);
   // Seams: edges of the welded surface whose two triangles do not share the split edge.
-  TriangleMesh welded;
-  welded.positions.resize(3 * (*std::max_element(welded_of.begin(), welded_of.end()) + 1));
-  for (std::size_t v = 0; v < m.vertex_count(); ++v)
-    std::copy(&m.positions[3 * v], &m.positions[3 * v + 3], &welded.positions[3 * welded_of[v]]);
-  for (std::uint32_t i : m.indices) welded.indices.push_back(welded_of[i]);
+  const TriangleMesh welded = welded_surface(m, welded_of);
   const auto split_edges = edge_triangles(m);
   double total = 0, seams = 0;
   for (const auto& [edge, triangles] : edge_triangles(welded)) {

@@ -30,11 +30,7 @@ struct MeshArgs {
 
 // Area-weighted normals of the welded surface, shared by every copy of a seam vertex.
 void smooth_normals(TriangleMesh& mesh, const std::vector<std::uint32_t>& welded_of) {
-  TriangleMesh welded;
-  welded.positions.resize(3 * (*std::max_element(welded_of.begin(), welded_of.end()) + 1));
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-    std::copy(&mesh.positions[3 * v], &mesh.positions[3 * v + 3], &welded.positions[3 * welded_of[v]]);
-  for (std::uint32_t i : mesh.indices) welded.indices.push_back(welded_of[i]);
+  TriangleMesh welded = welded_surface(mesh, welded_of);
   compute_vertex_normals(welded);
   mesh.normals.resize(mesh.positions.size());
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 
 #include "core/util/error.h"
@@ -27,6 +28,15 @@ TriangleMesh weld_positions(const TriangleMesh& mesh, std::vector<std::uint32_t>
   }
   for (std::uint32_t i : mesh.indices) out.indices.push_back(welded_of[i]);
   return out;
+}
+
+TriangleMesh welded_surface(const TriangleMesh& split, const std::vector<std::uint32_t>& welded_of) {
+  TriangleMesh welded;
+  welded.positions.resize(3 * (*std::max_element(welded_of.begin(), welded_of.end()) + 1));
+  for (std::size_t v = 0; v < split.vertex_count(); ++v)
+    std::copy(&split.positions[3 * v], &split.positions[3 * v + 3], &welded.positions[3 * welded_of[v]]);
+  for (std::uint32_t i : split.indices) welded.indices.push_back(welded_of[i]);
+  return welded;
 }
 
 std::size_t remove_degenerate_triangles(TriangleMesh& mesh) {

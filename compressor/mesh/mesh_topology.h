@@ -22,6 +22,10 @@ std::map<Edge, std::vector<std::uint32_t>> edge_triangles(const TriangleMesh& me
 // `welded_of` receives each input vertex's welded index.
 TriangleMesh weld_positions(const TriangleMesh& mesh, std::vector<std::uint32_t>& welded_of);
 
+// The inverse of a split: one vertex per welded index (positions only), the triangles
+// of `split` re-indexed through welded_of.
+TriangleMesh welded_surface(const TriangleMesh& split, const std::vector<std::uint32_t>& welded_of);
+
 // Triangles with zero area (repeated or collinear corners) removed; returns how many.
 std::size_t remove_degenerate_triangles(TriangleMesh& mesh);
 

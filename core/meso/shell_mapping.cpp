@@ -250,11 +250,25 @@ class TriangleMapper {
   }
 
   void map(const Polygon& tile_polygon, double dx, double dz, Piece& out) const {
+    // Most polygons lie wholly outside an edge (the footprint's bounding box is larger than
+    // the footprint) or strictly inside all three; clipping would return them unchanged.
+    bool inside = true;
+    for (const EdgeLine& line : lines_) {
+      bool any_in = false;
+      for (Point q : tile_polygon.points) {
+        q.x += dx, q.z += dz;
+        const double d = line.side(q);
+        any_in = any_in || d >= 0;
+        inside = inside && d > 0;
+      }
+      if (!any_in) return;
+    }
     Polygon p = tile_polygon;
     for (Point& q : p.points) q.x += dx, q.z += dz;
     for (Carrier& e : p.edges) e.a.x += dx, e.a.z += dz, e.b.x += dx, e.b.z += dz;
     for (Point& q : p.triangle) q.x += dx, q.z += dz;
     for (const EdgeLine& line : lines_) {
+      if (inside) break;
       p = clip(
           p, line, [&](const Carrier& c) { return cut(c, line.index, p); }, line.index);
       if (p.points.empty()) return;
