@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/util/error.h"
+#include "core/util/progress.h"
 
 namespace brt {
 namespace {
@@ -407,6 +408,7 @@ ShellMapping map_tile_over_surface(const TriangleMesh& macro, const TriangleMesh
 
   const std::size_t n = macro.triangle_count();
   std::vector<Piece> pieces(n);
+  Progress progress("mapping tiles over the surface", n);
   std::vector<std::size_t> degenerate(n, 0);
 #pragma omp parallel
   {
@@ -419,6 +421,7 @@ ShellMapping map_tile_over_surface(const TriangleMesh& macro, const TriangleMesh
                                        corner_of(macro, i[2], o.tile_size)};
       const double area2 =
           (c[1].uv.x - c[0].uv.x) * (c[2].uv.z - c[0].uv.z) - (c[1].uv.z - c[0].uv.z) * (c[2].uv.x - c[0].uv.x);
+      progress.advance();
       if (!(std::fabs(area2) > 0) || !std::isfinite(area2)) {
         degenerate[t] = 1;
         continue;
@@ -437,6 +440,7 @@ ShellMapping map_tile_over_surface(const TriangleMesh& macro, const TriangleMesh
         }
     }
   }
+  progress.finish();
   // Concatenated in macro-triangle order: the same mesh at any thread count.
   ShellMapping out;
   for (std::size_t t = 0; t < n; ++t) {

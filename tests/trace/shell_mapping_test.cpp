@@ -3,6 +3,7 @@
 #include "core/meso/shell_mapping.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -173,6 +174,19 @@ TEST(ShellMapping, HeightFieldTexelsLandWhereTileCoordinatesSay) {
     ++apices[{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)}];
   }
   EXPECT_EQ(apices.size(), 16u);
+}
+
+TEST(ShellMapping, SameMeshAtAnyThreadCount) {
+  SphereCase c;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const ShellMapping one = map_tile_over_surface(c.sphere, c.tile, c.options);
+  omp_set_num_threads(std::max(2, threads));
+  const ShellMapping many = map_tile_over_surface(c.sphere, c.tile, c.options);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.mesh.positions, many.mesh.positions);
+  EXPECT_EQ(one.mesh.normals, many.mesh.normals);
+  EXPECT_EQ(one.mesh.indices, many.mesh.indices);
 }
 
 TEST(ShellMapping, RefusesBadTileSizesAndMeshesWithoutUvs) {
