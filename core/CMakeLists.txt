@@ -19,12 +19,14 @@ add_library(brt_core STATIC
   asset/tensor_asset.cpp
   asset/material_asset.cpp
   image/metrics.cpp
-  json/json_fields.cpp)
+  json/json_fields.cpp
+  meso/direction_interpolation.cpp
+  meso/material_evaluation.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core
   PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO brt_schema_headers ZLIB::ZLIB)
+  PRIVATE OpenImageIO::OpenImageIO brt_schema_headers ZLIB::ZLIB Qhull::qhull_r)
 
 # brt_trace: geometry and ray tracing shared by the renderer and the meso-structure
 # simulator (Embree, OpenVDB, tinyobjloader). The plugin does not link it.

@@ -1,0 +1,41 @@
+#pragma once
+// Interpolating tabulated hemisphere directions (a material's light or view directions)
+// at any direction (docs/design.md, "Directions between samples"): the directions are
+// triangulated on the sphere (the convex hull of the unit vectors and the south pole, with
+// Qhull: a spherical Delaunay triangulation) and a direction takes the barycentric weights
+// of the three enclosing directions. Beyond the outermost ring, and below the horizon,
+// the triangles that reach the pole give their two ring directions renormalised weights:
+// values are clamped at the outermost ring. Sets of one or two directions take the nearest.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/math/vec3.h"
+
+namespace brt {
+
+struct DirectionWeights {
+  std::array<std::uint32_t, 3> index{};  // into the direction set
+  std::array<double, 3> weight{};        // non-negative, summing to 1 (unused slots 0)
+};
+
+class DirectionInterpolator {
+ public:
+  // `directions`: unit vectors in the tile frame (+Y the normal), y > 0, surrounding the
+  // normal. Throws brt::Error for repeated directions or when Qhull cannot triangulate them.
+  explicit DirectionInterpolator(const std::vector<Vec3>& directions);
+
+  DirectionWeights weights(Vec3 direction) const;
+  std::size_t triangle_count() const { return triangles_.size(); }
+
+ private:
+  struct Triangle {
+    std::array<std::uint32_t, 3> vertex;  // kPole for the added south pole
+    Vec3 inverse_rows[3];                 // rows of the inverse of [v0 v1 v2]: weights = M^-1 d
+  };
+  static constexpr std::uint32_t kPole = 0xFFFFFFFFu;
+  std::vector<Vec3> directions_;
+  std::vector<Triangle> triangles_;
+};
+
+}  // namespace brt

@@ -1,0 +1,84 @@
+#include "core/meso/material_evaluation.h"
+
+#include <cmath>
+#include <limits>
+
+namespace brt {
+
+MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material)
+    : m_(material), lights_(material.lights), views_(material.views) {
+  for (const TuckerCluster& c : m_.btf.model.clusters) {
+    basis_offset_.push_back(basis_size_);
+    basis_size_ += c.factors[0].cols;
+  }
+  scratch_btf_ = reconstruction_scratch_size(m_.btf.model);
+  if (m_.votf) scratch_votf_ = reconstruction_scratch_size(m_.votf->model);
+}
+
+void MaterialEvaluator::light_basis(Vec3 light, float* out) const {
+  const DirectionWeights w = lights_.weights(light);
+  for (std::size_t c = 0; c < m_.btf.model.clusters.size(); ++c) {
+    const Factor& u = m_.btf.model.clusters[c].factors[0];
+    float* row = out + basis_offset_[c];
+    for (std::size_t i = 0; i < u.cols; ++i) {
+      double sum = 0;
+      for (int k = 0; k < 3; ++k)
+        if (w.weight[k] > 0) sum += w.weight[k] * u.row(w.index[k])[i];
+      row[i] = static_cast<float>(sum);
+    }
+  }
+}
+
+MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t) const {
+  const double x = (s - std::floor(s)) * m_.width - 0.5, y = (t - std::floor(t)) * m_.height - 0.5;
+  const double x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
+  auto wrap = [](double i, int n) { return static_cast<std::size_t>(((static_cast<long long>(i) % n) + n) % n); };
+  Texels k;
+  for (int c = 0; c < 4; ++c) {
+    k.x[c] = wrap(x0 + (c & 1), m_.width);
+    k.y[c] = wrap(y0 + (c >> 1), m_.height);
+    k.w[c] = (c & 1 ? fx : 1 - fx) * (c >> 1 ? fy : 1 - fy);
+  }
+  return k;
+}
+
+double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
+  if (!m_.votf) return std::numeric_limits<double>::infinity();
+  const DirectionWeights w = views_.weights(view);
+  const Texels k = texels(s, t);
+  std::vector<double> scratch(scratch_votf_);
+  double sum = 0;
+  for (int v = 0; v < 3; ++v) {
+    if (!(w.weight[v] > 0)) continue;
+    for (int c = 0; c < 4; ++c) {
+      if (!(k.w[c] > 0)) continue;
+      const std::size_t index[3] = {w.index[v], k.x[c], k.y[c]};
+      sum += w.weight[v] * k.w[c] * reconstruct_element(m_.votf->model, index, scratch.data());
+    }
+  }
+  return sum;
+}
+
+Rgb MaterialEvaluator::btf(Vec3 light, Vec3 view, double s, double t) const {
+  const DirectionWeights wl = lights_.weights(light), wv = views_.weights(view);
+  const Texels k = texels(s, t);
+  std::vector<double> scratch(scratch_btf_);
+  double rgb[3] = {0, 0, 0};
+  for (int l = 0; l < 3; ++l) {
+    if (!(wl.weight[l] > 0)) continue;
+    for (int v = 0; v < 3; ++v) {
+      if (!(wv.weight[v] > 0)) continue;
+      for (int c = 0; c < 4; ++c) {
+        if (!(k.w[c] > 0)) continue;
+        const double w = wl.weight[l] * wv.weight[v] * k.w[c];
+        float fibre[3];
+        const std::size_t index[5] = {wl.index[l], wv.index[v], k.x[c], k.y[c], 0};
+        reconstruct_fibre(m_.btf.model, index, 4, fibre, scratch.data());
+        for (int ch = 0; ch < 3; ++ch) rgb[ch] += w * fibre[ch];
+      }
+    }
+  }
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
+}  // namespace brt

@@ -1,0 +1,51 @@
+#pragma once
+// A material asset evaluated between its samples (docs/design.md, "Bi-scale radiance
+// transfer"): directions in the tile frame interpolate the tabulated light and view
+// directions (core/meso/direction_interpolation.h), tile coordinates interpolate texels
+// bilinearly with periodic wrap (texel (i, j) centred at ((i + 0.5)/W, (j + 0.5)/H),
+// core/meso/tile_coordinates.h). The transfer precompute, the path tracer's bi-scale mode
+// and the plugin evaluate materials only through this class.
+#include <vector>
+
+#include "core/asset/material_asset.h"
+#include "core/meso/direction_interpolation.h"
+
+namespace brt {
+
+class MaterialEvaluator {
+ public:
+  explicit MaterialEvaluator(const MaterialAsset& material);
+
+  // The light basis of the compressed BTF: for each cluster c of its view clustering, the
+  // rows of its light factor U^c_l, interpolated at `light` (tile frame). Layout: cluster
+  // c's R_c values start at light_basis_offset(c); light_basis_size() in all.
+  std::size_t light_basis_size() const { return basis_size_; }
+  std::size_t light_basis_offset(std::size_t cluster) const { return basis_offset_[cluster]; }
+  void light_basis(Vec3 light, float* out) const;
+
+  // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
+  // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
+  double signed_distance(Vec3 view, double s, double t) const;
+  // The occlusion rule's test (Fig. 9.6): does the meso-structure stop a ray that leaves
+  // or enters the surface at (s, t) towards `view`? Pure: the same answer every call.
+  bool covered(Vec3 view, double s, double t) const { return signed_distance(view, s, t) > 0; }
+
+  // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t).
+  Rgb btf(Vec3 light, Vec3 view, double s, double t) const;
+
+ private:
+  // The four texels around (s, t) and their bilinear weights.
+  struct Texels {
+    std::size_t x[4], y[4];
+    double w[4];
+  };
+  Texels texels(double s, double t) const;
+
+  const MaterialAsset& m_;
+  DirectionInterpolator lights_, views_;
+  std::vector<std::size_t> basis_offset_;
+  std::size_t basis_size_ = 0;
+  std::size_t scratch_btf_ = 0, scratch_votf_ = 0;
+};
+
+}  // namespace brt

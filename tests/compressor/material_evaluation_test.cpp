@@ -1,0 +1,149 @@
+// Materials between their samples (core/meso/material_evaluation.h and
+// direction_interpolation.h): exact at the tabulated directions and texel centres,
+// convex weights, continuous, clamped at the outermost ring; the VOTF test agrees with the
+// simulated coverage of a plate with a hole.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "compressor/dataset/dataset.h"
+#include "compressor/meso/simulate.h"
+#include "compressor/tensor/compress.h"
+#include "core/math/constants.h"
+#include "core/meso/material_evaluation.h"
+#include "core/meso/tile_coordinates.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+std::vector<Vec3> vectors(const std::vector<Direction>& ds) {
+  std::vector<Vec3> out;
+  for (const Direction& d : ds) out.push_back(d.vector);
+  return out;
+}
+
+TEST(DirectionInterpolation, ExactAtSamplesConvexContinuousAndClampedAtTheOuterRing) {
+  const std::vector<Vec3> bonn = vectors(direction_set("bonn81", "test"));
+  const DirectionInterpolator interpolate(bonn);
+  EXPECT_GT(interpolate.triangle_count(), 150u);
+  for (std::uint32_t i = 0; i < bonn.size(); ++i) {
+    const DirectionWeights w = interpolate.weights(bonn[i]);
+    double at_i = 0;
+    for (int k = 0; k < 3; ++k) at_i += w.index[k] == i ? w.weight[k] : 0;
+    ASSERT_NEAR(at_i, 1.0, 1e-9) << i;
+  }
+  // Over the whole sphere: convex weights; inside the sampled cap they reproduce the
+  // direction's projection (linear precision); beyond the outer ring (75 degrees) only
+  // ring directions take part; a small step changes the weights a little (continuity).
+  double worst_jump = 0;
+  for (int a = 0; a < 180; ++a)
+    for (int b = 0; b < 90; ++b) {
+      const double theta = (b + 0.5) * kPi / 90, phi = (a + 0.37) * kTwoPi / 180;
+      const Vec3 d{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+      const DirectionWeights w = interpolate.weights(d);
+      double sum = 0;
+      Vec3 mix{};
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(w.weight[k], 0);
+        sum += w.weight[k];
+        mix = mix + w.weight[k] * bonn[w.index[k]];
+      }
+      ASSERT_NEAR(sum, 1.0, 1e-12);
+      if (theta < 70 * kPi / 180) ASSERT_LT(length(cross(normalized(mix), d)), 1e-9) << theta << " " << phi;
+      if (theta > 76 * kPi / 180)
+        for (int k = 0; k < 3; ++k)
+          if (w.weight[k] > 0) ASSERT_NEAR(std::acos(bonn[w.index[k]].y), 75 * kPi / 180, 1e-6);
+      const Vec3 e = normalized(d + Vec3{1e-7, 0, 1e-7});
+      const DirectionWeights we = interpolate.weights(e);
+      std::vector<double> dense(bonn.size(), 0.0);
+      for (int k = 0; k < 3; ++k) dense[w.index[k]] += w.weight[k], dense[we.index[k]] -= we.weight[k];
+      for (double x : dense) worst_jump = std::max(worst_jump, std::fabs(x));
+    }
+  EXPECT_LT(worst_jump, 1e-4);
+  // Repeated directions cannot be told apart: refused.
+  std::vector<Vec3> twice = bonn;
+  twice.push_back(bonn[3]);
+  EXPECT_THROW(DirectionInterpolator{twice}, Error);
+  // One direction: always it.
+  const DirectionInterpolator single({{0, 1, 0}});
+  EXPECT_EQ(single.weights(normalized(Vec3{1, 0.1, 0})).weight[0], 1.0);
+}
+
+class MaterialEvaluation : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    MesoTile tile;
+    tile.mesh = procedural_tile("roughhole", procedural_parameters("roughhole", {{"radius", 0.3}}), 1.0 / 32);
+    tile.bsdf.albedo = {0.6, 0.5, 0.4};
+    SimulationOptions o;
+    o.lights = direction_set("icosa:1", "test");
+    o.views = o.lights;
+    o.resolution = 12;
+    o.spp = 1;
+    o.bounces = 0;
+    dataset_ = new MesoDataset(simulate(tile, o));
+    material_ = new MaterialAsset;
+    for (const Direction& d : dataset_->lights) material_->lights.push_back(d.vector);
+    material_->views = vectors(dataset_->views);
+    material_->width = material_->height = o.resolution;
+    CompressionSettings s;  // N-SVD at full ranks: exact up to float rounding
+    s.method = "nsvd";
+    s.mode = 1;
+    const Tensor btf = btf_tensor(*dataset_), votf = votf_tensor(*dataset_);
+    s.tucker.ranks = btf.shape();
+    material_->btf = compress_tensor(btf, s);
+    s.mode = 0;
+    s.tucker.ranks = votf.shape();
+    material_->votf = compress_tensor(votf, s);
+  }
+  static void TearDownTestSuite() {
+    delete dataset_;
+    delete material_;
+  }
+  static MesoDataset* dataset_;
+  static MaterialAsset* material_;
+};
+MesoDataset* MaterialEvaluation::dataset_ = nullptr;
+MaterialAsset* MaterialEvaluation::material_ = nullptr;
+
+TEST_F(MaterialEvaluation, ExactAtTabulatedDirectionsAndTexelCentres) {
+  const MaterialEvaluator e(*material_);
+  const int res = material_->width;
+  for (std::size_t v = 0; v < material_->views.size(); v += 3)
+    for (std::size_t l = 0; l < material_->lights.size(); l += 2)
+      for (int j = 0; j < res; j += 5)
+        for (int i = 0; i < res; i += 3) {
+          const Rgb got = e.btf(material_->lights[l], material_->views[v], texel_centre(i, res), texel_centre(j, res));
+          const Rgb want = dataset_->image(v, l).at(i, j);
+          ASSERT_NEAR(got.r, want.r, 1e-4 + 1e-4 * want.r) << v << " " << l << " " << i << " " << j;
+          ASSERT_NEAR(got.b, want.b, 1e-4 + 1e-4 * want.b);
+        }
+  // The light basis at a tabulated light is that light's factor rows.
+  std::vector<float> basis(e.light_basis_size());
+  e.light_basis(material_->lights[4], basis.data());
+  const Factor& u = material_->btf.model.clusters[0].factors[0];
+  for (std::size_t i = 0; i < u.cols; ++i) ASSERT_NEAR(basis[e.light_basis_offset(0) + i], u.row(4)[i], 1e-6);
+}
+
+TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
+  const MaterialEvaluator e(*material_);
+  const Vec3 top{0, 1, 0};
+  EXPECT_FALSE(e.covered(top, 0.5, 0.5));   // the hole's centre
+  EXPECT_TRUE(e.covered(top, 0.05, 0.05));  // the plate, far from the hole
+  // At every texel centre the test agrees with the simulated coverage of that view.
+  std::size_t v = 0;  // the zenith (icosa:1 has it)
+  while (v + 1 < material_->views.size() && material_->views[v].y < 1 - 1e-9) ++v;
+  ASSERT_NEAR(material_->views[v].y, 1.0, 1e-9);
+  const int res = material_->width;
+  for (int j = 0; j < res; ++j)
+    for (int i = 0; i < res; ++i)
+      ASSERT_EQ(e.covered(top, texel_centre(i, res), texel_centre(j, res)), dataset_->votf[v][j * res + i] > 0)
+          << i << " " << j;
+  MaterialAsset no_votf = *material_;
+  no_votf.votf.reset();
+  EXPECT_TRUE(MaterialEvaluator(no_votf).covered(top, 0.5, 0.5));  // without a VOTF: always covers
+}
+
+}  // namespace
+}  // namespace brt
