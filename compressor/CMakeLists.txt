@@ -34,7 +34,8 @@ add_library(brt_compressor STATIC
   mesh/subdivide.cpp
   mesh/atlas.cpp
   mesh/atlas_quality.cpp
-  mesh/mesh_command.cpp)
+  mesh/mesh_command.cpp
+  transfer/srbf_projection.cpp)
 # OpenSubdiv (Loop subdivision): Debian's CMake config also names static and GPU libraries
 # it does not ship, so the CPU library is found directly.
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)

@@ -1,0 +1,60 @@
+#include "compressor/transfer/srbf_projection.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "core/math/constants.h"
+#include "core/sphere/icosphere.h"
+#include "core/srbf/gaussian.h"
+#include "core/util/error.h"
+
+namespace brt {
+
+std::vector<Vec3> fibonacci_sphere(int n) {
+  std::vector<Vec3> out;
+  const double golden = kPi * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double y = 1 - (2 * i + 1.0) / n, r = std::sqrt(std::max(0.0, 1 - y * y)), phi = golden * i;
+    out.push_back({r * std::cos(phi), y, r * std::sin(phi)});
+  }
+  return out;
+}
+
+SrbfProjector::SrbfProjector(int lobes, int directions) {
+  const int level = icosphere_level_for_size(lobes);
+  if (level < 0) throw Error("--srbf " + std::to_string(lobes) + ": expected 12, 42, 162, 642, 2562 or 10242");
+  centres_ = icosphere_directions(level);
+  bandwidth_ = icosphere_bandwidth(level);
+  directions_ = fibonacci_sphere(directions);
+  const std::size_t k = centres_.size();
+  std::vector<Eigen::Triplet<float>> entries;
+  const double cutoff = 1e-6;
+  for (std::size_t n = 0; n < directions_.size(); ++n)
+    for (std::size_t j = 0; j < k; ++j) {
+      const double g = gaussian_srbf(directions_[n], centres_[j], bandwidth_);
+      if (g > cutoff) entries.emplace_back(static_cast<int>(n), static_cast<int>(j), static_cast<float>(g));
+    }
+  kernel_.resize(static_cast<int>(directions_.size()), static_cast<int>(k));
+  kernel_.setFromTriplets(entries.begin(), entries.end());
+  gram_.resize(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = 0; b < k; ++b)
+      gram_(a, b) = gaussian_srbf_product_integral(centres_[a], bandwidth_, centres_[b], bandwidth_);
+  const Eigen::LLT<Eigen::MatrixXd> llt(gram_);
+  if (llt.info() != Eigen::Success) throw Error("the SRBF Gram matrix is not positive definite");
+  inverse_gram_ = llt.solve(Eigen::MatrixXd::Identity(gram_.rows(), gram_.cols())).cast<float>();
+}
+
+Eigen::MatrixXf SrbfProjector::project(const Eigen::MatrixXf& f) const {
+  const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
+  const Eigen::MatrixXf inner = (f * kernel_) * solid_angle;  // rows x K: integral of f G_k
+  return inner * inverse_gram_;
+}
+
+double SrbfProjector::relative_error(const Eigen::MatrixXf& f, const Eigen::MatrixXf& coefficients) const {
+  const Eigen::MatrixXf fit = coefficients * kernel_.transpose();
+  const double norm = f.squaredNorm();
+  return norm > 0 ? std::sqrt((f - fit).squaredNorm() / norm) : 0;
+}
+
+}  // namespace brt

@@ -1,0 +1,44 @@
+#pragma once
+// Least-squares projection of spherical functions onto the uniform SRBF set, for transfer
+// rows (docs/design.md, "The transfer"): functions are sampled on a fixed world direction
+// set (a spherical Fibonacci lattice of N points, each of solid angle 4 pi / N), so the
+// kernel values are computed once and kept sparse (a lobe's value below 1e-6 of its peak
+// is dropped); the normal equations use the analytic Gram matrix of the lobes.
+//   coefficients = (F S) Gram^-1,  S[n][k] = G_k(w_n) 4 pi / N
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "core/math/vec3.h"
+
+namespace brt {
+
+class SrbfProjector {
+ public:
+  // `lobes`: an icosphere size (12 ... 10242); `directions`: the lattice size.
+  SrbfProjector(int lobes, int directions);
+
+  const std::vector<Vec3>& directions() const { return directions_; }
+  std::size_t lobe_count() const { return centres_.size(); }
+  const std::vector<Vec3>& centres() const { return centres_; }
+  double bandwidth() const { return bandwidth_; }
+  const Eigen::MatrixXd& gram() const { return gram_; }
+
+  // f: one function per row, sampled at directions(); returns one row of lobe
+  // coefficients per function.
+  Eigen::MatrixXf project(const Eigen::MatrixXf& f) const;
+  // The projection's relative L2 error over the sphere (direction quadrature): |f - fit| / |f|.
+  double relative_error(const Eigen::MatrixXf& f, const Eigen::MatrixXf& coefficients) const;
+
+ private:
+  std::vector<Vec3> directions_, centres_;
+  double bandwidth_ = 0;
+  Eigen::SparseMatrix<float> kernel_;  // N x K: G_k(w_n)
+  Eigen::MatrixXd gram_;               // K x K
+  Eigen::MatrixXf inverse_gram_;       // K x K
+};
+
+// N points of the spherical Fibonacci lattice (nearly uniform, deterministic).
+std::vector<Vec3> fibonacci_sphere(int n);
+
+}  // namespace brt
