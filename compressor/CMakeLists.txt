@@ -35,13 +35,15 @@ add_library(brt_compressor STATIC
   mesh/atlas.cpp
   mesh/atlas_quality.cpp
   mesh/mesh_command.cpp
-  transfer/srbf_projection.cpp)
+  transfer/srbf_projection.cpp
+  transfer/transfer_scene.cpp
+  transfer/direct_transfer.cpp)
 # OpenSubdiv (Loop subdivision): Debian's CMake config also names static and GPU libraries
 # it does not ship, so the CPU library is found directly.
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
 target_include_directories(brt_compressor PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
-target_link_libraries(brt_compressor PUBLIC brt_core brt_trace Eigen3::Eigen Ceres::ceres CLI11::CLI11
+target_link_libraries(brt_compressor PUBLIC brt_core brt_trace brt_renderer Eigen3::Eigen Ceres::ceres CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE ${OPENSUBDIV_CPU_LIBRARY})
 
 add_executable(brt-compress main.cpp)

@@ -7,6 +7,7 @@
 //   coefficients = (F S) Gram^-1,  S[n][k] = G_k(w_n) 4 pi / N
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <vector>
 
 #include "core/math/vec3.h"
@@ -27,15 +28,20 @@ class SrbfProjector {
   // f: one function per row, sampled at directions(); returns one row of lobe
   // coefficients per function.
   Eigen::MatrixXf project(const Eigen::MatrixXf& f) const;
+  // The same for functions that are zero except at `active` directions: f has one column
+  // per active direction (a hemisphere, unoccluded directions), so the cost follows them.
+  Eigen::MatrixXf project_active(const Eigen::MatrixXf& f, const std::vector<std::uint32_t>& active) const;
+  // Σ_k coefficients(:, k) G_k at the `active` directions: one column per active direction.
+  Eigen::MatrixXf evaluate_active(const Eigen::MatrixXf& coefficients, const std::vector<std::uint32_t>& active) const;
   // The projection's relative L2 error over the sphere (direction quadrature): |f - fit| / |f|.
   double relative_error(const Eigen::MatrixXf& f, const Eigen::MatrixXf& coefficients) const;
 
  private:
   std::vector<Vec3> directions_, centres_;
   double bandwidth_ = 0;
-  Eigen::SparseMatrix<float> kernel_;  // N x K: G_k(w_n)
-  Eigen::MatrixXd gram_;               // K x K
-  Eigen::MatrixXf inverse_gram_;       // K x K
+  Eigen::SparseMatrix<float, Eigen::RowMajor> kernel_;  // N x K: G_k(w_n), a row per direction
+  Eigen::MatrixXd gram_;                                // K x K
+  Eigen::MatrixXf inverse_gram_;                        // K x K
 };
 
 // N points of the spherical Fibonacci lattice (nearly uniform, deterministic).

@@ -34,15 +34,6 @@ void compute_vertex_normals(TriangleMesh& mesh) {
   }
 }
 
-namespace {
-
-Vec3 any_perpendicular(Vec3 n) {
-  const Vec3 a = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  return normalized(cross(a, n));
-}
-
-}  // namespace
-
 std::vector<float> compute_tangents(const TriangleMesh& mesh) {
   const std::size_t nv = mesh.vertex_count();
   std::vector<Vec3> tu(nv), tv(nv);

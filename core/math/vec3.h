@@ -19,6 +19,11 @@ inline Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a
 inline double length_squared(Vec3 a) { return dot(a, a); }
 inline double length(Vec3 a) { return std::sqrt(dot(a, a)); }
 inline Vec3 normalized(Vec3 a) { return (1.0 / length(a)) * a; }
+// Some unit vector orthogonal to the unit vector n.
+inline Vec3 any_perpendicular(Vec3 n) {
+  const Vec3 a = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  return normalized(cross(a, n));
+}
 
 // Angle between two unit vectors, accurate near 0 and pi (unlike acos of the dot).
 inline double angle_between(Vec3 a, Vec3 b) { return 2.0 * std::atan2(length(a - b), length(a + b)); }

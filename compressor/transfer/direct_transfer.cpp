@@ -1,0 +1,80 @@
+#include "compressor/transfer/direct_transfer.h"
+
+#include <cmath>
+
+#include "core/meso/tile_coordinates.h"
+#include "core/trace/ray_offset.h"
+#include "core/util/progress.h"
+
+namespace brt {
+namespace {
+
+// Vertex v's sampled function: one column per lattice direction above its tangent plane
+// that escapes; also the squared norm of f and of its residual after projection.
+struct VertexResult {
+  Eigen::MatrixXf transfer;
+  double norm2 = 0, residual2 = 0;
+  std::uint64_t rays = 0;
+};
+
+VertexResult vertex_transfer(const TransferScene& scene, const TransferObject& t, std::size_t v,
+                             const SrbfProjector& projector) {
+  const TriangleMesh& mesh = t.object->mesh;
+  const Vec3 p = mesh.position(v), n = normalized(mesh.normal(v));
+  Vec3 tangent = Vec3{t.tangents.empty() ? 0.0 : t.tangents[4 * v], t.tangents.empty() ? 0.0 : t.tangents[4 * v + 1],
+                      t.tangents.empty() ? 0.0 : t.tangents[4 * v + 2]};
+  tangent = length(tangent) > 0 ? normalized(tangent - dot(tangent, n) * n) : any_perpendicular(n);
+  const double handedness = t.tangents.empty() ? 1.0 : t.tangents[4 * v + 3];
+  const Vec3 origin = offset_ray_origin(p, n, scene.scale());
+  const std::size_t rows = t.light_basis_size();
+  std::vector<std::uint32_t> active;
+  std::vector<float> columns;
+  std::vector<float> basis(rows);
+  VertexResult r;
+  const std::vector<Vec3>& dirs = projector.directions();
+  for (std::uint32_t k = 0; k < dirs.size(); ++k) {
+    if (!(dot(dirs[k], n) > 0)) continue;
+    ++r.rays;
+    if (!scene.escapes(origin, dirs[k])) continue;
+    t.light_basis(to_tile_frame(dirs[k], tangent, n, handedness), basis.data());
+    active.push_back(k);
+    columns.insert(columns.end(), basis.begin(), basis.end());
+  }
+  const Eigen::Map<const Eigen::MatrixXf> f(columns.data(), static_cast<Eigen::Index>(rows),
+                                            static_cast<Eigen::Index>(active.size()));
+  r.transfer = projector.project_active(f, active);
+  // Residual over the active directions, and the fit's (small) leakage into the others is
+  // not counted: the error measures how well each sampled row is represented.
+  const Eigen::MatrixXf fit = projector.evaluate_active(r.transfer, active);
+  r.norm2 = f.squaredNorm();
+  r.residual2 = (f - fit).squaredNorm();
+  return r;
+}
+
+}  // namespace
+
+DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, const SrbfProjector& projector) {
+  const TransferObject& t = scene.objects()[object];
+  const std::size_t n = t.object->mesh.vertex_count();
+  DirectTransfer out;
+  out.vertices.resize(n);
+  std::vector<VertexResult> results(n);
+  Progress progress("direct transfer of '" + t.object->name + "'", n);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::size_t v = 0; v < n; ++v) {
+    results[v] = vertex_transfer(scene, t, v, projector);
+    progress.advance();
+  }
+  progress.finish();
+  double norm2 = 0, residual2 = 0;
+  for (std::size_t v = 0; v < n; ++v) {  // in vertex order: the same sums at any thread count
+    out.vertices[v] = std::move(results[v].transfer);
+    norm2 += results[v].norm2;
+    residual2 += results[v].residual2;
+    out.rays += results[v].rays;
+  }
+  out.projection_error = norm2 > 0 ? std::sqrt(residual2 / norm2) : 0;
+  return out;
+}
+
+}  // namespace brt

@@ -1,0 +1,23 @@
+#pragma once
+// The direct transfer of every vertex of one object (docs/design.md, "The transfer"): row
+// (c, i) of T_p is the SRBF projection of f(w) = U^c_l(w in p's tile frame)_i * V_p(w),
+// zero below p's tangent plane, V_p by the occlusion rule (TransferScene::escapes). The
+// directions are the projector's world lattice, so kernels are computed once.
+#include <Eigen/Core>
+#include <vector>
+
+#include "compressor/transfer/srbf_projection.h"
+#include "compressor/transfer/transfer_scene.h"
+
+namespace brt {
+
+struct DirectTransfer {
+  std::vector<Eigen::MatrixXf> vertices;  // per vertex: light basis rows x lobes
+  double projection_error = 0;            // relative L2 of f against its projection, all vertices
+  std::uint64_t rays = 0;
+};
+
+// Deterministic at any thread count (vertices are independent).
+DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, const SrbfProjector& projector);
+
+}  // namespace brt

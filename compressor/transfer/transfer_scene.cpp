@@ -1,0 +1,83 @@
+#include "compressor/transfer/transfer_scene.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/util/error.h"
+
+namespace brt {
+
+void TransferObject::light_basis(Vec3 light, float* out) const {
+  if (surface) {
+    evaluator->light_basis(light, out);
+  } else {
+    out[0] = static_cast<float>(std::max(0.0, light.y));
+  }
+}
+
+TransferScene::TransferScene(const Scene& scene) : embree_(device_) {
+  objects_.reserve(scene.objects.size());
+  for (const SceneObject& o : scene.objects) {
+    const Material& m = scene.materials[o.material];
+    const bool lambert = m.kind == Material::Kind::surface && m.bsdf.type == Bsdf::Type::lambert &&
+                         max_component(m.emission) == 0 && o.triangle_materials.empty() && !o.is_instanced();
+    if (m.kind != Material::Kind::bi_scale && !lambert)
+      throw Error(
+          fmt::format("{}: object '{}': material '{}' cannot take part in a transfer (expected bi_scale or a "
+                      "non-emitting lambert material on a mesh object)",
+                      scene.file, o.name, m.name));
+    TransferObject t;
+    t.object = &o;
+    if (m.kind == Material::Kind::bi_scale) {
+      t.tangents = compute_tangents(o.mesh);
+      t.evaluator = std::make_unique<MaterialEvaluator>(*m.bi_scale.material);
+      const SurfaceArrays arrays{o.mesh.normals.data(), o.mesh.uvs.data(), t.tangents.data(), o.mesh.indices.data()};
+      t.surface = std::make_unique<BiScaleSurface>(arrays, m.bi_scale.tile_size, *t.evaluator);
+    } else {
+      t.albedo = m.bsdf.albedo;
+    }
+    objects_.push_back(std::move(t));
+  }
+  for (TransferObject& t : objects_) {
+    const unsigned id = embree_.add_triangles(t.object->mesh, &t);
+    if (t.bi_scale()) {
+      RTCGeometry g = rtcGetGeometry(embree_.get(), id);
+      rtcSetGeometryOccludedFilterFunction(g, &TransferScene::occlusion_filter);
+      rtcCommitGeometry(g);
+    }
+  }
+  embree_.commit("building the transfer scene");
+  scale_ = embree_.scale();
+}
+
+void TransferScene::occlusion_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* t = static_cast<const TransferObject*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const Vec3 d{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                 RTCRayN_dir_z(args->ray, args->N, i)};
+    if (!t->surface->stops(RTCHitN_primID(args->hit, args->N, i), RTCHitN_u(args->hit, args->N, i),
+                           RTCHitN_v(args->hit, args->N, i), d))
+      args->valid[i] = 0;
+  }
+}
+
+bool TransferScene::escapes(Vec3 origin, Vec3 direction) const {
+  RTCRay r{};
+  r.org_x = static_cast<float>(origin.x);
+  r.org_y = static_cast<float>(origin.y);
+  r.org_z = static_cast<float>(origin.z);
+  r.dir_x = static_cast<float>(direction.x);
+  r.dir_y = static_cast<float>(direction.y);
+  r.dir_z = static_cast<float>(direction.z);
+  r.tfar = std::numeric_limits<float>::infinity();
+  r.mask = 0xFFFFFFFFu;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded1(embree_.get(), &context, &r);
+  return r.tfar >= 0;  // Embree sets tfar to -inf when something blocks
+}
+
+}  // namespace brt

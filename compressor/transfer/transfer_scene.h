@@ -1,0 +1,46 @@
+#pragma once
+// The scene as the transfer precompute sees it (docs/design.md, "The transfer"): every
+// object's macro mesh in one Embree scene. Objects with a bi_scale material stop a ray only
+// where their VOTF says covered (BiScaleSurface::stops, called from Embree's occlusion
+// filter: Fig. 9.6); Lambert objects always stop it and take part as a flat rank-1
+// material (light basis cos theta, BTF albedo cos theta / pi). Any other material is
+// refused, naming the object.
+#include <memory>
+#include <vector>
+
+#include "core/meso/bi_scale_surface.h"
+#include "core/trace/embree_device.h"
+#include "renderer/scene/scene.h"
+
+namespace brt {
+
+struct TransferObject {
+  const SceneObject* object = nullptr;
+  std::vector<float> tangents;                   // compute_tangents of the mesh
+  std::unique_ptr<MaterialEvaluator> evaluator;  // bi_scale only
+  std::unique_ptr<BiScaleSurface> surface;       // bi_scale only
+  Rgb albedo;                                    // Lambert only
+  bool bi_scale() const { return surface != nullptr; }
+  std::size_t light_basis_size() const { return surface ? evaluator->light_basis_size() : 1; }
+  // The light basis at tile-frame direction `light` (y = cos theta).
+  void light_basis(Vec3 light, float* out) const;
+};
+
+class TransferScene {
+ public:
+  explicit TransferScene(const Scene& scene);
+
+  const std::vector<TransferObject>& objects() const { return objects_; }
+  // Whether the ray from `origin` along `direction` escapes to the environment.
+  bool escapes(Vec3 origin, Vec3 direction) const;
+  double scale() const { return scale_; }
+
+ private:
+  static void occlusion_filter(const RTCFilterFunctionNArguments* args);
+  EmbreeDevice device_;
+  EmbreeScene embree_;
+  std::vector<TransferObject> objects_;
+  double scale_ = 1;
+};
+
+}  // namespace brt

@@ -1,0 +1,47 @@
+#pragma once
+// A macro mesh carrying a bi-scale material, as every ray query sees it: the surface
+// point of a hit (normal, tangent frame, tile coordinates) and the occlusion rule of
+// Fig. 9.6 (docs/design.md): a hit stops a ray only where the material's VOTF says
+// covered. The transfer precompute's Embree filter and the plugin's accept_hit both call
+// stops(), so there is one rule. Plain arrays, so that the plugin can pass the ABI's mesh.
+#include <cstddef>
+#include <cstdint>
+
+#include "core/meso/material_evaluation.h"
+
+namespace brt {
+
+struct SurfaceArrays {
+  const float* normals = nullptr;   // 3 per vertex, unit
+  const float* uvs = nullptr;       // 2 per vertex, world lengths
+  const float* tangents = nullptr;  // 4 per vertex: tangent and handedness (compute_tangents)
+  const std::uint32_t* indices = nullptr;
+};
+
+struct SurfacePoint {
+  Vec3 normal, tangent;  // unit, orthogonal
+  double handedness = 1;
+  double s = 0, t = 0;  // tile coordinates
+};
+
+class BiScaleSurface {
+ public:
+  BiScaleSurface(SurfaceArrays arrays, double tile_size, const MaterialEvaluator& material)
+      : a_(arrays), tile_size_(tile_size), material_(material) {}
+
+  // At barycentrics (b1, b2) of `triangle` (Embree's u, v).
+  SurfacePoint point(std::uint32_t triangle, double b1, double b2) const;
+  // Does a ray travelling along `direction` stop at this hit? The line crosses the shell
+  // the same way whichever way it runs, so the VOTF is looked up for the view on the
+  // surface's outer side of it. Pure: a hit reported twice gets the same answer.
+  bool stops(std::uint32_t triangle, double b1, double b2, Vec3 direction) const;
+
+  const MaterialEvaluator& material() const { return material_; }
+
+ private:
+  SurfaceArrays a_;
+  double tile_size_;
+  const MaterialEvaluator& material_;
+};
+
+}  // namespace brt

@@ -1,0 +1,153 @@
+// The direct transfer (compressor/transfer/): analytic irradiance of a convex Lambert
+// sphere, SRBF lighting against plain quadrature, and the occlusion rule of Fig. 9.6 on a
+// plate with a hole.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "compressor/dataset/dataset.h"
+#include "compressor/meso/simulate.h"
+#include "compressor/tensor/compress.h"
+#include "compressor/transfer/direct_transfer.h"
+#include "core/asset/asset_file.h"
+#include "core/geometry/obj_writer.h"
+#include "core/geometry/procedural_meshes.h"
+#include "core/math/constants.h"
+#include "core/srbf/gaussian.h"
+#include "core/util/error.h"
+#include "tests/renderer/render_helpers.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+class Transfer : public testing::Test {
+ protected:
+  test::TempDir dir;
+  static const SrbfProjector& projector() {
+    static const SrbfProjector p(642, 8192);
+    return p;
+  }
+  Scene sphere_scene() {
+    write_obj(uv_sphere(1, 48, 24), dir.path("sphere.obj"), {});
+    return parse_scene(R"({"camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+      "objects": [{"name": "ball", "mesh": "sphere.obj", "material": "white"}]})",
+                       "test.json", dir.path(""));
+  }
+  // r_p = T_p Gram l for lighting coefficients l on the projector's own set.
+  static double response(const Eigen::MatrixXf& transfer, const Eigen::VectorXf& lighting) {
+    return (transfer.cast<double>() * projector().gram() * lighting.cast<double>())(0);
+  }
+};
+
+TEST_F(Transfer, ConvexLambertSphereUnderConstantLightGetsPiEverywhere) {
+  const Scene scene = sphere_scene();
+  const TransferScene ts(scene);
+  const DirectTransfer t = direct_transfer(ts, 0, projector());
+  ASSERT_EQ(t.vertices.size(), scene.objects[0].mesh.vertex_count());
+  const Eigen::MatrixXf ones = Eigen::MatrixXf::Ones(1, static_cast<Eigen::Index>(projector().directions().size()));
+  const Eigen::VectorXf constant = projector().project(ones).row(0).transpose();
+  for (std::size_t v = 0; v < t.vertices.size(); ++v) {
+    ASSERT_EQ(t.vertices[v].rows(), 1);
+    ASSERT_NEAR(response(t.vertices[v], constant), kPi, 0.01 * kPi) << v;  // the irradiance of radiance 1
+  }
+  EXPECT_LT(t.projection_error, 0.1);
+}
+
+TEST_F(Transfer, SrbfLitSphereMatchesQuadratureWithinTheProjectionError) {
+  const Scene scene = sphere_scene();
+  const TransferScene ts(scene);
+  const DirectTransfer t = direct_transfer(ts, 0, projector());
+  // Light: three lobes off the set's centres, sampled on the lattice and projected.
+  const Vec3 centres[3] = {normalized(Vec3{0.3, 1, 0.2}), normalized(Vec3{-1, 0.2, 0.4}),
+                           normalized(Vec3{0.1, -0.5, 1})};
+  const double bandwidths[3] = {20, 80, 5}, weights[3] = {3, 5, 1};
+  const std::vector<Vec3>& dirs = projector().directions();
+  Eigen::MatrixXf light(1, static_cast<Eigen::Index>(dirs.size()));
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    double sum = 0;
+    for (int j = 0; j < 3; ++j) sum += weights[j] * gaussian_srbf(dirs[k], centres[j], bandwidths[j]);
+    light(0, static_cast<Eigen::Index>(k)) = static_cast<float>(sum);
+  }
+  const Eigen::VectorXf l = projector().project(light).row(0).transpose();
+  const double light_error = projector().relative_error(light, l.transpose());
+  const TriangleMesh& mesh = scene.objects[0].mesh;
+  for (std::size_t v = 0; v < mesh.vertex_count(); v += 7) {
+    const Vec3 n = normalized(mesh.normal(v));
+    double quadrature = 0;  // plain rays: the sphere is convex, nothing occludes
+    for (std::size_t k = 0; k < dirs.size(); ++k) quadrature += std::max(0.0, dot(dirs[k], n)) * light(0, k);
+    quadrature *= 4 * kPi / dirs.size();
+    const double r = response(t.vertices[v], l);
+    ASSERT_NEAR(r, quadrature, (t.projection_error + light_error) * quadrature + 1e-3) << v;
+  }
+}
+
+// A receiver below a plate with a hole (roughhole tile, radius 0.3, one tile over the
+// plate, the hole centred above the receiver): light passes exactly through the hole and is
+// blocked elsewhere; the same plate without a VOTF blocks everywhere.
+TEST_F(Transfer, LightPassesThroughTheHoleOnlyWhereTheVotfIsUncovered) {
+  MesoTile tile;
+  tile.mesh = procedural_tile("roughhole", procedural_parameters("roughhole", {{"radius", 0.3}}), 1.0 / 32);
+  SimulationOptions o;
+  o.lights = o.views = direction_set("icosa:1", "test");
+  o.resolution = 16;
+  o.spp = 1;
+  o.bounces = 0;
+  const MesoDataset d = simulate(tile, o);
+  MaterialAsset m;
+  for (const Direction& x : d.lights) m.lights.push_back(x.vector);
+  m.views = m.lights;
+  m.width = m.height = o.resolution;
+  CompressionSettings s;
+  s.method = "nsvd";
+  s.mode = 1;
+  s.tucker.ranks = {4, 4, 8, 8, 3};
+  m.btf = compress_tensor(btf_tensor(d), s);
+  s.mode = 0;
+  s.tucker.ranks = {};
+  m.votf = compress_tensor(votf_tensor(d), s);
+  write_material_asset(dir.path("holes.brt"), m, make_provenance(0, nullptr, {}));
+  m.votf.reset();
+  write_material_asset(dir.path("solid.brt"), m, make_provenance(0, nullptr, {}));
+  write_obj(ground_plane(1, 4), dir.path("plate.obj"), {});
+  write_obj(ground_plane(0.2, 1), dir.path("receiver.obj"), {});
+  for (const char* asset : {"holes.brt", "solid.brt"}) {
+    const Scene scene = parse_scene(std::string(R"({"camera": {"eye": [0, 3, 3], "look_at": [0, 0, 0]},
+      "materials": {"plate": {"type": "bi_scale", "asset": ")") +
+                                        asset + R"(", "tile_size": 1},
+                    "white": {"type": "lambert"}},
+      "objects": [{"name": "plate", "mesh": "plate.obj", "material": "plate", "transform": {"translate": [0, 0.5, 0]}},
+                  {"name": "receiver", "mesh": "receiver.obj", "material": "white"}]})",
+                                    "test.json", dir.path(""));
+    const TransferScene ts(scene);
+    const bool holes = std::string(asset) == "holes.brt";
+    const Vec3 p{0, 1e-4, 0};
+    // Straight up and 0.15 off the centre: through the hole; 0.35 and 0.45 off: the plate.
+    EXPECT_EQ(ts.escapes(p, {0, 1, 0}), holes);
+    EXPECT_EQ(ts.escapes(p, normalized(Vec3{0.15, 0.5, 0})), holes);
+    EXPECT_EQ(ts.escapes(p, normalized(Vec3{0, 0.5, -0.15})), holes);
+    EXPECT_FALSE(ts.escapes(p, normalized(Vec3{0.35, 0.5, 0})));
+    EXPECT_FALSE(ts.escapes(p, normalized(Vec3{0.3, 0.5, 0.3})));
+    EXPECT_TRUE(ts.escapes(p, normalized(Vec3{2, 0.5, 0})));  // past the plate's edge
+  }
+}
+
+TEST_F(Transfer, OtherMaterialsAreRefusedNamingTheObject) {
+  write_obj(uv_sphere(1, 8, 4), dir.path("sphere.obj"), {});
+  const Scene scene = parse_scene(R"({"camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0]},
+      "materials": {"metal": {"type": "conductor"}},
+      "objects": [{"name": "ball", "mesh": "sphere.obj", "material": "metal"}]})",
+                                  "scene.json", dir.path(""));
+  try {
+    const TransferScene ts(scene);
+    FAIL() << "accepted a conductor";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.json: object 'ball': material 'metal' cannot take part"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace brt
