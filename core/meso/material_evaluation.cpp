@@ -4,6 +4,17 @@
 #include <limits>
 
 namespace brt {
+namespace {
+
+// Reconstruction scratch without an allocation per lookup (lookups run inside Embree
+// filters, once per candidate hit): one growing buffer per thread.
+double* scratch_buffer(std::size_t size) {
+  thread_local std::vector<double> buffer;
+  if (buffer.size() < size) buffer.resize(size);
+  return buffer.data();
+}
+
+}  // namespace
 
 MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material)
     : m_(material), lights_(material.lights), views_(material.views) {
@@ -46,14 +57,14 @@ double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
   if (!m_.votf) return std::numeric_limits<double>::infinity();
   const DirectionWeights w = views_.weights(view);
   const Texels k = texels(s, t);
-  std::vector<double> scratch(scratch_votf_);
+  double* scratch = scratch_buffer(scratch_votf_);
   double sum = 0;
   for (int v = 0; v < 3; ++v) {
     if (!(w.weight[v] > 0)) continue;
     for (int c = 0; c < 4; ++c) {
       if (!(k.w[c] > 0)) continue;
       const std::size_t index[3] = {w.index[v], k.x[c], k.y[c]};
-      sum += w.weight[v] * k.w[c] * reconstruct_element(m_.votf->model, index, scratch.data());
+      sum += w.weight[v] * k.w[c] * reconstruct_element(m_.votf->model, index, scratch);
     }
   }
   return sum;
@@ -62,7 +73,7 @@ double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
 Rgb MaterialEvaluator::btf(Vec3 light, Vec3 view, double s, double t) const {
   const DirectionWeights wl = lights_.weights(light), wv = views_.weights(view);
   const Texels k = texels(s, t);
-  std::vector<double> scratch(scratch_btf_);
+  double* scratch = scratch_buffer(scratch_btf_);
   double rgb[3] = {0, 0, 0};
   for (int l = 0; l < 3; ++l) {
     if (!(wl.weight[l] > 0)) continue;
@@ -73,7 +84,7 @@ Rgb MaterialEvaluator::btf(Vec3 light, Vec3 view, double s, double t) const {
         const double w = wl.weight[l] * wv.weight[v] * k.w[c];
         float fibre[3];
         const std::size_t index[5] = {wl.index[l], wv.index[v], k.x[c], k.y[c], 0};
-        reconstruct_fibre(m_.btf.model, index, 4, fibre, scratch.data());
+        reconstruct_fibre(m_.btf.model, index, 4, fibre, scratch);
         for (int ch = 0; ch < 3; ++ch) rgb[ch] += w * fibre[ch];
       }
     }

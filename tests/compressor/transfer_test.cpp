@@ -14,12 +14,40 @@
 #include "core/geometry/procedural_meshes.h"
 #include "core/math/constants.h"
 #include "core/srbf/gaussian.h"
+#include "core/trace/ray_offset.h"
+#include "core/trace/sampler.h"
 #include "core/util/error.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
 namespace {
+
+// A plate with a round hole (roughhole tile, radius 0.3) as a material: BTF by N-SVD at
+// light rank 4, VOTF at ranks 8, 12, 12.
+MaterialAsset holes_material() {
+  MesoTile tile;
+  tile.mesh = procedural_tile("roughhole", procedural_parameters("roughhole", {{"radius", 0.3}}), 1.0 / 32);
+  SimulationOptions o;
+  o.lights = o.views = direction_set("icosa:1", "test");
+  o.resolution = 16;
+  o.spp = 1;
+  o.bounces = 0;
+  const MesoDataset d = simulate(tile, o);
+  MaterialAsset m;
+  for (const Direction& x : d.lights) m.lights.push_back(x.vector);
+  m.views = m.lights;
+  m.width = m.height = o.resolution;
+  CompressionSettings s;
+  s.method = "nsvd";
+  s.mode = 1;
+  s.tucker.ranks = {4, 4, 8, 8, 3};
+  m.btf = compress_tensor(btf_tensor(d), s);
+  s.mode = 0;
+  s.tucker.ranks = {8, 12, 12};
+  m.votf = compress_tensor(votf_tensor(d), s);
+  return m;
+}
 
 class Transfer : public testing::Test {
  protected:
@@ -87,26 +115,7 @@ TEST_F(Transfer, SrbfLitSphereMatchesQuadratureWithinTheProjectionError) {
 // plate, the hole centred above the receiver): light passes exactly through the hole and is
 // blocked elsewhere; the same plate without a VOTF blocks everywhere.
 TEST_F(Transfer, LightPassesThroughTheHoleOnlyWhereTheVotfIsUncovered) {
-  MesoTile tile;
-  tile.mesh = procedural_tile("roughhole", procedural_parameters("roughhole", {{"radius", 0.3}}), 1.0 / 32);
-  SimulationOptions o;
-  o.lights = o.views = direction_set("icosa:1", "test");
-  o.resolution = 16;
-  o.spp = 1;
-  o.bounces = 0;
-  const MesoDataset d = simulate(tile, o);
-  MaterialAsset m;
-  for (const Direction& x : d.lights) m.lights.push_back(x.vector);
-  m.views = m.lights;
-  m.width = m.height = o.resolution;
-  CompressionSettings s;
-  s.method = "nsvd";
-  s.mode = 1;
-  s.tucker.ranks = {4, 4, 8, 8, 3};
-  m.btf = compress_tensor(btf_tensor(d), s);
-  s.mode = 0;
-  s.tucker.ranks = {};
-  m.votf = compress_tensor(votf_tensor(d), s);
+  MaterialAsset m = holes_material();
   write_material_asset(dir.path("holes.brt"), m, make_provenance(0, nullptr, {}));
   m.votf.reset();
   write_material_asset(dir.path("solid.brt"), m, make_provenance(0, nullptr, {}));
@@ -131,6 +140,68 @@ TEST_F(Transfer, LightPassesThroughTheHoleOnlyWhereTheVotfIsUncovered) {
     EXPECT_FALSE(ts.escapes(p, normalized(Vec3{0.3, 0.5, 0.3})));
     EXPECT_TRUE(ts.escapes(p, normalized(Vec3{2, 0.5, 0})));  // past the plate's edge
   }
+}
+
+// Independent check of the whole direct chain: at vertices of a bi-scale sphere under a
+// bi-scale plate with holes, above a Lambert ground, r_p = T_p Gram l against a Monte Carlo
+// estimate of the integral of U(w) L(w) V(w) with plain rays (uniform hemisphere samples,
+// the lighting evaluated directly, no SRBFs): within 3 sigma plus the projection errors.
+TEST_F(Transfer, DirectTransferAgreesWithMonteCarloThroughHoles) {
+  write_material_asset(dir.path("holes.brt"), holes_material(), make_provenance(0, nullptr, {}));
+  write_obj(uv_sphere(0.5, 32, 16), dir.path("ball.obj"), {});
+  write_obj(ground_plane(2, 8), dir.path("plate.obj"), {});
+  write_obj(ground_plane(20, 4), dir.path("ground.obj"), {});
+  const Scene scene = parse_scene(R"({"camera": {"eye": [0, 3, 3], "look_at": [0, 0, 0]},
+      "materials": {"holes": {"type": "bi_scale", "asset": "holes.brt", "tile_size": 0.5},
+                    "grey": {"type": "lambert", "albedo": [0.4, 0.4, 0.4]}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "holes"},
+                  {"name": "plate", "mesh": "plate.obj", "material": "holes", "transform": {"translate": [0, 0.8, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey", "transform": {"translate": [0, -0.6, 0]}}]})",
+                                  "test.json", dir.path(""));
+  const TransferScene ts(scene);
+  const DirectTransfer t = direct_transfer(ts, 0, projector());
+  const Vec3 centres[2] = {normalized(Vec3{0.2, 1, 0.1}), normalized(Vec3{-1, 0.3, 0.5})};
+  auto lighting = [&](Vec3 w) { return 4 * gaussian_srbf(w, centres[0], 6) + 2 * gaussian_srbf(w, centres[1], 30); };
+  const std::vector<Vec3>& dirs = projector().directions();
+  Eigen::MatrixXf light(1, static_cast<Eigen::Index>(dirs.size()));
+  for (std::size_t k = 0; k < dirs.size(); ++k)
+    light(0, static_cast<Eigen::Index>(k)) = static_cast<float>(lighting(dirs[k]));
+  const Eigen::VectorXf l = projector().project(light).row(0).transpose();
+  const double light_error = projector().relative_error(light, l.transpose());
+  const TransferObject& ball = ts.objects()[0];
+  const TriangleMesh& mesh = ball.object->mesh;
+  const std::size_t rows = ball.light_basis_size();
+  int checked = 0;
+  for (std::size_t v = 17; v < mesh.vertex_count(); v += 67) {
+    const Vec3 p = mesh.position(v), n = normalized(mesh.normal(v));
+    const Vec3 tangent{ball.tangents[4 * v], ball.tangents[4 * v + 1], ball.tangents[4 * v + 2]};
+    const double handedness = ball.tangents[4 * v + 3];
+    const Vec3 b = handedness * cross(n, tangent);
+    const Eigen::VectorXd r = t.vertices[v].cast<double>() * projector().gram() * l.cast<double>();
+    const int samples = 20000;
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(rows)), sum2 = sum;
+    std::vector<float> basis(rows);
+    for (int s = 0; s < samples; ++s) {
+      Sampler rng(7, v, static_cast<std::uint64_t>(s));
+      const double z = rng.next(), phi = kTwoPi * rng.next(), sr = std::sqrt(1 - z * z);
+      const Vec3 local{sr * std::cos(phi), z, sr * std::sin(phi)};  // tile frame: y is the normal
+      const Vec3 w = local.x * tangent + local.y * n + local.z * b;
+      if (!ts.escapes(offset_ray_origin(p, n, ts.scale()), w)) continue;
+      ball.light_basis(local, basis.data());
+      for (std::size_t i = 0; i < rows; ++i) {
+        const double x = basis[i] * lighting(w) * kTwoPi;  // over the pdf 1 / (2 pi)
+        sum[static_cast<Eigen::Index>(i)] += x;
+        sum2[static_cast<Eigen::Index>(i)] += x * x;
+      }
+    }
+    for (std::size_t i = 0; i < rows; ++i) {
+      const double mean = sum[i] / samples, sigma = std::sqrt(std::max(0.0, sum2[i] / samples - mean * mean) / samples);
+      const double allowed = 3 * sigma + (t.projection_error + light_error) * r.cwiseAbs().maxCoeff() + 1e-6;
+      ASSERT_NEAR(r[static_cast<Eigen::Index>(i)], mean, allowed) << "vertex " << v << " row " << i;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
 }
 
 TEST_F(Transfer, OtherMaterialsAreRefusedNamingTheObject) {
