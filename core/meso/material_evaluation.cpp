@@ -40,6 +40,28 @@ void MaterialEvaluator::light_basis(Vec3 light, float* out) const {
   }
 }
 
+void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weights) const {
+  const DirectionWeights wv = views_.weights(view);
+  const Texels k = texels(s, t);
+  double* scratch = scratch_buffer(scratch_btf_);
+  std::vector<double> sum(3 * basis_size_, 0.0);
+  for (int v = 0; v < 3; ++v) {
+    if (!(wv.weight[v] > 0)) continue;
+    for (int c = 0; c < 4; ++c) {
+      if (!(k.w[c] > 0)) continue;
+      for (std::size_t ch = 0; ch < 3; ++ch) {
+        const std::size_t index[5] = {0, wv.index[v], k.x[c], k.y[c], ch};
+        const double w = wv.weight[v] * k.w[c];
+        for_each_open_term(m_.btf.model, index, 0, scratch, [&](std::uint32_t cluster, const double* x) {
+          double* out = &sum[ch * basis_size_ + basis_offset_[cluster]];
+          for (std::size_t r = 0; r < m_.btf.model.clusters[cluster].factors[0].cols; ++r) out[r] += w * x[r];
+        });
+      }
+    }
+  }
+  for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
+}
+
 MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t) const {
   const double x = (s - std::floor(s)) * m_.width - 0.5, y = (t - std::floor(t)) * m_.height - 0.5;
   const double x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;

@@ -23,6 +23,11 @@ class MaterialEvaluator {
   std::size_t light_basis_offset(std::size_t cluster) const { return basis_offset_[cluster]; }
   void light_basis(Vec3 light, float* out) const;
 
+  // The other side of the factored BTF: B(light, view, s, t, ch) =
+  // sum_k light_basis(light)[k] * weights[ch * light_basis_size() + k], for a view and tile
+  // coordinates (views interpolated, texels bilinear). `weights` gets 3 * light_basis_size().
+  void light_weights(Vec3 view, double s, double t, float* weights) const;
+
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
   double signed_distance(Vec3 view, double s, double t) const;

@@ -22,6 +22,10 @@ void contract(const In* in, std::size_t outer, std::size_t rank, std::size_t inn
     }
 }
 
+}  // namespace
+
+namespace tucker_detail {
+
 // Contracts the core of one term with a vector for every mode except `keep` (none when
 // keep < 0), last mode first. Returns the result (R_keep values, or one) inside scratch.
 const double* contract_term(const ClusteredTucker& model, std::uint32_t t, const std::size_t* index, int keep,
@@ -56,6 +60,12 @@ const double* contract_term(const ClusteredTucker& model, std::uint32_t t, const
   }
   return current;
 }
+
+}  // namespace tucker_detail
+
+namespace {
+
+using tucker_detail::contract_term;
 
 // y[a, i, b] = sum_r u(i, r) x[a, r, b] for x of shape (outer, rank, inner): one factor
 // applied to one mode of a dense array.

@@ -58,6 +58,13 @@ float reconstruct_element(const ClusteredTucker& model, const std::size_t* index
 void reconstruct_fibre(const ClusteredTucker& model, const std::size_t* index, int fibre_mode, float* out,
                        double* scratch);
 
+// The terms of slice index[mode], each contracted over every mode but `open_mode` (not the
+// clustered mode): f(cluster, w) receives the term's cluster and the core_shape[open_mode]
+// values w, so that the element at index with open_mode set to i is
+// sum over terms of w . factor_{open_mode}.row(i). What a BTF's light basis multiplies.
+template <typename F>
+void for_each_open_term(const ClusteredTucker& model, const std::size_t* index, int open_mode, double* scratch, F f);
+
 // Slice s of the clustered mode (a tensor of the other modes, in order).
 Tensor reconstruct_slice(const ClusteredTucker& model, std::size_t s);
 
@@ -68,5 +75,18 @@ std::size_t element_multiply_adds(const ClusteredTucker& model);
 
 // Bytes of the model's numbers (cores, factors, coefficients, term tables).
 std::size_t model_bytes(const ClusteredTucker& model);
+
+namespace tucker_detail {
+// The term's core contracted over every mode but `keep` (-1: all modes), in scratch.
+const double* contract_term(const ClusteredTucker& model, std::uint32_t t, const std::size_t* index, int keep,
+                            double* scratch);
+}  // namespace tucker_detail
+
+template <typename F>
+void for_each_open_term(const ClusteredTucker& model, const std::size_t* index, int open_mode, double* scratch, F f) {
+  const std::size_t s = index[model.mode];
+  for (std::uint32_t t = model.term_begin[s]; t < model.term_begin[s + 1]; ++t)
+    f(model.term_cluster[t], tucker_detail::contract_term(model, t, index, open_mode, scratch));
+}
 
 }  // namespace brt

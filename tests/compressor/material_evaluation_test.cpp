@@ -12,6 +12,7 @@
 #include "core/math/constants.h"
 #include "core/meso/material_evaluation.h"
 #include "core/meso/tile_coordinates.h"
+#include "core/trace/sampler.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -124,6 +125,41 @@ TEST_F(MaterialEvaluation, ExactAtTabulatedDirectionsAndTexelCentres) {
   e.light_basis(material_->lights[4], basis.data());
   const Factor& u = material_->btf.model.clusters[0].factors[0];
   for (std::size_t i = 0; i < u.cols; ++i) ASSERT_NEAR(basis[e.light_basis_offset(0) + i], u.row(4)[i], 1e-6);
+}
+
+// The factored form the transfer and the plugin use, light basis . light weights, is the
+// BTF itself between samples too.
+TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
+  // Clustered (K-CTA, 3 clusters, up to 2 terms per view): the basis spans every cluster.
+  MaterialAsset clustered = *material_;
+  CompressionSettings cta;
+  cta.method = "kcta";
+  cta.mode = 1;
+  cta.clusters = 3;
+  cta.tucker.ranks = {6, 3, 8, 8, 3};
+  clustered.btf = compress_tensor(btf_tensor(*dataset_), cta);
+  ASSERT_EQ(clustered.btf.model.clusters.size(), 3u);
+  const MaterialEvaluator e(clustered);
+  const std::size_t n = e.light_basis_size();
+  std::vector<float> basis(n), weights(3 * n);
+  for (int k = 0; k < 40; ++k) {
+    Sampler rng(3, static_cast<std::uint64_t>(k), 0);
+    auto direction = [&] {
+      const double z = 0.05 + 0.95 * rng.next(), phi = kTwoPi * rng.next(), r = std::sqrt(1 - z * z);
+      return Vec3{r * std::cos(phi), z, r * std::sin(phi)};
+    };
+    const Vec3 light = direction(), view = direction();
+    const double s = rng.next(), t = rng.next();
+    e.light_basis(light, basis.data());
+    e.light_weights(view, s, t, weights.data());
+    const Rgb want = e.btf(light, view, s, t);
+    const double want_rgb[3] = {want.r, want.g, want.b};
+    for (int ch = 0; ch < 3; ++ch) {
+      double got = 0;
+      for (std::size_t i = 0; i < n; ++i) got += double(basis[i]) * weights[ch * n + i];
+      ASSERT_NEAR(got, want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
+    }
+  }
 }
 
 TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
