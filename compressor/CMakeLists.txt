@@ -37,7 +37,8 @@ add_library(brt_compressor STATIC
   mesh/mesh_command.cpp
   transfer/srbf_projection.cpp
   transfer/transfer_scene.cpp
-  transfer/direct_transfer.cpp)
+  transfer/direct_transfer.cpp
+  transfer/bounce_transfer.cpp)
 # OpenSubdiv (Loop subdivision): Debian's CMake config also names static and GPU libraries
 # it does not ship, so the CPU library is found directly.
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/math/constants.h"
+#include "core/meso/tile_coordinates.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -15,6 +17,23 @@ void TransferObject::light_basis(Vec3 light, float* out) const {
   } else {
     out[0] = static_cast<float>(std::max(0.0, light.y));
   }
+}
+
+void TransferObject::light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer,
+                                   float* out) const {
+  if (!surface) {
+    const double rgb[3] = {albedo.r, albedo.g, albedo.b};
+    for (int ch = 0; ch < 3; ++ch) out[ch] = static_cast<float>(rgb[ch] / kPi);
+    return;
+  }
+  const SurfacePoint p = surface->point(triangle, b1, b2);
+  evaluator->light_weights(to_tile_frame(towards_viewer, p.tangent, p.normal, p.handedness), p.s, p.t, out);
+}
+
+Vec3 TransferObject::normal(std::uint32_t triangle, double b1, double b2) const {
+  const TriangleMesh& m = object->mesh;
+  const std::uint32_t* i = &m.indices[3 * triangle];
+  return normalized((1 - b1 - b2) * m.normal(i[0]) + b1 * m.normal(i[1]) + b2 * m.normal(i[2]));
 }
 
 TransferScene::TransferScene(const Scene& scene) : embree_(device_) {
@@ -40,11 +59,15 @@ TransferScene::TransferScene(const Scene& scene) : embree_(device_) {
     }
     objects_.push_back(std::move(t));
   }
-  for (TransferObject& t : objects_) {
+  for (std::uint32_t i = 0; i < objects_.size(); ++i) {
+    TransferObject& t = objects_[i];
     const unsigned id = embree_.add_triangles(t.object->mesh, &t);
+    if (object_of_geometry_.size() <= id) object_of_geometry_.resize(id + 1);
+    object_of_geometry_[id] = i;
     if (t.bi_scale()) {
       RTCGeometry g = rtcGetGeometry(embree_.get(), id);
       rtcSetGeometryOccludedFilterFunction(g, &TransferScene::occlusion_filter);
+      rtcSetGeometryIntersectFilterFunction(g, &TransferScene::occlusion_filter);
       rtcCommitGeometry(g);
     }
   }
@@ -78,6 +101,29 @@ bool TransferScene::escapes(Vec3 origin, Vec3 direction) const {
   rtcInitIntersectContext(&context);
   rtcOccluded1(embree_.get(), &context, &r);
   return r.tfar >= 0;  // Embree sets tfar to -inf when something blocks
+}
+
+bool TransferScene::first_hit(Vec3 origin, Vec3 direction, Hit& hit) const {
+  RTCRayHit r{};
+  r.ray.org_x = static_cast<float>(origin.x);
+  r.ray.org_y = static_cast<float>(origin.y);
+  r.ray.org_z = static_cast<float>(origin.z);
+  r.ray.dir_x = static_cast<float>(direction.x);
+  r.ray.dir_y = static_cast<float>(direction.y);
+  r.ray.dir_z = static_cast<float>(direction.z);
+  r.ray.tfar = std::numeric_limits<float>::infinity();
+  r.ray.mask = 0xFFFFFFFFu;
+  r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcIntersect1(embree_.get(), &context, &r);
+  if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit.object = object_of_geometry_[r.hit.geomID];
+  hit.triangle = r.hit.primID;
+  hit.b1 = r.hit.u;
+  hit.b2 = r.hit.v;
+  hit.position = origin + static_cast<double>(r.ray.tfar) * direction;
+  return true;
 }
 
 }  // namespace brt

@@ -24,6 +24,11 @@ struct TransferObject {
   std::size_t light_basis_size() const { return surface ? evaluator->light_basis_size() : 1; }
   // The light basis at tile-frame direction `light` (y = cos theta).
   void light_basis(Vec3 light, float* out) const;
+  // The light weights (3 x light_basis_size(), channel-major) of the surface at a hit seen
+  // from world direction `towards_viewer`: B = light basis . weights (MaterialEvaluator).
+  void light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out) const;
+  // The interpolated unit shading normal at a hit.
+  Vec3 normal(std::uint32_t triangle, double b1, double b2) const;
 };
 
 class TransferScene {
@@ -33,10 +38,19 @@ class TransferScene {
   const std::vector<TransferObject>& objects() const { return objects_; }
   // Whether the ray from `origin` along `direction` escapes to the environment.
   bool escapes(Vec3 origin, Vec3 direction) const;
+
+  struct Hit {
+    std::uint32_t object = 0, triangle = 0;
+    double b1 = 0, b2 = 0;  // barycentrics of corners 1 and 2
+    Vec3 position;
+  };
+  // The first hit the occlusion rule accepts, if any.
+  bool first_hit(Vec3 origin, Vec3 direction, Hit& hit) const;
   double scale() const { return scale_; }
 
  private:
   static void occlusion_filter(const RTCFilterFunctionNArguments* args);
+  std::vector<std::uint32_t> object_of_geometry_;
   EmbreeDevice device_;
   EmbreeScene embree_;
   std::vector<TransferObject> objects_;

@@ -4,11 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "compressor/dataset/dataset.h"
 #include "compressor/meso/simulate.h"
 #include "compressor/tensor/compress.h"
-#include "compressor/transfer/direct_transfer.h"
+#include "compressor/transfer/bounce_transfer.h"
 #include "core/asset/asset_file.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
@@ -202,6 +203,50 @@ TEST_F(Transfer, DirectTransferAgreesWithMonteCarloThroughHoles) {
     ++checked;
   }
   EXPECT_GE(checked, 8);
+}
+
+// Inside a Lambert sphere the form factor from a point to any patch of the sphere is the
+// patch's area over 4 pi R^2. With the cap above theta0 removed (a window) and a constant
+// sky L: the direct irradiance is E0 = pi L c with c = (1 - cos theta0) / 2 everywhere
+// inside, and each bounce multiplies it by albedo (1 - c): the series term by term.
+TEST_F(Transfer, OpenSphereInteriorMatchesTheAnalyticBounceSeries) {
+  const TriangleMesh sphere = uv_sphere(1, 48, 24);
+  TriangleMesh bowl = sphere;
+  bowl.indices.clear();
+  for (std::size_t t = 0; t < sphere.triangle_count(); ++t) {
+    const std::uint32_t* i = &sphere.indices[3 * t];
+    bool in_cap = false;
+    for (int k = 0; k < 3; ++k) in_cap = in_cap || sphere.positions[3 * i[k] + 1] > std::cos(kPi / 4) + 1e-6;
+    if (!in_cap) bowl.indices.insert(bowl.indices.end(), {i[0], i[2], i[1]});  // facing inwards
+  }
+  for (float& x : bowl.normals) x = -x;
+  write_obj(bowl, dir.path("bowl.obj"), {});
+  const Scene scene = parse_scene(R"({"camera": {"eye": [0, 0, 0.5], "look_at": [0, 0, 0]},
+      "materials": {"grey": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+      "objects": [{"name": "bowl", "mesh": "bowl.obj", "material": "grey"}]})",
+                                  "test.json", dir.path(""));
+  const TransferScene ts(scene);
+  const TransferOrder direct = direct_order(ts, projector(), nullptr, nullptr);
+  const TransferOrder one = bounce_order(ts, direct, 1024, nullptr);
+  const TransferOrder two = bounce_order(ts, one, 1024, nullptr);
+  const Eigen::MatrixXf ones = Eigen::MatrixXf::Ones(1, static_cast<Eigen::Index>(projector().directions().size()));
+  const Eigen::VectorXf constant = projector().project(ones).row(0).transpose();
+  const double c = (1 - std::cos(kPi / 4)) / 2, e0 = kPi * c, albedo = 0.5;
+  const TriangleMesh& mesh = ts.objects()[0].object->mesh;
+  double worst[3] = {0, 0, 0};
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (mesh.positions[3 * v + 1] > std::cos(kPi / 4) - 1e-6) continue;  // the window's rim
+    const double expected[3] = {e0, e0 * albedo * (1 - c), e0 * albedo * albedo * (1 - c) * (1 - c)};
+    const double got[3] = {response(direct.objects[0][v][0], constant), response(one.objects[0][v][1], constant),
+                           response(two.objects[0][v][2], constant)};
+    for (int b = 0; b < 3; ++b) worst[b] = std::max(worst[b], std::fabs(got[b] / expected[b] - 1));
+  }
+  // The polyhedral sphere, its window's polygon and the direction samples: a few percent.
+  // (Without the albedo a bounce is 100 % off, without (1 - c) 17 %.)
+  std::printf("open sphere: worst relative errors %.4f %.4f %.4f\n", worst[0], worst[1], worst[2]);
+  EXPECT_LT(worst[0], 0.03);
+  EXPECT_LT(worst[1], 0.04);
+  EXPECT_LT(worst[2], 0.05);
 }
 
 TEST_F(Transfer, OtherMaterialsAreRefusedNamingTheObject) {

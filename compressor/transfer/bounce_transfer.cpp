@@ -1,0 +1,110 @@
+#include "compressor/transfer/bounce_transfer.h"
+
+#include <cmath>
+
+#include "core/math/constants.h"
+#include "core/meso/tile_coordinates.h"
+#include "core/trace/ray_offset.h"
+#include "core/util/progress.h"
+
+namespace brt {
+namespace {
+
+// The light of the previous order arriving along one direction: per channel a row over
+// the lobes.
+bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 origin, Vec3 direction,
+              std::vector<float>& weights, Eigen::RowVectorXf out[3]) {
+  TransferScene::Hit hit;
+  if (!scene.first_hit(origin, direction, hit)) return false;
+  const TransferObject& q = scene.objects()[hit.object];
+  if (!(dot(q.normal(hit.triangle, hit.b1, hit.b2), direction) < 0)) return false;  // q's back side
+  const std::size_t rows = q.light_basis_size();
+  weights.resize(3 * rows);
+  q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * direction, weights.data());
+  const std::uint32_t* corner = &q.object->mesh.indices[3 * hit.triangle];
+  const double b[3] = {1 - hit.b1 - hit.b2, hit.b1, hit.b2};
+  for (int ch = 0; ch < 3; ++ch) {
+    const Eigen::Map<const Eigen::RowVectorXf> k(&weights[ch * rows], static_cast<Eigen::Index>(rows));
+    out[ch].setZero(previous.objects[hit.object][corner[0]][ch].cols());
+    for (int j = 0; j < 3; ++j)
+      out[ch].noalias() += (static_cast<float>(b[j]) * k) * previous.objects[hit.object][corner[j]][ch];
+  }
+  return true;
+}
+
+RgbTransfer vertex_bounce(const TransferScene& scene, const TransferOrder& previous, const TransferObject& t,
+                          std::size_t v, const std::vector<Vec3>& dirs, std::uint64_t& rays) {
+  const TriangleMesh& mesh = t.object->mesh;
+  const Vec3 n = normalized(mesh.normal(v));
+  Vec3 tangent = t.tangents.empty() ? Vec3{} : Vec3{t.tangents[4 * v], t.tangents[4 * v + 1], t.tangents[4 * v + 2]};
+  tangent = length(tangent) > 0 ? normalized(tangent - dot(tangent, n) * n) : any_perpendicular(n);
+  const double handedness = t.tangents.empty() ? 1.0 : t.tangents[4 * v + 3];
+  const Vec3 origin = offset_ray_origin(mesh.position(v), n, scene.scale());
+  const std::size_t rows = t.light_basis_size();
+  std::vector<float> basis(rows), weights, u;
+  std::vector<Eigen::RowVectorXf> w[3];
+  Eigen::RowVectorXf light[3];
+  for (const Vec3& d : dirs) {
+    if (!(dot(d, n) > 0)) continue;
+    ++rays;
+    if (!arriving(scene, previous, origin, d, weights, light)) continue;
+    t.light_basis(to_tile_frame(d, tangent, n, handedness), basis.data());
+    u.insert(u.end(), basis.begin(), basis.end());
+    for (int ch = 0; ch < 3; ++ch) w[ch].push_back(light[ch]);
+  }
+  const Eigen::Index lobes = previous.objects[0][0][0].cols(), hits = static_cast<Eigen::Index>(w[0].size());
+  const Eigen::Map<const Eigen::MatrixXf> basis_matrix(u.data(), static_cast<Eigen::Index>(rows), hits);
+  RgbTransfer out;
+  const float solid_angle = static_cast<float>(4 * kPi / dirs.size());
+  for (int ch = 0; ch < 3; ++ch) {
+    Eigen::MatrixXf arriving_light(hits, lobes);
+    for (Eigen::Index h = 0; h < hits; ++h) arriving_light.row(h) = w[ch][static_cast<std::size_t>(h)];
+    out[ch] = (basis_matrix * arriving_light) * solid_angle;
+  }
+  return out;
+}
+
+}  // namespace
+
+TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& projector, double* projection_error,
+                           std::uint64_t* rays) {
+  TransferOrder order;
+  double norm_weighted = 0, count = 0;
+  for (std::size_t o = 0; o < scene.objects().size(); ++o) {
+    DirectTransfer d = direct_transfer(scene, o, projector);
+    norm_weighted += d.projection_error * static_cast<double>(d.vertices.size());
+    count += static_cast<double>(d.vertices.size());
+    if (rays) *rays += d.rays;
+    std::vector<RgbTransfer> vertices;
+    vertices.reserve(d.vertices.size());
+    for (Eigen::MatrixXf& m : d.vertices) vertices.push_back({m, m, m});
+    order.objects.push_back(std::move(vertices));
+  }
+  if (projection_error) *projection_error = count > 0 ? norm_weighted / count : 0;
+  return order;
+}
+
+TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& previous, int directions,
+                           std::uint64_t* rays) {
+  const std::vector<Vec3> dirs = fibonacci_sphere(directions);
+  TransferOrder order;
+  for (std::size_t o = 0; o < scene.objects().size(); ++o) {
+    const TransferObject& t = scene.objects()[o];
+    const std::size_t n = t.object->mesh.vertex_count();
+    std::vector<RgbTransfer> vertices(n);
+    std::vector<std::uint64_t> counts(n, 0);
+    Progress progress("bounce transfer of '" + t.object->name + "'", n);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (std::size_t v = 0; v < n; ++v) {
+      vertices[v] = vertex_bounce(scene, previous, t, v, dirs, counts[v]);
+      progress.advance();
+    }
+    progress.finish();
+    if (rays)
+      for (std::uint64_t c : counts) *rays += c;
+    order.objects.push_back(std::move(vertices));
+  }
+  return order;
+}
+
+}  // namespace brt

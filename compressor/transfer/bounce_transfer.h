@@ -1,0 +1,30 @@
+#pragma once
+// Interreflection orders of the transfer (docs/design.md, "The transfer"): the light
+// reaching p from direction w after one more bounce is what the first hit q that the
+// occlusion rule accepts sends back towards p: q's BTF at (t_q, view towards p), i.e. its
+// light weights, applied to q's transfer of the previous order interpolated over q's
+// triangle. Orders are RGB (the BTF colours them). Surfaces reflect on the side their
+// normal faces: a hit on a back side sends nothing.
+#include <array>
+#include <vector>
+
+#include "compressor/transfer/direct_transfer.h"
+
+namespace brt {
+
+using RgbTransfer = std::array<Eigen::MatrixXf, 3>;  // per channel: light basis rows x lobes
+
+struct TransferOrder {
+  std::vector<std::vector<RgbTransfer>> objects;  // [object][vertex]
+};
+
+// The direct transfer of every object as an order (the same matrix in each channel).
+TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& projector, double* projection_error,
+                           std::uint64_t* rays);
+
+// The next order, sampling `directions` lattice directions over the sphere (those above
+// each vertex's tangent plane). Deterministic at any thread count.
+TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& previous, int directions,
+                           std::uint64_t* rays);
+
+}  // namespace brt
