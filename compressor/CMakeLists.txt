@@ -38,14 +38,15 @@ add_library(brt_compressor STATIC
   transfer/srbf_projection.cpp
   transfer/transfer_scene.cpp
   transfer/direct_transfer.cpp
-  transfer/bounce_transfer.cpp)
+  transfer/bounce_transfer.cpp
+  transfer/transfer_command.cpp)
 # OpenSubdiv (Loop subdivision): Debian's CMake config also names static and GPU libraries
 # it does not ship, so the CPU library is found directly.
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
 target_include_directories(brt_compressor PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
 target_link_libraries(brt_compressor PUBLIC brt_core brt_trace brt_renderer Eigen3::Eigen Ceres::ceres CLI11::CLI11
-  nlohmann_json::nlohmann_json PRIVATE ${OPENSUBDIV_CPU_LIBRARY})
+  nlohmann_json::nlohmann_json PRIVATE ${OPENSUBDIV_CPU_LIBRARY} ZLIB::ZLIB)
 
 add_executable(brt-compress main.cpp)
 target_link_libraries(brt-compress PRIVATE brt_compressor)

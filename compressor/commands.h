@@ -25,5 +25,6 @@ Command add_meso_command(CLI::App& parent);
 Command add_import_command(CLI::App& parent);
 Command add_material_command(CLI::App& parent, const Invocation& invocation);
 Command add_mesh_command(CLI::App& parent, const Invocation& invocation);
+Command add_transfer_command(CLI::App& parent, const Invocation& invocation);
 
 }  // namespace brt

@@ -18,6 +18,7 @@ add_library(brt_core STATIC
   asset/lighting_asset.cpp
   asset/tensor_asset.cpp
   asset/material_asset.cpp
+  asset/transfer_asset.cpp
   image/metrics.cpp
   json/json_fields.cpp
   meso/direction_interpolation.cpp

@@ -105,3 +105,9 @@ target_compile_definitions(brt_mesh_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FIL
   BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_mesh_cli_tests brt-compress)
 gtest_discover_tests(brt_mesh_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+add_executable(brt_transfer_cli_tests cli/transfer_cli_test.cpp renderer/render_helpers.cpp)
+target_link_libraries(brt_transfer_cli_tests PRIVATE brt_test_support brt_renderer)
+target_compile_definitions(brt_transfer_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
+add_dependencies(brt_transfer_cli_tests brt-compress)
+gtest_discover_tests(brt_transfer_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

@@ -67,6 +67,9 @@ void check_alignment(const fb::Asset* asset, const std::string& path) {
     if (m->votf()) check_aligned(m->votf()->shape(), path, "votf.shape");
     check_aligned(m->tile_size(), path, "tile_size");
   }
+  if (const fb::Transfer* t = asset->payload_as_Transfer())
+    for (flatbuffers::uoffset_t i = 0; i < t->objects()->size(); ++i)
+      check_aligned(t->objects()->Get(i)->model()->shape(), path, fmt::format("objects[{}].model.shape", i).c_str());
 }
 
 }  // namespace
@@ -114,6 +117,8 @@ std::string payload_kind(fb::Payload type) {
       return "tensor model";
     case fb::Payload::Material:
       return "meso-structure material";
+    case fb::Payload::Transfer:
+      return "radiance transfer";
     default:
       return fmt::format("an unknown payload (type {})", static_cast<int>(type));
   }
@@ -165,6 +170,7 @@ std::string describe_asset(const std::string& path) {
   if (asset->payload_type() == fb::Payload::SrbfLighting) out += describe_lighting(*asset->payload_as_SrbfLighting());
   if (asset->payload_type() == fb::Payload::TensorModel) out += describe_tensor(*asset->payload_as_TensorModel());
   if (asset->payload_type() == fb::Payload::Material) out += describe_material(*asset->payload_as_Material());
+  if (asset->payload_type() == fb::Payload::Transfer) out += describe_transfer(*asset->payload_as_Transfer());
   const Provenance p = read_provenance(asset->provenance());
   out += fmt::format("provenance:\n  tool: {}\n  created: {}\n  command: {}\n", p.tool_version,
                      p.created_utc.empty() ? "not recorded (assets are reproducible)" : p.created_utc, p.command_line);

@@ -9,7 +9,7 @@
 namespace brt {
 
 constexpr std::uint16_t kAssetFormatMajor = 1;
-constexpr std::uint16_t kAssetFormatMinor = 3;  // 1.1 Material payload, 1.2 hybrid lighting, 1.3 tile source
+constexpr std::uint16_t kAssetFormatMinor = 4;  // 1.1 Material, 1.2 hybrid lighting, 1.3 tile source, 1.4 Transfer
 
 struct Provenance {
   std::string tool_version;

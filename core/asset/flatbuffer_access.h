@@ -42,6 +42,7 @@ void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string
 std::string describe_lighting(const fb::SrbfLighting& lighting);
 std::string describe_tensor(const fb::TensorModel& tensor);
 std::string describe_material(const fb::Material& material);
+std::string describe_transfer(const fb::Transfer& transfer);
 
 // A tensor model table, alone or inside a material; `field` names it in messages.
 flatbuffers::Offset<fb::TensorModel> build_tensor_model(flatbuffers::FlatBufferBuilder& builder,

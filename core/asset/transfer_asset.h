@@ -1,0 +1,36 @@
+#pragma once
+// Macro-scale radiance transfer assets: what `brt-compress transfer` writes and the BRT
+// plugin reads. Per object the compressed transfer (rows: channel-major 3 x light basis,
+// columns: the uniform SRBF lobes, slices: vertices) and what it belongs to, so that a
+// renderer can refuse a transfer made for another mesh or material.
+#include <string>
+#include <vector>
+
+#include "core/asset/tensor_asset.h"
+
+namespace brt {
+
+struct TransferObjectAsset {
+  std::string name;
+  std::uint32_t vertex_count = 0, mesh_crc = 0;
+  double tile_size = 0;
+  std::string material;  // the material asset as the scene names it, or "lambert"
+  std::uint32_t material_crc = 0;
+  std::vector<std::uint32_t> light_basis_offsets;
+  std::uint32_t light_basis_size = 0;
+  TensorAsset model;
+  double projection_error = 0, compression_error = 0;
+};
+
+struct TransferAsset {
+  int srbf_level = 0;
+  double srbf_bandwidth = 0;
+  int directions = 0, bounce_directions = 0, bounces = 0;
+  std::vector<TransferObjectAsset> objects;
+};
+
+void write_transfer_asset(const std::string& path, const TransferAsset& transfer, const Provenance& provenance);
+// Throws brt::Error naming the file and field when a model disagrees with its object.
+TransferAsset read_transfer_asset(const std::string& path, Provenance* provenance = nullptr);
+
+}  // namespace brt

@@ -1,0 +1,90 @@
+// brt-compress transfer as a user runs it, on a small Lambert scene: the asset it writes
+// (read back and shown by info), byte-identical at 1 and 2 threads, bad input refused.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/asset/transfer_asset.h"
+#include "core/geometry/obj_writer.h"
+#include "core/geometry/procedural_meshes.h"
+#include "tests/renderer/render_helpers.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+test::CommandRun compress(const std::string& arguments) {
+  return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments);
+}
+
+class TransferCli : public testing::Test {
+ protected:
+  test::TempDir dir;
+  void SetUp() override {
+    write_obj(uv_sphere(0.5, 16, 8), dir.path("ball.obj"), {});
+    write_obj(ground_plane(4, 6), dir.path("ground.obj"), {});
+    test::write_text(dir.path("scene.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.7, 0.6, 0.5]}, "grey": {"type": "lambert"}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "white", "transform": {"translate": [0, 0.5, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})");
+  }
+  // Ranks that keep everything (the vertex rank is clamped to the vertex count): the model
+  // must then reproduce the raw transfer.
+  const std::string settings =
+      " --srbf 162 --directions 2048 --bounces 1 --bounce-directions 256 --ranks 162,400 "
+      "--clusters 1";
+};
+
+TEST_F(TransferCli, WritesATransferAssetTheSameAtAnyThreadCount) {
+  const test::CommandRun r = compress("transfer " + dir.path("scene.json") + settings + " -o " + dir.path("t.brt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const TransferAsset t = read_transfer_asset(dir.path("t.brt"));
+  ASSERT_EQ(t.objects.size(), 2u);
+  EXPECT_EQ(t.bounces, 1);
+  EXPECT_EQ(t.objects[0].name, "ball");
+  EXPECT_EQ(t.objects[0].material, "lambert");
+  EXPECT_EQ(t.objects[0].light_basis_size, 1u);
+  EXPECT_EQ(t.objects[0].model.model.shape, (std::vector<std::size_t>{3, 162, t.objects[0].vertex_count}));
+  EXPECT_LT(t.objects[0].compression_error, 1e-3);
+  EXPECT_LT(t.objects[0].projection_error, 0.1);
+  const test::CommandRun info = compress("info " + dir.path("t.brt"));
+  EXPECT_NE(info.output.find("kind: radiance transfer"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("object 'ground': 49 vertices"), std::string::npos) << info.output;
+  const test::CommandRun one =
+      compress("--threads 1 transfer " + dir.path("scene.json") + settings + " -o " + dir.path("t1.brt"));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  // The payload is the same (the provenance's command line differs by --threads).
+  const TransferAsset t1 = read_transfer_asset(dir.path("t1.brt"));
+  for (std::size_t o = 0; o < t.objects.size(); ++o) {
+    const ClusteredTucker &a = t.objects[o].model.model, &b = t1.objects[o].model.model;
+    EXPECT_EQ(a.coefficients, b.coefficients);
+    ASSERT_EQ(a.clusters.size(), b.clusters.size());
+    for (std::size_t c = 0; c < a.clusters.size(); ++c) {
+      EXPECT_TRUE(std::equal(a.clusters[c].core.data(), a.clusters[c].core.data() + a.clusters[c].core.size(),
+                             b.clusters[c].core.data()));
+      for (std::size_t m = 0; m < a.clusters[c].factors.size(); ++m)
+        EXPECT_EQ(a.clusters[c].factors[m].values, b.clusters[c].factors[m].values);
+    }
+    EXPECT_EQ(t.objects[o].compression_error, t1.objects[o].compression_error);
+  }
+}
+
+TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {
+  test::write_text(dir.path("metal.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"metal": {"type": "conductor"}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "metal"}]})");
+  const test::CommandRun metal = compress("transfer " + dir.path("metal.json") + " -o " + dir.path("m.brt"));
+  EXPECT_NE(metal.exit_code, 0);
+  EXPECT_NE(metal.output.find("object 'ball': material 'metal' cannot take part"), std::string::npos) << metal.output;
+  const test::CommandRun big =
+      compress("transfer " + dir.path("scene.json") + " --memory-limit 0.0001 -o " + dir.path("big.brt"));
+  EXPECT_NE(big.exit_code, 0);
+  EXPECT_NE(big.output.find("above --memory-limit"), std::string::npos) << big.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
+  EXPECT_FALSE(std::filesystem::exists(dir.path("big.brt")));
+}
+
+}  // namespace
+}  // namespace brt
