@@ -88,32 +88,15 @@ void TransferScene::occlusion_filter(const RTCFilterFunctionNArguments* args) {
 }
 
 bool TransferScene::escapes(Vec3 origin, Vec3 direction) const {
-  RTCRay r{};
-  r.org_x = static_cast<float>(origin.x);
-  r.org_y = static_cast<float>(origin.y);
-  r.org_z = static_cast<float>(origin.z);
-  r.dir_x = static_cast<float>(direction.x);
-  r.dir_y = static_cast<float>(direction.y);
-  r.dir_z = static_cast<float>(direction.z);
-  r.tfar = std::numeric_limits<float>::infinity();
-  r.mask = 0xFFFFFFFFu;
+  RTCRayHit r = make_ray(origin, direction, std::numeric_limits<double>::infinity());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  rtcOccluded1(embree_.get(), &context, &r);
-  return r.tfar >= 0;  // Embree sets tfar to -inf when something blocks
+  rtcOccluded1(embree_.get(), &context, &r.ray);
+  return r.ray.tfar >= 0;  // Embree sets tfar to -inf when something blocks
 }
 
 bool TransferScene::first_hit(Vec3 origin, Vec3 direction, Hit& hit) const {
-  RTCRayHit r{};
-  r.ray.org_x = static_cast<float>(origin.x);
-  r.ray.org_y = static_cast<float>(origin.y);
-  r.ray.org_z = static_cast<float>(origin.z);
-  r.ray.dir_x = static_cast<float>(direction.x);
-  r.ray.dir_y = static_cast<float>(direction.y);
-  r.ray.dir_z = static_cast<float>(direction.z);
-  r.ray.tfar = std::numeric_limits<float>::infinity();
-  r.ray.mask = 0xFFFFFFFFu;
-  r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit r = make_ray(origin, direction, std::numeric_limits<double>::infinity());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcIntersect1(embree_.get(), &context, &r);

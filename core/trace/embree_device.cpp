@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/util/error.h"
 
@@ -52,6 +53,23 @@ unsigned EmbreeScene::add_triangles(const TriangleMesh& mesh, void* user_data) {
   rtcReleaseGeometry(geometry);
   device_.check("adding a triangle mesh");
   return id;
+}
+
+RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max) {
+  RTCRayHit r{};
+  r.ray.org_x = static_cast<float>(o.x);
+  r.ray.org_y = static_cast<float>(o.y);
+  r.ray.org_z = static_cast<float>(o.z);
+  r.ray.dir_x = static_cast<float>(d.x);
+  r.ray.dir_y = static_cast<float>(d.y);
+  r.ray.dir_z = static_cast<float>(d.z);
+  r.ray.tnear = 0.0f;
+  r.ray.tfar =
+      t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
+  r.ray.mask = 0xFFFFFFFFu;
+  r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return r;
 }
 
 double EmbreeScene::scale() const {

@@ -48,4 +48,8 @@ class EmbreeScene {
   RTCScene scene_;
 };
 
+// A ray for rtcIntersect1/rtcOccluded1 from o along d up to t_max (infinite at or above
+// float's largest value), no hit yet.
+RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max);
+
 }  // namespace brt

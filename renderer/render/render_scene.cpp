@@ -16,23 +16,6 @@ struct RayContext {
   brt_ray_kind kind;
 };
 
-RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max) {
-  RTCRayHit r{};
-  r.ray.org_x = static_cast<float>(o.x);
-  r.ray.org_y = static_cast<float>(o.y);
-  r.ray.org_z = static_cast<float>(o.z);
-  r.ray.dir_x = static_cast<float>(d.x);
-  r.ray.dir_y = static_cast<float>(d.y);
-  r.ray.dir_z = static_cast<float>(d.z);
-  r.ray.tnear = 0.0f;
-  r.ray.tfar =
-      t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
-  r.ray.mask = 0xFFFFFFFFu;
-  r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return r;
-}
-
 Vec3 interpolate3(const std::vector<float>& data, const std::uint32_t* i, double b1, double b2) {
   const double b0 = 1 - b1 - b2;
   auto at = [&](std::uint32_t v) { return Vec3{data[3 * v], data[3 * v + 1], data[3 * v + 2]}; };
