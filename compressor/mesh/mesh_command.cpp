@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <numeric>
 
@@ -107,7 +108,9 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
 }
 
 void run_mesh(const MeshArgs& a, const Invocation& invocation) {
-  if (!a.input.empty()) check_output_paths({a.input}, {a.output});
+  if (std::filesystem::path(a.output).extension() != ".obj")
+    throw Error(a.output + ": --output must be an .obj file (the mesh is written as Wavefront OBJ)");
+  check_output_paths(a.input.empty() ? std::vector<std::string>{} : std::vector<std::string>{a.input}, {a.output});
   std::string source;
   const auto start = std::chrono::steady_clock::now();
   const TriangleMesh in = input_mesh(a, source);

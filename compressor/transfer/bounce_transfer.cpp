@@ -3,8 +3,6 @@
 #include <cmath>
 
 #include "core/math/constants.h"
-#include "core/meso/tile_coordinates.h"
-#include "core/trace/ray_offset.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -34,21 +32,16 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 or
 
 RgbTransfer vertex_bounce(const TransferScene& scene, const TransferOrder& previous, const TransferObject& t,
                           std::size_t v, const std::vector<Vec3>& dirs, std::uint64_t& rays) {
-  const TriangleMesh& mesh = t.object->mesh;
-  const Vec3 n = normalized(mesh.normal(v));
-  Vec3 tangent = t.tangents.empty() ? Vec3{} : Vec3{t.tangents[4 * v], t.tangents[4 * v + 1], t.tangents[4 * v + 2]};
-  tangent = length(tangent) > 0 ? normalized(tangent - dot(tangent, n) * n) : any_perpendicular(n);
-  const double handedness = t.tangents.empty() ? 1.0 : t.tangents[4 * v + 3];
-  const Vec3 origin = offset_ray_origin(mesh.position(v), n, scene.scale());
+  const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
   std::vector<float> basis(rows), weights, u;
   std::vector<Eigen::RowVectorXf> w[3];
   Eigen::RowVectorXf light[3];
   for (const Vec3& d : dirs) {
-    if (!(dot(d, n) > 0)) continue;
+    if (!(dot(d, frame.normal) > 0)) continue;
     ++rays;
-    if (!arriving(scene, previous, origin, d, weights, light)) continue;
-    t.light_basis(to_tile_frame(d, tangent, n, handedness), basis.data());
+    if (!arriving(scene, previous, frame.origin, d, weights, light)) continue;
+    t.light_basis(frame.to_tile(d), basis.data());
     u.insert(u.end(), basis.begin(), basis.end());
     for (int ch = 0; ch < 3; ++ch) w[ch].push_back(light[ch]);
   }

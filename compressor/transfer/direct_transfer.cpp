@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "core/meso/tile_coordinates.h"
-#include "core/trace/ray_offset.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -19,13 +17,7 @@ struct VertexResult {
 
 VertexResult vertex_transfer(const TransferScene& scene, const TransferObject& t, std::size_t v,
                              const SrbfProjector& projector) {
-  const TriangleMesh& mesh = t.object->mesh;
-  const Vec3 p = mesh.position(v), n = normalized(mesh.normal(v));
-  Vec3 tangent = Vec3{t.tangents.empty() ? 0.0 : t.tangents[4 * v], t.tangents.empty() ? 0.0 : t.tangents[4 * v + 1],
-                      t.tangents.empty() ? 0.0 : t.tangents[4 * v + 2]};
-  tangent = length(tangent) > 0 ? normalized(tangent - dot(tangent, n) * n) : any_perpendicular(n);
-  const double handedness = t.tangents.empty() ? 1.0 : t.tangents[4 * v + 3];
-  const Vec3 origin = offset_ray_origin(p, n, scene.scale());
+  const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
   std::vector<std::uint32_t> active;
   std::vector<float> columns;
@@ -33,10 +25,10 @@ VertexResult vertex_transfer(const TransferScene& scene, const TransferObject& t
   VertexResult r;
   const std::vector<Vec3>& dirs = projector.directions();
   for (std::uint32_t k = 0; k < dirs.size(); ++k) {
-    if (!(dot(dirs[k], n) > 0)) continue;
+    if (!(dot(dirs[k], frame.normal) > 0)) continue;
     ++r.rays;
-    if (!scene.escapes(origin, dirs[k])) continue;
-    t.light_basis(to_tile_frame(dirs[k], tangent, n, handedness), basis.data());
+    if (!scene.escapes(frame.origin, dirs[k])) continue;
+    t.light_basis(frame.to_tile(dirs[k]), basis.data());
     active.push_back(k);
     columns.insert(columns.end(), basis.begin(), basis.end());
   }

@@ -7,6 +7,7 @@
 
 #include "core/math/constants.h"
 #include "core/meso/tile_coordinates.h"
+#include "core/trace/ray_offset.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -28,6 +29,20 @@ void TransferObject::light_weights(std::uint32_t triangle, double b1, double b2,
   }
   const SurfacePoint p = surface->point(triangle, b1, b2);
   evaluator->light_weights(to_tile_frame(towards_viewer, p.tangent, p.normal, p.handedness), p.s, p.t, out);
+}
+
+Vec3 TransferObject::VertexFrame::to_tile(Vec3 d) const { return to_tile_frame(d, tangent, normal, handedness); }
+
+TransferObject::VertexFrame TransferObject::vertex_frame(std::size_t v, double scene_scale) const {
+  const TriangleMesh& m = object->mesh;
+  VertexFrame f;
+  f.normal = normalized(m.normal(v));
+  const Vec3 t = tangents.empty() ? Vec3{} : Vec3{tangents[4 * v], tangents[4 * v + 1], tangents[4 * v + 2]};
+  const Vec3 ortho = t - dot(t, f.normal) * f.normal;
+  f.tangent = length(ortho) > 0 ? normalized(ortho) : any_perpendicular(f.normal);
+  f.handedness = tangents.empty() ? 1.0 : tangents[4 * v + 3];
+  f.origin = offset_ray_origin(m.position(v), f.normal, scene_scale);
+  return f;
 }
 
 Vec3 TransferObject::normal(std::uint32_t triangle, double b1, double b2) const {

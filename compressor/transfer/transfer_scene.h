@@ -27,6 +27,14 @@ struct TransferObject {
   // The light weights (3 x light_basis_size(), channel-major) of the surface at a hit seen
   // from world direction `towards_viewer`: B = light basis . weights (MaterialEvaluator).
   void light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out) const;
+  // Vertex v's tile frame (unit normal, tangent orthogonal to it, handedness; Lambert
+  // objects have no uvs: any tangent) and the origin of rays leaving it.
+  struct VertexFrame {
+    Vec3 normal, tangent, origin;
+    double handedness = 1;
+    Vec3 to_tile(Vec3 d) const;
+  };
+  VertexFrame vertex_frame(std::size_t v, double scene_scale) const;
   // The interpolated unit shading normal at a hit.
   Vec3 normal(std::uint32_t triangle, double b1, double b2) const;
 };

@@ -22,7 +22,9 @@ std::vector<std::array<std::uint32_t, 3>> convex_hull(const std::vector<Vec3>& p
   qhT qh_storage;
   qhT* qh = &qh_storage;
   QHULL_LIB_CHECK
+  // Qhull's own messages would go to this stream; ours name the failure instead.
   FILE* quiet = std::fopen("/dev/null", "w");
+  if (!quiet) throw Error("cannot open /dev/null for Qhull's messages");
   qh_zero(qh, quiet);
   char flags[] = "qhull Qt";
   const int failed =

@@ -44,7 +44,8 @@ void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weig
   const DirectionWeights wv = views_.weights(view);
   const Texels k = texels(s, t);
   double* scratch = scratch_buffer(scratch_btf_);
-  std::vector<double> sum(3 * basis_size_, 0.0);
+  thread_local std::vector<double> sum;  // per hit in the bounce transfer: no allocation
+  sum.assign(3 * basis_size_, 0.0);
   for (int v = 0; v < 3; ++v) {
     if (!(wv.weight[v] > 0)) continue;
     for (int c = 0; c < 4; ++c) {

@@ -114,6 +114,12 @@ TEST_F(MeshCli, NonManifoldMeshesAndMissingUvsAreRefused) {
   const test::CommandRun keep = compress("mesh " + kBunny + " --charts keep -o " + dir.path("keep.obj"));
   EXPECT_NE(keep.exit_code, 0);
   EXPECT_NE(keep.output.find("--charts keep needs a mesh with uvs"), std::string::npos) << keep.output;
+  const test::CommandRun png = compress("mesh --procedural plane -o " + dir.path("plane.png"));
+  EXPECT_NE(png.exit_code, 0);
+  EXPECT_NE(png.output.find("--output must be an .obj file"), std::string::npos) << png.output;
+  const test::CommandRun nowhere = compress("mesh --procedural plane -o " + dir.path("missing/plane.obj"));
+  EXPECT_NE(nowhere.exit_code, 0);
+  EXPECT_NE(nowhere.output.find("missing"), std::string::npos) << nowhere.output;
   const test::CommandRun both = compress("mesh " + kBunny + " --procedural cloth -o " + dir.path("both.obj"));
   EXPECT_NE(both.exit_code, 0);
   EXPECT_NE(both.output.find("exactly one of IN"), std::string::npos) << both.output;
