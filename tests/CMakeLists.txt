@@ -37,7 +37,8 @@ add_executable(brt_compressor_tests
   compressor/dataset_test.cpp
   compressor/material_evaluation_test.cpp
   compressor/srbf_projection_test.cpp
-  compressor/transfer_test.cpp)
+  compressor/transfer_test.cpp
+  compressor/vertex_clusters_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 

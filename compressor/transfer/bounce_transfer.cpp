@@ -10,8 +10,8 @@ namespace {
 
 // The light of the previous order arriving along one direction: per channel a row over
 // the lobes.
-bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 origin, Vec3 direction,
-              std::vector<float>& weights, Eigen::RowVectorXf out[3]) {
+bool arriving(const TransferScene& scene, const TransferOrder& previous, std::size_t receiver, Vec3 origin,
+              Vec3 direction, std::vector<float>& weights, Eigen::RowVectorXf out[3]) {
   TransferScene::Hit hit;
   if (!scene.first_hit(origin, direction, hit)) return false;
   const TransferObject& q = scene.objects()[hit.object];
@@ -23,15 +23,20 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 or
   const double b[3] = {1 - hit.b1 - hit.b2, hit.b1, hit.b2};
   for (int ch = 0; ch < 3; ++ch) {
     const Eigen::Map<const Eigen::RowVectorXf> k(&weights[ch * rows], static_cast<Eigen::Index>(rows));
-    out[ch].setZero(previous.objects[hit.object][corner[0]][ch].cols());
+    const int from = previous.grey ? 0 : ch;
+    out[ch].setZero(previous.objects[hit.object][corner[0]][from].cols());
     for (int j = 0; j < 3; ++j)
-      out[ch].noalias() += (static_cast<float>(b[j]) * k) * previous.objects[hit.object][corner[j]][ch];
+      out[ch].noalias() += (static_cast<float>(b[j]) * k) * previous.objects[hit.object][corner[j]][from];
+    if (!previous.change.empty()) out[ch] = out[ch] * previous.change[hit.object][receiver];
   }
   return true;
 }
 
-RgbTransfer vertex_bounce(const TransferScene& scene, const TransferOrder& previous, const TransferObject& t,
-                          std::size_t v, const std::vector<Vec3>& dirs, std::uint64_t& rays) {
+}  // namespace
+
+RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
+                          const std::vector<Vec3>& dirs, std::uint64_t& rays) {
+  const TransferObject& t = scene.objects()[object];
   const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
   std::vector<float> basis(rows), weights, u;
@@ -40,12 +45,12 @@ RgbTransfer vertex_bounce(const TransferScene& scene, const TransferOrder& previ
   for (const Vec3& d : dirs) {
     if (!(dot(d, frame.normal) > 0)) continue;
     ++rays;
-    if (!arriving(scene, previous, frame.origin, d, weights, light)) continue;
+    if (!arriving(scene, previous, object, frame.origin, d, weights, light)) continue;
     t.light_basis(frame.to_tile(d), basis.data());
     u.insert(u.end(), basis.begin(), basis.end());
     for (int ch = 0; ch < 3; ++ch) w[ch].push_back(light[ch]);
   }
-  const Eigen::Index lobes = previous.objects[0][0][0].cols(), hits = static_cast<Eigen::Index>(w[0].size());
+  const Eigen::Index lobes = previous.objects[object][0][0].cols(), hits = static_cast<Eigen::Index>(w[0].size());
   const Eigen::Map<const Eigen::MatrixXf> basis_matrix(u.data(), static_cast<Eigen::Index>(rows), hits);
   RgbTransfer out;
   const float solid_angle = static_cast<float>(4 * kPi / dirs.size());
@@ -56,8 +61,6 @@ RgbTransfer vertex_bounce(const TransferScene& scene, const TransferOrder& previ
   }
   return out;
 }
-
-}  // namespace
 
 TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& projector, double* projection_error,
                            std::uint64_t* rays) {
@@ -89,7 +92,7 @@ TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& prev
     Progress progress("bounce transfer of '" + t.object->name + "'", n);
 #pragma omp parallel for schedule(dynamic, 16)
     for (std::size_t v = 0; v < n; ++v) {
-      vertices[v] = vertex_bounce(scene, previous, t, v, dirs, counts[v]);
+      vertices[v] = bounce_vertex(scene, previous, o, v, dirs, counts[v]);
       progress.advance();
     }
     progress.finish();
@@ -97,6 +100,7 @@ TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& prev
       for (std::uint64_t c : counts) *rays += c;
     order.objects.push_back(std::move(vertices));
   }
+  order.change = previous.change;
   return order;
 }
 

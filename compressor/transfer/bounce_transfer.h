@@ -16,11 +16,20 @@ using RgbTransfer = std::array<Eigen::MatrixXf, 3>;  // per channel: light basis
 
 struct TransferOrder {
   std::vector<std::vector<RgbTransfer>> objects;  // [object][vertex]
+  bool grey = false;  // one matrix per vertex (in channel 0) for all three: the direct order
+  // Orders reduced to per-object lobe bases W_o: change[q][p] = W_q^T W_p takes light
+  // arriving in q's lobe coefficients to p's. Empty: every object in the SRBF lobes.
+  std::vector<std::vector<Eigen::MatrixXf>> change;
 };
 
 // The direct transfer of every object as an order (the same matrix in each channel).
 TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& projector, double* projection_error,
                            std::uint64_t* rays);
+
+// Vertex v of `object` in the next order, sampling the lattice directions `dirs` above its
+// tangent plane; counts its rays.
+RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
+                          const std::vector<Vec3>& dirs, std::uint64_t& rays);
 
 // The next order, sampling `directions` lattice directions over the sphere (those above
 // each vertex's tangent plane). Deterministic at any thread count.

@@ -5,24 +5,18 @@
 #include "core/util/progress.h"
 
 namespace brt {
-namespace {
 
 // Vertex v's sampled function: one column per lattice direction above its tangent plane
-// that escapes; also the squared norm of f and of its residual after projection.
-struct VertexResult {
-  Eigen::MatrixXf transfer;
-  double norm2 = 0, residual2 = 0;
-  std::uint64_t rays = 0;
-};
-
-VertexResult vertex_transfer(const TransferScene& scene, const TransferObject& t, std::size_t v,
-                             const SrbfProjector& projector) {
+// that escapes.
+DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
+                           const SrbfProjector& projector) {
+  const TransferObject& t = scene.objects()[object];
   const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
   std::vector<std::uint32_t> active;
   std::vector<float> columns;
   std::vector<float> basis(rows);
-  VertexResult r;
+  DirectVertex r;
   const std::vector<Vec3>& dirs = projector.directions();
   for (std::uint32_t k = 0; k < dirs.size(); ++k) {
     if (!(dot(dirs[k], frame.normal) > 0)) continue;
@@ -43,18 +37,16 @@ VertexResult vertex_transfer(const TransferScene& scene, const TransferObject& t
   return r;
 }
 
-}  // namespace
-
 DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, const SrbfProjector& projector) {
   const TransferObject& t = scene.objects()[object];
   const std::size_t n = t.object->mesh.vertex_count();
   DirectTransfer out;
   out.vertices.resize(n);
-  std::vector<VertexResult> results(n);
+  std::vector<DirectVertex> results(n);
   Progress progress("direct transfer of '" + t.object->name + "'", n);
 #pragma omp parallel for schedule(dynamic, 16)
   for (std::size_t v = 0; v < n; ++v) {
-    results[v] = vertex_transfer(scene, t, v, projector);
+    results[v] = direct_vertex(scene, object, v, projector);
     progress.advance();
   }
   progress.finish();

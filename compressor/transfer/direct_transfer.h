@@ -17,7 +17,17 @@ struct DirectTransfer {
   std::uint64_t rays = 0;
 };
 
-// Deterministic at any thread count (vertices are independent).
+// One vertex's direct transfer, with the squared norms of its sampled function and of the
+// projection's residual, and the rays it traced.
+struct DirectVertex {
+  Eigen::MatrixXf transfer;
+  double norm2 = 0, residual2 = 0;
+  std::uint64_t rays = 0;
+};
+DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
+                           const SrbfProjector& projector);
+
+// Every vertex of an object. Deterministic at any thread count (vertices are independent).
 DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, const SrbfProjector& projector);
 
 }  // namespace brt

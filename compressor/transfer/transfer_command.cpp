@@ -1,18 +1,19 @@
 // brt-compress transfer: the macro-scale radiance transfer of a scene's objects (direct +
-// interreflection orders), projected onto a uniform SRBF set and compressed along the
-// vertices with the tensor engine, into one Transfer asset.
+// interreflection orders), projected onto a uniform SRBF set, reduced to one lobe basis
+// and compressed along the vertices by CTA or K-CTA, into one Transfer asset. The stages
+// (transfer_stages.h) run through a checkpoint, so an interrupted run resumes.
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
-#include <fstream>
-#include <iterator>
+#include <filesystem>
 #include <memory>
 
 #include "compressor/commands.h"
-#include "compressor/tensor/compress.h"
-#include "compressor/tensor/model_error.h"
-#include "compressor/transfer/bounce_transfer.h"
+#include "compressor/transfer/transfer_stages.h"
+#include "compressor/transfer/vertex_clusters.h"
 #include "core/asset/atomic_file.h"
 #include "core/asset/transfer_asset.h"
 #include "core/meso/tile_geometry.h"
@@ -28,6 +29,8 @@ struct TransferArgs {
   int srbf = 642, bounces = 2, directions = 8192, bounce_directions = 1024, clusters = 0, k = 2;
   std::vector<std::size_t> ranks = {64, 12};
   double memory_limit_gb = 8;
+  std::size_t checkpoint_every = 1024;
+  bool resume = false;
   std::uint64_t seed = 1;
 };
 
@@ -36,74 +39,122 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 std::uint32_t file_crc(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return static_cast<std::uint32_t>(
-      crc32_z(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
+  const std::vector<std::uint8_t> bytes = read_whole_file(path);
+  return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0), bytes.data(), bytes.size()));
 }
 
-// The raw transfer this version holds in memory (the current sum, the previous order and
-// the order being computed), refused above the limit before any work.
-void check_memory(const TransferScene& scene, std::size_t lobes, const TransferArgs& a) {
-  double bytes = 0;
-  for (const TransferObject& t : scene.objects())
-    bytes += 3.0 * static_cast<double>(t.object->mesh.vertex_count() * t.light_basis_size() * lobes) * sizeof(float);
-  bytes *= a.bounces > 0 ? 3 : 1;
-  if (bytes > a.memory_limit_gb * (1u << 30))
-    throw Error(
-        fmt::format("{}: the raw transfer needs about {:.1f} GB in memory, above --memory-limit {:g} GB (this "
-                    "version keeps it in memory: fewer vertices, fewer lobes, or a higher limit)",
-                    a.scene, bytes / (1u << 30), a.memory_limit_gb));
-}
-
-// One object's transfer of every order summed, as (3 x light basis) x lobes x vertices.
-Tensor transfer_tensor(const std::vector<RgbTransfer>& vertices) {
-  const std::size_t rows = static_cast<std::size_t>(vertices.front()[0].rows()),
-                    lobes = static_cast<std::size_t>(vertices.front()[0].cols());
-  Tensor x({3 * rows, lobes, vertices.size()});
-  for (std::size_t v = 0; v < vertices.size(); ++v)
-    for (std::size_t ch = 0; ch < 3; ++ch)
-      for (std::size_t r = 0; r < rows; ++r)
-        for (std::size_t k = 0; k < lobes; ++k)
-          x[((ch * rows + r) * lobes + k) * vertices.size() + v] =
-              vertices[v][ch](static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k));
-  return x;
-}
-
-TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, const std::vector<RgbTransfer>& total,
-                                    const TransferArgs& a) {
-  const Tensor x = transfer_tensor(total);
-  const std::size_t vertices = total.size();
-  CompressionSettings s;
-  s.method = a.method;
-  s.mode = 2;
-  s.tucker.ranks = {0, std::min(a.ranks[0], x.shape()[1]), std::min(a.ranks[1], vertices)};
+std::size_t clusters_for(const TransferArgs& a, std::size_t vertices) {
   // As the spec's 100-180 clusters for tens of thousands of vertices: one per 200 vertices.
-  s.clusters = a.clusters > 0 ? a.clusters : static_cast<int>(std::clamp<std::size_t>(vertices / 200, 1, 180));
-  s.clusters = std::min<int>(s.clusters, static_cast<int>(vertices));
-  s.k = a.k;
-  s.seed = a.seed;
-  TransferObjectAsset o;
-  o.name = t.object->name;
-  o.vertex_count = static_cast<std::uint32_t>(vertices);
-  o.mesh_crc = mesh_crc(t.object->mesh);
-  o.light_basis_size = static_cast<std::uint32_t>(t.light_basis_size());
+  const std::size_t c = a.clusters > 0 ? std::size_t(a.clusters) : std::clamp<std::size_t>(vertices / 200, 1, 180);
+  return std::min(c, vertices);
+}
+
+// What the result depends on; a checkpoint made with anything else is refused.
+nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
+  nlohmann::json meshes = nlohmann::json::object(), materials = nlohmann::json::object();
+  for (const SceneObject& o : scene.objects) {
+    meshes[o.name] = mesh_crc(o.mesh);
+    const Material& m = scene.materials[o.material];
+    if (m.kind == Material::Kind::bi_scale) materials[m.bi_scale.asset] = file_crc(m.bi_scale.asset);
+  }
+  return {{"tool", std::string("brt-compress ") + BRT_VERSION},
+          {"scene", a.scene},
+          {"scene_crc", file_crc(a.scene)},
+          {"meshes", meshes},
+          {"materials", materials},
+          {"srbf", a.srbf},
+          {"bounces", a.bounces},
+          {"directions", a.directions},
+          {"bounce_directions", a.bounce_directions},
+          {"method", a.method},
+          {"ranks", a.ranks},
+          {"clusters", a.clusters},
+          {"k", a.k},
+          {"seed", a.seed},
+          {"checkpoint_every", a.checkpoint_every}};
+}
+
+// Memory this run holds at its peak, refused above the limit before any work: the order a
+// bounce reads (every object, RGB, reduced lobes) or one object's features with the
+// coder's projections, and a chunk of raw direct records; and the disk the raw direct
+// transfer needs in the checkpoint.
+void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t rank, const TransferArgs& a) {
+  double orders = 0, largest_object = 0, chunk = 0, disk = 0;
+  for (const TransferObject& t : scene.objects()) {
+    const std::size_t n = t.object->mesh.vertex_count();
+    const double vertices = double(n), rows = double(t.light_basis_size());
+    const double order = 3 * rows * double(rank) * vertices * sizeof(float);
+    orders += order;
+    largest_object = std::max(largest_object, order + vertices * double(clusters_for(a, n) * a.ranks[1]) * 4);
+    chunk = std::max(chunk, double(std::min(a.checkpoint_every, n)) * rows * double(lobes) * sizeof(float));
+    disk += vertices * rows * double(lobes) * sizeof(float);
+  }
+  const double memory = std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
+  if (memory > a.memory_limit_gb * (1u << 30))
+    throw Error(
+        fmt::format("{}: the transfer needs about {:.2f} GB of memory, above --memory-limit {:g} GB (fewer "
+                    "vertices, a lower lobe rank, or a higher limit)",
+                    a.scene, memory / (1u << 30), a.memory_limit_gb));
+  std::error_code ec;
+  const std::filesystem::space_info space =
+      std::filesystem::space(std::filesystem::absolute(a.output).parent_path(), ec);
+  if (!ec && double(space.available) < disk)
+    throw Error(fmt::format("{}: the checkpoint needs {:.2f} GB of disk beside the output, {:.2f} GB are free",
+                            a.output, disk / (1u << 30), double(space.available) / (1u << 30)));
+}
+
+TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
+                                    const Eigen::MatrixXf& basis, const TransferArgs& a) {
+  const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
+  const double outside_basis = features.outside_basis;
+  VertexClusterOptions o;
+  o.clusters = static_cast<int>(clusters_for(a, vertices));
+  o.rank = a.ranks[1];
+  o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
+  o.seed = a.seed;
+  const Eigen::MatrixXf f = std::move(features.features);
+  const VertexClusters vc = cluster_vertices(f, o);
+  TransferObjectAsset out;
+  out.name = t.object->name;
+  out.vertex_count = static_cast<std::uint32_t>(vertices);
+  out.mesh_crc = mesh_crc(t.object->mesh);
+  out.light_basis_size = static_cast<std::uint32_t>(t.light_basis_size());
   const Material& m = scene.materials[t.object->material];
   if (t.bi_scale()) {
-    o.material = m.bi_scale.asset;
-    o.material_crc = file_crc(m.bi_scale.asset);
-    o.tile_size = m.bi_scale.tile_size;
+    out.material = m.bi_scale.asset;
+    out.material_crc = file_crc(m.bi_scale.asset);
+    out.tile_size = m.bi_scale.tile_size;
     for (std::size_t c = 0; c < m.bi_scale.material->btf.model.clusters.size(); ++c)
-      o.light_basis_offsets.push_back(static_cast<std::uint32_t>(t.evaluator->light_basis_offset(c)));
+      out.light_basis_offsets.push_back(static_cast<std::uint32_t>(t.evaluator->light_basis_offset(c)));
   } else {
-    o.material = "lambert";
-    o.light_basis_offsets = {0};
+    out.material = "lambert";
+    out.light_basis_offsets = {0};
   }
-  o.model = compress_tensor(x, s);
-  const ModelError e = checked_model_error(x, o.model.model, "the transfer of '" + o.name + "'");
-  o.model.relative_error = o.compression_error = e.relative;
-  o.model.psnr_db = e.psnr_db;
-  return o;
+  out.model.model =
+      clustered_model(vc, 3 * t.light_basis_size(), basis, a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta);
+  out.model.max_terms = static_cast<std::uint32_t>(o.k);
+  // The direct transfer outside the lobe basis counts in every channel.
+  const double norm2 = vc.norm2 + 3 * outside_basis, error2 = vc.residual2 + 3 * outside_basis;
+  out.model.relative_error = out.compression_error = norm2 > 0 ? std::sqrt(error2 / norm2) : 0;
+  const double elements = double(vertices) * 3 * double(t.light_basis_size()) * double(basis.rows());
+  const double peak = f.size() > 0 ? double(f.cwiseAbs().maxCoeff()) : 0;
+  out.model.psnr_db = error2 > 0 && peak > 0 ? 20 * std::log10(peak / std::sqrt(error2 / elements)) : 0;
+  return out;
+}
+
+double peak_memory_gb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / (1 << 20);  // kilobytes on Linux
+}
+
+std::string resume_command(const Invocation& invocation) {
+  std::string out;
+  for (int i = 0; i < invocation.argc; ++i) {
+    if (std::string(invocation.argv[i]) == "--resume") continue;
+    out += (out.empty() ? "" : " ") + std::string(invocation.argv[i]);
+  }
+  return out;
 }
 
 void run_transfer(const TransferArgs& a, const Invocation& invocation) {
@@ -113,34 +164,37 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   const Scene scene = load_scene(a.scene);
   const TransferScene ts(scene);
   const SrbfProjector projector(a.srbf, a.directions);
-  check_memory(ts, projector.lobe_count(), a);
-  double projection_error = 0;
-  std::uint64_t rays = 0;
-  const auto direct_start = std::chrono::steady_clock::now();
-  TransferOrder previous = direct_order(ts, projector, &projection_error, &rays);
-  const double direct_seconds = seconds_since(direct_start);
-  TransferOrder total = previous;
-  const auto bounce_start = std::chrono::steady_clock::now();
-  for (int b = 1; b <= a.bounces; ++b) {
-    TransferOrder next = bounce_order(ts, previous, a.bounce_directions, &rays);
-    for (std::size_t o = 0; o < total.objects.size(); ++o)
-      for (std::size_t v = 0; v < total.objects[o].size(); ++v)
-        for (int ch = 0; ch < 3; ++ch) total.objects[o][v][ch] += next.objects[o][v][ch];
-    previous = std::move(next);
-  }
-  const double bounce_seconds = seconds_since(bounce_start);
-  fmt::print("precomputed {} objects: {} rays, direct {:.2f} s, {} bounces {:.2f} s; direct projection error {:.4g}\n",
-             ts.objects().size(), rays, direct_seconds, a.bounces, bounce_seconds, projection_error);
+  const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
+  check_resources(ts, projector.lobe_count(), rank, a);
+  TransferCheckpoint checkpoint(a.output, run_settings(a, scene), a.resume, resume_command(invocation));
+  const StageContext context{ts, projector, checkpoint, a.checkpoint_every};
+
+  auto stage_start = std::chrono::steady_clock::now();
+  run_direct_stage(context);
+  DirectSummary direct;
+  const std::vector<Eigen::MatrixXf> bases = lobe_bases(context, rank, direct);
+  run_reduce_stage(context, bases);
+  const double direct_seconds = seconds_since(stage_start);
+  stage_start = std::chrono::steady_clock::now();
+  for (int b = 1; b <= a.bounces; ++b)
+    run_bounce_stage(context, load_order(context, bases, b - 1), b, a.bounce_directions);
+  const double bounce_seconds = seconds_since(stage_start);
+  fmt::print("precomputed {} objects: direct {} rays, {:.2f} s; {} bounces {:.2f} s; direct projection error {:.4g}\n",
+             ts.objects().size(), direct.rays, direct_seconds, a.bounces, bounce_seconds, direct.projection_error);
+
   TransferAsset asset;
   asset.srbf_level = icosphere_level_for_size(a.srbf);
   asset.srbf_bandwidth = projector.bandwidth();
   asset.directions = a.directions;
   asset.bounce_directions = a.bounce_directions;
   asset.bounces = a.bounces;
-  const auto compress_start = std::chrono::steady_clock::now();
+  stage_start = std::chrono::steady_clock::now();
+  std::uint64_t bounce_rays = 0;
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
-    TransferObjectAsset object = compress_object(scene, ts.objects()[o], total.objects[o], a);
-    object.projection_error = projection_error;
+    ObjectFeatures f = object_features(context, o, static_cast<std::size_t>(bases[o].cols()), a.bounces);
+    bounce_rays += f.bounce_rays;
+    TransferObjectAsset object = compress_object(scene, ts.objects()[o], f, bases[o], a);
+    object.projection_error = direct.projection_error;
     const std::size_t raw =
         3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
     fmt::print(
@@ -151,7 +205,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
         double(raw) / model_bytes(object.model.model));
     asset.objects.push_back(std::move(object));
   }
-  const double compress_seconds = seconds_since(compress_start);
+  const double compress_seconds = seconds_since(stage_start);
   const std::vector<std::pair<std::string, std::string>> parameters = {
       {"scene", a.scene},
       {"srbf", std::to_string(a.srbf)},
@@ -163,9 +217,13 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
       {"k", std::to_string(a.k)},
       {"seed", std::to_string(a.seed)},
-      {"rays", std::to_string(rays)}};
+      {"rays", std::to_string(direct.rays + bounce_rays)},
+      {"seconds", fmt::format("direct {:.2f}, bounces {:.2f}, compression {:.2f} (this run{})", direct_seconds,
+                              bounce_seconds, compress_seconds, a.resume ? ", resumed" : "")}};
   write_transfer_asset(a.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
-  fmt::print("compressed in {:.2f} s; wrote {} ({:.2f} s in all)\n", compress_seconds, a.output, seconds_since(start));
+  checkpoint.remove();
+  fmt::print("compressed in {:.2f} s; wrote {} ({:.2f} s in all, peak memory {:.2f} GB)\n", compress_seconds, a.output,
+             seconds_since(start), peak_memory_gb());
 }
 
 }  // namespace
@@ -198,9 +256,13 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--clusters", a->clusters, "vertex clusters (default: one per 200 vertices, 1 to 180)")
       ->check(CLI::Range(1, 100000));
   app->add_option("--k", a->k, "kcta: most clusters per vertex")->check(CLI::Range(1, 64))->capture_default_str();
-  app->add_option("--memory-limit", a->memory_limit_gb, "GB of raw transfer this run may hold")
+  app->add_option("--memory-limit", a->memory_limit_gb, "GB of memory this run may hold (checked up front)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app->add_option("--checkpoint-every", a->checkpoint_every, "vertices per checkpoint (OUTPUT.checkpoint/)")
+      ->check(CLI::Range(1, 1 << 24))
+      ->capture_default_str();
+  app->add_flag("--resume", a->resume, "continue an interrupted run from its checkpoint (the same settings)");
   app->add_option("--seed", a->seed, "seed of the k-means initialisation")->check(kWholeNumber)->capture_default_str();
   return {app, [a, invocation] { run_transfer(*a, invocation); }};
 }

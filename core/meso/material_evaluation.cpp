@@ -16,7 +16,7 @@ double* scratch_buffer(std::size_t size) {
 
 }  // namespace
 
-MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material)
+MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t table_limit_bytes)
     : m_(material), lights_(material.lights), views_(material.views) {
   for (const TuckerCluster& c : m_.btf.model.clusters) {
     basis_offset_.push_back(basis_size_);
@@ -24,6 +24,33 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material)
   }
   scratch_btf_ = reconstruction_scratch_size(m_.btf.model);
   if (m_.votf) scratch_votf_ = reconstruction_scratch_size(m_.votf->model);
+  const std::size_t row = 3 * basis_size_, texels = std::size_t(m_.width) * std::size_t(m_.height),
+                    entries = m_.views.size() * texels * row;
+  if (entries * sizeof(float) > table_limit_bytes) return;
+  std::vector<float> table(entries);
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t e = 0; e < m_.views.size() * texels; ++e) {
+    std::vector<double> sum(row, 0.0);
+    add_texel_weights(e / texels, e % std::size_t(m_.width), (e % texels) / std::size_t(m_.width), 1.0, sum.data());
+    for (std::size_t i = 0; i < row; ++i) table[e * row + i] = static_cast<float>(sum[i]);
+  }
+  table_ = std::move(table);
+}
+
+void MaterialEvaluator::add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const {
+  if (!table_.empty()) {
+    const float* row = &table_[((view * std::size_t(m_.height) + y) * std::size_t(m_.width) + x) * 3 * basis_size_];
+    for (std::size_t i = 0; i < 3 * basis_size_; ++i) sum[i] += w * row[i];
+    return;
+  }
+  double* scratch = scratch_buffer(scratch_btf_);
+  for (std::size_t ch = 0; ch < 3; ++ch) {
+    const std::size_t index[5] = {0, view, x, y, ch};
+    for_each_open_term(m_.btf.model, index, 0, scratch, [&](std::uint32_t cluster, const double* values) {
+      double* out = &sum[ch * basis_size_ + basis_offset_[cluster]];
+      for (std::size_t r = 0; r < m_.btf.model.clusters[cluster].factors[0].cols; ++r) out[r] += w * values[r];
+    });
+  }
 }
 
 void MaterialEvaluator::light_basis(Vec3 light, float* out) const {
@@ -43,23 +70,12 @@ void MaterialEvaluator::light_basis(Vec3 light, float* out) const {
 void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weights) const {
   const DirectionWeights wv = views_.weights(view);
   const Texels k = texels(s, t);
-  double* scratch = scratch_buffer(scratch_btf_);
   thread_local std::vector<double> sum;  // per hit in the bounce transfer: no allocation
   sum.assign(3 * basis_size_, 0.0);
-  for (int v = 0; v < 3; ++v) {
-    if (!(wv.weight[v] > 0)) continue;
-    for (int c = 0; c < 4; ++c) {
-      if (!(k.w[c] > 0)) continue;
-      for (std::size_t ch = 0; ch < 3; ++ch) {
-        const std::size_t index[5] = {0, wv.index[v], k.x[c], k.y[c], ch};
-        const double w = wv.weight[v] * k.w[c];
-        for_each_open_term(m_.btf.model, index, 0, scratch, [&](std::uint32_t cluster, const double* x) {
-          double* out = &sum[ch * basis_size_ + basis_offset_[cluster]];
-          for (std::size_t r = 0; r < m_.btf.model.clusters[cluster].factors[0].cols; ++r) out[r] += w * x[r];
-        });
-      }
-    }
-  }
+  for (int v = 0; v < 3; ++v)
+    for (int c = 0; c < 4; ++c)
+      if (wv.weight[v] > 0 && k.w[c] > 0)
+        add_texel_weights(wv.index[v], k.x[c], k.y[c], wv.weight[v] * k.w[c], sum.data());
   for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
 }
 

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstring>
@@ -26,6 +27,7 @@ const char* g_program = "brt";
 // and any idle OpenMP worker can receive a process-directed signal.
 std::atomic<int> g_deferred{0};
 std::atomic<int> g_pending{0};
+char g_note[kPathBytes] = "";
 
 void say(const char* text) {
   const ssize_t ignored = ::write(STDERR_FILENO, text, std::strlen(text));
@@ -61,6 +63,7 @@ extern "C" void on_interrupt(int signal) {
   say(g_program);
   say(signal == SIGINT ? ": interrupted" : ": terminated");
   say(removed > 0 ? "; partial outputs removed, nothing was written\n" : "\n");
+  say(g_note);
   ::_exit(128 + signal);
 }
 
@@ -92,6 +95,14 @@ int register_temporary(const std::string& path, bool is_folder) {
 
 void unregister_temporary(int slot) {
   if (slot >= 0 && slot < kSlots) g_slots[slot].state.store(0);
+}
+
+void set_interrupt_note(const std::string& note) {
+  DeferInterrupts hold;  // the handler never reads a half-copied note
+  const std::size_t n = std::min(note.size(), kPathBytes - 2);
+  std::memcpy(g_note, note.data(), n);
+  g_note[n] = n > 0 ? '\n' : '\0';
+  g_note[n + 1] = '\0';
 }
 
 DeferInterrupts::DeferInterrupts() { ++g_deferred; }

@@ -16,6 +16,10 @@ void install_interrupt_cleanup(const char* program);
 int register_temporary(const std::string& path, bool is_folder);
 void unregister_temporary(int slot);
 
+// A line the handler prints after its message (e.g. how to resume from a checkpoint it
+// leaves in place); an empty note prints nothing.
+void set_interrupt_note(const std::string& note);
+
 // Holds SIGINT and SIGTERM back while in scope, on every thread (handled when it ends):
 // for the renames that make a group of outputs appear together.
 class DeferInterrupts {

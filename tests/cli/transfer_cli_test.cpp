@@ -1,9 +1,12 @@
 // brt-compress transfer as a user runs it, on a small Lambert scene: the asset it writes
-// (read back and shown by info), byte-identical at 1 and 2 threads, bad input refused.
+// (read back and shown by info), the same payload at 1 and 2 threads and after resuming
+// interrupted runs, checkpoints kept, refused and removed as documented, bad input refused.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "core/asset/transfer_asset.h"
 #include "core/geometry/obj_writer.h"
@@ -17,6 +20,27 @@ namespace {
 
 test::CommandRun compress(const std::string& arguments) {
   return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments);
+}
+
+// Everything but the provenance (its time and command line differ between runs).
+void expect_same_payload(const TransferAsset& t, const TransferAsset& t1) {
+  ASSERT_EQ(t.objects.size(), t1.objects.size());
+  EXPECT_EQ(t.srbf_bandwidth, t1.srbf_bandwidth);
+  for (std::size_t o = 0; o < t.objects.size(); ++o) {
+    const ClusteredTucker &a = t.objects[o].model.model, &b = t1.objects[o].model.model;
+    EXPECT_EQ(a.coefficients, b.coefficients);
+    EXPECT_EQ(a.term_cluster, b.term_cluster);
+    ASSERT_EQ(a.clusters.size(), b.clusters.size());
+    for (std::size_t c = 0; c < a.clusters.size(); ++c) {
+      ASSERT_EQ(a.clusters[c].core.size(), b.clusters[c].core.size());
+      EXPECT_TRUE(std::equal(a.clusters[c].core.data(), a.clusters[c].core.data() + a.clusters[c].core.size(),
+                             b.clusters[c].core.data()));
+      for (std::size_t m = 0; m < a.clusters[c].factors.size(); ++m)
+        EXPECT_EQ(a.clusters[c].factors[m].values, b.clusters[c].factors[m].values);
+    }
+    EXPECT_EQ(t.objects[o].compression_error, t1.objects[o].compression_error);
+    EXPECT_EQ(t.objects[o].projection_error, t1.objects[o].projection_error);
+  }
 }
 
 class TransferCli : public testing::Test {
@@ -56,19 +80,65 @@ TEST_F(TransferCli, WritesATransferAssetTheSameAtAnyThreadCount) {
       compress("--threads 1 transfer " + dir.path("scene.json") + settings + " -o " + dir.path("t1.brt"));
   ASSERT_EQ(one.exit_code, 0) << one.output;
   // The payload is the same (the provenance's command line differs by --threads).
-  const TransferAsset t1 = read_transfer_asset(dir.path("t1.brt"));
-  for (std::size_t o = 0; o < t.objects.size(); ++o) {
-    const ClusteredTucker &a = t.objects[o].model.model, &b = t1.objects[o].model.model;
-    EXPECT_EQ(a.coefficients, b.coefficients);
-    ASSERT_EQ(a.clusters.size(), b.clusters.size());
-    for (std::size_t c = 0; c < a.clusters.size(); ++c) {
-      EXPECT_TRUE(std::equal(a.clusters[c].core.data(), a.clusters[c].core.data() + a.clusters[c].core.size(),
-                             b.clusters[c].core.data()));
-      for (std::size_t m = 0; m < a.clusters[c].factors.size(); ++m)
-        EXPECT_EQ(a.clusters[c].factors[m].values, b.clusters[c].factors[m].values);
-    }
-    EXPECT_EQ(t.objects[o].compression_error, t1.objects[o].compression_error);
+  expect_same_payload(t, read_transfer_asset(dir.path("t1.brt")));
+  EXPECT_FALSE(std::filesystem::exists(dir.path("t.brt.checkpoint")));  // removed on completion
+}
+
+// Interrupted in the direct stage, the reduction, bounce 1 and bounce 2 (after 2, 6, 10 and
+// 14 chunks of 64 vertices: the ball's 153 and the ground's 49 vertices make 3 + 1 chunks
+// per stage), each run resumed gives the uninterrupted payload.
+TEST_F(TransferCli, ResumedRunsGiveTheUninterruptedResult) {
+  std::string two_bounces = settings + " --checkpoint-every 64";
+  two_bounces.replace(two_bounces.find("--bounces 1"), 11, "--bounces 2");
+  const test::CommandRun whole =
+      compress("transfer " + dir.path("scene.json") + two_bounces + " -o " + dir.path("w.brt"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const TransferAsset reference = read_transfer_asset(dir.path("w.brt"));
+  for (const int chunks : {2, 6, 10, 14}) {
+    SCOPED_TRACE("interrupted after " + std::to_string(chunks) + " chunks");
+    const std::string out = dir.path("r" + std::to_string(chunks) + ".brt"),
+                      command = "transfer " + dir.path("scene.json") + two_bounces + " -o " + out;
+    const test::CommandRun stopped = test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=" + std::to_string(chunks) +
+                                                       " " + BRT_COMPRESS + " -q " + command);
+    EXPECT_EQ(stopped.exit_code, 130) << stopped.output;
+    EXPECT_NE(stopped.output.find("is kept: continue with"), std::string::npos) << stopped.output;
+    EXPECT_NE(stopped.output.find("--resume"), std::string::npos) << stopped.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    ASSERT_TRUE(std::filesystem::exists(out + ".checkpoint/state.json"));
+    // A fresh run does not start over it, and --resume with other settings is refused.
+    const test::CommandRun fresh = compress(command);
+    EXPECT_NE(fresh.exit_code, 0);
+    EXPECT_NE(fresh.output.find("add --resume to continue it"), std::string::npos) << fresh.output;
+    const test::CommandRun other = compress(command + " --seed 2 --resume");
+    EXPECT_NE(other.exit_code, 0);
+    EXPECT_NE(other.output.find("seed (checkpoint 1, now 2)"), std::string::npos) << other.output;
+    const test::CommandRun resumed = compress(command + " --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    expect_same_payload(reference, read_transfer_asset(out));
+    EXPECT_FALSE(std::filesystem::exists(out + ".checkpoint"));
   }
+  const test::CommandRun nothing =
+      compress("transfer " + dir.path("scene.json") + two_bounces + " --resume -o " + dir.path("none.brt"));
+  EXPECT_NE(nothing.exit_code, 0);
+  EXPECT_NE(nothing.output.find("--resume: no checkpoint"), std::string::npos) << nothing.output;
+}
+
+// A checkpoint is refused when an input changed: here the ground's albedo (the scene file).
+TEST_F(TransferCli, ResumeRefusesACheckpointOfOtherInputs) {
+  const std::string command =
+      "transfer " + dir.path("scene.json") + settings + " --checkpoint-every 64 -o " + dir.path("x.brt");
+  const test::CommandRun stopped =
+      test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=1 " + std::string(BRT_COMPRESS) + " -q " + command);
+  ASSERT_EQ(stopped.exit_code, 130) << stopped.output;
+  std::ifstream in(dir.path("scene.json"));
+  std::string scene((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string grey = "\"grey\": {\"type\": \"lambert\"}";
+  scene.replace(scene.find(grey), grey.size(), "\"grey\": {\"type\": \"lambert\", \"albedo\": [0.2, 0.2, 0.2]}");
+  test::write_text(dir.path("scene.json"), scene);
+  const test::CommandRun resumed = compress(command + " --resume");
+  EXPECT_NE(resumed.exit_code, 0);
+  EXPECT_NE(resumed.output.find("scene_crc (checkpoint"), std::string::npos) << resumed.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x.brt")));
 }
 
 TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {

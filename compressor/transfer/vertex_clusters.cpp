@@ -1,0 +1,349 @@
+#include "compressor/transfer/vertex_clusters.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/math/random.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+
+namespace brt {
+namespace {
+
+using Index = Eigen::Index;
+constexpr Index kBlock = 256;  // vertices per parallel block
+
+// a * b by fixed blocks of a's rows, each product on one thread: Eigen's own threading
+// chooses its blocking by thread count, which would change float sums with --threads.
+Eigen::MatrixXf blocked_product(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+  Eigen::MatrixXf out(a.rows(), b.cols());
+  const Index blocks = (a.rows() + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(dynamic)
+  for (Index k = 0; k < blocks; ++k) {
+    const Index begin = k * kBlock, rows = std::min(kBlock, a.rows() - begin);
+    out.middleRows(begin, rows).noalias() = a.middleRows(begin, rows) * b;
+  }
+  return out;
+}
+
+// The leading `rank` eigenvectors (decreasing eigenvalues) of a symmetric matrix, with the
+// largest-magnitude entry of each positive, and their eigenvalues.
+void leading_pairs(const Eigen::MatrixXd& symmetric, Index rank, Eigen::MatrixXd& vectors, Eigen::VectorXd& values) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
+  const Index n = symmetric.rows();
+  vectors.resize(n, rank);
+  values.resize(rank);
+  for (Index k = 0; k < rank; ++k) {
+    Eigen::VectorXd v = solver.eigenvectors().col(n - 1 - k);
+    Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    vectors.col(k) = v[largest] < 0 ? Eigen::VectorXd(-v) : v;
+    values[k] = std::max(0.0, solver.eigenvalues()[n - 1 - k]);
+  }
+}
+
+// An orthonormal basis of up to `rank` leading principal directions of the rows of
+// `targets` (no mean removed). Directions of negligible energy become zero columns: their
+// coefficients are then zero. Works on the smaller of the two Gram matrices.
+Eigen::MatrixXf principal_basis(const Eigen::MatrixXd& targets, std::size_t rank) {
+  const Index n = targets.rows(), d = targets.cols();
+  const Index q = std::max<Index>(1, std::min<Index>({static_cast<Index>(rank), n, d}));
+  Eigen::MatrixXd vectors;
+  Eigen::VectorXd values;
+  Eigen::MatrixXd basis;
+  if (n < d) {
+    leading_pairs(targets * targets.transpose(), q, vectors, values);
+    basis = targets.transpose() * vectors;
+  } else {
+    leading_pairs(targets.transpose() * targets, q, vectors, values);
+    basis = vectors;
+  }
+  const double negligible = 1e-12 * std::max(1e-300, values[0]);
+  for (Index k = 0; k < q; ++k) {
+    const double length = basis.col(k).norm();
+    if (values[k] <= negligible || length == 0)
+      basis.col(k).setZero();
+    else
+      basis.col(k) /= length;
+  }
+  return basis.cast<float>();
+}
+
+// k-means++ seeds drawn from a fixed subsample (every step-th vertex), then Lloyd steps on
+// every vertex with distances |f|^2 - 2 f.c + |c|^2 from one matrix product per step.
+std::vector<int> kmeans(const Eigen::MatrixXf& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed) {
+  const Index n = f.rows(), step = std::max<Index>(1, n / 4096);
+  std::vector<Index> sample;
+  for (Index v = 0; v < n; v += step) sample.push_back(v);
+  SplitMix64 random{seed};
+  std::vector<Index> seeds = {
+      sample[std::min(sample.size() - 1, static_cast<std::size_t>(random.uniform() * sample.size()))]};
+  std::vector<double> nearest(sample.size(), std::numeric_limits<double>::infinity());
+  while (static_cast<int>(seeds.size()) < clusters) {
+    double total = 0;
+    for (std::size_t s = 0; s < sample.size(); ++s) {
+      const double d = (f.row(sample[s]) - f.row(seeds.back())).cast<double>().squaredNorm();
+      nearest[s] = std::min(nearest[s], d);
+      total += nearest[s];
+    }
+    if (total <= 0) break;  // every sampled vertex equals a seed
+    double target = random.uniform() * total;
+    std::size_t pick = 0;
+    for (std::size_t s = 0; s < sample.size(); ++s) {
+      if (nearest[s] <= 0) continue;
+      pick = s;
+      if (target < nearest[s]) break;
+      target -= nearest[s];
+    }
+    seeds.push_back(sample[pick]);
+  }
+  const int k = static_cast<int>(seeds.size());
+  Eigen::MatrixXf centres(k, f.cols());
+  for (int c = 0; c < k; ++c) centres.row(c) = f.row(seeds[c]);
+  std::vector<int> assignment(static_cast<std::size_t>(n), -1);
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const Eigen::MatrixXf cross = blocked_product(f, centres.transpose());
+    const Eigen::VectorXd centre_norms2 = centres.cast<double>().rowwise().squaredNorm();
+    bool moved = false;
+    for (Index v = 0; v < n; ++v) {
+      int best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < k; ++c) {
+        const double d = norms2[v] - 2.0 * cross(v, c) + centre_norms2[c];
+        if (d < best_d) best_d = d, best = c;
+      }
+      moved = moved || assignment[v] != best;
+      assignment[v] = best;
+    }
+    if (!moved) break;
+    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, f.cols());
+    std::vector<int> counts(k, 0);
+    for (Index v = 0; v < n; ++v) {
+      sums.row(assignment[v]) += f.row(v).cast<double>();
+      ++counts[assignment[v]];
+    }
+    for (int c = 0; c < k; ++c)
+      if (counts[c] > 0) centres.row(c) = (sums.row(c) / counts[c]).cast<float>();
+  }
+  return assignment;
+}
+
+// Alternating fit and code; state: every cluster's basis and every vertex's terms.
+class Alternation {
+ public:
+  Alternation(const Eigen::MatrixXf& f, const VertexClusterOptions& o) : f_(f), o_(o) {
+    norms2_ = f.cast<double>().rowwise().squaredNorm();
+    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed);
+    clusters_ = 1 + *std::max_element(start.begin(), start.end());
+    terms_.resize(start.size());
+    for (std::size_t v = 0; v < start.size(); ++v) terms_[v] = {{start[v], {}}};
+  }
+
+  void run_phase(int k, Progress& progress) {
+    for (int round = 0; round < o_.max_iterations; ++round) {
+      std::vector<Eigen::MatrixXf> bases = fit();
+      std::vector<double> residual;
+      std::vector<std::vector<SliceTerm>> terms = code(bases, k, residual);
+      reseed_empty(terms, residual, bases);
+      double total = 0;
+      for (const double r : residual) total += r;
+      ++iterations_;
+      const double norm2 = norms2_.sum();
+      progress.advance(
+          fmt::format("iteration {} relative error {:.5g}", iterations_, norm2 > 0 ? std::sqrt(total / norm2) : 0.0));
+      if (!(total < error2_)) return;
+      const bool converged = error2_ - total <= o_.tolerance * error2_;
+      bases_ = std::move(bases);
+      terms_ = std::move(terms);
+      error2_ = total;
+      if (converged) return;
+    }
+  }
+
+  VertexClusters finish() {
+    if (bases_.empty()) bases_ = fit();
+    VertexClusters out;
+    out.bases = bases_;
+    out.terms = terms_;
+    out.norm2 = norms2_.sum();
+    out.iterations = iterations_;
+    // The reported error from the reconstruction itself, in double: the float products of
+    // the coder leave about 1e-6 of |f|^2 of rounding in |f|^2 - explained.
+    std::vector<double> residual(terms_.size());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v) {
+      Eigen::VectorXd r = f_.row(v).transpose().cast<double>();
+      for (const SliceTerm& t : terms_[v]) r -= bases_[t.cluster].cast<double>() * t.coefficients;
+      residual[v] = r.squaredNorm();
+    }
+    for (const double r : residual) out.residual2 += r;
+    return out;
+  }
+
+ private:
+  // What vertex v needs from cluster c: f_v minus its terms from other clusters.
+  Eigen::VectorXd target(Index v, int c) const {
+    Eigen::VectorXd t = f_.row(v).transpose().cast<double>();
+    for (const SliceTerm& term : terms_[v])
+      if (term.cluster != c && !bases_.empty()) t -= bases_[term.cluster].cast<double>() * term.coefficients;
+    return t;
+  }
+
+  std::vector<Eigen::MatrixXf> fit() const {
+    std::vector<std::vector<Index>> members(clusters_);
+    for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v)
+      for (const SliceTerm& t : terms_[v]) members[t.cluster].push_back(v);
+    std::vector<Eigen::MatrixXf> bases(clusters_);
+#pragma omp parallel for schedule(dynamic)
+    for (int c = 0; c < clusters_; ++c) {
+      if (members[c].empty()) {  // unused: keeps its basis, or a zero one before the first fit
+        bases[c] = bases_.empty() ? Eigen::MatrixXf::Zero(f_.cols(), 1) : bases_[c];
+        continue;
+      }
+      Eigen::MatrixXd targets(static_cast<Index>(members[c].size()), f_.cols());
+      for (std::size_t i = 0; i < members[c].size(); ++i)
+        targets.row(static_cast<Index>(i)) = target(members[c][i], c).transpose();
+      bases[c] = principal_basis(targets, o_.rank);
+    }
+    return bases;
+  }
+
+  // Every vertex's best single cluster, then up to k - 1 more terms greedily.
+  std::vector<std::vector<SliceTerm>> code(const std::vector<Eigen::MatrixXf>& bases, int k,
+                                           std::vector<double>& residual) const {
+    std::vector<Index> start = {0};
+    for (const Eigen::MatrixXf& b : bases) start.push_back(start.back() + b.cols());
+    Eigen::MatrixXf all(f_.cols(), start.back());
+    for (int c = 0; c < clusters_; ++c) all.middleCols(start[c], bases[c].cols()) = bases[c];
+    const Eigen::MatrixXf projections = blocked_product(f_, all);
+    const Index n = f_.rows();
+    std::vector<std::vector<SliceTerm>> terms(static_cast<std::size_t>(n));
+    residual.assign(static_cast<std::size_t>(n), 0.0);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Index v = 0; v < n; ++v) {
+      int best = 0;
+      double explained = -1;
+      for (int c = 0; c < clusters_; ++c) {
+        const double e = projections.row(v).segment(start[c], bases[c].cols()).cast<double>().squaredNorm();
+        if (e > explained) explained = e, best = c;
+      }
+      terms[v] = {{best, projections.row(v).segment(start[best], bases[best].cols()).transpose().cast<double>()}};
+      if (k > 1) explained = add_terms(v, bases, k, terms[v]);
+      residual[v] = std::max(0.0, norms2_[v] - explained);
+    }
+    return terms;
+  }
+
+  // Greedy further terms for vertex v: the cluster explaining most of what is left, then a
+  // joint least-squares solve over every chosen basis (they are not orthogonal to each
+  // other). A term that removes less than float storage resolves is not taken.
+  double add_terms(Index v, const std::vector<Eigen::MatrixXf>& bases, int k, std::vector<SliceTerm>& terms) const {
+    const Eigen::VectorXd f = f_.row(v).transpose().cast<double>();
+    Eigen::VectorXd left = f - bases[terms[0].cluster].cast<double>() * terms[0].coefficients;
+    double explained = norms2_[v] - left.squaredNorm();
+    for (int step = 1; step < k; ++step) {
+      int best = -1;
+      double best_gain = 0;
+      const Eigen::VectorXf leftf = left.cast<float>();
+      for (int c = 0; c < clusters_; ++c) {
+        if (std::any_of(terms.begin(), terms.end(), [c](const SliceTerm& t) { return t.cluster == c; })) continue;
+        const double gain = (bases[c].transpose() * leftf).cast<double>().squaredNorm();
+        if (gain > best_gain) best_gain = gain, best = c;
+      }
+      if (best < 0 || best_gain <= 1e-8 * norms2_[v]) break;
+      std::vector<SliceTerm> trial = terms;
+      trial.push_back({best, {}});
+      Eigen::MatrixXd joint(f.size(), 0);
+      for (const SliceTerm& t : trial) {
+        joint.conservativeResize(Eigen::NoChange, joint.cols() + bases[t.cluster].cols());
+        joint.rightCols(bases[t.cluster].cols()) = bases[t.cluster].cast<double>();
+      }
+      Eigen::MatrixXd gram = joint.transpose() * joint;
+      gram.diagonal().array() += 1e-12 * std::max(1e-300, gram.diagonal().maxCoeff());  // overlapping bases
+      const Eigen::VectorXd a = gram.ldlt().solve(joint.transpose() * f);
+      const Eigen::VectorXd next_left = f - joint * a;
+      const double next_explained = norms2_[v] - next_left.squaredNorm();
+      if (!(next_explained - explained > 1e-8 * norms2_[v])) break;
+      Index at = 0;
+      for (SliceTerm& t : trial) {
+        t.coefficients = a.segment(at, bases[t.cluster].cols());
+        at += bases[t.cluster].cols();
+      }
+      terms = std::move(trial);
+      left = next_left;
+      explained = next_explained;
+    }
+    return explained;
+  }
+
+  // A cluster no vertex chose takes the worst-coded vertex of a cluster that keeps others.
+  void reseed_empty(std::vector<std::vector<SliceTerm>>& terms, const std::vector<double>& residual,
+                    const std::vector<Eigen::MatrixXf>& bases) const {
+    std::vector<int> users(clusters_, 0);
+    for (const auto& t : terms) ++users[t.front().cluster];
+    for (int c = 0; c < clusters_; ++c) {
+      if (users[c] > 0) continue;
+      Index worst = -1;
+      for (Index v = 0; v < static_cast<Index>(terms.size()); ++v)
+        if (users[terms[v].front().cluster] > 1 && terms[v].size() == 1 && (worst < 0 || residual[v] > residual[worst]))
+          worst = v;
+      if (worst < 0) return;
+      --users[terms[worst].front().cluster];
+      terms[worst] = {{c, Eigen::VectorXd::Zero(bases[c].cols())}};
+      users[c] = 1;
+    }
+  }
+
+  const Eigen::MatrixXf& f_;
+  const VertexClusterOptions& o_;
+  Eigen::VectorXd norms2_;
+  int clusters_ = 0;
+  std::vector<Eigen::MatrixXf> bases_;
+  std::vector<std::vector<SliceTerm>> terms_;
+  double error2_ = std::numeric_limits<double>::infinity();
+  int iterations_ = 0;
+};
+
+}  // namespace
+
+ClusteredTucker clustered_model(const VertexClusters& vc, std::size_t rows, const Eigen::MatrixXf& lobe_basis,
+                                TensorMethod method) {
+  const std::size_t rank = static_cast<std::size_t>(lobe_basis.cols());
+  std::vector<TuckerModel> models;
+  for (const Eigen::MatrixXf& b : vc.bases) {
+    TuckerModel m;
+    const std::size_t q = static_cast<std::size_t>(b.cols());
+    m.core = Tensor({rows, rank, q});
+    for (std::size_t i = 0; i < rows * rank; ++i)
+      for (std::size_t j = 0; j < q; ++j) m.core[i * q + j] = b(static_cast<Index>(i), static_cast<Index>(j));
+    m.factors = {Eigen::MatrixXd::Identity(static_cast<Index>(rows), static_cast<Index>(rows)),
+                 lobe_basis.cast<double>(), Eigen::MatrixXd()};
+    models.push_back(std::move(m));
+  }
+  return assemble_model(method, {rows, static_cast<std::size_t>(lobe_basis.rows()), vc.terms.size()}, 2, models,
+                        vc.terms);
+}
+
+double VertexClusters::relative_error() const { return norm2 > 0 ? std::sqrt(residual2 / norm2) : 0; }
+
+VertexClusters cluster_vertices(const Eigen::MatrixXf& features, const VertexClusterOptions& o) {
+  const Index n = features.rows();
+  if (o.clusters < 1 || o.clusters > n)
+    throw Error(fmt::format("--clusters {}: expected 1..{} (the vertices)", o.clusters, n));
+  if (o.k < 1 || o.k > o.clusters) throw Error(fmt::format("--k {}: expected 1..{} (the clusters)", o.k, o.clusters));
+  Alternation alternation(features, o);
+  Progress progress(fmt::format("{} of {} vertices, {} clusters", o.k > 1 ? "K-CTA" : "CTA", n, o.clusters),
+                    static_cast<std::size_t>(o.max_iterations) * (o.k > 1 ? 2 : 1));
+  // CTA first; K-CTA continues from its clusters, accepting only improvements.
+  alternation.run_phase(1, progress);
+  if (o.k > 1) alternation.run_phase(o.k, progress);
+  progress.finish();
+  return alternation.finish();
+}
+
+}  // namespace brt
