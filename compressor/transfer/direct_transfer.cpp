@@ -6,6 +6,8 @@
 
 namespace brt {
 
+constexpr std::size_t kErrorEvery = 16;
+
 // Vertex v's sampled function: one column per lattice direction above its tangent plane
 // that escapes.
 DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
@@ -29,8 +31,10 @@ DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::
   const Eigen::Map<const Eigen::MatrixXf> f(columns.data(), static_cast<Eigen::Index>(rows),
                                             static_cast<Eigen::Index>(active.size()));
   r.transfer = projector.project_active(f, active);
-  // Residual over the active directions, and the fit's (small) leakage into the others is
-  // not counted: the error measures how well each sampled row is represented.
+  // Residual over the active directions (the fit's small leakage into the others is not
+  // counted: the error measures how well each sampled row is represented), on every 16th
+  // vertex: evaluating the fit costs as much as the projection.
+  if (v % kErrorEvery != 0) return r;
   const Eigen::MatrixXf fit = projector.evaluate_active(r.transfer, active);
   r.norm2 = f.squaredNorm();
   r.residual2 = (f - fit).squaredNorm();

@@ -13,12 +13,13 @@ namespace brt {
 
 struct DirectTransfer {
   std::vector<Eigen::MatrixXf> vertices;  // per vertex: light basis rows x lobes
-  double projection_error = 0;            // relative L2 of f against its projection, all vertices
+  double projection_error = 0;            // relative L2 of f against its projection (every 16th vertex)
   std::uint64_t rays = 0;
 };
 
 // One vertex's direct transfer, with the squared norms of its sampled function and of the
-// projection's residual, and the rays it traced.
+// projection's residual (measured on every 16th vertex, zero on the others), and the rays
+// it traced.
 struct DirectVertex {
   Eigen::MatrixXf transfer;
   double norm2 = 0, residual2 = 0;

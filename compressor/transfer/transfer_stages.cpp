@@ -80,26 +80,30 @@ void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t
   }
 }
 
-// The leading `rank` eigenvectors of sum_v D_v^T D_v over one object's direct records:
-// partial sums per fixed group of vertices, added in order (the same at any thread count).
+// The leading `rank` eigenvectors of sum_v D_v^T D_v over one object's direct records, the
+// sum over every step-th vertex (about 8192 of them: the basis is an estimate, the energy
+// it leaves out is measured exactly by the reduction); partial sums per fixed group of
+// vertices, added in order (the same at any thread count).
 Eigen::MatrixXf object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank, double& norm2,
                                   double& residual2, std::uint64_t& rays) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
   const std::size_t rows = rows_of(c, o), bytes = direct_bytes(c, o);
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(lobes, lobes);
-  for_each_chunk(c, "direct", o, bytes, [&](std::size_t, std::size_t count, const char* records) {
+  const std::size_t step = std::max<std::size_t>(1, vertex_count(c, o) / 8192);
+  for_each_chunk(c, "direct", o, bytes, [&](std::size_t begin, std::size_t count, const char* records) {
     constexpr std::size_t kGroup = 64;
     const std::size_t groups = (count + kGroup - 1) / kGroup;
     std::vector<Eigen::MatrixXf> partial(groups);
 #pragma omp parallel for schedule(dynamic)
     for (std::size_t g = 0; g < groups; ++g) {
-      const std::size_t end = std::min(count, (g + 1) * kGroup);
-      Eigen::MatrixXf stacked(lobes, static_cast<Index>((end - g * kGroup) * rows));  // D_v^T side by side
-      for (std::size_t v = g * kGroup; v < end; ++v)
-        stacked.middleCols(static_cast<Index>((v - g * kGroup) * rows), static_cast<Index>(rows)) =
-            matrix_at(records + v * bytes + kDirectHeader, rows, static_cast<std::size_t>(lobes)).transpose();
-      partial[g] = Eigen::MatrixXf::Zero(lobes, lobes);
-      partial[g].selfadjointView<Eigen::Lower>().rankUpdate(stacked);
+      std::vector<std::size_t> used;
+      for (std::size_t v = g * kGroup; v < std::min(count, (g + 1) * kGroup); ++v)
+        if ((begin + v) % step == 0) used.push_back(v);
+      Eigen::MatrixXf stacked(lobes, static_cast<Index>(used.size() * rows));  // D_v^T side by side
+      for (std::size_t i = 0; i < used.size(); ++i)
+        stacked.middleCols(static_cast<Index>(i * rows), static_cast<Index>(rows)) =
+            matrix_at(records + used[i] * bytes + kDirectHeader, rows, static_cast<std::size_t>(lobes)).transpose();
+      partial[g].noalias() = stacked * stacked.transpose();
     }
     for (const Eigen::MatrixXf& p : partial) gram += p.cast<double>();
     for (std::size_t v = 0; v < count; ++v) {
@@ -108,7 +112,6 @@ Eigen::MatrixXf object_lobe_basis(const StageContext& c, std::size_t o, std::siz
       residual2 += read_value<double>(records + v * bytes + 16);
     }
   });
-  gram = gram.selfadjointView<Eigen::Lower>();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   const Index r = std::min<Index>(static_cast<Index>(rank), lobes);
   Eigen::MatrixXf basis(lobes, r);

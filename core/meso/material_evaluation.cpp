@@ -24,15 +24,36 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t 
   }
   scratch_btf_ = reconstruction_scratch_size(m_.btf.model);
   if (m_.votf) scratch_votf_ = reconstruction_scratch_size(m_.votf->model);
-  const std::size_t row = 3 * basis_size_, texels = std::size_t(m_.width) * std::size_t(m_.height),
-                    entries = m_.views.size() * texels * row;
-  if (entries * sizeof(float) > table_limit_bytes) return;
-  std::vector<float> table(entries);
+  const std::size_t texels = std::size_t(m_.width) * std::size_t(m_.height);
+  if (m_.votf && m_.views.size() * texels * sizeof(float) <= table_limit_bytes)
+    votf_table_ = reconstruct(m_.votf->model);  // (view, x, y)
+  if (m_.views.size() * texels * 3 * basis_size_ * sizeof(float) <= table_limit_bytes) tabulate_light_weights();
+}
+
+// The light weights of every view and texel at once: the BTF model with each cluster's
+// light factor replaced by its block of the identity (basis rows at the cluster's offset)
+// reconstructs, slice by slice along the views, exactly the weights, with the engine's
+// mode-by-mode expansion instead of a full core contraction per texel.
+void MaterialEvaluator::tabulate_light_weights() {
+  ClusteredTucker weights_model = m_.btf.model;
+  weights_model.shape[0] = basis_size_;
+  for (std::size_t c = 0; c < weights_model.clusters.size(); ++c) {
+    Factor& u = weights_model.clusters[c].factors[0];
+    const std::size_t rank = u.cols;
+    u.rows = basis_size_;
+    u.values.assign(basis_size_ * rank, 0.0f);
+    for (std::size_t r = 0; r < rank; ++r) u.values[(basis_offset_[c] + r) * rank + r] = 1.0f;
+  }
+  const std::size_t w = std::size_t(m_.width), h = std::size_t(m_.height), row = 3 * basis_size_;
+  std::vector<float> table(m_.views.size() * w * h * row);
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t e = 0; e < m_.views.size() * texels; ++e) {
-    std::vector<double> sum(row, 0.0);
-    add_texel_weights(e / texels, e % std::size_t(m_.width), (e % texels) / std::size_t(m_.width), 1.0, sum.data());
-    for (std::size_t i = 0; i < row; ++i) table[e * row + i] = static_cast<float>(sum[i]);
+  for (std::size_t view = 0; view < m_.views.size(); ++view) {
+    const Tensor slice = reconstruct_slice(weights_model, view);  // (basis, x, y, ch)
+    for (std::size_t k = 0; k < basis_size_; ++k)
+      for (std::size_t x = 0; x < w; ++x)
+        for (std::size_t y = 0; y < h; ++y)
+          for (std::size_t ch = 0; ch < 3; ++ch)
+            table[((view * h + y) * w + x) * row + ch * basis_size_ + k] = slice[((k * w + x) * h + y) * 3 + ch];
   }
   table_ = std::move(table);
 }
@@ -97,13 +118,16 @@ double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
   const DirectionWeights w = views_.weights(view);
   const Texels k = texels(s, t);
   double* scratch = scratch_buffer(scratch_votf_);
+  const std::size_t width = std::size_t(m_.width), height = std::size_t(m_.height);
   double sum = 0;
   for (int v = 0; v < 3; ++v) {
     if (!(w.weight[v] > 0)) continue;
     for (int c = 0; c < 4; ++c) {
       if (!(k.w[c] > 0)) continue;
       const std::size_t index[3] = {w.index[v], k.x[c], k.y[c]};
-      sum += w.weight[v] * k.w[c] * reconstruct_element(m_.votf->model, index, scratch);
+      const double d = votf_table_.size() > 0 ? votf_table_[(index[0] * width + index[1]) * height + index[2]]
+                                              : reconstruct_element(m_.votf->model, index, scratch);
+      sum += w.weight[v] * k.w[c] * d;
     }
   }
   return sum;

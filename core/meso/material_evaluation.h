@@ -14,11 +14,12 @@ namespace brt {
 
 class MaterialEvaluator {
  public:
-  // Light weights of every (view, texel) are tabulated when the table takes at most
-  // `table_limit_bytes` (a lookup is then 12 rows of a table instead of 36 core
-  // contractions: measured 25x fewer rays per second in the bounce transfer without it).
+  // Light weights and VOTF distances of every (view, texel) are tabulated when a table
+  // takes at most `table_limit_bytes` (a lookup is then 12 table rows instead of 36 core
+  // contractions: the bounce transfer was 10x slower without it, and the VOTF lookups in
+  // the occlusion filter a quarter of the direct transfer's time).
   explicit MaterialEvaluator(const MaterialAsset& material, std::size_t table_limit_bytes = std::size_t(256) << 20);
-  std::size_t table_bytes() const { return table_.size() * sizeof(float); }
+  std::size_t table_bytes() const { return (table_.size() + votf_table_.size()) * sizeof(float); }
 
   // The light basis of the compressed BTF: for each cluster c of its view clustering, the
   // rows of its light factor U^c_l, interpolated at `light` (tile frame). Layout: cluster
@@ -52,6 +53,7 @@ class MaterialEvaluator {
   // sum[ch * basis + k] += w * (the BTF at view sample `view` and texel (x, y), contracted
   // over everything but the light mode).
   void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
+  void tabulate_light_weights();
 
   const MaterialAsset& m_;
   DirectionInterpolator lights_, views_;
@@ -59,6 +61,7 @@ class MaterialEvaluator {
   std::size_t basis_size_ = 0;
   std::size_t scratch_btf_ = 0, scratch_votf_ = 0;
   std::vector<float> table_;  // ((view * height + y) * width + x) * 3 * basis + ch * basis + k
+  Tensor votf_table_;         // (view, x, y)
 };
 
 }  // namespace brt

@@ -128,7 +128,7 @@ TEST_F(MaterialEvaluation, ExactAtTabulatedDirectionsAndTexelCentres) {
 }
 
 // The factored form the transfer and the plugin use, light basis . light weights, is the
-// BTF itself between samples too.
+// BTF itself between samples too; the tabulated light weights equal the contracted ones.
 TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
   // Clustered (K-CTA, 3 clusters, up to 2 terms per view): the basis spans every cluster.
   MaterialAsset clustered = *material_;
@@ -139,9 +139,11 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
   cta.tucker.ranks = {6, 3, 8, 8, 3};
   clustered.btf = compress_tensor(btf_tensor(*dataset_), cta);
   ASSERT_EQ(clustered.btf.model.clusters.size(), 3u);
-  const MaterialEvaluator e(clustered);
+  const MaterialEvaluator e(clustered), untabulated(clustered, 0);
+  EXPECT_GT(e.table_bytes(), 0u);
+  EXPECT_EQ(untabulated.table_bytes(), 0u);
   const std::size_t n = e.light_basis_size();
-  std::vector<float> basis(n), weights(3 * n);
+  std::vector<float> basis(n), weights(3 * n), contracted(3 * n);
   for (int k = 0; k < 40; ++k) {
     Sampler rng(3, static_cast<std::uint64_t>(k), 0);
     auto direction = [&] {
@@ -152,6 +154,10 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
     const double s = rng.next(), t = rng.next();
     e.light_basis(light, basis.data());
     e.light_weights(view, s, t, weights.data());
+    untabulated.light_weights(view, s, t, contracted.data());
+    for (std::size_t i = 0; i < 3 * n; ++i)
+      ASSERT_NEAR(weights[i], contracted[i], 1e-6 * (1 + std::fabs(contracted[i]))) << k << " " << i;
+    ASSERT_NEAR(e.signed_distance(view, s, t), untabulated.signed_distance(view, s, t), 1e-5) << k;
     const Rgb want = e.btf(light, view, s, t);
     const double want_rgb[3] = {want.r, want.g, want.b};
     for (int ch = 0; ch < 3; ++ch) {

@@ -3,6 +3,8 @@
 // plate with a hole.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <cstdio>
 
@@ -247,6 +249,50 @@ TEST_F(Transfer, OpenSphereInteriorMatchesTheAnalyticBounceSeries) {
   EXPECT_LT(worst[0], 0.03);
   EXPECT_LT(worst[1], 0.04);
   EXPECT_LT(worst[2], 0.05);
+}
+
+// Bounces in per-object lobe bases W_o (what brt-compress transfer does): light and
+// transfer are linear in the lobe coefficients, so the bounce of the reduced order D W,
+// with light from q reaching p through W_q^T W_p, equals the full bounce of the projected
+// order D W W^T, expressed in W_p. Two objects, so the change of basis matters.
+TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
+  write_obj(uv_sphere(0.5, 12, 6), dir.path("ball.obj"), {});
+  write_obj(ground_plane(4, 4), dir.path("ground.obj"), {});
+  const Scene scene = parse_scene(R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.7, 0.6, 0.5]}, "grey": {"type": "lambert"}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "white", "transform": {"translate": [0, 0.5, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})",
+                                  "test.json", dir.path(""));
+  const TransferScene ts(scene);
+  const TransferOrder full = direct_order(ts, projector(), nullptr, nullptr);
+  std::vector<Eigen::MatrixXf> w;
+  TransferOrder reduced, projected = full;
+  for (std::size_t o = 0; o < 2; ++o) {
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(642, 642);
+    for (const RgbTransfer& t : full.objects[o]) gram += (t[0].transpose() * t[0]).cast<double>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
+    w.push_back(solver.eigenvectors().rightCols(20).cast<float>());  // rank 20 of 642
+    std::vector<RgbTransfer> vertices;
+    for (std::size_t v = 0; v < full.objects[o].size(); ++v) {
+      const Eigen::MatrixXf r = full.objects[o][v][0] * w[o];
+      vertices.push_back({r, r, r});
+      for (int ch = 0; ch < 3; ++ch) projected.objects[o][v][ch] = r * w[o].transpose();
+    }
+    reduced.objects.push_back(std::move(vertices));
+  }
+  reduced.change = {{w[0].transpose() * w[0], w[0].transpose() * w[1]},
+                    {w[1].transpose() * w[0], w[1].transpose() * w[1]}};
+  const TransferOrder a = bounce_order(ts, reduced, 256, nullptr), b = bounce_order(ts, projected, 256, nullptr);
+  double largest = 0, worst = 0;
+  for (std::size_t o = 0; o < 2; ++o)
+    for (std::size_t v = 0; v < a.objects[o].size(); ++v)
+      for (int ch = 0; ch < 3; ++ch) {
+        const Eigen::MatrixXf expected = b.objects[o][v][ch] * w[o];
+        largest = std::max(largest, double(expected.cwiseAbs().maxCoeff()));
+        worst = std::max(worst, double((a.objects[o][v][ch] - expected).cwiseAbs().maxCoeff()));
+      }
+  EXPECT_GT(largest, 0.01);  // the ball and the ground light each other
+  EXPECT_LT(worst, 1e-4 * largest);
 }
 
 TEST_F(Transfer, OtherMaterialsAreRefusedNamingTheObject) {
