@@ -112,7 +112,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   o.rank = a.ranks[1];
   o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
   o.seed = a.seed;
-  const Eigen::MatrixXf f = std::move(features.features);
+  const FeatureMatrix f = std::move(features.features);
   const VertexClusters vc = cluster_vertices(f, o);
   TransferObjectAsset out;
   out.name = t.object->name;

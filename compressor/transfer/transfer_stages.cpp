@@ -210,7 +210,7 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
 ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t rank, int bounces) {
   const std::size_t rows = rows_of(c, o), n = vertex_count(c, o), per_channel = rows * rank;
   ObjectFeatures out;
-  out.features = Eigen::MatrixXf::Zero(static_cast<Index>(n), static_cast<Index>(3 * per_channel));
+  out.features = FeatureMatrix::Zero(static_cast<Index>(n), static_cast<Index>(3 * per_channel));
   // Feature (ch, r, k) sits at (ch * rows + r) * rank + k; a record's matrix is rows x rank
   // column-major, element (r, k) at k * rows + r.
   auto add = [&](std::size_t v, int ch, const char* values) {

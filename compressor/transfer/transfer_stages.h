@@ -18,6 +18,7 @@
 
 #include "compressor/transfer/bounce_transfer.h"
 #include "compressor/transfer/transfer_checkpoint.h"
+#include "compressor/transfer/vertex_clusters.h"
 
 namespace brt {
 
@@ -49,7 +50,7 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
 // v = (channel, light basis row, reduced lobe) of vertex v, the lobe fastest. Also the
 // direct energy outside W_o (counted once per channel) and the bounces' rays.
 struct ObjectFeatures {
-  Eigen::MatrixXf features;
+  FeatureMatrix features;
   double outside_basis = 0;
   std::uint64_t bounce_rays = 0;
 };

@@ -20,7 +20,7 @@ constexpr Index kBlock = 256;  // vertices per parallel block
 
 // a * b by fixed blocks of a's rows, each product on one thread: Eigen's own threading
 // chooses its blocking by thread count, which would change float sums with --threads.
-Eigen::MatrixXf blocked_product(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+Eigen::MatrixXf blocked_product(const FeatureMatrix& a, const Eigen::MatrixXf& b) {
   Eigen::MatrixXf out(a.rows(), b.cols());
   const Index blocks = (a.rows() + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(dynamic)
@@ -76,7 +76,7 @@ Eigen::MatrixXf principal_basis(const Eigen::MatrixXd& targets, std::size_t rank
 
 // k-means++ seeds drawn from a fixed subsample (every step-th vertex), then Lloyd steps on
 // every vertex with distances |f|^2 - 2 f.c + |c|^2 from one matrix product per step.
-std::vector<int> kmeans(const Eigen::MatrixXf& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed) {
+std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed) {
   const Index n = f.rows(), step = std::max<Index>(1, n / 4096);
   std::vector<Index> sample;
   for (Index v = 0; v < n; v += step) sample.push_back(v);
@@ -107,7 +107,7 @@ std::vector<int> kmeans(const Eigen::MatrixXf& f, const Eigen::VectorXd& norms2,
   for (int c = 0; c < k; ++c) centres.row(c) = f.row(seeds[c]);
   std::vector<int> assignment(static_cast<std::size_t>(n), -1);
   for (int iteration = 0; iteration < 10; ++iteration) {
-    const Eigen::MatrixXf cross = blocked_product(f, centres.transpose());
+    const Eigen::MatrixXf cross = blocked_product(f, Eigen::MatrixXf(centres.transpose()));
     const Eigen::VectorXd centre_norms2 = centres.cast<double>().rowwise().squaredNorm();
     bool moved = false;
     for (Index v = 0; v < n; ++v) {
@@ -136,7 +136,7 @@ std::vector<int> kmeans(const Eigen::MatrixXf& f, const Eigen::VectorXd& norms2,
 // Alternating fit and code; state: every cluster's basis and every vertex's terms.
 class Alternation {
  public:
-  Alternation(const Eigen::MatrixXf& f, const VertexClusterOptions& o) : f_(f), o_(o) {
+  Alternation(const FeatureMatrix& f, const VertexClusterOptions& o) : f_(f), o_(o) {
     norms2_ = f.cast<double>().rowwise().squaredNorm();
     const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed);
     clusters_ = 1 + *std::max_element(start.begin(), start.end());
@@ -299,7 +299,7 @@ class Alternation {
     }
   }
 
-  const Eigen::MatrixXf& f_;
+  const FeatureMatrix& f_;
   const VertexClusterOptions& o_;
   Eigen::VectorXd norms2_;
   int clusters_ = 0;
@@ -331,7 +331,7 @@ ClusteredTucker clustered_model(const VertexClusters& vc, std::size_t rows, cons
 
 double VertexClusters::relative_error() const { return norm2 > 0 ? std::sqrt(residual2 / norm2) : 0; }
 
-VertexClusters cluster_vertices(const Eigen::MatrixXf& features, const VertexClusterOptions& o) {
+VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClusterOptions& o) {
   const Index n = features.rows();
   if (o.clusters < 1 || o.clusters > n)
     throw Error(fmt::format("--clusters {}: expected 1..{} (the vertices)", o.clusters, n));

@@ -23,6 +23,9 @@
 
 namespace brt {
 
+// One row per vertex, stored by rows: the coder and the fits read vertices whole.
+using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 struct VertexClusterOptions {
   int clusters = 1;
   std::size_t rank = 12;
@@ -42,7 +45,7 @@ struct VertexClusters {
 
 // features: one row per vertex. Throws brt::Error for a cluster count or K out of range.
 // Deterministic at any thread count.
-VertexClusters cluster_vertices(const Eigen::MatrixXf& features, const VertexClusterOptions& options);
+VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClusterOptions& options);
 
 }  // namespace brt
 
