@@ -104,7 +104,8 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
 }
 
 TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
-                                    const Eigen::MatrixXf& basis, const TransferArgs& a) {
+                                    const Eigen::MatrixXf& basis, const nlohmann::json& settings,
+                                    const TransferArgs& a) {
   const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
   const double outside_basis = features.outside_basis;
   VertexClusterOptions o;
@@ -122,7 +123,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   const Material& m = scene.materials[t.object->material];
   if (t.bi_scale()) {
     out.material = m.bi_scale.asset;
-    out.material_crc = file_crc(m.bi_scale.asset);
+    out.material_crc = settings["materials"][m.bi_scale.asset].get<std::uint32_t>();
     out.tile_size = m.bi_scale.tile_size;
     for (std::size_t c = 0; c < m.bi_scale.material->btf.model.clusters.size(); ++c)
       out.light_basis_offsets.push_back(static_cast<std::uint32_t>(t.evaluator->light_basis_offset(c)));
@@ -159,14 +160,16 @@ std::string resume_command(const Invocation& invocation) {
 
 void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_output_paths({a.scene}, {a.output});
-  if (a.ranks.size() != 2) throw Error("--ranks: expected 2 ranks (lobes, vertices)");
+  if (a.ranks.size() != 2 || a.ranks[0] < 1 || a.ranks[1] < 1)
+    throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = load_scene(a.scene);
   const TransferScene ts(scene);
   const SrbfProjector projector(a.srbf, a.directions);
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
   check_resources(ts, projector.lobe_count(), rank, a);
-  TransferCheckpoint checkpoint(a.output, run_settings(a, scene), a.resume, resume_command(invocation));
+  const nlohmann::json settings = run_settings(a, scene);
+  TransferCheckpoint checkpoint(a.output, settings, a.resume, resume_command(invocation));
   const StageContext context{ts, projector, checkpoint, a.checkpoint_every};
 
   auto stage_start = std::chrono::steady_clock::now();
@@ -193,7 +196,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
     ObjectFeatures f = object_features(context, o, static_cast<std::size_t>(bases[o].cols()), a.bounces);
     bounce_rays += f.bounce_rays;
-    TransferObjectAsset object = compress_object(scene, ts.objects()[o], f, bases[o], a);
+    TransferObjectAsset object = compress_object(scene, ts.objects()[o], f, bases[o], settings, a);
     object.projection_error = direct.projection_error;
     const std::size_t raw =
         3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);

@@ -47,10 +47,11 @@ Eigen::Map<const Eigen::MatrixXf> matrix_at(const char* at, std::size_t rows, st
 }
 
 // Computes the records of the vertices the checkpoint lacks, a chunk at a time (vertices
-// in parallel within it), appending each chunk as it completes.
-template <typename Compute>
+// in parallel within it), appending each chunk as it completes. prepare(begin, count) runs
+// before each chunk's vertices (e.g. reads what they need).
+template <typename Compute, typename Prepare>
 void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t record_bytes,
-                const std::string& label, Compute compute) {
+                const std::string& label, Compute compute, Prepare prepare) {
   const std::size_t n = vertex_count(c, o), first = c.checkpoint.done(stage, o);
   if (first >= n) return;
   Progress progress(first > 0 ? fmt::format("{} (resumed at vertex {})", label, first) : label, n - first);
@@ -58,6 +59,7 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
   for (std::size_t begin = first; begin < n; begin += c.chunk) {
     const std::size_t count = std::min(c.chunk, n - begin);
     records.assign(count * record_bytes, 0);
+    prepare(begin, count);
 #pragma omp parallel for schedule(dynamic, 8)
     for (std::size_t i = 0; i < count; ++i) {
       compute(begin + i, records.data() + i * record_bytes);
@@ -69,6 +71,12 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
 }
 
 // Reads a stage's records a chunk at a time: visit(first vertex, count, records).
+template <typename Compute>
+void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t record_bytes,
+                const std::string& label, Compute compute) {
+  run_chunks(c, stage, o, record_bytes, label, compute, [](std::size_t, std::size_t) {});
+}
+
 template <typename Visit>
 void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t o, std::size_t record_bytes,
                     Visit visit) {
@@ -155,16 +163,21 @@ void run_reduce_stage(const StageContext& c, const std::vector<Eigen::MatrixXf>&
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
     const std::size_t rows = rows_of(c, o), lobes = c.projector.lobe_count(), rank = std::size_t(bases[o].cols()),
                       in_bytes = direct_bytes(c, o);
-    run_chunks(c, "reduced", o, reduced_bytes(c, o, rank), "reduce '" + c.scene.objects()[o].object->name + "'",
-               [&](std::size_t v, char* record) {
-                 const std::vector<char> direct = c.checkpoint.read("direct", o, v, 1, in_bytes);
-                 const auto d = matrix_at(direct.data() + kDirectHeader, rows, lobes);
-                 const Eigen::MatrixXf reduced = d * bases[o];
-                 const double outside =
-                     std::max(0.0, d.cast<double>().squaredNorm() - reduced.cast<double>().squaredNorm());
-                 std::memcpy(record, &outside, 8);
-                 std::memcpy(record + kReducedHeader, reduced.data(), reduced.size() * sizeof(float));
-               });
+    std::vector<char> direct;  // the chunk's raw records
+    std::size_t first = 0;
+    run_chunks(
+        c, "reduced", o, reduced_bytes(c, o, rank), "reduce '" + c.scene.objects()[o].object->name + "'",
+        [&](std::size_t v, char* record) {
+          const auto d = matrix_at(direct.data() + (v - first) * in_bytes + kDirectHeader, rows, lobes);
+          const Eigen::MatrixXf reduced = d * bases[o];
+          const double outside = std::max(0.0, d.cast<double>().squaredNorm() - reduced.cast<double>().squaredNorm());
+          std::memcpy(record, &outside, 8);
+          std::memcpy(record + kReducedHeader, reduced.data(), reduced.size() * sizeof(float));
+        },
+        [&](std::size_t begin, std::size_t count) {
+          direct = c.checkpoint.read("direct", o, begin, count, in_bytes);
+          first = begin;
+        });
   }
 }
 

@@ -152,6 +152,11 @@ TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {
       compress("transfer " + dir.path("scene.json") + " --memory-limit 0.0001 -o " + dir.path("big.brt"));
   EXPECT_NE(big.exit_code, 0);
   EXPECT_NE(big.output.find("above --memory-limit"), std::string::npos) << big.output;
+  const test::CommandRun zero =
+      compress("transfer " + dir.path("scene.json") + " --ranks 0,12 -o " + dir.path("zero.brt"));
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_NE(zero.output.find("--ranks: expected 2 ranks of at least 1"), std::string::npos) << zero.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("zero.brt.checkpoint")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("big.brt")));
 }
