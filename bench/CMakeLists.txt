@@ -20,3 +20,9 @@ target_compile_definitions(brt_ground_truth_bench PRIVATE BRT_SOURCE_DIR="${PROJ
 
 add_executable(brt_meso_bench meso_bench.cpp)
 target_link_libraries(brt_meso_bench PRIVATE brt_compressor)
+
+add_executable(brt_transfer_bench transfer_bench.cpp)
+target_link_libraries(brt_transfer_bench PRIVATE brt_compressor)
+target_compile_definitions(brt_transfer_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
+add_dependencies(brt_transfer_bench brt-compress)

@@ -23,7 +23,8 @@ add_library(brt_core STATIC
   json/json_fields.cpp
   meso/direction_interpolation.cpp
   meso/material_evaluation.cpp
-  meso/bi_scale_surface.cpp)
+  meso/bi_scale_surface.cpp
+  runtime/vertex_radiance.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core

@@ -40,6 +40,7 @@ add_executable(brt_compressor_tests
   compressor/transfer_test.cpp
   compressor/vertex_clusters_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
+target_compile_definitions(brt_compressor_tests PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 # End-to-end: runs the brt-compress executable as a user would.

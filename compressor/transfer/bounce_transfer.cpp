@@ -22,11 +22,18 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, std::si
   const std::uint32_t* corner = &q.object->mesh.indices[3 * hit.triangle];
   const double b[3] = {1 - hit.b1 - hit.b2, hit.b1, hit.b2};
   for (int ch = 0; ch < 3; ++ch) {
-    const Eigen::Map<const Eigen::RowVectorXf> k(&weights[ch * rows], static_cast<Eigen::Index>(rows));
+    // A texel uses only its own clusters' light basis rows: the weights are zero outside
+    // one range (one cluster for CTA), and only that range of rows is read.
+    const float* k = &weights[ch * rows];
+    Eigen::Index first = 0, last = static_cast<Eigen::Index>(rows);
+    while (first < last && k[first] == 0) ++first;
+    while (last > first && k[last - 1] == 0) --last;
+    const Eigen::Map<const Eigen::RowVectorXf> used(k + first, last - first);
     const int from = previous.grey ? 0 : ch;
     out[ch].setZero(previous.objects[hit.object][corner[0]][from].cols());
     for (int j = 0; j < 3; ++j)
-      out[ch].noalias() += (static_cast<float>(b[j]) * k) * previous.objects[hit.object][corner[j]][from];
+      out[ch].noalias() += (static_cast<float>(b[j]) * used) *
+                           previous.objects[hit.object][corner[j]][from].middleRows(first, last - first);
     if (!previous.change.empty()) out[ch] = out[ch] * previous.change[hit.object][receiver];
   }
   return true;

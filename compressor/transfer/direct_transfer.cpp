@@ -30,12 +30,12 @@ DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::
   }
   const Eigen::Map<const Eigen::MatrixXf> f(columns.data(), static_cast<Eigen::Index>(rows),
                                             static_cast<Eigen::Index>(active.size()));
-  r.transfer = projector.project_active(f, active);
+  r.inner = projector.inner_active(f, active);
   // Residual over the active directions (the fit's small leakage into the others is not
   // counted: the error measures how well each sampled row is represented), on every 16th
-  // vertex: evaluating the fit costs as much as the projection.
+  // vertex: solving for and evaluating the fit costs more than the integrals.
   if (v % kErrorEvery != 0) return r;
-  const Eigen::MatrixXf fit = projector.evaluate_active(r.transfer, active);
+  const Eigen::MatrixXf fit = projector.evaluate_active(r.inner * projector.inverse_gram(), active);
   r.norm2 = f.squaredNorm();
   r.residual2 = (f - fit).squaredNorm();
   return r;
@@ -56,7 +56,7 @@ DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, c
   progress.finish();
   double norm2 = 0, residual2 = 0;
   for (std::size_t v = 0; v < n; ++v) {  // in vertex order: the same sums at any thread count
-    out.vertices[v] = std::move(results[v].transfer);
+    out.vertices[v] = results[v].inner * projector.inverse_gram();
     norm2 += results[v].norm2;
     residual2 += results[v].residual2;
     out.rays += results[v].rays;

@@ -17,11 +17,13 @@ struct DirectTransfer {
   std::uint64_t rays = 0;
 };
 
-// One vertex's direct transfer, with the squared norms of its sampled function and of the
-// projection's residual (measured on every 16th vertex, zero on the others), and the rays
-// it traced.
+// One vertex's direct transfer before the Gram solve: inner(r, k) = integral of row r of
+// f times G_k, so that the transfer is inner * Gram^-1 (the stages fold Gram^-1 into the
+// lobe basis instead of paying a lobes x lobes product per vertex). With the squared norms
+// of its sampled function and of the projection's residual (measured on every 16th vertex,
+// zero on the others), and the rays it traced.
 struct DirectVertex {
-  Eigen::MatrixXf transfer;
+  Eigen::MatrixXf inner;
   double norm2 = 0, residual2 = 0;
   std::uint64_t rays = 0;
 };

@@ -51,15 +51,14 @@ Eigen::MatrixXf SrbfProjector::project(const Eigen::MatrixXf& f) const {
   return inner * inverse_gram_;
 }
 
-Eigen::MatrixXf SrbfProjector::project_active(const Eigen::MatrixXf& f,
-                                              const std::vector<std::uint32_t>& active) const {
+Eigen::MatrixXf SrbfProjector::inner_active(const Eigen::MatrixXf& f, const std::vector<std::uint32_t>& active) const {
   const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
   Eigen::MatrixXf inner = Eigen::MatrixXf::Zero(f.rows(), static_cast<Eigen::Index>(centres_.size()));
   for (std::size_t a = 0; a < active.size(); ++a)
     for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(kernel_, static_cast<Eigen::Index>(active[a]));
          it; ++it)
       inner.col(it.col()) += (it.value() * solid_angle) * f.col(static_cast<Eigen::Index>(a));
-  return inner * inverse_gram_;
+  return inner;
 }
 
 Eigen::MatrixXf SrbfProjector::evaluate_active(const Eigen::MatrixXf& coefficients,

@@ -28,9 +28,11 @@ class SrbfProjector {
   // f: one function per row, sampled at directions(); returns one row of lobe
   // coefficients per function.
   Eigen::MatrixXf project(const Eigen::MatrixXf& f) const;
-  // The same for functions that are zero except at `active` directions: f has one column
-  // per active direction (a hemisphere, unoccluded directions), so the cost follows them.
-  Eigen::MatrixXf project_active(const Eigen::MatrixXf& f, const std::vector<std::uint32_t>& active) const;
+  // For functions that are zero except at `active` directions (f has one column per
+  // active direction: a hemisphere's unoccluded directions, so the cost follows them) the
+  // integrals of f G_k, one row per function: the coefficients are inner * inverse_gram().
+  Eigen::MatrixXf inner_active(const Eigen::MatrixXf& f, const std::vector<std::uint32_t>& active) const;
+  const Eigen::MatrixXf& inverse_gram() const { return inverse_gram_; }
   // Σ_k coefficients(:, k) G_k at the `active` directions: one column per active direction.
   Eigen::MatrixXf evaluate_active(const Eigen::MatrixXf& coefficients, const std::vector<std::uint32_t>& active) const;
   // The projection's relative L2 error over the sphere (direction quadrature): |f - fit| / |f|.

@@ -58,6 +58,7 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
     if (m.kind == Material::Kind::bi_scale) materials[m.bi_scale.asset] = file_crc(m.bi_scale.asset);
   }
   return {{"tool", std::string("brt-compress ") + BRT_VERSION},
+          {"records", 3},  // the checkpoint's record layout (transfer_stages.cpp)
           {"scene", a.scene},
           {"scene_crc", file_crc(a.scene)},
           {"meshes", meshes},
@@ -76,18 +77,19 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
 
 // Memory this run holds at its peak, refused above the limit before any work: the order a
 // bounce reads (every object, RGB, reduced lobes) or one object's features with the
-// coder's projections, and a chunk of raw direct records; and the disk the raw direct
-// transfer needs in the checkpoint.
+// coder's projections, and a chunk of raw sample records; and the disk the checkpoint
+// needs (the lobe sample, the direct order and the bounces).
 void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t rank, const TransferArgs& a) {
   double orders = 0, largest_object = 0, chunk = 0, disk = 0;
   for (const TransferObject& t : scene.objects()) {
     const std::size_t n = t.object->mesh.vertex_count();
-    const double vertices = double(n), rows = double(t.light_basis_size());
+    const double vertices = double(n), rows = double(t.light_basis_size()),
+                 sample = double(std::min<std::size_t>(n, 4096));
     const double order = 3 * rows * double(rank) * vertices * sizeof(float);
     orders += order;
     largest_object = std::max(largest_object, order + vertices * double(clusters_for(a, n) * a.ranks[1]) * 4);
-    chunk = std::max(chunk, double(std::min(a.checkpoint_every, n)) * rows * double(lobes) * sizeof(float));
-    disk += vertices * rows * double(lobes) * sizeof(float);
+    chunk = std::max(chunk, std::min(double(a.checkpoint_every), sample) * rows * double(lobes) * sizeof(float));
+    disk += sample * rows * double(lobes) * sizeof(float) + order * (1 + a.bounces) / 3;
   }
   const double memory = std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
   if (memory > a.memory_limit_gb * (1u << 30))
@@ -104,10 +106,11 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
 }
 
 TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
-                                    const Eigen::MatrixXf& basis, const nlohmann::json& settings,
+                                    const ObjectLobeBasis& lobes, const nlohmann::json& settings,
                                     const TransferArgs& a) {
   const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
-  const double outside_basis = features.outside_basis;
+  const Eigen::MatrixXf& basis = lobes.basis;
+  const double outside_basis = lobes.outside;
   VertexClusterOptions o;
   o.clusters = static_cast<int>(clusters_for(a, vertices));
   o.rank = a.ranks[1];
@@ -173,17 +176,17 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   const StageContext context{ts, projector, checkpoint, a.checkpoint_every};
 
   auto stage_start = std::chrono::steady_clock::now();
-  run_direct_stage(context);
-  DirectSummary direct;
-  const std::vector<Eigen::MatrixXf> bases = lobe_bases(context, rank, direct);
-  run_reduce_stage(context, bases);
+  const std::vector<ObjectLobeBasis> bases = lobe_bases(context, rank);
+  const double basis_seconds = seconds_since(stage_start);
+  stage_start = std::chrono::steady_clock::now();
+  run_direct_stage(context, bases);
   const double direct_seconds = seconds_since(stage_start);
   stage_start = std::chrono::steady_clock::now();
   for (int b = 1; b <= a.bounces; ++b)
     run_bounce_stage(context, load_order(context, bases, b - 1), b, a.bounce_directions);
   const double bounce_seconds = seconds_since(stage_start);
-  fmt::print("precomputed {} objects: direct {} rays, {:.2f} s; {} bounces {:.2f} s; direct projection error {:.4g}\n",
-             ts.objects().size(), direct.rays, direct_seconds, a.bounces, bounce_seconds, direct.projection_error);
+  fmt::print("precomputed {} objects: lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n", ts.objects().size(),
+             basis_seconds, direct_seconds, a.bounces, bounce_seconds);
 
   TransferAsset asset;
   asset.srbf_level = icosphere_level_for_size(a.srbf);
@@ -192,18 +195,19 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   asset.bounce_directions = a.bounce_directions;
   asset.bounces = a.bounces;
   stage_start = std::chrono::steady_clock::now();
-  std::uint64_t bounce_rays = 0;
+  std::uint64_t direct_rays = 0, bounce_rays = 0;
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
-    ObjectFeatures f = object_features(context, o, static_cast<std::size_t>(bases[o].cols()), a.bounces);
+    ObjectFeatures f = object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), a.bounces);
+    direct_rays += f.direct_rays;
     bounce_rays += f.bounce_rays;
     TransferObjectAsset object = compress_object(scene, ts.objects()[o], f, bases[o], settings, a);
-    object.projection_error = direct.projection_error;
+    object.projection_error = f.projection_error();
     const std::size_t raw =
         3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
     fmt::print(
-        "object '{}': {} vertices x {} rows x {} lobes, {} clusters, relative error {:.4g}, {} -> {} bytes "
-        "({:.1f}:1)\n",
-        object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(),
+        "object '{}': {} vertices x {} rows x {} lobes, projection error {:.4g}, {} clusters, relative error "
+        "{:.4g}, {} -> {} bytes ({:.1f}:1)\n",
+        object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(), object.projection_error,
         object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
         double(raw) / model_bytes(object.model.model));
     asset.objects.push_back(std::move(object));
@@ -220,13 +224,15 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
       {"k", std::to_string(a.k)},
       {"seed", std::to_string(a.seed)},
-      {"rays", std::to_string(direct.rays + bounce_rays)},
-      {"seconds", fmt::format("direct {:.2f}, bounces {:.2f}, compression {:.2f} (this run{})", direct_seconds,
-                              bounce_seconds, compress_seconds, a.resume ? ", resumed" : "")}};
+      {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)},
+      {"seconds",
+       fmt::format("lobe bases {:.2f}, direct {:.2f}, bounces {:.2f}, compression {:.2f} (this run{})", basis_seconds,
+                   direct_seconds, bounce_seconds, compress_seconds, a.resume ? ", resumed" : "")}};
   write_transfer_asset(a.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
   checkpoint.remove();
-  fmt::print("compressed in {:.2f} s; wrote {} ({:.2f} s in all, peak memory {:.2f} GB)\n", compress_seconds, a.output,
-             seconds_since(start), peak_memory_gb());
+  fmt::print(
+      "compressed in {:.2f} s; wrote {} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",
+      compress_seconds, a.output, seconds_since(start), direct_rays, bounce_rays, peak_memory_gb());
 }
 
 }  // namespace

@@ -14,18 +14,25 @@ namespace {
 
 using Index = Eigen::Index;
 
-// Record layouts, one record per vertex:
-//   direct:  rays (u64), |f|^2 and |f - fit|^2 (f64), rows x lobes floats (column-major);
-//   reduced: energy outside W_o (f64), rows x rank floats;
+// Record layouts, one record per vertex (sample: per sampled vertex):
+//   sample:  rays (u64), |f|^2 and |f - fit|^2 (f64), rows x lobes integrals (column-major);
+//   direct:  the same header, rows x rank floats;
 //   bounceN: rays (u64), per channel rows x rank floats.
-constexpr std::size_t kDirectHeader = 24, kReducedHeader = 8, kBounceHeader = 8;
+constexpr std::size_t kReducedHeader = 24, kBounceHeader = 8;
 
 std::size_t vertex_count(const StageContext& c, std::size_t o) {
   return c.scene.objects()[o].object->mesh.vertex_count();
 }
 std::size_t rows_of(const StageContext& c, std::size_t o) { return c.scene.objects()[o].light_basis_size(); }
-std::size_t direct_bytes(const StageContext& c, std::size_t o) {
-  return kDirectHeader + rows_of(c, o) * c.projector.lobe_count() * sizeof(float);
+std::size_t sample_bytes(const StageContext& c, std::size_t o) {
+  return kReducedHeader + rows_of(c, o) * c.projector.lobe_count() * sizeof(float);
+}
+// Every step-th vertex of object o is in its lobe sample: about 2048 of them.
+std::size_t sample_step(const StageContext& c, std::size_t o) {
+  return std::max<std::size_t>(1, vertex_count(c, o) / 2048);
+}
+std::size_t sample_size(const StageContext& c, std::size_t o) {
+  return (vertex_count(c, o) + sample_step(c, o) - 1) / sample_step(c, o);
 }
 std::size_t reduced_bytes(const StageContext& c, std::size_t o, std::size_t rank) {
   return kReducedHeader + rows_of(c, o) * rank * sizeof(float);
@@ -46,19 +53,20 @@ Eigen::Map<const Eigen::MatrixXf> matrix_at(const char* at, std::size_t rows, st
   return {reinterpret_cast<const float*>(at), static_cast<Index>(rows), static_cast<Index>(cols)};
 }
 
-// Computes the records of the vertices the checkpoint lacks, a chunk at a time (vertices
-// in parallel within it), appending each chunk as it completes. prepare(begin, count) runs
-// before each chunk's vertices (e.g. reads what they need).
+// Computes the records of the first `items` records the checkpoint lacks (vertices, or
+// the lobe sample's vertices), a chunk at a time (in parallel within it), appending each
+// chunk as it completes. compute(item, record) writes every byte of the record;
+// prepare(begin, count) runs before each chunk.
 template <typename Compute, typename Prepare>
-void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t record_bytes,
-                const std::string& label, Compute compute, Prepare prepare) {
-  const std::size_t n = vertex_count(c, o), first = c.checkpoint.done(stage, o);
-  if (first >= n) return;
-  Progress progress(first > 0 ? fmt::format("{} (resumed at vertex {})", label, first) : label, n - first);
+void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t items,
+                std::size_t record_bytes, const std::string& label, Compute compute, Prepare prepare) {
+  const std::size_t first = c.checkpoint.done(stage, o);
+  if (first >= items) return;
+  Progress progress(first > 0 ? fmt::format("{} (resumed at {})", label, first) : label, items - first);
   std::vector<char> records;
-  for (std::size_t begin = first; begin < n; begin += c.chunk) {
-    const std::size_t count = std::min(c.chunk, n - begin);
-    records.assign(count * record_bytes, 0);
+  for (std::size_t begin = first; begin < items; begin += c.chunk) {
+    const std::size_t count = std::min(c.chunk, items - begin);
+    records.resize(count * record_bytes);
     prepare(begin, count);
 #pragma omp parallel for schedule(dynamic, 8)
     for (std::size_t i = 0; i < count; ++i) {
@@ -70,11 +78,10 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
   progress.finish();
 }
 
-// Reads a stage's records a chunk at a time: visit(first vertex, count, records).
 template <typename Compute>
-void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t record_bytes,
-                const std::string& label, Compute compute) {
-  run_chunks(c, stage, o, record_bytes, label, compute, [](std::size_t, std::size_t) {});
+void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t items,
+                std::size_t record_bytes, const std::string& label, Compute compute) {
+  run_chunks(c, stage, o, items, record_bytes, label, compute, [](std::size_t, std::size_t) {});
 }
 
 template <typename Visit>
@@ -88,115 +95,121 @@ void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t
   }
 }
 
-// The leading `rank` eigenvectors of sum_v D_v^T D_v over one object's direct records, the
-// sum over every step-th vertex (about 8192 of them: the basis is an estimate, the energy
-// it leaves out is measured exactly by the reduction); partial sums per fixed group of
+// The leading `rank` eigenvectors of sum_v D_v^T D_v over the object's lobe sample (the
+// basis is an estimate), D_v = integrals_v Gram^-1; partial sums per fixed group of
 // vertices, added in order (the same at any thread count).
-Eigen::MatrixXf object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank, double& norm2,
-                                  double& residual2, std::uint64_t& rays) {
+ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
-  const std::size_t rows = rows_of(c, o), bytes = direct_bytes(c, o);
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(lobes, lobes);
-  const std::size_t step = std::max<std::size_t>(1, vertex_count(c, o) / 8192);
-  for_each_chunk(c, "direct", o, bytes, [&](std::size_t begin, std::size_t count, const char* records) {
-    constexpr std::size_t kGroup = 64;
-    const std::size_t groups = (count + kGroup - 1) / kGroup;
-    std::vector<Eigen::MatrixXf> partial(groups);
+  const std::size_t rows = rows_of(c, o), bytes = sample_bytes(c, o), n = vertex_count(c, o);
+  const std::size_t sampled = sample_size(c, o);
+  constexpr std::size_t kGroup = 32;
+  const std::size_t groups = (sampled + kGroup - 1) / kGroup;
+  std::vector<Eigen::MatrixXf> partial(groups);
 #pragma omp parallel for schedule(dynamic)
-    for (std::size_t g = 0; g < groups; ++g) {
-      std::vector<std::size_t> used;
-      for (std::size_t v = g * kGroup; v < std::min(count, (g + 1) * kGroup); ++v)
-        if ((begin + v) % step == 0) used.push_back(v);
-      Eigen::MatrixXf stacked(lobes, static_cast<Index>(used.size() * rows));  // D_v^T side by side
-      for (std::size_t i = 0; i < used.size(); ++i)
-        stacked.middleCols(static_cast<Index>(i * rows), static_cast<Index>(rows)) =
-            matrix_at(records + used[i] * bytes + kDirectHeader, rows, static_cast<std::size_t>(lobes)).transpose();
-      partial[g].noalias() = stacked * stacked.transpose();
-    }
-    for (const Eigen::MatrixXf& p : partial) gram += p.cast<double>();
-    for (std::size_t v = 0; v < count; ++v) {
-      rays += read_value<std::uint64_t>(records + v * bytes);
-      norm2 += read_value<double>(records + v * bytes + 8);
-      residual2 += read_value<double>(records + v * bytes + 16);
-    }
-  });
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t first = g * kGroup, count = std::min(sampled, first + kGroup) - first;
+    const std::vector<char> records = c.checkpoint.read("sample", o, first, count, bytes);
+    Eigen::MatrixXf stacked(static_cast<Index>(count * rows), lobes);  // D_v stacked
+    for (std::size_t i = 0; i < count; ++i)
+      stacked.middleRows(static_cast<Index>(i * rows), static_cast<Index>(rows)).noalias() =
+          matrix_at(records.data() + i * bytes + kReducedHeader, rows, static_cast<std::size_t>(lobes)) *
+          c.projector.inverse_gram();
+    partial[g].noalias() = stacked.transpose() * stacked;
+  }
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(lobes, lobes);
+  for (const Eigen::MatrixXf& p : partial) gram += p.cast<double>();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   const Index r = std::min<Index>(static_cast<Index>(rank), lobes);
-  Eigen::MatrixXf basis(lobes, r);
+  ObjectLobeBasis out;
+  out.basis.resize(lobes, r);
+  double kept = 0;
   for (Index k = 0; k < r; ++k) {  // decreasing eigenvalues, largest-magnitude entry positive
     Eigen::VectorXd v = solver.eigenvectors().col(lobes - 1 - k);
     Index largest = 0;
     v.cwiseAbs().maxCoeff(&largest);
-    basis.col(k) = (v[largest] < 0 ? Eigen::VectorXd(-v) : v).cast<float>();
+    out.basis.col(k) = (v[largest] < 0 ? Eigen::VectorXd(-v) : v).cast<float>();
+    kept += std::max(0.0, solver.eigenvalues()[lobes - 1 - k]);
   }
-  return basis;
+  out.reducer = c.projector.inverse_gram() * out.basis;
+  out.outside = std::max(0.0, gram.trace() - kept) * double(n) / double(sampled);
+  return out;
+}
+
+void write_header(const DirectVertex& d, char* record) {
+  std::memcpy(record, &d.rays, 8);
+  std::memcpy(record + 8, &d.norm2, 8);
+  std::memcpy(record + 16, &d.residual2, 8);
 }
 
 }  // namespace
 
-void run_direct_stage(const StageContext& c) {
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o)
-    run_chunks(c, "direct", o, direct_bytes(c, o), "direct transfer of '" + c.scene.objects()[o].object->name + "'",
-               [&](std::size_t v, char* record) {
-                 const DirectVertex d = direct_vertex(c.scene, o, v, c.projector);
-                 std::memcpy(record, &d.rays, 8);
-                 std::memcpy(record + 8, &d.norm2, 8);
-                 std::memcpy(record + 16, &d.residual2, 8);
-                 std::memcpy(record + kDirectHeader, d.transfer.data(), d.transfer.size() * sizeof(float));
+    run_chunks(c, "sample", o, sample_size(c, o), sample_bytes(c, o),
+               "lobe sample of '" + c.scene.objects()[o].object->name + "'", [&](std::size_t i, char* record) {
+                 const DirectVertex d = direct_vertex(c.scene, o, i * sample_step(c, o), c.projector);
+                 write_header(d, record);
+                 std::memcpy(record + kReducedHeader, d.inner.data(), d.inner.size() * sizeof(float));
                });
-}
-
-std::vector<Eigen::MatrixXf> lobe_bases(const StageContext& c, std::size_t rank, DirectSummary& summary) {
-  std::vector<Eigen::MatrixXf> bases;
-  double norm2 = 0, residual2 = 0;
+  std::vector<ObjectLobeBasis> bases;
   Progress progress("lobe bases", c.scene.objects().size());
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    bases.push_back(object_lobe_basis(c, o, rank, norm2, residual2, summary.rays));
+    bases.push_back(object_lobe_basis(c, o, rank));
     progress.advance();
   }
   progress.finish();
-  summary.projection_error = norm2 > 0 ? std::sqrt(residual2 / norm2) : 0;
   return bases;
 }
 
-void run_reduce_stage(const StageContext& c, const std::vector<Eigen::MatrixXf>& bases) {
+void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>& bases) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    const std::size_t rows = rows_of(c, o), lobes = c.projector.lobe_count(), rank = std::size_t(bases[o].cols()),
-                      in_bytes = direct_bytes(c, o);
-    std::vector<char> direct;  // the chunk's raw records
-    std::size_t first = 0;
+    const std::size_t rows = rows_of(c, o), lobes = c.projector.lobe_count(), step = sample_step(c, o),
+                      in_bytes = sample_bytes(c, o);
+    const Index rank = bases[o].basis.cols();
+    std::vector<char> sampled;  // the sample records of the chunk's vertices
+    std::size_t first = 0;      // the first of them
     run_chunks(
-        c, "reduced", o, reduced_bytes(c, o, rank), "reduce '" + c.scene.objects()[o].object->name + "'",
+        c, "direct", o, vertex_count(c, o), reduced_bytes(c, o, std::size_t(rank)),
+        "direct transfer of '" + c.scene.objects()[o].object->name + "'",
         [&](std::size_t v, char* record) {
-          const auto d = matrix_at(direct.data() + (v - first) * in_bytes + kDirectHeader, rows, lobes);
-          const Eigen::MatrixXf reduced = d * bases[o];
-          const double outside = std::max(0.0, d.cast<double>().squaredNorm() - reduced.cast<double>().squaredNorm());
-          std::memcpy(record, &outside, 8);
-          std::memcpy(record + kReducedHeader, reduced.data(), reduced.size() * sizeof(float));
+          auto reduced =
+              Eigen::Map<Eigen::MatrixXf>(reinterpret_cast<float*>(record + kReducedHeader), Index(rows), rank);
+          if (v % step == 0) {  // in the sample: computed already
+            const char* in = sampled.data() + (v / step - first) * in_bytes;
+            std::memcpy(record, in, kReducedHeader);
+            reduced.noalias() = matrix_at(in + kReducedHeader, rows, lobes) * bases[o].reducer;
+            return;
+          }
+          const DirectVertex d = direct_vertex(c.scene, o, v, c.projector);
+          write_header(d, record);
+          reduced.noalias() = d.inner * bases[o].reducer;
         },
         [&](std::size_t begin, std::size_t count) {
-          direct = c.checkpoint.read("direct", o, begin, count, in_bytes);
-          first = begin;
+          first = (begin + step - 1) / step;
+          const std::size_t end = std::min(sample_size(c, o), (begin + count + step - 1) / step);
+          sampled = c.checkpoint.read("sample", o, first, end - first, in_bytes);
         });
   }
 }
 
-TransferOrder load_order(const StageContext& c, const std::vector<Eigen::MatrixXf>& bases, int bounce) {
+TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasis>& bases, int bounce) {
   TransferOrder order;
   order.grey = bounce == 0;
   order.change.resize(bases.size());
   for (std::size_t q = 0; q < bases.size(); ++q)
-    for (std::size_t p = 0; p < bases.size(); ++p) order.change[q].push_back(bases[q].transpose() * bases[p]);
+    for (std::size_t p = 0; p < bases.size(); ++p)
+      order.change[q].push_back(bases[q].basis.transpose() * bases[p].basis);
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    const std::size_t rows = rows_of(c, o), rank = static_cast<std::size_t>(bases[o].cols());
+    const std::size_t rows = rows_of(c, o), rank = static_cast<std::size_t>(bases[o].basis.cols());
     std::vector<RgbTransfer> vertices(vertex_count(c, o));
     const std::size_t bytes = bounce == 0 ? reduced_bytes(c, o, rank) : bounce_bytes(c, o, rank);
-    for_each_chunk(c, bounce == 0 ? "reduced" : bounce_stage(bounce), o, bytes,
+    const std::size_t header = bounce == 0 ? kReducedHeader : kBounceHeader;
+    for_each_chunk(c, bounce == 0 ? std::string("direct") : bounce_stage(bounce), o, bytes,
                    [&](std::size_t begin, std::size_t count, const char* records) {
                      for (std::size_t i = 0; i < count; ++i)
                        for (int ch = 0; ch < (bounce == 0 ? 1 : 3); ++ch)
                          vertices[begin + i][ch] =
-                             matrix_at(records + i * bytes + 8 + ch * rows * rank * sizeof(float), rows, rank);
+                             matrix_at(records + i * bytes + header + ch * rows * rank * sizeof(float), rows, rank);
                    });
     order.objects.push_back(std::move(vertices));
   }
@@ -208,7 +221,7 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
     const std::size_t rank = static_cast<std::size_t>(previous.objects[o].front()[0].cols()),
                       per_channel = rows_of(c, o) * rank * sizeof(float);
-    run_chunks(c, bounce_stage(bounce), o, bounce_bytes(c, o, rank),
+    run_chunks(c, bounce_stage(bounce), o, vertex_count(c, o), bounce_bytes(c, o, rank),
                fmt::format("bounce {} of '{}'", bounce, c.scene.objects()[o].object->name),
                [&](std::size_t v, char* record) {
                  std::uint64_t rays = 0;
@@ -234,10 +247,13 @@ ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t
             m(static_cast<Index>(r), static_cast<Index>(k));
   };
   const std::size_t reduced = reduced_bytes(c, o, rank);
-  for_each_chunk(c, "reduced", o, reduced, [&](std::size_t begin, std::size_t count, const char* records) {
+  for_each_chunk(c, "direct", o, reduced, [&](std::size_t begin, std::size_t count, const char* records) {
     for (std::size_t i = 0; i < count; ++i) {
-      out.outside_basis += read_value<double>(records + i * reduced);
-      for (int ch = 0; ch < 3; ++ch) add(begin + i, ch, records + i * reduced + kReducedHeader);
+      const char* record = records + i * reduced;
+      out.direct_rays += read_value<std::uint64_t>(record);
+      out.norm2 += read_value<double>(record + 8);
+      out.residual2 += read_value<double>(record + 16);
+      for (int ch = 0; ch < 3; ++ch) add(begin + i, ch, record + kReducedHeader);
     }
   });
   const std::size_t bytes = bounce_bytes(c, o, rank);

@@ -49,18 +49,19 @@ void leading_pairs(const Eigen::MatrixXd& symmetric, Index rank, Eigen::MatrixXd
 
 // An orthonormal basis of up to `rank` leading principal directions of the rows of
 // `targets` (no mean removed). Directions of negligible energy become zero columns: their
-// coefficients are then zero. Works on the smaller of the two Gram matrices.
-Eigen::MatrixXf principal_basis(const Eigen::MatrixXd& targets, std::size_t rank) {
+// coefficients are then zero. Works on the smaller of the two Gram matrices, a float
+// product (the eigenvectors only choose the basis; its error is measured in double).
+Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank) {
   const Index n = targets.rows(), d = targets.cols();
   const Index q = std::max<Index>(1, std::min<Index>({static_cast<Index>(rank), n, d}));
   Eigen::MatrixXd vectors;
   Eigen::VectorXd values;
   Eigen::MatrixXd basis;
   if (n < d) {
-    leading_pairs(targets * targets.transpose(), q, vectors, values);
-    basis = targets.transpose() * vectors;
+    leading_pairs(Eigen::MatrixXf(targets * targets.transpose()).cast<double>(), q, vectors, values);
+    basis = targets.transpose().cast<double>() * vectors;
   } else {
-    leading_pairs(targets.transpose() * targets, q, vectors, values);
+    leading_pairs(Eigen::MatrixXf(targets.transpose() * targets).cast<double>(), q, vectors, values);
     basis = vectors;
   }
   const double negligible = 1e-12 * std::max(1e-300, values[0]);
@@ -205,9 +206,9 @@ class Alternation {
         bases[c] = bases_.empty() ? Eigen::MatrixXf::Zero(f_.cols(), 1) : bases_[c];
         continue;
       }
-      Eigen::MatrixXd targets(static_cast<Index>(members[c].size()), f_.cols());
+      Eigen::MatrixXf targets(static_cast<Index>(members[c].size()), f_.cols());
       for (std::size_t i = 0; i < members[c].size(); ++i)
-        targets.row(static_cast<Index>(i)) = target(members[c][i], c).transpose();
+        targets.row(static_cast<Index>(i)) = target(members[c][i], c).transpose().cast<float>();
       bases[c] = principal_basis(targets, o_.rank);
     }
     return bases;

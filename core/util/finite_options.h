@@ -17,7 +17,7 @@ inline std::string check_finite_value(const std::string& value) {
   char* end = nullptr;
   const double x = std::strtod(value.c_str(), &end);
   const bool number = !value.empty() && end == value.c_str() + value.size();
-  if (number && (!std::isfinite(x) || errno == ERANGE && std::abs(x) > 1))
+  if (number && (!std::isfinite(x) || (errno == ERANGE && std::abs(x) > 1)))
     return "expected a finite number, got '" + value + "'";
   return "";
 }

@@ -11,6 +11,8 @@
 #include "core/asset/transfer_asset.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
+#include "core/runtime/vertex_radiance.h"
+#include "core/srbf/gaussian.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
@@ -159,6 +161,42 @@ TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("zero.brt.checkpoint")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("big.brt")));
+}
+
+// BRT run-time step 1 on the asset: a lone Lambert plane (nothing occludes it, no
+// bounces) lit by free lobes of very different widths that are not the transfer's own:
+// r_p = T_p A l is the irradiance at every vertex, sum_j w_j (clamped cosine integral of
+// lobe j), within the asset's reported projection and compression errors. Turning the
+// lighting turns the irradiance the same way (relighting without a new precompute).
+TEST_F(TransferCli, VertexRadianceOfALambertPlaneIsTheAnalyticIrradiance) {
+  test::write_text(dir.path("plane.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.7, 0.6, 0.5]}},
+      "objects": [{"name": "plane", "mesh": "ground.obj", "material": "white"}]})");
+  const test::CommandRun r = compress("transfer " + dir.path("plane.json") + " --bounces 0 -o " + dir.path("t.brt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const TransferAsset t = read_transfer_asset(dir.path("t.brt"));
+  VertexRadiance radiance(t, 0);
+  ASSERT_EQ(radiance.rows(), 3u);
+  const LobeSet light = {{normalized(Vec3{0.3, 1, 0.2}), 8, {2, 1, 0.5}},
+                         {normalized(Vec3{-1, 0.4, 0.3}), 200, {5, 5, 5}},
+                         {normalized(Vec3{0.2, -1, 0.1}), 30, {9, 9, 9}}};  // below the plane: no light
+  const Vec3 up{0, 1, 0};
+  const double allowed = t.objects[0].projection_error + t.objects[0].compression_error + 1e-3;
+  for (const double angle : {0.0, 0.7}) {
+    const Rotation turn = Rotation::axis_angle({0, 0, 1}, angle);
+    const LobeSet lit = rotated(light, turn);
+    radiance.relight(lit);
+    Rgb expected{0, 0, 0};
+    for (const Lobe& l : lit)
+      expected = expected + gaussian_srbf_clamped_cosine_integral(dot(l.centre, up), l.bandwidth) * l.weight;
+    ASSERT_GT(expected.r, 0.01);
+    for (std::size_t v = 0; v < radiance.vertex_count(); ++v) {
+      const float* e = radiance.at(v);
+      ASSERT_NEAR(e[0], expected.r, allowed * expected.r) << "vertex " << v << " angle " << angle;
+      ASSERT_NEAR(e[1], expected.g, allowed * expected.g) << "vertex " << v;
+      ASSERT_NEAR(e[2], expected.b, allowed * expected.b) << "vertex " << v;
+    }
+  }
 }
 
 }  // namespace

@@ -51,10 +51,15 @@ TEST(DirectionInterpolation, ExactAtSamplesConvexContinuousAndClampedAtTheOuterR
         mix = mix + w.weight[k] * bonn[w.index[k]];
       }
       ASSERT_NEAR(sum, 1.0, 1e-12);
-      if (theta < 70 * kPi / 180) ASSERT_LT(length(cross(normalized(mix), d)), 1e-9) << theta << " " << phi;
+      if (theta < 70 * kPi / 180) {
+        ASSERT_LT(length(cross(normalized(mix), d)), 1e-9) << theta << " " << phi;
+      }
       if (theta > 76 * kPi / 180)
-        for (int k = 0; k < 3; ++k)
-          if (w.weight[k] > 0) ASSERT_NEAR(std::acos(bonn[w.index[k]].y), 75 * kPi / 180, 1e-6);
+        for (int k = 0; k < 3; ++k) {
+          if (w.weight[k] > 0) {
+            ASSERT_NEAR(std::acos(bonn[w.index[k]].y), 75 * kPi / 180, 1e-6);
+          }
+        }
       const Vec3 e = normalized(d + Vec3{1e-7, 0, 1e-7});
       const DirectionWeights we = interpolate.weights(e);
       std::vector<double> dense(bonn.size(), 0.0);

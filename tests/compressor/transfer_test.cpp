@@ -9,10 +9,13 @@
 #include <cstdio>
 
 #include "compressor/dataset/dataset.h"
+#include "compressor/mesh/atlas.h"
+#include "compressor/mesh/mesh_topology.h"
 #include "compressor/meso/simulate.h"
 #include "compressor/tensor/compress.h"
 #include "compressor/transfer/bounce_transfer.h"
 #include "core/asset/asset_file.h"
+#include "core/geometry/mesh_io.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
 #include "core/math/constants.h"
@@ -65,6 +68,20 @@ class Transfer : public testing::Test {
       "materials": {"white": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
       "objects": [{"name": "ball", "mesh": "sphere.obj", "material": "white"}]})",
                        "test.json", dir.path(""));
+  }
+  // The Monte Carlo tests' light: two lobes off the set's centres.
+  static double two_lobes(Vec3 w) {
+    return 4 * gaussian_srbf(w, normalized(Vec3{0.2, 1, 0.1}), 6) +
+           2 * gaussian_srbf(w, normalized(Vec3{-1, 0.3, 0.5}), 30);
+  }
+  // Its coefficients on the projector's set; returns the projection's relative error.
+  static double project_two_lobes(Eigen::VectorXf& l) {
+    const std::vector<Vec3>& dirs = projector().directions();
+    Eigen::MatrixXf light(1, static_cast<Eigen::Index>(dirs.size()));
+    for (std::size_t k = 0; k < dirs.size(); ++k)
+      light(0, static_cast<Eigen::Index>(k)) = static_cast<float>(two_lobes(dirs[k]));
+    l = projector().project(light).row(0).transpose();
+    return projector().relative_error(light, l.transpose());
   }
   // r_p = T_p Gram l for lighting coefficients l on the projector's own set.
   static double response(const Eigen::MatrixXf& transfer, const Eigen::VectorXf& lighting) {
@@ -163,14 +180,8 @@ TEST_F(Transfer, DirectTransferAgreesWithMonteCarloThroughHoles) {
                                   "test.json", dir.path(""));
   const TransferScene ts(scene);
   const DirectTransfer t = direct_transfer(ts, 0, projector());
-  const Vec3 centres[2] = {normalized(Vec3{0.2, 1, 0.1}), normalized(Vec3{-1, 0.3, 0.5})};
-  auto lighting = [&](Vec3 w) { return 4 * gaussian_srbf(w, centres[0], 6) + 2 * gaussian_srbf(w, centres[1], 30); };
-  const std::vector<Vec3>& dirs = projector().directions();
-  Eigen::MatrixXf light(1, static_cast<Eigen::Index>(dirs.size()));
-  for (std::size_t k = 0; k < dirs.size(); ++k)
-    light(0, static_cast<Eigen::Index>(k)) = static_cast<float>(lighting(dirs[k]));
-  const Eigen::VectorXf l = projector().project(light).row(0).transpose();
-  const double light_error = projector().relative_error(light, l.transpose());
+  Eigen::VectorXf l;
+  const double light_error = project_two_lobes(l);
   const TransferObject& ball = ts.objects()[0];
   const TriangleMesh& mesh = ball.object->mesh;
   const std::size_t rows = ball.light_basis_size();
@@ -192,7 +203,7 @@ TEST_F(Transfer, DirectTransferAgreesWithMonteCarloThroughHoles) {
       if (!ts.escapes(offset_ray_origin(p, n, ts.scale()), w)) continue;
       ball.light_basis(local, basis.data());
       for (std::size_t i = 0; i < rows; ++i) {
-        const double x = basis[i] * lighting(w) * kTwoPi;  // over the pdf 1 / (2 pi)
+        const double x = basis[i] * two_lobes(w) * kTwoPi;  // over the pdf 1 / (2 pi)
         sum[static_cast<Eigen::Index>(i)] += x;
         sum2[static_cast<Eigen::Index>(i)] += x * x;
       }
@@ -205,6 +216,126 @@ TEST_F(Transfer, DirectTransferAgreesWithMonteCarloThroughHoles) {
     ++checked;
   }
   EXPECT_GE(checked, 8);
+}
+
+// The same independent check with the first bounce, on the npm bunny (charted as
+// `brt-compress mesh` does, holes material) standing on a Lambert ground: per channel,
+// r_p = (D_p + B_p) Gram l against a Monte Carlo estimate with plain rays of the direct
+// light plus the light the first accepted hit q sends back, q's BTF (its light weights and
+// light basis at the hit itself, not interpolated from q's vertices) times the lighting
+// arriving at q, sampled on q's hemisphere. Within 3 sigma plus the projection errors and
+// the bounce quadrature (a lattice of 4096 directions against the MC's exact integral).
+TEST_F(Transfer, DirectAndFirstBounceAgreeWithMonteCarloOnTheBunny) {
+  write_material_asset(dir.path("holes.brt"), holes_material(), make_provenance(0, nullptr, {}));
+  std::vector<std::uint32_t> welded_of;
+  TriangleMesh welded =
+      weld_positions(load_mesh(std::string(BRT_SOURCE_DIR) + "/scenes/meshes/bunny.obj").mesh, welded_of);
+  compute_vertex_normals(welded);
+  write_obj(build_atlas(welded, 40).mesh, dir.path("bunny.obj"), {});
+  write_obj(ground_plane(2, 32), dir.path("ground.obj"), {});
+  const Scene scene = parse_scene(R"({"camera": {"eye": [0, 3, 3], "look_at": [0, 0, 0]},
+      "materials": {"holes": {"type": "bi_scale", "asset": "holes.brt", "tile_size": 0.1},
+                    "grey": {"type": "lambert", "albedo": [0.8, 0.5, 0.2]}},
+      "objects": [{"name": "bunny", "mesh": "bunny.obj", "material": "holes", "transform": {"scale": 0.1}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})",
+                                  "test.json", dir.path(""));
+  const TransferScene ts(scene);
+  double projection_error = 0;
+  const TransferOrder direct = direct_order(ts, projector(), &projection_error, nullptr);
+  const TransferOrder bounce = bounce_order(ts, direct, 4096, nullptr);
+  Eigen::VectorXf lf;
+  const double light_error = project_two_lobes(lf);
+  const Eigen::VectorXd l = lf.cast<double>();
+  // A uniform direction on the hemisphere of `frame` (pdf 1 / (2 pi)), in the tile frame and the world.
+  auto hemisphere = [](const TransferObject::VertexFrame& frame, Sampler& rng, Vec3& local) {
+    const double z = rng.next(), phi = kTwoPi * rng.next(), sr = std::sqrt(1 - z * z);
+    local = {sr * std::cos(phi), z, sr * std::sin(phi)};  // y is the normal
+    const Vec3 b = frame.handedness * cross(frame.normal, frame.tangent);
+    return local.x * frame.tangent + local.y * frame.normal + local.z * b;
+  };
+  // q's tile frame at a hit: the interpolated normal, the interpolated tangent made orthogonal.
+  auto hit_frame = [&](const TransferScene::Hit& hit) {
+    const TransferObject& q = ts.objects()[hit.object];
+    TransferObject::VertexFrame f;
+    f.normal = q.normal(hit.triangle, hit.b1, hit.b2);
+    const double b[3] = {1 - hit.b1 - hit.b2, hit.b1, hit.b2};
+    Vec3 tangent = std::fabs(f.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};  // Lambert: any
+    for (int j = 0; j < 3 && !q.tangents.empty(); ++j) {
+      if (j == 0) tangent = {0, 0, 0};
+      const float* t = &q.tangents[4 * q.object->mesh.indices[3 * hit.triangle + j]];
+      tangent = tangent + b[j] * Vec3{t[0], t[1], t[2]};
+      f.handedness = t[3];
+    }
+    f.tangent = normalized(tangent - dot(tangent, f.normal) * f.normal);
+    f.origin = offset_ray_origin(hit.position, f.normal, ts.scale());
+    return f;
+  };
+  const TransferObject& bunny = ts.objects()[0];
+  const std::size_t rows = bunny.light_basis_size();
+  const std::size_t n = bunny.object->mesh.vertex_count();
+  // Not near where the bunny stands: light from the ground there is its transfer
+  // interpolated over triangles (0.06 wide) that the contact shadow crosses, the method's
+  // per-vertex approximation, which the MC does not make (at 0.03 above: 50 % off).
+  std::vector<std::size_t> candidates;
+  for (std::size_t v = 0; v < n; ++v)
+    if (bunny.object->mesh.position(v).y > 0.1) candidates.push_back(v);
+  int checked = 0;
+  double largest_bounce = 0;
+  for (std::size_t c = 3; c < candidates.size(); c += candidates.size() / 8) {
+    const std::size_t v = candidates[c];
+    const TransferObject::VertexFrame p = bunny.vertex_frame(v, ts.scale());
+    Eigen::MatrixXd r(static_cast<Eigen::Index>(rows), 3);
+    for (int ch = 0; ch < 3; ++ch) {
+      const Eigen::MatrixXd d = direct.objects[0][v][0].cast<double>(), b = bounce.objects[0][v][ch].cast<double>();
+      r.col(ch) = (d + b) * projector().gram() * l;
+      largest_bounce = std::max(largest_bounce, (b * projector().gram() * l).cwiseAbs().maxCoeff());
+    }
+    const int samples = 10000;
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows), 3), sum2 = sum;
+    std::vector<float> u(rows), basis, weights;
+    for (int s = 0; s < samples; ++s) {
+      Sampler rng(11, v, static_cast<std::uint64_t>(s));
+      Vec3 local;
+      const Vec3 w = hemisphere(p, rng, local);
+      double arriving[3] = {0, 0, 0};
+      TransferScene::Hit hit;
+      if (!ts.first_hit(p.origin, w, hit)) {
+        for (double& a : arriving) a = two_lobes(w);
+      } else {
+        const TransferObject& q = ts.objects()[hit.object];
+        const TransferObject::VertexFrame f = hit_frame(hit);
+        Vec3 local_q;
+        const Vec3 wq = hemisphere(f, rng, local_q);
+        if (dot(f.normal, w) < 0 && ts.escapes(f.origin, wq)) {
+          const std::size_t qrows = q.light_basis_size();
+          basis.resize(qrows);
+          weights.resize(3 * qrows);
+          q.light_basis(local_q, basis.data());
+          q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * w, weights.data());
+          for (int ch = 0; ch < 3; ++ch)
+            for (std::size_t j = 0; j < qrows; ++j)
+              arriving[ch] += weights[ch * qrows + j] * basis[j] * two_lobes(wq) * kTwoPi;
+        }
+      }
+      bunny.light_basis(local, u.data());
+      for (std::size_t i = 0; i < rows; ++i)
+        for (int ch = 0; ch < 3; ++ch) {
+          const double x = u[i] * arriving[ch] * kTwoPi;
+          sum(static_cast<Eigen::Index>(i), ch) += x;
+          sum2(static_cast<Eigen::Index>(i), ch) += x * x;
+        }
+    }
+    for (std::size_t i = 0; i < rows; ++i)
+      for (int ch = 0; ch < 3; ++ch) {
+        const double mean = sum(i, ch) / samples;
+        const double sigma = std::sqrt(std::max(0.0, sum2(i, ch) / samples - mean * mean) / samples);
+        const double allowed = 3 * sigma + (projection_error + light_error) * r.cwiseAbs().maxCoeff() + 1e-6;
+        ASSERT_NEAR(r(i, ch), mean, allowed) << "vertex " << v << " row " << i << " channel " << ch;
+      }
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+  EXPECT_GT(largest_bounce, 0.01);  // the ground and the bunny light each other
 }
 
 // Inside a Lambert sphere the form factor from a point to any patch of the sphere is the

@@ -1,0 +1,153 @@
+// The macro-scale transfer precompute and compression (brt-compress transfer) on the bunny
+// scenes: level 0 (bunny_sponge_small) and level 2 (bunny_sponge), 642 SRBFs, 2 bounces.
+// Runs the command as a user would and reports its stage times, peak memory (of the child,
+// from wait4), rays, raw and compressed bytes; and, in the same run, plain Embree on the
+// same macro meshes: the same kind of rays (from every vertex along the lattice directions
+// above its tangent plane, rtcOccluded1, no occlusion filter), so rays/s of the direct
+// stage (ray casting, the VOTF filter, light basis and SRBF integrals) is a ratio to it.
+//   brt_transfer_bench [SCENE.json ...]   (default: the two bunny scenes; build their
+//   assets first: bash scripts/build-scenes.sh)
+#include <omp.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "compressor/transfer/srbf_projection.h"
+#include "compressor/transfer/transfer_scene.h"
+#include "core/trace/embree_device.h"
+#include "core/util/progress.h"
+
+namespace brt {
+namespace {
+
+struct Child {
+  std::string output;
+  double seconds = 0, peak_gb = 0;
+  int status = -1;
+};
+
+// Runs `command` through the shell, capturing stdout; peak memory from the child's rusage.
+Child run_child(const std::string& command) {
+  Child c;
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) return c;
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(pipe_fds[1], 1);
+    close(pipe_fds[0]);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(pipe_fds[1]);
+  char buffer[4096];
+  for (ssize_t n; (n = read(pipe_fds[0], buffer, sizeof buffer)) > 0;) c.output.append(buffer, std::size_t(n));
+  close(pipe_fds[0]);
+  rusage usage{};
+  wait4(pid, &c.status, 0, &usage);
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  c.peak_gb = double(usage.ru_maxrss) / (1 << 20);
+  return c;
+}
+
+double number_after(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  return std::regex_search(text, m, std::regex(pattern)) ? std::stod(m[1]) : -1;
+}
+
+// Plain Embree over the scene's macro meshes: every vertex's lattice directions above its
+// tangent plane (the direct stage's rays), occlusion only.
+double raw_rays_per_second(const Scene& scene, std::uint64_t& rays) {
+  const TransferScene ts(scene);  // for the vertex frames the direct stage uses
+  EmbreeDevice device;
+  EmbreeScene plain(device);
+  for (const SceneObject& o : scene.objects) plain.add_triangles(o.mesh, nullptr);
+  plain.commit("baseline");
+  const std::vector<Vec3> dirs = fibonacci_sphere(8192);
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t count = 0, blocked = 0;
+  for (const TransferObject& t : ts.objects()) {
+    const auto n = static_cast<std::int64_t>(t.object->mesh.vertex_count());
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : count, blocked)
+    for (std::int64_t v = 0; v < n; ++v) {
+      const TransferObject::VertexFrame f = t.vertex_frame(std::size_t(v), ts.scale());
+      for (const Vec3& d : dirs) {
+        if (!(dot(d, f.normal) > 0)) continue;
+        RTCRayHit rh = make_ray(f.origin, d, 1e30);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        rtcOccluded1(plain.get(), &context, &rh.ray);
+        ++count;
+        blocked += rh.ray.tfar < 0;
+      }
+    }
+  }
+  rays = count;
+  if (blocked == 0) std::printf("    warning: no baseline ray was blocked\n");
+  return double(count) / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void run(const std::string& path) {
+  const Scene scene = load_scene(path);
+  std::size_t vertices = 0;
+  for (const SceneObject& o : scene.objects) vertices += o.mesh.vertex_count();
+  std::uint64_t raw_rays = 0;
+  const double raw = raw_rays_per_second(scene, raw_rays);
+  const std::string output = (std::filesystem::temp_directory_path() / "brt_transfer_bench.brt").string();
+  std::filesystem::remove_all(output + ".checkpoint");
+  const Child c = run_child(std::string(BRT_COMPRESS) + " transfer " + path + " -o " + output + " 2>/dev/null");
+  if (c.status != 0) {
+    std::printf("%s: brt-compress transfer failed (status %d)\n%s", path.c_str(), c.status, c.output.c_str());
+    return;
+  }
+  const std::string& o = c.output;
+  const double direct_rays = number_after(o, R"((\d+) direct and)"),
+               bounce_rays = number_after(o, R"((\d+) bounce rays)");
+  const double direct = number_after(o, R"(direct ([0-9.]+) s,)"), bounces = number_after(o, R"(bounces ([0-9.]+) s)");
+  const double compression = number_after(o, R"(compressed in ([0-9.]+) s)");
+  double raw_bytes = 0, compressed_bytes = 0;
+  const std::regex object(R"(object '[^']*': .* (\d+) -> (\d+) bytes)");
+  for (auto it = std::sregex_iterator(o.begin(), o.end(), object); it != std::sregex_iterator(); ++it) {
+    raw_bytes += std::stod((*it)[1]);
+    compressed_bytes += std::stod((*it)[2]);
+  }
+  std::printf("%s: %zu vertices\n%s", path.c_str(), vertices, o.c_str());
+  const double basis = number_after(o, R"(lobe bases ([0-9.]+) s)");
+  std::printf(
+      "  | lobe bases %.1f s | direct %.1f s | bounces %.1f s | compression %.1f s | total %.1f s | "
+      "peak %.2f GB |\n",
+      basis, direct, bounces, compression, c.seconds, c.peak_gb);
+  std::printf("  bounce stages %.2f Mrays/s\n", bounce_rays / bounces * 1e-6);
+  std::printf("  direct stage %.2f Mrays/s against plain Embree %.2f Mrays/s (%llu rays): ratio %.3f\n",
+              direct_rays / direct * 1e-6, raw * 1e-6, static_cast<unsigned long long>(raw_rays),
+              direct_rays / direct / raw);
+  std::printf("  raw transfer %.2f GB, compressed %.1f MB (%.0f:1)\n", raw_bytes / (1 << 30),
+              compressed_bytes / (1 << 20), raw_bytes / compressed_bytes);
+  std::filesystem::remove(output);
+}
+
+}  // namespace
+}  // namespace brt
+
+int main(int argc, char** argv) {
+  brt::Progress::set_enabled(false);
+  std::vector<std::string> scenes(argv + 1, argv + argc);
+  if (scenes.empty())
+    for (const char* s : {"bunny_sponge_small", "bunny_sponge"})
+      scenes.push_back(std::string(BRT_SOURCE_DIR) + "/scenes/" + s + ".json");
+  std::printf("threads: %d\n", omp_get_max_threads());
+  try {
+    for (const std::string& s : scenes) brt::run(s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "brt_transfer_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,83 @@
+#include "core/runtime/vertex_radiance.h"
+
+#include <fmt/format.h>
+
+#include "core/sphere/icosphere.h"
+#include "core/srbf/gaussian.h"
+#include "core/util/error.h"
+
+namespace brt {
+
+VertexRadiance::VertexRadiance(const TransferAsset& transfer, std::size_t object)
+    : object_(transfer.objects.at(object)),
+      centres_(icosphere_directions(transfer.srbf_level)),
+      bandwidth_(transfer.srbf_bandwidth) {
+  const ClusteredTucker& m = object_.model.model;
+  rows_ = 3 * std::size_t(object_.light_basis_size);
+  vertices_ = object_.vertex_count;
+  if (m.shape.size() != 3 || m.mode != 2 || m.shape[0] != rows_ || m.shape[1] != centres_.size() ||
+      m.shape[2] != vertices_)
+    throw Error(fmt::format("transfer object '{}': model: expected shape ({}, {}, {}) clustered along the vertices",
+                            object_.name, rows_, centres_.size(), vertices_));
+  radiance_.assign(rows_ * vertices_, 0.0f);
+}
+
+void VertexRadiance::relight(const LobeSet& lighting) {
+  // A l: the lighting's product integral with every transfer lobe, per channel.
+  const std::size_t lobes = centres_.size();
+  std::vector<double> lit(3 * lobes, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < lobes; ++k)
+    for (const Lobe& l : lighting) {
+      const double g = gaussian_srbf_product_integral(centres_[k], bandwidth_, l.centre, l.bandwidth);
+      lit[3 * k] += g * l.weight.r;
+      lit[3 * k + 1] += g * l.weight.g;
+      lit[3 * k + 2] += g * l.weight.b;
+    }
+  // Per cluster M_c (rows x vertex rank): the core contracted with W^T A l in its lobe mode,
+  // each row with its own channel's lighting, then the row factor.
+  const ClusteredTucker& m = object_.model.model;
+  const std::size_t per_channel = rows_ / 3;
+  std::vector<std::vector<double>> lit_cluster(m.clusters.size());
+  for (std::size_t c = 0; c < m.clusters.size(); ++c) {
+    const TuckerCluster& cl = m.clusters[c];
+    const std::size_t r0 = cl.core.shape()[0], r1 = cl.core.shape()[1], r2 = cl.core.shape()[2];
+    const Factor &rows = cl.factors[0], &lobe = cl.factors[1];
+    std::vector<double> y(3 * r1, 0.0), z(3 * r0 * r2, 0.0);
+    for (std::size_t k = 0; k < lobes; ++k)
+      for (std::size_t b = 0; b < r1; ++b)
+        for (int ch = 0; ch < 3; ++ch) y[ch * r1 + b] += double(lobe.row(k)[b]) * lit[3 * k + ch];
+    for (std::size_t a = 0; a < r0; ++a)
+      for (std::size_t b = 0; b < r1; ++b)
+        for (std::size_t j = 0; j < r2; ++j) {
+          const double core = cl.core[(a * r1 + b) * r2 + j];
+          for (int ch = 0; ch < 3; ++ch) z[(ch * r0 + a) * r2 + j] += core * y[ch * r1 + b];
+        }
+    std::vector<double>& out = lit_cluster[c];
+    out.assign(rows_ * r2, 0.0);
+    for (std::size_t row = 0; row < rows_; ++row) {
+      const std::size_t ch = row / per_channel;
+      for (std::size_t a = 0; a < r0; ++a) {
+        const double u = rows.row(row)[a];
+        if (u == 0) continue;  // the transfer's row factor is the identity
+        for (std::size_t j = 0; j < r2; ++j) out[row * r2 + j] += u * z[(ch * r0 + a) * r2 + j];
+      }
+    }
+  }
+  // Per vertex: the sum of its terms.
+#pragma omp parallel for schedule(static)
+  for (std::size_t v = 0; v < vertices_; ++v) {
+    float* r = radiance_.data() + v * rows_;
+    std::vector<double> sum(rows_, 0.0);
+    for (std::uint32_t t = m.term_begin[v]; t < m.term_begin[v + 1]; ++t) {
+      const std::vector<double>& mc = lit_cluster[m.term_cluster[t]];
+      const std::size_t r2 = mc.size() / rows_;
+      const float* a = &m.coefficients[m.term_offset[t]];
+      for (std::size_t row = 0; row < rows_; ++row)
+        for (std::size_t j = 0; j < r2; ++j) sum[row] += mc[row * r2 + j] * a[j];
+    }
+    for (std::size_t row = 0; row < rows_; ++row) r[row] = static_cast<float>(sum[row]);
+  }
+}
+
+}  // namespace brt
