@@ -3,6 +3,7 @@
 add_library(brt_renderer STATIC
   scene/scene_loader.cpp
   bi_scale/ground_truth.cpp
+  bi_scale/brt_mode.cpp
   plugin_host/plugin_host.cpp
   render/distribution.cpp
   render/environment_light.cpp

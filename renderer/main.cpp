@@ -17,6 +17,7 @@
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
 #include "core/util/progress.h"
+#include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
 #include "renderer/render/render_loop.h"
 
@@ -28,6 +29,8 @@ struct Options {
   std::string command_line;
   std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto", mode = "ground-truth";
   std::vector<std::string> plugin_path;
+  brt::BrtModeAssets brt;
+  double rotate_y = 0;
   int spp = 16, threads = 0;
   double time_limit = 0;
   std::uint64_t seed = 0;
@@ -57,6 +60,11 @@ int run(const Options& o) {
   const std::string preview = with_suffix(o.output, ".png"), stats_path = with_suffix(o.output, ".json"),
                     error_path = with_suffix(o.output, "_error.exr");
   std::vector<std::string> inputs = {o.scene}, outputs = {o.output, preview, stats_path};
+  if (o.mode == "brt") {
+    if (o.brt.transfer.empty() || o.brt.lighting.empty())
+      throw brt::Error("--mode brt needs --transfer (brt-compress transfer) and --lighting (brt-compress light)");
+    inputs.push_back(o.brt.transfer), inputs.push_back(o.brt.lighting);
+  }
   if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
   brt::check_output_paths(inputs, outputs);
@@ -65,6 +73,8 @@ int run(const Options& o) {
 
   brt::Scene scene = brt::load_scene(o.scene);
   nlohmann::json bi_scale = nlohmann::json::array();
+  scene.environment.rotation_degrees += o.rotate_y;
+  if (o.mode == "brt") brt::use_brt_plugin(scene, o.brt);
   for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
     fmt::print(
         "ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
@@ -103,6 +113,8 @@ int run(const Options& o) {
                           {"samples_per_pixel", result.spp},
                           {"seed", o.seed},
                           {"mode", o.mode},
+                          {"transfer", o.brt.transfer},
+                          {"lighting", o.brt.lighting},
                           {"bi_scale_objects", bi_scale},
                           {"max_depth", scene.integrator.max_depth},
                           {"rr_depth", scene.integrator.rr_depth},
@@ -152,8 +164,17 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", o.output, "output image (.exr)")->required();
   app.add_option("--mode", o.mode,
-                 "how bi_scale materials are rendered: ground-truth = their tiles' real geometry in the shell")
-      ->check(CLI::IsMember({"ground-truth"}))
+                 "how bi_scale materials are rendered: ground-truth = their tiles' real geometry in the shell; "
+                 "brt = the brt_shading plugin from a precomputed transfer")
+      ->check(CLI::IsMember({"ground-truth", "brt"}))
+      ->capture_default_str();
+  app.add_option("--transfer", o.brt.transfer, "--mode brt: the scene's transfer asset (brt-compress transfer)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--lighting", o.brt.lighting, "--mode brt: the environment's SRBF lighting asset (brt-compress light)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--rotate-y", o.rotate_y,
+                 "degrees the environment (and in brt mode its lighting asset) is turned about +y, on top of the "
+                 "scene's rotation: relighting without a new precompute")
       ->capture_default_str();
   app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")
       ->check(CLI::Range(1, 1 << 20))

@@ -113,3 +113,11 @@ target_link_libraries(brt_transfer_cli_tests PRIVATE brt_test_support brt_render
 target_compile_definitions(brt_transfer_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_transfer_cli_tests brt-compress)
 gtest_discover_tests(brt_transfer_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+# brt-render --mode brt: the brt_shading plugin on assets made by brt-compress.
+add_executable(brt_brt_mode_tests cli/brt_mode_cli_test.cpp renderer/render_helpers.cpp)
+target_link_libraries(brt_brt_mode_tests PRIVATE brt_test_support brt_renderer)
+target_compile_definitions(brt_brt_mode_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
+  BRT_RENDER="$<TARGET_FILE:brt-render>")
+add_dependencies(brt_brt_mode_tests brt-compress brt-render brt_shading)
+gtest_discover_tests(brt_brt_mode_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

@@ -48,9 +48,11 @@ void leading_pairs(const Eigen::MatrixXd& symmetric, Index rank, Eigen::MatrixXd
 }
 
 // An orthonormal basis of up to `rank` leading principal directions of the rows of
-// `targets` (no mean removed). Directions of negligible energy become zero columns: their
-// coefficients are then zero. Works on the smaller of the two Gram matrices, a float
-// product (the eigenvectors only choose the basis; its error is measured in double).
+// `targets` (no mean removed). Works on the smaller of the two Gram matrices, a float
+// product: its eigenvalues below 1e-6 of the largest are rounding (an exactly rank-1
+// cluster shows eigenvalues of 1e-7 of the first), so those directions become zero
+// columns, whose coefficients are then zero; the others are made orthonormal again in
+// order (Gram-Schmidt in double), since the coder takes |B^T f|^2 as the energy B explains.
 Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank) {
   const Index n = targets.rows(), d = targets.cols();
   const Index q = std::max<Index>(1, std::min<Index>({static_cast<Index>(rank), n, d}));
@@ -64,13 +66,18 @@ Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank
     leading_pairs(Eigen::MatrixXf(targets.transpose() * targets).cast<double>(), q, vectors, values);
     basis = vectors;
   }
-  const double negligible = 1e-12 * std::max(1e-300, values[0]);
+  const double negligible = 1e-6 * std::max(1e-300, values[0]);
   for (Index k = 0; k < q; ++k) {
-    const double length = basis.col(k).norm();
-    if (values[k] <= negligible || length == 0)
+    if (values[k] <= negligible) {
       basis.col(k).setZero();
-    else
+      continue;
+    }
+    for (Index j = 0; j < k; ++j) basis.col(k) -= basis.col(j).dot(basis.col(k)) * basis.col(j);
+    const double length = basis.col(k).norm();
+    if (length > 0)
       basis.col(k) /= length;
+    else
+      basis.col(k).setZero();
   }
   return basis.cast<float>();
 }

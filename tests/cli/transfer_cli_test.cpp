@@ -181,6 +181,7 @@ TEST_F(TransferCli, VertexRadianceOfALambertPlaneIsTheAnalyticIrradiance) {
                          {normalized(Vec3{-1, 0.4, 0.3}), 200, {5, 5, 5}},
                          {normalized(Vec3{0.2, -1, 0.1}), 30, {9, 9, 9}}};  // below the plane: no light
   const Vec3 up{0, 1, 0};
+  EXPECT_LT(t.objects[0].compression_error, 1e-4);  // every vertex the same: rank 1
   const double allowed = t.objects[0].projection_error + t.objects[0].compression_error + 1e-3;
   for (const double angle : {0.0, 0.7}) {
     const Rotation turn = Rotation::axis_angle({0, 0, 1}, angle);

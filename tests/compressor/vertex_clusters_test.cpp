@@ -82,6 +82,15 @@ TEST(VertexClusters, ExtremesStayExact) {
   // HDR magnitudes: the relative error does not depend on scale.
   const VertexClusters hdr = cluster_vertices(f * 1e5f, {12, 1, 1, 20, 1e-4, 1});
   EXPECT_LT(hdr.relative_error(), 1e-6);
+  // Every vertex the same up to float rounding (a flat plane's transfer), far more
+  // features than vertices, a rank above 1: the float Gram's rounding must not become
+  // basis vectors (it once made copies of the one direction, and the error 1).
+  Eigen::MatrixXf same = clustered_features(1, 3072, 1, 1).replicate(81, 1);
+  SplitMix64 random{3};
+  for (Eigen::Index i = 0; i < same.size(); ++i) same.data()[i] *= 1 + 1e-6f * float(2 * random.uniform() - 1);
+  const VertexClusters flat = cluster_vertices(same, {1, 12, 1, 20, 1e-4, 1});
+  EXPECT_LT(flat.relative_error(), 1e-4);
+  EXPECT_NEAR(model_residual2(flat, same), flat.residual2, 1e-6 * flat.norm2);
   EXPECT_THROW(cluster_vertices(f, {13, 1, 1, 20, 1e-4, 1}), Error);  // more clusters than vertices
   EXPECT_THROW(cluster_vertices(f, {2, 1, 3, 20, 1e-4, 1}), Error);   // K above the clusters
 }

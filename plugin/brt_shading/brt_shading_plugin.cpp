@@ -1,0 +1,58 @@
+// The brt_shading plugin's C ABI table (plugin/include/brt/shading_plugin.h): every call
+// goes to a ShadingInstance, and every error it throws becomes the ABI's error message.
+#include <cstdio>
+#include <exception>
+
+#include "plugin/brt_shading/shading_instance.h"
+
+struct brt_plugin_instance {
+  brt::ShadingInstance shading;
+};
+
+namespace {
+
+void set_error(char* error, size_t size, const char* message) {
+  if (error && size > 0) std::snprintf(error, size, "%s", message);
+}
+
+brt_plugin_instance* create(const char* parameters, const char* base_dir, char* error, size_t error_size) {
+  try {
+    return new brt_plugin_instance{brt::ShadingInstance(parameters ? parameters : "", base_dir ? base_dir : "")};
+  } catch (const std::exception& e) {
+    set_error(error, error_size, e.what());
+    return nullptr;
+  }
+}
+
+void destroy(brt_plugin_instance* instance) { delete instance; }
+
+int bind_mesh(brt_plugin_instance* instance, uint32_t mesh_id, const brt_mesh_view* mesh, char* error,
+              size_t error_size) {
+  try {
+    instance->shading.bind(mesh_id, *mesh);
+    return 1;
+  } catch (const std::exception& e) {
+    set_error(error, error_size, e.what());
+    return 0;
+  }
+}
+
+int accept_hit(const brt_plugin_instance* instance, const brt_hit* hit) { return instance->shading.accept(*hit); }
+
+void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float view[3], float radiance[3]) {
+  instance->shading.shade(*hit, view, radiance);
+}
+
+const brt_shading_plugin table = {sizeof(brt_shading_plugin),
+                                  BRT_SHADING_ABI_MAJOR,
+                                  BRT_SHADING_ABI_MINOR,
+                                  "brt_shading",
+                                  create,
+                                  destroy,
+                                  bind_mesh,
+                                  accept_hit,
+                                  shade};
+
+}  // namespace
+
+extern "C" BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void) { return &table; }

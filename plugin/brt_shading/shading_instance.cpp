@@ -1,0 +1,122 @@
+#include "plugin/brt_shading/shading_instance.h"
+
+#include <fmt/format.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/asset/atomic_file.h"
+#include "core/asset/lighting_asset.h"
+#include "core/json/json_fields.h"
+#include "core/math/constants.h"
+#include "core/meso/tile_coordinates.h"
+#include "core/util/error.h"
+
+namespace brt {
+namespace {
+
+std::string resolved(const std::string& path, const std::string& base_dir) {
+  const std::filesystem::path p(path);
+  return p.is_absolute() || base_dir.empty() ? path : (std::filesystem::path(base_dir) / p).string();
+}
+
+std::uint32_t file_crc(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = read_whole_file(path);
+  return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0), bytes.data(), bytes.size()));
+}
+
+// The CRC-32 `brt-compress transfer` records for a mesh: its world positions, then indices.
+std::uint32_t view_crc(const brt_mesh_view& m) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(m.positions), std::size_t(m.vertex_count) * 3 * sizeof(float));
+  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(m.indices),
+                std::size_t(m.triangle_count) * 3 * sizeof(std::uint32_t));
+  return static_cast<std::uint32_t>(crc);
+}
+
+}  // namespace
+
+ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::string& base_dir) {
+  const nlohmann::json parsed = nlohmann::json::parse(parameters_json, nullptr, false);
+  if (parsed.is_discarded()) throw Error("parameters: not valid JSON");
+  JsonFields p(parsed, "parameters", "");
+  material_path_ = resolved(p.string("material"), base_dir);
+  tile_size_ = p.number("tile_size");
+  if (!(tile_size_ > 0)) p.fail("tile_size", "a positive world length");
+  if (p.string("mode", "brt") != "brt") p.fail("mode", "\"brt\"");
+  transfer_path_ = resolved(p.string("transfer"), base_dir);
+  const std::string lighting_path = resolved(p.string("lighting"), base_dir);
+  const double rotate_y = p.number("rotate_y", 0);
+  p.finish();
+  material_ = read_material_asset(material_path_);
+  material_crc_ = file_crc(material_path_);
+  evaluator_ = std::make_unique<MaterialEvaluator>(material_);
+  transfer_ = read_transfer_asset(transfer_path_);
+  lighting_ = rotated(read_lighting_asset(lighting_path).lobes, Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180));
+}
+
+void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
+  const std::string name = m.name ? m.name : "";
+  std::size_t object = transfer_.objects.size();
+  for (std::size_t o = 0; o < transfer_.objects.size(); ++o)
+    if (transfer_.objects[o].name == name) object = o;
+  if (object == transfer_.objects.size())
+    throw Error(fmt::format("{}: no transfer for object '{}'", transfer_path_, name));
+  const TransferObjectAsset& t = transfer_.objects[object];
+  if (t.vertex_count != m.vertex_count || t.mesh_crc != view_crc(m))
+    throw Error(
+        fmt::format("{}: object '{}': the transfer was made for another mesh ({} vertices, CRC-32 {:08x}; this "
+                    "one has {} vertices, CRC-32 {:08x})",
+                    transfer_path_, name, t.vertex_count, t.mesh_crc, m.vertex_count, view_crc(m)));
+  if (t.material_crc != material_crc_ || t.light_basis_size != evaluator_->light_basis_size())
+    throw Error(
+        fmt::format("{}: object '{}': the transfer was made for another material ({}, CRC-32 {:08x}; {} has "
+                    "CRC-32 {:08x})",
+                    transfer_path_, name, t.material, t.material_crc, material_path_, material_crc_));
+  if (std::fabs(t.tile_size - tile_size_) > 1e-9 * tile_size_)
+    throw Error(fmt::format("{}: object '{}': the transfer was made with tile_size {:g}, the material has {:g}",
+                            transfer_path_, name, t.tile_size, tile_size_));
+  if (!m.uvs) throw Error(fmt::format("object '{}': a bi-scale material needs a mesh with uvs", name));
+  BoundMesh b;
+  b.normals.assign(m.normals, m.normals + 3 * std::size_t(m.vertex_count));
+  b.uvs.assign(m.uvs, m.uvs + 2 * std::size_t(m.vertex_count));
+  b.tangents.assign(m.tangents, m.tangents + 4 * std::size_t(m.vertex_count));
+  b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
+  b.surface = std::make_unique<BiScaleSurface>(
+      SurfaceArrays{b.normals.data(), b.uvs.data(), b.tangents.data(), b.indices.data()}, tile_size_, *evaluator_);
+  b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
+  b.radiance->relight(lighting_);
+  meshes_[mesh_id] = std::move(b);
+}
+
+bool ShadingInstance::accept(const brt_hit& hit) const {
+  const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
+  return mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d);
+}
+
+void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
+  const BoundMesh& b = mesh(hit.mesh_id);
+  const double b1 = hit.barycentric[0], b2 = hit.barycentric[1], w[3] = {1 - b1 - b2, b1, b2};
+  const SurfacePoint p = b.surface->point(hit.triangle, b1, b2);
+  const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
+  const std::size_t rows = b.radiance->rows();
+  thread_local std::vector<float> weights;  // shade runs on every render thread
+  weights.resize(rows);
+  const float* k = weights.data();
+  evaluator_->light_weights(v, p.s, p.t, weights.data());
+  const std::uint32_t* corner = &b.indices[3 * hit.triangle];
+  const std::size_t per_channel = rows / 3;
+  for (int ch = 0; ch < 3; ++ch) {
+    double sum = 0;
+    for (int j = 0; j < 3; ++j) {
+      const float* r = b.radiance->at(corner[j]) + ch * per_channel;
+      double dotted = 0;
+      for (std::size_t i = 0; i < per_channel; ++i) dotted += double(k[ch * per_channel + i]) * r[i];
+      sum += w[j] * dotted;
+    }
+    radiance[ch] = static_cast<float>(std::max(0.0, sum));  // compressed transfers can ring below zero
+  }
+}
+
+}  // namespace brt

@@ -1,0 +1,58 @@
+#pragma once
+// One brt_shading material (docs/design.md, "Run-time"): a bi-scale material asset on the
+// meshes bound to it, rendered in BRT mode from a precomputed transfer (spec §9.2.2
+// run-time steps): per frame every vertex's r_p = T_p A l (core/runtime/vertex_radiance.h);
+// per hit the VOTF's occlusion rule rejects rays where the meso-structure has holes
+// (BiScaleSurface::stops, the rule the transfer precompute used), and a kept hit is shaded
+// by its texel's light weights for the view dotted with r_p interpolated over its triangle.
+//
+// Parameters (JSON object, every key checked):
+//   "material":  the material asset (.brt from brt-compress material), required
+//   "tile_size": world length of one tile, required (> 0; must equal the transfer's)
+//   "mode":      "brt" (the only one so far)
+//   "transfer":  the Transfer asset (brt-compress transfer) of this scene, required
+//   "lighting":  the SRBF lighting asset (brt-compress light), required
+//   "rotate_y":  degrees the environment is turned about +y (default 0)
+// Relative paths are resolved against the scene's folder.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brt/shading_plugin.h"
+#include "core/asset/transfer_asset.h"
+#include "core/meso/bi_scale_surface.h"
+#include "core/runtime/vertex_radiance.h"
+
+namespace brt {
+
+class ShadingInstance {
+ public:
+  ShadingInstance(const std::string& parameters_json, const std::string& base_dir);
+
+  // Refuses a mesh the transfer was not made for (name, vertex count, mesh CRC) or a
+  // transfer made for another material or tile size.
+  void bind(std::uint32_t mesh_id, const brt_mesh_view& mesh);
+  bool accept(const brt_hit& hit) const;
+  void shade(const brt_hit& hit, const float view[3], float radiance[3]) const;
+
+ private:
+  struct BoundMesh {
+    std::vector<float> normals, uvs, tangents;
+    std::vector<std::uint32_t> indices;
+    std::unique_ptr<BiScaleSurface> surface;
+    std::unique_ptr<VertexRadiance> radiance;
+  };
+  const BoundMesh& mesh(std::uint32_t id) const { return meshes_.at(id); }
+
+  std::string material_path_, transfer_path_;
+  double tile_size_ = 0;
+  std::uint32_t material_crc_ = 0;
+  MaterialAsset material_;
+  std::unique_ptr<MaterialEvaluator> evaluator_;
+  TransferAsset transfer_;
+  LobeSet lighting_;  // turned to world space
+  std::map<std::uint32_t, BoundMesh> meshes_;
+};
+
+}  // namespace brt

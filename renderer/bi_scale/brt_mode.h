@@ -1,0 +1,21 @@
+#pragma once
+// --mode brt: every bi_scale material of the scene becomes a material of the brt_shading
+// plugin (plugin/brt_shading/shading_instance.h) that renders it from a precomputed
+// transfer and an SRBF lighting asset; the host path traces everything else as before
+// (paths end at the plugin's surfaces, which do their own lighting).
+#include <string>
+
+#include "renderer/scene/scene.h"
+
+namespace brt {
+
+struct BrtModeAssets {
+  std::string transfer, lighting;  // paths as given (made absolute here)
+};
+
+// The lighting asset is turned as the scene's environment is (environment.rotation).
+// Returns the number of materials handed to the plugin; throws brt::Error naming the scene
+// file when it has no bi_scale material.
+int use_brt_plugin(Scene& scene, const BrtModeAssets& assets);
+
+}  // namespace brt

@@ -1,0 +1,189 @@
+// brt-render --mode brt (the brt_shading plugin) on assets made by brt-compress as a user
+// makes them: a flat bi-scale plane's BRT radiance against the analytic radiance of its
+// Lambert tile, holes in the roughhole plate exactly where the ground truth has them, and
+// refused transfers (another mesh, another material, missing assets).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/asset/lighting_asset.h"
+#include "core/asset/transfer_asset.h"
+#include "core/geometry/obj_writer.h"
+#include "core/geometry/procedural_meshes.h"
+#include "core/image/image_io.h"
+#include "core/math/constants.h"
+#include "core/srbf/gaussian.h"
+#include "tests/renderer/render_helpers.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+test::CommandRun compress(const std::string& arguments) {
+  return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments);
+}
+test::CommandRun render(const std::string& arguments) {
+  return test::run_command(std::string(BRT_RENDER) + " -q " + arguments);
+}
+
+class BrtMode : public testing::Test {
+ protected:
+  test::TempDir dir;
+  // Lobes of very different widths, none on the transfer's own set; one below the plane.
+  const LobeSet light = {{normalized(Vec3{0.3, 1, 0.2}), 6, {2, 1, 0.5}},
+                         {normalized(Vec3{-1, 0.5, 0.3}), 150, {20, 20, 20}},
+                         {normalized(Vec3{0.2, -1, 0.1}), 30, {9, 9, 9}}};
+
+  void SetUp() override {
+    LightingAsset l;
+    l.basis = LobeBasis::Free;
+    l.lobes = light;
+    write_lighting_asset(dir.path("light.brt"), l, make_provenance(0, nullptr, {}));
+    write_obj(ground_plane(2, 8), dir.path("plane.obj"), {});
+  }
+  // A material asset from a tile: a height-field file (flat: constant) or a procedural one.
+  void make_material(const std::string& source, const std::string& name, const std::string& directions = "icosa:1") {
+    ASSERT_EQ(compress("meso " + source + " --views " + directions + " --lights " + directions +
+                       " --res 16 --spp 1 --bounces 0 -o " + dir.path(name + "_ds"))
+                  .exit_code,
+              0);
+    ASSERT_EQ(compress("material " + dir.path(name + "_ds") + " -o " + dir.path(name + ".brt")).exit_code, 0);
+  }
+  std::string scene(const std::string& material, const std::string& eye = "[0.2, 2.5, 0.3]") const {
+    return R"({"camera": {"eye": )" + eye + R"(, "look_at": [0, 0, 0], "fov": 30, "resolution": [32, 32]},
+      "environment": {"color": [0, 0, 0]},
+      "materials": {"tile": {"type": "bi_scale", "asset": ")" +
+           material + R"(", "tile_size": 0.5}},
+      "objects": [{"name": "plane", "mesh": "plane.obj", "material": "tile"}]})";
+  }
+};
+
+// The flat tile's BTF is albedo cos(theta_l) / pi, so the plane's radiance towards any view
+// is albedo / pi times the irradiance, sum_j w_j (clamped cosine integral of lobe j). BRT
+// mode gets it through the transfer (lobe projection, compression), the BTF's light basis
+// (interpolated between the material's light directions) and its light weights; the bound
+// is the transfer's reported errors plus 3 % for the light-basis interpolation between the
+// 73 light directions of icosa:2 (measured 1 % in all; 6 % at icosa:1's 17).
+TEST_F(BrtMode, FlatTileUnderSrbfLightIsAlbedoOverPiTimesIrradiance) {
+  Image flat(8, 8);
+  for (float& v : flat.rgb) v = 0.5f;
+  write_image(flat, dir.path("flat.exr"));
+  make_material(dir.path("flat.exr"), "flat", "icosa:2");
+  test::write_text(dir.path("scene.json"), scene("flat.brt"));
+  const test::CommandRun t = compress("transfer " + dir.path("scene.json") +
+                                      " --bounces 0 --srbf 642 --directions 8192 -o " + dir.path("t.brt"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
+                                    " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const TransferAsset transfer = read_transfer_asset(dir.path("t.brt"));
+  EXPECT_LT(transfer.objects[0].compression_error, 1e-4);  // every vertex the same: rank 1
+  const double bound = transfer.objects[0].projection_error + transfer.objects[0].compression_error + 0.03;
+  Rgb irradiance{0, 0, 0};
+  for (const Lobe& l : light)
+    irradiance = irradiance + gaussian_srbf_clamped_cosine_integral(l.centre.y, l.bandwidth) * l.weight;
+  const Rgb expected = (0.8 / kPi) * irradiance;  // meso's default albedo
+  const Image image = read_image(dir.path("brt.exr"));
+  double worst = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb c = image.at(x, y);
+      worst = std::max(
+          {worst, std::fabs(c.r / expected.r - 1), std::fabs(c.g / expected.g - 1), std::fabs(c.b / expected.b - 1)});
+    }
+  std::printf("flat plane: worst relative error %.4f (bound %.4f)\n", worst, bound);
+  EXPECT_LT(worst, bound);
+}
+
+// A roughhole plate over an emitting backdrop (radiance 10, far above anything the plate
+// reflects): a pixel is a hole where it sees the backdrop. BRT mode (the VOTF's occlusion
+// rule on camera rays) and the explicit-geometry ground truth agree on every pixel except
+// where the ground truth's own 3 x 3 neighbourhood has both (the boundary: one texel of
+// the VOTF is about one pixel here).
+TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
+  make_material("--procedural roughhole --param radius=0.3", "holes");
+  write_obj(ground_plane(6, 1), dir.path("backdrop.obj"), {});
+  nlohmann::json s = nlohmann::json::parse(scene("holes.brt", "[0.05, 2.5, 0.1]"));
+  s["materials"]["glow"] = {{"type", "emitter"}, {"radiance", {10, 10, 10}}};
+  s["lights"] = {{{"type", "directional"}, {"direction", {0.3, 1, 0.2}}, {"irradiance", {2, 2, 2}}}};
+  s["objects"].push_back({{"name", "backdrop"},
+                          {"mesh", "backdrop.obj"},
+                          {"material", "glow"},
+                          {"transform", {{"translate", {0, -0.5, 0}}}}});
+  test::write_text(dir.path("scene.json"), s.dump());
+  // The transfer of the plate alone (the backdrop is an emitter, not part of it).
+  nlohmann::json plate = s;
+  plate["objects"].erase(1);
+  plate["materials"].erase("glow");
+  test::write_text(dir.path("plate.json"), plate.dump());
+  ASSERT_EQ(compress("transfer " + dir.path("plate.json") + " --bounces 0 --srbf 42 --directions 1024 -o " +
+                     dir.path("t.brt"))
+                .exit_code,
+            0);
+  const test::CommandRun b = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
+                                    " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const test::CommandRun g = render(dir.path("scene.json") + " --spp 4 -o " + dir.path("gt.exr"));
+  ASSERT_EQ(g.exit_code, 0) << g.output;
+  const Image brt = read_image(dir.path("brt.exr")), gt = read_image(dir.path("gt.exr"));
+  auto hole = [](const Image& im, int x, int y) { return im.at(x, y).g > 5; };
+  int holes = 0, plate_pixels = 0, disagree = 0;
+  for (int y = 1; y + 1 < gt.height; ++y)
+    for (int x = 1; x + 1 < gt.width; ++x) {
+      bool mixed = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) mixed = mixed || hole(gt, x + dx, y + dy) != hole(gt, x, y);
+      if (mixed) continue;
+      (hole(gt, x, y) ? holes : plate_pixels) += 1;
+      disagree += hole(brt, x, y) != hole(gt, x, y);
+    }
+  EXPECT_GT(holes, 50);
+  EXPECT_GT(plate_pixels, 100);
+  EXPECT_EQ(disagree, 0);
+}
+
+// A transfer only renders the scene it was made for: another mesh, another material or
+// another tile size is refused naming the transfer, and so is brt mode without its assets.
+TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {
+  Image flat(8, 8);
+  for (float& v : flat.rgb) v = 0.5f;
+  write_image(flat, dir.path("flat.exr"));
+  make_material(dir.path("flat.exr"), "flat");
+  Image bumpy = flat;
+  bumpy.rgb[0] = 0.9f;
+  write_image(bumpy, dir.path("bumpy.exr"));
+  make_material(dir.path("bumpy.exr"), "bumpy");
+  test::write_text(dir.path("scene.json"), scene("flat.brt"));
+  ASSERT_EQ(
+      compress("transfer " + dir.path("scene.json") + " --bounces 0 --srbf 42 --directions 512 -o " + dir.path("t.brt"))
+          .exit_code,
+      0);
+  const std::string assets = " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt") +
+                             " --spp 1 -o " + dir.path("out.exr");
+  auto refused = [&](const std::string& scene_text, const std::string& expected) {
+    test::write_text(dir.path("other.json"), scene_text);
+    const test::CommandRun r = render(dir.path("other.json") + assets);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("out.exr")));
+  };
+  write_obj(ground_plane(2, 6), dir.path("plane.obj"), {});  // another mesh under the same name
+  refused(scene("flat.brt"), "t.brt: object 'plane': the transfer was made for another mesh (81 vertices");
+  write_obj(ground_plane(2, 8), dir.path("plane.obj"), {});
+  refused(scene("bumpy.brt"), "t.brt: object 'plane': the transfer was made for another material");
+  std::string other_tile = scene("flat.brt");
+  other_tile.replace(other_tile.find("\"tile_size\": 0.5"), 16, "\"tile_size\": 0.25");
+  refused(other_tile, "t.brt: object 'plane': the transfer was made with tile_size 0.5, the material has 0.25");
+  const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --spp 1 -o " + dir.path("out.exr"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--mode brt needs --transfer"), std::string::npos) << r.output;
+  const test::CommandRun good = render(dir.path("scene.json") + assets);
+  EXPECT_EQ(good.exit_code, 0) << good.output;
+}
+
+}  // namespace
+}  // namespace brt
