@@ -16,6 +16,7 @@
 #include "core/image/image_io.h"
 #include "core/math/constants.h"
 #include "core/srbf/gaussian.h"
+#include "tests/cli/tool_runs.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
@@ -23,12 +24,8 @@
 namespace brt {
 namespace {
 
-test::CommandRun compress(const std::string& arguments) {
-  return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments);
-}
-test::CommandRun render(const std::string& arguments) {
-  return test::run_command(std::string(BRT_RENDER) + " -q " + arguments);
-}
+using test::compress;
+using test::render;
 
 class BrtMode : public testing::Test {
  protected:

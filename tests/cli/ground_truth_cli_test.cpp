@@ -14,6 +14,7 @@
 #include "core/math/constants.h"
 #include "core/meso/tile_geometry.h"
 #include "renderer/bi_scale/ground_truth.h"
+#include "tests/cli/tool_runs.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/dfmf_file.h"
 #include "tests/support/run_command.h"
@@ -22,12 +23,8 @@
 namespace brt {
 namespace {
 
-test::CommandRun compress(const std::string& arguments) {
-  return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments);
-}
-test::CommandRun render(const std::string& arguments) {
-  return test::run_command(std::string(BRT_RENDER) + " -q " + arguments);
-}
+using test::compress;
+using test::render;
 
 class GroundTruth : public testing::Test {
  protected:

@@ -13,6 +13,7 @@
 #include "core/geometry/procedural_meshes.h"
 #include "core/runtime/vertex_radiance.h"
 #include "core/srbf/gaussian.h"
+#include "tests/cli/tool_runs.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
@@ -20,9 +21,7 @@
 namespace brt {
 namespace {
 
-test::CommandRun compress(const std::string& arguments) {
-  return test::run_command(std::string(BRT_COMPRESS) + " -q " + arguments);
-}
+using test::compress;
 
 // Everything but the provenance (its time and command line differ between runs).
 void expect_same_payload(const TransferAsset& t, const TransferAsset& t1) {
