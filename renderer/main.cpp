@@ -9,10 +9,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <numeric>
 
 #include "core/asset/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
+#include "core/math/constants.h"
+#include "core/math/rotation.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
@@ -30,7 +33,8 @@ struct Options {
   std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto", mode = "ground-truth";
   std::vector<std::string> plugin_path;
   brt::BrtModeAssets brt;
-  double rotate_y = 0;
+  double rotate_y = 0, orbit = 0, light_orbit = 0;
+  int frames = 1;
   int spp = 16, threads = 0;
   double time_limit = 0;
   std::uint64_t seed = 0;
@@ -52,6 +56,56 @@ nlohmann::json error_json(const brt::ImageError& e) {
   return {{"rmse", e.rmse},
           {"psnr", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
           {"relative", e.relative}};
+}
+
+// Frame k of --frames N: the camera turned about the vertical through look_at by
+// k / N * --orbit degrees, the environment by k / N * --light-orbit on top of its own.
+brt::Camera orbit_camera(const brt::Camera& camera, double degrees) {
+  brt::Camera c = camera;
+  const brt::Rotation turn = brt::Rotation::axis_angle(camera.up, degrees * brt::kPi / 180);
+  c.eye = camera.look_at + turn.apply(camera.eye - camera.look_at);
+  return c;
+}
+
+brt_frame frame_of(int index, double environment_degrees) {
+  brt_frame f{};
+  f.index = static_cast<std::uint32_t>(index);
+  const brt::Rotation r = brt::Rotation::axis_angle({0, 1, 0}, environment_degrees * brt::kPi / 180);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) f.environment_rotation[3 * i + j] = static_cast<float>(r.m[i][j]);
+  return f;
+}
+
+struct Frames {
+  brt::RenderResult last;                      // the outputs' frame
+  std::vector<double> seconds, frame_seconds;  // per frame: all of it, and the plugins' begin_frame
+  double fps = 0;
+};
+
+Frames render_frames(const Options& o, const brt::Scene& scene, const brt::RenderScene& geometry,
+                     brt::EnvironmentLight& environment, const brt::PathContext& context) {
+  Frames out;
+  const double base = environment.rotation_degrees();
+  double total = 0;
+  for (int k = 0; k < o.frames; ++k) {
+    const double t = double(k) / o.frames;
+    const auto start = std::chrono::steady_clock::now();
+    environment.set_rotation(base + o.light_orbit * t);
+    geometry.begin_frame(frame_of(k, environment.rotation_degrees()));
+    const double begin = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    brt::RenderResult r =
+        brt::render_image(context, orbit_camera(scene.camera, o.orbit * t), {o.spp, o.time_limit, o.seed});
+    out.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    out.frame_seconds.push_back(begin);
+    total += out.seconds.back();
+    if (k + 1 == o.frames) out.last = std::move(r);
+  }
+  out.fps = total > 0 ? o.frames / total : 0;
+  if (o.frames > 1)
+    fmt::print("{} frames, {:.2f} fps ({:.1f} ms a frame, of which {:.1f} ms in the plugins' begin_frame)\n", o.frames,
+               out.fps, 1e3 * total / o.frames,
+               1e3 * std::accumulate(out.frame_seconds.begin(), out.frame_seconds.end(), 0.0) / o.frames);
+  return out;
 }
 
 int run(const Options& o) {
@@ -93,10 +147,11 @@ int run(const Options& o) {
                      "x" + std::to_string(scene.camera.height));
   const brt::RenderScene geometry(scene,
                                   o.plugin_path.empty() ? std::vector<std::string>{executable_dir()} : o.plugin_path);
-  const brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
+  brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
   const brt::PathContext context{geometry, lights, environment, scene.integrator};
-  const brt::RenderResult result = brt::render_image(context, scene.camera, {o.spp, o.time_limit, o.seed});
+  const Frames frames = render_frames(o, scene, geometry, environment, context);
+  const brt::RenderResult& result = frames.last;
 
   // The image, its preview, sidecar, error image and variance appear together or not at all.
   brt::OutputGroup files;
@@ -125,6 +180,13 @@ int run(const Options& o) {
                             {"time_limit_seconds", o.time_limit}}},
                           {"threads", omp_get_max_threads()},
                           {"render_seconds", result.seconds},
+                          {"frames",
+                           {{"count", o.frames},
+                            {"orbit_degrees", o.orbit},
+                            {"light_orbit_degrees", o.light_orbit},
+                            {"seconds", frames.seconds},
+                            {"begin_frame_seconds", frames.frame_seconds},
+                            {"fps", frames.fps}}},
                           {"rays", result.rays},
                           {"rays_per_second", rays_per_second},
                           {"invalid_samples", result.invalid_samples},
@@ -175,6 +237,15 @@ int main(int argc, char** argv) {
   app.add_option("--rotate-y", o.rotate_y,
                  "degrees the environment (and in brt mode its lighting asset) is turned about +y, on top of the "
                  "scene's rotation: relighting without a new precompute")
+      ->capture_default_str();
+  app.add_option("--frames", o.frames,
+                 "render N frames (timed, frames per second printed); the outputs are the last frame's")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--orbit", o.orbit, "degrees the camera turns about look_at over the frames (frame k: k/N of it)")
+      ->capture_default_str();
+  app.add_option("--light-orbit", o.light_orbit,
+                 "degrees the environment turns about +y over the frames (relighting; frame k: k/N of it)")
       ->capture_default_str();
   app.add_option("--spp", o.spp, "samples per pixel (the most, with --time-limit)")
       ->check(CLI::Range(1, 1 << 20))

@@ -69,14 +69,14 @@ add_executable(brt_renderer_tests
 target_link_libraries(brt_renderer_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
   BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(brt_renderer_tests test_checker test_bad_abi test_no_entry)
+add_dependencies(brt_renderer_tests test_checker test_bad_abi test_old_abi test_no_entry)
 gtest_discover_tests(brt_renderer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_render_cli_tests cli/render_cli_test.cpp renderer/render_helpers.cpp)
 target_link_libraries(brt_render_cli_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_render_cli_tests PRIVATE BRT_RENDER="$<TARGET_FILE:brt-render>"
   TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
-add_dependencies(brt_render_cli_tests brt-render test_checker test_bad_abi test_no_entry)
+add_dependencies(brt_render_cli_tests brt-render test_checker test_bad_abi test_old_abi test_no_entry)
 gtest_discover_tests(brt_render_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_meso_cli_tests cli/meso_cli_test.cpp)

@@ -43,6 +43,8 @@ void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float 
   instance->shading.shade(*hit, view, radiance);
 }
 
+void begin_frame(brt_plugin_instance* instance, const brt_frame* frame) { instance->shading.begin_frame(*frame); }
+
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
                                   BRT_SHADING_ABI_MINOR,
@@ -51,7 +53,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   destroy,
                                   bind_mesh,
                                   accept_hit,
-                                  shade};
+                                  shade,
+                                  begin_frame};
 
 }  // namespace
 

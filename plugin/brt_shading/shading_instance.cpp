@@ -53,7 +53,8 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   material_crc_ = file_crc(material_path_);
   evaluator_ = std::make_unique<MaterialEvaluator>(material_);
   transfer_ = read_transfer_asset(transfer_path_);
-  lighting_ = rotated(read_lighting_asset(lighting_path).lobes, Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180));
+  map_lighting_ = read_lighting_asset(lighting_path).lobes;
+  lighting_ = rotated(map_lighting_, Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180));
 }
 
 void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
@@ -88,6 +89,14 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
   b.radiance->relight(lighting_);
   meshes_[mesh_id] = std::move(b);
+}
+
+void ShadingInstance::begin_frame(const brt_frame& frame) {
+  Rotation r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.m[i][j] = frame.environment_rotation[3 * i + j];
+  lighting_ = rotated(map_lighting_, r);
+  for (auto& [id, mesh] : meshes_) mesh.radiance->relight(lighting_);
 }
 
 bool ShadingInstance::accept(const brt_hit& hit) const {

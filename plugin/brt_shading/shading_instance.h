@@ -12,7 +12,8 @@
 //   "mode":      "brt" (the only one so far)
 //   "transfer":  the Transfer asset (brt-compress transfer) of this scene, required
 //   "lighting":  the SRBF lighting asset (brt-compress light), required
-//   "rotate_y":  degrees the environment is turned about +y (default 0)
+//   "rotate_y":  degrees the environment is turned about +y (default 0), until the host's
+//                first begin_frame (ABI 1.1) gives the frame's rotation
 // Relative paths are resolved against the scene's folder.
 #include <map>
 #include <memory>
@@ -33,6 +34,9 @@ class ShadingInstance {
   // Refuses a mesh the transfer was not made for (name, vertex count, mesh CRC) or a
   // transfer made for another material or tile size.
   void bind(std::uint32_t mesh_id, const brt_mesh_view& mesh);
+  // Relights every bound mesh for the frame's environment rotation (which replaces
+  // rotate_y: the host's frame says the whole turn).
+  void begin_frame(const brt_frame& frame);
   bool accept(const brt_hit& hit) const;
   void shade(const brt_hit& hit, const float view[3], float radiance[3]) const;
 
@@ -51,7 +55,7 @@ class ShadingInstance {
   MaterialAsset material_;
   std::unique_ptr<MaterialEvaluator> evaluator_;
   TransferAsset transfer_;
-  LobeSet lighting_;  // turned to world space
+  LobeSet map_lighting_, lighting_;  // as fitted to the map; turned to world space
   std::map<std::uint32_t, BoundMesh> meshes_;
 };
 

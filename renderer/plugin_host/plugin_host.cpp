@@ -48,15 +48,25 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::string& name,
     refuse("built for shading ABI " + std::to_string(table->abi_major) + "." + std::to_string(table->abi_minor) +
            ", this brt-render speaks ABI " + std::to_string(BRT_SHADING_ABI_MAJOR) + "." +
            std::to_string(BRT_SHADING_ABI_MINOR) + " (major versions must match)");
-  if (table->struct_size < sizeof(brt_shading_plugin))
+  if (table->struct_size < BRT_SHADING_TABLE_SIZE_1_0)
     refuse("function table is " + std::to_string(table->struct_size) + " bytes, expected at least " +
-           std::to_string(sizeof(brt_shading_plugin)));
+           std::to_string(BRT_SHADING_TABLE_SIZE_1_0) + " (ABI 1.0)");
   if (!table->name || !table->create || !table->destroy || !table->bind_mesh || !table->accept_hit || !table->shade)
     refuse("function table has a null entry");
   return std::shared_ptr<PluginLibrary>(new PluginLibrary(handle, table, path));
 }
 
 PluginLibrary::~PluginLibrary() { dlclose(handle_); }
+
+PluginLibrary::FrameFunction PluginLibrary::begin_frame() const {
+  // A table older than 1.1 is shorter: its begin_frame field is not there to read.
+  if (table_->abi_minor < 1 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  return table_->begin_frame;
+}
+
+void PluginInstance::begin_frame(const brt_frame& frame) const {
+  if (const PluginLibrary::FrameFunction f = library_->begin_frame()) f(instance_, &frame);
+}
 
 PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std::string& parameters_json,
                                const std::string& base_dir, const std::string& material_name)

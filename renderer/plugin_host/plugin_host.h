@@ -20,6 +20,9 @@ class PluginLibrary {
   PluginLibrary& operator=(const PluginLibrary&) = delete;
 
   const brt_shading_plugin& table() const { return *table_; }
+  // The 1.1 begin_frame of the table, or null (a 1.0 plugin, or none given).
+  using FrameFunction = void (*)(brt_plugin_instance*, const brt_frame*);
+  FrameFunction begin_frame() const;
   const std::string& path() const { return path_; }
 
  private:
@@ -44,6 +47,9 @@ class PluginInstance {
   void shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
     library_->table().shade(instance_, &hit, view, radiance);
   }
+  // Before every frame (ABI 1.1; nothing for a 1.0 plugin). Const: the host's object is
+  // unchanged, the plugin's instance may update itself.
+  void begin_frame(const brt_frame& frame) const;
 
  private:
   std::shared_ptr<PluginLibrary> library_;

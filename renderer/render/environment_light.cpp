@@ -7,11 +7,15 @@
 
 namespace brt {
 
+void EnvironmentLight::set_rotation(double degrees) {
+  env_.rotation_degrees = degrees;
+  cos_r_ = std::cos(degrees * kPi / 180.0);
+  sin_r_ = std::sin(degrees * kPi / 180.0);
+}
+
 EnvironmentLight::EnvironmentLight(const Environment& environment, bool importance)
     : env_(environment), importance_(importance) {
-  const double r = env_.rotation_degrees * kPi / 180.0;
-  cos_r_ = std::cos(r);
-  sin_r_ = std::sin(r);
+  set_rotation(env_.rotation_degrees);
   if (!env_.map) {
     black_ = env_.scale * max_component(env_.color) <= 0;
     importance_ = false;

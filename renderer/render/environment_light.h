@@ -17,6 +17,10 @@ class EnvironmentLight {
   EnvironmentLight(const Environment& environment, bool importance = true);
 
   bool black() const { return black_; }
+  // Turns the environment to `degrees` about +Y (the sampling distribution lives in map
+  // space and stays): relighting between frames without rebuilding it.
+  void set_rotation(double degrees);
+  double rotation_degrees() const { return env_.rotation_degrees; }
   Rgb radiance(Vec3 world_direction) const;
   // Radiance and sampling density of a direction, from one texel lookup.
   Rgb evaluate(Vec3 world_direction, double& pdf) const;

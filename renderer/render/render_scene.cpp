@@ -61,6 +61,11 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
 
 RenderScene::~RenderScene() = default;
 
+void RenderScene::begin_frame(const brt_frame& frame) const {
+  for (const auto& plugin : plugins_)
+    if (plugin) plugin->begin_frame(frame);
+}
+
 void RenderScene::add_plain_object(std::uint32_t index) {
   const SceneObject& object = scene_.objects[index];
   // Plugin materials apply to whole objects (the scene loader never mixes them per face).

@@ -41,6 +41,8 @@ class RenderScene {
   // The largest coordinate magnitude of the scene: the scale of ray offsets near 0.
   double scale() const { return scale_; }
   bool has_plugins() const { return has_plugins_; }
+  // Tells every plugin instance a frame begins (ABI 1.1), from one thread between frames.
+  void begin_frame(const brt_frame& frame) const;
   brt_hit plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const;
 
  private:

@@ -182,5 +182,50 @@ TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {
   EXPECT_EQ(good.exit_code, 0) << good.output;
 }
 
+// Relighting without a new precompute: the lighting turned by --rotate-y, the last of two
+// --light-orbit frames (relit by the ABI 1.1 begin_frame) and a lighting asset whose lobes
+// were turned before it was written all give the same image.
+TEST_F(BrtMode, TurningTheEnvironmentEqualsLightingFromATurnedMap) {
+  make_material("--procedural roughhole --param radius=0.3", "holes");
+  test::write_text(dir.path("scene.json"), scene("holes.brt", "[0.8, 1.6, 0.9]"));
+  ASSERT_EQ(compress("transfer " + dir.path("scene.json") + " --bounces 0 --srbf 162 --directions 2048 -o " +
+                     dir.path("t.brt"))
+                .exit_code,
+            0);
+  LightingAsset turned;
+  turned.basis = LobeBasis::Free;
+  turned.lobes = rotated(light, Rotation::axis_angle({0, 1, 0}, 40 * kPi / 180));
+  write_lighting_asset(dir.path("turned.brt"), turned, make_provenance(0, nullptr, {}));
+  const std::string common = dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") + " --spp 1";
+  const test::CommandRun a = render(common + " --lighting " + dir.path("turned.brt") + " -o " + dir.path("a.exr"));
+  const test::CommandRun b =
+      render(common + " --lighting " + dir.path("light.brt") + " --rotate-y 40 -o " + dir.path("b.exr"));
+  const test::CommandRun c =
+      test::run_command(std::string(BRT_RENDER) + " " + common + " --lighting " + dir.path("light.brt") +
+                        " --frames 2 --light-orbit 80 -o " + dir.path("c.exr"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find("2 frames, "), std::string::npos) << c.output;
+  const Image ia = read_image(dir.path("a.exr")), ib = read_image(dir.path("b.exr")),
+              ic = read_image(dir.path("c.exr"));
+  double peak = 0, ab = 0, ac = 0;
+  for (std::size_t i = 0; i < ia.rgb.size(); ++i) {
+    peak = std::max(peak, double(ia.rgb[i]));
+    ab = std::max(ab, std::fabs(double(ia.rgb[i]) - ib.rgb[i]));
+    ac = std::max(ac, std::fabs(double(ia.rgb[i]) - ic.rgb[i]));
+  }
+  EXPECT_GT(peak, 0.1);
+  EXPECT_LT(ab, 1e-4 * peak);
+  EXPECT_LT(ac, 1e-4 * peak);
+  // Not the unturned lighting (the test would pass with rotation ignored otherwise).
+  const test::CommandRun d = render(common + " --lighting " + dir.path("light.brt") + " -o " + dir.path("d.exr"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const Image id = read_image(dir.path("d.exr"));
+  double ad = 0;
+  for (std::size_t i = 0; i < ia.rgb.size(); ++i) ad = std::max(ad, std::fabs(double(ia.rgb[i]) - id.rgb[i]));
+  EXPECT_GT(ad, 0.05 * peak);
+}
+
 }  // namespace
 }  // namespace brt

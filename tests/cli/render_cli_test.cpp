@@ -177,8 +177,9 @@ TEST_F(RenderCli, InterruptedRenderLeavesNothingBehind) {
                                          " --spp 1000000 --variance " + dir.path("var.exr"));
       EXPECT_EQ(r.exit_code, std::string(signal) == "INT" ? 130 : 143) << signal << " " << after << ": " << r.output;
       // Within the first half second the program may still be starting (before its handler).
-      if (std::string(after) != "0.3")
+      if (std::string(after) != "0.3") {
         EXPECT_NE(r.output.find(std::string(signal) == "INT" ? "interrupted" : "terminated"), std::string::npos);
+      }
       EXPECT_EQ(dir.files(), before) << signal << " after " << after << "s";
     }
 }

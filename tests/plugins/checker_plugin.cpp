@@ -53,15 +53,17 @@ void shade(const brt_plugin_instance* instance, const brt_hit*, const float*, fl
   for (int c = 0; c < 3; ++c) radiance[c] = instance->color[c];
 }
 
-const brt_shading_plugin table = {sizeof(brt_shading_plugin),
+// A 1.0 plugin (its table ends at shade): hosts of 1.1 and later still load it.
+const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
                                   BRT_SHADING_ABI_MAJOR,
-                                  BRT_SHADING_ABI_MINOR,
+                                  0,
                                   "test_checker",
                                   create,
                                   destroy,
                                   bind_mesh,
                                   accept_hit,
-                                  shade};
+                                  shade,
+                                  nullptr};  // past struct_size: never read
 
 }  // namespace
 

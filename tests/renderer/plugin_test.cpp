@@ -89,6 +89,8 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   const std::string abi = test::error_of([] { PluginLibrary::load("test_bad_abi", kPluginPath); });
   EXPECT_NE(abi.find("ABI 2.0"), std::string::npos) << abi;
   EXPECT_NE(abi.find("major versions must match"), std::string::npos) << abi;
+  const std::string old = test::error_of([] { PluginLibrary::load("test_old_abi", kPluginPath); });
+  EXPECT_NE(old.find("built for shading ABI 0.9, this brt-render speaks ABI 1.1"), std::string::npos) << old;
   const std::string entry = test::error_of([] { PluginLibrary::load("test_no_entry", kPluginPath); });
   EXPECT_NE(entry.find("brt_shading_plugin_entry"), std::string::npos) << entry;
   EXPECT_NE(entry.find("undefined symbol"), std::string::npos) << "dlerror() quoted: " << entry;
@@ -96,6 +98,17 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   EXPECT_NE(missing.find("no_such_plugin.so"), std::string::npos) << missing;
   const std::string not_elf = test::error_of([] { PluginLibrary::load(TEST_PLUGIN_DIR "/CMakeFiles", kPluginPath); });
   EXPECT_NE(not_elf.find("cannot load"), std::string::npos) << not_elf;
+}
+
+// The checker is a 1.0 plugin (its table ends at shade): it loads, renders (the tests
+// above) and is never asked for the 1.1 begin_frame it does not have.
+TEST(PluginHost, LoadsAnAbi10PluginWithoutItsLaterFunctions) {
+  auto library = PluginLibrary::load("test_checker", kPluginPath);
+  EXPECT_EQ(library->table().abi_minor, 0);
+  EXPECT_EQ(library->table().struct_size, BRT_SHADING_TABLE_SIZE_1_0);
+  EXPECT_EQ(library->begin_frame(), nullptr);
+  PluginInstance instance(library, "{}", ".", "tiles");
+  instance.begin_frame(brt_frame{});  // nothing to call: no read past the 1.0 table
 }
 
 TEST(PluginHost, PluginErrorsNameTheMaterial) {

@@ -6,10 +6,13 @@
  * its own or whose struct_size is smaller than the table it was built against; minor
  * versions only ever append fields, so a newer minor still loads.
  *
- * Threading: create, bind_mesh and destroy are called from one thread before/after
- * rendering; accept_hit and shade are called concurrently from every render thread and
- * must not modify the instance. accept_hit may be called more than once for the same
- * primitive and ray, so it must be a pure function of its arguments.
+ * Threading: create, bind_mesh, begin_frame and destroy are called from one thread
+ * before/between/after frames; accept_hit and shade are called concurrently from every
+ * render thread and must not modify the instance. accept_hit may be called more than once
+ * for the same primitive and ray, so it must be a pure function of its arguments.
+ *
+ * Versions: 1.0 is the table up to shade; 1.1 appends begin_frame. A 1.0 plugin (a table
+ * of BRT_SHADING_TABLE_SIZE_1_0 bytes) still loads: the host then never calls begin_frame.
  *
  * Errors: functions that can fail return 0 and write a NUL-terminated message of at most
  * error_size bytes into error; they return 1 on success. */
@@ -24,7 +27,7 @@ extern "C" {
 #endif
 
 #define BRT_SHADING_ABI_MAJOR 1
-#define BRT_SHADING_ABI_MINOR 0
+#define BRT_SHADING_ABI_MINOR 1
 #define BRT_SHADING_PLUGIN_ENTRY "brt_shading_plugin_entry"
 
 /* One plugin instance: a material of the scene. Opaque to the host. */
@@ -65,6 +68,15 @@ typedef struct brt_hit {
   int32_t ray_kind;       /* brt_ray_kind */
 } brt_hit;
 
+/* What changes between the frames of an animation (ABI 1.1). */
+typedef struct brt_frame {
+  uint32_t index; /* 0, 1, ... */
+  /* The environment's rotation this frame, row-major: a direction d of the environment map
+   * arrives from world direction R d. The identity for a scene whose environment is not
+   * turned. */
+  float environment_rotation[9];
+} brt_frame;
+
 typedef struct brt_shading_plugin {
   uint32_t struct_size; /* sizeof(brt_shading_plugin) the plugin was built with */
   uint16_t abi_major;   /* BRT_SHADING_ABI_MAJOR */
@@ -88,7 +100,14 @@ typedef struct brt_shading_plugin {
    * The path ends at a plugin surface: the plugin does its own lighting. */
   void (*shade)(const brt_plugin_instance* instance, const brt_hit* hit, const float view_direction[3],
                 float radiance[3]);
+
+  /* ABI 1.1. Called before every frame, the first included, after bind_mesh; may update the
+   * instance (e.g. relight for the frame's environment). NULL: nothing changes per frame. */
+  void (*begin_frame)(brt_plugin_instance* instance, const brt_frame* frame);
 } brt_shading_plugin;
+
+/* The size of a 1.0 table: everything before begin_frame. */
+#define BRT_SHADING_TABLE_SIZE_1_0 offsetof(brt_shading_plugin, begin_frame)
 
 /* The entry symbol every plugin exports:
  *   BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void); */
