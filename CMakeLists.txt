@@ -42,3 +42,23 @@ add_subdirectory(renderer)
 add_subdirectory(plugin)
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+# cmake --install: the two programs, the brt_shading plugin (lib/brt, where brt-render
+# looks next), the ABI header and a package config, so that another host can
+# find_package(brt) and link brt::shading_abi (tests/install builds one).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+add_library(brt_shading_abi INTERFACE)
+set_target_properties(brt_shading_abi PROPERTIES EXPORT_NAME shading_abi)
+target_include_directories(brt_shading_abi INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/plugin/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS brt-compress brt-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS brt_shading LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/brt)
+install(FILES plugin/include/brt/shading_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/brt)
+install(TARGETS brt_shading_abi EXPORT brtTargets)
+install(EXPORT brtTargets NAMESPACE brt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brt)
+configure_package_config_file(cmake/brtConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/brtConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brt PATH_VARS CMAKE_INSTALL_LIBDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/brtConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brtConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/brtConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brt)

@@ -52,6 +52,12 @@ std::string executable_dir() {
   return ec ? std::string(".") : self.parent_path().string();
 }
 
+// Next to brt-render (the build tree), then ../lib/brt (where cmake --install puts plugins).
+std::vector<std::string> default_plugin_path() {
+  const std::string dir = executable_dir();
+  return {dir, (fs::path(dir).parent_path() / "lib" / "brt").string()};
+}
+
 nlohmann::json error_json(const brt::ImageError& e) {
   return {{"rmse", e.rmse},
           {"psnr", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
@@ -146,7 +152,7 @@ int run(const Options& o) {
                      std::to_string(reference.height) + ", the scene renders " + std::to_string(scene.camera.width) +
                      "x" + std::to_string(scene.camera.height));
   const brt::RenderScene geometry(scene,
-                                  o.plugin_path.empty() ? std::vector<std::string>{executable_dir()} : o.plugin_path);
+                                  o.plugin_path.empty() ? default_plugin_path() : o.plugin_path);
   brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
   const brt::PathContext context{geometry, lights, environment, scene.integrator};
@@ -260,7 +266,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--variance", o.variance, "write the per-pixel variance of the mean to this EXR");
   app.add_option("--plugin-path", o.plugin_path,
-                 "folder to look for NAME.so plugins in (repeatable; default: next to brt-render)");
+                 "folder to look for NAME.so plugins in (repeatable; default: next to brt-render, then ../lib/brt)");
   app.add_option("--env-sampling", o.env_sampling, "environment light sampling")
       ->check(CLI::IsMember({"importance", "uniform"}))
       ->capture_default_str();

@@ -121,3 +121,7 @@ target_compile_definitions(brt_brt_mode_tests PRIVATE BRT_COMPRESS="$<TARGET_FIL
   BRT_RENDER="$<TARGET_FILE:brt-render>")
 add_dependencies(brt_brt_mode_tests brt-compress brt-render brt_shading)
 gtest_discover_tests(brt_brt_mode_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+# cmake --install and a tiny host built against the installed package (find_package(brt)).
+add_test(NAME Install.ATinyHostBuildsAgainstTheInstalledAbi
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})
