@@ -31,6 +31,19 @@ echo "== ground truth: path-traced references (256 spp)"
 echo "== bi-scale ground truth: a sponge mapped over the bunny as real geometry (scenes/bunny_sponge_small.json)"
 bash scripts/build-scenes.sh scenes/bunny_sponge_small.json
 "$render" scenes/bunny_sponge_small.json --mode ground-truth -o "$out/bunny_sponge_small_gt.exr" --spp 128
+echo "== BRT: the macro transfer of the same scene, rendered by the brt_shading plugin"
+"$compress" light scenes/env/sky.exr -o "$out/scene_sky.brt" --set 642 --free 64 > "$out/scene_light_report.txt"
+"$compress" transfer scenes/bunny_sponge_small.json -o "$out/bunny_sponge_small_transfer.brt" \
+  | tee "$out/transfer_report.txt"
+brt=(--mode brt --transfer "$out/bunny_sponge_small_transfer.brt" --lighting "$out/scene_sky.brt")
+{
+  "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_brt.exr" --spp 16 \
+    --reference "$out/bunny_sponge_small_gt.exr"
+  "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_orbit.exr" --spp 1 \
+    --frames 36 --orbit 360
+  "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_relit.exr" --spp 1 \
+    --frames 36 --light-orbit 360
+} | tee "$out/brt_report.txt"
 echo "== error against render time"
 {
   echo "scenes/bunny_sky.json against the 256 spp reference (seed 1 vs seed 0)"

@@ -27,14 +27,34 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t 
   const std::size_t texels = std::size_t(m_.width) * std::size_t(m_.height);
   if (m_.votf && m_.views.size() * texels * sizeof(float) <= table_limit_bytes)
     votf_table_ = reconstruct(m_.votf->model);  // (view, x, y)
-  if (m_.views.size() * texels * 3 * basis_size_ * sizeof(float) <= table_limit_bytes) tabulate_light_weights();
+  // The basis rows a view's weights can use: its clusters' (all of them when the model is
+  // not clustered along the views); the table holds only those.
+  const ClusteredTucker& btf = m_.btf.model;
+  view_rows_.resize(m_.views.size());
+  std::size_t table_floats = 0;
+  for (std::size_t v = 0; v < m_.views.size(); ++v) {
+    if (btf.mode != 1) {
+      view_rows_[v] = {{0, basis_size_}};
+    } else {
+      for (std::uint32_t t = btf.term_begin[v]; t < btf.term_begin[v + 1]; ++t) {
+        const std::uint32_t c = btf.term_cluster[t];
+        view_rows_[v].push_back({basis_offset_[c], basis_offset_[c] + btf.clusters[c].factors[0].cols});
+      }
+    }
+    std::size_t used = 0;
+    for (const auto& [begin, end] : view_rows_[v]) used += end - begin;
+    view_used_.push_back(used);
+    view_start_.push_back(table_floats);
+    table_floats += texels * 3 * used;
+  }
+  if (table_floats * sizeof(float) <= table_limit_bytes) tabulate_light_weights(table_floats);
 }
 
 // The light weights of every view and texel at once: the BTF model with each cluster's
 // light factor replaced by its block of the identity (basis rows at the cluster's offset)
 // reconstructs, slice by slice along the views, exactly the weights, with the engine's
 // mode-by-mode expansion instead of a full core contraction per texel.
-void MaterialEvaluator::tabulate_light_weights() {
+void MaterialEvaluator::tabulate_light_weights(std::size_t floats) {
   ClusteredTucker weights_model = m_.btf.model;
   weights_model.shape[0] = basis_size_;
   for (std::size_t c = 0; c < weights_model.clusters.size(); ++c) {
@@ -44,24 +64,35 @@ void MaterialEvaluator::tabulate_light_weights() {
     u.values.assign(basis_size_ * rank, 0.0f);
     for (std::size_t r = 0; r < rank; ++r) u.values[(basis_offset_[c] + r) * rank + r] = 1.0f;
   }
-  const std::size_t w = std::size_t(m_.width), h = std::size_t(m_.height), row = 3 * basis_size_;
-  std::vector<float> table(m_.views.size() * w * h * row);
+  std::vector<float> table(floats);
+  const std::size_t w = std::size_t(m_.width), h = std::size_t(m_.height);
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t view = 0; view < m_.views.size(); ++view) {
     const Tensor slice = reconstruct_slice(weights_model, view);  // (basis, x, y, ch)
-    for (std::size_t k = 0; k < basis_size_; ++k)
-      for (std::size_t x = 0; x < w; ++x)
-        for (std::size_t y = 0; y < h; ++y)
-          for (std::size_t ch = 0; ch < 3; ++ch)
-            table[((view * h + y) * w + x) * row + ch * basis_size_ + k] = slice[((k * w + x) * h + y) * 3 + ch];
+    const std::size_t used = view_used_[view];
+    for (std::size_t y = 0; y < h; ++y)
+      for (std::size_t x = 0; x < w; ++x) {
+        float* row = &table[view_start_[view] + (y * w + x) * 3 * used];
+        for (std::size_t ch = 0; ch < 3; ++ch) {
+          std::size_t j = ch * used;
+          for (const auto& [begin, end] : view_rows_[view])
+            for (std::size_t k = begin; k < end; ++k) row[j++] = slice[((k * w + x) * h + y) * 3 + ch];
+        }
+      }
   }
   table_ = std::move(table);
 }
 
 void MaterialEvaluator::add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const {
   if (!table_.empty()) {
-    const float* row = &table_[((view * std::size_t(m_.height) + y) * std::size_t(m_.width) + x) * 3 * basis_size_];
-    for (std::size_t i = 0; i < 3 * basis_size_; ++i) sum[i] += w * row[i];
+    const std::size_t used = view_used_[view];
+    const float* row = &table_[view_start_[view] + (y * std::size_t(m_.width) + x) * 3 * used];
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (const auto& [begin, end] : view_rows_[view]) {
+        double* out = sum + ch * basis_size_ + begin;
+        for (std::size_t k = 0; k < end - begin; ++k) out[k] += w * row[k];
+        row += end - begin;
+      }
     return;
   }
   double* scratch = scratch_buffer(scratch_btf_);

@@ -53,14 +53,20 @@ class MaterialEvaluator {
   // sum[ch * basis + k] += w * (the BTF at view sample `view` and texel (x, y), contracted
   // over everything but the light mode).
   void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
-  void tabulate_light_weights();
+  void tabulate_light_weights(std::size_t floats);
 
   const MaterialAsset& m_;
   DirectionInterpolator lights_, views_;
   std::vector<std::size_t> basis_offset_;
   std::size_t basis_size_ = 0;
   std::size_t scratch_btf_ = 0, scratch_votf_ = 0;
-  std::vector<float> table_;  // ((view * height + y) * width + x) * 3 * basis + ch * basis + k
+  // Per view sample, the ranges of basis rows its clusters own: the weights are zero
+  // elsewhere, so the table holds only those (an eighth of a row for 8 clusters: 8x less
+  // memory, and a lookup reads a few cache lines instead of 36).
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> view_rows_;
+  std::vector<std::size_t> view_used_, view_start_;  // rows used; the view's first float in table_
+  // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
+  std::vector<float> table_;
   Tensor votf_table_;         // (view, x, y)
 };
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -92,6 +93,9 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
 }
 
 void ShadingInstance::begin_frame(const brt_frame& frame) {
+  // A camera orbit keeps the environment: nothing to redo.
+  if (std::equal(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_)) return;
+  std::copy(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_);
   Rotation r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[i][j] = frame.environment_rotation[3 * i + j];

@@ -56,6 +56,7 @@ class ShadingInstance {
   std::unique_ptr<MaterialEvaluator> evaluator_;
   TransferAsset transfer_;
   LobeSet map_lighting_, lighting_;  // as fitted to the map; turned to world space
+  float frame_rotation_[9] = {};      // the last frame's (none yet: all zero)
   std::map<std::uint32_t, BoundMesh> meshes_;
 };
 
