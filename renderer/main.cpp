@@ -151,8 +151,7 @@ int run(const Options& o) {
     throw brt::Error(o.reference + ": reference is " + std::to_string(reference.width) + "x" +
                      std::to_string(reference.height) + ", the scene renders " + std::to_string(scene.camera.width) +
                      "x" + std::to_string(scene.camera.height));
-  const brt::RenderScene geometry(scene,
-                                  o.plugin_path.empty() ? default_plugin_path() : o.plugin_path);
+  const brt::RenderScene geometry(scene, o.plugin_path.empty() ? default_plugin_path() : o.plugin_path);
   brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
   const brt::PathContext context{geometry, lights, environment, scene.integrator};

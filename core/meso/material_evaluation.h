@@ -67,7 +67,7 @@ class MaterialEvaluator {
   std::vector<std::size_t> view_used_, view_start_;  // rows used; the view's first float in table_
   // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
   std::vector<float> table_;
-  Tensor votf_table_;         // (view, x, y)
+  Tensor votf_table_;  // (view, x, y)
 };
 
 }  // namespace brt

@@ -42,17 +42,27 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   const nlohmann::json parsed = nlohmann::json::parse(parameters_json, nullptr, false);
   if (parsed.is_discarded()) throw Error("parameters: not valid JSON");
   JsonFields p(parsed, "parameters", "");
-  material_path_ = resolved(p.string("material"), base_dir);
-  tile_size_ = p.number("tile_size");
-  if (!(tile_size_ > 0)) p.fail("tile_size", "a positive world length");
+  const std::string material = p.string("material");
+  if (material == "lambert") {
+    material_path_ = material;
+    albedo_ = p.rgb("albedo", {0.8, 0.8, 0.8});
+    if (std::min({albedo_.r, albedo_.g, albedo_.b}) < 0 || std::max({albedo_.r, albedo_.g, albedo_.b}) > 1)
+      p.fail("albedo", "three numbers in [0, 1]");
+  } else {
+    material_path_ = resolved(material, base_dir);
+    tile_size_ = p.number("tile_size");
+    if (!(tile_size_ > 0)) p.fail("tile_size", "a positive world length");
+  }
   if (p.string("mode", "brt") != "brt") p.fail("mode", "\"brt\"");
   transfer_path_ = resolved(p.string("transfer"), base_dir);
   const std::string lighting_path = resolved(p.string("lighting"), base_dir);
   const double rotate_y = p.number("rotate_y", 0);
   p.finish();
-  material_ = read_material_asset(material_path_);
-  material_crc_ = file_crc(material_path_);
-  evaluator_ = std::make_unique<MaterialEvaluator>(material_);
+  if (material != "lambert") {
+    material_ = read_material_asset(material_path_);
+    material_crc_ = file_crc(material_path_);
+    evaluator_ = std::make_unique<MaterialEvaluator>(material_);
+  }
   transfer_ = read_transfer_asset(transfer_path_);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
   lighting_ = rotated(map_lighting_, Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180));
@@ -71,25 +81,34 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
         fmt::format("{}: object '{}': the transfer was made for another mesh ({} vertices, CRC-32 {:08x}; this "
                     "one has {} vertices, CRC-32 {:08x})",
                     transfer_path_, name, t.vertex_count, t.mesh_crc, m.vertex_count, view_crc(m)));
+  if (lambert() != (t.material == "lambert"))
+    throw Error(fmt::format("{}: object '{}': the transfer was made for material {}, the scene gives it {}",
+                            transfer_path_, name, t.material, material_path_));
+  if (!lambert()) check_bi_scale(t, m);
+  BoundMesh b;
+  b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
+  if (!lambert()) {
+    b.normals.assign(m.normals, m.normals + 3 * std::size_t(m.vertex_count));
+    b.uvs.assign(m.uvs, m.uvs + 2 * std::size_t(m.vertex_count));
+    b.tangents.assign(m.tangents, m.tangents + 4 * std::size_t(m.vertex_count));
+    b.surface = std::make_unique<BiScaleSurface>(
+        SurfaceArrays{b.normals.data(), b.uvs.data(), b.tangents.data(), b.indices.data()}, tile_size_, *evaluator_);
+  }
+  b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
+  b.radiance->relight(lighting_);
+  meshes_[mesh_id] = std::move(b);
+}
+
+void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const {
   if (t.material_crc != material_crc_ || t.light_basis_size != evaluator_->light_basis_size())
     throw Error(
         fmt::format("{}: object '{}': the transfer was made for another material ({}, CRC-32 {:08x}; {} has "
                     "CRC-32 {:08x})",
-                    transfer_path_, name, t.material, t.material_crc, material_path_, material_crc_));
+                    transfer_path_, t.name, t.material, t.material_crc, material_path_, material_crc_));
   if (std::fabs(t.tile_size - tile_size_) > 1e-9 * tile_size_)
     throw Error(fmt::format("{}: object '{}': the transfer was made with tile_size {:g}, the material has {:g}",
-                            transfer_path_, name, t.tile_size, tile_size_));
-  if (!m.uvs) throw Error(fmt::format("object '{}': a bi-scale material needs a mesh with uvs", name));
-  BoundMesh b;
-  b.normals.assign(m.normals, m.normals + 3 * std::size_t(m.vertex_count));
-  b.uvs.assign(m.uvs, m.uvs + 2 * std::size_t(m.vertex_count));
-  b.tangents.assign(m.tangents, m.tangents + 4 * std::size_t(m.vertex_count));
-  b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
-  b.surface = std::make_unique<BiScaleSurface>(
-      SurfaceArrays{b.normals.data(), b.uvs.data(), b.tangents.data(), b.indices.data()}, tile_size_, *evaluator_);
-  b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
-  b.radiance->relight(lighting_);
-  meshes_[mesh_id] = std::move(b);
+                            transfer_path_, t.name, t.tile_size, tile_size_));
+  if (!m.uvs) throw Error(fmt::format("object '{}': a bi-scale material needs a mesh with uvs", t.name));
 }
 
 void ShadingInstance::begin_frame(const brt_frame& frame) {
@@ -104,6 +123,7 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
 }
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
+  if (lambert()) return true;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d);
 }
@@ -111,21 +131,31 @@ bool ShadingInstance::accept(const brt_hit& hit) const {
 void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
   const BoundMesh& b = mesh(hit.mesh_id);
   const double b1 = hit.barycentric[0], b2 = hit.barycentric[1], w[3] = {1 - b1 - b2, b1, b2};
+  const std::uint32_t* corner = &b.indices[3 * hit.triangle];
+  if (lambert()) {  // r_p is the irradiance per channel
+    const double albedo[3] = {albedo_.r, albedo_.g, albedo_.b};
+    for (int ch = 0; ch < 3; ++ch) {
+      double e = 0;
+      for (int j = 0; j < 3; ++j) e += w[j] * b.radiance->at(corner[j])[ch];
+      radiance[ch] = static_cast<float>(std::max(0.0, albedo[ch] / kPi * e));
+    }
+    return;
+  }
   const SurfacePoint p = b.surface->point(hit.triangle, b1, b2);
   const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
   const std::size_t rows = b.radiance->rows();
   thread_local std::vector<float> weights;  // shade runs on every render thread
   weights.resize(rows);
-  const float* k = weights.data();
   evaluator_->light_weights(v, p.s, p.t, weights.data());
-  const std::uint32_t* corner = &b.indices[3 * hit.triangle];
   const std::size_t per_channel = rows / 3;
   for (int ch = 0; ch < 3; ++ch) {
+    const float* k = weights.data() + ch * per_channel;
     double sum = 0;
     for (int j = 0; j < 3; ++j) {
       const float* r = b.radiance->at(corner[j]) + ch * per_channel;
       double dotted = 0;
-      for (std::size_t i = 0; i < per_channel; ++i) dotted += double(k[ch * per_channel + i]) * r[i];
+      for (std::size_t i = 0; i < per_channel; ++i)  // most weights are zero: other clusters' rows
+        if (k[i] != 0) dotted += double(k[i]) * r[i];
       sum += w[j] * dotted;
     }
     radiance[ch] = static_cast<float>(std::max(0.0, sum));  // compressed transfers can ring below zero

@@ -6,9 +6,14 @@
 // (BiScaleSurface::stops, the rule the transfer precompute used), and a kept hit is shaded
 // by its texel's light weights for the view dotted with r_p interpolated over its triangle.
 //
+// A Lambert object of the transfer (a flat rank-1 material, light basis cos theta) is
+// shaded the same way: albedo / pi times its interpolated r_p, the irradiance with the
+// scene's shadows and bounces; it keeps every hit.
+//
 // Parameters (JSON object, every key checked):
-//   "material":  the material asset (.brt from brt-compress material), required
-//   "tile_size": world length of one tile, required (> 0; must equal the transfer's)
+//   "material":  the material asset (.brt from brt-compress material), or "lambert"
+//   "tile_size": world length of one tile (> 0; must equal the transfer's); not for lambert
+//   "albedo":    lambert only: [r, g, b] in [0, 1] (default 0.8)
 //   "mode":      "brt" (the only one so far)
 //   "transfer":  the Transfer asset (brt-compress transfer) of this scene, required
 //   "lighting":  the SRBF lighting asset (brt-compress light), required
@@ -49,14 +54,18 @@ class ShadingInstance {
   };
   const BoundMesh& mesh(std::uint32_t id) const { return meshes_.at(id); }
 
+  bool lambert() const { return evaluator_ == nullptr; }
+  void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
+
   std::string material_path_, transfer_path_;
   double tile_size_ = 0;
+  Rgb albedo_{0, 0, 0};  // lambert only
   std::uint32_t material_crc_ = 0;
   MaterialAsset material_;
   std::unique_ptr<MaterialEvaluator> evaluator_;
   TransferAsset transfer_;
   LobeSet map_lighting_, lighting_;  // as fitted to the map; turned to world space
-  float frame_rotation_[9] = {};      // the last frame's (none yet: all zero)
+  float frame_rotation_[9] = {};     // the last frame's (none yet: all zero)
   std::map<std::uint32_t, BoundMesh> meshes_;
 };
 

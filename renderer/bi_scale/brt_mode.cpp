@@ -9,21 +9,34 @@
 namespace brt {
 
 int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
+  // The transfer's Lambert objects: plain, non-emitting Lambert materials on whole objects.
+  std::vector<bool> lambert(scene.materials.size(), false);
+  for (const SceneObject& o : scene.objects) {
+    const Material& m = scene.materials[o.material];
+    lambert[o.material] = m.kind == Material::Kind::surface && m.bsdf.type == Bsdf::Type::lambert &&
+                          max_component(m.emission) == 0 && o.triangle_materials.empty() && !o.is_instanced();
+  }
   int count = 0;
-  for (Material& m : scene.materials) {
-    if (m.kind != Material::Kind::bi_scale) continue;
-    const nlohmann::json parameters = {{"material", std::filesystem::absolute(m.bi_scale.asset).string()},
-                                       {"tile_size", m.bi_scale.tile_size},
-                                       {"mode", "brt"},
-                                       {"transfer", std::filesystem::absolute(assets.transfer).string()},
-                                       {"lighting", std::filesystem::absolute(assets.lighting).string()},
-                                       {"rotate_y", scene.environment.rotation_degrees}};
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    Material& m = scene.materials[i];
+    if (m.kind != Material::Kind::bi_scale && !lambert[i]) continue;
+    nlohmann::json parameters = {{"mode", "brt"},
+                                 {"transfer", std::filesystem::absolute(assets.transfer).string()},
+                                 {"lighting", std::filesystem::absolute(assets.lighting).string()},
+                                 {"rotate_y", scene.environment.rotation_degrees}};
+    if (lambert[i]) {
+      parameters["material"] = "lambert";
+      parameters["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};
+    } else {
+      parameters["material"] = std::filesystem::absolute(m.bi_scale.asset).string();
+      parameters["tile_size"] = m.bi_scale.tile_size;
+    }
+    ++count;
     m.kind = Material::Kind::plugin;
     m.plugin = "brt_shading";
     m.parameters_json = parameters.dump();
-    ++count;
   }
-  if (count == 0) throw Error(scene.file + ": --mode brt: the scene has no bi_scale material");
+  if (count == 0) throw Error(scene.file + ": --mode brt: the scene has no bi_scale or Lambert material");
   return count;
 }
 

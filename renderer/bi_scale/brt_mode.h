@@ -1,8 +1,10 @@
 #pragma once
-// --mode brt: every bi_scale material of the scene becomes a material of the brt_shading
-// plugin (plugin/brt_shading/shading_instance.h) that renders it from a precomputed
-// transfer and an SRBF lighting asset; the host path traces everything else as before
-// (paths end at the plugin's surfaces, which do their own lighting).
+// --mode brt: every bi_scale material of the scene, and every plain non-emitting Lambert
+// material on mesh objects (the transfer's flat rank-1 objects), becomes a material of
+// the brt_shading plugin (plugin/brt_shading/shading_instance.h), which renders it from a
+// precomputed transfer and an SRBF lighting asset: a frame is camera rays and per-vertex
+// products. The host path traces anything else as before (emitters, other materials;
+// paths end at the plugin's surfaces, which do their own lighting).
 #include <string>
 
 #include "renderer/scene/scene.h"
@@ -15,7 +17,7 @@ struct BrtModeAssets {
 
 // The lighting asset is turned as the scene's environment is (environment.rotation).
 // Returns the number of materials handed to the plugin; throws brt::Error naming the scene
-// file when it has no bi_scale material.
+// file when there is none.
 int use_brt_plugin(Scene& scene, const BrtModeAssets& assets);
 
 }  // namespace brt

@@ -96,6 +96,35 @@ TEST_F(BrtMode, FlatTileUnderSrbfLightIsAlbedoOverPiTimesIrradiance) {
   EXPECT_LT(worst, bound);
 }
 
+// A Lambert plane in BRT mode (the transfer's flat rank-1 object, shaded by the plugin)
+// under the SRBF light: albedo / pi times the analytic irradiance at every pixel, within
+// the transfer's reported projection and compression errors.
+TEST_F(BrtMode, LambertPlaneIsTheAnalyticRadiance) {
+  test::write_text(dir.path("scene.json"), R"({"camera": {"eye": [0.2, 2.5, 0.3], "look_at": [0, 0, 0], "fov": 30,
+      "resolution": [24, 24]}, "environment": {"color": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.7, 0.6, 0.5]}},
+      "objects": [{"name": "plane", "mesh": "plane.obj", "material": "white"}]})");
+  ASSERT_EQ(compress("transfer " + dir.path("scene.json") + " --bounces 0 -o " + dir.path("t.brt")).exit_code, 0);
+  const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
+                                    " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const TransferAsset transfer = read_transfer_asset(dir.path("t.brt"));
+  EXPECT_LT(transfer.objects[0].compression_error, 1e-4);
+  const double bound = transfer.objects[0].projection_error + transfer.objects[0].compression_error + 1e-3;
+  Rgb irradiance{0, 0, 0};
+  for (const Lobe& l : light)
+    irradiance = irradiance + gaussian_srbf_clamped_cosine_integral(l.centre.y, l.bandwidth) * l.weight;
+  const Rgb expected = (1 / kPi) * (Rgb{0.7, 0.6, 0.5} * irradiance);
+  const Image image = read_image(dir.path("brt.exr"));
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb c = image.at(x, y);
+      ASSERT_NEAR(c.r, expected.r, bound * expected.r) << x << " " << y;
+      ASSERT_NEAR(c.g, expected.g, bound * expected.g) << x << " " << y;
+      ASSERT_NEAR(c.b, expected.b, bound * expected.b) << x << " " << y;
+    }
+}
+
 // A roughhole plate over an emitting backdrop (radiance 10, far above anything the plate
 // reflects): a pixel is a hole where it sees the backdrop. BRT mode (the VOTF's occlusion
 // rule on camera rays) and the explicit-geometry ground truth agree on every pixel except
