@@ -1,8 +1,16 @@
 # Shading plugins that prove the ABI end to end (loaded by the renderer tests as NAME.so
 # from this folder).
 foreach(plugin checker bad_abi old_abi no_entry)
-  add_library(test_${plugin} MODULE ${plugin}_plugin.cpp)
+  if(plugin MATCHES "_abi$")
+    add_library(test_${plugin} MODULE wrong_abi_plugin.cpp)
+  else()
+    add_library(test_${plugin} MODULE ${plugin}_plugin.cpp)
+  endif()
   set_target_properties(test_${plugin} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
   target_include_directories(test_${plugin} PRIVATE ${PROJECT_SOURCE_DIR}/plugin/include)
 endforeach()
+target_compile_definitions(test_bad_abi PRIVATE TEST_ABI_MAJOR=BRT_SHADING_ABI_MAJOR+1 TEST_ABI_MINOR=0
+  TEST_PLUGIN_NAME="test_bad_abi")
+target_compile_definitions(test_old_abi PRIVATE TEST_ABI_MAJOR=BRT_SHADING_ABI_MAJOR-1 TEST_ABI_MINOR=9
+  TEST_PLUGIN_NAME="test_old_abi")
 target_link_libraries(test_checker PRIVATE nlohmann_json::nlohmann_json)

@@ -1,12 +1,13 @@
-// Test plugin built for an older ABI major version (0.9): the host must refuse it, as a
-// host of an older major refuses a newer plugin (test_bad_abi).
+// Test plugins built for another ABI major version, which the host must refuse: built as
+// test_bad_abi (a future major, 2.0) and test_old_abi (an older one, 0.9), so that both a
+// host older than its plugin and one newer are covered.
 #include "brt/shading_plugin.h"
 
 namespace {
 const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
-                                  BRT_SHADING_ABI_MAJOR - 1,
-                                  9,
-                                  "test_old_abi",
+                                  TEST_ABI_MAJOR,
+                                  TEST_ABI_MINOR,
+                                  TEST_PLUGIN_NAME,
                                   nullptr,
                                   nullptr,
                                   nullptr,
