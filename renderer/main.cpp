@@ -135,6 +135,7 @@ int run(const Options& o) {
   nlohmann::json bi_scale = nlohmann::json::array();
   scene.environment.rotation_degrees += o.rotate_y;
   if (o.mode == "brt") brt::use_brt_plugin(scene, o.brt);
+  if (o.mode == "path") brt::use_path_plugin(scene);
   for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
     fmt::print(
         "ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
@@ -232,8 +233,9 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", o.output, "output image (.exr)")->required();
   app.add_option("--mode", o.mode,
                  "how bi_scale materials are rendered: ground-truth = their tiles' real geometry in the shell; "
-                 "brt = the brt_shading plugin from a precomputed transfer")
-      ->check(CLI::IsMember({"ground-truth", "brt"}))
+                 "path = path traced with their BTF and VOTF (bi-scale path tracing); brt = the brt_shading "
+                 "plugin from a precomputed transfer")
+      ->check(CLI::IsMember({"ground-truth", "path", "brt"}))
       ->capture_default_str();
   app.add_option("--transfer", o.brt.transfer, "--mode brt: the scene's transfer asset (brt-compress transfer)")
       ->check(CLI::ExistingFile);

@@ -165,24 +165,17 @@ double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
 }
 
 Rgb MaterialEvaluator::btf(Vec3 light, Vec3 view, double s, double t) const {
-  const DirectionWeights wl = lights_.weights(light), wv = views_.weights(view);
-  const Texels k = texels(s, t);
-  double* scratch = scratch_buffer(scratch_btf_);
+  // The factored form, light basis . light weights: the same interpolation of the same
+  // model (it is linear in the light factor), one table lookup per view sample and texel
+  // instead of 36 reconstructions (the path tracer's bi-scale mode evaluates it per vertex).
+  thread_local std::vector<float> basis, weights;
+  basis.resize(basis_size_);
+  weights.resize(3 * basis_size_);
+  light_basis(light, basis.data());
+  light_weights(view, s, t, weights.data());
   double rgb[3] = {0, 0, 0};
-  for (int l = 0; l < 3; ++l) {
-    if (!(wl.weight[l] > 0)) continue;
-    for (int v = 0; v < 3; ++v) {
-      if (!(wv.weight[v] > 0)) continue;
-      for (int c = 0; c < 4; ++c) {
-        if (!(k.w[c] > 0)) continue;
-        const double w = wl.weight[l] * wv.weight[v] * k.w[c];
-        float fibre[3];
-        const std::size_t index[5] = {wl.index[l], wv.index[v], k.x[c], k.y[c], 0};
-        reconstruct_fibre(m_.btf.model, index, 4, fibre, scratch);
-        for (int ch = 0; ch < 3; ++ch) rgb[ch] += w * fibre[ch];
-      }
-    }
-  }
+  for (int ch = 0; ch < 3; ++ch)
+    for (std::size_t k = 0; k < basis_size_; ++k) rgb[ch] += double(basis[k]) * weights[ch * basis_size_ + k];
   return {rgb[0], rgb[1], rgb[2]};
 }
 

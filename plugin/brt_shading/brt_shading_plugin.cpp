@@ -45,6 +45,32 @@ void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float 
 
 void begin_frame(brt_plugin_instance* instance, const brt_frame* frame) { instance->shading.begin_frame(*frame); }
 
+int surface_model(const brt_plugin_instance* instance) { return instance->shading.surface_model(); }
+
+brt::Vec3 vec(const float* v) { return {v[0], v[1], v[2]}; }
+
+void eval(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], const float wi[3],
+          float f_cos[3]) {
+  const brt::Rgb f = instance->shading.eval(*hit, vec(wo), vec(wi));
+  f_cos[0] = static_cast<float>(f.r);
+  f_cos[1] = static_cast<float>(f.g);
+  f_cos[2] = static_cast<float>(f.b);
+}
+
+float pdf(const brt_plugin_instance* instance, const brt_hit* hit, const float*, const float wi[3]) {
+  return static_cast<float>(instance->shading.pdf(*hit, vec(wi)));
+}
+
+int sample(const brt_plugin_instance* instance, const brt_hit* hit, const float*, float u1, float u2, float wi[3],
+           float* pdf_out) {
+  const brt::Vec3 d = instance->shading.sample(*hit, u1, u2);
+  wi[0] = static_cast<float>(d.x);
+  wi[1] = static_cast<float>(d.y);
+  wi[2] = static_cast<float>(d.z);
+  *pdf_out = static_cast<float>(instance->shading.pdf(*hit, d));
+  return *pdf_out > 0;
+}
+
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
                                   BRT_SHADING_ABI_MINOR,
@@ -54,7 +80,11 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   bind_mesh,
                                   accept_hit,
                                   shade,
-                                  begin_frame};
+                                  begin_frame,
+                                  surface_model,
+                                  eval,
+                                  pdf,
+                                  sample};
 
 }  // namespace
 

@@ -53,16 +53,24 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     tile_size_ = p.number("tile_size");
     if (!(tile_size_ > 0)) p.fail("tile_size", "a positive world length");
   }
-  if (p.string("mode", "brt") != "brt") p.fail("mode", "\"brt\"");
-  transfer_path_ = resolved(p.string("transfer"), base_dir);
-  const std::string lighting_path = resolved(p.string("lighting"), base_dir);
-  const double rotate_y = p.number("rotate_y", 0);
+  const std::string mode = p.string("mode", "brt");
+  if (mode != "brt" && mode != "path") p.fail("mode", "\"brt\" or \"path\"");
+  path_ = mode == "path";
+  if (path_ && material == "lambert") p.fail("material", "a material asset (lambert is the host's own in path mode)");
+  std::string lighting_path;
+  double rotate_y = 0;
+  if (!path_) {
+    transfer_path_ = resolved(p.string("transfer"), base_dir);
+    lighting_path = resolved(p.string("lighting"), base_dir);
+    rotate_y = p.number("rotate_y", 0);
+  }
   p.finish();
   if (material != "lambert") {
     material_ = read_material_asset(material_path_);
     material_crc_ = file_crc(material_path_);
     evaluator_ = std::make_unique<MaterialEvaluator>(material_);
   }
+  if (path_) return;
   transfer_ = read_transfer_asset(transfer_path_);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
   lighting_ = rotated(map_lighting_, Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180));
@@ -70,6 +78,14 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
 
 void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   const std::string name = m.name ? m.name : "";
+  if (path_) {
+    if (!m.uvs) throw Error(fmt::format("object '{}': a bi-scale material needs a mesh with uvs", name));
+    BoundMesh b;
+    b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
+    bind_surface(b, m);
+    meshes_[mesh_id] = std::move(b);
+    return;
+  }
   std::size_t object = transfer_.objects.size();
   for (std::size_t o = 0; o < transfer_.objects.size(); ++o)
     if (transfer_.objects[o].name == name) object = o;
@@ -87,16 +103,38 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   if (!lambert()) check_bi_scale(t, m);
   BoundMesh b;
   b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
-  if (!lambert()) {
-    b.normals.assign(m.normals, m.normals + 3 * std::size_t(m.vertex_count));
-    b.uvs.assign(m.uvs, m.uvs + 2 * std::size_t(m.vertex_count));
-    b.tangents.assign(m.tangents, m.tangents + 4 * std::size_t(m.vertex_count));
-    b.surface = std::make_unique<BiScaleSurface>(
-        SurfaceArrays{b.normals.data(), b.uvs.data(), b.tangents.data(), b.indices.data()}, tile_size_, *evaluator_);
-  }
+  if (!lambert()) bind_surface(b, m);
   b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
   b.radiance->relight(lighting_);
   meshes_[mesh_id] = std::move(b);
+}
+
+void ShadingInstance::bind_surface(BoundMesh& b, const brt_mesh_view& m) const {
+  b.normals.assign(m.normals, m.normals + 3 * std::size_t(m.vertex_count));
+  b.uvs.assign(m.uvs, m.uvs + 2 * std::size_t(m.vertex_count));
+  b.tangents.assign(m.tangents, m.tangents + 4 * std::size_t(m.vertex_count));
+  b.surface = std::make_unique<BiScaleSurface>(
+      SurfaceArrays{b.normals.data(), b.uvs.data(), b.tangents.data(), b.indices.data()}, tile_size_, *evaluator_);
+}
+
+Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
+  const SurfacePoint p = point(hit);
+  const Vec3 view = to_tile_frame(wo, p.tangent, p.normal, p.handedness);
+  const Vec3 light = to_tile_frame(wi, p.tangent, p.normal, p.handedness);
+  if (!(view.y > 0 && light.y > 0)) return {0, 0, 0};
+  const Rgb f = evaluator_->btf(light, view, p.s, p.t);
+  return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};  // compressed BTFs can ring below zero
+}
+
+double ShadingInstance::pdf(const brt_hit& hit, Vec3 wi) const {
+  return std::max(0.0, dot(point(hit).normal, wi)) / kPi;
+}
+
+Vec3 ShadingInstance::sample(const brt_hit& hit, double u1, double u2) const {
+  const SurfacePoint p = point(hit);
+  const double r = std::sqrt(u1), phi = 2 * kPi * u2, z = std::sqrt(std::max(0.0, 1 - u1));
+  const Vec3 bitangent = p.handedness * cross(p.normal, p.tangent);
+  return r * std::cos(phi) * p.tangent + r * std::sin(phi) * bitangent + z * p.normal;
 }
 
 void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const {
@@ -112,6 +150,7 @@ void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mes
 }
 
 void ShadingInstance::begin_frame(const brt_frame& frame) {
+  if (path_) return;  // the host lights a surface model itself
   // A camera orbit keeps the environment: nothing to redo.
   if (std::equal(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_)) return;
   std::copy(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_);
@@ -129,6 +168,10 @@ bool ShadingInstance::accept(const brt_hit& hit) const {
 }
 
 void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
+  if (path_) {  // only a host older than ABI 1.2 asks: it cannot path trace a surface model
+    radiance[0] = radiance[1] = radiance[2] = 0;
+    return;
+  }
   const BoundMesh& b = mesh(hit.mesh_id);
   const double b1 = hit.barycentric[0], b2 = hit.barycentric[1], w[3] = {1 - b1 - b2, b1, b2};
   const std::uint32_t* corner = &b.indices[3 * hit.triangle];

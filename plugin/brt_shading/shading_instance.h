@@ -10,13 +10,19 @@
 // shaded the same way: albedo / pi times its interpolated r_p, the irradiance with the
 // scene's shadows and bounces; it keeps every hit.
 //
+// Mode "path" (bi-scale path tracing, ABI 1.2) instead makes the instance a surface model
+// inside the host's path tracer: eval is the material's BTF for a pair of directions at the
+// hit (tile frame, texel interpolated), sampling is cosine-weighted about the normal, and
+// the occlusion rule still decides every hit. No transfer or lighting is read. Only the
+// surface's outer side reflects (the BTF's views are above it).
+//
 // Parameters (JSON object, every key checked):
 //   "material":  the material asset (.brt from brt-compress material), or "lambert"
 //   "tile_size": world length of one tile (> 0; must equal the transfer's); not for lambert
 //   "albedo":    lambert only: [r, g, b] in [0, 1] (default 0.8)
-//   "mode":      "brt" (the only one so far)
-//   "transfer":  the Transfer asset (brt-compress transfer) of this scene, required
-//   "lighting":  the SRBF lighting asset (brt-compress light), required
+//   "mode":      "brt" (default) or "path"
+//   "transfer":  brt mode: the Transfer asset (brt-compress transfer) of this scene
+//   "lighting":  brt mode: the SRBF lighting asset (brt-compress light)
 //   "rotate_y":  degrees the environment is turned about +y (default 0), until the host's
 //                first begin_frame (ABI 1.1) gives the frame's rotation
 // Relative paths are resolved against the scene's folder.
@@ -43,6 +49,12 @@ class ShadingInstance {
   // rotate_y: the host's frame says the whole turn).
   void begin_frame(const brt_frame& frame);
   bool accept(const brt_hit& hit) const;
+  bool surface_model() const { return path_; }
+  // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
+  // sample, and a cosine-weighted direction about the shading normal.
+  Rgb eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
+  double pdf(const brt_hit& hit, Vec3 wi) const;
+  Vec3 sample(const brt_hit& hit, double u1, double u2) const;
   void shade(const brt_hit& hit, const float view[3], float radiance[3]) const;
 
  private:
@@ -55,10 +67,15 @@ class ShadingInstance {
   const BoundMesh& mesh(std::uint32_t id) const { return meshes_.at(id); }
 
   bool lambert() const { return evaluator_ == nullptr; }
+  SurfacePoint point(const brt_hit& hit) const {
+    return mesh(hit.mesh_id).surface->point(hit.triangle, hit.barycentric[0], hit.barycentric[1]);
+  }
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
+  void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
 
   std::string material_path_, transfer_path_;
   double tile_size_ = 0;
+  bool path_ = false;    // mode "path"
   Rgb albedo_{0, 0, 0};  // lambert only
   std::uint32_t material_crc_ = 0;
   MaterialAsset material_;

@@ -40,4 +40,20 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
   return count;
 }
 
+int use_path_plugin(Scene& scene) {
+  int count = 0;
+  for (Material& m : scene.materials) {
+    if (m.kind != Material::Kind::bi_scale) continue;
+    const nlohmann::json parameters = {{"mode", "path"},
+                                       {"material", std::filesystem::absolute(m.bi_scale.asset).string()},
+                                       {"tile_size", m.bi_scale.tile_size}};
+    m.kind = Material::Kind::plugin;
+    m.plugin = "brt_shading";
+    m.parameters_json = parameters.dump();
+    ++count;
+  }
+  if (count == 0) throw Error(scene.file + ": --mode path: the scene has no bi_scale material");
+  return count;
+}
+
 }  // namespace brt

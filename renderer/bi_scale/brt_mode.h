@@ -20,4 +20,9 @@ struct BrtModeAssets {
 // file when there is none.
 int use_brt_plugin(Scene& scene, const BrtModeAssets& assets);
 
+// --mode path (bi-scale path tracing): every bi_scale material becomes a brt_shading
+// surface model (ABI 1.2) that the host path traces with its BTF and VOTF; everything else
+// stays the host's. Returns the number of materials handed over; throws when there is none.
+int use_path_plugin(Scene& scene);
+
 }  // namespace brt

@@ -60,8 +60,14 @@ PluginLibrary::~PluginLibrary() { dlclose(handle_); }
 
 PluginLibrary::FrameFunction PluginLibrary::begin_frame() const {
   // A table older than 1.1 is shorter: its begin_frame field is not there to read.
-  if (table_->abi_minor < 1 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  if (table_->abi_minor < 1 || table_->struct_size < BRT_SHADING_TABLE_SIZE_1_1) return nullptr;
   return table_->begin_frame;
+}
+
+bool PluginLibrary::has_surface_model() const {
+  const brt_shading_plugin& t = *table_;
+  return t.abi_minor >= 2 && t.struct_size >= sizeof(brt_shading_plugin) && t.surface_model && t.eval && t.pdf &&
+         t.sample;
 }
 
 void PluginInstance::begin_frame(const brt_frame& frame) const {
@@ -77,6 +83,7 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
   if (!instance_)
     throw Error("material '" + material_name + "': plugin '" + library_->table().name +
                 "' refused its parameters: " + (error[0] ? error : "(no message)"));
+  surface_model_ = library_->has_surface_model() && library_->table().surface_model(instance_) != 0;
 }
 
 PluginInstance::~PluginInstance() {
@@ -90,6 +97,39 @@ void PluginInstance::bind_mesh(std::uint32_t mesh_id, const brt_mesh_view& mesh)
     throw Error("material '" + material_name_ + "': plugin '" + library_->table().name + "' cannot bind object '" +
                 mesh.name + "': " + (error[0] ? error : "(no message)"));
   }
+}
+
+namespace {
+void to_floats(Vec3 v, float* out) {
+  out[0] = static_cast<float>(v.x);
+  out[1] = static_cast<float>(v.y);
+  out[2] = static_cast<float>(v.z);
+}
+}  // namespace
+
+Rgb PluginInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
+  float o[3], i[3], f[3] = {0, 0, 0};
+  to_floats(wo, o);
+  to_floats(wi, i);
+  library_->table().eval(instance_, &hit, o, i, f);
+  return {f[0], f[1], f[2]};
+}
+
+double PluginInstance::pdf(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
+  float o[3], i[3];
+  to_floats(wo, o);
+  to_floats(wi, i);
+  return library_->table().pdf(instance_, &hit, o, i);
+}
+
+bool PluginInstance::sample(const brt_hit& hit, Vec3 wo, double u1, double u2, Vec3& wi, double& pdf) const {
+  float o[3], i[3] = {0, 0, 0}, p = 0;
+  to_floats(wo, o);
+  if (!library_->table().sample(instance_, &hit, o, static_cast<float>(u1), static_cast<float>(u2), i, &p))
+    return false;
+  wi = {i[0], i[1], i[2]};
+  pdf = p;
+  return p > 0;
 }
 
 }  // namespace brt

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "brt/shading_plugin.h"
+#include "core/math/vec3.h"
 
 namespace brt {
 
@@ -23,6 +24,8 @@ class PluginLibrary {
   // The 1.1 begin_frame of the table, or null (a 1.0 plugin, or none given).
   using FrameFunction = void (*)(brt_plugin_instance*, const brt_frame*);
   FrameFunction begin_frame() const;
+  // Whether the table has the 1.2 surface-model functions.
+  bool has_surface_model() const;
   const std::string& path() const { return path_; }
 
  private:
@@ -51,10 +54,18 @@ class PluginInstance {
   // unchanged, the plugin's instance may update itself.
   void begin_frame(const brt_frame& frame) const;
 
+  // ABI 1.2: does the host path trace this instance (eval, pdf, sample) instead of shade?
+  bool surface_model() const { return surface_model_; }
+  Rgb eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
+  double pdf(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
+  // false when the plugin has no direction to give.
+  bool sample(const brt_hit& hit, Vec3 wo, double u1, double u2, Vec3& wi, double& pdf) const;
+
  private:
   std::shared_ptr<PluginLibrary> library_;
   brt_plugin_instance* instance_ = nullptr;
   std::string material_name_;
+  bool surface_model_ = false;
 };
 
 }  // namespace brt

@@ -38,12 +38,14 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
       break;
     }
     const Material& material = *hit.material;
-    if (material.kind == Material::Kind::plugin) {  // the plugin does its own lighting
+    const PluginInstance* plugin =
+        material.kind == Material::Kind::plugin ? c.geometry.plugin_of(hit.material_index) : nullptr;
+    if (plugin && !plugin->surface_model()) {  // the plugin does its own lighting
       const brt_hit h = c.geometry.plugin_hit(hit, direction, kind);
       const float view[3] = {static_cast<float>(-direction.x), static_cast<float>(-direction.y),
                              static_cast<float>(-direction.z)};
       float out[3] = {0, 0, 0};
-      c.geometry.plugin_of(hit.material_index)->shade(h, view, out);
+      plugin->shade(h, view, out);
       radiance += throughput * Rgb{out[0], out[1], out[2]};
       break;
     }
@@ -59,18 +61,26 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const Frame& frame = side.frame;
     const Vec3 wo = frame.to_local(-direction);
     const Vec3 from = offset_ray_origin(hit.position, ng, c.geometry.scale());  // on the side the ray leaves to
+    // What scatters here: the material's BSDF in the shading frame, or a plugin's surface
+    // model (ABI 1.2) with world directions.
+    const brt_hit ph = plugin ? c.geometry.plugin_hit(hit, direction, kind) : brt_hit{};
+    auto eval = [&](Vec3 wi) {
+      return plugin ? plugin->eval(ph, -direction, wi) : bsdf_eval(material.bsdf, wo, frame.to_local(wi));
+    };
+    auto pdf = [&](Vec3 wi) {
+      return plugin ? plugin->pdf(ph, -direction, wi) : bsdf_pdf(material.bsdf, wo, frame.to_local(wi));
+    };
 
     if (!c.lights.empty()) {
       const double u[3] = {sampler.next(), sampler.next(), sampler.next()};
       const LightSample ls = c.lights.sample(hit.position, u);
       if (ls.pdf > 0 && max_component(ls.value) > 0 && dot(ls.direction, ng) > 0) {
-        const Vec3 wi = frame.to_local(ls.direction);
-        const Rgb f = bsdf_eval(material.bsdf, wo, wi);
+        const Rgb f = eval(ls.direction);
         if (max_component(f) > 0) {
           ++rays;
           const double t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4);
           if (!c.geometry.occluded(from, ls.direction, t_max)) {
-            const double w = ls.delta ? 1.0 : power_heuristic(ls.pdf, bsdf_pdf(material.bsdf, wo, wi));
+            const double w = ls.delta ? 1.0 : power_heuristic(ls.pdf, pdf(ls.direction));
             radiance += (w / ls.pdf) * (throughput * f * ls.value);
           }
         }
@@ -79,12 +89,23 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
 
     if (vertex + 1 >= c.integrator.max_depth && !last_segment_finds_light) break;
     const double u[3] = {sampler.next(), sampler.next(), sampler.next()};
-    const BsdfSample bs = bsdf_sample(material.bsdf, wo, u);
-    if (!bs.valid) break;
-    direction = frame.to_world(bs.wi);
+    Rgb weight;
+    if (plugin) {
+      Vec3 wi;
+      double p = 0;
+      if (!plugin->sample(ph, -direction, u[0], u[1], wi, p)) break;
+      weight = (1 / p) * eval(wi);
+      previous_bsdf_pdf = p;
+      direction = wi;
+    } else {
+      const BsdfSample bs = bsdf_sample(material.bsdf, wo, u);
+      if (!bs.valid) break;
+      weight = bs.weight;
+      previous_bsdf_pdf = bs.pdf;
+      direction = frame.to_world(bs.wi);
+    }
     if (dot(direction, ng) <= 0) break;  // below the true surface: shading-normal artefact
-    throughput = throughput * bs.weight;
-    previous_bsdf_pdf = bs.pdf;
+    throughput = throughput * weight;
     origin = from;
     primary = false;
     kind = BRT_RAY_INDIRECT;

@@ -10,8 +10,10 @@
 #include "compressor/meso/simulate.h"
 #include "compressor/tensor/compress.h"
 #include "core/math/constants.h"
+#include "core/meso/direction_interpolation.h"
 #include "core/meso/material_evaluation.h"
 #include "core/meso/tile_coordinates.h"
+#include "core/tensor/clustered_tucker.h"
 #include "core/trace/sampler.h"
 #include "core/util/error.h"
 
@@ -134,6 +136,32 @@ TEST_F(MaterialEvaluation, ExactAtTabulatedDirectionsAndTexelCentres) {
 
 // The factored form the transfer and the plugin use, light basis . light weights, is the
 // BTF itself between samples too; the tabulated light weights equal the contracted ones.
+// The BTF between its samples by the definition, independent of the factored form the
+// evaluator uses: the model's fibres at the 3 x 3 surrounding light and view samples and
+// the 4 surrounding texels (centres at (i + 0.5) / W, periodic), weighted.
+Rgb interpolated_btf(const MaterialAsset& m, Vec3 light, Vec3 view, double s, double t) {
+  const DirectionInterpolator lights(m.lights), views(m.views);
+  const DirectionWeights wl = lights.weights(light), wv = views.weights(view);
+  const double x = (s - std::floor(s)) * m.width - 0.5, y = (t - std::floor(t)) * m.height - 0.5;
+  const double x0 = std::floor(x), y0 = std::floor(y);
+  std::vector<double> scratch(reconstruction_scratch_size(m.btf.model));
+  double rgb[3] = {0, 0, 0};
+  for (int l = 0; l < 3; ++l)
+    for (int v = 0; v < 3; ++v)
+      for (int c = 0; c < 4; ++c) {
+        const double wx = c & 1 ? x - x0 : 1 - (x - x0), wy = c >> 1 ? y - y0 : 1 - (y - y0);
+        const double w = wl.weight[l] * wv.weight[v] * wx * wy;
+        if (!(w > 0)) continue;
+        const long long xi = static_cast<long long>(x0) + (c & 1), yi = static_cast<long long>(y0) + (c >> 1);
+        const std::size_t index[5] = {wl.index[l], wv.index[v], std::size_t((xi % m.width + m.width) % m.width),
+                                      std::size_t((yi % m.height + m.height) % m.height), 0};
+        float fibre[3];
+        reconstruct_fibre(m.btf.model, index, 4, fibre, scratch.data());
+        for (int ch = 0; ch < 3; ++ch) rgb[ch] += w * fibre[ch];
+      }
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
 TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
   // Clustered (K-CTA, 3 clusters, up to 2 terms per view): the basis spans every cluster.
   MaterialAsset clustered = *material_;
@@ -163,12 +191,13 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
     for (std::size_t i = 0; i < 3 * n; ++i)
       ASSERT_NEAR(weights[i], contracted[i], 1e-6 * (1 + std::fabs(contracted[i]))) << k << " " << i;
     ASSERT_NEAR(e.signed_distance(view, s, t), untabulated.signed_distance(view, s, t), 1e-5) << k;
-    const Rgb want = e.btf(light, view, s, t);
-    const double want_rgb[3] = {want.r, want.g, want.b};
+    const Rgb want = interpolated_btf(clustered, light, view, s, t), got = e.btf(light, view, s, t);
+    const double want_rgb[3] = {want.r, want.g, want.b}, got_rgb[3] = {got.r, got.g, got.b};
     for (int ch = 0; ch < 3; ++ch) {
-      double got = 0;
-      for (std::size_t i = 0; i < n; ++i) got += double(basis[i]) * weights[ch * n + i];
-      ASSERT_NEAR(got, want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
+      double product = 0;
+      for (std::size_t i = 0; i < n; ++i) product += double(basis[i]) * weights[ch * n + i];
+      ASSERT_NEAR(product, want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
+      ASSERT_NEAR(got_rgb[ch], want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
     }
   }
 }

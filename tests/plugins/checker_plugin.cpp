@@ -63,7 +63,11 @@ const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
                                   bind_mesh,
                                   accept_hit,
                                   shade,
-                                  nullptr};  // past struct_size: never read
+                                  nullptr,  // past struct_size: never read
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
+                                  nullptr};
 
 }  // namespace
 

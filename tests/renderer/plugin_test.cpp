@@ -90,7 +90,7 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   EXPECT_NE(abi.find("ABI 2.0"), std::string::npos) << abi;
   EXPECT_NE(abi.find("major versions must match"), std::string::npos) << abi;
   const std::string old = test::error_of([] { PluginLibrary::load("test_old_abi", kPluginPath); });
-  EXPECT_NE(old.find("built for shading ABI 0.9, this brt-render speaks ABI 1.1"), std::string::npos) << old;
+  EXPECT_NE(old.find("built for shading ABI 0.9, this brt-render speaks ABI 1.2"), std::string::npos) << old;
   const std::string entry = test::error_of([] { PluginLibrary::load("test_no_entry", kPluginPath); });
   EXPECT_NE(entry.find("brt_shading_plugin_entry"), std::string::npos) << entry;
   EXPECT_NE(entry.find("undefined symbol"), std::string::npos) << "dlerror() quoted: " << entry;

@@ -11,8 +11,9 @@
  * render thread and must not modify the instance. accept_hit may be called more than once
  * for the same primitive and ray, so it must be a pure function of its arguments.
  *
- * Versions: 1.0 is the table up to shade; 1.1 appends begin_frame. A 1.0 plugin (a table
- * of BRT_SHADING_TABLE_SIZE_1_0 bytes) still loads: the host then never calls begin_frame.
+ * Versions: 1.0 is the table up to shade; 1.1 appends begin_frame; 1.2 the surface model
+ * (surface_model, eval, pdf, sample). An older plugin (a table of BRT_SHADING_TABLE_SIZE_1_0
+ * or _1_1 bytes) still loads: the host then never reads past its table.
  *
  * Errors: functions that can fail return 0 and write a NUL-terminated message of at most
  * error_size bytes into error; they return 1 on success. */
@@ -27,7 +28,7 @@ extern "C" {
 #endif
 
 #define BRT_SHADING_ABI_MAJOR 1
-#define BRT_SHADING_ABI_MINOR 1
+#define BRT_SHADING_ABI_MINOR 2
 #define BRT_SHADING_PLUGIN_ENTRY "brt_shading_plugin_entry"
 
 /* One plugin instance: a material of the scene. Opaque to the host. */
@@ -104,10 +105,27 @@ typedef struct brt_shading_plugin {
   /* ABI 1.1. Called before every frame, the first included, after bind_mesh; may update the
    * instance (e.g. relight for the frame's environment). NULL: nothing changes per frame. */
   void (*begin_frame)(brt_plugin_instance* instance, const brt_frame* frame);
+
+  /* ABI 1.2: the plugin as a surface model inside the host's path tracer. surface_model
+   * returns 1 when the host should path trace this instance's surfaces with eval, pdf and
+   * sample (next-event estimation and MIS as for its own materials) instead of calling
+   * shade; 0 (or a NULL surface_model) keeps shade. Directions are world-space unit
+   * vectors pointing away from the hit: wo towards the viewer, wi towards the light. */
+  int (*surface_model)(const brt_plugin_instance* instance);
+  /* The reflected radiance per unit irradiance, f(wo, wi) cos(theta_i), RGB. */
+  void (*eval)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], const float wi[3],
+               float f_cos[3]);
+  /* The solid-angle density with which sample picks wi. */
+  float (*pdf)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], const float wi[3]);
+  /* Picks wi from two uniform numbers in [0, 1); returns 0 when there is none. */
+  int (*sample)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], float u1, float u2,
+                float wi[3], float* pdf);
 } brt_shading_plugin;
 
-/* The size of a 1.0 table: everything before begin_frame. */
+/* The sizes of older tables: a 1.0 table ends before begin_frame, a 1.1 table before
+ * surface_model. */
 #define BRT_SHADING_TABLE_SIZE_1_0 offsetof(brt_shading_plugin, begin_frame)
+#define BRT_SHADING_TABLE_SIZE_1_1 offsetof(brt_shading_plugin, surface_model)
 
 /* The entry symbol every plugin exports:
  *   BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void); */
