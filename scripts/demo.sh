@@ -37,8 +37,15 @@ echo "== BRT: the macro transfer of the same scene, rendered by the brt_shading 
   | tee "$out/transfer_report.txt"
 brt=(--mode brt --transfer "$out/bunny_sponge_small_transfer.brt" --lighting "$out/scene_sky.brt")
 {
+  echo "bi-scale path tracing (BTF + VOTF in the path tracer) against the explicit-geometry ground truth:"
+  "$render" -q scenes/bunny_sponge_small.json --mode path -o "$out/bunny_sponge_small_path.exr" --spp 64 \
+    --reference "$out/bunny_sponge_small_gt.exr"
+  echo "BRT (precomputed transfer) against the ground truth, then against bi-scale path tracing:"
   "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_brt.exr" --spp 16 \
     --reference "$out/bunny_sponge_small_gt.exr"
+  "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_brt_vs_path.exr" --spp 16 \
+    --reference "$out/bunny_sponge_small_path.exr"
+  echo "BRT frames per second: a camera orbit, then a turning environment (relighting):"
   "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_orbit.exr" --spp 1 \
     --frames 36 --orbit 360
   "$render" -q scenes/bunny_sponge_small.json "${brt[@]}" -o "$out/bunny_sponge_small_relit.exr" --spp 1 \
