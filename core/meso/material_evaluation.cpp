@@ -1,5 +1,7 @@
 #include "core/meso/material_evaluation.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 
@@ -129,6 +131,39 @@ void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weig
       if (wv.weight[v] > 0 && k.w[c] > 0)
         add_texel_weights(wv.index[v], k.x[c], k.y[c], wv.weight[v] * k.w[c], sum.data());
   for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
+}
+
+void MaterialEvaluator::light_weights_sparse(Vec3 view, double s, double t, float* weights, RowRanges& ranges) const {
+  ranges.clear();
+  if (table_.empty()) {  // contracted lookups: every row
+    light_weights(view, s, t, weights);
+    ranges.push_back({0, basis_size_});
+    return;
+  }
+  const DirectionWeights wv = views_.weights(view);
+  const Texels k = texels(s, t);
+  for (int v = 0; v < 3; ++v)
+    if (wv.weight[v] > 0)
+      for (const auto& r : view_rows_[wv.index[v]])
+        if (std::find(ranges.begin(), ranges.end(), r) == ranges.end()) ranges.push_back(r);
+  for (int ch = 0; ch < 3; ++ch)
+    for (const auto& [begin, end] : ranges)
+      std::fill(weights + ch * basis_size_ + begin, weights + ch * basis_size_ + end, 0.0f);
+  for (int v = 0; v < 3; ++v) {
+    if (!(wv.weight[v] > 0)) continue;
+    const std::size_t view_sample = wv.index[v], used = view_used_[view_sample];
+    for (int c = 0; c < 4; ++c) {
+      if (!(k.w[c] > 0)) continue;
+      const float w = static_cast<float>(wv.weight[v] * k.w[c]);
+      const float* row = &table_[view_start_[view_sample] + (k.y[c] * std::size_t(m_.width) + k.x[c]) * 3 * used];
+      for (std::size_t ch = 0; ch < 3; ++ch)
+        for (const auto& [begin, end] : view_rows_[view_sample]) {
+          float* out = weights + ch * basis_size_ + begin;
+          for (std::size_t i = 0; i < end - begin; ++i) out[i] += w * row[i];
+          row += end - begin;
+        }
+    }
+  }
 }
 
 MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t) const {

@@ -32,6 +32,12 @@ class MaterialEvaluator {
   // sum_k light_basis(light)[k] * weights[ch * light_basis_size() + k], for a view and tile
   // coordinates (views interpolated, texels bilinear). `weights` gets 3 * light_basis_size().
   void light_weights(Vec3 view, double s, double t, float* weights) const;
+  // The same, written only where it can be non-zero: the basis rows of the clusters of the
+  // (up to 3) view samples around `view`, returned as ranges [first, second) (at most 3 x
+  // the terms per view, no two equal); `weights` is left untouched elsewhere. What shading
+  // a pixel needs: a few dozen rows instead of every cluster's.
+  using RowRanges = std::vector<std::pair<std::size_t, std::size_t>>;
+  void light_weights_sparse(Vec3 view, double s, double t, float* weights, RowRanges& ranges) const;
 
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
