@@ -190,6 +190,20 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
     untabulated.light_weights(view, s, t, contracted.data());
     for (std::size_t i = 0; i < 3 * n; ++i)
       ASSERT_NEAR(weights[i], contracted[i], 1e-6 * (1 + std::fabs(contracted[i]))) << k << " " << i;
+    // The sparse form: the same values in its ranges, and zeros outside them.
+    std::vector<float> sparse(3 * n, std::nanf(""));
+    MaterialEvaluator::RowRanges ranges;
+    e.light_weights_sparse(view, s, t, sparse.data(), ranges);
+    ASSERT_FALSE(ranges.empty());
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (std::size_t i = 0; i < n; ++i) {
+        bool inside = false;
+        for (const auto& [begin, end] : ranges) inside = inside || (i >= begin && i < end);
+        if (inside)
+          ASSERT_NEAR(sparse[ch * n + i], weights[ch * n + i], 1e-6 * (1 + std::fabs(weights[ch * n + i])));
+        else
+          ASSERT_EQ(weights[ch * n + i], 0.0f) << "a weight outside the ranges: " << k << " " << i;
+      }
     ASSERT_NEAR(e.signed_distance(view, s, t), untabulated.signed_distance(view, s, t), 1e-5) << k;
     const Rgb want = interpolated_btf(clustered, light, view, s, t), got = e.btf(light, view, s, t);
     const double want_rgb[3] = {want.r, want.g, want.b}, got_rgb[3] = {got.r, got.g, got.b};
