@@ -33,7 +33,9 @@ bash scripts/build-scenes.sh scenes/bunny_sponge_small.json
 "$render" scenes/bunny_sponge_small.json --mode ground-truth -o "$out/bunny_sponge_small_gt.exr" --spp 128
 echo "== BRT: the macro transfer of the same scene, rendered by the brt_shading plugin"
 "$compress" light scenes/env/sky.exr -o "$out/scene_sky.brt" --set 642 --free 64 > "$out/scene_light_report.txt"
-"$compress" transfer scenes/bunny_sponge_small.json -o "$out/bunny_sponge_small_transfer.brt" \
+# Lobe rank 128 instead of the default 64: on this scene it halves BRT's error against
+# bi-scale path tracing (0.21 -> 0.10; 256 and all 642 lobes give no more) for 8 s more.
+"$compress" transfer scenes/bunny_sponge_small.json -o "$out/bunny_sponge_small_transfer.brt" --ranks 128,12 \
   | tee "$out/transfer_report.txt"
 brt=(--mode brt --transfer "$out/bunny_sponge_small_transfer.brt" --lighting "$out/scene_sky.brt")
 {
