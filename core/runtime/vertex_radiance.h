@@ -33,8 +33,11 @@ class VertexRadiance {
   const float* at(std::size_t v) const { return radiance_.data() + v * rows_; }
 
  private:
+  static std::vector<double> lit_lobes(const Factor& lobe, const std::vector<double>& lit);
+
   const TransferObjectAsset& object_;
-  std::vector<Vec3> centres_;  // the transfer's uniform lobes
+  bool shared_lobe_factor_ = false;  // every cluster has the same lobe factor
+  std::vector<Vec3> centres_;        // the transfer's uniform lobes
   double bandwidth_ = 0;
   std::size_t rows_ = 0, vertices_ = 0;
   std::vector<float> radiance_;
