@@ -2,6 +2,7 @@
 add_library(brt_core STATIC
   util/progress.cpp
   util/interrupt.cpp
+  util/crc.cpp
   sphere/icosphere.cpp
   sphere/latlong.cpp
   srbf/gaussian.cpp

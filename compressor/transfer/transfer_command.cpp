@@ -3,7 +3,6 @@
 // and compressed along the vertices by CTA or K-CTA, into one Transfer asset. The stages
 // (transfer_stages.h) run through a checkpoint, so an interrupted run resumes.
 #include <fmt/format.h>
-#include <zlib.h>
 
 #include <sys/resource.h>
 
@@ -18,6 +17,7 @@
 #include "core/asset/transfer_asset.h"
 #include "core/meso/tile_geometry.h"
 #include "core/sphere/icosphere.h"
+#include "core/util/crc.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 
@@ -38,11 +38,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::uint32_t file_crc(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = read_whole_file(path);
-  return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0), bytes.data(), bytes.size()));
-}
-
 std::size_t clusters_for(const TransferArgs& a, std::size_t vertices) {
   // As the spec's 100-180 clusters for tens of thousands of vertices: one per 200 vertices.
   const std::size_t c = a.clusters > 0 ? std::size_t(a.clusters) : std::clamp<std::size_t>(vertices / 200, 1, 180);
@@ -55,12 +50,12 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
   for (const SceneObject& o : scene.objects) {
     meshes[o.name] = mesh_crc(o.mesh);
     const Material& m = scene.materials[o.material];
-    if (m.kind == Material::Kind::bi_scale) materials[m.bi_scale.asset] = file_crc(m.bi_scale.asset);
+    if (m.kind == Material::Kind::bi_scale) materials[m.bi_scale.asset] = file_crc32(m.bi_scale.asset);
   }
   return {{"tool", std::string("brt-compress ") + BRT_VERSION},
           {"records", 3},  // the checkpoint's record layout (transfer_stages.cpp)
           {"scene", a.scene},
-          {"scene_crc", file_crc(a.scene)},
+          {"scene_crc", file_crc32(a.scene)},
           {"meshes", meshes},
           {"materials", materials},
           {"srbf", a.srbf},

@@ -55,9 +55,7 @@ TransferScene::TransferScene(const Scene& scene) : embree_(device_) {
   objects_.reserve(scene.objects.size());
   for (const SceneObject& o : scene.objects) {
     const Material& m = scene.materials[o.material];
-    const bool lambert = m.kind == Material::Kind::surface && m.bsdf.type == Bsdf::Type::lambert &&
-                         max_component(m.emission) == 0 && o.triangle_materials.empty() && !o.is_instanced();
-    if (m.kind != Material::Kind::bi_scale && !lambert)
+    if (m.kind != Material::Kind::bi_scale && !is_flat_lambert(m, o))
       throw Error(
           fmt::format("{}: object '{}': material '{}' cannot take part in a transfer (expected bi_scale or a "
                       "non-emitting lambert material on a mesh object)",

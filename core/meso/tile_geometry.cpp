@@ -11,6 +11,7 @@
 #include "core/image/image_io.h"
 #include "core/math/constants.h"
 #include "core/trace/sampler.h"
+#include "core/util/crc.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -208,10 +209,7 @@ std::string rebase_tile_path(const std::string& path, const std::string& from_di
 }
 
 std::uint32_t mesh_crc(const TriangleMesh& mesh) {
-  uLong crc = crc32(0L, Z_NULL, 0);
-  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(mesh.positions.data()), mesh.positions.size() * sizeof(float));
-  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(mesh.indices.data()), mesh.indices.size() * sizeof(std::uint32_t));
-  return static_cast<std::uint32_t>(crc);
+  return mesh_arrays_crc32(mesh.positions.data(), mesh.positions.size(), mesh.indices.data(), mesh.indices.size());
 }
 
 void record_geometry(TileSource& source, const TriangleMesh& mesh) {

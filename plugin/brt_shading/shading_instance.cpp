@@ -1,17 +1,16 @@
 #include "plugin/brt_shading/shading_instance.h"
 
 #include <fmt/format.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
-#include "core/asset/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/json/json_fields.h"
 #include "core/math/constants.h"
 #include "core/meso/tile_coordinates.h"
+#include "core/util/crc.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -22,18 +21,9 @@ std::string resolved(const std::string& path, const std::string& base_dir) {
   return p.is_absolute() || base_dir.empty() ? path : (std::filesystem::path(base_dir) / p).string();
 }
 
-std::uint32_t file_crc(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = read_whole_file(path);
-  return static_cast<std::uint32_t>(crc32_z(crc32(0L, Z_NULL, 0), bytes.data(), bytes.size()));
-}
-
-// The CRC-32 `brt-compress transfer` records for a mesh: its world positions, then indices.
+// The CRC-32 `brt-compress transfer` records for a mesh (mesh_crc): its world positions, then indices.
 std::uint32_t view_crc(const brt_mesh_view& m) {
-  uLong crc = crc32(0L, Z_NULL, 0);
-  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(m.positions), std::size_t(m.vertex_count) * 3 * sizeof(float));
-  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(m.indices),
-                std::size_t(m.triangle_count) * 3 * sizeof(std::uint32_t));
-  return static_cast<std::uint32_t>(crc);
+  return mesh_arrays_crc32(m.positions, std::size_t(m.vertex_count) * 3, m.indices, std::size_t(m.triangle_count) * 3);
 }
 
 }  // namespace
@@ -67,7 +57,7 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   p.finish();
   if (material != "lambert") {
     material_ = read_material_asset(material_path_);
-    material_crc_ = file_crc(material_path_);
+    material_crc_ = file_crc32(material_path_);
     evaluator_ = std::make_unique<MaterialEvaluator>(material_);
   }
   if (path_) return;

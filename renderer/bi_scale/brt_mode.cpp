@@ -9,13 +9,13 @@
 namespace brt {
 
 int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
-  // The transfer's Lambert objects: plain, non-emitting Lambert materials on whole objects.
-  std::vector<bool> lambert(scene.materials.size(), false);
+  // The transfer's Lambert materials: flat Lambert on every object that uses them.
+  std::vector<bool> used(scene.materials.size(), false), lambert(scene.materials.size(), true);
   for (const SceneObject& o : scene.objects) {
-    const Material& m = scene.materials[o.material];
-    lambert[o.material] = m.kind == Material::Kind::surface && m.bsdf.type == Bsdf::Type::lambert &&
-                          max_component(m.emission) == 0 && o.triangle_materials.empty() && !o.is_instanced();
+    used[o.material] = true;
+    lambert[o.material] = lambert[o.material] && is_flat_lambert(scene.materials[o.material], o);
   }
+  for (std::size_t i = 0; i < lambert.size(); ++i) lambert[i] = lambert[i] && used[i];
   int count = 0;
   for (std::size_t i = 0; i < scene.materials.size(); ++i) {
     Material& m = scene.materials[i];

@@ -67,6 +67,13 @@ struct SceneObject {
   }
 };
 
+// A plain, non-emitting Lambert material on a whole mesh object: what takes part in a
+// transfer as a flat rank-1 material, and what BRT mode then shades from it.
+inline bool is_flat_lambert(const Material& m, const SceneObject& o) {
+  return m.kind == Material::Kind::surface && m.bsdf.type == Bsdf::Type::lambert && max_component(m.emission) == 0 &&
+         o.triangle_materials.empty() && !o.is_instanced();
+}
+
 struct Integrator {
   int max_depth = 8;  // path vertices whose emission is counted
   int rr_depth = 4;   // Russian roulette from this vertex on
