@@ -26,7 +26,7 @@ namespace {
 struct MeshArgs {
   std::string input, output, procedural, charts;
   int subdivide = 0, plane_quads = 16;
-  double max_chart_angle = 40, plane_size = 10;
+  double max_chart_angle = 40, plane_size = 10, plane_fine = 0;
 };
 
 // Area-weighted normals of the welded surface, shared by every copy of a seam vertex.
@@ -98,7 +98,11 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
   }
   if (a.procedural == "plane") {
     source = fmt::format("procedural plane {:g} x {:g}", a.plane_size, a.plane_size);
-    return ground_plane(a.plane_size, a.plane_quads);
+    if (a.plane_fine == 0) return ground_plane(a.plane_size, a.plane_quads);
+    if (a.plane_fine >= a.plane_size)
+      throw Error(fmt::format("--fine {:g}: expected less than --size {:g}", a.plane_fine, a.plane_size));
+    source += fmt::format(", graded from {} quads across the central {:g}", a.plane_quads, a.plane_fine);
+    return graded_ground_plane(a.plane_size, a.plane_fine, a.plane_quads);
   }
   check_input_file(a.input);
   source = a.input;
@@ -165,7 +169,12 @@ Command add_mesh_command(CLI::App& parent, const Invocation& invocation) {
       ->check(CLI::Range(1.0, 89.0))
       ->capture_default_str();
   app->add_option("--size", a->plane_size, "plane: side length")->check(CLI::PositiveNumber)->capture_default_str();
-  app->add_option("--quads", a->plane_quads, "plane: quads along each side")
+  app->add_option("--fine", a->plane_fine,
+                  "plane: graded: --quads across the central FINE x FINE square, each ring beyond 1.3x wider "
+                  "(a ground for precomputed transfer, fine where shadows fall); 0: uniform")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--quads", a->plane_quads, "plane: quads along each side (with --fine: across the fine square)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
   return {app, [a, invocation] { run_mesh(*a, invocation); }};

@@ -1,6 +1,8 @@
 #include "core/geometry/procedural_meshes.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/math/constants.h"
 
@@ -21,19 +23,42 @@ void push(std::vector<float>& v, Vec3 p) {
   v.insert(v.end(), {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
 }
 
-}  // namespace
-
-TriangleMesh ground_plane(double size, int n) {
+// The grid over the x-z square of side `size` whose lines are at `lines` along both axes.
+TriangleMesh grid_plane(double size, const std::vector<double>& lines) {
   TriangleMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const double x = size * (static_cast<double>(i) / n - 0.5), z = size * (static_cast<double>(j) / n - 0.5);
+  for (double z : lines)
+    for (double x : lines) {
       push(m.positions, {x, 0, z});
       push(m.normals, {0, 1, 0});
       m.uvs.insert(m.uvs.end(), {static_cast<float>(x + size / 2), static_cast<float>(z + size / 2)});
     }
+  const int n = static_cast<int>(lines.size()) - 1;
   grid_indices(m, n, n);
   return m;
+}
+
+}  // namespace
+
+TriangleMesh ground_plane(double size, int n) {
+  std::vector<double> lines;
+  for (int i = 0; i <= n; ++i) lines.push_back(size * (static_cast<double>(i) / n - 0.5));
+  return grid_plane(size, lines);
+}
+
+TriangleMesh graded_ground_plane(double size, double fine, int n) {
+  std::vector<double> half;  // lines at x >= 0, from the centre out
+  const double step = fine / n;
+  for (int i = n % 2; i <= n; i += 2) half.push_back(0.5 * i * step);
+  for (double width = 1.3 * step; half.back() < size / 2; width *= 1.3)
+    half.push_back(std::min(size / 2, half.back() + width));
+  // The last ring is at least half as wide as the one before (no sliver at the edge).
+  const std::size_t k = half.size();
+  if (k >= 3 && half[k - 1] - half[k - 2] < 0.5 * (half[k - 2] - half[k - 3])) half.erase(half.end() - 2);
+  std::vector<double> lines;
+  for (auto it = half.rbegin(); it != half.rend(); ++it)
+    if (*it > 0) lines.push_back(-*it);
+  lines.insert(lines.end(), half.begin(), half.end());
+  return grid_plane(size, lines);
 }
 
 TriangleMesh uv_sphere(double r, int segments, int rings) {

@@ -11,6 +11,12 @@ namespace brt {
 // maps onto world space without a mirror).
 TriangleMesh ground_plane(double size, int n);
 
+// The same square, graded: the central `fine` x `fine` square has n x n quads, and beyond
+// it each ring of quads is 1.3 times wider than the one inside, out to the edge. For a
+// ground under an object with precomputed transfer, whose shadows live at its vertices
+// (fine where the contact shadows fall, few vertices further out). fine < size.
+TriangleMesh graded_ground_plane(double size, double fine, int n);
+
 // A sphere of radius r centred at the origin, `segments` around and `rings` from pole to
 // pole, u = r * phi (phi from +x towards +z... around +Y) and v = r * theta (from +Y):
 // uv are arc lengths along the parallels' equator and the meridians. The seam at phi = 0

@@ -104,6 +104,39 @@ TEST_F(MeshCli, UvSphereKeepsItsUvsExactly) {
   EXPECT_EQ(in.indices, out.indices);
 }
 
+// The graded ground: its grid lines (read back from the written OBJ) are symmetric, evenly
+// spaced across the fine square, grow by 1.3 at most ring to ring beyond it, and end
+// exactly at the edge; uvs stay world lengths.
+TEST_F(MeshCli, GradedPlaneIsFineInTheMiddleAndCoversTheSquare) {
+  const test::CommandRun r =
+      compress("mesh --procedural plane --size 100 --fine 2.4 --quads 48 -o " + dir.path("ground.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const TriangleMesh m = load_mesh(dir.path("ground.obj")).mesh;
+  std::vector<double> lines;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v)
+    if (m.positions[3 * v + 2] == m.positions[2]) lines.push_back(m.positions[3 * v]);
+  ASSERT_EQ(lines.size() * lines.size(), m.vertex_count());
+  ASSERT_LT(m.vertex_count(), 10000u);
+  EXPECT_DOUBLE_EQ(lines.front(), -50);
+  EXPECT_DOUBLE_EQ(lines.back(), 50);
+  std::size_t fine = 0;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    EXPECT_NEAR(lines[i], -lines[lines.size() - 1 - i], 1e-5);
+    const double width = lines[i + 1] - lines[i];
+    if (lines[i] > -1.2 - 1e-4 && lines[i + 1] < 1.2 + 1e-4) {
+      EXPECT_NEAR(width, 0.05, 1e-5) << "at " << lines[i];
+      ++fine;
+    } else if (i > 0 && lines[i] > 0) {
+      EXPECT_LE(width, 1.3 * (lines[i] - lines[i - 1]) + 1e-4) << "at " << lines[i];
+    }
+  }
+  EXPECT_EQ(fine, 48u);
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) EXPECT_NEAR(m.uvs[2 * v], m.positions[3 * v] + 50, 1e-4);
+  EXPECT_NE(compress("mesh --procedural plane --size 2 --fine 3 -o " + dir.path("bad.obj"))
+                .output.find("--fine 3: expected less than --size 2"),
+            std::string::npos);
+}
+
 TEST_F(MeshCli, NonManifoldMeshesAndMissingUvsAreRefused) {
   std::ofstream(dir.path("fin.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
                                         "f 1 2 3\nf 2 1 4\nf 1 2 5\n";
