@@ -93,18 +93,18 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
   Frames out;
   const double base = environment.rotation_degrees();
   double total = 0;
+  brt::FrameRenderer renderer;
   for (int k = 0; k < o.frames; ++k) {
     const double t = double(k) / o.frames;
     const auto start = std::chrono::steady_clock::now();
     environment.set_rotation(base + o.light_orbit * t);
     geometry.begin_frame(frame_of(k, environment.rotation_degrees()));
     const double begin = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    brt::RenderResult r =
-        brt::render_image(context, orbit_camera(scene.camera, o.orbit * t), {o.spp, o.time_limit, o.seed});
+    renderer.render(context, orbit_camera(scene.camera, o.orbit * t), {o.spp, o.time_limit, o.seed});
     out.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     out.frame_seconds.push_back(begin);
     total += out.seconds.back();
-    if (k + 1 == o.frames) out.last = std::move(r);
+    if (k + 1 == o.frames) out.last = renderer.take_result();
   }
   out.fps = total > 0 ? o.frames / total : 0;
   if (o.frames > 1)

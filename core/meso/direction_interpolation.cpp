@@ -9,6 +9,8 @@ extern "C" {
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <utility>
 
 #include "core/util/error.h"
 
@@ -83,6 +85,85 @@ DirectionInterpolator::DirectionInterpolator(const std::vector<Vec3>& directions
     }
     if (invert(v[0], v[1], v[2], tri.inverse_rows)) triangles_.push_back(tri);
   }
+  link_neighbours();
+  // Each cell starts at the triangle holding its centre, decoded from octahedral (a, b).
+  start_.resize(std::size_t(kGridSide) * kGridSide);
+  for (int j = 0; j < kGridSide; ++j)
+    for (int i = 0; i < kGridSide; ++i) {
+      const double a = 2 * (i + 0.5) / kGridSide - 1, b = 2 * (j + 0.5) / kGridSide - 1;
+      const double y = 1 - std::fabs(a) - std::fabs(b);
+      const Vec3 centre = y >= 0
+                              ? Vec3{a, y, b}
+                              : Vec3{(1 - std::fabs(b)) * (a < 0 ? -1 : 1), y, (1 - std::fabs(a)) * (b < 0 ? -1 : 1)};
+      start_[std::size_t(j) * kGridSide + i] = search(normalized(centre));
+    }
+}
+
+void DirectionInterpolator::link_neighbours() {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<std::uint32_t, int>> open_edges;
+  for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
+    Triangle& tri = triangles_[t];
+    tri.neighbour = {kNone, kNone, kNone};
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = tri.vertex[(k + 1) % 3], b = tri.vertex[(k + 2) % 3];
+      const auto key = std::minmax(a, b);
+      const auto other = open_edges.find(key);
+      if (other == open_edges.end()) {
+        open_edges[key] = {t, k};
+        continue;
+      }
+      tri.neighbour[k] = other->second.first;
+      triangles_[other->second.first].neighbour[other->second.second] = t;
+      open_edges.erase(other);
+    }
+  }
+}
+
+// Octahedral coordinates in [-1, 1]^2 (the upper hemisphere the inner diamond, the lower
+// folded outside it): no trigonometry on the lookup path.
+std::size_t DirectionInterpolator::cell(Vec3 d) {
+  const double norm1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+  double a = norm1 > 0 ? d.x / norm1 : 0, b = norm1 > 0 ? d.z / norm1 : 0;
+  if (d.y < 0) {
+    const double fa = (1 - std::fabs(b)) * (a < 0 ? -1 : 1), fb = (1 - std::fabs(a)) * (b < 0 ? -1 : 1);
+    a = fa, b = fb;
+  }
+  auto index = [](double x) {  // NaN (a non-finite direction) goes to cell 0: any start does
+    const double i = std::floor((x + 1) / 2 * kGridSide);
+    return i >= 0 ? std::min(kGridSide - 1, static_cast<int>(i)) : 0;
+  };
+  return std::size_t(index(b)) * kGridSide + std::size_t(index(a));
+}
+
+// The triangle whose weights' smallest is largest (all non-negative inside it; taking the
+// best also absorbs rounding on shared edges).
+std::uint32_t DirectionInterpolator::search(Vec3 d) const {
+  std::uint32_t best = 0;
+  double best_min = -1e300;
+  for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
+    const Triangle& tri = triangles_[t];
+    const double m = std::min({dot(tri.inverse_rows[0], d), dot(tri.inverse_rows[1], d), dot(tri.inverse_rows[2], d)});
+    if (m > best_min) {
+      best_min = m, best = t;
+      if (m >= 0) break;
+    }
+  }
+  return best;
+}
+
+// The visibility walk from the direction's grid cell; a full search if it meets a gap (a
+// degenerate triangle left out) or does not end within as many steps as there are triangles.
+std::uint32_t DirectionInterpolator::locate(Vec3 d) const {
+  std::uint32_t t = start_[cell(d)];
+  for (std::size_t step = 0; step <= triangles_.size(); ++step) {
+    const Triangle& tri = triangles_[t];
+    const double w[3] = {dot(tri.inverse_rows[0], d), dot(tri.inverse_rows[1], d), dot(tri.inverse_rows[2], d)};
+    const int k = static_cast<int>(std::min_element(w, w + 3) - w);
+    if (w[k] >= 0) return t;
+    if (tri.neighbour[k] == kNone) break;
+    t = tri.neighbour[k];
+  }
+  return search(d);
 }
 
 DirectionWeights DirectionInterpolator::weights(Vec3 d) const {
@@ -95,19 +176,8 @@ DirectionWeights DirectionInterpolator::weights(Vec3 d) const {
     w.weight[0] = 1;
     return w;
   }
-  // The enclosing triangle: all three weights non-negative (the most negative weight is
-  // largest there; taking the best also absorbs rounding on shared edges).
-  const Triangle* best = nullptr;
-  double best_min = -1e300, b[3] = {0, 0, 0};
-  for (const Triangle& t : triangles_) {
-    const double w0 = dot(t.inverse_rows[0], d), w1 = dot(t.inverse_rows[1], d), w2 = dot(t.inverse_rows[2], d);
-    const double m = std::min({w0, w1, w2});
-    if (m > best_min) {
-      best_min = m, best = &t;
-      b[0] = w0, b[1] = w1, b[2] = w2;
-      if (m >= 0) break;
-    }
-  }
+  const Triangle* best = &triangles_[locate(d)];
+  const double b[3] = {dot(best->inverse_rows[0], d), dot(best->inverse_rows[1], d), dot(best->inverse_rows[2], d)};
   double sum = 0;
   int slot = 0;
   for (int k = 0; k < 3; ++k) {

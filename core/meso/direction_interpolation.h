@@ -6,6 +6,10 @@
 // of the three enclosing directions. Beyond the outermost ring, and below the horizon,
 // the triangles that reach the pole give their two ring directions renormalised weights:
 // values are clamped at the outermost ring. Sets of one or two directions take the nearest.
+// A lookup starts at the triangle a coarse octahedral grid stores for the
+// direction's cell and walks across the edge with the most negative weight until all
+// three are non-negative (a visibility walk, which ends on a Delaunay triangulation): a
+// few steps instead of a search over all triangles (this runs per shaded hit).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -30,12 +34,19 @@ class DirectionInterpolator {
 
  private:
   struct Triangle {
-    std::array<std::uint32_t, 3> vertex;  // kPole for the added south pole
-    Vec3 inverse_rows[3];                 // rows of the inverse of [v0 v1 v2]: weights = M^-1 d
+    std::array<std::uint32_t, 3> vertex;     // kPole for the added south pole
+    Vec3 inverse_rows[3];                    // rows of the inverse of [v0 v1 v2]: weights = M^-1 d
+    std::array<std::uint32_t, 3> neighbour;  // across the edge opposite vertex k (kNone: none)
   };
-  static constexpr std::uint32_t kPole = 0xFFFFFFFFu;
+  static constexpr std::uint32_t kPole = 0xFFFFFFFFu, kNone = 0xFFFFFFFFu;
+  static constexpr int kGridSide = 32;
+  void link_neighbours();
+  std::uint32_t locate(Vec3 direction) const;
+  std::uint32_t search(Vec3 direction) const;
+  static std::size_t cell(Vec3 direction);
   std::vector<Vec3> directions_;
   std::vector<Triangle> triangles_;
+  std::vector<std::uint32_t> start_;  // per grid cell: the triangle holding its centre
 };
 
 }  // namespace brt

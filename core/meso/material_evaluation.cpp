@@ -8,6 +8,19 @@
 namespace brt {
 namespace {
 
+// a . b over n floats in eight running sums (a fixed order, so the same result every call,
+// and one the compiler can vectorise, which a single running sum would forbid it).
+float dot(const float* a, const float* b, std::size_t n) {
+  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int j = 0; j < 8; ++j) acc[j] += a[i + j] * b[i + j];
+  float sum = 0;
+  for (; i < n; ++i) sum += a[i] * b[i];
+  for (float x : acc) sum += x;
+  return sum;
+}
+
 // Reconstruction scratch without an allocation per lookup (lookups run inside Embree
 // filters, once per candidate hit): one growing buffer per thread.
 double* scratch_buffer(std::size_t size) {
@@ -133,37 +146,51 @@ void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weig
   for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
 }
 
-void MaterialEvaluator::light_weights_sparse(Vec3 view, double s, double t, float* weights, RowRanges& ranges) const {
-  ranges.clear();
+Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const corners[3],
+                             const double corner_weights[3]) const {
+  thread_local std::vector<float> incident, weights;  // per pixel: no allocation
+  incident.resize(3 * basis_size_);
+  const float cw[3] = {static_cast<float>(corner_weights[0]), static_cast<float>(corner_weights[1]),
+                       static_cast<float>(corner_weights[2])};
+  auto interpolate = [&](std::size_t begin, std::size_t end) {  // incident light of rows [begin, end)
+    for (std::size_t i = begin; i < end; ++i)
+      incident[i] = cw[0] * corners[0][i] + cw[1] * corners[1][i] + cw[2] * corners[2][i];
+  };
+  double sum[3] = {0, 0, 0};
   if (table_.empty()) {  // contracted lookups: every row
-    light_weights(view, s, t, weights);
-    ranges.push_back({0, basis_size_});
-    return;
+    weights.resize(3 * basis_size_);
+    light_weights(view, s, t, weights.data());
+    interpolate(0, 3 * basis_size_);
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (std::size_t i = ch * basis_size_; i < (ch + 1) * basis_size_; ++i) sum[ch] += weights[i] * incident[i];
+    return {sum[0], sum[1], sum[2]};
   }
   const DirectionWeights wv = views_.weights(view);
   const Texels k = texels(s, t);
-  for (int v = 0; v < 3; ++v)
-    if (wv.weight[v] > 0)
-      for (const auto& r : view_rows_[wv.index[v]])
-        if (std::find(ranges.begin(), ranges.end(), r) == ranges.end()) ranges.push_back(r);
-  for (int ch = 0; ch < 3; ++ch)
-    for (const auto& [begin, end] : ranges)
-      std::fill(weights + ch * basis_size_ + begin, weights + ch * basis_size_ + end, 0.0f);
+  thread_local std::vector<float> texel_rows;
   for (int v = 0; v < 3; ++v) {
     if (!(wv.weight[v] > 0)) continue;
     const std::size_t view_sample = wv.index[v], used = view_used_[view_sample];
+    for (std::size_t ch = 0; ch < 3; ++ch)  // rows two view samples share are interpolated twice: cheaper than a set
+      for (const auto& [begin, end] : view_rows_[view_sample])
+        interpolate(ch * basis_size_ + begin, ch * basis_size_ + end);
+    // The view sample's table rows of the four texels, blended bilinearly (element-wise:
+    // vectorised), then dotted once per channel.
+    texel_rows.assign(3 * used, 0.0f);
     for (int c = 0; c < 4; ++c) {
       if (!(k.w[c] > 0)) continue;
-      const float w = static_cast<float>(wv.weight[v] * k.w[c]);
+      const float w = static_cast<float>(k.w[c]);
       const float* row = &table_[view_start_[view_sample] + (k.y[c] * std::size_t(m_.width) + k.x[c]) * 3 * used];
-      for (std::size_t ch = 0; ch < 3; ++ch)
-        for (const auto& [begin, end] : view_rows_[view_sample]) {
-          float* out = weights + ch * basis_size_ + begin;
-          for (std::size_t i = 0; i < end - begin; ++i) out[i] += w * row[i];
-          row += end - begin;
-        }
+      for (std::size_t i = 0; i < 3 * used; ++i) texel_rows[i] += w * row[i];
     }
+    const float* row = texel_rows.data();
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (const auto& [begin, end] : view_rows_[view_sample]) {
+        sum[ch] += wv.weight[v] * dot(row, incident.data() + ch * basis_size_ + begin, end - begin);
+        row += end - begin;
+      }
   }
+  return {sum[0], sum[1], sum[2]};
 }
 
 MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t) const {

@@ -32,13 +32,13 @@ class MaterialEvaluator {
   // sum_k light_basis(light)[k] * weights[ch * light_basis_size() + k], for a view and tile
   // coordinates (views interpolated, texels bilinear). `weights` gets 3 * light_basis_size().
   void light_weights(Vec3 view, double s, double t, float* weights) const;
-  // The same, written only where it can be non-zero: the basis rows of the clusters of the
-  // (up to 3) view samples around `view`, returned as ranges [first, second) (at most 3 x
-  // the terms per view, no two equal); `weights` is left untouched elsewhere. What shading
-  // a pixel needs: a few dozen rows instead of every cluster's.
-  using RowRanges = std::vector<std::pair<std::size_t, std::size_t>>;
-  void light_weights_sparse(Vec3 view, double s, double t, float* weights, RowRanges& ranges) const;
-
+  // BRT's shading of a hit (spec §9.2.2, step 5): per channel, the light weights at (view,
+  // s, t) dotted with incident light per basis row, the incident light interpolated over a
+  // triangle's three corners (`corners[j]`: 3 * light_basis_size() values, layout as the
+  // weights; `corner_weights` the barycentrics). Only the rows of the clusters of the (up to
+  // 3) view samples around `view` are read, since the weights are zero elsewhere, and no
+  // weights are written out: a few dozen rows per pixel instead of every cluster's.
+  Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3]) const;
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
   double signed_distance(Vec3 view, double s, double t) const;

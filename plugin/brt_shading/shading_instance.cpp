@@ -176,24 +176,12 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   }
   const SurfacePoint p = b.surface->point(hit.triangle, b1, b2);
   const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
-  const std::size_t rows = b.radiance->rows();
-  thread_local std::vector<float> weights;  // shade runs on every render thread
-  thread_local MaterialEvaluator::RowRanges used;
-  weights.resize(rows);
-  evaluator_->light_weights_sparse(v, p.s, p.t, weights.data(), used);  // only the view's cluster rows
-  const std::size_t per_channel = rows / 3;
-  for (int ch = 0; ch < 3; ++ch) {
-    const float* k = weights.data() + ch * per_channel;
-    double sum = 0;
-    for (int j = 0; j < 3; ++j) {
-      const float* r = b.radiance->at(corner[j]) + ch * per_channel;
-      float dotted = 0;
-      for (const auto& [begin, end] : used)
-        for (std::size_t i = begin; i < end; ++i) dotted += k[i] * r[i];
-      sum += w[j] * dotted;
-    }
-    radiance[ch] = static_cast<float>(std::max(0.0, sum));  // compressed transfers can ring below zero
-  }
+  const float* const r[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
+  const Rgb L = evaluator_->shade(v, p.s, p.t, r, w);  // only the view's cluster rows
+  // Compressed transfers can ring below zero.
+  radiance[0] = static_cast<float>(std::max(0.0, L.r));
+  radiance[1] = static_cast<float>(std::max(0.0, L.g));
+  radiance[2] = static_cast<float>(std::max(0.0, L.b));
 }
 
 }  // namespace brt

@@ -16,7 +16,8 @@ double power_heuristic(double a, double b) { return a * a / (a * a + b * b); }
 
 }  // namespace
 
-Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays) {
+Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays,
+               const PrimaryHit* primary_hit) {
   // The last segment of a path only gathers light a ray can find (emitters, the
   // environment, plugin surfaces, which shade themselves): with delta lights alone it would
   // be a wasted ray per path.
@@ -26,9 +27,14 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
   bool primary = true;
   brt_ray_kind kind = BRT_RAY_CAMERA;
   for (int vertex = 1;; ++vertex) {
-    SurfaceHit hit;
+    SurfaceHit traced;
     ++rays;
-    if (!c.geometry.intersect(origin, direction, kInfinity, kind, hit)) {
+    const SurfaceHit* found = nullptr;
+    if (vertex == 1 && primary_hit)
+      found = primary_hit->hit;
+    else if (c.geometry.intersect(origin, direction, kInfinity, kind, traced))
+      found = &traced;
+    if (!found) {
       if (!c.environment.black()) {
         double pdf;
         const Rgb le = c.environment.evaluate(direction, pdf);
@@ -37,6 +43,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
       }
       break;
     }
+    const SurfaceHit& hit = *found;
     const Material& material = *hit.material;
     const PluginInstance* plugin =
         material.kind == Material::Kind::plugin ? c.geometry.plugin_of(hit.material_index) : nullptr;

@@ -17,7 +17,14 @@ struct PathContext {
   Integrator integrator;
 };
 
-// Radiance arriving at `origin` from `direction`; `rays` counts every ray cast.
-Rgb trace_path(const PathContext& context, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays);
+// What the first ray of a path found when it was traced beforehand (in a camera packet).
+struct PrimaryHit {
+  const SurfaceHit* hit = nullptr;  // null: the ray left the scene
+};
+
+// Radiance arriving at `origin` from `direction`; `rays` counts every ray cast (a given
+// primary hit's ray too).
+Rgb trace_path(const PathContext& context, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays,
+               const PrimaryHit* primary_hit = nullptr);
 
 }  // namespace brt

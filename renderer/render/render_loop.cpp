@@ -14,35 +14,52 @@ namespace brt {
 namespace {
 
 constexpr int kTile = 16;
+using PixelStats = FrameRenderer::PixelStats;
 
-struct PixelStats {
-  double mean[3] = {0, 0, 0};
-  double m2[3] = {0, 0, 0};
-};
+void accumulate(PixelStats& p, Rgb L, int sample, std::uint64_t& invalid) {
+  if (sample == 0) p = {};
+  if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
+    ++invalid;
+    L = {};
+  }
+  const double v[3] = {L.r, L.g, L.b}, inverse_n = 1.0 / (sample + 1);
+  for (int c = 0; c < 3; ++c) {
+    const double delta = v[c] - p.mean[c];
+    p.mean[c] += delta * inverse_n;
+    p.m2[c] += delta * (v[c] - p.mean[c]);
+  }
+}
 
-// Samples [first, first + count) of every pixel of one tile.
+// Samples [first, first + count) of every pixel of one tile. Camera rays go to Embree a
+// row segment of up to 8 pixels at a time (one packet per sample), each sample's stream
+// drawn in the same order as a path traced alone (jitter, then the path).
 void render_tile(const PathContext& context, const CameraRays& camera, const Camera& cam, int tile, int first,
                  int count, std::uint64_t seed, std::vector<PixelStats>& stats, std::uint64_t& rays,
                  std::uint64_t& invalid) {
+  constexpr int kPacket = RenderScene::kPacket;
   const int tiles_x = (cam.width + kTile - 1) / kTile;
   const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+  const int x1 = std::min(x0 + kTile, cam.width);
+  std::vector<Sampler> samplers;
+  Vec3 directions[kPacket];
+  bool found[kPacket];
+  SurfaceHit hits[kPacket];
   for (int y = y0; y < std::min(y0 + kTile, cam.height); ++y)
-    for (int x = x0; x < std::min(x0 + kTile, cam.width); ++x) {
-      const std::uint64_t pixel = static_cast<std::uint64_t>(y) * cam.width + x;
-      PixelStats& p = stats[pixel];
+    for (int xs = x0; xs < x1; xs += kPacket) {
+      const int lanes = std::min(kPacket, x1 - xs);
       for (int s = first; s < first + count; ++s) {
-        Sampler sampler(seed, pixel, static_cast<std::uint64_t>(s));
-        const double jx = sampler.next(), jy = sampler.next();
-        Rgb L = trace_path(context, camera.origin(), camera.direction(x + jx, y + jy), sampler, rays);
-        if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
-          ++invalid;
-          L = {};
+        samplers.clear();
+        for (int i = 0; i < lanes; ++i) {
+          const std::uint64_t pixel = static_cast<std::uint64_t>(y) * cam.width + xs + i;
+          samplers.emplace_back(seed, pixel, static_cast<std::uint64_t>(s));
+          const double jx = samplers[i].next(), jy = samplers[i].next();
+          directions[i] = camera.direction(xs + i + jx, y + jy);
         }
-        const double v[3] = {L.r, L.g, L.b}, n = s + 1;
-        for (int c = 0; c < 3; ++c) {
-          const double delta = v[c] - p.mean[c];
-          p.mean[c] += delta / n;
-          p.m2[c] += delta * (v[c] - p.mean[c]);
+        context.geometry.intersect_camera_packet(camera.origin(), directions, lanes, found, hits);
+        for (int i = 0; i < lanes; ++i) {
+          const PrimaryHit primary{found[i] ? &hits[i] : nullptr};
+          const Rgb L = trace_path(context, camera.origin(), directions[i], samplers[i], rays, &primary);
+          accumulate(stats[static_cast<std::size_t>(y) * cam.width + xs + i], L, s, invalid);
         }
       }
     }
@@ -50,16 +67,21 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
 
 }  // namespace
 
-RenderResult render_image(const PathContext& context, const Camera& cam, const RenderOptions& options) {
+const RenderResult& FrameRenderer::render(const PathContext& context, const Camera& cam, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const CameraRays camera(cam);
   const int tiles = ((cam.width + kTile - 1) / kTile) * ((cam.height + kTile - 1) / kTile);
-  std::vector<PixelStats> stats(static_cast<std::size_t>(cam.width) * cam.height);
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  if (stats_.size() != pixels) stats_.assign(pixels, {});  // else each pixel is reset by its first sample
+  if (result_.mean.width != cam.width || result_.mean.height != cam.height) {
+    result_.mean = Image(cam.width, cam.height);
+    result_.variance = Image(cam.width, cam.height);
+  }
+  result_.spp = 0, result_.rays = 0, result_.invalid_samples = 0;
   // Without a time limit all samples go in one pass (best locality); with one, a pass per
   // sample so the limit can be honoured.
   const int per_pass = options.time_limit > 0 ? 1 : options.spp;
   const int passes = (options.spp + per_pass - 1) / per_pass;
-  RenderResult result;
   Progress progress("render", static_cast<std::size_t>(passes) * tiles);
   double last_pass_seconds = 0;
   for (int pass = 0; pass < passes; ++pass) {
@@ -70,25 +92,30 @@ RenderResult render_image(const PathContext& context, const Camera& cam, const R
     std::uint64_t rays = 0, invalid = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : rays, invalid)
     for (int tile = 0; tile < tiles; ++tile) {
-      render_tile(context, camera, cam, tile, first, count, options.seed, stats, rays, invalid);
+      render_tile(context, camera, cam, tile, first, count, options.seed, stats_, rays, invalid);
       progress.advance();
     }
-    result.rays += rays;
-    result.invalid_samples += invalid;
-    result.spp = first + count;
+    result_.rays += rays;
+    result_.invalid_samples += invalid;
+    result_.spp = first + count;
     last_pass_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count();
   }
   progress.finish();
-  result.mean = Image(cam.width, cam.height);
-  result.variance = Image(cam.width, cam.height);
-  const double n = result.spp;
-  for (std::size_t i = 0; i < stats.size(); ++i)
+  const double n = result_.spp;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < pixels; ++i)
     for (int c = 0; c < 3; ++c) {
-      result.mean.rgb[3 * i + c] = static_cast<float>(stats[i].mean[c]);
-      result.variance.rgb[3 * i + c] = static_cast<float>(n > 1 ? stats[i].m2[c] / (n - 1) / n : 0.0);
+      result_.mean.rgb[3 * i + c] = static_cast<float>(stats_[i].mean[c]);
+      result_.variance.rgb[3 * i + c] = static_cast<float>(n > 1 ? stats_[i].m2[c] / (n - 1) / n : 0.0);
     }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result_;
+}
+
+RenderResult render_image(const PathContext& context, const Camera& camera, const RenderOptions& options) {
+  FrameRenderer renderer;
+  renderer.render(context, camera, options);
+  return renderer.take_result();
 }
 
 }  // namespace brt

@@ -4,6 +4,8 @@
 // variance (Welford) of its samples; the random stream of a sample is keyed by (seed,
 // pixel, sample index), so the image is bitwise identical at any thread count.
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "core/image/image.h"
 #include "renderer/render/path_tracer.h"
@@ -25,6 +27,24 @@ struct RenderResult {
   double seconds = 0;
 };
 
+// Renders frames into buffers it keeps from one frame to the next (interactive frames
+// allocate and fault in nothing once the image size is set).
+class FrameRenderer {
+ public:
+  const RenderResult& render(const PathContext& context, const Camera& camera, const RenderOptions& options);
+  RenderResult take_result() { return std::move(result_); }
+
+  struct PixelStats {  // Welford's running mean and sum of squared deviations
+    double mean[3] = {0, 0, 0};
+    double m2[3] = {0, 0, 0};
+  };
+
+ private:
+  std::vector<PixelStats> stats_;
+  RenderResult result_;
+};
+
+// One image (a FrameRenderer used once).
 RenderResult render_image(const PathContext& context, const Camera& camera, const RenderOptions& options);
 
 }  // namespace brt

@@ -10,6 +10,8 @@
 namespace brt {
 namespace {
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 // Embree's context with the ray kind appended, so filter functions know what is asking.
 struct RayContext {
   RTCIntersectContext base;
@@ -162,10 +164,45 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
   RTCRayHit r = make_ray(origin, direction, t_max);
   rtcIntersect1(top_->get(), &context.base, &r);
   if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  const unsigned top_id = r.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? r.hit.instID[0] : r.hit.geomID;
+  fill_hit(r.hit.geomID, r.hit.instID[0], r.hit.primID, r.hit.u, r.hit.v, r.ray.tfar, hit);
+  return true;
+}
+
+void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found,
+                                          SurfaceHit* hits) const {
+  RayContext context;
+  rtcInitIntersectContext(&context.base);
+  context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.kind = BRT_RAY_CAMERA;
+  alignas(32) RTCRayHit8 packet;
+  alignas(32) int valid[kPacket];
+  for (int i = 0; i < kPacket; ++i) {
+    const bool active = i < count;
+    valid[i] = active ? -1 : 0;
+    const RTCRayHit one = make_ray(origin, active ? directions[i] : Vec3{0, 0, 1}, kInfinity);
+    packet.ray.org_x[i] = one.ray.org_x, packet.ray.org_y[i] = one.ray.org_y, packet.ray.org_z[i] = one.ray.org_z;
+    packet.ray.dir_x[i] = one.ray.dir_x, packet.ray.dir_y[i] = one.ray.dir_y, packet.ray.dir_z[i] = one.ray.dir_z;
+    packet.ray.tnear[i] = one.ray.tnear, packet.ray.tfar[i] = one.ray.tfar, packet.ray.time[i] = one.ray.time;
+    packet.ray.mask[i] = one.ray.mask, packet.ray.id[i] = one.ray.id, packet.ray.flags[i] = one.ray.flags;
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, top_->get(), &context.base, &packet);
+  for (int i = 0; i < count; ++i) {
+    found[i] = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (found[i])
+      fill_hit(packet.hit.geomID[i], packet.hit.instID[0][i], packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
+               packet.ray.tfar[i], hits[i]);
+  }
+}
+
+// The hit record of Embree's hit (geometry, instance, primitive, barycentrics, distance).
+void RenderScene::fill_hit(unsigned geom, unsigned inst, unsigned prim, float u, float v, float t,
+                           SurfaceHit& hit) const {
+  const unsigned top_id = inst != RTC_INVALID_GEOMETRY_ID ? inst : geom;
   const Placement& place = placements_[top_id];
   const SceneObject& object = scene_.objects[place.object];
-  const std::uint32_t* tri = &object.mesh.indices[3 * r.hit.primID];
+  const std::uint32_t* tri = &object.mesh.indices[3 * prim];
   // Plain objects are stored in world space; only instances need their transform.
   const Affine* a = place.instance;
   Vec3 p0 = object.mesh.position(tri[0]), p1 = object.mesh.position(tri[1]), p2 = object.mesh.position(tri[2]);
@@ -174,8 +211,8 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
     p1 = a->point(p1);
     p2 = a->point(p2);
   }
-  const double b1 = r.hit.u, b2 = r.hit.v;
-  hit.distance = r.ray.tfar;
+  const double b1 = u, b2 = v;
+  hit.distance = t;
   hit.position = (1 - b1 - b2) * p0 + b1 * p1 + b2 * p2;
   hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
   Vec3 ns = object.mesh.normals.empty() ? Vec3{} : interpolate3(object.mesh.normals, tri, b1, b2);
@@ -185,13 +222,12 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
     for (int c = 0; c < 2; ++c)
       hit.uv[c] = (1 - b1 - b2) * object.mesh.uvs[2 * tri[0] + c] + b1 * object.mesh.uvs[2 * tri[1] + c] +
                   b2 * object.mesh.uvs[2 * tri[2] + c];
-  hit.barycentric[0] = r.hit.u;
-  hit.barycentric[1] = r.hit.v;
+  hit.barycentric[0] = u;
+  hit.barycentric[1] = v;
   hit.object = place.object;
-  hit.triangle = r.hit.primID;
-  hit.material_index = object.material_of(r.hit.primID);
+  hit.triangle = prim;
+  hit.material_index = object.material_of(prim);
   hit.material = &scene_.materials[hit.material_index];
-  return true;
 }
 
 bool RenderScene::occluded(Vec3 origin, Vec3 direction, double t_max) const {

@@ -34,6 +34,10 @@ class RenderScene {
   // The top-level Embree scene, for baselines that cast rays without shading.
   RTCScene embree_scene() const { return top_->get(); }
   bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit) const;
+  // Up to 8 camera rays from one origin at once (an Embree packet, traversed as coherent
+  // rays): the same hits as intersect() one by one, for less traversal per ray.
+  static constexpr int kPacket = 8;
+  void intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits) const;
   bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
 
   // The plugin instance of a plugin material, else null.
@@ -56,6 +60,7 @@ class RenderScene {
     std::uint32_t mesh_id;
   };
   void add_plain_object(std::uint32_t index);
+  void fill_hit(unsigned geom, unsigned inst, unsigned prim, float u, float v, float t, SurfaceHit& hit) const;
   void add_instanced_object(std::uint32_t index);
   static void plugin_filter(const RTCFilterFunctionNArguments* args);
 

@@ -69,6 +69,22 @@ TEST(DirectionInterpolation, ExactAtSamplesConvexContinuousAndClampedAtTheOuterR
       for (double x : dense) worst_jump = std::max(worst_jump, std::fabs(x));
     }
   EXPECT_LT(worst_jump, 1e-4);
+  // An irregular set of 400 directions (many triangles, long walks from the start cells):
+  // still the enclosing triangle (linear precision) for directions inside the set's cap.
+  std::vector<Vec3> irregular;
+  Sampler sampler(7, 0, 0);
+  while (irregular.size() < 400) {
+    const Vec3 d = normalized(Vec3{2 * sampler.next() - 1, sampler.next(), 2 * sampler.next() - 1});
+    if (d.y > 0.05) irregular.push_back(d);
+  }
+  const DirectionInterpolator walk(irregular);
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 d = normalized(Vec3{2 * sampler.next() - 1, 0.6 + sampler.next(), 2 * sampler.next() - 1});
+    const DirectionWeights w = walk.weights(d);
+    Vec3 mix{};
+    for (int k = 0; k < 3; ++k) mix = mix + w.weight[k] * irregular[w.index[k]];
+    ASSERT_LT(length(cross(normalized(mix), d)), 1e-9) << i;
+  }
   // Repeated directions cannot be told apart: refused.
   std::vector<Vec3> twice = bonn;
   twice.push_back(bonn[3]);
@@ -190,20 +206,24 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
     untabulated.light_weights(view, s, t, contracted.data());
     for (std::size_t i = 0; i < 3 * n; ++i)
       ASSERT_NEAR(weights[i], contracted[i], 1e-6 * (1 + std::fabs(contracted[i]))) << k << " " << i;
-    // The sparse form: the same values in its ranges, and zeros outside them.
-    std::vector<float> sparse(3 * n, std::nanf(""));
-    MaterialEvaluator::RowRanges ranges;
-    e.light_weights_sparse(view, s, t, sparse.data(), ranges);
-    ASSERT_FALSE(ranges.empty());
-    for (std::size_t ch = 0; ch < 3; ++ch)
-      for (std::size_t i = 0; i < n; ++i) {
-        bool inside = false;
-        for (const auto& [begin, end] : ranges) inside = inside || (i >= begin && i < end);
-        if (inside)
-          ASSERT_NEAR(sparse[ch * n + i], weights[ch * n + i], 1e-6 * (1 + std::fabs(weights[ch * n + i])));
-        else
-          ASSERT_EQ(weights[ch * n + i], 0.0f) << "a weight outside the ranges: " << k << " " << i;
-      }
+    // BRT's shading: the weights dotted with incident light interpolated over three corners,
+    // against the dense weights (rows outside the view's clusters must not matter).
+    std::vector<float> corner_rows[3];
+    for (auto& rows : corner_rows)
+      for (std::size_t i = 0; i < 3 * n; ++i) rows.push_back(static_cast<float>(rng.next() - 0.3));
+    const float* const corners[3] = {corner_rows[0].data(), corner_rows[1].data(), corner_rows[2].data()};
+    const double cw[3] = {0.2, 0.5, 0.3};
+    const Rgb shaded = e.shade(view, s, t, corners, cw), shaded_contracted = untabulated.shade(view, s, t, corners, cw);
+    for (int ch = 0; ch < 3; ++ch) {
+      double want = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        want += double(weights[ch * n + i]) * (cw[0] * corner_rows[0][ch * n + i] + cw[1] * corner_rows[1][ch * n + i] +
+                                               cw[2] * corner_rows[2][ch * n + i]);
+      const double got[3] = {shaded.r, shaded.g, shaded.b},
+                   got_contracted[3] = {shaded_contracted.r, shaded_contracted.g, shaded_contracted.b};
+      ASSERT_NEAR(got[ch], want, 1e-5 * (1 + std::fabs(want))) << k << " " << ch;
+      ASSERT_NEAR(got_contracted[ch], want, 1e-5 * (1 + std::fabs(want))) << k << " " << ch;
+    }
     ASSERT_NEAR(e.signed_distance(view, s, t), untabulated.signed_distance(view, s, t), 1e-5) << k;
     const Rgb want = interpolated_btf(clustered, light, view, s, t), got = e.btf(light, view, s, t);
     const double want_rgb[3] = {want.r, want.g, want.b}, got_rgb[3] = {got.r, got.g, got.b};
