@@ -38,7 +38,7 @@ struct Options {
   int spp = 16, threads = 0;
   double time_limit = 0;
   std::uint64_t seed = 0;
-  bool quiet = false;
+  bool quiet = false, visibility_aa = false;
 };
 
 std::string with_suffix(const std::string& exr, const std::string& suffix_and_extension) {
@@ -124,6 +124,8 @@ int run(const Options& o) {
     if (o.brt.transfer.empty() || o.brt.lighting.empty())
       throw brt::Error("--mode brt needs --transfer (brt-compress transfer) and --lighting (brt-compress light)");
     inputs.push_back(o.brt.transfer), inputs.push_back(o.brt.lighting);
+  } else if (o.visibility_aa) {
+    throw brt::Error("--visibility-aa is for --mode brt (the other modes anti-alias by their samples)");
   }
   if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
@@ -134,7 +136,16 @@ int run(const Options& o) {
   brt::Scene scene = brt::load_scene(o.scene);
   nlohmann::json bi_scale = nlohmann::json::array();
   scene.environment.rotation_degrees += o.rotate_y;
-  if (o.mode == "brt") brt::use_brt_plugin(scene, o.brt);
+  if (o.mode == "brt") {
+    brt::BrtModeAssets assets = o.brt;
+    // The footprint: the angle a pixel spans at the image centre (the camera's fov is
+    // vertical) at 1 sample per pixel, shrinking as 1 / sqrt(spp) so that many jittered
+    // samples converge to the supersampled 0/1 coverage instead of a blurred one.
+    if (o.visibility_aa)
+      assets.pixel_angle =
+          2 * std::tan(scene.camera.fov_degrees * brt::kPi / 360) / scene.camera.height / std::sqrt(double(o.spp));
+    brt::use_brt_plugin(scene, assets);
+  }
   if (o.mode == "path") brt::use_path_plugin(scene);
   for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
     fmt::print(
@@ -176,6 +187,7 @@ int run(const Options& o) {
                           {"mode", o.mode},
                           {"transfer", o.brt.transfer},
                           {"lighting", o.brt.lighting},
+                          {"visibility_aa", o.visibility_aa},
                           {"bi_scale_objects", bi_scale},
                           {"max_depth", scene.integrator.max_depth},
                           {"rr_depth", scene.integrator.rr_depth},
@@ -241,6 +253,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--lighting", o.brt.lighting, "--mode brt: the environment's SRBF lighting asset (brt-compress light)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--visibility-aa", o.visibility_aa,
+               "--mode brt: visibility anti-aliasing: camera rays blend the covered fraction of their pixel's "
+               "footprint (from the VOTF's signed distance) with what lies behind, instead of a 0/1 test");
   app.add_option("--rotate-y", o.rotate_y,
                  "degrees the environment (and in brt mode its lighting asset) is turned about +y, on top of the "
                  "scene's rotation: relighting without a new precompute")

@@ -35,6 +35,12 @@ class BiScaleSurface {
   // the same way whichever way it runs, so the VOTF is looked up for the view on the
   // surface's outer side of it. Pure: a hit reported twice gets the same answer.
   bool stops(std::uint32_t triangle, double b1, double b2, Vec3 direction) const;
+  // The fraction of a camera ray's pixel footprint the meso-structure covers
+  // (MaterialEvaluator::coverage), `footprint` the footprint's world width across the ray
+  // (distance times the pixel's angle). On the surface the footprint stretches by 1/cos
+  // along the view's tilt and not across it; the width taken is the mean of the two
+  // (cos clamped at 0.05). 0 exactly where the footprint misses the covered region.
+  double coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint) const;
 
   const MaterialEvaluator& material() const { return material_; }
 

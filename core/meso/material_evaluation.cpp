@@ -206,6 +206,12 @@ MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t) const {
   return k;
 }
 
+double MaterialEvaluator::coverage(Vec3 view, double s, double t, double footprint) const {
+  const double d = signed_distance(view, s, t);
+  if (!(footprint > 0)) return d > 0 ? 1 : 0;
+  return std::clamp(0.5 + d / footprint, 0.0, 1.0);  // +infinity (no VOTF): 1
+}
+
 double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
   if (!m_.votf) return std::numeric_limits<double>::infinity();
   const DirectionWeights w = views_.weights(view);

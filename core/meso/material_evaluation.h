@@ -45,6 +45,13 @@ class MaterialEvaluator {
   // The occlusion rule's test (Fig. 9.6): does the meso-structure stop a ray that leaves
   // or enters the surface at (s, t) towards `view`? Pure: the same answer every call.
   bool covered(Vec3 view, double s, double t) const { return signed_distance(view, s, t) > 0; }
+  // Visibility anti-aliasing: the fraction of a pixel's footprint, `footprint` texels wide
+  // and centred at (s, t), that the meso-structure covers seen from `view`, taking the
+  // boundary as straight across a box footprint: 1/2 + signed distance / footprint,
+  // clamped to [0, 1]. 1 or 0 wherever the footprint does not reach the boundary (the
+  // occlusion rule's answer), and the 0/1 rule itself as the footprint shrinks to 0.
+  double coverage(Vec3 view, double s, double t, double footprint) const;
+  int texels_across() const { return m_.width; }  // per tile, along s
 
   // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t).
   Rgb btf(Vec3 light, Vec3 view, double s, double t) const;

@@ -71,6 +71,10 @@ int sample(const brt_plugin_instance* instance, const brt_hit* hit, const float*
   return *pdf_out > 0;
 }
 
+float coverage(const brt_plugin_instance* instance, const brt_hit* hit) {
+  return static_cast<float>(instance->shading.coverage(*hit));
+}
+
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
                                   BRT_SHADING_ABI_MINOR,
@@ -84,7 +88,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   surface_model,
                                   eval,
                                   pdf,
-                                  sample};
+                                  sample,
+                                  coverage};
 
 }  // namespace
 

@@ -53,6 +53,8 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     transfer_path_ = resolved(p.string("transfer"), base_dir);
     lighting_path = resolved(p.string("lighting"), base_dir);
     rotate_y = p.number("rotate_y", 0);
+    pixel_angle_ = p.number("pixel_angle", 0);
+    if (!(pixel_angle_ >= 0 && pixel_angle_ < 1)) p.fail("pixel_angle", "radians per pixel in [0, 1)");
   }
   p.finish();
   if (material != "lambert") {
@@ -153,8 +155,16 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
   if (lambert()) return true;
+  if (pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d);
+}
+
+double ShadingInstance::coverage(const brt_hit& hit) const {
+  if (lambert() || !(pixel_angle_ > 0) || hit.ray_kind != BRT_RAY_CAMERA) return 1;
+  const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
+  return mesh(hit.mesh_id)
+      .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);
 }
 
 void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radiance[3]) const {

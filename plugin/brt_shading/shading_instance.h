@@ -25,6 +25,10 @@
 //   "lighting":  brt mode: the SRBF lighting asset (brt-compress light)
 //   "rotate_y":  degrees the environment is turned about +y (default 0), until the host's
 //                first begin_frame (ABI 1.1) gives the frame's rotation
+//   "pixel_angle": brt mode: visibility anti-aliasing (ABI 1.3) for a camera whose pixels
+//                span this many radians (> 0); camera rays then keep every hit whose
+//                footprint (distance x pixel_angle) reaches covered meso-structure and
+//                report the covered fraction. 0 (default): the 0/1 occlusion rule.
 // Relative paths are resolved against the scene's folder.
 #include <map>
 #include <memory>
@@ -49,6 +53,9 @@ class ShadingInstance {
   // rotate_y: the host's frame says the whole turn).
   void begin_frame(const brt_frame& frame);
   bool accept(const brt_hit& hit) const;
+  // The fraction of its pixel a camera hit covers (1 without anti-aliasing, for other rays
+  // and for Lambert objects).
+  double coverage(const brt_hit& hit) const;
   bool surface_model() const { return path_; }
   // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
   // sample, and a cosine-weighted direction about the shading normal.
@@ -74,7 +81,7 @@ class ShadingInstance {
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
 
   std::string material_path_, transfer_path_;
-  double tile_size_ = 0;
+  double tile_size_ = 0, pixel_angle_ = 0;
   bool path_ = false;    // mode "path"
   Rgb albedo_{0, 0, 0};  // lambert only
   std::uint32_t material_crc_ = 0;

@@ -23,7 +23,8 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
     nlohmann::json parameters = {{"mode", "brt"},
                                  {"transfer", std::filesystem::absolute(assets.transfer).string()},
                                  {"lighting", std::filesystem::absolute(assets.lighting).string()},
-                                 {"rotate_y", scene.environment.rotation_degrees}};
+                                 {"rotate_y", scene.environment.rotation_degrees},
+                                 {"pixel_angle", assets.pixel_angle}};
     if (lambert[i]) {
       parameters["material"] = "lambert";
       parameters["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};

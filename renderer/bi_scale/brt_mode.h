@@ -13,6 +13,7 @@ namespace brt {
 
 struct BrtModeAssets {
   std::string transfer, lighting;  // paths as given (made absolute here)
+  double pixel_angle = 0;          // radians per pixel for visibility anti-aliasing; 0: off
 };
 
 // The lighting asset is turned as the scene's environment is (environment.rotation).

@@ -66,8 +66,13 @@ PluginLibrary::FrameFunction PluginLibrary::begin_frame() const {
 
 bool PluginLibrary::has_surface_model() const {
   const brt_shading_plugin& t = *table_;
-  return t.abi_minor >= 2 && t.struct_size >= sizeof(brt_shading_plugin) && t.surface_model && t.eval && t.pdf &&
+  return t.abi_minor >= 2 && t.struct_size >= BRT_SHADING_TABLE_SIZE_1_2 && t.surface_model && t.eval && t.pdf &&
          t.sample;
+}
+
+PluginLibrary::CoverageFunction PluginLibrary::coverage() const {
+  if (table_->abi_minor < 3 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  return table_->coverage;
 }
 
 void PluginInstance::begin_frame(const brt_frame& frame) const {
@@ -84,6 +89,13 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
     throw Error("material '" + material_name + "': plugin '" + library_->table().name +
                 "' refused its parameters: " + (error[0] ? error : "(no message)"));
   surface_model_ = library_->has_surface_model() && library_->table().surface_model(instance_) != 0;
+  coverage_ = library_->coverage();
+}
+
+double PluginInstance::coverage(const brt_hit& hit) const {
+  if (!coverage_) return 1;
+  const double c = coverage_(instance_, &hit);
+  return c > 0 && c < 1 ? c : 1;  // a plugin's 0 or nonsense: opaque (it kept the hit)
 }
 
 PluginInstance::~PluginInstance() {

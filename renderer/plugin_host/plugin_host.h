@@ -26,6 +26,9 @@ class PluginLibrary {
   FrameFunction begin_frame() const;
   // Whether the table has the 1.2 surface-model functions.
   bool has_surface_model() const;
+  // The 1.3 coverage of the table, or null.
+  using CoverageFunction = float (*)(const brt_plugin_instance*, const brt_hit*);
+  CoverageFunction coverage() const;
   const std::string& path() const { return path_; }
 
  private:
@@ -60,12 +63,16 @@ class PluginInstance {
   double pdf(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
   // false when the plugin has no direction to give.
   bool sample(const brt_hit& hit, Vec3 wo, double u1, double u2, Vec3& wi, double& pdf) const;
+  // ABI 1.3: the fraction of its pixel a kept camera hit covers, in (0, 1]; 1 for a plugin
+  // without coverage.
+  double coverage(const brt_hit& hit) const;
 
  private:
   std::shared_ptr<PluginLibrary> library_;
   brt_plugin_instance* instance_ = nullptr;
   std::string material_name_;
   bool surface_model_ = false;
+  PluginLibrary::CoverageFunction coverage_ = nullptr;
 };
 
 }  // namespace brt

@@ -11,6 +11,7 @@ namespace brt {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kMaxLayers = 4;  // partly covering layers a camera ray blends before taking one as opaque
 
 double power_heuristic(double a, double b) { return a * a / (a * a + b * b); }
 
@@ -26,13 +27,15 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
   double previous_bsdf_pdf = 0;
   bool primary = true;
   brt_ray_kind kind = BRT_RAY_CAMERA;
+  int layers = 0;  // partly covering plugin surfaces the camera ray went on behind
   for (int vertex = 1;; ++vertex) {
     SurfaceHit traced;
     ++rays;
     const SurfaceHit* found = nullptr;
-    if (vertex == 1 && primary_hit)
+    if (primary_hit) {
       found = primary_hit->hit;
-    else if (c.geometry.intersect(origin, direction, kInfinity, kind, traced))
+      primary_hit = nullptr;
+    } else if (c.geometry.intersect(origin, direction, kInfinity, kind, traced))
       found = &traced;
     if (!found) {
       if (!c.environment.black()) {
@@ -53,8 +56,18 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
                              static_cast<float>(-direction.z)};
       float out[3] = {0, 0, 0};
       plugin->shade(h, view, out);
-      radiance += throughput * Rgb{out[0], out[1], out[2]};
-      break;
+      // Visibility anti-aliasing (ABI 1.3): a camera hit covering part of its pixel adds
+      // that part; the rest of the pixel sees what lies behind, through the same vertex.
+      const double alpha = kind == BRT_RAY_CAMERA && layers < kMaxLayers ? plugin->coverage(h) : 1.0;
+      radiance += alpha * (throughput * Rgb{out[0], out[1], out[2]});
+      if (alpha >= 1) break;
+      throughput = (1 - alpha) * throughput;
+      const Vec3 far_side =
+          dot(hit.geometric_normal, direction) > 0 ? hit.geometric_normal : -1.0 * hit.geometric_normal;
+      origin = offset_ray_origin(hit.position, far_side, c.geometry.scale());
+      ++layers;
+      --vertex;
+      continue;
     }
     if (max_component(material.emission) > 0 && dot(hit.geometric_normal, direction) < 0) {  // front side only
       const double w = primary ? 1.0 : power_heuristic(previous_bsdf_pdf, c.lights.emitter_pdf(hit, origin));

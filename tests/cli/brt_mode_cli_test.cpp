@@ -50,6 +50,7 @@ class BrtMode : public testing::Test {
               0);
     ASSERT_EQ(compress("material " + dir.path(name + "_ds") + " -o " + dir.path(name + ".brt")).exit_code, 0);
   }
+  void make_holes_scene();
   std::string scene(const std::string& material, const std::string& eye = "[0.2, 2.5, 0.3]") const {
     return R"({"camera": {"eye": )" + eye + R"(, "look_at": [0, 0, 0], "fov": 30, "resolution": [32, 32]},
       "environment": {"color": [0, 0, 0]},
@@ -126,11 +127,9 @@ TEST_F(BrtMode, LambertPlaneIsTheAnalyticRadiance) {
 }
 
 // A roughhole plate over an emitting backdrop (radiance 10, far above anything the plate
-// reflects): a pixel is a hole where it sees the backdrop. BRT mode (the VOTF's occlusion
-// rule on camera rays) and the explicit-geometry ground truth agree on every pixel except
-// where the ground truth's own 3 x 3 neighbourhood has both (the boundary: one texel of
-// the VOTF is about one pixel here).
-TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
+// reflects): a pixel is a hole where it sees the backdrop. Writes scene.json and the
+// plate's transfer t.brt.
+void BrtMode::make_holes_scene() {
   make_material("--procedural roughhole --param radius=0.3", "holes");
   write_obj(ground_plane(6, 1), dir.path("backdrop.obj"), {});
   nlohmann::json s = nlohmann::json::parse(scene("holes.brt", "[0.05, 2.5, 0.1]"));
@@ -150,6 +149,13 @@ TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
                      dir.path("t.brt"))
                 .exit_code,
             0);
+}
+
+// BRT mode (the VOTF's occlusion rule on camera rays) and the explicit-geometry ground
+// truth agree on every pixel except where the ground truth's own 3 x 3 neighbourhood has
+// both (the boundary: one texel of the VOTF is about one pixel here).
+TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
+  make_holes_scene();
   const test::CommandRun b = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
                                     " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
   ASSERT_EQ(b.exit_code, 0) << b.output;
@@ -170,6 +176,66 @@ TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
   EXPECT_GT(holes, 50);
   EXPECT_GT(plate_pixels, 100);
   EXPECT_EQ(disagree, 0);
+}
+
+// Visibility anti-aliasing on the same plate: a pixel's hole fraction (its radiance over
+// the backdrop's 10) is fractional along the holes' rims, all hole or all plate where the
+// supersampled 0/1 rule (256 samples per pixel, no anti-aliasing) is so in the pixel and
+// its neighbours (at 1 sample per pixel the footprint is a pixel around a jittered
+// sample), closer to the supersampled coverage than as many 0/1 samples, and converging
+// to it as samples are added (the footprint shrinks as 1 / sqrt(spp)).
+TEST_F(BrtMode, VisibilityAntiAliasingConvergesToTheSupersampledCoverage) {
+  make_holes_scene();
+  const std::string brt = " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt");
+  auto hole_fraction = [&](const std::string& options, const std::string& name) {
+    const test::CommandRun r = render(dir.path("scene.json") + brt + options + " -o " + dir.path(name + ".exr"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    Image image = read_image(dir.path(name + ".exr"));
+    for (float& v : image.rgb) v /= 10;
+    return image;
+  };
+  const Image ref = hole_fraction(" --spp 256", "ref");
+  auto rmse = [&](const Image& im) {
+    double sum = 0;
+    for (std::size_t i = 1; i < im.rgb.size(); i += 3) sum += std::pow(im.rgb[i] - ref.rgb[i], 2);
+    return std::sqrt(sum / (im.rgb.size() / 3));
+  };
+  const Image aa1 = hole_fraction(" --visibility-aa --spp 1", "aa1"), binary1 = hole_fraction(" --spp 1", "b1");
+  const Image aa16 = hole_fraction(" --visibility-aa --spp 16", "aa16"), binary16 = hole_fraction(" --spp 16", "b16");
+  int fractional = 0, solid = 0;
+  for (int y = 1; y + 1 < ref.height; ++y)
+    for (int x = 1; x + 1 < ref.width; ++x) {
+      const double got = aa1.at(x, y).g;
+      ASSERT_GE(got, -1e-6);
+      ASSERT_LE(got, 1 + 1e-6);
+      fractional += got > 0.2 && got < 0.8;
+      bool all_hole = true, all_plate = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          all_hole = all_hole && ref.at(x + dx, y + dy).g > 0.99;
+          all_plate = all_plate && ref.at(x + dx, y + dy).g < 0.15;  // the plate's own radiance is below 1.5
+        }
+      solid += all_hole || all_plate;
+      if (all_hole) {
+        EXPECT_GT(got, 0.99) << x << " " << y;
+      }
+      if (all_plate) {
+        EXPECT_LT(got, 0.15) << x << " " << y;
+      }
+    }
+  std::printf(
+      "hole fraction RMSE against 256 spp: 1 spp 0/1 %.4f, anti-aliased %.4f; 16 spp 0/1 %.4f, "
+      "anti-aliased %.4f; %d fractional pixels\n",
+      rmse(binary1), rmse(aa1), rmse(binary16), rmse(aa16), fractional);
+  EXPECT_GT(fractional, 20);
+  EXPECT_GT(solid, 150);
+  EXPECT_LT(rmse(aa1), 0.8 * rmse(binary1));
+  EXPECT_LT(rmse(aa16), rmse(binary16));
+  EXPECT_LT(rmse(aa16), 0.5 * rmse(aa1));
+  // Anti-aliasing is for brt mode's camera rays: elsewhere refused.
+  const test::CommandRun other = render(dir.path("scene.json") + " --visibility-aa -o " + dir.path("x.exr"));
+  EXPECT_NE(other.exit_code, 0);
+  EXPECT_NE(other.output.find("--visibility-aa is for --mode brt"), std::string::npos) << other.output;
 }
 
 // A transfer only renders the scene it was made for: another mesh, another material or

@@ -253,6 +253,47 @@ TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
   MaterialAsset no_votf = *material_;
   no_votf.votf.reset();
   EXPECT_TRUE(MaterialEvaluator(no_votf).covered(top, 0.5, 0.5));  // without a VOTF: always covers
+  EXPECT_EQ(MaterialEvaluator(no_votf).coverage(top, 0.5, 0.5, 2.0), 1.0);
+}
+
+// Visibility anti-aliasing: the coverage of a pixel footprint from the signed distance
+// against the footprint supersampled with the 0/1 rule (32 x 32 samples), at random points
+// of the plate with a hole; the 0/1 answer wherever the footprint misses the boundary.
+TEST_F(MaterialEvaluation, CoverageConvergesToTheSupersampledOcclusionRule) {
+  const MaterialEvaluator e(*material_);
+  const Vec3 top{0, 1, 0};
+  const double res = material_->width;
+  std::vector<double> mean_error;
+  double binary_error = 0;                     // the 0/1 rule's mean error at the widest footprint
+  for (double footprint : {2.0, 1.0, 0.25}) {  // texels
+    Sampler rng(11, 0, 0);
+    double error = 0, fractional = 0;
+    const int points = 300;
+    for (int k = 0; k < points; ++k) {
+      const double s = rng.next(), t = rng.next();
+      const double alpha = e.coverage(top, s, t, footprint);
+      ASSERT_GE(alpha, 0.0);
+      ASSERT_LE(alpha, 1.0);
+      int covered = 0;
+      for (int j = 0; j < 32; ++j)
+        for (int i = 0; i < 32; ++i)
+          covered += e.covered(top, s + ((i + 0.5) / 32 - 0.5) * footprint / res,
+                               t + ((j + 0.5) / 32 - 0.5) * footprint / res);
+      error += std::fabs(alpha - covered / 1024.0);
+      if (footprint == 2.0) binary_error += std::fabs((e.covered(top, s, t) ? 1.0 : 0.0) - covered / 1024.0) / points;
+      if (alpha > 0 && alpha < 1) ++fractional;
+      if (std::fabs(e.signed_distance(top, s, t)) > footprint / 2) {
+        ASSERT_EQ(alpha, e.covered(top, s, t) ? 1.0 : 0.0) << s << " " << t;
+      }
+    }
+    EXPECT_GT(fractional, 0) << "footprint " << footprint;  // boundary points get fractions
+    mean_error.push_back(error / points);
+  }
+  EXPECT_LT(mean_error[0], 0.03) << "footprint 2 texels";
+  EXPECT_LT(mean_error[0], 0.5 * binary_error) << "better than the 0/1 rule's answer";
+  EXPECT_LT(mean_error[2], mean_error[0]) << "converges as the footprint shrinks";
+  EXPECT_EQ(e.coverage(top, 0.5, 0.5, 0.0), 0.0);  // no footprint: the 0/1 rule
+  EXPECT_EQ(e.coverage(top, 0.05, 0.05, 0.0), 1.0);
 }
 
 }  // namespace

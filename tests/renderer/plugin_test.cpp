@@ -90,7 +90,8 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   EXPECT_NE(abi.find("ABI 2.0"), std::string::npos) << abi;
   EXPECT_NE(abi.find("major versions must match"), std::string::npos) << abi;
   const std::string old = test::error_of([] { PluginLibrary::load("test_old_abi", kPluginPath); });
-  EXPECT_NE(old.find("built for shading ABI 0.9, this brt-render speaks ABI 1.2"), std::string::npos) << old;
+  const std::string own = std::to_string(BRT_SHADING_ABI_MAJOR) + "." + std::to_string(BRT_SHADING_ABI_MINOR);
+  EXPECT_NE(old.find("built for shading ABI 0.9, this brt-render speaks ABI " + own), std::string::npos) << old;
   const std::string entry = test::error_of([] { PluginLibrary::load("test_no_entry", kPluginPath); });
   EXPECT_NE(entry.find("brt_shading_plugin_entry"), std::string::npos) << entry;
   EXPECT_NE(entry.find("undefined symbol"), std::string::npos) << "dlerror() quoted: " << entry;

@@ -12,8 +12,9 @@
  * for the same primitive and ray, so it must be a pure function of its arguments.
  *
  * Versions: 1.0 is the table up to shade; 1.1 appends begin_frame; 1.2 the surface model
- * (surface_model, eval, pdf, sample). An older plugin (a table of BRT_SHADING_TABLE_SIZE_1_0
- * or _1_1 bytes) still loads: the host then never reads past its table.
+ * (surface_model, eval, pdf, sample); 1.3 coverage. An older plugin (a table of
+ * BRT_SHADING_TABLE_SIZE_1_0, _1_1 or _1_2 bytes) still loads: the host then never reads
+ * past its table.
  *
  * Errors: functions that can fail return 0 and write a NUL-terminated message of at most
  * error_size bytes into error; they return 1 on success. */
@@ -28,7 +29,7 @@ extern "C" {
 #endif
 
 #define BRT_SHADING_ABI_MAJOR 1
-#define BRT_SHADING_ABI_MINOR 2
+#define BRT_SHADING_ABI_MINOR 3
 #define BRT_SHADING_PLUGIN_ENTRY "brt_shading_plugin_entry"
 
 /* One plugin instance: a material of the scene. Opaque to the host. */
@@ -120,12 +121,18 @@ typedef struct brt_shading_plugin {
   /* Picks wi from two uniform numbers in [0, 1); returns 0 when there is none. */
   int (*sample)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], float u1, float u2,
                 float wi[3], float* pdf);
+
+  /* ABI 1.3: visibility anti-aliasing. The fraction in (0, 1] of its pixel that a kept
+   * camera-ray hit covers; the host adds coverage * shade and traces the rest of the pixel
+   * on behind the surface (as a camera ray). NULL, or 1, for an opaque hit. */
+  float (*coverage)(const brt_plugin_instance* instance, const brt_hit* hit);
 } brt_shading_plugin;
 
 /* The sizes of older tables: a 1.0 table ends before begin_frame, a 1.1 table before
- * surface_model. */
+ * surface_model, a 1.2 table before coverage. */
 #define BRT_SHADING_TABLE_SIZE_1_0 offsetof(brt_shading_plugin, begin_frame)
 #define BRT_SHADING_TABLE_SIZE_1_1 offsetof(brt_shading_plugin, surface_model)
+#define BRT_SHADING_TABLE_SIZE_1_2 offsetof(brt_shading_plugin, coverage)
 
 /* The entry symbol every plugin exports:
  *   BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void); */
