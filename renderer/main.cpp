@@ -38,7 +38,7 @@ struct Options {
   int spp = 16, threads = 0;
   double time_limit = 0;
   std::uint64_t seed = 0;
-  bool quiet = false, visibility_aa = false;
+  bool quiet = false, visibility_aa = false, no_votf = false;
 };
 
 std::string with_suffix(const std::string& exr, const std::string& suffix_and_extension) {
@@ -127,6 +127,8 @@ int run(const Options& o) {
   } else if (o.visibility_aa) {
     throw brt::Error("--visibility-aa is for --mode brt (the other modes anti-alias by their samples)");
   }
+  if (o.no_votf && o.mode == "ground-truth")
+    throw brt::Error("--no-votf is for --mode path and brt (the ground truth's holes are real geometry)");
   if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
   brt::check_output_paths(inputs, outputs);
@@ -138,6 +140,7 @@ int run(const Options& o) {
   scene.environment.rotation_degrees += o.rotate_y;
   if (o.mode == "brt") {
     brt::BrtModeAssets assets = o.brt;
+    assets.votf = !o.no_votf;
     // The footprint: the angle a pixel spans at the image centre (the camera's fov is
     // vertical) at 1 sample per pixel, shrinking as 1 / sqrt(spp) so that many jittered
     // samples converge to the supersampled 0/1 coverage instead of a blurred one.
@@ -146,7 +149,7 @@ int run(const Options& o) {
           2 * std::tan(scene.camera.fov_degrees * brt::kPi / 360) / scene.camera.height / std::sqrt(double(o.spp));
     brt::use_brt_plugin(scene, assets);
   }
-  if (o.mode == "path") brt::use_path_plugin(scene);
+  if (o.mode == "path") brt::use_path_plugin(scene, !o.no_votf);
   for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
     fmt::print(
         "ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
@@ -188,6 +191,7 @@ int run(const Options& o) {
                           {"transfer", o.brt.transfer},
                           {"lighting", o.brt.lighting},
                           {"visibility_aa", o.visibility_aa},
+                          {"votf", !o.no_votf},
                           {"bi_scale_objects", bi_scale},
                           {"max_depth", scene.integrator.max_depth},
                           {"rr_depth", scene.integrator.rr_depth},
@@ -256,6 +260,9 @@ int main(int argc, char** argv) {
   app.add_flag("--visibility-aa", o.visibility_aa,
                "--mode brt: visibility anti-aliasing: camera rays blend the covered fraction of their pixel's "
                "footprint (from the VOTF's signed distance) with what lies behind, instead of a 0/1 test");
+  app.add_flag("--no-votf", o.no_votf,
+               "--mode path or brt: baseline without the VOTF: bi-scale surfaces keep every hit (no holes, no "
+               "silhouettes)");
   app.add_option("--rotate-y", o.rotate_y,
                  "degrees the environment (and in brt mode its lighting asset) is turned about +y, on top of the "
                  "scene's rotation: relighting without a new precompute")

@@ -30,7 +30,7 @@ struct TransferArgs {
   std::vector<std::size_t> ranks = {64, 12};
   double memory_limit_gb = 8;
   std::size_t checkpoint_every = 1024;
-  bool resume = false;
+  bool resume = false, no_meso_visibility = false;
   std::uint64_t seed = 1;
 };
 
@@ -62,6 +62,7 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
           {"bounces", a.bounces},
           {"directions", a.directions},
           {"bounce_directions", a.bounce_directions},
+          {"meso_visibility", !a.no_meso_visibility},
           {"method", a.method},
           {"ranks", a.ranks},
           {"clusters", a.clusters},
@@ -162,7 +163,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
     throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = load_scene(a.scene);
-  const TransferScene ts(scene);
+  const TransferScene ts(scene, !a.no_meso_visibility);
   const SrbfProjector projector(a.srbf, a.directions);
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
   check_resources(ts, projector.lobe_count(), rank, a);
@@ -214,6 +215,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"bounces", std::to_string(a.bounces)},
       {"directions", std::to_string(a.directions)},
       {"bounce_directions", std::to_string(a.bounce_directions)},
+      {"meso_visibility", a.no_meso_visibility ? "off (bi_scale surfaces solid)" : "on (VOTF)"},
       {"method", a.method},
       {"ranks", shape_text(a.ranks)},
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
@@ -266,6 +268,9 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--checkpoint-every", a->checkpoint_every, "vertices per checkpoint (OUTPUT.checkpoint/)")
       ->check(CLI::Range(1, 1 << 24))
       ->capture_default_str();
+  app->add_flag("--no-meso-visibility", a->no_meso_visibility,
+                "baseline: bi_scale surfaces stop every ray as solid macro surfaces (their VOTF's holes let no light "
+                "through)");
   app->add_flag("--resume", a->resume, "continue an interrupted run from its checkpoint (the same settings)");
   app->add_option("--seed", a->seed, "seed of the k-means initialisation")->check(kWholeNumber)->capture_default_str();
   return {app, [a, invocation] { run_transfer(*a, invocation); }};

@@ -51,7 +51,7 @@ Vec3 TransferObject::normal(std::uint32_t triangle, double b1, double b2) const 
   return normalized((1 - b1 - b2) * m.normal(i[0]) + b1 * m.normal(i[1]) + b2 * m.normal(i[2]));
 }
 
-TransferScene::TransferScene(const Scene& scene) : embree_(device_) {
+TransferScene::TransferScene(const Scene& scene, bool meso_visibility) : embree_(device_) {
   objects_.reserve(scene.objects.size());
   for (const SceneObject& o : scene.objects) {
     const Material& m = scene.materials[o.material];
@@ -77,7 +77,7 @@ TransferScene::TransferScene(const Scene& scene) : embree_(device_) {
     const unsigned id = embree_.add_triangles(t.object->mesh, &t);
     if (object_of_geometry_.size() <= id) object_of_geometry_.resize(id + 1);
     object_of_geometry_[id] = i;
-    if (t.bi_scale()) {
+    if (t.bi_scale() && meso_visibility) {
       RTCGeometry g = rtcGetGeometry(embree_.get(), id);
       rtcSetGeometryOccludedFilterFunction(g, &TransferScene::occlusion_filter);
       rtcSetGeometryIntersectFilterFunction(g, &TransferScene::occlusion_filter);

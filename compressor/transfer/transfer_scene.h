@@ -41,7 +41,9 @@ struct TransferObject {
 
 class TransferScene {
  public:
-  explicit TransferScene(const Scene& scene);
+  // meso_visibility false: bi_scale objects stop every ray like solid macro surfaces (the
+  // baseline "transfer without meso-scale visibility").
+  explicit TransferScene(const Scene& scene, bool meso_visibility = true);
 
   const std::vector<TransferObject>& objects() const { return objects_; }
   // Whether the ray from `origin` along `direction` escapes to the environment.

@@ -46,6 +46,7 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   const std::string mode = p.string("mode", "brt");
   if (mode != "brt" && mode != "path") p.fail("mode", "\"brt\" or \"path\"");
   path_ = mode == "path";
+  votf_ = p.boolean("votf", true);
   if (path_ && material == "lambert") p.fail("material", "a material asset (lambert is the host's own in path mode)");
   std::string lighting_path;
   double rotate_y = 0;
@@ -154,14 +155,14 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
 }
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
-  if (lambert()) return true;
+  if (lambert() || !votf_) return true;
   if (pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d);
 }
 
 double ShadingInstance::coverage(const brt_hit& hit) const {
-  if (lambert() || !(pixel_angle_ > 0) || hit.ray_kind != BRT_RAY_CAMERA) return 1;
+  if (lambert() || !votf_ || !(pixel_angle_ > 0) || hit.ray_kind != BRT_RAY_CAMERA) return 1;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id)
       .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);

@@ -21,6 +21,8 @@
 //   "tile_size": world length of one tile (> 0; must equal the transfer's); not for lambert
 //   "albedo":    lambert only: [r, g, b] in [0, 1] (default 0.8)
 //   "mode":      "brt" (default) or "path"
+//   "votf":      false: baseline without the VOTF (every hit kept: no holes, no
+//                silhouettes); default true
 //   "transfer":  brt mode: the Transfer asset (brt-compress transfer) of this scene
 //   "lighting":  brt mode: the SRBF lighting asset (brt-compress light)
 //   "rotate_y":  degrees the environment is turned about +y (default 0), until the host's
@@ -83,6 +85,7 @@ class ShadingInstance {
   std::string material_path_, transfer_path_;
   double tile_size_ = 0, pixel_angle_ = 0;
   bool path_ = false;    // mode "path"
+  bool votf_ = true;     // the occlusion rule decides hits
   Rgb albedo_{0, 0, 0};  // lambert only
   std::uint32_t material_crc_ = 0;
   MaterialAsset material_;

@@ -24,7 +24,8 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
                                  {"transfer", std::filesystem::absolute(assets.transfer).string()},
                                  {"lighting", std::filesystem::absolute(assets.lighting).string()},
                                  {"rotate_y", scene.environment.rotation_degrees},
-                                 {"pixel_angle", assets.pixel_angle}};
+                                 {"pixel_angle", assets.pixel_angle},
+                                 {"votf", assets.votf}};
     if (lambert[i]) {
       parameters["material"] = "lambert";
       parameters["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};
@@ -41,13 +42,14 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
   return count;
 }
 
-int use_path_plugin(Scene& scene) {
+int use_path_plugin(Scene& scene, bool votf) {
   int count = 0;
   for (Material& m : scene.materials) {
     if (m.kind != Material::Kind::bi_scale) continue;
     const nlohmann::json parameters = {{"mode", "path"},
                                        {"material", std::filesystem::absolute(m.bi_scale.asset).string()},
-                                       {"tile_size", m.bi_scale.tile_size}};
+                                       {"tile_size", m.bi_scale.tile_size},
+                                       {"votf", votf}};
     m.kind = Material::Kind::plugin;
     m.plugin = "brt_shading";
     m.parameters_json = parameters.dump();

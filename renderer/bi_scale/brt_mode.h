@@ -14,6 +14,7 @@ namespace brt {
 struct BrtModeAssets {
   std::string transfer, lighting;  // paths as given (made absolute here)
   double pixel_angle = 0;          // radians per pixel for visibility anti-aliasing; 0: off
+  bool votf = true;                // false: baseline without the VOTF (no holes, no silhouettes)
 };
 
 // The lighting asset is turned as the scene's environment is (environment.rotation).
@@ -24,6 +25,7 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets);
 // --mode path (bi-scale path tracing): every bi_scale material becomes a brt_shading
 // surface model (ABI 1.2) that the host path traces with its BTF and VOTF; everything else
 // stays the host's. Returns the number of materials handed over; throws when there is none.
-int use_path_plugin(Scene& scene);
+// votf false: the baseline without the VOTF (every hit kept).
+int use_path_plugin(Scene& scene, bool votf = true);
 
 }  // namespace brt

@@ -176,6 +176,56 @@ TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
   EXPECT_GT(holes, 50);
   EXPECT_GT(plate_pixels, 100);
   EXPECT_EQ(disagree, 0);
+  // The baseline without the VOTF (--no-votf): a solid plate, in BRT and in path mode.
+  const std::string brt_options =
+      " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt");
+  for (const std::string& mode : {brt_options, std::string(" --mode path")}) {
+    const test::CommandRun r = render(dir.path("scene.json") + mode + " --no-votf --spp 1 -o " + dir.path("solid.exr"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Image solid = read_image(dir.path("solid.exr"));
+    int seen = 0;
+    for (int y = 0; y < solid.height; ++y)
+      for (int x = 0; x < solid.width; ++x) seen += hole(solid, x, y);
+    EXPECT_EQ(seen, 0) << mode;
+  }
+}
+
+// The baseline transfer without meso-scale visibility (--no-meso-visibility): the holes
+// plate shadows the ground below it exactly as a solid Lambert plate of the same mesh does
+// (the ground's compressed transfer is identical); with the VOTF light comes through the
+// holes, and the ground's transfer differs.
+TEST_F(BrtMode, TransferWithoutMesoVisibilityTreatsThePlateAsSolid) {
+  make_material("--procedural roughhole --param radius=0.3", "holes");
+  write_obj(ground_plane(4, 12), dir.path("ground.obj"), {});
+  auto transfer = [&](const std::string& plate_material, const std::string& options, const std::string& name) {
+    test::write_text(dir.path(name + ".json"), R"({"camera": {"eye": [0, 2, 3], "look_at": [0, 0, 0]},
+      "materials": {"tile": {"type": "bi_scale", "asset": "holes.brt", "tile_size": 0.5},
+                    "solid": {"type": "lambert"}, "grey": {"type": "lambert"}},
+      "objects": [{"name": "plate", "mesh": "plane.obj", "material": ")" +
+                                                   plate_material +
+                                                   R"(", "transform": {"translate": [0, 0.3, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})");
+    const test::CommandRun r =
+        compress("transfer " + dir.path(name + ".json") + " --bounces 0 --srbf 42 --directions 1024 " + options +
+                 " -o " + dir.path(name + ".brt"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return read_transfer_asset(dir.path(name + ".brt")).objects.at(1).model.model;
+  };
+  const ClusteredTucker without = transfer("tile", "--no-meso-visibility", "without"),
+                        lambert = transfer("solid", "", "lambert"), with = transfer("tile", "", "with");
+  auto same = [](const ClusteredTucker& a, const ClusteredTucker& b) {
+    if (a.clusters.size() != b.clusters.size() || a.coefficients != b.coefficients) return false;
+    for (std::size_t c = 0; c < a.clusters.size(); ++c) {
+      const Tensor &x = a.clusters[c].core, &y = b.clusters[c].core;
+      if (x.size() != y.size() || !std::equal(x.data(), x.data() + x.size(), y.data())) return false;
+      for (std::size_t m = 0; m < a.clusters[c].factors.size(); ++m)
+        if (a.clusters[c].factors[m].values != b.clusters[c].factors[m].values) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(same(without, lambert));
+  const bool differs = !same(with, lambert);
+  EXPECT_TRUE(differs) << "the holes should let light through to the ground";
 }
 
 // Visibility anti-aliasing on the same plate: a pixel's hole fraction (its radiance over
