@@ -26,3 +26,9 @@ target_link_libraries(brt_transfer_bench PRIVATE brt_compressor)
 target_compile_definitions(brt_transfer_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_transfer_bench brt-compress)
+
+add_executable(brt_fps_bench fps_bench.cpp)
+target_link_libraries(brt_fps_bench PRIVATE brt_renderer)
+target_compile_definitions(brt_fps_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BRT_PLUGIN_DIR="$<TARGET_FILE_DIR:brt_shading>")
+add_dependencies(brt_fps_bench brt_shading)

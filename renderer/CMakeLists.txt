@@ -10,7 +10,8 @@ add_library(brt_renderer STATIC
   render/light_set.cpp
   render/render_scene.cpp
   render/path_tracer.cpp
-  render/render_loop.cpp)
+  render/render_loop.cpp
+  render/animation.cpp)
 target_include_directories(brt_renderer PUBLIC ${PROJECT_SOURCE_DIR}/plugin/include)
 target_link_libraries(brt_renderer PUBLIC brt_trace nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 

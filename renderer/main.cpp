@@ -22,6 +22,7 @@
 #include "core/util/progress.h"
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
+#include "renderer/render/animation.h"
 #include "renderer/render/render_loop.h"
 
 namespace {
@@ -64,24 +65,6 @@ nlohmann::json error_json(const brt::ImageError& e) {
           {"relative", e.relative}};
 }
 
-// Frame k of --frames N: the camera turned about the vertical through look_at by
-// k / N * --orbit degrees, the environment by k / N * --light-orbit on top of its own.
-brt::Camera orbit_camera(const brt::Camera& camera, double degrees) {
-  brt::Camera c = camera;
-  const brt::Rotation turn = brt::Rotation::axis_angle(camera.up, degrees * brt::kPi / 180);
-  c.eye = camera.look_at + turn.apply(camera.eye - camera.look_at);
-  return c;
-}
-
-brt_frame frame_of(int index, double environment_degrees) {
-  brt_frame f{};
-  f.index = static_cast<std::uint32_t>(index);
-  const brt::Rotation r = brt::Rotation::axis_angle({0, 1, 0}, environment_degrees * brt::kPi / 180);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) f.environment_rotation[3 * i + j] = static_cast<float>(r.m[i][j]);
-  return f;
-}
-
 struct Frames {
   brt::RenderResult last;                      // the outputs' frame
   std::vector<double> seconds, frame_seconds;  // per frame: all of it, and the plugins' begin_frame
@@ -98,9 +81,9 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
     const double t = double(k) / o.frames;
     const auto start = std::chrono::steady_clock::now();
     environment.set_rotation(base + o.light_orbit * t);
-    geometry.begin_frame(frame_of(k, environment.rotation_degrees()));
+    geometry.begin_frame(brt::frame_at(k, environment.rotation_degrees()));
     const double begin = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    renderer.render(context, orbit_camera(scene.camera, o.orbit * t), {o.spp, o.time_limit, o.seed});
+    renderer.render(context, brt::orbited(scene.camera, o.orbit * t), {o.spp, o.time_limit, o.seed});
     out.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     out.frame_seconds.push_back(begin);
     total += out.seconds.back();
