@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string command_line;
-  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto", mode = "ground-truth";
+  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto", mode;
   std::vector<std::string> plugin_path;
   brt::BrtModeAssets brt;
   double rotate_y = 0, orbit = 0, light_orbit = 0;
@@ -97,20 +97,36 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
   return out;
 }
 
+// Scenes with bi_scale materials render with their precomputed transfer unless told otherwise.
+std::string default_mode(const brt::Scene& scene) {
+  for (const brt::Material& m : scene.materials)
+    if (m.kind == brt::Material::Kind::bi_scale) return "brt";
+  return "ground-truth";
+}
+
 int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   if (fs::path(o.output).extension() != ".exr") throw brt::Error(o.output + ": --output must be an .exr file");
   const std::string preview = with_suffix(o.output, ".png"), stats_path = with_suffix(o.output, ".json"),
                     error_path = with_suffix(o.output, "_error.exr");
+  brt::Scene scene = brt::load_scene(o.scene);
+  const std::string mode = o.mode.empty() ? default_mode(scene) : o.mode;
+  brt::BrtModeAssets assets = o.brt;
+  if (assets.transfer.empty()) assets.transfer = scene.brt_transfer;
+  if (assets.lighting.empty()) assets.lighting = scene.brt_lighting;
   std::vector<std::string> inputs = {o.scene}, outputs = {o.output, preview, stats_path};
-  if (o.mode == "brt") {
-    if (o.brt.transfer.empty() || o.brt.lighting.empty())
-      throw brt::Error("--mode brt needs --transfer (brt-compress transfer) and --lighting (brt-compress light)");
-    inputs.push_back(o.brt.transfer), inputs.push_back(o.brt.lighting);
+  if (mode == "brt") {
+    if (assets.transfer.empty() || assets.lighting.empty())
+      throw brt::Error(fmt::format(
+          "{}--mode brt needs a transfer (brt-compress transfer) and a lighting asset (brt-compress light): give "
+          "--transfer and --lighting, or the scene's \"brt\" key{}",
+          o.mode.empty() ? o.scene + " has bi_scale materials, which render in --mode brt by default; " : "",
+          o.mode.empty() ? ", or --mode ground-truth or path" : ""));
+    inputs.push_back(assets.transfer), inputs.push_back(assets.lighting);
   } else if (o.visibility_aa) {
     throw brt::Error("--visibility-aa is for --mode brt (the other modes anti-alias by their samples)");
   }
-  if (o.no_votf && o.mode == "ground-truth")
+  if (o.no_votf && mode == "ground-truth")
     throw brt::Error("--no-votf is for --mode path and brt (the ground truth's holes are real geometry)");
   if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
@@ -118,11 +134,9 @@ int run(const Options& o) {
   brt::Image reference;
   if (!o.reference.empty()) reference = brt::read_image(o.reference);
 
-  brt::Scene scene = brt::load_scene(o.scene);
   nlohmann::json bi_scale = nlohmann::json::array();
   scene.environment.rotation_degrees += o.rotate_y;
-  if (o.mode == "brt") {
-    brt::BrtModeAssets assets = o.brt;
+  if (mode == "brt") {
     assets.votf = !o.no_votf;
     // The footprint: the angle a pixel spans at the image centre (the camera's fov is
     // vertical) at 1 sample per pixel, shrinking as 1 / sqrt(spp) so that many jittered
@@ -132,7 +146,7 @@ int run(const Options& o) {
           2 * std::tan(scene.camera.fov_degrees * brt::kPi / 360) / scene.camera.height / std::sqrt(double(o.spp));
     brt::use_brt_plugin(scene, assets);
   }
-  if (o.mode == "path") brt::use_path_plugin(scene, !o.no_votf);
+  if (mode == "path") brt::use_path_plugin(scene, !o.no_votf);
   for (const brt::GroundTruthObject& g : brt::expand_ground_truth(scene)) {
     fmt::print(
         "ground truth: object '{}': {} macro triangles x tile of {} triangles ({:.1f} tiles across) -> {} "
@@ -170,9 +184,9 @@ int run(const Options& o) {
                           {"resolution", {scene.camera.width, scene.camera.height}},
                           {"samples_per_pixel", result.spp},
                           {"seed", o.seed},
-                          {"mode", o.mode},
-                          {"transfer", o.brt.transfer},
-                          {"lighting", o.brt.lighting},
+                          {"mode", mode},
+                          {"transfer", mode == "brt" ? assets.transfer : ""},
+                          {"lighting", mode == "brt" ? assets.lighting : ""},
                           {"visibility_aa", o.visibility_aa},
                           {"votf", !o.no_votf},
                           {"bi_scale_objects", bi_scale},
@@ -233,12 +247,15 @@ int main(int argc, char** argv) {
   app.add_option("--mode", o.mode,
                  "how bi_scale materials are rendered: ground-truth = their tiles' real geometry in the shell; "
                  "path = path traced with their BTF and VOTF (bi-scale path tracing); brt = the brt_shading "
-                 "plugin from a precomputed transfer")
-      ->check(CLI::IsMember({"ground-truth", "path", "brt"}))
-      ->capture_default_str();
-  app.add_option("--transfer", o.brt.transfer, "--mode brt: the scene's transfer asset (brt-compress transfer)")
+                 "plugin from a precomputed transfer (default: brt for scenes with bi_scale materials, else "
+                 "ground-truth)")
+      ->check(CLI::IsMember({"ground-truth", "path", "brt"}));
+  app.add_option("--transfer", o.brt.transfer,
+                 "--mode brt: the scene's transfer asset (brt-compress transfer; default: the scene's \"brt\" key)")
       ->check(CLI::ExistingFile);
-  app.add_option("--lighting", o.brt.lighting, "--mode brt: the environment's SRBF lighting asset (brt-compress light)")
+  app.add_option("--lighting", o.brt.lighting,
+                 "--mode brt: the environment's SRBF lighting asset (brt-compress light; default: the scene's \"brt\" "
+                 "key)")
       ->check(CLI::ExistingFile);
   app.add_flag("--visibility-aa", o.visibility_aa,
                "--mode brt: visibility anti-aliasing: camera rays blend the covered fraction of their pixel's "

@@ -81,6 +81,9 @@ struct Integrator {
 
 struct Scene {
   std::string file, base_dir;
+  // The "brt" key: this scene's transfer and lighting assets for brt-render --mode brt
+  // (resolved paths; empty when the scene names none).
+  std::string brt_transfer, brt_lighting;
   Camera camera;
   Environment environment;
   std::vector<Light> lights;

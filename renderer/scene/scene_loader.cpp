@@ -24,12 +24,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A path from the scene file, relative to the scene's folder; must exist.
-std::string resolve(JsonFields& f, const std::string& key, const std::string& base_dir) {
+// A path from the scene file, relative to the scene's folder.
+std::string resolve_path(JsonFields& f, const std::string& key, const std::string& base_dir) {
   const std::string value = f.string(key);
-  const fs::path p = fs::path(value).is_absolute() ? fs::path(value) : fs::path(base_dir) / value;
-  if (!fs::exists(p)) f.fail(key, "no such file '" + p.string() + "'");
-  return p.string();
+  return (fs::path(value).is_absolute() ? fs::path(value) : fs::path(base_dir) / value).string();
+}
+
+// The same, for a file that must exist.
+std::string resolve(JsonFields& f, const std::string& key, const std::string& base_dir) {
+  const std::string p = resolve_path(f, key, base_dir);
+  if (!fs::exists(p)) f.fail(key, "no such file '" + p + "'");
+  return p;
 }
 
 std::string lower_extension(const std::string& path) {
@@ -385,6 +390,13 @@ Scene parse_scene(const std::string& json_text, const std::string& file, const s
   const nlohmann::json& objects = f.array("objects");
   for (std::size_t i = 0; i < objects.size(); ++i)
     reader.read_object(JsonFields(objects[i], file, "objects[" + std::to_string(i) + "]"), i);
+  if (f.has("brt")) {
+    JsonFields brt = f.object("brt");
+    // Checked when used (brt mode): a scene renders as ground truth before its transfer exists.
+    scene.brt_transfer = resolve_path(brt, "transfer", base_dir);
+    scene.brt_lighting = resolve_path(brt, "lighting", base_dir);
+    brt.finish();
+  }
   if (f.has("integrator")) {
     JsonFields integrator = f.object("integrator");
     scene.integrator.max_depth = integrator.integer("max_depth", scene.integrator.max_depth);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/asset/lighting_asset.h"
@@ -159,7 +160,7 @@ TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
   const test::CommandRun b = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
                                     " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  const test::CommandRun g = render(dir.path("scene.json") + " --spp 4 -o " + dir.path("gt.exr"));
+  const test::CommandRun g = render(dir.path("scene.json") + " --mode ground-truth --spp 4 -o " + dir.path("gt.exr"));
   ASSERT_EQ(g.exit_code, 0) << g.output;
   const Image brt = read_image(dir.path("brt.exr")), gt = read_image(dir.path("gt.exr"));
   auto hole = [](const Image& im, int x, int y) { return im.at(x, y).g > 5; };
@@ -283,7 +284,8 @@ TEST_F(BrtMode, VisibilityAntiAliasingConvergesToTheSupersampledCoverage) {
   EXPECT_LT(rmse(aa16), rmse(binary16));
   EXPECT_LT(rmse(aa16), 0.5 * rmse(aa1));
   // Anti-aliasing is for brt mode's camera rays: elsewhere refused.
-  const test::CommandRun other = render(dir.path("scene.json") + " --visibility-aa -o " + dir.path("x.exr"));
+  const test::CommandRun other =
+      render(dir.path("scene.json") + " --mode ground-truth --visibility-aa -o " + dir.path("x.exr"));
   EXPECT_NE(other.exit_code, 0);
   EXPECT_NE(other.output.find("--visibility-aa is for --mode brt"), std::string::npos) << other.output;
 }
@@ -322,9 +324,24 @@ TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {
   refused(other_tile, "t.brt: object 'plane': the transfer was made with tile_size 0.5, the material has 0.25");
   const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --spp 1 -o " + dir.path("out.exr"));
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("--mode brt needs --transfer"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--mode brt needs a transfer"), std::string::npos) << r.output;
+  // A bi-scale scene renders in brt mode by default: without its assets that is an error
+  // naming the way out; with the scene's "brt" key it renders the same image as the options.
+  const test::CommandRun by_default = render(dir.path("scene.json") + " --spp 1 -o " + dir.path("out.exr"));
+  EXPECT_NE(by_default.exit_code, 0);
+  EXPECT_NE(by_default.output.find("has bi_scale materials, which render in --mode brt by default"), std::string::npos)
+      << by_default.output;
+  EXPECT_NE(by_default.output.find("or --mode ground-truth or path"), std::string::npos) << by_default.output;
   const test::CommandRun good = render(dir.path("scene.json") + assets);
   EXPECT_EQ(good.exit_code, 0) << good.output;
+  nlohmann::json keyed = nlohmann::json::parse(scene("flat.brt"));
+  keyed["brt"] = {{"transfer", "t.brt"}, {"lighting", "light.brt"}};
+  test::write_text(dir.path("keyed.json"), keyed.dump());
+  const test::CommandRun from_key = render(dir.path("keyed.json") + " --spp 1 -o " + dir.path("from_key.exr"));
+  ASSERT_EQ(from_key.exit_code, 0) << from_key.output;
+  EXPECT_EQ(read_image(dir.path("from_key.exr")).rgb, read_image(dir.path("out.exr")).rgb);
+  std::ifstream sidecar(dir.path("from_key.json"));
+  EXPECT_EQ(nlohmann::json::parse(sidecar)["mode"], "brt");
 }
 
 // Relighting without a new precompute: the lighting turned by --rotate-y, the last of two

@@ -100,7 +100,7 @@ TEST_F(GroundTruth, RefusesBadTileSizesMissingUvsAndChangedSources) {
   const std::string plane = R"({"name": "p", "mesh": "plane.obj", "material": "bumps"})";
   for (const char* bad : {"0", "-1", "\"nan\""}) {
     test::write_text(dir.path("bad.json"), scene(plane, bad));
-    const test::CommandRun r = render(dir.path("bad.json") + " -o " + dir.path("bad_render.exr"));
+    const test::CommandRun r = render(dir.path("bad.json") + " --mode ground-truth -o " + dir.path("bad_render.exr"));
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.output.find("materials.bumps.tile_size"), std::string::npos) << r.output;
     EXPECT_FALSE(std::ifstream(dir.path("bad_render.exr")).good());
@@ -109,14 +109,16 @@ TEST_F(GroundTruth, RefusesBadTileSizesMissingUvsAndChangedSources) {
   no_uvs.uvs.clear();
   write_obj(no_uvs, dir.path("bare.obj"), {});
   test::write_text(dir.path("bare.json"), scene(R"({"name": "p", "mesh": "bare.obj", "material": "bumps"})"));
-  const test::CommandRun bare = render(dir.path("bare.json") + " -o " + dir.path("bare_render.exr"));
+  const test::CommandRun bare =
+      render(dir.path("bare.json") + " --mode ground-truth -o " + dir.path("bare_render.exr"));
   EXPECT_NE(bare.exit_code, 0);
   EXPECT_NE(bare.output.find("objects[0].mesh: the mesh has no uvs"), std::string::npos) << bare.output;
   // The height field changed after the material was made: not the geometry of its BTF.
   Image flat(kTexels, kTexels);
   write_image(flat, dir.path("height.exr"));
   test::write_text(dir.path("changed.json"), scene(plane));
-  const test::CommandRun changed = render(dir.path("changed.json") + " -o " + dir.path("changed_render.exr"));
+  const test::CommandRun changed =
+      render(dir.path("changed.json") + " --mode ground-truth -o " + dir.path("changed_render.exr"));
   EXPECT_NE(changed.exit_code, 0);
   EXPECT_NE(changed.output.find("is not the one the BTF was simulated from"), std::string::npos) << changed.output;
 }
@@ -130,7 +132,7 @@ TEST_F(GroundTruth, MeasuredMaterialsHaveNoGroundTruth) {
   std::string text = scene(R"({"name": "cloth", "mesh": "plane.obj", "material": "bumps"})");
   text.replace(text.find("hf.brt"), 6, "measured.brt");
   test::write_text(dir.path("measured.json"), text);
-  const test::CommandRun r = render(dir.path("measured.json") + " -o " + dir.path("m.exr"));
+  const test::CommandRun r = render(dir.path("measured.json") + " --mode ground-truth -o " + dir.path("m.exr"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("object 'cloth', material 'bumps'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("measured (imported) data and has no tile geometry"), std::string::npos) << r.output;
@@ -154,7 +156,7 @@ TEST(GroundTruthScenes, SmallBunnySpongeSceneBuildsAndRenders) {
   EXPECT_NE(again.output.find(dir.path("assets/sponge_small.brt") + " is up to date"), std::string::npos)
       << again.output;
   EXPECT_EQ(again.output.find("building"), std::string::npos) << again.output;
-  const test::CommandRun r = render(dir.path("small.json") + " --spp 4 -o " + dir.path("gt.exr"));
+  const test::CommandRun r = render(dir.path("small.json") + " --mode ground-truth --spp 4 -o " + dir.path("gt.exr"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream sidecar(dir.path("gt.json"));
   const nlohmann::json stats = nlohmann::json::parse(sidecar);
