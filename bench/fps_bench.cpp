@@ -150,10 +150,12 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
   const Camera& cam = loaded.camera;
   std::printf("%s: %dx%d, 1 spp, %d-frame orbit\n", path.c_str(), cam.width, cam.height, frames);
   Scene brt_scene = loaded;
-  use_brt_plugin(brt_scene, assets);
+  BrtModeAssets plain_assets = assets;
+  plain_assets.pixel_angle = 2 * std::tan(cam.fov_degrees * kPi / 360) / cam.height;
+  use_brt_plugin(brt_scene, plain_assets);
   const auto brt = prepare(brt_scene);
-  BrtModeAssets aa_assets = assets;
-  aa_assets.pixel_angle = 2 * std::tan(cam.fov_degrees * kPi / 360) / cam.height;
+  BrtModeAssets aa_assets = plain_assets;
+  aa_assets.visibility_aa = true;
   Scene aa_scene = loaded;
   use_brt_plugin(aa_scene, aa_assets);
   const auto aa = prepare(aa_scene);

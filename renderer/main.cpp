@@ -140,10 +140,10 @@ int run(const Options& o) {
     assets.votf = !o.no_votf;
     // The footprint: the angle a pixel spans at the image centre (the camera's fov is
     // vertical) at 1 sample per pixel, shrinking as 1 / sqrt(spp) so that many jittered
-    // samples converge to the supersampled 0/1 coverage instead of a blurred one.
-    if (o.visibility_aa)
-      assets.pixel_angle =
-          2 * std::tan(scene.camera.fov_degrees * brt::kPi / 360) / scene.camera.height / std::sqrt(double(o.spp));
+    // samples converge to the supersampled coverage and texture instead of blurred ones.
+    assets.pixel_angle =
+        2 * std::tan(scene.camera.fov_degrees * brt::kPi / 360) / scene.camera.height / std::sqrt(double(o.spp));
+    assets.visibility_aa = o.visibility_aa;
     brt::use_brt_plugin(scene, assets);
   }
   if (mode == "path") brt::use_path_plugin(scene, !o.no_votf);

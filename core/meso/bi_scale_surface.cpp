@@ -39,8 +39,7 @@ double BiScaleSurface::coverage(std::uint32_t triangle, double b1, double b2, Ve
   const SurfacePoint p = point(triangle, b1, b2);
   const Vec3 view =
       to_tile_frame(dot(direction, p.normal) < 0 ? -1.0 * direction : direction, p.tangent, p.normal, p.handedness);
-  const double stretch = 0.5 * (1 + 1 / std::max(0.05, std::fabs(view.y)));
-  return material_.coverage(view, p.s, p.t, footprint * stretch / tile_size_ * material_.texels_across());
+  return material_.coverage(view, p.s, p.t, footprint_texels(view, footprint));
 }
 
 }  // namespace brt

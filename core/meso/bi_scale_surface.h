@@ -4,6 +4,8 @@
 // Fig. 9.6 (docs/design.md): a hit stops a ray only where the material's VOTF says
 // covered. The transfer precompute's Embree filter and the plugin's accept_hit both call
 // stops(), so there is one rule. Plain arrays, so that the plugin can pass the ABI's mesh.
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -41,6 +43,12 @@ class BiScaleSurface {
   // along the view's tilt and not across it; the width taken is the mean of the two
   // (cos clamped at 0.05). 0 exactly where the footprint misses the covered region.
   double coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint) const;
+  // A footprint of world width `footprint` across a ray arriving from tile-frame direction
+  // `view`, in the material's texels (the width coverage uses; shading picks its mip level
+  // by it).
+  double footprint_texels(Vec3 view, double footprint) const {
+    return footprint * 0.5 * (1 + 1 / std::max(0.05, std::fabs(view.y))) / tile_size_ * material_.texels_across();
+  }
 
   const MaterialEvaluator& material() const { return material_; }
 

@@ -62,7 +62,10 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t 
     view_start_.push_back(table_floats);
     table_floats += texels * 3 * used;
   }
-  if (table_floats * sizeof(float) <= table_limit_bytes) tabulate_light_weights(table_floats);
+  if (table_floats * sizeof(float) <= table_limit_bytes) {
+    tabulate_light_weights(table_floats);
+    build_mip_levels();
+  }
 }
 
 // The light weights of every view and texel at once: the BTF model with each cluster's
@@ -96,6 +99,29 @@ void MaterialEvaluator::tabulate_light_weights(std::size_t floats) {
       }
   }
   table_ = std::move(table);
+}
+
+void MaterialEvaluator::build_mip_levels() {
+  int w = m_.width, h = m_.height;
+  const float* finer = table_.data();
+  for (int level = 1; w % 2 == 0 && h % 2 == 0; ++level) {
+    MipLevel next{w / 2, h / 2, std::vector<float>(table_.size() >> (2 * level))};
+    for (std::size_t view = 0; view < m_.views.size(); ++view) {
+      const std::size_t n = 3 * view_used_[view];
+      const float* src = finer + (view_start_[view] >> (2 * (level - 1)));
+      float* dst = next.table.data() + (view_start_[view] >> (2 * level));
+      for (int y = 0; y < next.height; ++y)
+        for (int x = 0; x < next.width; ++x) {
+          const float* a = src + (std::size_t(2 * y) * w + 2 * x) * n;
+          const float* b = a + std::size_t(w) * n;  // the row below
+          float* out = dst + (std::size_t(y) * next.width + x) * n;
+          for (std::size_t i = 0; i < n; ++i) out[i] = 0.25f * (a[i] + a[n + i] + b[i] + b[n + i]);
+        }
+    }
+    mips_.push_back(std::move(next));
+    finer = mips_.back().table.data();
+    w /= 2, h /= 2;
+  }
 }
 
 void MaterialEvaluator::add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const {
@@ -147,7 +173,7 @@ void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weig
 }
 
 Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const corners[3],
-                             const double corner_weights[3]) const {
+                             const double corner_weights[3], double footprint) const {
   thread_local std::vector<float> incident, weights;  // per pixel: no allocation
   incident.resize(3 * basis_size_);
   const float cw[3] = {static_cast<float>(corner_weights[0]), static_cast<float>(corner_weights[1]),
@@ -165,8 +191,14 @@ Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const c
       for (std::size_t i = ch * basis_size_; i < (ch + 1) * basis_size_; ++i) sum[ch] += weights[i] * incident[i];
     return {sum[0], sum[1], sum[2]};
   }
+  // The mip level whose texels are about the footprint (log2, rounded down).
+  const std::size_t level =
+      footprint >= 2 ? std::min(mips_.size(), static_cast<std::size_t>(std::log2(std::min(footprint, 1e9)))) : 0;
+  const float* table = level == 0 ? table_.data() : mips_[level - 1].table.data();
+  const int width = level == 0 ? m_.width : mips_[level - 1].width;
+  const int height = level == 0 ? m_.height : mips_[level - 1].height;
   const DirectionWeights wv = views_.weights(view);
-  const Texels k = texels(s, t);
+  const Texels k = texels(s, t, width, height);
   thread_local std::vector<float> texel_rows;
   for (int v = 0; v < 3; ++v) {
     if (!(wv.weight[v] > 0)) continue;
@@ -180,7 +212,8 @@ Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const c
     for (int c = 0; c < 4; ++c) {
       if (!(k.w[c] > 0)) continue;
       const float w = static_cast<float>(k.w[c]);
-      const float* row = &table_[view_start_[view_sample] + (k.y[c] * std::size_t(m_.width) + k.x[c]) * 3 * used];
+      const float* row =
+          table + (view_start_[view_sample] >> (2 * level)) + (k.y[c] * std::size_t(width) + k.x[c]) * 3 * used;
       for (std::size_t i = 0; i < 3 * used; ++i) texel_rows[i] += w * row[i];
     }
     const float* row = texel_rows.data();
@@ -193,14 +226,14 @@ Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const c
   return {sum[0], sum[1], sum[2]};
 }
 
-MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t) const {
-  const double x = (s - std::floor(s)) * m_.width - 0.5, y = (t - std::floor(t)) * m_.height - 0.5;
+MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t, int width, int height) {
+  const double x = (s - std::floor(s)) * width - 0.5, y = (t - std::floor(t)) * height - 0.5;
   const double x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
   auto wrap = [](double i, int n) { return static_cast<std::size_t>(((static_cast<long long>(i) % n) + n) % n); };
   Texels k;
   for (int c = 0; c < 4; ++c) {
-    k.x[c] = wrap(x0 + (c & 1), m_.width);
-    k.y[c] = wrap(y0 + (c >> 1), m_.height);
+    k.x[c] = wrap(x0 + (c & 1), width);
+    k.y[c] = wrap(y0 + (c >> 1), height);
     k.w[c] = (c & 1 ? fx : 1 - fx) * (c >> 1 ? fy : 1 - fy);
   }
   return k;

@@ -38,7 +38,13 @@ class MaterialEvaluator {
   // weights; `corner_weights` the barycentrics). Only the rows of the clusters of the (up to
   // 3) view samples around `view` are read, since the weights are zero elsewhere, and no
   // weights are written out: a few dozen rows per pixel instead of every cluster's.
-  Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3]) const;
+  // `footprint`: the pixel's width in texels; above 2 the weights come from the coarser
+  // level of a mipmap of the table (level L averages 2^L x 2^L texels) where a texel is
+  // about the pixel, so the texture is filtered rather than aliased (and read from a table
+  // that fits in cache); at most 2, and without a table, the texels themselves.
+  Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3],
+            double footprint = 0) const;
+  std::size_t mip_levels() const { return 1 + mips_.size(); }  // with the texels themselves
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
   double signed_distance(Vec3 view, double s, double t) const;
@@ -62,11 +68,13 @@ class MaterialEvaluator {
     std::size_t x[4], y[4];
     double w[4];
   };
-  Texels texels(double s, double t) const;
+  Texels texels(double s, double t) const { return texels(s, t, m_.width, m_.height); }
+  static Texels texels(double s, double t, int width, int height);
   // sum[ch * basis + k] += w * (the BTF at view sample `view` and texel (x, y), contracted
   // over everything but the light mode).
   void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
   void tabulate_light_weights(std::size_t floats);
+  void build_mip_levels();
 
   const MaterialAsset& m_;
   DirectionInterpolator lights_, views_;
@@ -80,6 +88,13 @@ class MaterialEvaluator {
   std::vector<std::size_t> view_used_, view_start_;  // rows used; the view's first float in table_
   // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
   std::vector<float> table_;
+  // Coarser levels of table_, level L at mips_[L - 1] (the same layout, view v's first
+  // float at view_start_[v] / 4^L), while both sides of the texel grid stay even.
+  struct MipLevel {
+    int width = 0, height = 0;
+    std::vector<float> table;
+  };
+  std::vector<MipLevel> mips_;
   Tensor votf_table_;  // (view, x, y)
 };
 

@@ -56,6 +56,7 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     rotate_y = p.number("rotate_y", 0);
     pixel_angle_ = p.number("pixel_angle", 0);
     if (!(pixel_angle_ >= 0 && pixel_angle_ < 1)) p.fail("pixel_angle", "radians per pixel in [0, 1)");
+    visibility_aa_ = p.boolean("visibility_aa", false);
   }
   p.finish();
   if (material != "lambert") {
@@ -156,13 +157,13 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
   if (lambert() || !votf_) return true;
-  if (pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
+  if (visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d);
 }
 
 double ShadingInstance::coverage(const brt_hit& hit) const {
-  if (lambert() || !votf_ || !(pixel_angle_ > 0) || hit.ray_kind != BRT_RAY_CAMERA) return 1;
+  if (lambert() || !votf_ || !visibility_aa_ || !(pixel_angle_ > 0) || hit.ray_kind != BRT_RAY_CAMERA) return 1;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id)
       .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);
@@ -188,7 +189,9 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const SurfacePoint p = b.surface->point(hit.triangle, b1, b2);
   const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
   const float* const r[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
-  const Rgb L = evaluator_->shade(v, p.s, p.t, r, w);  // only the view's cluster rows
+  // The footprint grows with the distance along the path (a camera ray's: only those reach shade).
+  const double footprint = b.surface->footprint_texels(v, hit.distance * pixel_angle_);
+  const Rgb L = evaluator_->shade(v, p.s, p.t, r, w, footprint);  // only the view's cluster rows
   // Compressed transfers can ring below zero.
   radiance[0] = static_cast<float>(std::max(0.0, L.r));
   radiance[1] = static_cast<float>(std::max(0.0, L.g));

@@ -27,10 +27,13 @@
 //   "lighting":  brt mode: the SRBF lighting asset (brt-compress light)
 //   "rotate_y":  degrees the environment is turned about +y (default 0), until the host's
 //                first begin_frame (ABI 1.1) gives the frame's rotation
-//   "pixel_angle": brt mode: visibility anti-aliasing (ABI 1.3) for a camera whose pixels
-//                span this many radians (> 0); camera rays then keep every hit whose
-//                footprint (distance x pixel_angle) reaches covered meso-structure and
-//                report the covered fraction. 0 (default): the 0/1 occlusion rule.
+//   "pixel_angle": brt mode: the angle (radians, >= 0) a camera ray's pixel spans: the
+//                footprint (distance x pixel_angle) picks the level of the light-weight
+//                mipmap a hit is shaded from. 0 (default): the texels themselves
+//   "visibility_aa": brt mode, with pixel_angle > 0: visibility anti-aliasing (ABI 1.3):
+//                camera rays keep every hit whose footprint reaches covered
+//                meso-structure and report the covered fraction. Default false: the 0/1
+//                occlusion rule
 // Relative paths are resolved against the scene's folder.
 #include <map>
 #include <memory>
@@ -84,7 +87,8 @@ class ShadingInstance {
 
   std::string material_path_, transfer_path_;
   double tile_size_ = 0, pixel_angle_ = 0;
-  bool path_ = false;    // mode "path"
+  bool path_ = false;  // mode "path"
+  bool visibility_aa_ = false;
   bool votf_ = true;     // the occlusion rule decides hits
   Rgb albedo_{0, 0, 0};  // lambert only
   std::uint32_t material_crc_ = 0;

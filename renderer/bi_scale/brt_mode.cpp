@@ -25,6 +25,7 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
                                  {"lighting", std::filesystem::absolute(assets.lighting).string()},
                                  {"rotate_y", scene.environment.rotation_degrees},
                                  {"pixel_angle", assets.pixel_angle},
+                                 {"visibility_aa", assets.visibility_aa},
                                  {"votf", assets.votf}};
     if (lambert[i]) {
       parameters["material"] = "lambert";

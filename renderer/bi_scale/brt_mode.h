@@ -13,7 +13,8 @@ namespace brt {
 
 struct BrtModeAssets {
   std::string transfer, lighting;  // paths as given (made absolute here)
-  double pixel_angle = 0;          // radians per pixel for visibility anti-aliasing; 0: off
+  double pixel_angle = 0;          // radians a camera pixel spans (shading footprints); 0: none
+  bool visibility_aa = false;      // visibility anti-aliasing (needs pixel_angle)
   bool votf = true;                // false: baseline without the VOTF (no holes, no silhouettes)
 };
 

@@ -256,6 +256,39 @@ TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
   EXPECT_EQ(MaterialEvaluator(no_votf).coverage(top, 0.5, 0.5, 2.0), 1.0);
 }
 
+// Shading a footprint of 2 or more texels reads the light-weight mipmap: at a level-1 texel
+// centre the shade is the mean of the four level-0 texels it covers (exactly: the weights
+// are averaged), and up to 2 texels it is the level-0 shade itself.
+TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
+  const MaterialEvaluator e(*material_);
+  ASSERT_EQ(e.mip_levels(), 3u);  // 12, 6 and 3 texels across
+  const std::size_t n = e.light_basis_size();
+  std::vector<float> rows[3];
+  Sampler rng(5, 0, 0);
+  for (auto& r : rows)
+    for (std::size_t i = 0; i < 3 * n; ++i) r.push_back(static_cast<float>(rng.next()));
+  const float* const corners[3] = {rows[0].data(), rows[1].data(), rows[2].data()};
+  const double cw[3] = {0.5, 0.3, 0.2};
+  const Vec3 view = normalized(Vec3{0.2, 1, 0.1});
+  const int res = material_->width;
+  for (int j = 0; j < res / 2; j += 2)
+    for (int i = 0; i < res / 2; i += 2) {
+      const double s = (i + 0.5) / (res / 2), t = (j + 0.5) / (res / 2);
+      const Rgb coarse = e.shade(view, s, t, corners, cw, 2.5);
+      Rgb mean{0, 0, 0};
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx)
+          mean = mean + 0.25 * e.shade(view, (2 * i + dx + 0.5) / res, (2 * j + dy + 0.5) / res, corners, cw, 0);
+      ASSERT_NEAR(coarse.r, mean.r, 1e-4 * (1 + std::fabs(mean.r))) << i << " " << j;
+      ASSERT_NEAR(coarse.b, mean.b, 1e-4 * (1 + std::fabs(mean.b))) << i << " " << j;
+      const Rgb fine = e.shade(view, s, t, corners, cw, 1.9), exact = e.shade(view, s, t, corners, cw, 0);
+      ASSERT_EQ(fine.g, exact.g);
+    }
+  // Beyond the coarsest level: the coarsest level.
+  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6), coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4.5);
+  EXPECT_EQ(widest.r, coarsest.r);
+}
+
 // Visibility anti-aliasing: the coverage of a pixel footprint from the signed distance
 // against the footprint supersampled with the 0/1 rule (32 x 32 samples), at random points
 // of the plate with a hole; the 0/1 answer wherever the footprint misses the boundary.
