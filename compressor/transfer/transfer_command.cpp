@@ -83,7 +83,12 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
                  sample = double(std::min<std::size_t>(n, 4096));
     const double order = 3 * rows * double(rank) * vertices * sizeof(float);
     orders += order;
-    largest_object = std::max(largest_object, order + vertices * double(clusters_for(a, n) * a.ranks[1]) * 4);
+    // Compressing it: the features, and per cluster a basis of features x vertex rank, held
+    // three times (the fit, the previous fit, all of them side by side for the coder), and
+    // every vertex's projection onto all of them.
+    const double clusters = double(clusters_for(a, n)), vertex_rank = double(a.ranks[1]);
+    const double bases = clusters * 3 * rows * double(rank) * vertex_rank * sizeof(float);
+    largest_object = std::max(largest_object, order + 3 * bases + vertices * clusters * vertex_rank * sizeof(float));
     chunk = std::max(chunk, std::min(double(a.checkpoint_every), sample) * rows * double(lobes) * sizeof(float));
     disk += sample * rows * double(lobes) * sizeof(float) + order * (1 + a.bounces) / 3;
   }
