@@ -1,6 +1,7 @@
 #include "compressor/transfer/transfer_stages.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -116,20 +117,37 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
           c.projector.inverse_gram();
     partial[g].noalias() = stacked.transpose() * stacked;
   }
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(lobes, lobes);
-  for (const Eigen::MatrixXf& p : partial) gram += p.cast<double>();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
+  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(lobes, lobes);  // sum_v D_v^T D_v
+  for (const Eigen::MatrixXf& p : partial) scatter += p.cast<double>();
+  // The subspace that keeps most of the sampled functions' L2 energy over the sphere
+  // (c^T Gram c for coefficients c), not of their coefficients: the SRBFs overlap, so smooth
+  // functions (the transfer's bulk) have small coefficients along the Gram's large
+  // eigenvectors, and a coefficient-space PCA drops them (measured: BRT 23 % dark on the
+  // bonn81 sponge at lobe rank 128). Eigenvectors V of Gram^1/2 S Gram^1/2, mapped back by
+  // Gram^-1/2 and orthonormalised (the stages project with W W^T).
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> metric(c.projector.gram());
+  const Eigen::VectorXd g = metric.eigenvalues().cwiseMax(1e-12 * metric.eigenvalues().maxCoeff());
+  const Eigen::MatrixXd root = metric.eigenvectors() * g.cwiseSqrt().asDiagonal() * metric.eigenvectors().transpose();
+  const Eigen::MatrixXd inverse_root =
+      metric.eigenvectors() * g.cwiseSqrt().cwiseInverse().asDiagonal() * metric.eigenvectors().transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(root * scatter * root);
   const Index r = std::min<Index>(static_cast<Index>(rank), lobes);
+  Eigen::MatrixXd leading(lobes, r);
+  for (Index k = 0; k < r; ++k) leading.col(k) = inverse_root * solver.eigenvectors().col(lobes - 1 - k);
+  // Gram-Schmidt in order of decreasing energy (so a lower rank is a prefix).
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(leading);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(lobes, r);
   ObjectLobeBasis out;
   out.basis.resize(lobes, r);
-  double kept = 0;
-  for (Index k = 0; k < r; ++k) {  // decreasing eigenvalues, largest-magnitude entry positive
-    Eigen::VectorXd v = solver.eigenvectors().col(lobes - 1 - k);
+  for (Index k = 0; k < r; ++k) {  // largest-magnitude entry positive
+    Eigen::VectorXd v = q.col(k);
     Index largest = 0;
     v.cwiseAbs().maxCoeff(&largest);
     out.basis.col(k) = (v[largest] < 0 ? Eigen::VectorXd(-v) : v).cast<float>();
-    kept += std::max(0.0, solver.eigenvalues()[lobes - 1 - k]);
   }
+  const Eigen::MatrixXd w = out.basis.cast<double>();
+  const double kept = (w.transpose() * scatter * w).trace();
+  const Eigen::MatrixXd& gram = scatter;
   out.reducer = c.projector.inverse_gram() * out.basis;
   out.outside = std::max(0.0, gram.trace() - kept) * double(n) / double(sampled);
   return out;
