@@ -200,8 +200,12 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
     const double error = relative_error(r.mean, reference);
     std::printf("  ground-truth path tracer %4d spp: error %.4f in %.2f s\n", spp, error, r.seconds);
     if (error <= target) {
-      std::printf("  equal error: path tracer %.2f s, BRT %.1f ms a frame: BRT %.0fx faster\n", r.seconds, 1e3 * frame,
-                  r.seconds / frame);
+      // Between spp / 2 and spp: the error falls as 1 / sqrt(spp), the time grows as spp.
+      const double scale = std::pow(error / target, 2), equal = r.seconds * scale;
+      std::printf(
+          "  equal error: path tracer about %.2f s (%.1f spp by 1/sqrt(spp) from the last step), BRT %.1f ms "
+          "a frame: BRT %.0fx faster\n",
+          equal, spp * scale, 1e3 * frame, equal / frame);
       return;
     }
   }
