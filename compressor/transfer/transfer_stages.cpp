@@ -147,9 +147,8 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
   }
   const Eigen::MatrixXd w = out.basis.cast<double>();
   const double kept = (w.transpose() * scatter * w).trace();
-  const Eigen::MatrixXd& gram = scatter;
   out.reducer = c.projector.inverse_gram() * out.basis;
-  out.outside = std::max(0.0, gram.trace() - kept) * double(n) / double(sampled);
+  out.outside = std::max(0.0, scatter.trace() - kept) * double(n) / double(sampled);
   return out;
 }
 

@@ -3,9 +3,10 @@
 // transfer"), each resumable from the checkpoint a chunk of vertices at a time:
 //  1. sample: the raw direct integrals (light basis rows x all lobes, before the Gram
 //     solve) of about 2048 vertices per object;
-//  2. each object's lobe basis W_o: the leading eigenvectors of sum_v D_v^T D_v over the
-//     sample (D_v = integrals Gram^-1); the energy W_o leaves out is the sample's trailing
-//     eigenvalues, scaled to every vertex;
+//  2. each object's lobe basis W_o: an orthonormal basis of the subspace keeping most of
+//     the sample's L2 energy over the sphere (the leading eigenvectors of
+//     Gram^1/2 (sum_v D_v^T D_v) Gram^1/2, mapped back by Gram^-1/2; D_v = integrals
+//     Gram^-1); the energy W_o leaves out, scaled to every vertex, counts in the error;
 //  3. direct: every vertex's direct transfer in that basis, D_v W_o = integrals
 //     (Gram^-1 W_o), one lobes x rank product per vertex: the raw transfer (tens of GB at
 //     29k vertices) is never stored, only a tenth of it at 642 lobes and rank 64;

@@ -10,6 +10,7 @@ extern "C" {
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include "core/util/error.h"
@@ -63,6 +64,12 @@ bool invert(Vec3 a, Vec3 b, Vec3 c, Vec3 rows[3]) {
   return true;
 }
 
+// The octahedral map's fold between the lower hemisphere's (x, z) / |d|_1 and its place
+// outside the inner diamond; it is its own inverse.
+std::pair<double, double> octahedral_fold(double a, double b) {
+  return {(1 - std::fabs(b)) * (a < 0 ? -1 : 1), (1 - std::fabs(a)) * (b < 0 ? -1 : 1)};
+}
+
 }  // namespace
 
 DirectionInterpolator::DirectionInterpolator(const std::vector<Vec3>& directions) : directions_(directions) {
@@ -92,10 +99,8 @@ DirectionInterpolator::DirectionInterpolator(const std::vector<Vec3>& directions
     for (int i = 0; i < kGridSide; ++i) {
       const double a = 2 * (i + 0.5) / kGridSide - 1, b = 2 * (j + 0.5) / kGridSide - 1;
       const double y = 1 - std::fabs(a) - std::fabs(b);
-      const Vec3 centre = y >= 0
-                              ? Vec3{a, y, b}
-                              : Vec3{(1 - std::fabs(b)) * (a < 0 ? -1 : 1), y, (1 - std::fabs(a)) * (b < 0 ? -1 : 1)};
-      start_[std::size_t(j) * kGridSide + i] = search(normalized(centre));
+      const auto [x, z] = y >= 0 ? std::pair{a, b} : octahedral_fold(a, b);
+      start_[std::size_t(j) * kGridSide + i] = search(normalized(Vec3{x, y, z}));
     }
 }
 
@@ -124,10 +129,7 @@ void DirectionInterpolator::link_neighbours() {
 std::size_t DirectionInterpolator::cell(Vec3 d) {
   const double norm1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
   double a = norm1 > 0 ? d.x / norm1 : 0, b = norm1 > 0 ? d.z / norm1 : 0;
-  if (d.y < 0) {
-    const double fa = (1 - std::fabs(b)) * (a < 0 ? -1 : 1), fb = (1 - std::fabs(a)) * (b < 0 ? -1 : 1);
-    a = fa, b = fb;
-  }
+  if (d.y < 0) std::tie(a, b) = octahedral_fold(a, b);
   auto index = [](double x) {  // NaN (a non-finite direction) goes to cell 0: any start does
     const double i = std::floor((x + 1) / 2 * kGridSide);
     return i >= 0 ? std::min(kGridSide - 1, static_cast<int>(i)) : 0;

@@ -189,8 +189,10 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const SurfacePoint p = b.surface->point(hit.triangle, b1, b2);
   const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
   const float* const r[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
-  // The footprint grows with the distance along the path (a camera ray's: only those reach shade).
-  const double footprint = b.surface->footprint_texels(v, hit.distance * pixel_angle_);
+  // A camera ray's pixel footprint picks the mip level; a later path segment (a host
+  // surface's bounce onto this one) has no pixel cone to go by: the texels themselves.
+  const double footprint =
+      hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
   const Rgb L = evaluator_->shade(v, p.s, p.t, r, w, footprint);  // only the view's cluster rows
   // Compressed transfers can ring below zero.
   radiance[0] = static_cast<float>(std::max(0.0, L.r));

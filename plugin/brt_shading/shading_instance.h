@@ -29,7 +29,7 @@
 //                first begin_frame (ABI 1.1) gives the frame's rotation
 //   "pixel_angle": brt mode: the angle (radians, >= 0) a camera ray's pixel spans: the
 //                footprint (distance x pixel_angle) picks the level of the light-weight
-//                mipmap a hit is shaded from. 0 (default): the texels themselves
+//                mipmap a camera hit is shaded from. 0 (default): the texels themselves
 //   "visibility_aa": brt mode, with pixel_angle > 0: visibility anti-aliasing (ABI 1.3):
 //                camera rays keep every hit whose footprint reaches covered
 //                meso-structure and report the covered fraction. Default false: the 0/1
