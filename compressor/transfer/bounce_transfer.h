@@ -17,8 +17,9 @@ using RgbTransfer = std::array<Eigen::MatrixXf, 3>;  // per channel: light basis
 struct TransferOrder {
   std::vector<std::vector<RgbTransfer>> objects;  // [object][vertex]
   bool grey = false;  // one matrix per vertex (in channel 0) for all three: the direct order
-  // Orders reduced to per-object lobe bases W_o: change[q][p] = W_q^T W_p takes light
-  // arriving in q's lobe coefficients to p's. Empty: every object in the SRBF lobes.
+  // Orders reduced to per-object lobe bases W_o: change[q][p] = W_q^T Gram W_p (the Gram
+  // metric's projection, W_o Gram-orthonormal) takes light arriving in q's lobe
+  // coordinates to p's. Empty: every object in the SRBF lobes.
   std::vector<std::vector<Eigen::MatrixXf>> change;
 };
 

@@ -53,7 +53,7 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
     if (m.kind == Material::Kind::bi_scale) materials[m.bi_scale.asset] = file_crc32(m.bi_scale.asset);
   }
   return {{"tool", std::string("brt-compress ") + BRT_VERSION},
-          {"records", 3},  // the checkpoint's record layout (transfer_stages.cpp)
+          {"records", 4},  // the checkpoint's record layout and meaning (4: Gram-metric coordinates)
           {"scene", a.scene},
           {"scene_crc", file_crc32(a.scene)},
           {"meshes", meshes},

@@ -1,10 +1,10 @@
 #include "compressor/transfer/transfer_stages.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -96,9 +96,23 @@ void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t
   }
 }
 
-// The leading `rank` eigenvectors of sum_v D_v^T D_v over the object's lobe sample (the
-// basis is an estimate), D_v = integrals_v Gram^-1; partial sums per fixed group of
-// vertices, added in order (the same at any thread count).
+// M^1/2 and M^-1/2 of a symmetric positive semi-definite M (eigenvalues below 1e-12 of
+// the largest raised to it, so the inverse root stays finite).
+struct SymmetricRoots {
+  Eigen::MatrixXd root, inverse_root;
+};
+SymmetricRoots symmetric_roots(const Eigen::MatrixXd& m) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(m);
+  const Eigen::VectorXd e = solver.eigenvalues().cwiseMax(
+      std::max(1e-12 * solver.eigenvalues().maxCoeff(), std::numeric_limits<double>::min()));
+  const Eigen::MatrixXd& v = solver.eigenvectors();
+  return {v * e.cwiseSqrt().asDiagonal() * v.transpose(),
+          v * e.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose()};
+}
+
+// A Gram-orthonormal basis of the subspace keeping most of the L2 energy over the sphere
+// of the object's lobe sample (the basis is an estimate), D_v = integrals_v Gram^-1;
+// partial sums per fixed group of vertices, added in order (the same at any thread count).
 ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
   const std::size_t rows = rows_of(c, o), bytes = sample_bytes(c, o), n = vertex_count(c, o);
@@ -123,32 +137,30 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
   // (c^T Gram c for coefficients c), not of their coefficients: the SRBFs overlap, so smooth
   // functions (the transfer's bulk) have small coefficients along the Gram's large
   // eigenvectors, and a coefficient-space PCA drops them (measured: BRT 23 % dark on the
-  // bonn81 sponge at lobe rank 128). Eigenvectors V of Gram^1/2 S Gram^1/2, mapped back by
-  // Gram^-1/2 and orthonormalised (the stages project with W W^T).
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> metric(c.projector.gram());
-  const Eigen::VectorXd g = metric.eigenvalues().cwiseMax(1e-12 * metric.eigenvalues().maxCoeff());
-  const Eigen::MatrixXd root = metric.eigenvectors() * g.cwiseSqrt().asDiagonal() * metric.eigenvectors().transpose();
-  const Eigen::MatrixXd inverse_root =
-      metric.eigenvectors() * g.cwiseSqrt().cwiseInverse().asDiagonal() * metric.eigenvectors().transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(root * scatter * root);
+  // bonn81 sponge at lobe rank 128). Eigenvectors V of Gram^1/2 S Gram^1/2, mapped back:
+  // W = Gram^-1/2 V, so W^T Gram W = I and a function's coordinates y = c Gram W have its
+  // L2 norm as their length: the stages project in the Gram metric, and the compression's
+  // least squares on y are least squares over the sphere (with W W^T instead, the
+  // projection of the sample gained 3x energy on a ball and the vertex compression fitted
+  // coefficients, not functions).
+  const Eigen::MatrixXd& gram = c.projector.gram();
+  const SymmetricRoots metric = symmetric_roots(gram);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(metric.root * scatter * metric.root);
   const Index r = std::min<Index>(static_cast<Index>(rank), lobes);
-  Eigen::MatrixXd leading(lobes, r);
-  for (Index k = 0; k < r; ++k) leading.col(k) = inverse_root * solver.eigenvectors().col(lobes - 1 - k);
-  // Gram-Schmidt in order of decreasing energy (so a lower rank is a prefix).
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(leading);
-  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(lobes, r);
   ObjectLobeBasis out;
   out.basis.resize(lobes, r);
-  for (Index k = 0; k < r; ++k) {  // largest-magnitude entry positive
-    Eigen::VectorXd v = q.col(k);
+  double kept = 0;
+  for (Index k = 0; k < r; ++k) {  // decreasing energy (a lower rank is a prefix); largest entry positive
+    Eigen::VectorXd v = metric.inverse_root * solver.eigenvectors().col(lobes - 1 - k);
     Index largest = 0;
     v.cwiseAbs().maxCoeff(&largest);
     out.basis.col(k) = (v[largest] < 0 ? Eigen::VectorXd(-v) : v).cast<float>();
+    kept += solver.eigenvalues()[lobes - 1 - k];
   }
-  const Eigen::MatrixXd w = out.basis.cast<double>();
-  const double kept = (w.transpose() * scatter * w).trace();
-  out.reducer = c.projector.inverse_gram() * out.basis;
-  out.outside = std::max(0.0, scatter.trace() - kept) * double(n) / double(sampled);
+  // The sample's energy over the sphere is trace(Gram S); the projection onto W in the
+  // Gram metric keeps the leading eigenvalues of it.
+  const double total = (scatter.cwiseProduct(gram)).sum();
+  out.outside = std::max(0.0, total - kept) * double(n) / double(sampled);
   return out;
 }
 
@@ -194,12 +206,12 @@ void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>&
           if (v % step == 0) {  // in the sample: computed already
             const char* in = sampled.data() + (v / step - first) * in_bytes;
             std::memcpy(record, in, kReducedHeader);
-            reduced.noalias() = matrix_at(in + kReducedHeader, rows, lobes) * bases[o].reducer;
+            reduced.noalias() = matrix_at(in + kReducedHeader, rows, lobes) * bases[o].basis;
             return;
           }
           const DirectVertex d = direct_vertex(c.scene, o, v, c.projector);
           write_header(d, record);
-          reduced.noalias() = d.inner * bases[o].reducer;
+          reduced.noalias() = d.inner * bases[o].basis;
         },
         [&](std::size_t begin, std::size_t count) {
           first = (begin + step - 1) / step;
@@ -213,9 +225,10 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
   TransferOrder order;
   order.grey = bounce == 0;
   order.change.resize(bases.size());
+  const Eigen::MatrixXf gram = c.projector.gram().cast<float>();
   for (std::size_t q = 0; q < bases.size(); ++q)
     for (std::size_t p = 0; p < bases.size(); ++p)
-      order.change[q].push_back(bases[q].basis.transpose() * bases[p].basis);
+      order.change[q].push_back(bases[q].basis.transpose() * gram * bases[p].basis);
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
     const std::size_t rows = rows_of(c, o), rank = static_cast<std::size_t>(bases[o].basis.cols());
     std::vector<RgbTransfer> vertices(vertex_count(c, o));

@@ -3,18 +3,19 @@
 // transfer"), each resumable from the checkpoint a chunk of vertices at a time:
 //  1. sample: the raw direct integrals (light basis rows x all lobes, before the Gram
 //     solve) of about 2048 vertices per object;
-//  2. each object's lobe basis W_o: an orthonormal basis of the subspace keeping most of
-//     the sample's L2 energy over the sphere (the leading eigenvectors of
+//  2. each object's lobe basis W_o: a Gram-orthonormal basis of the subspace keeping most
+//     of the sample's L2 energy over the sphere (the leading eigenvectors of
 //     Gram^1/2 (sum_v D_v^T D_v) Gram^1/2, mapped back by Gram^-1/2; D_v = integrals
 //     Gram^-1); the energy W_o leaves out, scaled to every vertex, counts in the error;
-//  3. direct: every vertex's direct transfer in that basis, D_v W_o = integrals
-//     (Gram^-1 W_o), one lobes x rank product per vertex: the raw transfer (tens of GB at
-//     29k vertices) is never stored, only a tenth of it at 642 lobes and rank 64;
+//  3. direct: every vertex's direct transfer in that basis, its Gram-metric projection's
+//     coordinates D_v Gram W_o = integrals W_o, one lobes x rank product per vertex: the
+//     raw transfer (tens of GB at 29k vertices) is never stored, only a tenth of it at 642
+//     lobes and rank 64;
 //  4. bounces in the bases: light and transfer are linear in the lobe coefficients, so
 //     every order after the direct one is computed on the reduced transfer directly (9 R r
 //     multiply-adds per hit instead of 9 R L; light from object q reaches p through
-//     W_q^T W_p). What this leaves out is the part of each order outside W_o, which the
-//     compression's lobe rank would discard anyway.
+//     W_q^T Gram W_p). What this leaves out is the part of each order outside W_o, which
+//     the compression's lobe rank would discard anyway.
 // Memory holds at most one order (the one the next bounce reads); the sum of the orders is
 // assembled per object from the checkpoint for the compression.
 #include <Eigen/Core>
@@ -34,10 +35,12 @@ struct StageContext {
 };
 
 struct ObjectLobeBasis {
-  Eigen::MatrixXf basis;    // W_o: lobes x min(rank, lobes), orthonormal columns
-  Eigen::MatrixXf reducer;  // Gram^-1 W_o: takes a vertex's integrals to D_v W_o
-  double outside = 0;       // estimated sum over the vertices of |D_v|^2 - |D_v W_o|^2
+  // W_o: lobes x min(rank, lobes), orthonormal in the Gram metric (W_o^T Gram W_o = I): a
+  // vertex's coordinates D_v Gram W_o = integrals_v W_o
+  Eigen::MatrixXf basis;
+  double outside = 0;  // estimated sum over the vertices of the L2 energy over the sphere W_o leaves out
 };
+
 // Per object its lobe basis, from its sample (computed first where the checkpoint lacks it).
 std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank);
 

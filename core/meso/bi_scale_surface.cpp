@@ -29,10 +29,12 @@ SurfacePoint BiScaleSurface::point(std::uint32_t triangle, double b1, double b2)
   return p;
 }
 
-bool BiScaleSurface::stops(std::uint32_t triangle, double b1, double b2, Vec3 direction) const {
+bool BiScaleSurface::stops(std::uint32_t triangle, double b1, double b2, Vec3 direction, Lookup* lookup) const {
   const SurfacePoint p = point(triangle, b1, b2);
   const Vec3 view = dot(direction, p.normal) < 0 ? -1.0 * direction : direction;
-  return material_.covered(to_tile_frame(view, p.tangent, p.normal, p.handedness), p.s, p.t);
+  const DirectionWeights w = material_.view_weights(to_tile_frame(view, p.tangent, p.normal, p.handedness));
+  if (lookup) *lookup = {p, w};
+  return material_.signed_distance(w, p.s, p.t) > 0;  // covered
 }
 
 double BiScaleSurface::coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint) const {

@@ -36,7 +36,12 @@ class BiScaleSurface {
   // Does a ray travelling along `direction` stop at this hit? The line crosses the shell
   // the same way whichever way it runs, so the VOTF is looked up for the view on the
   // surface's outer side of it. Pure: a hit reported twice gets the same answer.
-  bool stops(std::uint32_t triangle, double b1, double b2, Vec3 direction) const;
+  // `lookup`, when given, receives the point and the located view the test used.
+  struct Lookup {
+    SurfacePoint point;
+    DirectionWeights view;  // the view on the outer side, among the material's view samples
+  };
+  bool stops(std::uint32_t triangle, double b1, double b2, Vec3 direction, Lookup* lookup = nullptr) const;
   // The fraction of a camera ray's pixel footprint the meso-structure covers
   // (MaterialEvaluator::coverage), `footprint` the footprint's world width across the ray
   // (distance times the pixel's angle). On the surface the footprint stretches by 1/cos

@@ -160,8 +160,7 @@ void MaterialEvaluator::light_basis(Vec3 light, float* out) const {
   }
 }
 
-void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weights) const {
-  const DirectionWeights wv = views_.weights(view);
+void MaterialEvaluator::light_weights(const DirectionWeights& wv, double s, double t, float* weights) const {
   const Texels k = texels(s, t);
   thread_local std::vector<double> sum;  // per hit in the bounce transfer: no allocation
   sum.assign(3 * basis_size_, 0.0);
@@ -172,7 +171,7 @@ void MaterialEvaluator::light_weights(Vec3 view, double s, double t, float* weig
   for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
 }
 
-Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const corners[3],
+Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, const float* const corners[3],
                              const double corner_weights[3], double footprint) const {
   thread_local std::vector<float> incident, weights;  // per pixel: no allocation
   incident.resize(3 * basis_size_);
@@ -185,7 +184,7 @@ Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const c
   double sum[3] = {0, 0, 0};
   if (table_.empty()) {  // contracted lookups: every row
     weights.resize(3 * basis_size_);
-    light_weights(view, s, t, weights.data());
+    light_weights(wv, s, t, weights.data());
     interpolate(0, 3 * basis_size_);
     for (std::size_t ch = 0; ch < 3; ++ch)
       for (std::size_t i = ch * basis_size_; i < (ch + 1) * basis_size_; ++i) sum[ch] += weights[i] * incident[i];
@@ -197,7 +196,6 @@ Rgb MaterialEvaluator::shade(Vec3 view, double s, double t, const float* const c
   const float* table = level == 0 ? table_.data() : mips_[level - 1].table.data();
   const int width = level == 0 ? m_.width : mips_[level - 1].width;
   const int height = level == 0 ? m_.height : mips_[level - 1].height;
-  const DirectionWeights wv = views_.weights(view);
   const Texels k = texels(s, t, width, height);
   thread_local std::vector<float> texel_rows;
   for (int v = 0; v < 3; ++v) {
@@ -245,9 +243,8 @@ double MaterialEvaluator::coverage(Vec3 view, double s, double t, double footpri
   return std::clamp(0.5 + d / footprint, 0.0, 1.0);  // +infinity (no VOTF): 1
 }
 
-double MaterialEvaluator::signed_distance(Vec3 view, double s, double t) const {
+double MaterialEvaluator::signed_distance(const DirectionWeights& w, double s, double t) const {
   if (!m_.votf) return std::numeric_limits<double>::infinity();
-  const DirectionWeights w = views_.weights(view);
   const Texels k = texels(s, t);
   double* scratch = scratch_buffer(scratch_votf_);
   const std::size_t width = std::size_t(m_.width), height = std::size_t(m_.height);

@@ -31,7 +31,10 @@ class MaterialEvaluator {
   // The other side of the factored BTF: B(light, view, s, t, ch) =
   // sum_k light_basis(light)[k] * weights[ch * light_basis_size() + k], for a view and tile
   // coordinates (views interpolated, texels bilinear). `weights` gets 3 * light_basis_size().
-  void light_weights(Vec3 view, double s, double t, float* weights) const;
+  void light_weights(Vec3 view, double s, double t, float* weights) const {
+    light_weights(view_weights(view), s, t, weights);
+  }
+  void light_weights(const DirectionWeights& view, double s, double t, float* weights) const;
   // BRT's shading of a hit (spec §9.2.2, step 5): per channel, the light weights at (view,
   // s, t) dotted with incident light per basis row, the incident light interpolated over a
   // triangle's three corners (`corners[j]`: 3 * light_basis_size() values, layout as the
@@ -43,11 +46,19 @@ class MaterialEvaluator {
   // about the pixel, so the texture is filtered rather than aliased (and read from a table
   // that fits in cache); below 2, and without a table, the texels themselves.
   Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3],
-            double footprint = 0) const;
+            double footprint = 0) const {
+    return shade(view_weights(view), s, t, corners, corner_weights, footprint);
+  }
+  // The same for a view already located among the view samples (a hit's occlusion test
+  // located it: the lookup is not repeated for its shading).
+  Rgb shade(const DirectionWeights& view, double s, double t, const float* const corners[3],
+            const double corner_weights[3], double footprint = 0) const;
+  DirectionWeights view_weights(Vec3 view) const { return views_.weights(view); }
   std::size_t mip_levels() const { return 1 + mips_.size(); }  // with the texels themselves
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
-  double signed_distance(Vec3 view, double s, double t) const;
+  double signed_distance(Vec3 view, double s, double t) const { return signed_distance(view_weights(view), s, t); }
+  double signed_distance(const DirectionWeights& view, double s, double t) const;
   // The occlusion rule's test (Fig. 9.6): does the meso-structure stop a ray that leaves
   // or enters the surface at (s, t) towards `view`? Pure: the same answer every call.
   bool covered(Vec3 view, double s, double t) const { return signed_distance(view, s, t) > 0; }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "core/asset/lighting_asset.h"
@@ -24,6 +25,33 @@ std::string resolved(const std::string& path, const std::string& base_dir) {
 // The CRC-32 `brt-compress transfer` records for a mesh (mesh_crc): its world positions, then indices.
 std::uint32_t view_crc(const brt_mesh_view& m) {
   return mesh_arrays_crc32(m.positions, std::size_t(m.vertex_count) * 3, m.indices, std::size_t(m.triangle_count) * 3);
+}
+
+// Hits accept() kept on this thread, with their surface point and located view: the host
+// shades the hit a ray kept last (the closest), so shade() takes them from here instead of
+// interpolating the frame and walking the view triangulation again. A small table by hash,
+// since a packet of camera rays is filtered before any of them is shaded.
+struct KeptHit {
+  std::uint64_t owner = 0;  // ShadingInstance::id_ (0: empty)
+  std::uint32_t mesh_id = 0, triangle = 0;
+  float b1 = 0, b2 = 0, direction[3] = {0, 0, 0};
+  BiScaleSurface::Lookup lookup;
+  bool front = false;  // the ray arrived from the outer side: the located view is -direction
+};
+constexpr std::size_t kKeptHits = 32;
+thread_local KeptHit kept_hits[kKeptHits];
+
+KeptHit& kept_slot(const brt_hit& h) {
+  std::uint32_t b1 = 0, b2 = 0;
+  std::memcpy(&b1, &h.barycentric[0], 4);
+  std::memcpy(&b2, &h.barycentric[1], 4);
+  return kept_hits[((h.triangle * 2654435761u) ^ b1 ^ (b2 * 40503u)) % kKeptHits];
+}
+
+bool same_hit(const KeptHit& k, std::uint64_t owner, const brt_hit& h) {
+  return k.owner == owner && k.front && k.mesh_id == h.mesh_id && k.triangle == h.triangle &&
+         k.b1 == h.barycentric[0] && k.b2 == h.barycentric[1] && k.direction[0] == h.ray_direction[0] &&
+         k.direction[1] == h.ray_direction[1] && k.direction[2] == h.ray_direction[2];
 }
 
 }  // namespace
@@ -159,7 +187,17 @@ bool ShadingInstance::accept(const brt_hit& hit) const {
   if (lambert() || !votf_) return true;
   if (visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
-  return mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d);
+  BiScaleSurface::Lookup lookup;
+  if (!mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, &lookup)) return false;
+  kept_slot(hit) = {id_,
+                    hit.mesh_id,
+                    hit.triangle,
+                    hit.barycentric[0],
+                    hit.barycentric[1],
+                    {hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]},
+                    lookup,
+                    dot(d, lookup.point.normal) < 0};
+  return true;
 }
 
 double ShadingInstance::coverage(const brt_hit& hit) const {
@@ -186,14 +224,18 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
     }
     return;
   }
-  const SurfacePoint p = b.surface->point(hit.triangle, b1, b2);
+  const KeptHit& k = kept_slot(hit);
+  const bool kept = same_hit(k, id_, hit) && view[0] == -hit.ray_direction[0] && view[1] == -hit.ray_direction[1] &&
+                    view[2] == -hit.ray_direction[2];
+  const SurfacePoint p = kept ? k.lookup.point : b.surface->point(hit.triangle, b1, b2);
   const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
   const float* const r[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
   // A camera ray's pixel footprint picks the mip level; a later path segment (a host
   // surface's bounce onto this one) has no pixel cone to go by: the texels themselves.
   const double footprint =
       hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
-  const Rgb L = evaluator_->shade(v, p.s, p.t, r, w, footprint);  // only the view's cluster rows
+  const DirectionWeights located = kept ? k.lookup.view : evaluator_->view_weights(v);
+  const Rgb L = evaluator_->shade(located, p.s, p.t, r, w, footprint);  // only the view's cluster rows
   // Compressed transfers can ring below zero.
   radiance[0] = static_cast<float>(std::max(0.0, L.r));
   radiance[1] = static_cast<float>(std::max(0.0, L.g));

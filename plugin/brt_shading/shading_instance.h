@@ -35,6 +35,7 @@
 //                meso-structure and report the covered fraction. Default false: the 0/1
 //                occlusion rule
 // Relative paths are resolved against the scene's folder.
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -98,6 +99,9 @@ class ShadingInstance {
   LobeSet map_lighting_, lighting_;  // as fitted to the map; turned to world space
   float frame_rotation_[9] = {};     // the last frame's (none yet: all zero)
   std::map<std::uint32_t, BoundMesh> meshes_;
+  // Distinct for every instance of the process (the key of its kept hits; an address can be reused).
+  const std::uint64_t id_ = next_id_++;
+  static inline std::atomic<std::uint64_t> next_id_{1};
 };
 
 }  // namespace brt

@@ -13,22 +13,24 @@ class CameraRays {
     forward_ = normalized(c.look_at - c.eye);
     right_ = normalized(cross(forward_, c.up));
     up_ = cross(right_, forward_);
-    tan_half_ = std::tan(c.fov_degrees / (2 * kDegrees));
-    aspect_ = static_cast<double>(c.width) / c.height;
-    width_ = c.width;
-    height_ = c.height;
+    const double tan_half = std::tan(c.fov_degrees / (2 * kDegrees));
+    const double aspect = static_cast<double>(c.width) / c.height;
+    // Per pixel, multiplications only (this runs for every camera sample).
+    x_scale_ = 2 * tan_half * aspect / c.width;
+    x_offset_ = tan_half * aspect;
+    y_scale_ = 2 * tan_half / c.height;
+    y_offset_ = tan_half;
   }
   Vec3 origin() const { return eye_; }
   // Direction through image position (x, y) in pixels (fractional).
   Vec3 direction(double x, double y) const {
-    const double sx = (2 * x / width_ - 1) * tan_half_ * aspect_, sy = (1 - 2 * y / height_) * tan_half_;
+    const double sx = x * x_scale_ - x_offset_, sy = y_offset_ - y * y_scale_;
     return normalized(forward_ + sx * right_ + sy * up_);
   }
 
  private:
   Vec3 eye_, forward_, right_, up_;
-  double tan_half_, aspect_;
-  int width_, height_;
+  double x_scale_, x_offset_, y_scale_, y_offset_;
 };
 
 }  // namespace brt

@@ -52,8 +52,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
         material.kind == Material::Kind::plugin ? c.geometry.plugin_of(hit.material_index) : nullptr;
     if (plugin && !plugin->surface_model()) {  // the plugin does its own lighting
       const brt_hit h = c.geometry.plugin_hit(hit, direction, kind);
-      const float view[3] = {static_cast<float>(-direction.x), static_cast<float>(-direction.y),
-                             static_cast<float>(-direction.z)};
+      const float view[3] = {-h.ray_direction[0], -h.ray_direction[1], -h.ray_direction[2]};
       float out[3] = {0, 0, 0};
       plugin->shade(h, view, out);
       // Visibility anti-aliasing (ABI 1.3): a camera hit covering part of its pixel adds

@@ -30,6 +30,14 @@ void to_floats(Vec3 v, float* out) {
   out[2] = static_cast<float>(v.z);
 }
 
+// A ray's direction as the plugin sees it: Embree's float direction made unit again (in
+// double). Candidate hits in the filter and the kept hit given to shade use this one
+// formula, so a plugin sees the same bits for the same ray in both.
+void unit_direction(const float d[3], float out[3]) {
+  const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
+  for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(d[c] / len);
+}
+
 }  // namespace
 
 RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plugin_path)
@@ -139,10 +147,8 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
     const float o[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
                         RTCRayN_org_z(args->ray, args->N, i)};
     const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
-    for (int c = 0; c < 3; ++c) {
-      h.position[c] = o[c] + t * d[c];
-      h.ray_direction[c] = static_cast<float>(d[c] / len);
-    }
+    for (int c = 0; c < 3; ++c) h.position[c] = o[c] + t * d[c];
+    unit_direction(d, h.ray_direction);
     h.distance = static_cast<float>(t * len);
     const std::uint32_t* tri = &mesh.indices[3 * h.triangle];
     to_floats(normalized(interpolate3(mesh.normals, tri, h.barycentric[0], h.barycentric[1])), h.normal);
@@ -249,7 +255,9 @@ brt_hit RenderScene::plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_k
   to_floats(hit.shading_normal, h.normal);
   h.uv[0] = static_cast<float>(hit.uv[0]);
   h.uv[1] = static_cast<float>(hit.uv[1]);
-  to_floats(direction, h.ray_direction);
+  float d[3];
+  to_floats(direction, d);  // as the ray went to Embree
+  unit_direction(d, h.ray_direction);
   h.distance = static_cast<float>(hit.distance);
   h.ray_kind = kind;
   return h;

@@ -475,5 +475,85 @@ TEST_F(BrtMode, BrtAgreesWithPathTracingOnAConvexObject) {
   EXPECT_LT(worst, reported);
 }
 
+// With bounces: the flat ball on a bright Lambert ground, so the ball's underside is lit
+// mostly by the ground and the ground under it is shaded by the ball. BRT with two bounce
+// orders against bi-scale path tracing of the same orders (max_depth 4: camera, first
+// hit, two bounces, the light). The documented bound (README, "Bi-scale objects: BRT"): beyond
+// 4 sigma, per pixel, the transfer's reported errors of the peak plus a quarter of the
+// bounce orders' own radiance there (BRT with bounces minus BRT without), for the bounce
+// orders' quadrature (lattice directions) and their hits' per-vertex interpolation. The
+// same comparison without the bounce orders must fail it, or the test saw no bounces.
+TEST_F(BrtMode, BrtWithBouncesAgreesWithPathTracingWithinTheDocumentedBound) {
+  Image flat(8, 8);
+  for (float& v : flat.rgb) v = 0.5f;
+  write_image(flat, dir.path("flat.exr"));
+  make_material(dir.path("flat.exr"), "flat", "icosa:2");
+  write_obj(uv_sphere(0.4, 20, 10), dir.path("ball.obj"), {});  // 182 vertices: kept whole
+  write_obj(ground_plane(3, 16), dir.path("ground.obj"), {});
+  write_image(render_latlong_average(light, 1024, 512), dir.path("env.exr"));
+  test::write_text(dir.path("scene.json"), R"({"camera": {"eye": [0.5, 0.9, 2.4], "look_at": [0, 0.35, 0], "fov": 40,
+      "resolution": [32, 32]}, "environment": {"map": "env.exr"},
+      "materials": {"tile": {"type": "bi_scale", "asset": "flat.brt", "tile_size": 0.25},
+                    "ground": {"type": "lambert", "albedo": [0.8, 0.8, 0.8]}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "tile", "transform": {"translate": [0, 0.41, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "ground"}],
+      "integrator": {"max_depth": 4, "rr_depth": 8}})");
+  auto transfer = [&](int bounces, const std::string& name) {
+    const test::CommandRun t = compress("transfer " + dir.path("scene.json") + " --bounces " + std::to_string(bounces) +
+                                        " --clusters 1 --ranks 256,182 -o " + dir.path(name));
+    EXPECT_EQ(t.exit_code, 0) << t.output;
+  };
+  transfer(2, "t2.brt");
+  transfer(0, "t0.brt");
+  auto brt_render = [&](const std::string& t, const std::string& out) {
+    const test::CommandRun b =
+        render(dir.path("scene.json") + " --mode brt --transfer " + dir.path(t) + " --lighting " +
+               dir.path("light.brt") + " --spp 64 -o " + dir.path(out) + " --variance " + dir.path("var_" + out));
+    EXPECT_EQ(b.exit_code, 0) << b.output;
+  };
+  brt_render("t2.brt", "brt2.exr");
+  brt_render("t0.brt", "brt0.exr");
+  const test::CommandRun a = render(dir.path("scene.json") + " --mode path --spp 512 -o " + dir.path("path.exr") +
+                                    " --variance " + dir.path("var.exr"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  double reported = 0;
+  for (const TransferObjectAsset& o : read_transfer_asset(dir.path("t2.brt")).objects)
+    reported = std::max(reported, o.projection_error + o.compression_error);
+  const Image path = read_image(dir.path("path.exr")), var = read_image(dir.path("var.exr")),
+              brt2 = read_image(dir.path("brt2.exr")), brt0 = read_image(dir.path("brt0.exr")),
+              brt_var = read_image(dir.path("var_brt2.exr"));
+  double peak = 0;
+  for (float v : path.rgb) peak = std::max(peak, double(v));
+  // Per pixel against the bound; where the bounce orders are over a third of the pixel,
+  // the mean differences with and without them against the bounce orders' mean.
+  int failed = 0, lit = 0, indirect = 0;
+  double worst = 0, bounce_sum = 0, with_sum = 0, without_sum = 0;
+  for (std::size_t i = 0; i < path.rgb.size(); ++i) {
+    if (brt2.rgb[i] == 0 && path.rgb[i] < 0.02 * peak) continue;  // background: black lobes
+    ++lit;
+    const double bounce = std::max(0.0, double(brt2.rgb[i]) - brt0.rgb[i]);
+    const double allowed = reported * peak + 0.25 * bounce + 4 * std::sqrt(double(var.rgb[i]) + brt_var.rgb[i]);
+    const double excess = std::fabs(double(brt2.rgb[i]) - path.rgb[i]) - allowed;
+    failed += excess > 0;
+    worst = std::max(worst, excess / peak);
+    if (bounce > brt2.rgb[i] / 3.0) {
+      ++indirect;
+      bounce_sum += bounce;
+      with_sum += std::fabs(double(brt2.rgb[i]) - path.rgb[i]);
+      without_sum += std::fabs(double(brt0.rgb[i]) - path.rgb[i]);
+    }
+  }
+  std::printf(
+      "ball on ground, %d lit values (reported errors %.4f): beyond the bound %d, worst %.4f of the peak; "
+      "%d values over a third indirect: mean |BRT - path| %.3f of the bounce orders' mean with them, %.3f "
+      "without\n",
+      lit, reported, failed, worst, indirect, with_sum / bounce_sum, without_sum / bounce_sum);
+  EXPECT_GT(lit, 1500);
+  EXPECT_EQ(failed, 0);
+  EXPECT_GT(indirect, 200);
+  EXPECT_LT(with_sum, 0.25 * bounce_sum);
+  EXPECT_GT(without_sum, 0.75 * bounce_sum);
+}
+
 }  // namespace
 }  // namespace brt

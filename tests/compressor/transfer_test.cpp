@@ -3,6 +3,7 @@
 // plate with a hole.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -383,9 +384,10 @@ TEST_F(Transfer, OpenSphereInteriorMatchesTheAnalyticBounceSeries) {
 }
 
 // Bounces in per-object lobe bases W_o (what brt-compress transfer does): light and
-// transfer are linear in the lobe coefficients, so the bounce of the reduced order D W,
-// with light from q reaching p through W_q^T W_p, equals the full bounce of the projected
-// order D W W^T, expressed in W_p. Two objects, so the change of basis matters.
+// transfer are linear in the lobe coefficients, so the bounce of the reduced order
+// D Gram W (W Gram-orthonormal), with light from q reaching p through W_q^T Gram W_p,
+// equals the full bounce of the projected order D Gram W W^T, expressed in W_p (times
+// Gram W_p). Two objects, so the change of basis matters.
 TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
   write_obj(uv_sphere(0.5, 12, 6), dir.path("ball.obj"), {});
   write_obj(ground_plane(4, 4), dir.path("ground.obj"), {});
@@ -397,28 +399,32 @@ TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
   const TransferScene ts(scene);
   const TransferOrder full = direct_order(ts, projector(), nullptr, nullptr);
   std::vector<Eigen::MatrixXf> w;
+  const Eigen::MatrixXf gram_f = projector().gram().cast<float>();
   TransferOrder reduced, projected = full;
   for (std::size_t o = 0; o < 2; ++o) {
-    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(642, 642);
-    for (const RgbTransfer& t : full.objects[o]) gram += (t[0].transpose() * t[0]).cast<double>();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
-    w.push_back(solver.eigenvectors().rightCols(20).cast<float>());  // rank 20 of 642
+    Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(642, 642);
+    for (const RgbTransfer& t : full.objects[o]) scatter += (t[0].transpose() * t[0]).cast<double>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(scatter);
+    // Rank 20 of 642, made Gram-orthonormal (Cholesky of its Gram-metric Gram matrix).
+    const Eigen::MatrixXd e = solver.eigenvectors().rightCols(20);
+    const Eigen::MatrixXd m = e.transpose() * projector().gram() * e;
+    w.push_back((e * Eigen::MatrixXd(m.llt().matrixU()).inverse()).cast<float>());
     std::vector<RgbTransfer> vertices;
     for (std::size_t v = 0; v < full.objects[o].size(); ++v) {
-      const Eigen::MatrixXf r = full.objects[o][v][0] * w[o];
+      const Eigen::MatrixXf r = full.objects[o][v][0] * gram_f * w[o];
       vertices.push_back({r, r, r});
       for (int ch = 0; ch < 3; ++ch) projected.objects[o][v][ch] = r * w[o].transpose();
     }
     reduced.objects.push_back(std::move(vertices));
   }
-  reduced.change = {{w[0].transpose() * w[0], w[0].transpose() * w[1]},
-                    {w[1].transpose() * w[0], w[1].transpose() * w[1]}};
+  for (std::size_t q = 0; q < 2; ++q)
+    reduced.change.push_back({w[q].transpose() * gram_f * w[0], w[q].transpose() * gram_f * w[1]});
   const TransferOrder a = bounce_order(ts, reduced, 256, nullptr), b = bounce_order(ts, projected, 256, nullptr);
   double largest = 0, worst = 0;
   for (std::size_t o = 0; o < 2; ++o)
     for (std::size_t v = 0; v < a.objects[o].size(); ++v)
       for (int ch = 0; ch < 3; ++ch) {
-        const Eigen::MatrixXf expected = b.objects[o][v][ch] * w[o];
+        const Eigen::MatrixXf expected = b.objects[o][v][ch] * gram_f * w[o];
         largest = std::max(largest, double(expected.cwiseAbs().maxCoeff()));
         worst = std::max(worst, double((a.objects[o][v][ch] - expected).cwiseAbs().maxCoeff()));
       }
