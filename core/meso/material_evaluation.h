@@ -41,10 +41,11 @@ class MaterialEvaluator {
   // weights; `corner_weights` the barycentrics). Only the rows of the clusters of the (up to
   // 3) view samples around `view` are read, since the weights are zero elsewhere, and no
   // weights are written out: a few dozen rows per pixel instead of every cluster's.
-  // `footprint`: the pixel's width in texels; from 2 on the weights come from the coarser
-  // level of a mipmap of the table (level L averages 2^L x 2^L texels) where a texel is
-  // about the pixel, so the texture is filtered rather than aliased (and read from a table
-  // that fits in cache); below 2, and without a table, the texels themselves.
+  // `footprint`: the pixel's width in texels; from sqrt 2 on the weights come from the
+  // level of a mipmap of the table (level L averages 2^L x 2^L texels) whose texel is
+  // nearest the pixel (log2 rounded), so the texture is filtered rather than aliased (and
+  // read from a table that fits in cache); below, and without a table, the texels
+  // themselves.
   Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3],
             double footprint = 0) const {
     return shade(view_weights(view), s, t, corners, corner_weights, footprint);

@@ -28,8 +28,10 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
   bool primary = true;
   brt_ray_kind kind = BRT_RAY_CAMERA;
   int layers = 0;  // partly covering plugin surfaces the camera ray went on behind
+  // One hit record per thread, filled by every traced ray: zeroing a fresh one per path
+  // (a 128-byte `rep stos`) was a sixth of a camera-ray frame, whose hits come from packets.
+  thread_local SurfaceHit traced;
   for (int vertex = 1;; ++vertex) {
-    SurfaceHit traced;
     ++rays;
     const SurfaceHit* found = nullptr;
     if (primary_hit) {

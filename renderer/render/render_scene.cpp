@@ -224,10 +224,11 @@ void RenderScene::fill_hit(unsigned geom, unsigned inst, unsigned prim, float u,
   Vec3 ns = object.mesh.normals.empty() ? Vec3{} : interpolate3(object.mesh.normals, tri, b1, b2);
   if (a && !object.mesh.normals.empty()) ns = a->normal(ns);
   hit.shading_normal = length(ns) > 0 ? normalized(ns) : hit.geometric_normal;
-  if (!object.mesh.uvs.empty())
-    for (int c = 0; c < 2; ++c)
-      hit.uv[c] = (1 - b1 - b2) * object.mesh.uvs[2 * tri[0] + c] + b1 * object.mesh.uvs[2 * tri[1] + c] +
-                  b2 * object.mesh.uvs[2 * tri[2] + c];
+  for (int c = 0; c < 2; ++c)  // every field is set: hit records are reused
+    hit.uv[c] = object.mesh.uvs.empty()
+                    ? 0.0
+                    : (1 - b1 - b2) * object.mesh.uvs[2 * tri[0] + c] + b1 * object.mesh.uvs[2 * tri[1] + c] +
+                          b2 * object.mesh.uvs[2 * tri[2] + c];
   hit.barycentric[0] = u;
   hit.barycentric[1] = v;
   hit.object = place.object;

@@ -256,9 +256,9 @@ TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
   EXPECT_EQ(MaterialEvaluator(no_votf).coverage(top, 0.5, 0.5, 2.0), 1.0);
 }
 
-// Shading a footprint of 2 or more texels reads the light-weight mipmap: at a level-1 texel
-// centre the shade is the mean of the four level-0 texels it covers (exactly: the weights
-// are averaged), and up to 2 texels it is the level-0 shade itself.
+// Shading a footprint of sqrt 2 or more texels reads the light-weight mipmap: at a level-1
+// texel centre the shade is the mean of the four level-0 texels it covers (exactly: the
+// weights are averaged), and below sqrt 2 texels it is the level-0 shade itself.
 TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
   const MaterialEvaluator e(*material_);
   ASSERT_EQ(e.mip_levels(), 3u);  // 12, 6 and 3 texels across
@@ -281,11 +281,11 @@ TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
           mean = mean + 0.25 * e.shade(view, (2 * i + dx + 0.5) / res, (2 * j + dy + 0.5) / res, corners, cw, 0);
       ASSERT_NEAR(coarse.r, mean.r, 1e-4 * (1 + std::fabs(mean.r))) << i << " " << j;
       ASSERT_NEAR(coarse.b, mean.b, 1e-4 * (1 + std::fabs(mean.b))) << i << " " << j;
-      const Rgb fine = e.shade(view, s, t, corners, cw, 1.9), exact = e.shade(view, s, t, corners, cw, 0);
+      const Rgb fine = e.shade(view, s, t, corners, cw, 1.4), exact = e.shade(view, s, t, corners, cw, 0);
       ASSERT_EQ(fine.g, exact.g);
     }
   // Beyond the coarsest level: the coarsest level.
-  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6), coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4.5);
+  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6), coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4);
   EXPECT_EQ(widest.r, coarsest.r);
 }
 
