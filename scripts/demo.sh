@@ -33,10 +33,9 @@ bash scripts/build-scenes.sh scenes/bunny_sponge_small.json
 "$render" scenes/bunny_sponge_small.json --mode ground-truth -o "$out/bunny_sponge_small_gt.exr" --spp 128
 echo "== BRT: the macro transfer of the same scene, rendered by the brt_shading plugin"
 "$compress" light scenes/env/sky.exr -o "$out/scene_sky.brt" --set 642 --free 64 > "$out/scene_light_report.txt"
-# Ranks 128,48 instead of the default 64,12: vertex rank 48 keeps the ground's sharp sun
-# shadows (at 12 they come out blotchy: BRT vs ground truth 0.139 -> 0.083), lobe rank 128
-# takes BRT's error from 0.104 (rank 64) to 0.082, for about the same time.
-"$compress" transfer scenes/bunny_sponge_small.json -o "$out/bunny_sponge_small_transfer.brt" --ranks 128,48 \
+# The default ranks 64,12: with the compression in the Gram metric, higher ranks buy
+# little here (BRT vs ground truth at 16 spp: 0.0731; 64,48: 0.0721; 128,48: 0.0721).
+"$compress" transfer scenes/bunny_sponge_small.json -o "$out/bunny_sponge_small_transfer.brt" \
   | tee "$out/transfer_report.txt"
 brt=(--mode brt --transfer "$out/bunny_sponge_small_transfer.brt" --lighting "$out/scene_sky.brt")
 {

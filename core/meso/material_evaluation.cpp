@@ -241,7 +241,12 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
 MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t, int width, int height) {
   const double x = (s - std::floor(s)) * width - 0.5, y = (t - std::floor(t)) * height - 0.5;
   const double x0 = std::floor(x), y0 = std::floor(y), fx = x - x0, fy = y - y0;
-  auto wrap = [](double i, int n) { return static_cast<std::size_t>(((static_cast<long long>(i) % n) + n) % n); };
+  // x0 and y0 lie in [-1, n - 1] (s and t wrapped to [0, 1) first): a neighbour wraps by
+  // one period at most, without an integer division (two per texel, per lookup, per hit).
+  auto wrap = [](double i, int n) {
+    const int k = static_cast<int>(i);
+    return static_cast<std::size_t>(k < 0 ? k + n : k >= n ? k - n : k);
+  };
   Texels k;
   for (int c = 0; c < 4; ++c) {
     k.x[c] = wrap(x0 + (c & 1), width);

@@ -25,7 +25,11 @@ class CameraRays {
   // Direction through image position (x, y) in pixels (fractional).
   Vec3 direction(double x, double y) const {
     const double sx = x * x_scale_ - x_offset_, sy = y_offset_ - y * y_scale_;
-    return normalized(forward_ + sx * right_ + sy * up_);
+    const Vec3 d = forward_ + sx * right_ + sy * up_;
+    // Unit to float precision, what Embree traces: a float square root and division are a
+    // few times faster than double ones, and this runs per camera sample.
+    const float inverse = 1.0f / std::sqrt(static_cast<float>(dot(d, d)));
+    return inverse * d;
   }
 
  private:
