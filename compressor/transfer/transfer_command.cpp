@@ -71,10 +71,18 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
           {"checkpoint_every", a.checkpoint_every}};
 }
 
-// Memory this run holds at its peak, refused above the limit before any work: the order a
-// bounce reads (every object, RGB, reduced lobes) or one object's features with the
-// coder's projections, and a chunk of raw sample records; and the disk the checkpoint
-// needs (the lobe sample, the direct order and the bounces).
+double peak_memory_gb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / (1 << 20);  // kilobytes on Linux
+}
+
+// Memory this run holds at its peak, refused above the limit before any work: what the
+// process holds already (scene, Embree, materials and their tables: 0.65 GB at level 2
+// that an estimate of the stages alone missed), plus the order a bounce reads (every
+// object, RGB, reduced lobes) or one object's features with the coder's projections, and a
+// chunk of raw sample records; and the disk the checkpoint needs (the lobe sample, the
+// direct order and the bounces).
 void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t rank, const TransferArgs& a) {
   double orders = 0, largest_object = 0, chunk = 0, disk = 0;
   for (const TransferObject& t : scene.objects()) {
@@ -92,7 +100,8 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
     chunk = std::max(chunk, std::min(double(a.checkpoint_every), sample) * rows * double(lobes) * sizeof(float));
     disk += sample * rows * double(lobes) * sizeof(float) + order * (1 + a.bounces) / 3;
   }
-  const double memory = std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
+  const double memory =
+      peak_memory_gb() * (1u << 30) + std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
   if (memory > a.memory_limit_gb * (1u << 30))
     throw Error(
         fmt::format("{}: the transfer needs about {:.2f} GB of memory, above --memory-limit {:g} GB (fewer "
@@ -145,12 +154,6 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   const double peak = f.size() > 0 ? double(f.cwiseAbs().maxCoeff()) : 0;
   out.model.psnr_db = error2 > 0 && peak > 0 ? 20 * std::log10(peak / std::sqrt(error2 / elements)) : 0;
   return out;
-}
-
-double peak_memory_gb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return double(usage.ru_maxrss) / (1 << 20);  // kilobytes on Linux
 }
 
 std::string resume_command(const Invocation& invocation) {
