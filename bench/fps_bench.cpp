@@ -158,7 +158,7 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
   aa_assets.visibility_aa = true;
   Scene aa_scene = loaded;
   use_brt_plugin(aa_scene, aa_assets);
-  const auto aa = prepare(aa_scene);
+  auto aa = prepare(aa_scene);
   const auto solid = prepare(opaque(loaded));
 
   auto orbit = [&](int k) { return orbited(cam, 360.0 * k / frames); };
@@ -187,7 +187,16 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
   const Image reference = read_image(reference_path);
   brt->geometry->begin_frame(frame_at(0, 0));
   const RenderResult one = render_image(brt_context, cam, {1, 0, 0});
-  const RenderResult sixteen = render_image(brt_context, cam, {16, 0, 0});
+  // At 16 spp a sample's footprint is a quarter of the pixel's (as brt-render passes it);
+  // the anti-aliased scene's memory goes to it.
+  aa.reset();
+  BrtModeAssets sixteen_assets = plain_assets;
+  sixteen_assets.pixel_angle /= 4;
+  Scene sixteen_scene = loaded;
+  use_brt_plugin(sixteen_scene, sixteen_assets);
+  const auto brt16 = prepare(sixteen_scene);
+  brt16->geometry->begin_frame(frame_at(0, 0));
+  const RenderResult sixteen = render_image(brt16->context(), cam, {16, 0, 0});
   const double target = relative_error(one.mean, reference);
   std::printf("  against %s: BRT 1 spp %.4f (%.1f ms), 16 spp %.4f (%.1f ms)\n", reference_path.c_str(), target,
               1e3 * one.seconds, relative_error(sixteen.mean, reference), 1e3 * sixteen.seconds);

@@ -100,8 +100,7 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
     chunk = std::max(chunk, std::min(double(a.checkpoint_every), sample) * rows * double(lobes) * sizeof(float));
     disk += sample * rows * double(lobes) * sizeof(float) + order * (1 + a.bounces) / 3;
   }
-  const double memory =
-      peak_memory_gb() * (1u << 30) + std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
+  const double memory = peak_memory_gb() * (1u << 30) + std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
   if (memory > a.memory_limit_gb * (1u << 30))
     throw Error(
         fmt::format("{}: the transfer needs about {:.2f} GB of memory, above --memory-limit {:g} GB (fewer "
@@ -201,6 +200,13 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   stage_start = std::chrono::steady_clock::now();
   std::uint64_t direct_rays = 0, bounce_rays = 0;
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
+    // Minutes at tens of thousands of vertices before the clustering's first iteration
+    // reports: say what is being done.
+    const TransferObject& t = ts.objects()[o];
+    fmt::print("compressing '{}': {} vertices x {} features, {} clusters of vertex rank {}\n", t.object->name,
+               t.object->mesh.vertex_count(), 3 * t.light_basis_size() * std::size_t(bases[o].basis.cols()),
+               clusters_for(a, t.object->mesh.vertex_count()), a.ranks[1]);
+    std::fflush(stdout);
     ObjectFeatures f = object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), a.bounces);
     direct_rays += f.direct_rays;
     bounce_rays += f.bounce_rays;
