@@ -30,7 +30,7 @@ RECIPE[assets/cloth.obj]="mesh --procedural cloth -o assets/cloth.obj"
 # The bi-scale scenes' ground: BRT keeps its shadows at its vertices, so it is fine
 # (0.05 apart) where the objects stand and coarse further out.
 RECIPE[assets/ground_graded.obj]="mesh --procedural plane --size 100 --fine 2.4 --quads 48 -o assets/ground_graded.obj"
-RECIPE[assets/plane.obj]="mesh --procedural plane --size 4 --quads 16 -o assets/plane.obj"
+RECIPE[assets/plane.obj]="mesh --procedural plane --size 4 --quads 80 -o assets/plane.obj"
 full_material sponge sponge --albedo 0.75 --tint 1 0.85 0.55
 full_material fiber fiber --albedo 0.7 --tint 0.55 0.65 1
 full_material wool wool --albedo 0.8 --tint 1 0.6 0.6
