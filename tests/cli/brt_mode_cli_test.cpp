@@ -177,9 +177,17 @@ TEST_F(BrtMode, HolesAreWhereTheGroundTruthHasThem) {
   EXPECT_GT(holes, 50);
   EXPECT_GT(plate_pixels, 100);
   EXPECT_EQ(disagree, 0);
-  // The baseline without the VOTF (--no-votf): a solid plate, in BRT and in path mode.
   const std::string brt_options =
       " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt");
+  // The same image at one and two threads: the plugin's per-thread reuse of the hits it
+  // kept changes nothing but the work.
+  for (const std::string threads : {"1", "2"}) {
+    const test::CommandRun r = render(dir.path("scene.json") + brt_options + " --spp 4 --threads " + threads + " -o " +
+                                      dir.path(threads + ".exr"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_EQ(read_image(dir.path("1.exr")).rgb, read_image(dir.path("2.exr")).rgb);
+  // The baseline without the VOTF (--no-votf): a solid plate, in BRT and in path mode.
   for (const std::string& mode : {brt_options, std::string(" --mode path")}) {
     const test::CommandRun r = render(dir.path("scene.json") + mode + " --no-votf --spp 1 -o " + dir.path("solid.exr"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
