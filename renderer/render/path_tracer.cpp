@@ -27,7 +27,8 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
   double previous_bsdf_pdf = 0;
   bool primary = true;
   brt_ray_kind kind = BRT_RAY_CAMERA;
-  int layers = 0;  // partly covering plugin surfaces the camera ray went on behind
+  int layers = 0;        // partly covering plugin surfaces the camera ray went on behind
+  double travelled = 0;  // the camera ray's length before those layers (the footprint grows with it)
   // One hit record per thread, filled by every traced ray: zeroing a fresh one per path
   // (a 128-byte `rep stos`) was a sixth of a camera-ray frame, whose hits come from packets.
   thread_local SurfaceHit traced;
@@ -37,7 +38,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     if (primary_hit) {
       found = primary_hit->hit;
       primary_hit = nullptr;
-    } else if (c.geometry.intersect(origin, direction, kInfinity, kind, traced))
+    } else if (c.geometry.intersect(origin, direction, kInfinity, kind, traced, travelled))
       found = &traced;
     if (!found) {
       if (!c.environment.black()) {
@@ -53,7 +54,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const PluginInstance* plugin =
         material.kind == Material::Kind::plugin ? c.geometry.plugin_of(hit.material_index) : nullptr;
     if (plugin && !plugin->surface_model()) {  // the plugin does its own lighting
-      const brt_hit h = c.geometry.plugin_hit(hit, direction, kind);
+      const brt_hit h = c.geometry.plugin_hit(hit, direction, kind, travelled);
       const float view[3] = {-h.ray_direction[0], -h.ray_direction[1], -h.ray_direction[2]};
       float out[3] = {0, 0, 0};
       plugin->shade(h, view, out);
@@ -66,6 +67,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
       const Vec3 far_side =
           dot(hit.geometric_normal, direction) > 0 ? hit.geometric_normal : -1.0 * hit.geometric_normal;
       origin = offset_ray_origin(hit.position, far_side, c.geometry.scale());
+      travelled += hit.distance;
       ++layers;
       --vertex;
       continue;
@@ -84,7 +86,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const Vec3 from = offset_ray_origin(hit.position, ng, c.geometry.scale());  // on the side the ray leaves to
     // What scatters here: the material's BSDF in the shading frame, or a plugin's surface
     // model (ABI 1.2) with world directions.
-    const brt_hit ph = plugin ? c.geometry.plugin_hit(hit, direction, kind) : brt_hit{};
+    const brt_hit ph = plugin ? c.geometry.plugin_hit(hit, direction, kind, travelled) : brt_hit{};
     auto eval = [&](Vec3 wi) {
       return plugin ? plugin->eval(ph, -direction, wi) : bsdf_eval(material.bsdf, wo, frame.to_local(wi));
     };
@@ -130,6 +132,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     origin = from;
     primary = false;
     kind = BRT_RAY_INDIRECT;
+    travelled = 0;
     if (vertex >= c.integrator.rr_depth) {
       const double keep = std::min(0.95, max_component(throughput));
       if (sampler.next() >= keep) break;

@@ -16,6 +16,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 struct RayContext {
   RTCIntersectContext base;
   brt_ray_kind kind;
+  double travelled = 0;  // added to the distances plugins see (RenderScene::intersect)
 };
 
 Vec3 interpolate3(const std::vector<float>& data, const std::uint32_t* i, double b1, double b2) {
@@ -149,7 +150,7 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
     const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
     for (int c = 0; c < 3; ++c) h.position[c] = o[c] + t * d[c];
     unit_direction(d, h.ray_direction);
-    h.distance = static_cast<float>(t * len);
+    h.distance = static_cast<float>(context->travelled + t * len);
     const std::uint32_t* tri = &mesh.indices[3 * h.triangle];
     to_floats(normalized(interpolate3(mesh.normals, tri, h.barycentric[0], h.barycentric[1])), h.normal);
     if (!mesh.uvs.empty()) {
@@ -163,10 +164,12 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit) const {
+bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit,
+                            double travelled) const {
   RayContext context;
   rtcInitIntersectContext(&context.base);
   context.kind = kind;
+  context.travelled = travelled;
   RTCRayHit r = make_ray(origin, direction, t_max);
   rtcIntersect1(top_->get(), &context.base, &r);
   if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
@@ -246,7 +249,7 @@ bool RenderScene::occluded(Vec3 origin, Vec3 direction, double t_max) const {
   return r.ray.tfar < 0;  // Embree sets tfar to -inf on occlusion
 }
 
-brt_hit RenderScene::plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const {
+brt_hit RenderScene::plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind, double travelled) const {
   brt_hit h{};
   h.mesh_id = hit.object;
   h.triangle = hit.triangle;
@@ -259,7 +262,7 @@ brt_hit RenderScene::plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_k
   float d[3];
   to_floats(direction, d);  // as the ray went to Embree
   unit_direction(d, h.ray_direction);
-  h.distance = static_cast<float>(hit.distance);
+  h.distance = static_cast<float>(travelled + hit.distance);
   h.ray_kind = kind;
   return h;
 }

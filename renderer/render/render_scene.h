@@ -33,7 +33,10 @@ class RenderScene {
   const Scene& scene() const { return scene_; }
   // The top-level Embree scene, for baselines that cast rays without shading.
   RTCScene embree_scene() const { return top_->get(); }
-  bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit) const;
+  // `travelled`: how far a camera ray came before `origin` (continued behind partly
+  // covering plugin surfaces): plugins see the distance from the camera, for footprints.
+  bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit,
+                 double travelled = 0) const;
   // Up to 8 camera rays from one origin at once (an Embree packet, traversed as coherent
   // rays): the same hits as intersect() one by one, for less traversal per ray.
   static constexpr int kPacket = 8;
@@ -47,7 +50,7 @@ class RenderScene {
   bool has_plugins() const { return has_plugins_; }
   // Tells every plugin instance a frame begins (ABI 1.1), from one thread between frames.
   void begin_frame(const brt_frame& frame) const;
-  brt_hit plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind) const;
+  brt_hit plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_kind kind, double travelled = 0) const;
 
  private:
   struct Placement {  // what a top-level geometry id stands for

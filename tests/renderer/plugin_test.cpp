@@ -2,6 +2,9 @@
 // checkerboard makes holes for camera rays and for shadow rays; bad plugins are refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "core/math/constants.h"
 #include "renderer/plugin_host/plugin_host.h"
 #include "renderer/render/camera_rays.h"
 #include "tests/renderer/render_helpers.h"
@@ -83,6 +86,31 @@ TEST_F(Plugin, RejectedHitsAreHolesForShadowRays) {
   ASSERT_GT(lit + dark, 150);
   EXPECT_GT(lit, (lit + dark) / 3);
   EXPECT_GT(dark, (lit + dark) / 3);
+}
+
+// Visibility anti-aliasing's layers (ABI 1.3): a camera ray continued behind a partly
+// covering surface reports its distance from the camera, so the footprint behind grows as
+// it does in front. Two half-covering planes at distances 2 and 3 below the camera, a
+// black environment: each pixel is 0.5 x 2 + 0.25 x 3 = 1.75 times 1/cos of its ray's
+// tilt (0.25 x 1, the segment behind the first plane, would give 1.25).
+TEST(PluginLayers, DistanceBehindAPartlyCoveringSurfaceIsFromTheCamera) {
+  test::TempDir dir;
+  test::write_quad_obj(dir.path("near.obj"), 10, 0);
+  test::write_quad_obj(dir.path("far.obj"), 10, -1);
+  const RenderResult r = test::render_text(
+      R"({"camera": {"eye": [0, 2, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 10, "resolution": [8, 8]},
+          "materials": {"half": {"type": "plugin", "plugin": "test_layers", "parameters": {}}},
+          "objects": [{"name": "near", "mesh": "near.obj", "material": "half"},
+                      {"name": "far", "mesh": "far.obj", "material": "half"}],
+          "integrator": {"max_depth": 2}})",
+      dir.path(""), {4, 1, true, kPluginPath});
+  const double widest = 1 / std::cos(std::sqrt(2.0) * 5 * kPi / 180);  // 1/cos at the image's corners
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const double v = r.mean.at(x, y).g;
+      EXPECT_GE(v, 1.75 * (1 - 1e-4)) << x << " " << y;
+      EXPECT_LE(v, 1.75 * widest * (1 + 1e-4)) << x << " " << y;
+    }
 }
 
 TEST(PluginHost, RefusesBadPluginsWithClearMessages) {

@@ -66,7 +66,8 @@ typedef struct brt_hit {
   float normal[3];        /* interpolated shading normal, unit, not flipped */
   float uv[2];            /* interpolated; 0 when the mesh has no uvs */
   float ray_direction[3]; /* unit, pointing along the ray (away from its origin) */
-  float distance;         /* along the ray */
+  float distance;         /* along the ray; for a camera ray the host continued behind a partly
+                           * covering surface (ABI 1.3), from the camera */
   int32_t ray_kind;       /* brt_ray_kind */
 } brt_hit;
 
