@@ -73,12 +73,7 @@ void plain_packets(RTCScene scene, const Camera& cam) {
       alignas(32) int valid[8];
       for (int i = 0; i < 8; ++i) {
         valid[i] = x0 + i < cam.width ? -1 : 0;
-        const RTCRayHit r = make_ray(camera.origin(), camera.direction(x0 + i + 0.5, y + 0.5), 1e30);
-        packet.ray.org_x[i] = r.ray.org_x, packet.ray.org_y[i] = r.ray.org_y, packet.ray.org_z[i] = r.ray.org_z;
-        packet.ray.dir_x[i] = r.ray.dir_x, packet.ray.dir_y[i] = r.ray.dir_y, packet.ray.dir_z[i] = r.ray.dir_z;
-        packet.ray.tnear[i] = 0, packet.ray.tfar[i] = r.ray.tfar, packet.ray.time[i] = 0;
-        packet.ray.mask[i] = 0xFFFFFFFFu, packet.ray.id[i] = 0, packet.ray.flags[i] = 0;
-        packet.hit.geomID[i] = packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        set_packet_ray(packet, i, camera.origin(), camera.direction(x0 + i + 0.5, y + 0.5), 1e30);
       }
       rtcIntersect8(valid, scene, &context, &packet);
     }

@@ -51,5 +51,7 @@ class EmbreeScene {
 // A ray for rtcIntersect1/rtcOccluded1 from o along d up to t_max (infinite at or above
 // float's largest value), no hit yet.
 RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max);
+// Lane `lane` of an 8-ray packet set to make_ray(o, d, t_max).
+void set_packet_ray(RTCRayHit8& packet, int lane, Vec3 o, Vec3 d, double t_max);
 
 }  // namespace brt

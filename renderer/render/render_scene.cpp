@@ -188,13 +188,7 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
   for (int i = 0; i < kPacket; ++i) {
     const bool active = i < count;
     valid[i] = active ? -1 : 0;
-    const RTCRayHit one = make_ray(origin, active ? directions[i] : Vec3{0, 0, 1}, kInfinity);
-    packet.ray.org_x[i] = one.ray.org_x, packet.ray.org_y[i] = one.ray.org_y, packet.ray.org_z[i] = one.ray.org_z;
-    packet.ray.dir_x[i] = one.ray.dir_x, packet.ray.dir_y[i] = one.ray.dir_y, packet.ray.dir_z[i] = one.ray.dir_z;
-    packet.ray.tnear[i] = one.ray.tnear, packet.ray.tfar[i] = one.ray.tfar, packet.ray.time[i] = one.ray.time;
-    packet.ray.mask[i] = one.ray.mask, packet.ray.id[i] = one.ray.id, packet.ray.flags[i] = one.ray.flags;
-    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    set_packet_ray(packet, i, origin, active ? directions[i] : Vec3{0, 0, 1}, kInfinity);
   }
   rtcIntersect8(valid, top_->get(), &context.base, &packet);
   for (int i = 0; i < count; ++i) {
