@@ -22,7 +22,6 @@
 
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
-#include "core/math/constants.h"
 #include "core/util/progress.h"
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
@@ -146,7 +145,7 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
   std::printf("%s: %dx%d, 1 spp, %d-frame orbit\n", path.c_str(), cam.width, cam.height, frames);
   Scene brt_scene = loaded;
   BrtModeAssets plain_assets = assets;
-  plain_assets.pixel_angle = 2 * std::tan(cam.fov_degrees * kPi / 360) / cam.height;
+  plain_assets.pixel_angle = sample_pixel_angle(cam, 1);
   use_brt_plugin(brt_scene, plain_assets);
   const auto brt = prepare(brt_scene);
   BrtModeAssets aa_assets = plain_assets;
@@ -182,11 +181,11 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
   const Image reference = read_image(reference_path);
   brt->geometry->begin_frame(frame_at(0, 0));
   const RenderResult one = render_image(brt_context, cam, {1, 0, 0});
-  // At 16 spp a sample's footprint is a quarter of the pixel's (as brt-render passes it);
-  // the anti-aliased scene's memory goes to it.
+  // At 16 spp a sample's footprint is smaller (as brt-render passes it); the anti-aliased
+  // scene's memory goes to it.
   aa.reset();
   BrtModeAssets sixteen_assets = plain_assets;
-  sixteen_assets.pixel_angle /= 4;
+  sixteen_assets.pixel_angle = sample_pixel_angle(cam, 16);
   Scene sixteen_scene = loaded;
   use_brt_plugin(sixteen_scene, sixteen_assets);
   const auto brt16 = prepare(sixteen_scene);

@@ -14,7 +14,6 @@
 #include "core/asset/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
-#include "core/math/constants.h"
 #include "core/math/rotation.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
@@ -138,11 +137,7 @@ int run(const Options& o) {
   scene.environment.rotation_degrees += o.rotate_y;
   if (mode == "brt") {
     assets.votf = !o.no_votf;
-    // The footprint: the angle a pixel spans at the image centre (the camera's fov is
-    // vertical) at 1 sample per pixel, shrinking as 1 / sqrt(spp) so that many jittered
-    // samples converge to the supersampled coverage and texture instead of blurred ones.
-    assets.pixel_angle =
-        2 * std::tan(scene.camera.fov_degrees * brt::kPi / 360) / scene.camera.height / std::sqrt(double(o.spp));
+    assets.pixel_angle = brt::sample_pixel_angle(scene.camera, o.spp);
     assets.visibility_aa = o.visibility_aa;
     brt::use_brt_plugin(scene, assets);
   }

@@ -78,8 +78,8 @@ double peak_memory_gb() {
 }
 
 // Memory this run holds at its peak, refused above the limit before any work: what the
-// process holds already (scene, Embree, materials and their tables: 0.65 GB at level 2
-// that an estimate of the stages alone missed), plus the order a bounce reads (every
+// process holds already (scene, Embree, materials and their tables: 0.19 GB at level 2,
+// part of what an estimate of the stages alone missed), plus the order a bounce reads (every
 // object, RGB, reduced lobes) or one object's features with the coder's projections, and a
 // chunk of raw sample records; and the disk the checkpoint needs (the lobe sample, the
 // direct order and the bounces).

@@ -2,11 +2,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 
+#include "core/math/constants.h"
 #include "core/util/error.h"
 
 namespace brt {
+
+double sample_pixel_angle(const Camera& camera, int spp) {
+  return 2 * std::tan(camera.fov_degrees * kPi / 360) / camera.height / std::sqrt(double(spp));
+}
 
 int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
   // The transfer's Lambert materials: flat Lambert on every object that uses them.

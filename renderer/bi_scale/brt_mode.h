@@ -18,6 +18,12 @@ struct BrtModeAssets {
   bool votf = true;                // false: baseline without the VOTF (no holes, no silhouettes)
 };
 
+// The footprint angle of one camera sample: the angle a pixel spans at the image centre
+// (the camera's fov is vertical) at 1 sample per pixel, shrinking as 1 / sqrt(spp) so that
+// many jittered samples converge to the supersampled coverage and texture instead of
+// blurred ones.
+double sample_pixel_angle(const Camera& camera, int spp);
+
 // The lighting asset is turned as the scene's environment is (environment.rotation).
 // Returns the number of materials handed to the plugin; throws brt::Error naming the scene
 // file when there is none.

@@ -32,11 +32,12 @@ void to_floats(Vec3 v, float* out) {
 }
 
 // A ray's direction as the plugin sees it: Embree's float direction made unit again (in
-// double). Candidate hits in the filter and the kept hit given to shade use this one
-// formula, so a plugin sees the same bits for the same ray in both.
-void unit_direction(const float d[3], float out[3]) {
+// double); returns its length. Candidate hits in the filter and the kept hit given to
+// shade use this one formula, so a plugin sees the same bits for the same ray in both.
+double unit_direction(const float d[3], float out[3]) {
   const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
   for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(d[c] / len);
+  return len;
 }
 
 }  // namespace
@@ -147,9 +148,8 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
                         RTCRayN_dir_z(args->ray, args->N, i)};
     const float o[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
                         RTCRayN_org_z(args->ray, args->N, i)};
-    const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
     for (int c = 0; c < 3; ++c) h.position[c] = o[c] + t * d[c];
-    unit_direction(d, h.ray_direction);
+    const double len = unit_direction(d, h.ray_direction);
     h.distance = static_cast<float>(context->travelled + t * len);
     const std::uint32_t* tri = &mesh.indices[3 * h.triangle];
     to_floats(normalized(interpolate3(mesh.normals, tri, h.barycentric[0], h.barycentric[1])), h.normal);

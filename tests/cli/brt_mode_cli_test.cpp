@@ -489,8 +489,9 @@ TEST_F(BrtMode, BrtAgreesWithPathTracingOnAConvexObject) {
 // hit, two bounces, the light). The documented bound (README, "Bi-scale objects: BRT"): beyond
 // 4 sigma, per pixel, the transfer's reported errors of the peak plus a quarter of the
 // bounce orders' own radiance there (BRT with bounces minus BRT without), for the bounce
-// orders' quadrature (lattice directions) and their hits' per-vertex interpolation. The
-// same comparison without the bounce orders must fail it, or the test saw no bounces.
+// orders' quadrature (lattice directions) and their hits' per-vertex interpolation. And
+// where the bounce orders are over a third of a pixel, BRT must be within a quarter of
+// their mean with them and off by three quarters without them, or the test saw no bounces.
 TEST_F(BrtMode, BrtWithBouncesAgreesWithPathTracingWithinTheDocumentedBound) {
   Image flat(8, 8);
   for (float& v : flat.rgb) v = 0.5f;

@@ -257,8 +257,9 @@ TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
 }
 
 // Shading a footprint of sqrt 2 or more texels reads the light-weight mipmap: at a level-1
-// texel centre the shade is the mean of the four level-0 texels it covers (exactly: the
-// weights are averaged), and below sqrt 2 texels it is the level-0 shade itself.
+// texel centre the shade is the mean of the four level-0 texels it covers (to float
+// rounding: the weights are averaged), and below sqrt 2 texels it is the level-0 shade
+// itself (exactly).
 TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
   const MaterialEvaluator e(*material_);
   ASSERT_EQ(e.mip_levels(), 3u);  // 12, 6 and 3 texels across
