@@ -125,3 +125,19 @@ gtest_discover_tests(brt_brt_mode_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIR
 # cmake --install and a tiny host built against the installed package (find_package(brt)).
 add_test(NAME Install.ATinyHostBuildsAgainstTheInstalledAbi
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})
+
+# brt-report (report/, Python): the pipeline, its report and index.html, the skip rules.
+set(REPORT_TEST_ENVIRONMENT ${TEST_ENVIRONMENT} "BRT_COMPRESS=$<TARGET_FILE:brt-compress>"
+  "BRT_RENDER=$<TARGET_FILE:brt-render>")
+foreach(report_test
+    "test_report.py;ReportPipeline;Report.PlansRunsReusesAndWritesTheReport"
+    "test_report.py;ReportConfig;Report.BadConfigsAreRefusedNamingTheKey"
+    "test_skips.py;SolidMaterials;ReportSkips.CompleteCoverageNeedsNoVotfAndNoOcclusionTests"
+    "test_skips.py;LoneConvexObject;ReportSkips.LoneConvexObjectNeedsNoVisibilityRaysOrBounces"
+    "test_skips.py;DirectOnlyScene;ReportSkips.DirectOnlySceneNeedsNoBounces")
+  list(GET report_test 0 file)
+  list(GET report_test 1 class)
+  list(GET report_test 2 name)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/${file} -v ${class})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${REPORT_TEST_ENVIRONMENT}")
+endforeach()

@@ -25,6 +25,7 @@ struct MaterialArgs {
   int clusters = 8, k = 2, max_iterations = 20, cluster_iterations = 20;
   double threshold = 0;
   std::uint64_t seed = 1;
+  bool keep_votf = false;  // store a VOTF even where coverage is complete (to check the skip)
 };
 
 TensorAsset compress(const Tensor& x, std::vector<std::size_t> ranks, int view_mode, const MaterialArgs& a) {
@@ -92,7 +93,7 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   if (d.votf.empty()) {
     votf_note = "none: the dataset has no VOTF";
     m.dataset_had_votf = false;
-  } else if (coverage_complete(d)) {
+  } else if (!a.keep_votf && coverage_complete(d)) {
     votf_note = "not stored: coverage is complete (no holes or silhouettes at any view)";
   } else {
     const Tensor votf = votf_tensor(d);
@@ -151,6 +152,8 @@ Command add_material_command(CLI::App& parent, const Invocation& invocation) {
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   app->add_option("--seed", a->seed, "seed of the k-means initialisation")->check(kWholeNumber)->capture_default_str();
+  app->add_flag("--keep-votf", a->keep_votf,
+                "store the VOTF even when coverage is complete (by default it is left out: it would reject nothing)");
   return {app, [a, invocation] { run_material(*a, invocation); }};
 }
 

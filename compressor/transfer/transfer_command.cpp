@@ -30,7 +30,7 @@ struct TransferArgs {
   std::vector<std::size_t> ranks = {64, 12};
   double memory_limit_gb = 8;
   std::size_t checkpoint_every = 1024;
-  bool resume = false, no_meso_visibility = false;
+  bool resume = false, no_meso_visibility = false, unoccluded = false;
   std::uint64_t seed = 1;
 };
 
@@ -63,6 +63,7 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
           {"directions", a.directions},
           {"bounce_directions", a.bounce_directions},
           {"meso_visibility", !a.no_meso_visibility},
+          {"unoccluded", a.unoccluded},
           {"method", a.method},
           {"ranks", a.ranks},
           {"clusters", a.clusters},
@@ -170,7 +171,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
     throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = load_scene(a.scene);
-  const TransferScene ts(scene, !a.no_meso_visibility);
+  const TransferScene ts(scene, !a.no_meso_visibility, a.unoccluded);
   const SrbfProjector projector(a.srbf, a.directions);
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
   check_resources(ts, projector.lobe_count(), rank, a);
@@ -230,6 +231,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"directions", std::to_string(a.directions)},
       {"bounce_directions", std::to_string(a.bounce_directions)},
       {"meso_visibility", a.no_meso_visibility ? "off (bi_scale surfaces solid)" : "on (VOTF)"},
+      {"macro_visibility", a.unoccluded ? "off (--unoccluded: no rays traced)" : "on"},
       {"method", a.method},
       {"ranks", shape_text(a.ranks)},
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
@@ -285,6 +287,9 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_flag("--no-meso-visibility", a->no_meso_visibility,
                 "baseline: bi_scale surfaces stop every ray as solid macro surfaces (their VOTF's holes let no light "
                 "through)");
+  app->add_flag("--unoccluded", a->unoccluded,
+                "every ray escapes, none is traced: exact only for a lone convex object (brt-report passes it "
+                "there, with --bounces 0)");
   app->add_flag("--resume", a->resume, "continue an interrupted run from its checkpoint (the same settings)");
   app->add_option("--seed", a->seed, "seed of the k-means initialisation")->check(kWholeNumber)->capture_default_str();
   return {app, [a, invocation] { run_transfer(*a, invocation); }};

@@ -51,7 +51,8 @@ Vec3 TransferObject::normal(std::uint32_t triangle, double b1, double b2) const 
   return normalized((1 - b1 - b2) * m.normal(i[0]) + b1 * m.normal(i[1]) + b2 * m.normal(i[2]));
 }
 
-TransferScene::TransferScene(const Scene& scene, bool meso_visibility) : embree_(device_) {
+TransferScene::TransferScene(const Scene& scene, bool meso_visibility, bool unoccluded)
+    : embree_(device_), unoccluded_(unoccluded) {
   objects_.reserve(scene.objects.size());
   for (const SceneObject& o : scene.objects) {
     const Material& m = scene.materials[o.material];
@@ -77,7 +78,7 @@ TransferScene::TransferScene(const Scene& scene, bool meso_visibility) : embree_
     const unsigned id = embree_.add_triangles(t.object->mesh, &t);
     if (object_of_geometry_.size() <= id) object_of_geometry_.resize(id + 1);
     object_of_geometry_[id] = i;
-    if (t.bi_scale() && meso_visibility) {
+    if (t.bi_scale() && meso_visibility && t.evaluator->has_votf()) {
       RTCGeometry g = rtcGetGeometry(embree_.get(), id);
       rtcSetGeometryOccludedFilterFunction(g, &TransferScene::occlusion_filter);
       rtcSetGeometryIntersectFilterFunction(g, &TransferScene::occlusion_filter);
@@ -101,6 +102,7 @@ void TransferScene::occlusion_filter(const RTCFilterFunctionNArguments* args) {
 }
 
 bool TransferScene::escapes(Vec3 origin, Vec3 direction) const {
+  if (unoccluded_) return true;
   RTCRayHit r = make_ray(origin, direction, std::numeric_limits<double>::infinity());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -109,6 +111,7 @@ bool TransferScene::escapes(Vec3 origin, Vec3 direction) const {
 }
 
 bool TransferScene::first_hit(Vec3 origin, Vec3 direction, Hit& hit) const {
+  if (unoccluded_) return false;
   RTCRayHit r = make_ray(origin, direction, std::numeric_limits<double>::infinity());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

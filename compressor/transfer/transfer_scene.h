@@ -42,8 +42,12 @@ struct TransferObject {
 class TransferScene {
  public:
   // meso_visibility false: bi_scale objects stop every ray like solid macro surfaces (the
-  // baseline "transfer without meso-scale visibility").
-  explicit TransferScene(const Scene& scene, bool meso_visibility = true);
+  // baseline "transfer without meso-scale visibility"). Materials without a VOTF cover
+  // everywhere, so their surfaces get no occlusion filter either way (Embree stops at the
+  // first hit: a skipped test, not an approximation). unoccluded: every ray escapes and
+  // none is traced, exact only for a lone convex object (nothing above a vertex's tangent
+  // plane can block it, and no bounce can reach it).
+  explicit TransferScene(const Scene& scene, bool meso_visibility = true, bool unoccluded = false);
 
   const std::vector<TransferObject>& objects() const { return objects_; }
   // Whether the ray from `origin` along `direction` escapes to the environment.
@@ -65,6 +69,7 @@ class TransferScene {
   EmbreeScene embree_;
   std::vector<TransferObject> objects_;
   double scale_ = 1;
+  bool unoccluded_ = false;
 };
 
 }  // namespace brt

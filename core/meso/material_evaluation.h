@@ -55,6 +55,7 @@ class MaterialEvaluator {
   Rgb shade(const DirectionWeights& view, double s, double t, const float* const corners[3],
             const double corner_weights[3], double footprint = 0) const;
   DirectionWeights view_weights(Vec3 view) const { return views_.weights(view); }
+  bool has_votf() const { return m_.votf.has_value(); }
   std::size_t mip_levels() const { return 1 + mips_.size(); }  // with the texels themselves
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).

@@ -139,13 +139,15 @@ TEST_F(GroundTruth, MeasuredMaterialsHaveNoGroundTruth) {
 }
 
 // The small committed scene end to end in a copy of the scenes folder: its assets built
-// by scripts/build-scenes.sh (and skipped when built again), rendered as ground truth.
+// by scripts/build-scenes.sh from recipes.json (and reused when built again), rendered as
+// ground truth.
 TEST(GroundTruthScenes, SmallBunnySpongeSceneBuildsAndRenders) {
   test::TempDir dir;
   const std::string source = BRT_SOURCE_DIR;
   std::filesystem::create_directory_symlink(source + "/scenes/meshes", dir.path("meshes"));
   std::filesystem::create_directory_symlink(source + "/scenes/env", dir.path("env"));
   std::filesystem::copy_file(source + "/scenes/bunny_sponge_small.json", dir.path("small.json"));
+  std::filesystem::copy_file(source + "/scenes/recipes.json", dir.path("recipes.json"));
   const std::string build = "BRT_COMPRESS=" + std::string(BRT_COMPRESS) + " bash " + source +
                             "/scripts/build-scenes.sh " + dir.path("small.json");
   const test::CommandRun first = test::run_command(build);

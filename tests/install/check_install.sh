@@ -8,10 +8,16 @@ source=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" > /dev/null
-for f in bin/brt-compress bin/brt-render lib/brt/brt_shading.so include/brt/shading_plugin.h \
-         lib/cmake/brt/brtConfig.cmake; do
+for f in bin/brt-compress bin/brt-render bin/brt-report lib/brt/python/brt_report/pipeline.py \
+         lib/brt/brt_shading.so include/brt/shading_plugin.h lib/cmake/brt/brtConfig.cmake; do
   [[ -e "$work/prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
+# The installed brt-report finds its package and the installed tools beside it.
+if ! env -u BRT_COMPRESS -u BRT_RENDER "$work/prefix/bin/brt-report" run /nonexistent.json -o "$work/r" 2> "$work/report.log"; then
+  grep -q "/nonexistent.json: cannot read" "$work/report.log" || { cat "$work/report.log"; exit 1; }
+else
+  echo "brt-report accepted a missing config"; exit 1
+fi
 cmake -S "$source/tiny_host" -B "$work/host" -DCMAKE_PREFIX_PATH="$work/prefix" > /dev/null
 cmake --build "$work/host" > /dev/null
 out=$("$work/host/tiny_host")

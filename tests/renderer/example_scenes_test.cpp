@@ -70,15 +70,16 @@ std::vector<std::string> built_assets(const std::string& text) {
   return out;
 }
 
-// scripts/build-scenes.sh has a recipe for the asset: RECIPE[assets/NAME] or
-// full_material NAME.
+// scenes/recipes.json has a recipe for the asset: a list of brt-compress commands, the
+// last writing it (-o ASSET).
 bool has_recipe(const std::string& asset) {
-  std::ifstream in(std::string(BRT_SOURCE_DIR) + "/scripts/build-scenes.sh");
-  const std::string script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string stem = std::filesystem::path(asset).stem().string();
-  return script.find("RECIPE[" + asset + "]") != std::string::npos ||
-         (std::filesystem::path(asset).extension() == ".brt" &&
-          script.find("\nfull_material " + stem + " ") != std::string::npos);
+  std::ifstream in(std::string(BRT_SOURCE_DIR) + "/scenes/recipes.json");
+  const json recipes = json::parse(in);
+  if (!recipes.contains(asset) || recipes[asset].empty()) return false;
+  const json& last = recipes[asset].back();
+  for (std::size_t i = 0; i + 1 < last.size(); ++i)
+    if (last[i] == "-o" && last[i + 1] == asset) return true;
+  return false;
 }
 
 TEST(ExampleScenes, LoadAndUseOnlyDocumentedKeys) {
@@ -86,7 +87,7 @@ TEST(ExampleScenes, LoadAndUseOnlyDocumentedKeys) {
   const json schema = json::parse(schema_file);
   int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(BRT_SOURCE_DIR) + "/scenes")) {
-    if (entry.path().extension() != ".json") continue;
+    if (entry.path().extension() != ".json" || entry.path().filename() == "recipes.json") continue;
     ++scenes;
     std::ifstream in(entry.path());
     const json scene = json::parse(in);

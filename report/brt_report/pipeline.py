@@ -1,0 +1,326 @@
+"""The work a report needs for one scene, as steps (steps.Step), with the skip rules
+applied and said: README "brt-report" lists the steps and the rules."""
+
+import os
+import re
+import subprocess
+
+from . import scenes
+from .steps import Step
+
+# What every scene entry of a config may set (README "brt-report", the config keys).
+DEFAULTS = {
+    "scene": None,                   # required: the scene file, relative to the config
+    "name": None,                    # default: the scene file's name
+    "lighting": {"set": 642, "free": 64},
+    "ground_truth_spp": 128,
+    "path_tracer_spp": [4, 16, 64],  # the plain path tracer's progression (error against time)
+    "bi_scale_path_spp": 64,
+    "brt_spp": 16,
+    "fps_frames": 36,
+    "fps_resolution": None,          # [w, h]: the FPS runs at another resolution than the scene's
+    "transfer": {"ranks": [64, 12], "srbf": 642},
+    "variants": ["materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"],
+}
+VARIANTS = {"materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"}
+MATERIAL_METHODS = ["raw", "nsvd", "cta", "kcta"]
+
+
+def scene_settings(entry, config_dir, where):
+    unknown = set(entry) - set(DEFAULTS)
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {', '.join(sorted(unknown))} (expected {', '.join(DEFAULTS)})")
+    if not isinstance(entry.get("scene"), str):
+        raise ValueError(f"{where}.scene: expected the path of a scene file")
+    s = {**DEFAULTS, **entry}
+    s["scene"] = os.path.normpath(os.path.join(config_dir, entry["scene"]))
+    if not os.path.exists(s["scene"]):
+        raise ValueError(f"{where}.scene: {s['scene']}: no such file")
+    s["name"] = s["name"] or os.path.splitext(os.path.basename(s["scene"]))[0]
+    bad = set(s["variants"]) - VARIANTS
+    if bad:
+        raise ValueError(f"{where}.variants: unknown {', '.join(sorted(bad))} (expected some of {', '.join(sorted(VARIANTS))})")
+    return s
+
+
+def obj_vertex_count(path):
+    try:
+        with open(path) as f:
+            return sum(1 for line in f if line.startswith("v "))
+    except OSError:
+        return 0
+
+
+def material_info(compress, path):
+    """What `brt-compress info` says of a built material: whether it stores a VOTF."""
+    if not os.path.exists(path):
+        return None
+    text = subprocess.run([compress, "info", path], capture_output=True, text=True).stdout
+    return {"votf": "\nVOTF:\nmethod" in text, "text": text}
+
+
+def asset_steps(scene_path, name):
+    """Steps building the scene's assets/ files (meso simulation, material compression,
+    meshes) from recipes.json beside it, and the material recipes by asset path."""
+    folder = os.path.dirname(os.path.abspath(scene_path))
+    recipes = scenes.recipes(scene_path)
+    steps, material_recipes = [], {}
+    for asset in scenes.referenced_assets(scenes.load(scene_path)):
+        if asset not in recipes:
+            if not os.path.exists(os.path.join(folder, asset)):
+                raise ValueError(f"{scene_path}: {asset} does not exist and recipes.json beside it has no recipe")
+            continue
+        for k, args in enumerate(recipes[asset]):
+            outputs = [os.path.join(folder, args[i + 1]) for i, a in enumerate(args) if a == "-o"]
+            inputs = [os.path.join(folder, a) for a in args[1:]
+                      if "/" in a and not a.startswith("-") and os.path.join(folder, a) not in outputs]
+            kind = args[0]
+            why = {"meso": f"the dataset (BTF + VOTF) behind {asset}",
+                   "material": f"the compressed material {asset} the scene names",
+                   "mesh": f"the macro mesh {asset} (uvs, normals, subdivision)"}.get(kind, asset)
+            steps.append(Step(f"{name}.asset.{os.path.basename(asset)}.{k}", kind, why, ["brt-compress", "-q"] + args,
+                              outputs, inputs, folder, {"meso": 60, "material": 20}.get(kind, 5)))
+            if kind == "material":
+                material_recipes[os.path.join(folder, asset)] = args
+    return steps, material_recipes
+
+
+class ScenePlan:
+    """The steps of one scene entry, and where their results are (for the report)."""
+
+    def __init__(self, settings, report_dir, tools):
+        self.s = settings
+        self.name = settings["name"]
+        self.scene = settings["scene"]
+        self.folder = os.path.dirname(os.path.abspath(self.scene))
+        self.work = os.path.join(report_dir, "work", self.name)
+        self.tools = tools
+        self.data = scenes.load(self.scene)
+        self.steps = []
+        self.notes = []   # skip rules applied, said in the plan and the report
+        self.renders = {}  # role -> render output (.exr; its .json holds the numbers)
+        self.transfers = {}  # variant -> (transfer step id, asset)
+        self._asset_steps()
+        self._lighting_step()
+        self._material_steps()
+        self._transfer_steps()
+        self._render_steps()
+
+    def path(self, *parts):
+        return os.path.join(self.work, *parts)
+
+    def add(self, step_id, kind, why, argv, outputs, inputs=(), estimate=1.0, skip="", cwd="."):
+        step = Step(f"{self.name}.{step_id}", kind, why, argv, list(outputs), list(inputs), cwd, estimate, skip)
+        self.steps.append(step)
+        return step
+
+    def _asset_steps(self):
+        steps, self.material_recipes = asset_steps(self.scene, self.name)
+        self.steps += steps
+
+    def _lighting_step(self):
+        env = self.data.get("environment", {}).get("map")
+        if not env:
+            raise ValueError(f"{self.scene}: BRT needs an environment map (environment.map) to fit SRBF lighting to")
+        env = os.path.join(self.folder, env)
+        lighting = self.s["lighting"]
+        self.lighting = self.path("lighting.brt")
+        self.add("light", "light", "the environment's SRBF lighting, for every BRT render",
+                 ["brt-compress", "-q", "light", env, "-o", self.lighting, "--set", str(lighting["set"]),
+                  "--free", str(lighting["free"])], [self.lighting], [env], estimate=40)
+
+    # -- material variants: raw, N-SVD, CTA, K-CTA of each bi_scale material's dataset -------
+    def _material_steps(self):
+        self.material_variants = {}  # method -> {material name: asset}
+        self.materials = scenes.bi_scale_materials(self.data)
+        self.has_votf = False
+        for name, m in self.materials.items():
+            asset = os.path.join(self.folder, m["asset"])
+            info = material_info(self.tools["brt-compress"], asset)
+            if info is None or info["votf"]:
+                self.has_votf = True  # not built yet: decided by its dataset; assume it has one
+            elif info is not None:
+                self.notes.append(f"material '{name}': no VOTF stored (coverage complete or none in the "
+                                  "dataset): no occlusion test on it anywhere")
+        if "materials" not in self.s["variants"] or not self.materials:
+            self.material_variants = {"scene": {}}
+            return
+        for name, m in self.materials.items():
+            asset = os.path.join(self.folder, m["asset"])
+            recipe = self.material_recipes.get(asset)
+            if not recipe:
+                self.notes.append(f"material '{name}': no recipe, so no raw/N-SVD/CTA/K-CTA variants")
+                continue
+            dataset = os.path.join(self.folder, recipe[1])
+            options = _without(recipe[2:], {"-o", "--method"})
+            scene_method = _option(recipe, "--method", "cta")
+            for method in MATERIAL_METHODS:
+                if method == scene_method:
+                    self.material_variants.setdefault(method, {})
+                    continue
+                out = self.path(f"material_{name}_{method}.brt")
+                argv = (["brt-compress", "-q", "material", dataset, "-o", out]
+                        + (["--method", "nsvd", "--btf-ranks", "0,0,0,0,0", "--votf-ranks", "0,0,0"]
+                           if method == "raw" else options + ["--method", method]))
+                self.add(f"material.{name}.{method}", "material",
+                         f"material '{name}' compressed by {method} (Fig. 9.8: what the material's compression costs)",
+                         argv, [out], [dataset], estimate=20)
+                self.material_variants.setdefault(method, {})[name] = out
+
+    # -- transfers ------------------------------------------------------------------------
+    def _transfer_steps(self):
+        t = self.s["transfer"]
+        base = {"--srbf": str(t.get("srbf", 642)), "--ranks": ",".join(map(str, t.get("ranks", [64, 12])))}
+        flags = []
+        convex = scenes.lone_convex_object(self.data, self.folder)
+        depth = scenes.integrator_depth(self.data)
+        self.bounces = 2
+        if convex:
+            self.notes.append(f"'{convex}' is a lone convex object: no macro visibility rays (--unoccluded) and "
+                              "no bounces (nothing to inter-reflect with)")
+            flags.append("--unoccluded")
+            self.bounces = 0
+        elif depth <= 2:
+            self.notes.append(f"integrator.max_depth {depth}: direct light only, no bounces in the transfer")
+            self.bounces = 0
+        base["--bounces"] = str(self.bounces)
+        if not self.has_votf:
+            self.notes.append("no material has a VOTF: the transfer traces no occlusion tests on them")
+        vertices = sum(obj_vertex_count(os.path.join(self.folder, o["mesh"])) for o in self.data["objects"]
+                       if "mesh" in o)
+        # Measured on 2 cores: about 0.7 ms per vertex and order (CTA; K-CTA 2.5x), plus setup.
+        estimate = 2 + vertices * 7e-4 * (1 + self.bounces)
+
+        def transfer(variant, why, scene_file, extra, skip=""):
+            """extra: options replacing the base's (--bounces 0) or flags added (--no-meso-visibility)."""
+            out = self.path(f"transfer_{variant}.brt")
+            options = {**base, **{extra[i]: extra[i + 1] for i in range(0, len(extra) - 1, 2)}} if len(extra) > 1 else base
+            added = extra if len(extra) == 1 else []
+            argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
+            argv += [x for kv in options.items() for x in kv] + flags + added
+            self.add(f"transfer.{variant}", "transfer", why, argv, [out],
+                     self._scene_inputs(scene_file), estimate=estimate, skip=skip)
+            if not skip:
+                self.transfers[variant] = out
+
+        transfer("cta", "the scene's transfer (SRBF + CTA): BRT's main render, its FPS and Table 9.4's column",
+                 self.scene, [])
+        variants = self.s["variants"]
+        if "kcta" in variants:
+            transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)", self.scene,
+                     ["--method", "kcta"])
+        if "near_lossless" in variants:
+            lobes = t.get("srbf", 642)
+            transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about lossless "
+                     "in both modes): what the SRBF projection and vertex interpolation alone cost",
+                     self.scene, ["--ranks", f"{lobes},256"])
+        if "direct_only" in variants:
+            transfer("direct", "direct light only (Fig. 9.9 left: what the bounces add)", self.scene,
+                     ["--bounces", "0"], skip="the scene's transfer is direct only already" if self.bounces == 0 else "")
+        if "no_meso_visibility" in variants:
+            transfer("no_meso_visibility", "baseline: macro transfer without meso-scale visibility (shadow rays "
+                     "ignore the VOTF's holes)", self.scene, ["--no-meso-visibility"],
+                     skip="" if self.has_votf else "no material has a VOTF: the same as the scene's transfer")
+        for method, assets in self.material_variants.items():
+            if assets:  # the scene's own material (no replaced assets) is the main transfer's
+                transfer(f"material_{method}", f"BRT with the {method} material (Fig. 9.8)",
+                         self.material_scene(method), [])
+
+    def material_scene(self, method):
+        """The scene file rendering with `method`'s materials (the scene itself for its own)."""
+        assets = self.material_variants[method]
+        if not assets:
+            return self.scene
+        return scenes.write_variant(self.scene, self.path(f"scene_material_{method}.json"), assets)
+
+    def _scene_inputs(self, scene_file):
+        """A scene file and the files it names (their hashes key the steps reading them)."""
+        data = scenes.load(scene_file)
+        folder = os.path.dirname(os.path.abspath(scene_file))
+        files = [scene_file]
+        files += [os.path.join(folder, m["asset"]) for m in scenes.bi_scale_materials(data).values()]
+        files += [os.path.join(folder, o["mesh"]) for o in data["objects"] if "mesh" in o]
+        env = data.get("environment", {}).get("map")
+        return files + ([os.path.join(folder, env)] if env else [])
+
+    # -- renders --------------------------------------------------------------------------
+    def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6):
+        out = self.path("renders", f"{role}.exr")
+        w, h = scenes.load(scene_file)["camera"].get("resolution", [512, 512])
+        argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
+        inputs = self._scene_inputs(scene_file) + [a for a in args if a.endswith(".brt")]
+        if reference:
+            argv += ["--reference", self.renders["ground_truth"]]
+            inputs.append(self.renders["ground_truth"])
+        self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
+                 estimate=1 + w * h * spp * cost)
+        self.renders[role] = out
+
+    def _render_steps(self):
+        s = self.s
+        self._render("ground_truth", "the explicit-geometry ground truth every error is measured against",
+                     self.scene, ["--mode", "ground-truth"], s["ground_truth_spp"], reference=False, cost=3e-6)
+        for spp in s["path_tracer_spp"]:
+            self._render(f"path_tracer_{spp}spp", "the path tracer's error against time (another seed)", self.scene,
+                         ["--mode", "ground-truth", "--seed", "1"], spp, cost=3e-6)
+        for method in self.material_variants:
+            scene_file = self.material_scene(method)
+            self._render(f"bi_scale_path_{method}", f"bi-scale path tracing with the {method} material: the "
+                         "error of the material itself", scene_file, ["--mode", "path", "--seed", "1"],
+                         s["bi_scale_path_spp"], cost=5e-7)
+        fps_scene = (scenes.write_variant(self.scene, self.path("scene_fps.json"), resolution=s["fps_resolution"])
+                     if s["fps_resolution"] else self.scene)
+        for variant, transfer in self.transfers.items():
+            scene_file = self.material_scene(variant[9:]) if variant.startswith("material_") else self.scene
+            brt = ["--mode", "brt", "--transfer", transfer, "--lighting", self.lighting]
+            why = f"BRT with the {variant} transfer"
+            self._render(f"brt_{variant}", why + " (error)", scene_file, brt, s["brt_spp"], cost=2e-7)
+            self._render(f"brt_{variant}_1spp", why + " at 1 spp (error and time of one frame)", scene_file, brt, 1,
+                         cost=2e-7)
+            frames = ["--frames", str(s["fps_frames"]), "--orbit", "360"]
+            fps_file = fps_scene if scene_file == self.scene else scene_file
+            self._render(f"fps_{variant}", why + ": frames per second over a camera orbit", fps_file, brt + frames, 1,
+                         reference=False, cost=2e-7 * s["fps_frames"])
+            if variant == "cta":
+                self._render("fps_cta_aa", "BRT frames per second with visibility anti-aliasing", fps_file,
+                             brt + frames + ["--visibility-aa"], 1, reference=False, cost=3e-7 * s["fps_frames"])
+                if "no_votf" in s["variants"]:
+                    self._render("brt_no_votf", "baseline: BRT without the VOTF (no holes, no silhouettes)",
+                                 self.scene, brt + ["--no-votf"], s["brt_spp"], cost=2e-7)
+                self._render("brt_cta_aa", "BRT with visibility anti-aliasing (error)",
+                             self.scene, brt + ["--visibility-aa"], s["brt_spp"], cost=3e-7)
+
+
+def _option(args, name, default):
+    return args[args.index(name) + 1] if name in args else default
+
+
+def _without(args, names):
+    """args without the options in `names` and their values."""
+    out, skip = [], False
+    for a in args:
+        if skip:
+            skip = False
+            continue
+        if a in names:
+            skip = True
+            continue
+        out.append(a)
+    return out
+
+
+def parse_transfer_stdout(text):
+    """Table 9.4's transfer numbers from what `brt-compress transfer` printed."""
+    objects = []
+    for m in re.finditer(r"object '([^']*)': (\d+) vertices x (\d+) rows x (\d+) lobes, projection error ([\d.eE+-]+), "
+                         r"(\d+) clusters, relative error ([\d.eE+-]+), (\d+) -> (\d+) bytes", text):
+        objects.append({"name": m[1], "vertices": int(m[2]), "rows": int(m[3]), "lobes": int(m[4]),
+                        "projection_error": float(m[5]), "clusters": int(m[6]), "relative_error": float(m[7]),
+                        "raw_bytes": int(m[8]), "compressed_bytes": int(m[9])})
+    pre = re.search(r"precomputed \d+ objects?: lobe bases ([\d.]+) s, direct ([\d.]+) s(?:, \d+ bounces? ([\d.]+) s)?",
+                    text)
+    comp = re.search(r"compressed in ([\d.]+) s; .*peak memory ([\d.]+) GB", text)
+    return {"objects": objects,
+            "precompute_seconds": sum(float(x) for x in pre.groups() if x) if pre else None,
+            "compression_seconds": float(comp[1]) if comp else None,
+            "peak_gb": float(comp[2]) if comp else None}

@@ -1,0 +1,173 @@
+"""The numbers of a finished run: per scene, Table 9.4's column and the error
+decomposition, read from the renders' JSON files and what the transfer printed."""
+
+import csv
+import io
+import json
+import math
+import os
+
+from .pipeline import parse_transfer_stdout
+
+
+def render_stats(path):
+    """A render's JSON: error against its reference, seconds, frames per second."""
+    try:
+        with open(path[:-4] + ".json") as f:
+            j = json.load(f)
+    except OSError:
+        return None
+    return {"error": j.get("error", {}).get("relative"), "psnr": j.get("error", {}).get("psnr"),
+            "seconds": j["render_seconds"], "spp": j["samples_per_pixel"], "fps": j["frames"]["fps"],
+            "frames": j["frames"]["count"], "exposure": j.get("preview_exposure"), "image": path,
+            "error_image": j.get("error_image"), "invalid_samples": j.get("invalid_samples", 0)}
+
+
+def time_to_error(progression, error):
+    """Seconds the path tracer needs to reach `error`: a Monte Carlo error falls as
+    1/sqrt(time), so error * sqrt(time) is fitted (least squares in log space) over the
+    progression's renders and solved for the target."""
+    points = [(p["seconds"], p["error"]) for p in progression if p and p["error"] and p["seconds"] > 0]
+    if not points or not error:
+        return None
+    log_c = sum(math.log(e) + 0.5 * math.log(t) for t, e in points) / len(points)
+    return math.exp(2 * (log_c - math.log(error)))
+
+
+class SceneResults:
+    def __init__(self, plan, stamps):
+        self.plan = plan
+        self.name = plan.name
+        self.renders = {role: render_stats(path) for role, path in plan.renders.items()}
+        self.transfers = {}
+        for variant in plan.transfers:
+            stamp = stamps.get(f"{plan.name}.transfer.{variant}")
+            if stamp:
+                self.transfers[variant] = parse_transfer_stdout(stamp["stdout"])
+        self.progression = [self.renders[r] for r in sorted(self.renders, key=_spp_key)
+                            if r.startswith("path_tracer_")]
+
+    def r(self, role, field):
+        x = self.renders.get(role)
+        return x.get(field) if x else None
+
+    def column(self):
+        """Table 9.4's rows for this scene (name -> text)."""
+        t = self.transfers.get("cta") or {"objects": []}
+        objects = t["objects"]
+        brt1 = self.r("brt_cta_1spp", "error")
+        pt_seconds = time_to_error(self.progression, brt1)
+        frame = self.r("brt_cta_1spp", "seconds")
+        fps = self.r("fps_cta", "fps")
+        rows = {
+            "vertices": " + ".join(f"{o['vertices']} ({o['name']})" for o in objects),
+            "SRBFs": str(objects[0]["lobes"]) if objects else "",
+            "raw transfer size (MB)": _mb(sum(o["raw_bytes"] for o in objects)),
+            "ranks (lobes, vertices)": ",".join(map(str, self.plan.s["transfer"].get("ranks", [64, 12]))),
+            "clusters": " + ".join(str(o["clusters"]) for o in objects),
+            "compressed size (MB)": _mb(sum(o["compressed_bytes"] for o in objects)),
+            "transfer compression error": " / ".join(f"{o['relative_error']:.3g}" for o in objects),
+            "precompute time (s)": _num(t.get("precompute_seconds")),
+            "compression time (s)": _num(t.get("compression_seconds")),
+            "transfer peak memory (GB)": _num(t.get("peak_gb")),
+            "FPS with visibility AA": _num(self.r("fps_cta_aa", "fps")),
+            "FPS without AA": _num(fps),
+            "error vs GT: bi-scale path tracing": _err(self.r("bi_scale_path_scene", "error")
+                                                       or self._own_material_path_error()),
+            "error vs GT: BRT, 1 spp": _err(brt1),
+            f"error vs GT: BRT, {self.plan.s['brt_spp']} spp": _err(self.r("brt_cta", "error")),
+            f"error vs GT: BRT with AA, {self.plan.s['brt_spp']} spp": _err(self.r("brt_cta_aa", "error")),
+            "path tracer time to BRT's 1-spp error (s)": _num(pt_seconds),
+            "BRT faster at equal error": f"{pt_seconds / (1 / fps):.0f}x" if pt_seconds and fps else "",
+        }
+        return rows
+
+    def _own_material_path_error(self):
+        for role, x in self.renders.items():
+            if role.startswith("bi_scale_path_") and x and not self.plan.material_variants.get(role[15:]):
+                return x["error"]
+        return None
+
+    def decomposition(self):
+        """Rows (what, error vs GT, seconds, fps): the spec's Fig. 9.9/9.10 chain, then the
+        baselines."""
+        rows = []
+
+        def add(label, role, note=""):
+            x = self.renders.get(role)
+            if x:
+                rows.append({"what": label, "role": role, "error": x["error"], "seconds": x["seconds"],
+                             "spp": x["spp"], "fps": self.r(role.replace("brt_", "fps_").replace("_1spp", ""), "fps")
+                             if role.startswith("brt_") else None, "note": note})
+
+        gt = self.renders.get("ground_truth")
+        if gt:
+            rows.append({"what": "ground truth (explicit geometry)", "role": "ground_truth", "error": 0.0,
+                         "seconds": gt["seconds"], "spp": gt["spp"], "fps": None, "note": "the reference"})
+        for method in self.plan.material_variants:
+            own = not self.plan.material_variants[method]
+            add(f"bi-scale path tracing, {method} material" + (" (the scene's)" if own else ""),
+                f"bi_scale_path_{method}")
+        t = self.transfers.get("cta")
+        if t:
+            proj = " / ".join(f"{o['projection_error']:.3g}" for o in t["objects"])
+            rows.append({"what": "BRT with the raw transfer", "role": "", "error": None, "seconds": None, "spp": None,
+                         "fps": None, "note": "not rendered: the raw transfer is never stored (tens of GB); its "
+                         f"SRBF projection error is measured instead: {proj} (per object)"})
+        add("BRT, SRBF-projected transfer (near lossless: ranks lobes, 256)", "brt_near_lossless")
+        add("BRT, SRBF + CTA transfer", "brt_cta")
+        add("BRT, SRBF + K-CTA transfer", "brt_kcta")
+        add("BRT, SRBF + CTA, 1 spp (one interactive frame)", "brt_cta_1spp")
+        add("BRT, direct light only (Fig. 9.9 left)", "brt_direct")
+        add("baseline: BRT without the VOTF", "brt_no_votf")
+        add("baseline: transfer without meso-scale visibility", "brt_no_meso_visibility")
+        for method in self.plan.material_variants:
+            add(f"BRT with the {method} material", f"brt_material_{method}")
+        return rows
+
+
+def _spp_key(role):
+    digits = "".join(c for c in role if c.isdigit())
+    return int(digits) if digits else 0
+
+
+def _mb(n):
+    return f"{n / 1e6:.2f}" if n else ""
+
+
+def _num(x):
+    if x is None:
+        return ""
+    return f"{x:.3g}" if abs(x) < 100 else f"{x:.0f}"
+
+
+def _err(x):
+    return "" if x is None else f"{x:.4f}"
+
+
+def write_tables(results, report_dir):
+    """table.md and table.csv (one column per scene), decomposition.md; returns their texts."""
+    names = [r.name for r in results]
+    columns = [r.column() for r in results]
+    keys = list(columns[0]) if columns else []
+    md = io.StringIO()
+    md.write("| | " + " | ".join(names) + " |\n|---|" + "---|" * len(names) + "\n")
+    for k in keys:
+        md.write(f"| {k} | " + " | ".join(c[k] for c in columns) + " |\n")
+    with open(os.path.join(report_dir, "table.md"), "w") as f:
+        f.write(md.getvalue())
+    with open(os.path.join(report_dir, "table.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["row"] + names)
+        for k in keys:
+            w.writerow([k] + [c[k] for c in columns])
+    dec = io.StringIO()
+    for r in results:
+        dec.write(f"## {r.name}\n\n| render | error vs GT | seconds | spp | FPS | note |\n|---|---|---|---|---|---|\n")
+        for row in r.decomposition():
+            dec.write(f"| {row['what']} | {_err(row['error'])} | {_num(row['seconds'])} | {row['spp'] or ''} | "
+                      f"{_num(row['fps'])} | {row['note']} |\n")
+        dec.write("\n")
+    with open(os.path.join(report_dir, "decomposition.md"), "w") as f:
+        f.write(dec.getvalue())
+    return md.getvalue(), dec.getvalue()

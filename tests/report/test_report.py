@@ -1,0 +1,140 @@
+"""brt-report end to end on a tiny scene: the plan comes before any work, a second run
+reuses every step, a changed setting reruns only what depends on it, the report's files
+are written with the numbers of the renders, and index.html loads every image in
+headless Chromium."""
+
+import csv
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+import support  # noqa: E402
+
+
+def config(folder, scene, **settings):
+    entry = {"scene": scene, "ground_truth_spp": 16, "path_tracer_spp": [1, 4], "bi_scale_path_spp": 4,
+             "brt_spp": 4, "fps_frames": 4, "lighting": {"set": 42, "free": 4},
+             "transfer": {"srbf": 162, "ranks": [16, 4]}, "variants": ["kcta", "direct_only", "no_votf"]}
+    entry.update(settings)
+    path = os.path.join(folder, "config.json")
+    with open(path, "w") as f:
+        json.dump({"title": "tiny", "scenes": [entry]}, f)
+    return path
+
+
+def ran_steps(output):
+    return re.findall(r"^== (\S+):", output, re.MULTILINE)
+
+
+class ReportPipeline(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = support.temp_dir()
+        cls.dir = cls.tmp.name
+        cls.scene = support.tiny_scene(cls.dir)
+        cls.config = config(cls.dir, cls.scene)
+        cls.out = os.path.join(cls.dir, "report")
+        cls.code, cls.first = support.run([support.REPORT, "run", cls.config, "-o", cls.out])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_plan_is_printed_before_any_step_runs(self):
+        self.assertEqual(self.code, 0, self.first)
+        plan = self.first.index("plan: ")
+        self.assertLess(plan, self.first.index("== "))
+        self.assertIn("estimated time:", self.first[:self.first.index("== ")])
+        # every planned step says why it is needed
+        self.assertEqual(self.first[:self.first.index("== ")].count("why: "),
+                         int(re.search(r"plan: (\d+) steps", self.first)[1]))
+
+    def test_second_run_reuses_everything_and_a_changed_setting_reruns_only_its_steps(self):
+        self.assertEqual(self.code, 0, self.first)
+        code, again = support.run([support.REPORT, "run", self.config, "-o", self.out])
+        self.assertEqual(code, 0, again)
+        self.assertEqual(ran_steps(again), [], again)
+        self.assertNotIn(": run, about", again)
+        # More BRT samples: only the BRT error renders run again, no transfer, no ground truth.
+        changed = config(self.dir, self.scene, brt_spp=8)
+        code, third = support.run([support.REPORT, "run", changed, "-o", self.out])
+        self.assertEqual(code, 0, third)
+        steps = ran_steps(third)
+        self.assertTrue(steps, third)
+        self.assertTrue(all(".render.brt_" in s for s in steps), steps)
+        self.assertNotIn("tiny.render.ground_truth", steps)
+        config(self.dir, self.scene)  # back, for the other tests
+
+    def test_table_and_decomposition_carry_the_renders_numbers(self):
+        self.assertEqual(self.code, 0, self.first)
+        with open(os.path.join(self.out, "table.csv")) as f:
+            rows = {r[0]: r[1:] for r in csv.reader(f)}
+        self.assertEqual(rows["row"], ["tiny"])
+        with open(os.path.join(self.out, "work", "tiny", "renders", "brt_cta_1spp.json")) as f:
+            brt1 = json.load(f)["error"]["relative"]
+        self.assertEqual(rows["error vs GT: BRT, 1 spp"], [f"{brt1:.4f}"])
+        self.assertEqual(rows["SRBFs"], ["162"])
+        self.assertEqual(rows["ranks (lobes, vertices)"], ["16,4"])
+        self.assertGreater(float(rows["FPS without AA"][0]), 0)
+        self.assertGreater(float(rows["raw transfer size (MB)"][0]), float(rows["compressed size (MB)"][0]))
+        with open(os.path.join(self.out, "decomposition.md")) as f:
+            dec = f.read()
+        for row in ("ground truth", "bi-scale path tracing", "BRT, SRBF + CTA transfer", "BRT, SRBF + K-CTA transfer",
+                    "BRT, direct light only", "baseline: BRT without the VOTF"):
+            self.assertIn(row, dec)
+        with open(os.path.join(self.out, "table.md")) as f:
+            self.assertIn("| vertices |", f.read())
+
+    def test_index_loads_every_image_in_headless_chromium(self):
+        self.assertEqual(self.code, 0, self.first)
+        index = os.path.join(self.out, "index.html")
+        with open(index) as f:
+            page = f.read()
+        images = re.findall(r"<img src='([^']+)'", page)
+        self.assertIn("error_vs_time.png", images)
+        self.assertTrue(any("decomposition" in i for i in images), images)
+        self.assertTrue(any("bounces" in i for i in images), images)
+        self.assertEqual(chromium_image_check(index), f"images: all {len(images)} loaded")
+        # The check sees a missing image (so a pass above means something).
+        copy = os.path.join(self.dir, "broken")
+        shutil.copytree(self.out, copy, ignore=shutil.ignore_patterns("work", ".steps"))
+        os.remove(os.path.join(copy, "error_vs_time.png"))
+        self.assertIn(f"1 of {len(images)} failed to load: error_vs_time.png",
+                      chromium_image_check(os.path.join(copy, "index.html")))
+
+
+class ReportConfig(unittest.TestCase):
+    def test_unknown_keys_and_missing_scenes_are_refused_naming_them(self):
+        with support.temp_dir() as d:
+            bad = os.path.join(d, "bad.json")
+            for content, expected in (({"scenes": [], "colour": 1}, "unknown key(s) colour"),
+                                      ({"scenes": [{"scene": "nope.json"}]}, "scenes[0].scene: "),
+                                      ({"scenes": [{"scene": "nope.json", "spp": 3}]}, "unknown key(s) spp")):
+                with open(bad, "w") as f:
+                    json.dump(content, f)
+                code, out = support.run([support.REPORT, "run", bad, "-o", os.path.join(d, "out")])
+                self.assertNotEqual(code, 0)
+                self.assertIn(f"{bad}: ", out)
+                self.assertIn(expected, out)
+                self.assertFalse(os.path.exists(os.path.join(d, "out", "index.html")))
+
+
+def chromium_image_check(index):
+    """The text of index.html's image check after the page loaded in headless Chromium."""
+    chromium = shutil.which("chromium")
+    assert chromium, "chromium is not installed (Debian chromium; scripts/install-deps.sh installs it)"
+    p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files",
+                        "--virtual-time-budget=10000", "--dump-dom", "file://" + os.path.abspath(index)],
+                       capture_output=True, text=True, timeout=120)
+    m = re.search(r'<p id="image-check">([^<]*)</p>', p.stdout)
+    assert m, p.stdout[-2000:] + p.stderr[-2000:]
+    return m[1]
+
+
+if __name__ == "__main__":
+    unittest.main()

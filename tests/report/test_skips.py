@@ -1,0 +1,203 @@
+"""The pipeline's skip rules (README "brt-report", "What a scene does not need"): for
+each, the result with the skip stays within tolerance of the full pipeline's, and the
+times of both are printed (measured, not asserted)."""
+
+import json
+import os
+import sys
+import time
+import unittest
+
+import numpy
+
+sys.path.insert(0, os.path.dirname(__file__))
+import support  # noqa: E402
+from brt_report import scenes  # noqa: E402
+from brt_report.stability import _relative  # noqa: E402
+
+
+def timed(fn, *args):
+    start = time.monotonic()
+    fn(*args)
+    return time.monotonic() - start
+
+
+def icosphere(path, levels=2, dent=0.0):
+    """A closed unit icosphere OBJ (vertex 0 pushed inwards by `dent`)."""
+    t = (1 + 5 ** 0.5) / 2
+    v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t], [0, -1, -t], [0, 1, -t],
+         [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]]
+    f = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6],
+         [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10],
+         [8, 6, 7], [9, 8, 1]]
+    v = [list(numpy.array(x) / numpy.linalg.norm(x)) for x in v]
+    for _ in range(levels):
+        mid, faces = {}, []
+
+        def middle(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in mid:
+                m = numpy.array(v[a]) + numpy.array(v[b])
+                v.append(list(m / numpy.linalg.norm(m)))
+                mid[key] = len(v) - 1
+            return mid[key]
+
+        for a, b, c in f:
+            ab, bc, ca = middle(a, b), middle(b, c), middle(c, a)
+            faces += [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+        f = faces
+    v[0] = list(numpy.array(v[0]) * (1 - dent))
+    with open(path, "w") as out:
+        out.writelines(f"v {x} {y} {z}\n" for x, y, z in v)
+        out.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in f)
+    return path
+
+
+def two_planes(folder, material, name, max_depth=3):
+    """The tiny plane with a smaller one above it: rays of the lower one meet the upper."""
+    objects = [{"name": "floor", "mesh": "assets/plane.obj", "material": "m"},
+               {"name": "roof", "mesh": "assets/plane.obj", "material": "m",
+                "transform": {"scale": 0.5, "translate": [0, 0.3, 0]}}]
+    path = support.tiny_scene(folder, name, max_depth=max_depth, objects=objects)
+    data = scenes.load(path)
+    data["materials"]["m"]["asset"] = material
+    with open(path, "w") as f:
+        json.dump(data, f)
+    return path
+
+
+def build(folder, scene):
+    code, out = support.run([support.REPORT, "assets", scene])
+    assert code == 0, out
+
+
+def transfer_and_render(scene, tag, *args):
+    """Transfer (timed) and a BRT render; returns (seconds, image)."""
+    folder = os.path.dirname(scene)
+    t = os.path.join(folder, f"{tag}.brt")
+    light = os.path.join(folder, "light.brt")
+    if not os.path.exists(light):
+        support.compress("light", os.path.join(support.SOURCE, "scenes", "env", "sky.exr"), "-o", light,
+                         "--set", "42", "--free", "0")
+    seconds = timed(support.compress, "transfer", scene, "-o", t, "--srbf", "162", "--directions", "2048",
+                    "--bounce-directions", "256", "--ranks", "16,8", *args)
+    image = os.path.join(folder, f"{tag}.exr")
+    support.render(scene, "--mode", "brt", "--transfer", t, "--lighting", light, "--spp", "4", "-o", image)
+    return seconds, image
+
+
+def plan_of(folder, scene, **settings):
+    cfg = os.path.join(folder, "plan.json")
+    with open(cfg, "w") as f:
+        json.dump({"scenes": [{"scene": scene, "variants": [], **settings}]}, f)
+    code, out = support.run([support.REPORT, "run", cfg, "-o", os.path.join(folder, "r"), "--dry-run"])
+    assert code == 0, out
+    return out
+
+
+class SolidMaterials(unittest.TestCase):
+    """A material with complete coverage stores no VOTF; its surfaces get no occlusion test
+    in the renderer or the transfer."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = support.temp_dir()
+        d = cls.dir = cls.tmp.name
+        support.tiny_scene(d)
+        build(d, os.path.join(d, "tiny.json"))  # the plane mesh
+        height = os.path.join(d, "height.exr")
+        code, out = support.run(["oiiotool", "--pattern", "fill:topleft=0:topright=1:bottomleft=1:bottomright=0",
+                                 "16x16", "1", "-d", "float", "-o", height])
+        assert code == 0, out
+        support.compress("meso", height, "--lights", "icosa:1", "--views", "icosa:1", "--res", "16", "--spp", "2",
+                         "--bounces", "1", "-o", os.path.join(d, "solid_dataset"))
+        cls.skipped = os.path.join(d, "solid.brt")
+        cls.kept = os.path.join(d, "solid_votf.brt")
+        for out, extra in ((cls.skipped, []), (cls.kept, ["--keep-votf"])):
+            support.compress("material", os.path.join(d, "solid_dataset"), "-o", out, "--clusters", "2",
+                             "--btf-ranks", "4,4,4,4,3", *extra)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_the_votf_of_a_complete_coverage_material_is_left_out_and_changes_nothing(self):
+        self.assertIn("VOTF: none (coverage is complete", support.compress("info", self.skipped))
+        self.assertIn("VOTF:\nmethod", support.compress("info", self.kept))
+        times, images = {}, {}
+        for tag, material in (("skipped", self.skipped), ("kept", self.kept)):
+            scene = two_planes(self.dir, material, f"scene_path_{tag}.json")
+            images[tag] = os.path.join(self.dir, f"path_{tag}.exr")
+            times[tag] = support.render(scene, "--mode", "path", "--spp", "128", "-o", images[tag])["render_seconds"]
+        print(f"bi-scale path tracing: {times['kept']:.3f} s with the VOTF, {times['skipped']:.3f} s without "
+              f"({times['kept'] / times['skipped']:.2f}x)")
+        self.assertLess(_relative(images["skipped"], images["kept"]), 1e-6)
+
+    def test_the_transfer_traces_no_occlusion_tests_on_a_material_without_votf(self):
+        results = {}
+        for tag, material in (("skipped", self.skipped), ("kept", self.kept)):
+            scene = two_planes(self.dir, material, f"scene_transfer_{tag}.json")
+            results[tag] = transfer_and_render(scene, f"transfer_{tag}")
+        (ts, skipped), (tk, kept) = results["skipped"], results["kept"]
+        print(f"transfer: {tk:.2f} s with occlusion tests, {ts:.2f} s without ({tk / ts:.2f}x)")
+        self.assertLess(_relative(skipped, kept), 1e-4)
+
+
+class LoneConvexObject(unittest.TestCase):
+    def test_convexity_is_detected_only_for_closed_convex_meshes(self):
+        with support.temp_dir() as d:
+            ball = icosphere(os.path.join(d, "ball.obj"))
+            self.assertTrue(scenes.is_closed_convex(*scenes.read_obj(ball)))
+            dented = icosphere(os.path.join(d, "dented.obj"), dent=0.2)
+            self.assertFalse(scenes.is_closed_convex(*scenes.read_obj(dented)))
+            v, f = scenes.read_obj(ball)
+            self.assertFalse(scenes.is_closed_convex(v, f[1:]))  # a hole: open
+            # uv seams (split corners) do not open it: the mesh command's charts
+            charted = os.path.join(d, "charted.obj")
+            support.compress("mesh", ball, "-o", charted)
+            self.assertTrue(scenes.is_closed_convex(*scenes.read_obj(charted)))
+
+    def test_no_macro_visibility_and_no_bounces_for_a_lone_convex_object(self):
+        with support.temp_dir() as d:
+            icosphere(os.path.join(d, "ball_in.obj"), levels=3)
+            support.compress("mesh", os.path.join(d, "ball_in.obj"), "-o", os.path.join(d, "ball.obj"))
+            scene = support.tiny_scene(d, "ball.json", objects=[{"name": "ball", "mesh": "ball.obj",
+                                                                 "material": "m", "transform": {"scale": 0.6}}])
+            build(d, scene)
+            plan = plan_of(d, scene)
+            self.assertIn("'ball' is a lone convex object", plan)
+            cta = next(line for line in plan.splitlines() if "transfer.cta:" in line)
+            self.assertIn("run", cta)
+            t_full, full = transfer_and_render(scene, "full")
+            t_skip, skipped = transfer_and_render(scene, "skipped", "--unoccluded", "--bounces", "0")
+            print(f"transfer of a lone convex ball: {t_full:.2f} s traced with 2 bounces, {t_skip:.2f} s "
+                  f"unoccluded and direct only ({t_full / t_skip:.2f}x)")
+            self.assertLess(_relative(skipped, full), 0.01)
+            # a ball on a floor is not alone: nothing is skipped
+            scene2 = support.tiny_scene(d, "ball_floor.json", objects=[
+                {"name": "ball", "mesh": "ball.obj", "material": "m", "transform": {"scale": 0.6}},
+                {"name": "floor", "mesh": "assets/plane.obj", "material": "m"}])
+            self.assertNotIn("lone convex", plan_of(d, scene2))
+
+
+class DirectOnlyScene(unittest.TestCase):
+    def test_a_direct_only_scene_gets_no_bounces(self):
+        with support.temp_dir() as d:
+            support.tiny_scene(d)
+            scene = two_planes(d, "assets/tiny.brt", "scene_direct.json", max_depth=2)
+            build(d, scene)
+            plan = plan_of(d, scene)
+            self.assertIn("integrator.max_depth 2: direct light only", plan)
+            path = os.path.join(d, "path.exr")
+            support.render(scene, "--mode", "path", "--spp", "64", "-o", path)
+            t_full, full = transfer_and_render(scene, "full", "--bounces", "2")
+            t_skip, skipped = transfer_and_render(scene, "skipped", "--bounces", "0")
+            e_full, e_skip = _relative(full, path), _relative(skipped, path)
+            print(f"direct-only scene: transfer {t_full:.2f} s with 2 bounces, {t_skip:.2f} s without "
+                  f"({t_full / t_skip:.2f}x); against bi-scale path tracing at max_depth 2: {e_full:.4f} with "
+                  f"bounces, {e_skip:.4f} without")
+            self.assertLessEqual(e_skip, e_full + 0.01)
+
+
+if __name__ == "__main__":
+    unittest.main()
