@@ -134,7 +134,8 @@ foreach(report_test
     "test_report.py;ReportConfig;Report.BadConfigsAreRefusedNamingTheKey"
     "test_skips.py;SolidMaterials;ReportSkips.CompleteCoverageNeedsNoVotfAndNoOcclusionTests"
     "test_skips.py;LoneConvexObject;ReportSkips.LoneConvexObjectNeedsNoVisibilityRaysOrBounces"
-    "test_skips.py;DirectOnlyScene;ReportSkips.DirectOnlySceneNeedsNoBounces")
+    "test_skips.py;DirectOnlyScene;ReportSkips.DirectOnlySceneNeedsNoBounces"
+    "test_skips.py;GreyScene;ReportSkips.GreySceneNeedsOneChannelOfBounces")
   list(GET report_test 0 file)
   list(GET report_test 1 class)
   list(GET report_test 2 name)

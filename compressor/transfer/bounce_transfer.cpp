@@ -9,9 +9,9 @@ namespace brt {
 namespace {
 
 // The light of the previous order arriving along one direction: per channel a row over
-// the lobes.
+// the lobes (the first `channels`: 1 in a grey scene, where the others equal it).
 bool arriving(const TransferScene& scene, const TransferOrder& previous, std::size_t receiver, Vec3 origin,
-              Vec3 direction, std::vector<float>& weights, Eigen::RowVectorXf out[3]) {
+              Vec3 direction, int channels, std::vector<float>& weights, Eigen::RowVectorXf out[3]) {
   TransferScene::Hit hit;
   if (!scene.first_hit(origin, direction, hit)) return false;
   const TransferObject& q = scene.objects()[hit.object];
@@ -21,7 +21,7 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, std::si
   q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * direction, weights.data());
   const std::uint32_t* corner = &q.object->mesh.indices[3 * hit.triangle];
   const double b[3] = {1 - hit.b1 - hit.b2, hit.b1, hit.b2};
-  for (int ch = 0; ch < 3; ++ch) {
+  for (int ch = 0; ch < channels; ++ch) {
     // A texel uses only its own clusters' light basis rows: the weights are zero outside
     // one range (one cluster for CTA), and only that range of rows is read.
     const float* k = &weights[ch * rows];
@@ -49,23 +49,25 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
   std::vector<float> basis(rows), weights, u;
   std::vector<Eigen::RowVectorXf> w[3];
   Eigen::RowVectorXf light[3];
+  const int channels = scene.grey() ? 1 : 3;
   for (const Vec3& d : dirs) {
     if (!(dot(d, frame.normal) > 0)) continue;
     ++rays;
-    if (!arriving(scene, previous, object, frame.origin, d, weights, light)) continue;
+    if (!arriving(scene, previous, object, frame.origin, d, channels, weights, light)) continue;
     t.light_basis(frame.to_tile(d), basis.data());
     u.insert(u.end(), basis.begin(), basis.end());
-    for (int ch = 0; ch < 3; ++ch) w[ch].push_back(light[ch]);
+    for (int ch = 0; ch < channels; ++ch) w[ch].push_back(light[ch]);
   }
   const Eigen::Index lobes = previous.objects[object][0][0].cols(), hits = static_cast<Eigen::Index>(w[0].size());
   const Eigen::Map<const Eigen::MatrixXf> basis_matrix(u.data(), static_cast<Eigen::Index>(rows), hits);
   RgbTransfer out;
   const float solid_angle = static_cast<float>(4 * kPi / dirs.size());
-  for (int ch = 0; ch < 3; ++ch) {
+  for (int ch = 0; ch < channels; ++ch) {
     Eigen::MatrixXf arriving_light(hits, lobes);
     for (Eigen::Index h = 0; h < hits; ++h) arriving_light.row(h) = w[ch][static_cast<std::size_t>(h)];
     out[ch] = (basis_matrix * arriving_light) * solid_angle;
   }
+  for (int ch = channels; ch < 3; ++ch) out[ch] = out[0];
   return out;
 }
 

@@ -191,6 +191,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   const double bounce_seconds = seconds_since(stage_start);
   fmt::print("precomputed {} objects: lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n", ts.objects().size(),
              basis_seconds, direct_seconds, a.bounces, bounce_seconds);
+  if (ts.grey() && a.bounces > 0) fmt::print("grey scene (every material's channels equal): bounces in one channel\n");
 
   TransferAsset asset;
   asset.srbf_level = icosphere_level_for_size(a.srbf);
@@ -232,6 +233,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"bounce_directions", std::to_string(a.bounce_directions)},
       {"meso_visibility", a.no_meso_visibility ? "off (bi_scale surfaces solid)" : "on (VOTF)"},
       {"macro_visibility", a.unoccluded ? "off (--unoccluded: no rays traced)" : "on"},
+      {"channels", ts.grey() ? "grey scene: bounces computed in one channel" : "rgb"},
       {"method", a.method},
       {"ranks", shape_text(a.ranks)},
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},

@@ -68,8 +68,10 @@ TransferScene::TransferScene(const Scene& scene, bool meso_visibility, bool unoc
       t.evaluator = std::make_unique<MaterialEvaluator>(*m.bi_scale.material);
       const SurfaceArrays arrays{o.mesh.normals.data(), o.mesh.uvs.data(), t.tangents.data(), o.mesh.indices.data()};
       t.surface = std::make_unique<BiScaleSurface>(arrays, m.bi_scale.tile_size, *t.evaluator);
+      grey_ = grey_ && t.evaluator->grey();
     } else {
       t.albedo = m.bsdf.albedo;
+      grey_ = grey_ && t.albedo.r == t.albedo.g && t.albedo.r == t.albedo.b;
     }
     objects_.push_back(std::move(t));
   }

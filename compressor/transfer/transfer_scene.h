@@ -50,6 +50,10 @@ class TransferScene {
   explicit TransferScene(const Scene& scene, bool meso_visibility = true, bool unoccluded = false);
 
   const std::vector<TransferObject>& objects() const { return objects_; }
+  // Every material grey (bi_scale: MaterialEvaluator::grey; Lambert: equal albedo
+  // channels): light stays grey through every bounce, so the bounce orders need one
+  // channel's work (bounce_transfer.cpp copies it to the other two).
+  bool grey() const { return grey_; }
   // Whether the ray from `origin` along `direction` escapes to the environment.
   bool escapes(Vec3 origin, Vec3 direction) const;
 
@@ -70,6 +74,7 @@ class TransferScene {
   std::vector<TransferObject> objects_;
   double scale_ = 1;
   bool unoccluded_ = false;
+  bool grey_ = true;
 };
 
 }  // namespace brt

@@ -65,7 +65,25 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t 
   if (table_floats * sizeof(float) <= table_limit_bytes) {
     tabulate_light_weights(table_floats);
     build_mip_levels();
+    grey_ = channels_equal();
   }
+}
+
+bool MaterialEvaluator::channels_equal() const {
+  float largest = 0;
+  for (float v : table_) largest = std::max(largest, std::abs(v));
+  const float tolerance = 1e-4f * largest;
+  const std::size_t texels = std::size_t(m_.width) * std::size_t(m_.height);
+  for (std::size_t view = 0; view < m_.views.size(); ++view) {
+    const std::size_t used = view_used_[view];
+    for (std::size_t t = 0; t < texels; ++t) {
+      const float* row = &table_[view_start_[view] + t * 3 * used];
+      for (std::size_t k = 0; k < used; ++k)
+        if (std::abs(row[k] - row[used + k]) > tolerance || std::abs(row[k] - row[2 * used + k]) > tolerance)
+          return false;
+    }
+  }
+  return true;
 }
 
 // The light weights of every view and texel at once: the BTF model with each cluster's

@@ -56,6 +56,10 @@ class MaterialEvaluator {
             const double corner_weights[3], double footprint = 0) const;
   DirectionWeights view_weights(Vec3 view) const { return views_.weights(view); }
   bool has_votf() const { return m_.votf.has_value(); }
+  // Every light weight the same in the three channels (to 1e-4 of the largest): a grey
+  // material, whose light needs one channel, not three. Decided from the weights table;
+  // a material too large for one is taken as coloured.
+  bool grey() const { return grey_; }
   std::size_t mip_levels() const { return 1 + mips_.size(); }  // with the texels themselves
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
@@ -88,6 +92,7 @@ class MaterialEvaluator {
   void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
   void tabulate_light_weights(std::size_t floats);
   void build_mip_levels();
+  bool channels_equal() const;
 
   const MaterialAsset& m_;
   DirectionInterpolator lights_, views_;
@@ -101,6 +106,7 @@ class MaterialEvaluator {
   std::vector<std::size_t> view_used_, view_start_;  // rows used; the view's first float in table_
   // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
   std::vector<float> table_;
+  bool grey_ = false;
   // Coarser levels of table_, level L at mips_[L - 1] (the same layout, view v's first
   // float at view_start_[v] / 4^L), while both sides of the texel grid stay even.
   struct MipLevel {

@@ -56,7 +56,9 @@ def material_info(compress, path):
     if not os.path.exists(path):
         return None
     text = subprocess.run([compress, "info", path], capture_output=True, text=True).stdout
-    return {"votf": "\nVOTF:\nmethod" in text, "text": text}
+    btf = text.split("\nVOTF")[0]
+    rows = sum(int(m) for m in re.findall(r"cluster \d+ core (\d+)x", btf))
+    return {"votf": "\nVOTF:\nmethod" in text, "rows": rows or 32}
 
 
 def asset_steps(scene_path, name):
@@ -134,9 +136,11 @@ class ScenePlan:
         self.material_variants = {}  # method -> {material name: asset}
         self.materials = scenes.bi_scale_materials(self.data)
         self.has_votf = False
+        self.rows = {}  # material name -> light-basis rows (32 until built)
         for name, m in self.materials.items():
             asset = os.path.join(self.folder, m["asset"])
             info = material_info(self.tools["brt-compress"], asset)
+            self.rows[name] = info["rows"] if info else 32
             if info is None or info["votf"]:
                 self.has_votf = True  # not built yet: decided by its dataset; assume it has one
             elif info is not None:
@@ -186,12 +190,21 @@ class ScenePlan:
         base["--bounces"] = str(self.bounces)
         if not self.has_votf:
             self.notes.append("no material has a VOTF: the transfer traces no occlusion tests on them")
-        vertices = sum(obj_vertex_count(os.path.join(self.folder, o["mesh"])) for o in self.data["objects"]
-                       if "mesh" in o)
-        # Measured on 2 cores: about 0.7 ms per vertex and order (CTA; K-CTA 2.5x), plus setup.
-        estimate = 2 + vertices * 7e-4 * (1 + self.bounces)
+        lambert = [m for m in self.data.get("materials", {}).values() if m.get("type") == "lambert"]
+        if self.bounces and all(len(set(m.get("albedo", [0.5] * 3))) == 1 for m in lambert):
+            self.notes.append("if every bi_scale material is grey too (the transfer checks their weights and prints "
+                              "'grey scene'), the bounces are computed in one colour channel, not three")
+        # Fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny 523 s): per
+        # vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces; K-CTA 2.5x.
+        work = 0.0
+        for o in self.data["objects"]:
+            if "mesh" in o:
+                rows = self.rows.get(self.data["materials"].get(o.get("material"), {}).get("type") == "bi_scale"
+                                     and o["material"], 1)
+                work += obj_vertex_count(os.path.join(self.folder, o["mesh"])) * (1.2e-4 * rows + 1.2e-3)
+        estimate = 2 + work * (0.6 + 0.2 * self.bounces)
 
-        def transfer(variant, why, scene_file, extra, skip=""):
+        def transfer(variant, why, scene_file, extra, skip="", scale=1.0):
             """extra: options replacing the base's (--bounces 0) or flags added (--no-meso-visibility)."""
             out = self.path(f"transfer_{variant}.brt")
             options = {**base, **{extra[i]: extra[i + 1] for i in range(0, len(extra) - 1, 2)}} if len(extra) > 1 else base
@@ -199,7 +212,7 @@ class ScenePlan:
             argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
             argv += [x for kv in options.items() for x in kv] + flags + added
             self.add(f"transfer.{variant}", "transfer", why, argv, [out],
-                     self._scene_inputs(scene_file), estimate=estimate, skip=skip)
+                     self._scene_inputs(scene_file), estimate=estimate * scale, skip=skip)
             if not skip:
                 self.transfers[variant] = out
 
@@ -208,7 +221,7 @@ class ScenePlan:
         variants = self.s["variants"]
         if "kcta" in variants:
             transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)", self.scene,
-                     ["--method", "kcta"])
+                     ["--method", "kcta"], scale=2.5)
         if "near_lossless" in variants:
             lobes = t.get("srbf", 642)
             transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about lossless "
@@ -216,7 +229,8 @@ class ScenePlan:
                      self.scene, ["--ranks", f"{lobes},256"])
         if "direct_only" in variants:
             transfer("direct", "direct light only (Fig. 9.9 left: what the bounces add)", self.scene,
-                     ["--bounces", "0"], skip="the scene's transfer is direct only already" if self.bounces == 0 else "")
+                     ["--bounces", "0"], skip="the scene's transfer is direct only already" if self.bounces == 0 else "",
+                     scale=0.6 / (0.6 + 0.2 * self.bounces))
         if "no_meso_visibility" in variants:
             transfer("no_meso_visibility", "baseline: macro transfer without meso-scale visibility (shadow rays "
                      "ignore the VOTF's holes)", self.scene, ["--no-meso-visibility"],

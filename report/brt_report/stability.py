@@ -48,12 +48,12 @@ class Suite:
     def p(self, *parts):
         return os.path.join(self.dir, *parts)
 
-    def add(self, sid, kind, why, argv, outputs, inputs=()):
-        self.steps.append(Step(f"stability.{sid}", kind, why, argv, list(outputs), list(inputs), self.dir, 5))
+    def add(self, sid, kind, why, argv, outputs, inputs=(), estimate=2):
+        self.steps.append(Step(f"stability.{sid}", kind, why, argv, list(outputs), list(inputs), self.dir, estimate))
         return outputs[0]
 
-    def compress(self, sid, why, args, out, inputs=()):
-        return self.add(sid, args[0], why, ["brt-compress", "-q"] + args + ["-o", out], [out], inputs)
+    def compress(self, sid, why, args, out, inputs=(), estimate=2):
+        return self.add(sid, args[0], why, ["brt-compress", "-q"] + args + ["-o", out], [out], inputs, estimate)
 
     def render(self, sid, scene, mode, spp=8, extra=(), reference=None):
         out = self.p("renders", f"{sid}.exr")
@@ -155,10 +155,10 @@ class Suite:
 
         dense = self.compress("light.2562", "stability: 2562 uniform SRBFs", ["light", self.sky, "--set", "2562",
                                                                                "--free", "0"],
-                              self.p("sky_2562.brt"), [self.sky])
+                              self.p("sky_2562.brt"), [self.sky], estimate=10)
         t2562 = self.compress("transfer.2562", "stability: a transfer on 2562 SRBFs",
                               ["transfer", sun, "--srbf", "2562", "--directions", "16384", "--bounce-directions",
-                               "256"], self.p("sun_transfer_2562.brt"), scenes_inputs(sun))
+                               "256"], self.p("sun_transfer_2562.brt"), scenes_inputs(sun), estimate=45)
         b2562 = self.render("sun_brt_2562", sun, "brt", 4, ["--transfer", t2562, "--lighting", dense], reference=gt)
         self.case("2562 SRBFs", "the densest uniform set the spec uses, for lighting and transfer",
                   "BRT vs ground truth within 1.5x of the 162-lobe transfer's (+0.02)",

@@ -60,10 +60,13 @@ def _hash_path(path, cache):
 class Runner:
     """Plans and runs steps in order; `tools` maps a tool name to its executable."""
 
-    def __init__(self, tools, force=False, log=sys.stdout):
+    def __init__(self, tools, force=False, log=sys.stdout, progress=None):
         self.tools = tools
         self.force = force
         self.log = log
+        # Steps are written quiet (-q); on a terminal they run without it, their progress
+        # lines going straight to it (the key keeps the step's own command line).
+        self.progress = sys.stderr.isatty() if progress is None else progress
         self._hashes = {}
         self._versions = {name: subprocess.run([exe, "--version"], capture_output=True, text=True,
                                                check=True).stdout.strip()
@@ -151,15 +154,16 @@ class Runner:
             elif os.path.exists(out):
                 os.remove(out)
             os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-        argv = [self.tools[step.argv[0]]] + step.argv[1:]
+        args = [a for a in step.argv[1:] if a != "-q"] if self.progress else step.argv[1:]
         print(f"== {step.id}: {' '.join(step.argv)}", file=self.log)
         self.log.flush()
         start = time.monotonic()
-        p = subprocess.run(argv, cwd=step.cwd, capture_output=True, text=True)
+        p = subprocess.run([self.tools[step.argv[0]]] + args, cwd=step.cwd, stdout=subprocess.PIPE,
+                           stderr=None if self.progress else subprocess.PIPE, text=True)
         seconds = time.monotonic() - start
         self.log.write(p.stdout)
         if p.returncode != 0:
-            self.log.write(p.stderr)
+            self.log.write(p.stderr or "")
             raise StepFailed(f"step {step.id} failed (exit {p.returncode}): {' '.join(step.argv)}")
         missing = [o for o in step.outputs if not os.path.exists(o)]
         if missing:

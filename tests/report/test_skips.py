@@ -4,6 +4,7 @@ times of both are printed (measured, not asserted)."""
 
 import json
 import os
+import re
 import sys
 import time
 import unittest
@@ -197,6 +198,35 @@ class DirectOnlyScene(unittest.TestCase):
                   f"({t_full / t_skip:.2f}x); against bi-scale path tracing at max_depth 2: {e_full:.4f} with "
                   f"bounces, {e_skip:.4f} without")
             self.assertLessEqual(e_skip, e_full + 0.01)
+
+
+class GreyScene(unittest.TestCase):
+    def test_a_grey_scene_computes_its_bounces_in_one_channel(self):
+        with support.temp_dir() as d:
+            support.tiny_scene(d)
+            grey = two_planes(d, "assets/tiny.brt", "scene_grey.json")
+            build(d, grey)
+            # The same scene with a far, small Lambert plate that is not quite grey.
+            data = scenes.load(grey)
+            data["materials"]["tinted"] = {"type": "lambert", "albedo": [0.5, 0.5, 0.5001]}
+            data["objects"].append({"name": "far", "mesh": "assets/plane.obj", "material": "tinted",
+                                    "transform": {"scale": 0.01, "translate": [0, -50, 0]}})
+            coloured = os.path.join(d, "scene_coloured.json")
+            with open(coloured, "w") as f:
+                json.dump(data, f)
+            outs = {}
+            for tag, scene in (("grey", grey), ("coloured", coloured)):
+                t = os.path.join(d, f"{tag}.brt")
+                outs[tag] = support.compress("transfer", scene, "-o", t, "--srbf", "162", "--directions", "2048",
+                                             "--bounce-directions", "1024", "--ranks", "16,8")
+            self.assertIn("grey scene", outs["grey"])
+            self.assertNotIn("grey scene", outs["coloured"])
+            seconds = {tag: float(re.search(r"2 bounces ([\d.]+) s", out)[1]) for tag, out in outs.items()}
+            print(f"bounce orders: {seconds['coloured']:.2f} s in three channels, {seconds['grey']:.2f} s in one "
+                  f"({seconds['coloured'] / max(seconds['grey'], 1e-3):.2f}x)")
+            _, grey_image = transfer_and_render(grey, "grey_brt")
+            _, coloured_image = transfer_and_render(coloured, "coloured_brt")
+            self.assertLess(_relative(grey_image, coloured_image), 1e-3)
 
 
 if __name__ == "__main__":
