@@ -132,6 +132,7 @@ set(REPORT_TEST_ENVIRONMENT ${TEST_ENVIRONMENT} "BRT_COMPRESS=$<TARGET_FILE:brt-
 foreach(report_test
     "test_report.py;ReportPipeline;Report.PlansRunsReusesAndWritesTheReport"
     "test_report.py;ReportConfig;Report.BadConfigsAreRefusedNamingTheKey"
+    "test_report.py;StabilitySuite;Report.StabilitySuiteStaysWithinItsBounds"
     "test_skips.py;SolidMaterials;ReportSkips.CompleteCoverageNeedsNoVotfAndNoOcclusionTests"
     "test_skips.py;LoneConvexObject;ReportSkips.LoneConvexObjectNeedsNoVisibilityRaysOrBounces"
     "test_skips.py;DirectOnlyScene;ReportSkips.DirectOnlySceneNeedsNoBounces"

@@ -114,8 +114,8 @@ class Suite:
         sun = self.scene("sun", self.material, self.sky)
         brt, gt = self.brt_chain("sun", sun, self.sky_light)
         self.case("sun of radiance 1e5", "SRBF fit and BRT under a 1e5 sun disc (free lobes with Ceres)",
-                  "energy kept to 1e-3; BRT vs ground truth < 0.5",
-                  lambda: self._fit_and_error(self.sky_light, brt, 0.5))
+                  "energy kept to 1e-3; BRT vs ground truth < 0.3",
+                  lambda: self._fit_and_error(self.sky_light, brt, 0.3))
 
         pixel = self.add("pixel_map", "image", "stability: a 2048 x 1024 black map with one pixel of 1e5",
                          ["oiiotool", "--create", "2048x1024", "3", "--fill:color=1e5,1e5,1e5", "1x1+700+300",
@@ -199,7 +199,7 @@ class Suite:
         solid_brt, _ = self.brt_chain("solid", solid_scene, sky, ground_truth=False)
         solid_path = self.render("solid_path", solid_scene, "path", 16)
         self.case("material with no holes", "complete coverage: no VOTF stored, every hit kept",
-                  "info says the VOTF is left out; BRT vs bi-scale path tracing < 0.5",
+                  "info says the VOTF is left out; BRT vs bi-scale path tracing < 0.3",
                   lambda: self._solid_check(solid, solid_brt, solid_path))
 
         # radius 0.7: the hole leaves only slivers at the tile's corners (0.707 from its centre;
@@ -230,15 +230,15 @@ class Suite:
         scene = self.scene("degenerate", self.material, self.sky, mesh=mesh)
         brt, gt = self.brt_chain("degenerate", scene, self.sky_light)
         self.case("degenerate and sliver triangles", "a zero-area and a 1e-6-wide triangle in the macro mesh",
-                  "BRT vs ground truth < 0.5", lambda: _below(render_error(brt), 0.5))
+                  "BRT vs ground truth < 0.3", lambda: _below(render_error(brt), 0.3))
         for fraction in (1e-4, 1.0):
             name = f"tile_{fraction:g}"
             tiled = self.scene(name, self.material, self.sky, tile=fraction * SIZE)
             b, _ = self.brt_chain(name, tiled, self.sky_light, ground_truth=False)
             path = self.render(f"{name}_path", tiled, "path", 16)
             self.case(f"tile size {fraction:g} of the object", "texture far below a pixel (mipmap) or one tile "
-                      "over the object", "BRT vs bi-scale path tracing < 0.5",
-                      lambda b=b, path=path: _below(_relative(b, path), 0.5))
+                      "over the object", "BRT vs bi-scale path tracing < 0.3",
+                      lambda b=b, path=path: _below(_relative(b, path), 0.3))
 
     # -- checks ---------------------------------------------------------------------------
     def case(self, name, checks, bound, check):
@@ -282,7 +282,7 @@ class Suite:
         info = subprocess.run([self.tools["brt-compress"], "info", material], capture_output=True, text=True).stdout
         skipped = "coverage is complete" in info
         error = _relative(brt, path)
-        return (f"VOTF {'left out' if skipped else 'STORED'}, BRT vs path {error:.4f}", skipped and error < 0.5)
+        return (f"VOTF {'left out' if skipped else 'STORED'}, BRT vs path {error:.4f}", skipped and error < 0.3)
 
     def check(self):
         """Rows (case, checks, measured, bound, ok), after the steps ran."""

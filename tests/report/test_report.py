@@ -108,6 +108,25 @@ class ReportPipeline(unittest.TestCase):
                       chromium_image_check(os.path.join(copy, "index.html")))
 
 
+class StabilitySuite(unittest.TestCase):
+    def test_every_stiff_and_extreme_case_stays_within_its_bound(self):
+        with support.temp_dir() as d:
+            cfg = os.path.join(d, "stability.json")
+            with open(cfg, "w") as f:
+                json.dump({"title": "stability", "stability": True}, f)
+            out = os.path.join(d, "report")
+            code, log = support.run([support.REPORT, "run", cfg, "-o", out])
+            with open(os.path.join(out, "stability.md")) as f:
+                rows = [line for line in f.read().splitlines()[2:] if line.startswith("|")]
+            print("\n".join(rows))
+            self.assertEqual(code, 0, log[-3000:])
+            self.assertEqual(len(rows), 13)  # the finiteness row and twelve cases
+            self.assertFalse([r for r in rows if r.endswith("| FAIL |")])
+            self.assertIn("all finite", rows[0])
+            with open(os.path.join(out, "index.html")) as f:
+                self.assertIn("Stability: stiff and extreme cases", f.read())
+
+
 class ReportConfig(unittest.TestCase):
     def test_unknown_keys_and_missing_scenes_are_refused_naming_them(self):
         with support.temp_dir() as d:
