@@ -197,7 +197,7 @@ class ScenePlan:
         # Fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny 523 s): per
         # vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces; K-CTA 2.5x.
         work = 0.0
-        for o in self.data["objects"]:
+        for o in self.data.get("objects", []):
             if "mesh" in o:
                 rows = self.rows.get(self.data["materials"].get(o.get("material"), {}).get("type") == "bi_scale"
                                      and o["material"], 1)
@@ -253,14 +253,14 @@ class ScenePlan:
         folder = os.path.dirname(os.path.abspath(scene_file))
         files = [scene_file]
         files += [os.path.join(folder, m["asset"]) for m in scenes.bi_scale_materials(data).values()]
-        files += [os.path.join(folder, o["mesh"]) for o in data["objects"] if "mesh" in o]
+        files += [os.path.join(folder, o["mesh"]) for o in data.get("objects", []) if "mesh" in o]
         env = data.get("environment", {}).get("map")
         return files + ([os.path.join(folder, env)] if env else [])
 
     # -- renders --------------------------------------------------------------------------
     def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6):
         out = self.path("renders", f"{role}.exr")
-        w, h = scenes.load(scene_file)["camera"].get("resolution", [512, 512])
+        w, h = scenes.load(scene_file).get("camera", {}).get("resolution", [512, 512])
         argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
         inputs = self._scene_inputs(scene_file) + [a for a in args if a.endswith(".brt")]
         if reference:

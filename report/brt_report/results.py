@@ -57,7 +57,6 @@ class SceneResults:
         objects = t["objects"]
         brt1 = self.r("brt_cta_1spp", "error")
         pt_seconds = time_to_error(self.progression, brt1)
-        frame = self.r("brt_cta_1spp", "seconds")
         fps = self.r("fps_cta", "fps")
         rows = {
             "vertices": " + ".join(f"{o['vertices']} ({o['name']})" for o in objects),

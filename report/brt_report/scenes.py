@@ -10,8 +10,14 @@ import numpy
 
 
 def load(path):
-    with open(path) as f:
-        return json.load(f)
+    """A JSON file; a missing or malformed one is a ValueError naming it."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        raise ValueError(f"{path}: cannot read: {e.strerror}")
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}: not JSON: {e}")
 
 
 def _rebase(scene, folder):
