@@ -5,6 +5,7 @@ times of both are printed (measured, not asserted)."""
 import json
 import os
 import re
+import subprocess
 import sys
 import time
 import unittest
@@ -54,11 +55,12 @@ def icosphere(path, levels=2, dent=0.0):
     return path
 
 
-def two_planes(folder, material, name, max_depth=3):
-    """The tiny plane with a smaller one above it: rays of the lower one meet the upper."""
+def corner(folder, material, name, max_depth=3):
+    """The tiny plane as a floor and as a wall standing on its far edge, their fronts facing
+    each other (and the camera): rays of each meet the other, light bounces between them."""
     objects = [{"name": "floor", "mesh": "assets/plane.obj", "material": "m"},
-               {"name": "roof", "mesh": "assets/plane.obj", "material": "m",
-                "transform": {"scale": 0.5, "translate": [0, 0.3, 0]}}]
+               {"name": "wall", "mesh": "assets/plane.obj", "material": "m",
+                "transform": {"rotate": [90, 0, 0], "translate": [0, 1, -1]}}]
     path = support.tiny_scene(folder, name, max_depth=max_depth, objects=objects)
     data = scenes.load(path)
     data["materials"]["m"]["asset"] = material
@@ -80,10 +82,10 @@ def transfer_and_render(scene, tag, *args):
     if not os.path.exists(light):
         support.compress("light", os.path.join(support.SOURCE, "scenes", "env", "sky.exr"), "-o", light,
                          "--set", "42", "--free", "0")
-    seconds = timed(support.compress, "transfer", scene, "-o", t, "--srbf", "162", "--directions", "2048",
-                    "--bounce-directions", "256", "--ranks", "16,8", *args)
+    seconds = timed(support.compress, "transfer", scene, "-o", t, "--srbf", "162", "--directions", "4096",
+                    "--bounce-directions", "2048", "--ranks", "162,64", *args)
     image = os.path.join(folder, f"{tag}.exr")
-    support.render(scene, "--mode", "brt", "--transfer", t, "--lighting", light, "--spp", "4", "-o", image)
+    support.render(scene, "--mode", "brt", "--transfer", t, "--lighting", light, "--spp", "16", "-o", image)
     return seconds, image
 
 
@@ -127,7 +129,7 @@ class SolidMaterials(unittest.TestCase):
         self.assertIn("VOTF:\nmethod", support.compress("info", self.kept))
         times, images = {}, {}
         for tag, material in (("skipped", self.skipped), ("kept", self.kept)):
-            scene = two_planes(self.dir, material, f"scene_path_{tag}.json")
+            scene = corner(self.dir, material, f"scene_path_{tag}.json")
             images[tag] = os.path.join(self.dir, f"path_{tag}.exr")
             times[tag] = support.render(scene, "--mode", "path", "--spp", "128", "-o", images[tag])["render_seconds"]
         print(f"bi-scale path tracing: {times['kept']:.3f} s with the VOTF, {times['skipped']:.3f} s without "
@@ -137,7 +139,7 @@ class SolidMaterials(unittest.TestCase):
     def test_the_transfer_traces_no_occlusion_tests_on_a_material_without_votf(self):
         results = {}
         for tag, material in (("skipped", self.skipped), ("kept", self.kept)):
-            scene = two_planes(self.dir, material, f"scene_transfer_{tag}.json")
+            scene = corner(self.dir, material, f"scene_transfer_{tag}.json")
             results[tag] = transfer_and_render(scene, f"transfer_{tag}")
         (ts, skipped), (tk, kept) = results["skipped"], results["kept"]
         print(f"transfer: {tk:.2f} s with occlusion tests, {ts:.2f} s without ({tk / ts:.2f}x)")
@@ -183,28 +185,45 @@ class LoneConvexObject(unittest.TestCase):
 
 class DirectOnlyScene(unittest.TestCase):
     def test_a_direct_only_scene_gets_no_bounces(self):
+        """The skipped transfer is as close to the direct-only path tracing as the full one
+        is to path tracing with bounces; and the bounces it leaves out are what path
+        tracing adds beyond max_depth 2 (so keeping them would brighten the image wrongly)."""
         with support.temp_dir() as d:
             support.tiny_scene(d)
-            scene = two_planes(d, "assets/tiny.brt", "scene_direct.json", max_depth=2)
+            scene = corner(d, "assets/tiny.brt", "scene_direct.json", max_depth=2)
+            full_scene = corner(d, "assets/tiny.brt", "scene_bounces.json", max_depth=5)
             build(d, scene)
             plan = plan_of(d, scene)
             self.assertIn("integrator.max_depth 2: direct light only", plan)
-            path = os.path.join(d, "path.exr")
-            support.render(scene, "--mode", "path", "--spp", "64", "-o", path)
+            self.assertNotIn("direct light only", plan_of(d, full_scene))
+            paths = {}
+            for tag, s in (("direct", scene), ("bounces", full_scene)):
+                paths[tag] = os.path.join(d, f"path_{tag}.exr")
+                support.render(s, "--mode", "path", "--spp", "256", "-o", paths[tag])
             t_full, full = transfer_and_render(scene, "full", "--bounces", "2")
             t_skip, skipped = transfer_and_render(scene, "skipped", "--bounces", "0")
-            e_full, e_skip = _relative(full, path), _relative(skipped, path)
+            e_full, e_skip = _relative(full, paths["bounces"]), _relative(skipped, paths["direct"])
+            gain_brt = _mean(full) / _mean(skipped) - 1
+            gain_path = _mean(paths["bounces"]) / _mean(paths["direct"]) - 1
             print(f"direct-only scene: transfer {t_full:.2f} s with 2 bounces, {t_skip:.2f} s without "
-                  f"({t_full / t_skip:.2f}x); against bi-scale path tracing at max_depth 2: {e_full:.4f} with "
-                  f"bounces, {e_skip:.4f} without")
-            self.assertLessEqual(e_skip, e_full + 0.01)
+                  f"({t_full / t_skip:.2f}x); BRT without bounces vs path tracing at max_depth 2: {e_skip:.4f}; "
+                  f"with bounces vs max_depth 5: {e_full:.4f}; the bounces add {gain_brt:.3f} (BRT) and "
+                  f"{gain_path:.3f} (path tracing) of the mean")
+            self.assertLess(e_skip, e_full + 0.02)
+            self.assertGreater(gain_path, 0.05)
+            self.assertLess(abs(gain_brt - gain_path), 0.25 * gain_path)
+
+
+def _mean(image):
+    out = subprocess.run(["oiiotool", image, "--printstats"], capture_output=True, text=True, check=True).stdout
+    return sum(float(x) for x in re.search(r"Stats Avg: ([^\n(]*)", out)[1].split())
 
 
 class GreyScene(unittest.TestCase):
     def test_a_grey_scene_computes_its_bounces_in_one_channel(self):
         with support.temp_dir() as d:
             support.tiny_scene(d)
-            grey = two_planes(d, "assets/tiny.brt", "scene_grey.json")
+            grey = corner(d, "assets/tiny.brt", "scene_grey.json")
             build(d, grey)
             # The same scene with a far, small Lambert plate that is not quite grey.
             data = scenes.load(grey)
@@ -217,8 +236,8 @@ class GreyScene(unittest.TestCase):
             outs = {}
             for tag, scene in (("grey", grey), ("coloured", coloured)):
                 t = os.path.join(d, f"{tag}.brt")
-                outs[tag] = support.compress("transfer", scene, "-o", t, "--srbf", "162", "--directions", "2048",
-                                             "--bounce-directions", "1024", "--ranks", "16,8")
+                outs[tag] = support.compress("transfer", scene, "-o", t, "--srbf", "162", "--directions", "4096",
+                                             "--bounce-directions", "2048", "--ranks", "16,8")
             self.assertIn("grey scene", outs["grey"])
             self.assertNotIn("grey scene", outs["coloured"])
             seconds = {tag: float(re.search(r"2 bounces ([\d.]+) s", out)[1]) for tag, out in outs.items()}
