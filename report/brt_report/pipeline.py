@@ -58,7 +58,7 @@ def material_info(compress, path):
     text = subprocess.run([compress, "info", path], capture_output=True, text=True).stdout
     btf = text.split("\nVOTF")[0]
     rows = sum(int(m) for m in re.findall(r"cluster \d+ core (\d+)x", btf))
-    return {"votf": "\nVOTF:\nmethod" in text, "rows": rows or 32}
+    return {"votf": "\nVOTF:\nmethod" in text, "rows": rows or 32, "grey": "\ncolour: grey" in text}
 
 
 def asset_steps(scene_path, name):
@@ -137,10 +137,12 @@ class ScenePlan:
         self.materials = scenes.bi_scale_materials(self.data)
         self.has_votf = False
         self.rows = {}  # material name -> light-basis rows (32 until built)
+        self.grey = True  # every material grey (a material not built yet counts as coloured)
         for name, m in self.materials.items():
             asset = os.path.join(self.folder, m["asset"])
             info = material_info(self.tools["brt-compress"], asset)
             self.rows[name] = info["rows"] if info else 32
+            self.grey = self.grey and bool(info and info["grey"])
             if info is None or info["votf"]:
                 self.has_votf = True  # not built yet: decided by its dataset; assume it has one
             elif info is not None:
@@ -191,9 +193,8 @@ class ScenePlan:
         if not self.has_votf:
             self.notes.append("no material has a VOTF: the transfer traces no occlusion tests on them")
         lambert = [m for m in self.data.get("materials", {}).values() if m.get("type") == "lambert"]
-        if self.bounces and all(len(set(m.get("albedo", [0.5] * 3))) == 1 for m in lambert):
-            self.notes.append("if every bi_scale material is grey too (the transfer checks their weights and prints "
-                              "'grey scene'), the bounces are computed in one colour channel, not three")
+        if self.bounces and self.grey and all(len(set(m.get("albedo", [0.5] * 3))) == 1 for m in lambert):
+            self.notes.append("every material is grey: the bounces are computed in one colour channel, not three")
         # Fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny 523 s): per
         # vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces; K-CTA 2.5x.
         work = 0.0

@@ -240,6 +240,9 @@ class GreyScene(unittest.TestCase):
                                              "--bounce-directions", "2048", "--ranks", "16,8")
             self.assertIn("grey scene", outs["grey"])
             self.assertNotIn("grey scene", outs["coloured"])
+            self.assertIn("colour: grey", support.compress("info", os.path.join(d, "assets", "tiny.brt")))
+            self.assertIn("every material is grey", plan_of(d, grey))
+            self.assertNotIn("every material is grey", plan_of(d, coloured))
             seconds = {tag: float(re.search(r"2 bounces ([\d.]+) s", out)[1]) for tag, out in outs.items()}
             print(f"bounce orders: {seconds['coloured']:.2f} s in three channels, {seconds['grey']:.2f} s in one "
                   f"({seconds['coloured'] / max(seconds['grey'], 1e-3):.2f}x)")
