@@ -71,8 +71,7 @@ class SceneResults:
             "transfer peak memory (GB)": _num(t.get("peak_gb")),
             "FPS with visibility AA": _num(self.r("fps_cta_aa", "fps")),
             "FPS without AA": _num(fps),
-            "error vs GT: bi-scale path tracing": _err(self.r("bi_scale_path_scene", "error")
-                                                       or self._own_material_path_error()),
+            "error vs GT: bi-scale path tracing": _err(self._own_material_path_error()),
             "error vs GT: BRT, 1 spp": _err(brt1),
             f"error vs GT: BRT, {self.plan.s['brt_spp']} spp": _err(self.r("brt_cta", "error")),
             f"error vs GT: BRT with AA, {self.plan.s['brt_spp']} spp": _err(self.r("brt_cta_aa", "error")),
@@ -82,9 +81,10 @@ class SceneResults:
         return rows
 
     def _own_material_path_error(self):
-        for role, x in self.renders.items():
-            if role.startswith("bi_scale_path_") and x and not self.plan.material_variants.get(role[15:]):
-                return x["error"]
+        """Bi-scale path tracing with the scene's own material (the variant replacing none)."""
+        for method, assets in self.plan.material_variants.items():
+            if not assets:
+                return self.r(f"bi_scale_path_{method}", "error")
         return None
 
     def decomposition(self):

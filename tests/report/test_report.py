@@ -78,6 +78,9 @@ class ReportPipeline(unittest.TestCase):
         with open(os.path.join(self.out, "work", "tiny", "renders", "brt_cta_1spp.json")) as f:
             brt1 = json.load(f)["error"]["relative"]
         self.assertEqual(rows["error vs GT: BRT, 1 spp"], [f"{brt1:.4f}"])
+        with open(os.path.join(self.out, "work", "tiny", "renders", "bi_scale_path_scene.json")) as f:
+            path = json.load(f)["error"]["relative"]
+        self.assertEqual(rows["error vs GT: bi-scale path tracing"], [f"{path:.4f}"])
         self.assertEqual(rows["SRBFs"], ["162"])
         self.assertEqual(rows["ranks (lobes, vertices)"], ["16,4"])
         self.assertGreater(float(rows["FPS without AA"][0]), 0)
