@@ -101,7 +101,7 @@ class ScenePlan:
         self.steps = []
         self.notes = []   # skip rules applied, said in the plan and the report
         self.renders = {}  # role -> render output (.exr; its .json holds the numbers)
-        self.transfers = {}  # variant -> (transfer step id, asset)
+        self.transfers = {}  # variant -> transfer asset
         self._asset_steps()
         self._lighting_step()
         self._material_steps()
@@ -174,72 +174,76 @@ class ScenePlan:
                 self.material_variants.setdefault(method, {})[name] = out
 
     # -- transfers ------------------------------------------------------------------------
-    def _transfer_steps(self):
-        t = self.s["transfer"]
-        base = {"--srbf": str(t.get("srbf", 642)), "--ranks": ",".join(map(str, t.get("ranks", [64, 12])))}
-        flags = []
+    def _skip_rules(self):
+        """What the scene's transfer leaves out (said in self.notes): bounces and macro
+        visibility rays for a lone convex object, bounces for a direct-only scene."""
+        self.bounces, self.transfer_flags = 2, []
         convex = scenes.lone_convex_object(self.data, self.folder)
         depth = scenes.integrator_depth(self.data)
-        self.bounces = 2
         if convex:
             self.notes.append(f"'{convex}' is a lone convex object: no macro visibility rays (--unoccluded) and "
                               "no bounces (nothing to inter-reflect with)")
-            flags.append("--unoccluded")
+            self.transfer_flags.append("--unoccluded")
             self.bounces = 0
         elif depth <= 2:
             self.notes.append(f"integrator.max_depth {depth}: direct light only, no bounces in the transfer")
             self.bounces = 0
-        base["--bounces"] = str(self.bounces)
         if not self.has_votf:
             self.notes.append("no material has a VOTF: the transfer traces no occlusion tests on them")
         lambert = [m for m in self.data.get("materials", {}).values() if m.get("type") == "lambert"]
         if self.bounces and self.grey and all(len(set(m.get("albedo", [0.5] * 3))) == 1 for m in lambert):
             self.notes.append("every material is grey: the bounces are computed in one colour channel, not three")
-        # Fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny 523 s): per
-        # vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces; K-CTA 2.5x.
+
+    def _transfer_estimate(self):
+        """Seconds, fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny
+        523 s): per vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces."""
         work = 0.0
+        materials = self.data.get("materials", {})
         for o in self.data.get("objects", []):
             if "mesh" in o:
-                rows = self.rows.get(self.data["materials"].get(o.get("material"), {}).get("type") == "bi_scale"
-                                     and o["material"], 1)
+                bi_scale = materials.get(o.get("material"), {}).get("type") == "bi_scale"
+                rows = self.rows.get(o["material"], 32) if bi_scale else 1
                 work += obj_vertex_count(os.path.join(self.folder, o["mesh"])) * (1.2e-4 * rows + 1.2e-3)
-        estimate = 2 + work * (0.6 + 0.2 * self.bounces)
+        return 2 + work * (0.6 + 0.2 * self.bounces)
 
-        def transfer(variant, why, scene_file, extra, skip="", scale=1.0):
-            """extra: options replacing the base's (--bounces 0) or flags added (--no-meso-visibility)."""
-            out = self.path(f"transfer_{variant}.brt")
-            options = {**base, **{extra[i]: extra[i + 1] for i in range(0, len(extra) - 1, 2)}} if len(extra) > 1 else base
-            added = extra if len(extra) == 1 else []
-            argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
-            argv += [x for kv in options.items() for x in kv] + flags + added
-            self.add(f"transfer.{variant}", "transfer", why, argv, [out],
-                     self._scene_inputs(scene_file), estimate=estimate * scale, skip=skip)
-            if not skip:
-                self.transfers[variant] = out
+    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", scale=1.0):
+        """A transfer step: the scene's settings with `options` replacing some and `flags` added."""
+        t = self.s["transfer"]
+        merged = {"--srbf": str(t.get("srbf", 642)), "--ranks": ",".join(map(str, t.get("ranks", [64, 12]))),
+                  "--bounces": str(self.bounces), **(options or {})}
+        out = self.path(f"transfer_{variant}.brt")
+        argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
+        argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
+        self.add(f"transfer.{variant}", "transfer", why, argv, [out], self._scene_inputs(scene_file),
+                 estimate=self._transfer_estimate() * scale, skip=skip)
+        if not skip:
+            self.transfers[variant] = out
 
-        transfer("cta", "the scene's transfer (SRBF + CTA): BRT's main render, its FPS and Table 9.4's column",
-                 self.scene, [])
+    def _transfer_steps(self):
+        self._skip_rules()
         variants = self.s["variants"]
+        self._transfer("cta", "the scene's transfer (SRBF + CTA): BRT's main render, its FPS and Table 9.4's "
+                       "column", self.scene)
         if "kcta" in variants:
-            transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)", self.scene,
-                     ["--method", "kcta"], scale=2.5)
+            self._transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)",
+                           self.scene, {"--method": "kcta"}, scale=2.5)
         if "near_lossless" in variants:
-            lobes = t.get("srbf", 642)
-            transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about lossless "
-                     "in both modes): what the SRBF projection and vertex interpolation alone cost",
-                     self.scene, ["--ranks", f"{lobes},256"])
+            lobes = self.s["transfer"].get("srbf", 642)
+            self._transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about "
+                           "lossless in both modes): what the SRBF projection and vertex interpolation alone cost",
+                           self.scene, {"--ranks": f"{lobes},256"})
         if "direct_only" in variants:
-            transfer("direct", "direct light only (Fig. 9.9 left: what the bounces add)", self.scene,
-                     ["--bounces", "0"], skip="the scene's transfer is direct only already" if self.bounces == 0 else "",
-                     scale=0.6 / (0.6 + 0.2 * self.bounces))
+            self._transfer("direct", "direct light only (Fig. 9.9 left: what the bounces add)", self.scene,
+                           {"--bounces": "0"}, scale=0.6 / (0.6 + 0.2 * self.bounces),
+                           skip="the scene's transfer is direct only already" if self.bounces == 0 else "")
         if "no_meso_visibility" in variants:
-            transfer("no_meso_visibility", "baseline: macro transfer without meso-scale visibility (shadow rays "
-                     "ignore the VOTF's holes)", self.scene, ["--no-meso-visibility"],
-                     skip="" if self.has_votf else "no material has a VOTF: the same as the scene's transfer")
+            self._transfer("no_meso_visibility", "baseline: macro transfer without meso-scale visibility (shadow "
+                           "rays ignore the VOTF's holes)", self.scene, flags=["--no-meso-visibility"],
+                           skip="" if self.has_votf else "no material has a VOTF: the same as the scene's transfer")
         for method, assets in self.material_variants.items():
             if assets:  # the scene's own material (no replaced assets) is the main transfer's
-                transfer(f"material_{method}", f"BRT with the {method} material (Fig. 9.8)",
-                         self.material_scene(method), [])
+                self._transfer(f"material_{method}", f"BRT with the {method} material (Fig. 9.8)",
+                               self.material_scene(method))
 
     def material_scene(self, method):
         """The scene file rendering with `method`'s materials (the scene itself for its own)."""
