@@ -111,8 +111,9 @@ class ScenePlan:
     def path(self, *parts):
         return os.path.join(self.work, *parts)
 
-    def add(self, step_id, kind, why, argv, outputs, inputs=(), estimate=1.0, skip="", cwd="."):
-        step = Step(f"{self.name}.{step_id}", kind, why, argv, list(outputs), list(inputs), cwd, estimate, skip)
+    def add(self, step_id, kind, why, argv, outputs, inputs=(), estimate=1.0, skip="", cwd=".", checkpoint=""):
+        step = Step(f"{self.name}.{step_id}", kind, why, argv, list(outputs), list(inputs), cwd, estimate, skip,
+                    checkpoint)
         self.steps.append(step)
         return step
 
@@ -215,7 +216,7 @@ class ScenePlan:
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
         self.add(f"transfer.{variant}", "transfer", why, argv, [out], self._scene_inputs(scene_file),
-                 estimate=self._transfer_estimate() * scale, skip=skip)
+                 estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint")
         if not skip:
             self.transfers[variant] = out
 

@@ -29,6 +29,7 @@ class Step:
     cwd: str = "."
     estimate: float = 0.0    # seconds (rough: see Runner.estimate)
     skip: str = ""           # non-empty: left out of this run, and why
+    checkpoint: str = ""     # a folder an interrupted run leaves (transfer): continue it, --resume
 
 
 class StepFailed(RuntimeError):
@@ -155,6 +156,9 @@ class Runner:
                 os.remove(out)
             os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
         args = [a for a in step.argv[1:] if a != "-q"] if self.progress else step.argv[1:]
+        if step.checkpoint and os.path.isdir(step.checkpoint):
+            args.append("--resume")  # the tool refuses a checkpoint made with other settings
+            print(f"   (continuing the interrupted run in {step.checkpoint})", file=self.log)
         print(f"== {step.id}: {' '.join(step.argv)}", file=self.log)
         self.log.flush()
         start = time.monotonic()

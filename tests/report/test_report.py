@@ -111,6 +111,26 @@ class ReportPipeline(unittest.TestCase):
                       chromium_image_check(os.path.join(copy, "index.html")))
 
 
+class InterruptedTransfer(unittest.TestCase):
+    def test_the_next_run_continues_an_interrupted_transfer_from_its_checkpoint(self):
+        with support.temp_dir() as d:
+            scene = support.tiny_scene(d)
+            cfg = config(d, scene, variants=[])
+            out = os.path.join(d, "report")
+            env = {**os.environ, "BRT_TEST_INTERRUPT_AFTER_CHUNKS": "1", "BRT_COMPRESS": support.TOOLS["brt-compress"],
+                   "BRT_RENDER": support.TOOLS["brt-render"]}
+            first = subprocess.run([support.REPORT, "run", cfg, "-o", out], capture_output=True, text=True, env=env)
+            self.assertNotEqual(first.returncode, 0)
+            self.assertIn("step tiny.transfer.cta failed", first.stderr)
+            checkpoint = os.path.join(out, "work", "tiny", "transfer_cta.brt.checkpoint")
+            self.assertTrue(os.path.isdir(checkpoint))
+            self.assertFalse(os.path.exists(os.path.join(out, "index.html")))
+            code, again = support.run([support.REPORT, "run", cfg, "-o", out])
+            self.assertEqual(code, 0, again)
+            self.assertIn(f"(continuing the interrupted run in {checkpoint})", again)
+            self.assertFalse(os.path.exists(checkpoint))  # a completed run removes it
+
+
 class StabilitySuite(unittest.TestCase):
     def test_every_stiff_and_extreme_case_stays_within_its_bound(self):
         with support.temp_dir() as d:
