@@ -5,6 +5,8 @@ which the test reads back through headless Chromium."""
 import html
 import os
 
+from .steps import write_text
+
 STYLE = """body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em}
 table{border-collapse:collapse;margin:.5em 0 1.5em}td,th{border:1px solid #bbb;padding:2px 8px;font-size:13px}
 th{background:#eee}img{max-width:100%;border:1px solid #ccc}.note{color:#555;font-size:13px}"""
@@ -61,7 +63,5 @@ def write(report_dir, results, grids, stability_rows, plan_notes, title):
                              for s in stability_rows]))
     parts.append(CHECK + "</body></html>")
     path = os.path.join(report_dir, "index.html")
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(parts))
-    os.replace(path + ".tmp", path)
+    write_text(path, "\n".join(parts))
     return path

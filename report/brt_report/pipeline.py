@@ -215,7 +215,7 @@ class ScenePlan:
         out = self.path(f"transfer_{variant}.brt")
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
-        self.add(f"transfer.{variant}", "transfer", why, argv, [out], self._scene_inputs(scene_file),
+        self.add(f"transfer.{variant}", "transfer", why, argv, [out], scenes.scene_inputs(scene_file),
                  estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint")
         if not skip:
             self.transfers[variant] = out
@@ -253,22 +253,12 @@ class ScenePlan:
             return self.scene
         return scenes.write_variant(self.scene, self.path(f"scene_material_{method}.json"), assets)
 
-    def _scene_inputs(self, scene_file):
-        """A scene file and the files it names (their hashes key the steps reading them)."""
-        data = scenes.load(scene_file)
-        folder = os.path.dirname(os.path.abspath(scene_file))
-        files = [scene_file]
-        files += [os.path.join(folder, m["asset"]) for m in scenes.bi_scale_materials(data).values()]
-        files += [os.path.join(folder, o["mesh"]) for o in data.get("objects", []) if "mesh" in o]
-        env = data.get("environment", {}).get("map")
-        return files + ([os.path.join(folder, env)] if env else [])
-
     # -- renders --------------------------------------------------------------------------
     def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6):
         out = self.path("renders", f"{role}.exr")
         w, h = scenes.load(scene_file).get("camera", {}).get("resolution", [512, 512])
         argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
-        inputs = self._scene_inputs(scene_file) + [a for a in args if a.endswith(".brt")]
+        inputs = scenes.scene_inputs(scene_file) + [a for a in args if a.endswith(".brt")]
         if reference:
             argv += ["--reference", self.renders["ground_truth"]]
             inputs.append(self.renders["ground_truth"])

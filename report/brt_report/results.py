@@ -8,6 +8,7 @@ import math
 import os
 
 from .pipeline import parse_transfer_stdout
+from .steps import write_text
 
 
 def render_stats(path):
@@ -153,13 +154,13 @@ def write_tables(results, report_dir):
     md.write("| | " + " | ".join(names) + " |\n|---|" + "---|" * len(names) + "\n")
     for k in keys:
         md.write(f"| {k} | " + " | ".join(c[k] for c in columns) + " |\n")
-    with open(os.path.join(report_dir, "table.md"), "w") as f:
-        f.write(md.getvalue())
-    with open(os.path.join(report_dir, "table.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["row"] + names)
-        for k in keys:
-            w.writerow([k] + [c[k] for c in columns])
+    write_text(os.path.join(report_dir, "table.md"), md.getvalue())
+    table = io.StringIO()
+    w = csv.writer(table)
+    w.writerow(["row"] + names)
+    for k in keys:
+        w.writerow([k] + [c[k] for c in columns])
+    write_text(os.path.join(report_dir, "table.csv"), table.getvalue())
     dec = io.StringIO()
     for r in results:
         dec.write(f"## {r.name}\n\n| render | error vs GT | seconds | spp | FPS | note |\n|---|---|---|---|---|---|\n")
@@ -167,6 +168,5 @@ def write_tables(results, report_dir):
             dec.write(f"| {row['what']} | {_err(row['error'])} | {_num(row['seconds'])} | {row['spp'] or ''} | "
                       f"{_num(row['fps'])} | {row['note']} |\n")
         dec.write("\n")
-    with open(os.path.join(report_dir, "decomposition.md"), "w") as f:
-        f.write(dec.getvalue())
+    write_text(os.path.join(report_dir, "decomposition.md"), dec.getvalue())
     return md.getvalue(), dec.getvalue()

@@ -8,6 +8,8 @@ import os
 
 import numpy
 
+from .steps import write_text
+
 
 def load(path):
     """A JSON file; a missing or malformed one is a ValueError naming it."""
@@ -56,9 +58,19 @@ def write_variant(scene_path, out_path, materials=None, resolution=None):
                 return out_path
     except OSError:
         pass
-    with open(out_path, "w") as f:
-        f.write(text)
+    write_text(out_path, text)
     return out_path
+
+
+def scene_inputs(scene_file):
+    """A scene file and the files it names (their hashes key the steps reading them)."""
+    data = load(scene_file)
+    folder = os.path.dirname(os.path.abspath(scene_file))
+    files = [scene_file]
+    files += [os.path.join(folder, m["asset"]) for m in bi_scale_materials(data).values()]
+    files += [os.path.join(folder, o["mesh"]) for o in data.get("objects", []) if "mesh" in o]
+    env = data.get("environment", {}).get("map")
+    return files + ([os.path.join(folder, env)] if env else [])
 
 
 def bi_scale_materials(scene):

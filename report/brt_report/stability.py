@@ -9,7 +9,7 @@ import re
 import subprocess
 
 from . import scenes
-from .steps import Step
+from .steps import Step, read_stamp, write_text
 
 # A non-finite number in what a tool printed; "PSNR inf dB" is an exact match (zero error).
 NON_FINITE = re.compile(r"(?<!PSNR )\b(nan|inf|infinity)\b", re.IGNORECASE)
@@ -76,8 +76,7 @@ class Suite:
         os.makedirs(self.dir, exist_ok=True)
         text = json.dumps(data, indent=1)
         if not os.path.exists(path) or open(path).read() != text:
-            with open(path, "w") as f:
-                f.write(text)
+            write_text(path, text)
         return path
 
     def brt_chain(self, sid, scene, lighting, transfer_args=(), ground_truth=True):
@@ -85,7 +84,7 @@ class Suite:
         transfer = self.compress(f"transfer.{sid}", f"stability: {sid}: the transfer",
                                  ["transfer", scene, "--srbf", "162", "--directions", "2048", "--bounce-directions",
                                   "256"] + list(transfer_args), self.p(f"{sid}_transfer.brt"),
-                                 scenes_inputs(scene))
+                                 scenes.scene_inputs(scene))
         gt = self.render(f"{sid}_gt", scene, "ground-truth", 16) if ground_truth else None
         brt = self.render(f"{sid}_brt", scene, "brt", 4, ["--transfer", transfer, "--lighting", lighting],
                           reference=gt)
@@ -158,7 +157,7 @@ class Suite:
                               self.p("sky_2562.brt"), [self.sky], estimate=10)
         t2562 = self.compress("transfer.2562", "stability: a transfer on 2562 SRBFs",
                               ["transfer", sun, "--srbf", "2562", "--directions", "16384", "--bounce-directions",
-                               "256"], self.p("sun_transfer_2562.brt"), scenes_inputs(sun), estimate=45)
+                               "256"], self.p("sun_transfer_2562.brt"), scenes.scene_inputs(sun), estimate=45)
         b2562 = self.render("sun_brt_2562", sun, "brt", 4, ["--transfer", t2562, "--lighting", dense], reference=gt)
         self.case("2562 SRBFs", "the densest uniform set the spec uses, for lighting and transfer",
                   "BRT vs ground truth within 1.5x of the 162-lobe transfer's (+0.02)",
@@ -245,8 +244,10 @@ class Suite:
         self.cases.append((name, checks, bound, check))
 
     def stdout(self, sid):
-        with open(_stamp(self.steps, f"stability.{sid}")) as f:
-            return json.load(f)["stdout"]
+        """What step `stability.SID` printed when it ran ("" if it has not)."""
+        step = next(s for s in self.steps if s.id == f"stability.{sid}")
+        stamp = read_stamp(step)
+        return stamp["stdout"] if stamp else ""
 
     def lighting_info(self, asset):
         """The fit's energy ratio and largest bandwidth, from `brt-compress info`."""
@@ -292,8 +293,7 @@ class Suite:
             if s["nan"] or s["inf"]:
                 bad.append(f"{os.path.basename(img)}: {s['nan']:.0f} NaN, {s['inf']:.0f} Inf")
         for step in self.steps:
-            text = self.stdout(step.id[len("stability."):]) if os.path.exists(_stamp(self.steps, step.id)) else ""
-            if NON_FINITE.search(text):
+            if NON_FINITE.search(self.stdout(step.id[len("stability."):])):
                 bad.append(f"{step.id} printed a non-finite number")
         rows = [{"case": "every image and tool output", "checks": "no NaN or Inf anywhere",
                  "measured": "; ".join(bad) or f"{len(self.images)} images, {len(self.steps)} steps: all finite",
@@ -307,22 +307,10 @@ class Suite:
         return rows
 
     def write(self, rows):
-        with open(os.path.join(self.report_dir, "stability.md"), "w") as f:
-            f.write("| case | what it checks | measured | bound | result |\n|---|---|---|---|---|\n")
-            for r in rows:
-                f.write(f"| {r['case']} | {r['checks']} | {r['measured']} | {r['bound']} | "
-                        f"{'pass' if r['ok'] else 'FAIL'} |\n")
-
-
-def scenes_inputs(scene):
-    data = scenes.load(scene)
-    return [scene, data["materials"]["m"]["asset"], data["objects"][0]["mesh"], data["environment"]["map"]]
-
-
-def _stamp(steps, sid):
-    step = next(s for s in steps if s.id == sid)
-    first = os.path.abspath(step.outputs[0])
-    return os.path.join(os.path.dirname(first), ".steps", os.path.basename(first) + ".json")
+        lines = ["| case | what it checks | measured | bound | result |", "|---|---|---|---|---|"]
+        lines += [f"| {r['case']} | {r['checks']} | {r['measured']} | {r['bound']} | {'pass' if r['ok'] else 'FAIL'} |"
+                  for r in rows]
+        write_text(os.path.join(self.report_dir, "stability.md"), "\n".join(lines) + "\n")
 
 
 def _relative(image, reference):

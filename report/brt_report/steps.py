@@ -76,7 +76,7 @@ class Runner:
     # -- keys and stamps -------------------------------------------------------------
     def key(self, step):
         # Paths relative to the stamp's folder: a moved tree keeps its keys.
-        here = os.path.dirname(self._stamp_path(step))
+        here = os.path.dirname(stamp_path(step))
 
         def rel(path):
             return os.path.relpath(os.path.abspath(path), here)
@@ -87,30 +87,18 @@ class Runner:
                  "inputs": {rel(p): _hash_path(p, self._hashes) for p in step.inputs}}
         return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
 
-    @staticmethod
-    def _stamp_path(step):
-        first = os.path.abspath(step.outputs[0])
-        return os.path.join(os.path.dirname(first), ".steps", os.path.basename(first) + ".json")
-
-    def stamp(self, step):
-        try:
-            with open(self._stamp_path(step)) as f:
-                return json.load(f)
-        except (OSError, ValueError):
-            return None
-
     def status(self, step):
         """'skip', 'reuse' or 'run' (inputs not built yet count as changed)."""
         if step.skip:
             return "skip"
         if self.force or not all(os.path.exists(p) for p in step.inputs + step.outputs):
             return "run"
-        s = self.stamp(step)
+        s = read_stamp(step)
         return "reuse" if s and s.get("key") == self.key(step) else "run"
 
     def estimate(self, step):
         """The last run's time of this step if there was one, else the step's own guess."""
-        s = self.stamp(step)
+        s = read_stamp(step)
         return s["seconds"] if s and "seconds" in s else step.estimate
 
     # -- the plan ----------------------------------------------------------------------
@@ -148,7 +136,7 @@ class Runner:
         if status == "skip":
             return None
         if status == "reuse":
-            return self.stamp(step)
+            return read_stamp(step)
         for out in step.outputs:  # the tools refuse to overwrite
             if os.path.isdir(out):
                 shutil.rmtree(out)
@@ -173,13 +161,32 @@ class Runner:
         if missing:
             raise StepFailed(f"step {step.id} did not write {', '.join(missing)}")
         stamp = {"key": self.key(step), "seconds": seconds, "stdout": p.stdout, "argv": step.argv}
-        os.makedirs(os.path.dirname(self._stamp_path(step)), exist_ok=True)
-        tmp = self._stamp_path(step) + ".tmp"
-        with open(tmp, "w") as f:
-            json.dump(stamp, f, indent=1)
-        os.replace(tmp, self._stamp_path(step))
+        os.makedirs(os.path.dirname(stamp_path(step)), exist_ok=True)
+        write_text(stamp_path(step), json.dumps(stamp, indent=1))
         print(f"   ({seconds:.1f} s)", file=self.log)
         return stamp
+
+
+def stamp_path(step):
+    """`.steps/OUTPUT.json` beside the step's first output."""
+    first = os.path.abspath(step.outputs[0])
+    return os.path.join(os.path.dirname(first), ".steps", os.path.basename(first) + ".json")
+
+
+def read_stamp(step):
+    """The stamp of a step's last run, or None."""
+    try:
+        with open(stamp_path(step)) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def write_text(path, text):
+    """Writes a file whole or not at all (a temporary renamed over it)."""
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
 
 
 def _duration(seconds):
