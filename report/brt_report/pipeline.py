@@ -1,6 +1,7 @@
 """The work a report needs for one scene, as steps (steps.Step), with the skip rules
 applied and said: README "brt-report" lists the steps and the rules."""
 
+import json
 import os
 import re
 import subprocess
@@ -32,6 +33,10 @@ def scene_settings(entry, config_dir, where):
         raise ValueError(f"{where}: unknown key(s) {', '.join(sorted(unknown))} (expected {', '.join(DEFAULTS)})")
     if not isinstance(entry.get("scene"), str):
         raise ValueError(f"{where}.scene: expected the path of a scene file")
+    for key, value in entry.items():  # the type of each default (name and fps_resolution: str, [w, h])
+        expected = type(DEFAULTS[key]) if DEFAULTS[key] is not None else {"name": str, "fps_resolution": list}.get(key)
+        if expected and not isinstance(value, expected) or isinstance(value, bool) and expected is not bool:
+            raise ValueError(f"{where}.{key}: expected {_type_name(expected)}, got {json.dumps(value)}")
     s = {**DEFAULTS, **entry}
     s["scene"] = os.path.normpath(os.path.join(config_dir, entry["scene"]))
     if not os.path.exists(s["scene"]):
@@ -41,6 +46,10 @@ def scene_settings(entry, config_dir, where):
     if bad:
         raise ValueError(f"{where}.variants: unknown {', '.join(sorted(bad))} (expected some of {', '.join(sorted(VARIANTS))})")
     return s
+
+
+def _type_name(t):
+    return {int: "a whole number", list: "a list", dict: "an object", str: "a string"}.get(t, t.__name__)
 
 
 def obj_vertex_count(path):

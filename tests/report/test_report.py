@@ -156,7 +156,11 @@ class ReportConfig(unittest.TestCase):
             bad = os.path.join(d, "bad.json")
             for content, expected in (({"scenes": [], "colour": 1}, "unknown key(s) colour"),
                                       ({"scenes": [{"scene": "nope.json"}]}, "scenes[0].scene: "),
-                                      ({"scenes": [{"scene": "nope.json", "spp": 3}]}, "unknown key(s) spp")):
+                                      ({"scenes": [{"scene": "nope.json", "spp": 3}]}, "unknown key(s) spp"),
+                                      ({"scenes": [{"scene": bad, "lighting": 5}]},
+                                       "scenes[0].lighting: expected an object, got 5"),
+                                      ({"scenes": [{"scene": bad, "brt_spp": "16"}]},
+                                       "scenes[0].brt_spp: expected a whole number, got \"16\"")):
                 with open(bad, "w") as f:
                     json.dump(content, f)
                 code, out = support.run([support.REPORT, "run", bad, "-o", os.path.join(d, "out")])
