@@ -1,5 +1,7 @@
 #include "core/meso/material_evaluation.h"
 
+#include "core/math/bfloat16.h"
+
 #include <algorithm>
 
 #include <cmath>
@@ -19,6 +21,13 @@ float dot(const float* a, const float* b, std::size_t n) {
   for (; i < n; ++i) sum += a[i] * b[i];
   for (float x : acc) sum += x;
   return sum;
+}
+
+// Asks the cache for the lines of [p, p + bytes) without waiting for them.
+void prefetch(const void* p, std::size_t bytes) {
+  const char* first = static_cast<const char*>(p);
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(first + b);
+  __builtin_prefetch(first + bytes - 1);  // the last line, when [p, p + bytes) is not line-aligned
 }
 
 // Reconstruction scratch without an allocation per lookup (lookups run inside Embree
@@ -64,9 +73,15 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t 
   }
   if (table_floats * sizeof(float) <= table_limit_bytes) {
     tabulate_light_weights(table_floats);
-    build_mip_levels();
+    build_shade_levels();
     grey_ = channels_equal();
   }
+}
+
+std::size_t MaterialEvaluator::table_bytes() const {
+  std::size_t bytes = (table_.size() + votf_table_.size()) * sizeof(float);
+  for (const ShadeLevel& level : shade_levels_) bytes += level.table.size() * sizeof(std::uint16_t);
+  return bytes;
 }
 
 bool MaterialEvaluator::channels_equal() const {
@@ -119,26 +134,35 @@ void MaterialEvaluator::tabulate_light_weights(std::size_t floats) {
   table_ = std::move(table);
 }
 
-void MaterialEvaluator::build_mip_levels() {
+void MaterialEvaluator::build_shade_levels() {
+  auto store = [this](int width, int height, const std::vector<float>& table) {
+    ShadeLevel level{width, height, std::vector<std::uint16_t>(table.size())};
+    for (std::size_t i = 0; i < table.size(); ++i) level.table[i] = to_bfloat16(table[i]);
+    shade_levels_.push_back(std::move(level));
+  };
   int w = m_.width, h = m_.height;
+  store(w, h, table_);
+  std::vector<float> finer_level;  // the float level the next one averages (table_ first)
   const float* finer = table_.data();
   for (int level = 1; w % 2 == 0 && h % 2 == 0; ++level) {
-    MipLevel next{w / 2, h / 2, std::vector<float>(table_.size() >> (2 * level))};
+    const int nw = w / 2, nh = h / 2;
+    std::vector<float> next(table_.size() >> (2 * level));
     for (std::size_t view = 0; view < m_.views.size(); ++view) {
       const std::size_t n = 3 * view_used_[view];
       const float* src = finer + (view_start_[view] >> (2 * (level - 1)));
-      float* dst = next.table.data() + (view_start_[view] >> (2 * level));
-      for (int y = 0; y < next.height; ++y)
-        for (int x = 0; x < next.width; ++x) {
+      float* dst = next.data() + (view_start_[view] >> (2 * level));
+      for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x) {
           const float* a = src + (std::size_t(2 * y) * w + 2 * x) * n;
           const float* b = a + std::size_t(w) * n;  // the row below
-          float* out = dst + (std::size_t(y) * next.width + x) * n;
+          float* out = dst + (std::size_t(y) * nw + x) * n;
           for (std::size_t i = 0; i < n; ++i) out[i] = 0.25f * (a[i] + a[n + i] + b[i] + b[n + i]);
         }
     }
-    mips_.push_back(std::move(next));
-    finer = mips_.back().table.data();
-    w /= 2, h /= 2;
+    store(nw, nh, next);
+    finer_level = std::move(next);
+    finer = finer_level.data();
+    w = nw, h = nh;
   }
 }
 
@@ -210,14 +234,27 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
   }
   // The mip level whose texels are nearest the footprint in scale (log2 rounded: measured
   // at level 2 of the bunny against the ground truth 0.0759, rounding down 0.0765).
-  const std::size_t level =
-      footprint >= std::sqrt(2.0)
-          ? std::min(mips_.size(), static_cast<std::size_t>(std::lround(std::log2(std::min(footprint, 1e9)))))
-          : 0;
-  const float* table = level == 0 ? table_.data() : mips_[level - 1].table.data();
-  const int width = level == 0 ? m_.width : mips_[level - 1].width;
-  const int height = level == 0 ? m_.height : mips_[level - 1].height;
+  // (Level L for footprints in [2^(L - 1/2), 2^(L + 1/2)): log2 rounded, without a log2 per hit.)
+  std::size_t level = 0;
+  for (double edge = std::sqrt(2.0); level + 1 < shade_levels_.size() && footprint >= edge; edge *= 2) ++level;
+  const ShadeLevel& tables = shade_levels_[level];
+  const int width = tables.width, height = tables.height;
   const Texels k = texels(s, t, width, height);
+  auto row_of = [&](std::size_t view_sample, int c) {
+    return tables.table.data() + (view_start_[view_sample] >> (2 * level)) +
+           (k.y[c] * std::size_t(width) + k.x[c]) * 3 * view_used_[view_sample];
+  };
+  // Every table row and incident-light row this hit reads, asked for before any is used:
+  // they are scattered (mostly cache misses), and asking for all at once overlaps the waits.
+  for (int v = 0; v < 3; ++v) {
+    if (!(wv.weight[v] > 0)) continue;
+    const std::size_t view_sample = wv.index[v], bytes = 3 * view_used_[view_sample] * sizeof(std::uint16_t);
+    for (int c = 0; c < 4; ++c)
+      if (k.w[c] > 0) prefetch(row_of(view_sample, c), bytes);
+    for (const auto& [begin, end] : view_rows_[view_sample])
+      for (int j = 0; j < 3; ++j)
+        for (std::size_t ch = 0; ch < 3; ++ch) prefetch(corners[j] + ch * basis_size_ + begin, (end - begin) * 4);
+  }
   // View samples with the same rows (the same clusters: neighbouring views mostly are) blend
   // their texels' rows into one group first (element-wise: vectorised), so the incident
   // light is interpolated and dotted once per group instead of once per view sample.
@@ -237,9 +274,8 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
     for (int c = 0; c < 4; ++c) {
       if (!(k.w[c] > 0)) continue;
       const float w = static_cast<float>(wv.weight[v] * k.w[c]);
-      const float* row =
-          table + (view_start_[view_sample] >> (2 * level)) + (k.y[c] * std::size_t(width) + k.x[c]) * 3 * used;
-      for (std::size_t i = 0; i < 3 * used; ++i) rows[i] += w * row[i];
+      const std::uint16_t* row = row_of(view_sample, c);
+      for (std::size_t i = 0; i < 3 * used; ++i) rows[i] += w * from_bfloat16(row[i]);
     }
   }
   for (int g = 0; g < groups; ++g) {

@@ -5,6 +5,8 @@
 // bilinearly with periodic wrap (texel (i, j) centred at ((i + 0.5)/W, (j + 0.5)/H),
 // core/meso/tile_coordinates.h). The transfer precompute, the path tracer's bi-scale mode
 // and the plugin evaluate materials only through this class.
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "core/asset/material_asset.h"
@@ -19,7 +21,9 @@ class MaterialEvaluator {
   // contractions: the bounce transfer was 10x slower without it, and the VOTF lookups in
   // the occlusion filter a quarter of the direct transfer's time).
   explicit MaterialEvaluator(const MaterialAsset& material, std::size_t table_limit_bytes = std::size_t(256) << 20);
-  std::size_t table_bytes() const { return (table_.size() + votf_table_.size()) * sizeof(float); }
+  // The tables' memory: light weights (float, for light_weights and btf; bfloat16 levels
+  // for shade) and VOTF distances.
+  std::size_t table_bytes() const;
 
   // The light basis of the compressed BTF: for each cluster c of its view clustering, the
   // rows of its light factor U^c_l, interpolated at `light` (tile frame). Layout: cluster
@@ -45,7 +49,8 @@ class MaterialEvaluator {
   // level of a mipmap of the table (level L averages 2^L x 2^L texels) whose texel is
   // nearest the pixel (log2 rounded), so the texture is filtered rather than aliased (and
   // read from a table that fits in cache); below, and without a table, the texels
-  // themselves.
+  // themselves. With a table the weights are read in bfloat16: each weight within 2^-9 of
+  // light_weights()' (relative), so the result is within 2^-9 sum |weight x incident|.
   Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3],
             double footprint = 0) const {
     return shade(view_weights(view), s, t, corners, corner_weights, footprint);
@@ -60,7 +65,8 @@ class MaterialEvaluator {
   // material, whose light needs one channel, not three. Decided from the weights table;
   // a material too large for one is taken as coloured.
   bool grey() const { return grey_; }
-  std::size_t mip_levels() const { return 1 + mips_.size(); }  // with the texels themselves
+  // With the texels themselves (1 without a table).
+  std::size_t mip_levels() const { return std::max<std::size_t>(1, shade_levels_.size()); }
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
   double signed_distance(Vec3 view, double s, double t) const { return signed_distance(view_weights(view), s, t); }
@@ -91,7 +97,7 @@ class MaterialEvaluator {
   // over everything but the light mode).
   void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
   void tabulate_light_weights(std::size_t floats);
-  void build_mip_levels();
+  void build_shade_levels();
   bool channels_equal() const;
 
   const MaterialAsset& m_;
@@ -107,13 +113,16 @@ class MaterialEvaluator {
   // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
   std::vector<float> table_;
   bool grey_ = false;
-  // Coarser levels of table_, level L at mips_[L - 1] (the same layout, view v's first
-  // float at view_start_[v] / 4^L), while both sides of the texel grid stay even.
-  struct MipLevel {
+  // What shade() reads: table_ and its coarser levels in bfloat16 (shading reads rows
+  // scattered over texels and views, bound by memory: half the bytes of float, for a
+  // rounding of at most 2^-9 per weight). Level L averages 2^L x 2^L texels of table_ (in
+  // float, then rounded), view v's first value at view_start_[v] / 4^L; levels are added
+  // while both sides of the texel grid stay even.
+  struct ShadeLevel {
     int width = 0, height = 0;
-    std::vector<float> table;
+    std::vector<std::uint16_t> table;
   };
-  std::vector<MipLevel> mips_;
+  std::vector<ShadeLevel> shade_levels_;
   Tensor votf_table_;  // (view, x, y)
 };
 

@@ -75,6 +75,10 @@ float coverage(const brt_plugin_instance* instance, const brt_hit* hit) {
   return static_cast<float>(instance->shading.coverage(*hit));
 }
 
+uint32_t accept_needs(const brt_plugin_instance* instance, uint32_t) {
+  return instance->shading.keeps_every_hit() ? BRT_KEEPS_EVERY_HIT : 0;  // it reads no position, normal or uv
+}
+
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
                                   BRT_SHADING_ABI_MINOR,
@@ -89,7 +93,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   eval,
                                   pdf,
                                   sample,
-                                  coverage};
+                                  coverage,
+                                  accept_needs};
 
 }  // namespace
 

@@ -105,7 +105,7 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
     BoundMesh b;
     b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
     bind_surface(b, m);
-    meshes_[mesh_id] = std::move(b);
+    store(mesh_id, std::move(b));
     return;
   }
   std::size_t object = transfer_.objects.size();
@@ -128,7 +128,12 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   if (!lambert()) bind_surface(b, m);
   b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
   b.radiance->relight(lighting_);
-  meshes_[mesh_id] = std::move(b);
+  store(mesh_id, std::move(b));
+}
+
+void ShadingInstance::store(std::uint32_t mesh_id, BoundMesh mesh) {
+  if (meshes_.size() <= mesh_id) meshes_.resize(mesh_id + 1);
+  meshes_[mesh_id] = std::make_unique<BoundMesh>(std::move(mesh));
 }
 
 void ShadingInstance::bind_surface(BoundMesh& b, const brt_mesh_view& m) const {
@@ -180,11 +185,12 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[i][j] = frame.environment_rotation[3 * i + j];
   lighting_ = rotated(map_lighting_, r);
-  for (auto& [id, mesh] : meshes_) mesh.radiance->relight(lighting_);
+  for (const auto& mesh : meshes_)
+    if (mesh) mesh->radiance->relight(lighting_);
 }
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
-  if (lambert() || !votf_) return true;
+  if (keeps_every_hit()) return true;
   if (visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   BiScaleSurface::Lookup lookup;

@@ -36,7 +36,6 @@
 //                occlusion rule
 // Relative paths are resolved against the scene's folder.
 #include <atomic>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +58,9 @@ class ShadingInstance {
   // rotate_y: the host's frame says the whole turn).
   void begin_frame(const brt_frame& frame);
   bool accept(const brt_hit& hit) const;
+  // accept() is true for every hit (a Lambert object, no VOTF, or "votf": false): the host
+  // need not ask.
+  bool keeps_every_hit() const { return lambert() || !votf_ || !evaluator_->has_votf(); }
   // The fraction of its pixel a camera hit covers (1 without anti-aliasing, for other rays
   // and for Lambert objects).
   double coverage(const brt_hit& hit) const;
@@ -77,7 +79,9 @@ class ShadingInstance {
     std::unique_ptr<BiScaleSurface> surface;
     std::unique_ptr<VertexRadiance> radiance;
   };
-  const BoundMesh& mesh(std::uint32_t id) const { return meshes_.at(id); }
+  // A mesh the host bound (it only ever passes ids it bound): an index, not a search, since
+  // every hit asks.
+  const BoundMesh& mesh(std::uint32_t id) const { return *meshes_[id]; }
 
   bool lambert() const { return evaluator_ == nullptr; }
   SurfacePoint point(const brt_hit& hit) const {
@@ -85,6 +89,7 @@ class ShadingInstance {
   }
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
+  void store(std::uint32_t mesh_id, BoundMesh mesh);
 
   std::string material_path_, transfer_path_;
   double tile_size_ = 0, pixel_angle_ = 0;
@@ -96,9 +101,9 @@ class ShadingInstance {
   MaterialAsset material_;
   std::unique_ptr<MaterialEvaluator> evaluator_;
   TransferAsset transfer_;
-  LobeSet map_lighting_, lighting_;  // as fitted to the map; turned to world space
-  float frame_rotation_[9] = {};     // the last frame's (none yet: all zero)
-  std::map<std::uint32_t, BoundMesh> meshes_;
+  LobeSet map_lighting_, lighting_;                 // as fitted to the map; turned to world space
+  float frame_rotation_[9] = {};                    // the last frame's (none yet: all zero)
+  std::vector<std::unique_ptr<BoundMesh>> meshes_;  // by mesh id; null where none is bound
   // Distinct for every instance of the process (the key of its kept hits; an address can be reused).
   const std::uint64_t id_ = next_id_++;
   static inline std::atomic<std::uint64_t> next_id_{1};

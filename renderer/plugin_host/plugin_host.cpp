@@ -71,8 +71,13 @@ bool PluginLibrary::has_surface_model() const {
 }
 
 PluginLibrary::CoverageFunction PluginLibrary::coverage() const {
-  if (table_->abi_minor < 3 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  if (table_->abi_minor < 3 || table_->struct_size < BRT_SHADING_TABLE_SIZE_1_3) return nullptr;
   return table_->coverage;
+}
+
+PluginLibrary::NeedsFunction PluginLibrary::accept_needs() const {
+  if (table_->abi_minor < 4 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  return table_->accept_needs;
 }
 
 void PluginInstance::begin_frame(const brt_frame& frame) const {
@@ -90,6 +95,11 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
                 "' refused its parameters: " + (error[0] ? error : "(no message)"));
   surface_model_ = library_->has_surface_model() && library_->table().surface_model(instance_) != 0;
   coverage_ = library_->coverage();
+  accept_needs_ = library_->accept_needs();
+}
+
+std::uint32_t PluginInstance::accept_needs(std::uint32_t mesh_id) const {
+  return accept_needs_ ? accept_needs_(instance_, mesh_id) : BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
 }
 
 double PluginInstance::coverage(const brt_hit& hit) const {

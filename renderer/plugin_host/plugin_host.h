@@ -29,6 +29,9 @@ class PluginLibrary {
   // The 1.3 coverage of the table, or null.
   using CoverageFunction = float (*)(const brt_plugin_instance*, const brt_hit*);
   CoverageFunction coverage() const;
+  // The 1.4 accept_needs of the table, or null.
+  using NeedsFunction = std::uint32_t (*)(const brt_plugin_instance*, std::uint32_t);
+  NeedsFunction accept_needs() const;
   const std::string& path() const { return path_; }
 
  private:
@@ -66,6 +69,9 @@ class PluginInstance {
   // ABI 1.3: the fraction of its pixel a kept camera hit covers, in (0, 1]; 1 for a plugin
   // without coverage.
   double coverage(const brt_hit& hit) const;
+  // ABI 1.4: what accept() needs on a bound mesh (BRT_KEEPS_EVERY_HIT, or the BRT_HIT_*
+  // fields it reads); every field for an older plugin.
+  std::uint32_t accept_needs(std::uint32_t mesh_id) const;
 
  private:
   std::shared_ptr<PluginLibrary> library_;
@@ -73,6 +79,7 @@ class PluginInstance {
   std::string material_name_;
   bool surface_model_ = false;
   PluginLibrary::CoverageFunction coverage_ = nullptr;
+  PluginLibrary::NeedsFunction accept_needs_ = nullptr;
 };
 
 }  // namespace brt

@@ -17,12 +17,16 @@ constexpr int kTile = 16;
 using PixelStats = FrameRenderer::PixelStats;
 
 void accumulate(PixelStats& p, Rgb L, int sample, std::uint64_t& invalid) {
-  if (sample == 0) p = {};
   if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
     ++invalid;
     L = {};
   }
-  const double v[3] = {L.r, L.g, L.b}, inverse_n = 1.0 / (sample + 1);
+  const double v[3] = {L.r, L.g, L.b};
+  if (sample == 0) {  // the first sample is the mean (no division: interactive frames take one)
+    p = {{v[0], v[1], v[2]}, {0, 0, 0}};
+    return;
+  }
+  const double inverse_n = 1.0 / (sample + 1);
   for (int c = 0; c < 3; ++c) {
     const double delta = v[c] - p.mean[c];
     p.mean[c] += delta * inverse_n;

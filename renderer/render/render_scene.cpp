@@ -84,8 +84,6 @@ void RenderScene::add_plain_object(std::uint32_t index) {
   const PluginInstance* plugin = object.triangle_materials.empty() ? plugin_of(object.material) : nullptr;
   FilterBinding* binding = nullptr;
   if (plugin) {
-    bindings_.push_back(std::make_unique<FilterBinding>(FilterBinding{plugin, &object, index}));
-    binding = bindings_.back().get();
     const std::vector<float> tangents = compute_tangents(object.mesh);
     brt_mesh_view view{static_cast<std::uint32_t>(object.mesh.vertex_count()),
                        static_cast<std::uint32_t>(object.mesh.triangle_count()),
@@ -96,6 +94,13 @@ void RenderScene::add_plain_object(std::uint32_t index) {
                        object.mesh.indices.data(),
                        object.name.c_str()};
     plugins_[object.material]->bind_mesh(index, view);
+    // A mesh whose every hit the plugin keeps gets no filter (ABI 1.4): Embree then keeps
+    // its hits without a call per candidate.
+    const std::uint32_t needs = plugin->accept_needs(index);
+    if (!(needs & BRT_KEEPS_EVERY_HIT)) {
+      bindings_.push_back(std::make_unique<FilterBinding>(FilterBinding{plugin, &object, index, needs}));
+      binding = bindings_.back().get();
+    }
   }
   const unsigned id = top_->add_triangles(object.mesh, binding);
   if (binding) {
@@ -146,14 +151,17 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
     const float t = RTCRayN_tfar(args->ray, args->N, i);
     const float d[3] = {RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
                         RTCRayN_dir_z(args->ray, args->N, i)};
-    const float o[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
-                        RTCRayN_org_z(args->ray, args->N, i)};
-    for (int c = 0; c < 3; ++c) h.position[c] = o[c] + t * d[c];
+    if (binding->needs & BRT_HIT_POSITION) {
+      const float o[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                          RTCRayN_org_z(args->ray, args->N, i)};
+      for (int c = 0; c < 3; ++c) h.position[c] = o[c] + t * d[c];
+    }
     const double len = unit_direction(d, h.ray_direction);
     h.distance = static_cast<float>(context->travelled + t * len);
     const std::uint32_t* tri = &mesh.indices[3 * h.triangle];
-    to_floats(normalized(interpolate3(mesh.normals, tri, h.barycentric[0], h.barycentric[1])), h.normal);
-    if (!mesh.uvs.empty()) {
+    if (binding->needs & BRT_HIT_NORMAL)
+      to_floats(normalized(interpolate3(mesh.normals, tri, h.barycentric[0], h.barycentric[1])), h.normal);
+    if ((binding->needs & BRT_HIT_UV) && !mesh.uvs.empty()) {
       const double b0 = 1.0 - h.barycentric[0] - h.barycentric[1];
       for (int c = 0; c < 2; ++c)
         h.uv[c] = static_cast<float>(b0 * mesh.uvs[2 * tri[0] + c] + h.barycentric[0] * mesh.uvs[2 * tri[1] + c] +
@@ -220,7 +228,8 @@ void RenderScene::fill_hit(unsigned geom, unsigned inst, unsigned prim, float u,
   hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
   Vec3 ns = object.mesh.normals.empty() ? Vec3{} : interpolate3(object.mesh.normals, tri, b1, b2);
   if (a && !object.mesh.normals.empty()) ns = a->normal(ns);
-  hit.shading_normal = length(ns) > 0 ? normalized(ns) : hit.geometric_normal;
+  const double ns_length = length(ns);  // one square root per hit, not two
+  hit.shading_normal = ns_length > 0 ? (1 / ns_length) * ns : hit.geometric_normal;
   for (int c = 0; c < 2; ++c)  // every field is set: hit records are reused
     hit.uv[c] = object.mesh.uvs.empty()
                     ? 0.0

@@ -61,6 +61,7 @@ class RenderScene {
     const PluginInstance* plugin;
     const SceneObject* object;
     std::uint32_t mesh_id;
+    std::uint32_t needs;  // the BRT_HIT_* fields the plugin's accept_hit reads
   };
   void add_plain_object(std::uint32_t index);
   void fill_hit(unsigned geom, unsigned inst, unsigned prim, float u, float v, float t, SurfaceHit& hit) const;

@@ -9,6 +9,7 @@
 #include "compressor/dataset/dataset.h"
 #include "compressor/meso/simulate.h"
 #include "compressor/tensor/compress.h"
+#include "core/math/bfloat16.h"
 #include "core/math/constants.h"
 #include "core/meso/direction_interpolation.h"
 #include "core/meso/material_evaluation.h"
@@ -215,13 +216,18 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
     const double cw[3] = {0.2, 0.5, 0.3};
     const Rgb shaded = e.shade(view, s, t, corners, cw), shaded_contracted = untabulated.shade(view, s, t, corners, cw);
     for (int ch = 0; ch < 3; ++ch) {
-      double want = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        want += double(weights[ch * n + i]) * (cw[0] * corner_rows[0][ch * n + i] + cw[1] * corner_rows[1][ch * n + i] +
-                                               cw[2] * corner_rows[2][ch * n + i]);
+      double want = 0, magnitude = 0;  // magnitude: sum |weight x incident|, the scale of bfloat16 rounding
+      for (std::size_t i = 0; i < n; ++i) {
+        const double term =
+            double(weights[ch * n + i]) * (cw[0] * corner_rows[0][ch * n + i] + cw[1] * corner_rows[1][ch * n + i] +
+                                           cw[2] * corner_rows[2][ch * n + i]);
+        want += term;
+        magnitude += std::fabs(term);
+      }
       const double got[3] = {shaded.r, shaded.g, shaded.b},
                    got_contracted[3] = {shaded_contracted.r, shaded_contracted.g, shaded_contracted.b};
-      ASSERT_NEAR(got[ch], want, 1e-5 * (1 + std::fabs(want))) << k << " " << ch;
+      // The table's shading reads bfloat16 weights (each within 2^-9); the contracted one floats.
+      ASSERT_NEAR(got[ch], want, kBfloat16Epsilon * magnitude + 1e-5 * (1 + std::fabs(want))) << k << " " << ch;
       ASSERT_NEAR(got_contracted[ch], want, 1e-5 * (1 + std::fabs(want))) << k << " " << ch;
     }
     ASSERT_NEAR(e.signed_distance(view, s, t), untabulated.signed_distance(view, s, t), 1e-5) << k;
@@ -257,9 +263,9 @@ TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
 }
 
 // Shading a footprint of sqrt 2 or more texels reads the light-weight mipmap: at a level-1
-// texel centre the shade is the mean of the four level-0 texels it covers (to float
-// rounding: the weights are averaged), and below sqrt 2 texels it is the level-0 shade
-// itself (exactly).
+// texel centre the shade is the mean of the four level-0 texels it covers (to the rounding
+// of the levels' bfloat16 weights: the weights are averaged), and below sqrt 2 texels it is
+// the level-0 shade itself (exactly).
 TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
   const MaterialEvaluator e(*material_);
   ASSERT_EQ(e.mip_levels(), 3u);  // 12, 6 and 3 texels across
@@ -270,6 +276,7 @@ TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
     for (std::size_t i = 0; i < 3 * n; ++i) r.push_back(static_cast<float>(rng.next()));
   const float* const corners[3] = {rows[0].data(), rows[1].data(), rows[2].data()};
   const double cw[3] = {0.5, 0.3, 0.2};
+  std::vector<float> weights(3 * n);
   const Vec3 view = normalized(Vec3{0.2, 1, 0.1});
   const int res = material_->width;
   for (int j = 0; j < res / 2; j += 2)
@@ -277,11 +284,22 @@ TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
       const double s = (i + 0.5) / (res / 2), t = (j + 0.5) / (res / 2);
       const Rgb coarse = e.shade(view, s, t, corners, cw, 2.5);
       Rgb mean{0, 0, 0};
+      double magnitude[3] = {0, 0, 0};  // the mean of sum |weight x incident|: the scale of the rounding
       for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx)
-          mean = mean + 0.25 * e.shade(view, (2 * i + dx + 0.5) / res, (2 * j + dy + 0.5) / res, corners, cw, 0);
-      ASSERT_NEAR(coarse.r, mean.r, 1e-4 * (1 + std::fabs(mean.r))) << i << " " << j;
-      ASSERT_NEAR(coarse.b, mean.b, 1e-4 * (1 + std::fabs(mean.b))) << i << " " << j;
+        for (int dx = 0; dx < 2; ++dx) {
+          const double fs = (2 * i + dx + 0.5) / res, ft = (2 * j + dy + 0.5) / res;
+          mean = mean + 0.25 * e.shade(view, fs, ft, corners, cw, 0);
+          e.light_weights(view, fs, ft, weights.data());
+          for (int ch = 0; ch < 3; ++ch)
+            for (std::size_t k = 0; k < n; ++k) {
+              const std::size_t r = ch * n + k;
+              magnitude[ch] +=
+                  0.25 * std::fabs(weights[r] * (cw[0] * rows[0][r] + cw[1] * rows[1][r] + cw[2] * rows[2][r]));
+            }
+        }
+      // Both sides round each weight to bfloat16 once (2^-9), the coarse one after averaging.
+      ASSERT_NEAR(coarse.r, mean.r, 2 * kBfloat16Epsilon * magnitude[0] + 1e-5) << i << " " << j;
+      ASSERT_NEAR(coarse.b, mean.b, 2 * kBfloat16Epsilon * magnitude[2] + 1e-5) << i << " " << j;
       const Rgb fine = e.shade(view, s, t, corners, cw, 1.4), exact = e.shade(view, s, t, corners, cw, 0);
       ASSERT_EQ(fine.g, exact.g);
     }

@@ -1,6 +1,6 @@
 # Shading plugins that prove the ABI end to end (loaded by the renderer tests as NAME.so
 # from this folder).
-foreach(plugin checker layers bad_abi old_abi no_entry)
+foreach(plugin checker layers needs bad_abi old_abi no_entry)
   if(plugin MATCHES "_abi$")
     add_library(test_${plugin} MODULE wrong_abi_plugin.cpp)
   else()

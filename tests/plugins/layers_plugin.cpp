@@ -1,4 +1,4 @@
-// Test plugin (ABI 1.3): every camera hit covers half its pixel (coverage 0.5), and a
+// Test plugin (ABI 1.3; no 1.4 accept_needs): every camera hit covers half its pixel (coverage 0.5), and a
 // surface shades as the distance the host reports for the hit (all three channels), so a
 // test sees which distance a camera ray continued behind a partly covering surface gets.
 // No parameters.
@@ -33,7 +33,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   nullptr,
                                   nullptr,
                                   nullptr,
-                                  coverage};
+                                  coverage,
+                                  nullptr};
 
 }  // namespace
 

@@ -18,6 +18,7 @@ const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
                                   nullptr,
                                   nullptr,
                                   nullptr,
+                                  nullptr,
                                   nullptr};
 }
 

@@ -113,6 +113,27 @@ TEST(PluginLayers, DistanceBehindAPartlyCoveringSurfaceIsFromTheCamera) {
     }
 }
 
+// ABI 1.4 accept_needs: the host keeps to what a plugin declares its accept_hit reads. The
+// test plugin keeps a hit only when the host did (see tests/plugins/needs_plugin.cpp), so
+// each declaration's plane renders at every pixel (radiance 1, a black environment) only
+// if the host never asked about a mesh declared to keep every hit, left position and
+// normal 0 when only uv was asked for, and filled all three when all were.
+TEST(PluginNeeds, TheHostFillsAndAsksOnlyWhatThePluginDeclares) {
+  test::TempDir dir;
+  test::write_quad_obj(dir.path("plane.obj"), 10, 0.5);
+  for (const std::string needs : {"keeps", "uv", "all"}) {
+    const RenderResult r = test::render_text(
+        R"({"camera": {"eye": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 20, "resolution": [8, 8]},
+            "materials": {"m": {"type": "plugin", "plugin": "test_needs", "parameters": {"needs": ")" +
+            needs + R"("}}},
+            "objects": [{"name": "plane", "mesh": "plane.obj", "material": "m"}],
+            "integrator": {"max_depth": 2}})",
+        dir.path(""), {1, 1, true, kPluginPath});
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) ASSERT_EQ(r.mean.at(x, y).r, 1.0f) << needs << " " << x << " " << y;
+  }
+}
+
 TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   const std::string abi = test::error_of([] { PluginLibrary::load("test_bad_abi", kPluginPath); });
   EXPECT_NE(abi.find("ABI 2.0"), std::string::npos) << abi;
