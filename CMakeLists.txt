@@ -15,6 +15,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Nothing reads errno after a math call: without this every std::sqrt carries a branch to a
+# library call for negative input, and no loop with a square root is vectorised (camera
+# directions, per pixel). Results are unchanged (IEEE square roots are exact either way).
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)

@@ -21,7 +21,8 @@ SurfacePoint BiScaleSurface::point(std::uint32_t triangle, double b1, double b2)
   SurfacePoint p;
   p.normal = normalized(n);
   const Vec3 ortho = t - dot(t, p.normal) * p.normal;
-  p.tangent = length(ortho) > 1e-12 ? normalized(ortho) : any_perpendicular(p.normal);
+  const double ortho_length = length(ortho);  // one square root, not two (every hit asks)
+  p.tangent = ortho_length > 1e-12 ? (1 / ortho_length) * ortho : any_perpendicular(p.normal);
   p.handedness = handedness < 0 ? -1 : 1;
   const TileCoordinates tc = tile_coordinates(u, v, tile_size_);
   p.s = tc.s;

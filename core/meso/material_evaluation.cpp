@@ -215,7 +215,15 @@ void MaterialEvaluator::light_weights(const DirectionWeights& wv, double s, doub
 
 Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, const float* const corners[3],
                              const double corner_weights[3], double footprint) const {
-  thread_local std::vector<float> incident, weights;  // per pixel: no allocation
+  // Per-thread scratch, one thread-local lookup per call (in a loaded plugin each is a
+  // call to __tls_get_addr): no allocation per pixel.
+  struct Scratch {
+    std::vector<float> incident, weights, group_rows[3];
+  };
+  thread_local Scratch scratch;
+  std::vector<float>& incident = scratch.incident;
+  std::vector<float>& weights = scratch.weights;
+  std::vector<float>* const group_rows = scratch.group_rows;
   incident.resize(3 * basis_size_);
   const float cw[3] = {static_cast<float>(corner_weights[0]), static_cast<float>(corner_weights[1]),
                        static_cast<float>(corner_weights[2])};
@@ -258,7 +266,6 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
   // View samples with the same rows (the same clusters: neighbouring views mostly are) blend
   // their texels' rows into one group first (element-wise: vectorised), so the incident
   // light is interpolated and dotted once per group instead of once per view sample.
-  thread_local std::vector<float> group_rows[3];
   std::size_t group_view[3];  // a view sample of each group, for its rows
   int groups = 0;
   for (int v = 0; v < 3; ++v) {
@@ -268,7 +275,8 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
     while (g < groups && view_rows_[group_view[g]] != view_rows_[view_sample]) ++g;
     if (g == groups) {
       group_view[groups++] = view_sample;
-      group_rows[g].assign(3 * used, 0.0f);
+      if (group_rows[g].size() < 3 * used) group_rows[g].resize(3 * used);  // grows once, then only zeroed
+      std::fill_n(group_rows[g].begin(), 3 * used, 0.0f);
     }
     float* rows = group_rows[g].data();
     for (int c = 0; c < 4; ++c) {

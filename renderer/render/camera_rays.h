@@ -24,15 +24,29 @@ class CameraRays {
   Vec3 origin() const { return eye_; }
   // Direction through image position (x, y) in pixels (fractional).
   Vec3 direction(double x, double y) const {
-    const double sx = x * x_scale_ - x_offset_, sy = y_offset_ - y * y_scale_;
-    const Vec3 d = forward_ + sx * right_ + sy * up_;
+    Vec3 d;
+    directions(&x, &y, 1, &d);
+    return d;
+  }
+  // direction() of n image positions at once (n <= 8): the same bits, the square roots and
+  // divisions of all n in one vectorised pass instead of a latency-bound chain each.
+  void directions(const double* x, const double* y, int n, Vec3* out) const {
+    float length_squared[8], inverse[8];
+    for (int i = 0; i < n; ++i) {
+      out[i] = unnormalised(x[i], y[i]);
+      length_squared[i] = static_cast<float>(dot(out[i], out[i]));
+    }
     // Unit to float precision, what Embree traces: a float square root and division are a
     // few times faster than double ones, and this runs per camera sample.
-    const float inverse = 1.0f / std::sqrt(static_cast<float>(dot(d, d)));
-    return inverse * d;
+    for (int i = 0; i < n; ++i) inverse[i] = 1.0f / std::sqrt(length_squared[i]);
+    for (int i = 0; i < n; ++i) out[i] = inverse[i] * out[i];
   }
 
  private:
+  Vec3 unnormalised(double x, double y) const {
+    const double sx = x * x_scale_ - x_offset_, sy = y_offset_ - y * y_scale_;
+    return forward_ + sx * right_ + sy * up_;
+  }
   Vec3 eye_, forward_, right_, up_;
   double x_scale_, x_offset_, y_scale_, y_offset_;
 };

@@ -15,7 +15,37 @@ constexpr int kMaxLayers = 4;  // partly covering layers a camera ray blends bef
 
 double power_heuristic(double a, double b) { return a * a / (a * a + b * b); }
 
+// A plugin surface's own radiance towards the ray (the plugin does its own lighting), and in
+// `alpha` the fraction of its pixel it covers (ABI 1.3): below 1 only for a camera ray that
+// may still blend layers.
+Rgb plugin_radiance(const PathContext& c, const PluginInstance& plugin, const SurfaceHit& hit, Vec3 direction,
+                    brt_ray_kind kind, double travelled, bool may_blend, double& alpha) {
+  const brt_hit h = c.geometry.plugin_hit(hit, direction, kind, travelled);
+  const float view[3] = {-h.ray_direction[0], -h.ray_direction[1], -h.ray_direction[2]};
+  float out[3] = {0, 0, 0};
+  plugin.shade(h, view, out);
+  alpha = kind == BRT_RAY_CAMERA && may_blend ? plugin.coverage(h) : 1.0;
+  return {out[0], out[1], out[2]};
+}
+
 }  // namespace
+
+bool trace_camera_path_end(const PathContext& c, Vec3 direction, const SurfaceHit* hit, std::uint64_t& rays,
+                           Rgb& radiance) {
+  if (!hit) {
+    double pdf;
+    radiance = c.environment.black() ? Rgb{} : c.environment.evaluate(direction, pdf);
+  } else {
+    const PluginInstance* plugin =
+        hit->material->kind == Material::Kind::plugin ? c.geometry.plugin_of(hit->material_index) : nullptr;
+    if (!plugin || plugin->surface_model()) return false;
+    double alpha;
+    radiance = plugin_radiance(c, *plugin, *hit, direction, BRT_RAY_CAMERA, 0, true, alpha);
+    if (alpha < 1) return false;  // layers to blend: the whole path
+  }
+  ++rays;
+  return true;
+}
 
 Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays,
                const PrimaryHit* primary_hit) {
@@ -54,14 +84,11 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const PluginInstance* plugin =
         material.kind == Material::Kind::plugin ? c.geometry.plugin_of(hit.material_index) : nullptr;
     if (plugin && !plugin->surface_model()) {  // the plugin does its own lighting
-      const brt_hit h = c.geometry.plugin_hit(hit, direction, kind, travelled);
-      const float view[3] = {-h.ray_direction[0], -h.ray_direction[1], -h.ray_direction[2]};
-      float out[3] = {0, 0, 0};
-      plugin->shade(h, view, out);
       // Visibility anti-aliasing (ABI 1.3): a camera hit covering part of its pixel adds
       // that part; the rest of the pixel sees what lies behind, through the same vertex.
-      const double alpha = kind == BRT_RAY_CAMERA && layers < kMaxLayers ? plugin->coverage(h) : 1.0;
-      radiance += alpha * (throughput * Rgb{out[0], out[1], out[2]});
+      double alpha;
+      const Rgb own = plugin_radiance(c, *plugin, hit, direction, kind, travelled, layers < kMaxLayers, alpha);
+      radiance += alpha * (throughput * own);
       if (alpha >= 1) break;
       throughput = (1 - alpha) * throughput;
       const Vec3 far_side =

@@ -22,6 +22,13 @@ struct PrimaryHit {
   const SurfaceHit* hit = nullptr;  // null: the ray left the scene
 };
 
+// A camera ray's radiance when its path ends at the primary hit (`hit`, null for a miss):
+// the environment, or a plugin surface that shades itself and covers its whole pixel —
+// what trace_path gives there, bit for bit, without its per-path setup (most pixels of a
+// BRT frame). False, and nothing counted, when the path goes on: call trace_path.
+bool trace_camera_path_end(const PathContext& context, Vec3 direction, const SurfaceHit* hit, std::uint64_t& rays,
+                           Rgb& radiance);
+
 // Radiance arriving at `origin` from `direction`; `rays` counts every ray cast (a given
 // primary hit's ray too).
 Rgb trace_path(const PathContext& context, Vec3 origin, Vec3 direction, Sampler& sampler, std::uint64_t& rays,

@@ -53,16 +53,22 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
       const int lanes = std::min(kPacket, x1 - xs);
       for (int s = first; s < first + count; ++s) {
         samplers.clear();
+        double px[kPacket], py[kPacket];
         for (int i = 0; i < lanes; ++i) {
           const std::uint64_t pixel = static_cast<std::uint64_t>(y) * cam.width + xs + i;
           samplers.emplace_back(seed, pixel, static_cast<std::uint64_t>(s));
-          const double jx = samplers[i].next(), jy = samplers[i].next();
-          directions[i] = camera.direction(xs + i + jx, y + jy);
+          px[i] = xs + i + samplers[i].next();
+          py[i] = y + samplers[i].next();
         }
+        camera.directions(px, py, lanes, directions);
         context.geometry.intersect_camera_packet(camera.origin(), directions, lanes, found, hits);
         for (int i = 0; i < lanes; ++i) {
-          const PrimaryHit primary{found[i] ? &hits[i] : nullptr};
-          const Rgb L = trace_path(context, camera.origin(), directions[i], samplers[i], rays, &primary);
+          const SurfaceHit* hit = found[i] ? &hits[i] : nullptr;
+          Rgb L;
+          if (!trace_camera_path_end(context, directions[i], hit, rays, L)) {
+            const PrimaryHit primary{hit};
+            L = trace_path(context, camera.origin(), directions[i], samplers[i], rays, &primary);
+          }
           accumulate(stats[static_cast<std::size_t>(y) * cam.width + xs + i], L, s, invalid);
         }
       }
