@@ -240,29 +240,8 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
       for (std::size_t i = ch * basis_size_; i < (ch + 1) * basis_size_; ++i) sum[ch] += weights[i] * incident[i];
     return {sum[0], sum[1], sum[2]};
   }
-  // The mip level whose texels are nearest the footprint in scale (log2 rounded: measured
-  // at level 2 of the bunny against the ground truth 0.0759, rounding down 0.0765).
-  // (Level L for footprints in [2^(L - 1/2), 2^(L + 1/2)): log2 rounded, without a log2 per hit.)
-  std::size_t level = 0;
-  for (double edge = std::sqrt(2.0); level + 1 < shade_levels_.size() && footprint >= edge; edge *= 2) ++level;
-  const ShadeLevel& tables = shade_levels_[level];
-  const int width = tables.width, height = tables.height;
-  const Texels k = texels(s, t, width, height);
-  auto row_of = [&](std::size_t view_sample, int c) {
-    return tables.table.data() + (view_start_[view_sample] >> (2 * level)) +
-           (k.y[c] * std::size_t(width) + k.x[c]) * 3 * view_used_[view_sample];
-  };
-  // Every table row and incident-light row this hit reads, asked for before any is used:
-  // they are scattered (mostly cache misses), and asking for all at once overlaps the waits.
-  for (int v = 0; v < 3; ++v) {
-    if (!(wv.weight[v] > 0)) continue;
-    const std::size_t view_sample = wv.index[v], bytes = 3 * view_used_[view_sample] * sizeof(std::uint16_t);
-    for (int c = 0; c < 4; ++c)
-      if (k.w[c] > 0) prefetch(row_of(view_sample, c), bytes);
-    for (const auto& [begin, end] : view_rows_[view_sample])
-      for (int j = 0; j < 3; ++j)
-        for (std::size_t ch = 0; ch < 3; ++ch) prefetch(corners[j] + ch * basis_size_ + begin, (end - begin) * 4);
-  }
+  const ShadeRows where(*this, s, t, footprint);
+  where.prefetch(*this, wv, corners);
   // View samples with the same rows (the same clusters: neighbouring views mostly are) blend
   // their texels' rows into one group first (element-wise: vectorised), so the incident
   // light is interpolated and dotted once per group instead of once per view sample.
@@ -280,9 +259,9 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
     }
     float* rows = group_rows[g].data();
     for (int c = 0; c < 4; ++c) {
-      if (!(k.w[c] > 0)) continue;
-      const float w = static_cast<float>(wv.weight[v] * k.w[c]);
-      const std::uint16_t* row = row_of(view_sample, c);
+      if (!(where.texels.w[c] > 0)) continue;
+      const float w = static_cast<float>(wv.weight[v] * where.texels.w[c]);
+      const std::uint16_t* row = where.row(*this, view_sample, c);
       for (std::size_t i = 0; i < 3 * used; ++i) rows[i] += w * from_bfloat16(row[i]);
     }
   }
@@ -298,6 +277,39 @@ Rgb MaterialEvaluator::shade(const DirectionWeights& wv, double s, double t, con
       }
   }
   return {sum[0], sum[1], sum[2]};
+}
+
+// The mip level whose texels are nearest the footprint in scale (log2 rounded: measured at
+// level 2 of the bunny against the ground truth 0.0759, rounding down 0.0765): level L for
+// footprints in [2^(L - 1/2), 2^(L + 1/2)), without a log2 per hit.
+MaterialEvaluator::ShadeRows::ShadeRows(const MaterialEvaluator& e, double s, double t, double footprint) {
+  for (double edge = std::sqrt(2.0); level + 1 < e.shade_levels_.size() && footprint >= edge; edge *= 2) ++level;
+  const ShadeLevel& tables = e.shade_levels_[level];
+  table = tables.table.data();
+  width = tables.width;
+  texels = MaterialEvaluator::texels(s, t, tables.width, tables.height);
+}
+
+const std::uint16_t* MaterialEvaluator::ShadeRows::row(const MaterialEvaluator& e, std::size_t view_sample,
+                                                       int c) const {
+  return table + (e.view_start_[view_sample] >> (2 * level)) +
+         (texels.y[c] * std::size_t(width) + texels.x[c]) * 3 * e.view_used_[view_sample];
+}
+
+// Every table row and incident-light row a shade reads: they are scattered (mostly cache
+// misses), and asking for all at once overlaps the waits.
+void MaterialEvaluator::ShadeRows::prefetch(const MaterialEvaluator& e, const DirectionWeights& wv,
+                                            const float* const corners[3]) const {
+  for (int v = 0; v < 3; ++v) {
+    if (!(wv.weight[v] > 0)) continue;
+    const std::size_t view_sample = wv.index[v], bytes = 3 * e.view_used_[view_sample] * sizeof(std::uint16_t);
+    for (int c = 0; c < 4; ++c)
+      if (texels.w[c] > 0) brt::prefetch(row(e, view_sample, c), bytes);
+    for (const auto& [begin, end] : e.view_rows_[view_sample])
+      for (int j = 0; j < 3; ++j)
+        for (std::size_t ch = 0; ch < 3; ++ch)
+          brt::prefetch(corners[j] + ch * e.basis_size_ + begin, (end - begin) * sizeof(float));
+  }
 }
 
 MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t, int width, int height) {
@@ -327,7 +339,8 @@ double MaterialEvaluator::coverage(Vec3 view, double s, double t, double footpri
 double MaterialEvaluator::signed_distance(const DirectionWeights& w, double s, double t) const {
   if (!m_.votf) return std::numeric_limits<double>::infinity();
   const Texels k = texels(s, t);
-  double* scratch = scratch_buffer(scratch_votf_);
+  // (Scratch only without a table: a thread-local lookup per call costs a call in a plugin.)
+  double* scratch = votf_table_.size() > 0 ? nullptr : scratch_buffer(scratch_votf_);
   const std::size_t width = std::size_t(m_.width), height = std::size_t(m_.height);
   double sum = 0;
   for (int v = 0; v < 3; ++v) {

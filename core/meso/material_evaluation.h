@@ -123,6 +123,16 @@ class MaterialEvaluator {
     std::vector<std::uint16_t> table;
   };
   std::vector<ShadeLevel> shade_levels_;
+  // Where a shade reads: its level's table, texels, and each view sample's rows there.
+  struct ShadeRows {
+    ShadeRows(const MaterialEvaluator& e, double s, double t, double footprint);
+    const std::uint16_t* row(const MaterialEvaluator& e, std::size_t view_sample, int texel) const;
+    void prefetch(const MaterialEvaluator& e, const DirectionWeights& view, const float* const corners[3]) const;
+    std::size_t level = 0;
+    const std::uint16_t* table = nullptr;
+    int width = 0;
+    Texels texels;
+  };
   Tensor votf_table_;  // (view, x, y)
 };
 

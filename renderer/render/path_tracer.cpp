@@ -36,9 +36,17 @@ bool trace_camera_path_end(const PathContext& c, Vec3 direction, const SurfaceHi
     double pdf;
     radiance = c.environment.black() ? Rgb{} : c.environment.evaluate(direction, pdf);
   } else {
+    const Material& material = *hit->material;
     const PluginInstance* plugin =
-        hit->material->kind == Material::Kind::plugin ? c.geometry.plugin_of(hit->material_index) : nullptr;
-    if (!plugin || plugin->surface_model()) return false;
+        material.kind == Material::Kind::plugin ? c.geometry.plugin_of(hit->material_index) : nullptr;
+    if (!plugin || plugin->surface_model()) {
+      if (c.integrator.max_depth > 1) return false;
+      // A path of one vertex: what the hit emits towards the camera (front side only).
+      const bool emits = max_component(material.emission) > 0 && dot(hit->geometric_normal, direction) < 0;
+      radiance = emits ? material.emission : Rgb{};
+      ++rays;
+      return true;
+    }
     double alpha;
     radiance = plugin_radiance(c, *plugin, *hit, direction, BRT_RAY_CAMERA, 0, true, alpha);
     if (alpha < 1) return false;  // layers to blend: the whole path
