@@ -64,23 +64,11 @@ RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max) {
   r.ray.dir_y = static_cast<float>(d.y);
   r.ray.dir_z = static_cast<float>(d.z);
   r.ray.tnear = 0.0f;
-  r.ray.tfar =
-      t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity() : static_cast<float>(t_max);
+  r.ray.tfar = ray_far(t_max);
   r.ray.mask = 0xFFFFFFFFu;
   r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   return r;
-}
-
-void set_packet_ray(RTCRayHit8& packet, int lane, Vec3 o, Vec3 d, double t_max) {
-  const RTCRayHit one = make_ray(o, d, t_max);
-  const int i = lane;
-  packet.ray.org_x[i] = one.ray.org_x, packet.ray.org_y[i] = one.ray.org_y, packet.ray.org_z[i] = one.ray.org_z;
-  packet.ray.dir_x[i] = one.ray.dir_x, packet.ray.dir_y[i] = one.ray.dir_y, packet.ray.dir_z[i] = one.ray.dir_z;
-  packet.ray.tnear[i] = one.ray.tnear, packet.ray.tfar[i] = one.ray.tfar, packet.ray.time[i] = one.ray.time;
-  packet.ray.mask[i] = one.ray.mask, packet.ray.id[i] = one.ray.id, packet.ray.flags[i] = one.ray.flags;
-  packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-  packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
 }
 
 double EmbreeScene::scale() const {

@@ -3,6 +3,7 @@
 // brt::Error (Embree reports them through a callback, which must not throw).
 #include <embree3/rtcore.h>
 
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -51,7 +52,22 @@ class EmbreeScene {
 // A ray for rtcIntersect1/rtcOccluded1 from o along d up to t_max (infinite at or above
 // float's largest value), no hit yet.
 RTCRayHit make_ray(Vec3 o, Vec3 d, double t_max);
-// Lane `lane` of an 8-ray packet set to make_ray(o, d, t_max).
-void set_packet_ray(RTCRayHit8& packet, int lane, Vec3 o, Vec3 d, double t_max);
+// A ray's tfar for t_max: infinite at or above float's largest value.
+inline float ray_far(double t_max) {
+  return t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity()
+                                                    : static_cast<float>(t_max);
+}
+// Lane i of an 8-ray packet set to make_ray(o, d, t_max), field by field (inline: a frame
+// fills a lane per camera ray).
+inline void set_packet_ray(RTCRayHit8& packet, int i, Vec3 o, Vec3 d, double t_max) {
+  packet.ray.org_x[i] = static_cast<float>(o.x), packet.ray.org_y[i] = static_cast<float>(o.y);
+  packet.ray.org_z[i] = static_cast<float>(o.z);
+  packet.ray.dir_x[i] = static_cast<float>(d.x), packet.ray.dir_y[i] = static_cast<float>(d.y);
+  packet.ray.dir_z[i] = static_cast<float>(d.z);
+  packet.ray.tnear[i] = 0.0f, packet.ray.tfar[i] = ray_far(t_max), packet.ray.time[i] = 0.0f;
+  packet.ray.mask[i] = 0xFFFFFFFFu, packet.ray.id[i] = 0, packet.ray.flags[i] = 0;
+  packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+  packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+}
 
 }  // namespace brt

@@ -42,8 +42,10 @@ Vec3 EnvironmentLight::to_world(Vec3 m) const {
 Vec3 EnvironmentLight::to_map(Vec3 w) const { return {cos_r_ * w.x - sin_r_ * w.z, w.y, sin_r_ * w.x + cos_r_ * w.z}; }
 
 Rgb EnvironmentLight::radiance(Vec3 w) const {
-  double unused;
-  return evaluate(w, unused);
+  if (!env_.map) return env_.scale * env_.color;
+  int x, y;
+  grid_.pixel_of(to_map(w), x, y);
+  return env_.scale * env_.map->at(x, y);
 }
 
 Rgb EnvironmentLight::evaluate(Vec3 w, double& pdf) const {

@@ -21,6 +21,7 @@ class EnvironmentLight {
   // space and stays): relighting between frames without rebuilding it.
   void set_rotation(double degrees);
   double rotation_degrees() const { return env_.rotation_degrees; }
+  // Radiance alone (what a camera ray that leaves the scene sees: no density needed).
   Rgb radiance(Vec3 world_direction) const;
   // Radiance and sampling density of a direction, from one texel lookup.
   Rgb evaluate(Vec3 world_direction, double& pdf) const;

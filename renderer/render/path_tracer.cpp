@@ -33,8 +33,7 @@ Rgb plugin_radiance(const PathContext& c, const PluginInstance& plugin, const Su
 bool trace_camera_path_end(const PathContext& c, Vec3 direction, const SurfaceHit* hit, std::uint64_t& rays,
                            Rgb& radiance) {
   if (!hit) {
-    double pdf;
-    radiance = c.environment.black() ? Rgb{} : c.environment.evaluate(direction, pdf);
+    radiance = c.environment.black() ? Rgb{} : c.environment.radiance(direction);
   } else {
     const Material& material = *hit->material;
     const PluginInstance* plugin =

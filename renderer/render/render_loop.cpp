@@ -34,11 +34,25 @@ void accumulate(PixelStats& p, Rgb L, int sample, std::uint64_t& invalid) {
   }
 }
 
-// Samples [first, first + count) of every pixel of one tile. Camera rays go to Embree a
+// A frame of one sample per pixel: the sample is the pixel (its variance 0), written
+// straight into the image instead of through the running statistics (a 48-byte record
+// written and read back per pixel: a quarter of a camera-ray frame's memory traffic).
+void store(float* rgb, Rgb L, std::uint64_t& invalid) {
+  if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
+    ++invalid;
+    L = {};
+  }
+  rgb[0] = static_cast<float>(L.r);
+  rgb[1] = static_cast<float>(L.g);
+  rgb[2] = static_cast<float>(L.b);
+}
+
+// Samples [first, first + count) of every pixel of one tile, into `stats`, or straight into
+// `single` (the mean image's floats) when the frame has one sample per pixel. Camera rays go to Embree a
 // row segment of up to 8 pixels at a time (one packet per sample), each sample's stream
 // drawn in the same order as a path traced alone (jitter, then the path).
 void render_tile(const PathContext& context, const CameraRays& camera, const Camera& cam, int tile, int first,
-                 int count, std::uint64_t seed, std::vector<PixelStats>& stats, std::uint64_t& rays,
+                 int count, std::uint64_t seed, std::vector<PixelStats>& stats, float* single, std::uint64_t& rays,
                  std::uint64_t& invalid) {
   constexpr int kPacket = RenderScene::kPacket;
   const int tiles_x = (cam.width + kTile - 1) / kTile;
@@ -69,7 +83,11 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
             const PrimaryHit primary{hit};
             L = trace_path(context, camera.origin(), directions[i], samplers[i], rays, &primary);
           }
-          accumulate(stats[static_cast<std::size_t>(y) * cam.width + xs + i], L, s, invalid);
+          const std::size_t pixel = static_cast<std::size_t>(y) * cam.width + xs + i;
+          if (single)
+            store(single + 3 * pixel, L, invalid);
+          else
+            accumulate(stats[pixel], L, s, invalid);
         }
       }
     }
@@ -82,11 +100,15 @@ const RenderResult& FrameRenderer::render(const PathContext& context, const Came
   const CameraRays camera(cam);
   const int tiles = ((cam.width + kTile - 1) / kTile) * ((cam.height + kTile - 1) / kTile);
   const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
-  if (stats_.size() != pixels) stats_.assign(pixels, {});  // else each pixel is reset by its first sample
-  if (result_.mean.width != cam.width || result_.mean.height != cam.height) {
+  const bool single = options.spp == 1;
+  if (!single && stats_.size() != pixels) stats_.assign(pixels, {});  // else each pixel is reset by its first sample
+  if (result_.mean.width != cam.width || result_.mean.height != cam.height || result_.mean.rgb.size() != 3 * pixels) {
     result_.mean = Image(cam.width, cam.height);
-    result_.variance = Image(cam.width, cam.height);
+    result_.variance = Image(cam.width, cam.height);  // zero, as a single sample's is
+  } else if (single && !variance_zero_) {
+    std::fill(result_.variance.rgb.begin(), result_.variance.rgb.end(), 0.0f);
   }
+  variance_zero_ = single;
   result_.spp = 0, result_.rays = 0, result_.invalid_samples = 0;
   // Without a time limit all samples go in one pass (best locality); with one, a pass per
   // sample so the limit can be honoured.
@@ -102,7 +124,8 @@ const RenderResult& FrameRenderer::render(const PathContext& context, const Came
     std::uint64_t rays = 0, invalid = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : rays, invalid)
     for (int tile = 0; tile < tiles; ++tile) {
-      render_tile(context, camera, cam, tile, first, count, options.seed, stats_, rays, invalid);
+      render_tile(context, camera, cam, tile, first, count, options.seed, stats_,
+                  single ? result_.mean.rgb.data() : nullptr, rays, invalid);
       progress.advance();
     }
     result_.rays += rays;
@@ -112,8 +135,8 @@ const RenderResult& FrameRenderer::render(const PathContext& context, const Came
   }
   progress.finish();
   const double n = result_.spp;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < pixels; ++i)
+#pragma omp parallel for schedule(static) if (!single)
+  for (std::size_t i = 0; i < (single ? 0 : pixels); ++i)
     for (int c = 0; c < 3; ++c) {
       result_.mean.rgb[3 * i + c] = static_cast<float>(stats_[i].mean[c]);
       result_.variance.rgb[3 * i + c] = static_cast<float>(n > 1 ? stats_[i].m2[c] / (n - 1) / n : 0.0);

@@ -1,8 +1,8 @@
 #pragma once
 // Renders a whole image: the image is cut into 16x16 tiles shared among threads, and
 // samples are taken in passes over all pixels. Each pixel keeps a running mean and
-// variance (Welford) of its samples; the random stream of a sample is keyed by (seed,
-// pixel, sample index), so the image is bitwise identical at any thread count.
+// variance (Welford) of its samples (a frame of one sample writes it as the mean); the random stream of a sample is
+// keyed by (seed, pixel, sample index), so the image is bitwise identical at any thread count.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -40,8 +40,9 @@ class FrameRenderer {
   };
 
  private:
-  std::vector<PixelStats> stats_;
+  std::vector<PixelStats> stats_;  // not used by frames of one sample per pixel
   RenderResult result_;
+  bool variance_zero_ = false;  // result_.variance is all 0 (the last frame had one sample)
 };
 
 // One image (a FrameRenderer used once).
