@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "core/math/constants.h"
 #include "core/trace/bsdf.h"
 #include "renderer/render/camera_rays.h"
+#include "renderer/render/render_loop.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/temp_dir.h"
 
@@ -237,6 +239,39 @@ TEST_F(PathTracer, ImageIsBitwiseIdenticalAtAnyThreadCount) {
   EXPECT_EQ(one.rays, two.rays);
   const RenderResult other_seed = test::render_text(scene, dir.path(""), {8, 6, true, {}});
   EXPECT_NE(0, std::memcmp(one.mean.rgb.data(), other_seed.mean.rgb.data(), one.mean.rgb.size() * sizeof(float)));
+}
+
+// Interactive frames reuse one FrameRenderer, and a frame of one sample per pixel writes its
+// image directly instead of through the running statistics: such a frame after a 4-sample
+// one equals a fresh 1-sample render bit for bit, with a variance of exactly 0, and the
+// 4-sample frame after it equals the first one (the statistics are not left stale).
+TEST_F(PathTracer, FramesOfOneSampleAndOfManyShareARendererBitForBit) {
+  test::write_inward_box_obj(dir.path("box.obj"));
+  const Scene scene = parse_scene(R"({
+    "camera": {"eye": [0, 0, 0.9], "look_at": [0, 0, -1], "fov": 80, "resolution": [20, 12]},
+    "environment": {"color": [0.2, 0.3, 0.4]},
+    "lights": [{"type": "point", "position": [0.5, 0.8, 0.5], "intensity": [1, 1, 1]}],
+    "materials": {"walls": {"type": "lambert", "albedo": [0.6, 0.5, 0.4]}},
+    "objects": [{"mesh": "box.obj", "material": "walls"}]})",
+                                  "test.json", dir.path(""));
+  const RenderScene geometry(scene, {});
+  const EnvironmentLight environment(scene.environment);
+  const LightSet lights(scene, environment);
+  const PathContext context{geometry, lights, environment, scene.integrator};
+  auto same = [](const Image& a, const Image& b) {
+    return a.rgb.size() == b.rgb.size() && std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0;
+  };
+  FrameRenderer frames;
+  const RenderResult many = frames.render(context, scene.camera, {4, 0, 3});
+  EXPECT_GT(*std::max_element(many.variance.rgb.begin(), many.variance.rgb.end()), 0.0f);
+  const RenderResult one = frames.render(context, scene.camera, {1, 0, 3});
+  const RenderResult fresh = render_image(context, scene.camera, {1, 0, 3});
+  EXPECT_TRUE(same(one.mean, fresh.mean));
+  EXPECT_EQ(*std::max_element(one.variance.rgb.begin(), one.variance.rgb.end()), 0.0f);
+  EXPECT_FALSE(same(one.mean, many.mean));
+  const RenderResult again = frames.render(context, scene.camera, {4, 0, 3});
+  EXPECT_TRUE(same(again.mean, many.mean));
+  EXPECT_TRUE(same(again.variance, many.variance));
 }
 
 // Rays leave surfaces by an offset relative to float precision, not a fixed distance: a
