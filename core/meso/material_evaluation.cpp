@@ -290,12 +290,6 @@ MaterialEvaluator::ShadeRows::ShadeRows(const MaterialEvaluator& e, double s, do
   texels = MaterialEvaluator::texels(s, t, tables.width, tables.height);
 }
 
-const std::uint16_t* MaterialEvaluator::ShadeRows::row(const MaterialEvaluator& e, std::size_t view_sample,
-                                                       int c) const {
-  return table + (e.view_start_[view_sample] >> (2 * level)) +
-         (texels.y[c] * std::size_t(width) + texels.x[c]) * 3 * e.view_used_[view_sample];
-}
-
 // Every table row and incident-light row a shade reads: they are scattered (mostly cache
 // misses), and asking for all at once overlaps the waits.
 void MaterialEvaluator::ShadeRows::prefetch(const MaterialEvaluator& e, const DirectionWeights& wv,

@@ -126,7 +126,10 @@ class MaterialEvaluator {
   // Where a shade reads: its level's table, texels, and each view sample's rows there.
   struct ShadeRows {
     ShadeRows(const MaterialEvaluator& e, double s, double t, double footprint);
-    const std::uint16_t* row(const MaterialEvaluator& e, std::size_t view_sample, int texel) const;
+    const std::uint16_t* row(const MaterialEvaluator& e, std::size_t view_sample, int texel) const {
+      return table + (e.view_start_[view_sample] >> (2 * level)) +
+             (texels.y[texel] * std::size_t(width) + texels.x[texel]) * 3 * e.view_used_[view_sample];
+    }
     void prefetch(const MaterialEvaluator& e, const DirectionWeights& view, const float* const corners[3]) const;
     std::size_t level = 0;
     const std::uint16_t* table = nullptr;
