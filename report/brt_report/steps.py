@@ -1,8 +1,10 @@
 """Steps of the pipeline: one tool invocation each, planned before any runs, reused when
 its inputs and settings have not changed.
 
-A step's key is a SHA-256 over the tool's version, its command line (paths relative to
-the report) and the content hashes of every input file. After a step ran, a stamp beside
+A step's key is a SHA-256 over the tool (its version, and the content of its executable
+and of the plugins it can load: a rebuilt tool reruns its steps even with the same version
+string), its command line (paths relative to the report) and the content hashes of every
+input file. After a step ran, a stamp beside
 its first output (`.steps/<output name>.json` in that folder, so a scene's assets are
 reused by every report that needs them) records the key, the seconds it took and what the
 tool printed; a later run with the same key and every output present reuses it.
@@ -69,9 +71,17 @@ class Runner:
         # lines going straight to it (the key keeps the step's own command line).
         self.progress = sys.stderr.isatty() if progress is None else progress
         self._hashes = {}
-        self._versions = {name: subprocess.run([exe, "--version"], capture_output=True, text=True,
-                                               check=True).stdout.strip()
-                          for name, exe in tools.items()}
+        self._versions = {name: self._identity(exe) for name, exe in tools.items()}
+
+    def _identity(self, exe):
+        """The tool as a step depends on it: its --version, and the content of its executable
+        and of the shared objects beside it or in ../lib/brt (brt-render's plugins)."""
+        version = subprocess.run([exe, "--version"], capture_output=True, text=True, check=True).stdout.strip()
+        path = os.path.realpath(shutil.which(exe) or exe)
+        here = os.path.dirname(path)
+        plugins = sorted(os.path.join(d, f) for d in (here, os.path.join(here, "..", "lib", "brt"))
+                         if os.path.isdir(d) for f in os.listdir(d) if f.endswith(".so"))
+        return " ".join([version] + [_hash_path(f, self._hashes) for f in [path] + plugins])
 
     # -- keys and stamps -------------------------------------------------------------
     def key(self, step):

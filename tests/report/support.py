@@ -14,10 +14,11 @@ TOOLS = {"brt-compress": os.environ.get("BRT_COMPRESS", os.path.join(SOURCE, "bu
          "brt-render": os.environ.get("BRT_RENDER", os.path.join(SOURCE, "build", "renderer", "brt-render"))}
 
 
-def run(argv, cwd=None):
-    """Runs a command; returns (exit code, stdout + stderr)."""
+def run(argv, cwd=None, env=None):
+    """Runs a command (`env`: variables over the tools'); returns (exit code, stdout + stderr)."""
     p = subprocess.run(argv, cwd=cwd, capture_output=True, text=True,
-                       env={**os.environ, "BRT_COMPRESS": TOOLS["brt-compress"], "BRT_RENDER": TOOLS["brt-render"]})
+                       env={**os.environ, "BRT_COMPRESS": TOOLS["brt-compress"], "BRT_RENDER": TOOLS["brt-render"],
+                            **(env or {})})
     return p.returncode, p.stdout + p.stderr
 
 

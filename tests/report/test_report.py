@@ -70,6 +70,29 @@ class ReportPipeline(unittest.TestCase):
         self.assertNotIn("tiny.render.ground_truth", steps)
         config(self.dir, self.scene)  # back, for the other tests
 
+    def test_a_rebuilt_renderer_or_plugin_reruns_the_renders_only(self):
+        # The same version string, other bytes: a copy of brt-render whose plugin has one
+        # byte more (as a rebuild would change it). Planned only (--dry-run).
+        self.assertEqual(self.code, 0, self.first)
+        with support.temp_dir() as copy:
+            render = os.path.join(copy, "brt-render")
+            shutil.copy(support.TOOLS["brt-render"], render)
+            plugin = os.path.join(os.path.dirname(support.TOOLS["brt-render"]), "brt_shading.so")
+            shutil.copy(plugin, os.path.join(copy, "brt_shading.so"))
+            code, plan = support.run([support.REPORT, "run", self.config, "-o", self.out, "--dry-run"],
+                                     env={"BRT_RENDER": render})
+            self.assertEqual(code, 0, plan)
+            self.assertNotIn(": run, about", plan)  # the same bytes: all reused
+            with open(os.path.join(copy, "brt_shading.so"), "ab") as f:
+                f.write(b"\0")
+            code, plan = support.run([support.REPORT, "run", self.config, "-o", self.out, "--dry-run"],
+                                     env={"BRT_RENDER": render})
+            self.assertEqual(code, 0, plan)
+            planned = re.findall(r"\] (\S+): (run|reuse)", plan)
+            self.assertTrue(planned, plan)
+            for step, status in planned:
+                self.assertEqual(status, "run" if ".render." in step else "reuse", (step, plan))
+
     def test_table_and_decomposition_carry_the_renders_numbers(self):
         self.assertEqual(self.code, 0, self.first)
         with open(os.path.join(self.out, "table.csv")) as f:
