@@ -38,11 +38,14 @@ bool BiScaleSurface::stops(std::uint32_t triangle, double b1, double b2, Vec3 di
   return material_.signed_distance(w, p.s, p.t) > 0;  // covered
 }
 
-double BiScaleSurface::coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint) const {
+double BiScaleSurface::coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint,
+                                Lookup* lookup) const {
   const SurfacePoint p = point(triangle, b1, b2);
   const Vec3 view =
       to_tile_frame(dot(direction, p.normal) < 0 ? -1.0 * direction : direction, p.tangent, p.normal, p.handedness);
-  return material_.coverage(view, p.s, p.t, footprint_texels(view, footprint));
+  const DirectionWeights w = material_.view_weights(view);
+  if (lookup) *lookup = {p, w};
+  return material_.coverage(w, p.s, p.t, footprint_texels(view, footprint));
 }
 
 }  // namespace brt

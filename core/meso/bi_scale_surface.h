@@ -47,7 +47,9 @@ class BiScaleSurface {
   // (distance times the pixel's angle). On the surface the footprint stretches by 1/cos
   // along the view's tilt and not across it; the width taken is the mean of the two
   // (cos clamped at 0.05). 0 exactly where the footprint misses the covered region.
-  double coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint) const;
+  // `lookup` as for stops().
+  double coverage(std::uint32_t triangle, double b1, double b2, Vec3 direction, double footprint,
+                  Lookup* lookup = nullptr) const;
   // A footprint of world width `footprint` across a ray arriving from tile-frame direction
   // `view`, in the material's texels (the width coverage uses; shading picks its mip level
   // by it).

@@ -324,7 +324,7 @@ MaterialEvaluator::Texels MaterialEvaluator::texels(double s, double t, int widt
   return k;
 }
 
-double MaterialEvaluator::coverage(Vec3 view, double s, double t, double footprint) const {
+double MaterialEvaluator::coverage(const DirectionWeights& view, double s, double t, double footprint) const {
   const double d = signed_distance(view, s, t);
   if (!(footprint > 0)) return d > 0 ? 1 : 0;
   return std::clamp(0.5 + d / footprint, 0.0, 1.0);  // +infinity (no VOTF): 1

@@ -79,7 +79,10 @@ class MaterialEvaluator {
   // boundary as straight across a box footprint: 1/2 + signed distance / footprint,
   // clamped to [0, 1]. 1 or 0 wherever the footprint does not reach the boundary (the
   // occlusion rule's answer), and the 0/1 rule itself as the footprint shrinks to 0.
-  double coverage(Vec3 view, double s, double t, double footprint) const;
+  double coverage(Vec3 view, double s, double t, double footprint) const {
+    return coverage(view_weights(view), s, t, footprint);
+  }
+  double coverage(const DirectionWeights& view, double s, double t, double footprint) const;
   int texels_across() const { return m_.width; }  // per tile, along s
 
   // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t).

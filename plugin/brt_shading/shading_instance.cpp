@@ -36,7 +36,8 @@ struct KeptHit {
   std::uint32_t mesh_id = 0, triangle = 0;
   float b1 = 0, b2 = 0, direction[3] = {0, 0, 0};
   BiScaleSurface::Lookup lookup;
-  bool front = false;  // the ray arrived from the outer side: the located view is -direction
+  bool front = false;   // the ray arrived from the outer side: the located view is -direction
+  double coverage = 1;  // with visibility anti-aliasing, the covered fraction of its pixel
 };
 constexpr std::size_t kKeptHits = 32;
 thread_local KeptHit kept_hits[kKeptHits];
@@ -191,10 +192,17 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
   if (keeps_every_hit()) return true;
-  if (visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA) return coverage(hit) > 0;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
+  const BiScaleSurface& surface = *mesh(hit.mesh_id).surface;
   BiScaleSurface::Lookup lookup;
-  if (!mesh(hit.mesh_id).surface->stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, &lookup)) return false;
+  double covered = 1;
+  if (anti_aliased(hit)) {  // kept where the footprint reaches covered meso-structure
+    covered =
+        surface.coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_, &lookup);
+    if (!(covered > 0)) return false;
+  } else if (!surface.stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, &lookup)) {
+    return false;
+  }
   kept_slot(hit) = {id_,
                     hit.mesh_id,
                     hit.triangle,
@@ -202,12 +210,15 @@ bool ShadingInstance::accept(const brt_hit& hit) const {
                     hit.barycentric[1],
                     {hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]},
                     lookup,
-                    dot(d, lookup.point.normal) < 0};
+                    dot(d, lookup.point.normal) < 0,
+                    covered};
   return true;
 }
 
 double ShadingInstance::coverage(const brt_hit& hit) const {
-  if (lambert() || !votf_ || !visibility_aa_ || !(pixel_angle_ > 0) || hit.ray_kind != BRT_RAY_CAMERA) return 1;
+  if (lambert() || !votf_ || !anti_aliased(hit)) return 1;
+  const KeptHit& k = kept_slot(hit);
+  if (same_hit(k, id_, hit)) return k.coverage;  // what accept() found for this hit
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id)
       .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);

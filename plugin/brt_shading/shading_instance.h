@@ -84,6 +84,10 @@ class ShadingInstance {
   const BoundMesh& mesh(std::uint32_t id) const { return *meshes_[id]; }
 
   bool lambert() const { return evaluator_ == nullptr; }
+  // A camera hit decided by visibility anti-aliasing's coverage rather than the 0/1 rule.
+  bool anti_aliased(const brt_hit& hit) const {
+    return visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA;
+  }
   SurfacePoint point(const brt_hit& hit) const {
     return mesh(hit.mesh_id).surface->point(hit.triangle, hit.barycentric[0], hit.barycentric[1]);
   }
