@@ -1,11 +1,10 @@
 #include "core/meso/material_evaluation.h"
 
-#include "core/math/bfloat16.h"
-
 #include <algorithm>
-
 #include <cmath>
 #include <limits>
+
+#include "core/math/bfloat16.h"
 
 namespace brt {
 namespace {

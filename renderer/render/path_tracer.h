@@ -25,8 +25,8 @@ struct PrimaryHit {
 // A camera ray's radiance when its path ends at the primary hit (`hit`, null for a miss):
 // the environment, a plugin surface that shades itself and covers its whole pixel, or
 // with max_depth 1 what any hit emits — what trace_path gives there, bit for bit, without
-// its per-path setup (most pixels of a BRT frame, every pixel of camera rays alone). False, and nothing counted, when
-// the path goes on: call trace_path.
+// its per-path setup (most pixels of a BRT frame, every pixel of camera rays alone).
+// False, and nothing counted, when the path goes on: call trace_path.
 bool trace_camera_path_end(const PathContext& context, Vec3 direction, const SurfaceHit* hit, std::uint64_t& rays,
                            Rgb& radiance);
 

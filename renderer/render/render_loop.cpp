@@ -16,11 +16,15 @@ namespace {
 constexpr int kTile = 16;
 using PixelStats = FrameRenderer::PixelStats;
 
-void accumulate(PixelStats& p, Rgb L, int sample, std::uint64_t& invalid) {
-  if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
-    ++invalid;
-    L = {};
-  }
+// A path's result, or 0 (counted in `invalid`) when it is not finite.
+Rgb finite_or_zero(Rgb L, std::uint64_t& invalid) {
+  if (std::isfinite(L.r) && std::isfinite(L.g) && std::isfinite(L.b)) return L;
+  ++invalid;
+  return {};
+}
+
+void accumulate(PixelStats& p, Rgb sample_radiance, int sample, std::uint64_t& invalid) {
+  const Rgb L = finite_or_zero(sample_radiance, invalid);
   const double v[3] = {L.r, L.g, L.b};
   if (sample == 0) {  // the first sample is the mean (no division: interactive frames take one)
     p = {{v[0], v[1], v[2]}, {0, 0, 0}};
@@ -37,20 +41,17 @@ void accumulate(PixelStats& p, Rgb L, int sample, std::uint64_t& invalid) {
 // A frame of one sample per pixel: the sample is the pixel (its variance 0), written
 // straight into the image instead of through the running statistics (a 48-byte record
 // written and read back per pixel: a quarter of a camera-ray frame's memory traffic).
-void store(float* rgb, Rgb L, std::uint64_t& invalid) {
-  if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
-    ++invalid;
-    L = {};
-  }
+void store(float* rgb, Rgb sample_radiance, std::uint64_t& invalid) {
+  const Rgb L = finite_or_zero(sample_radiance, invalid);
   rgb[0] = static_cast<float>(L.r);
   rgb[1] = static_cast<float>(L.g);
   rgb[2] = static_cast<float>(L.b);
 }
 
 // Samples [first, first + count) of every pixel of one tile, into `stats`, or straight into
-// `single` (the mean image's floats) when the frame has one sample per pixel. Camera rays go to Embree a
-// row segment of up to 8 pixels at a time (one packet per sample), each sample's stream
-// drawn in the same order as a path traced alone (jitter, then the path).
+// `single` (the mean image's floats) when the frame has one sample per pixel. Camera rays
+// go to Embree a row segment of up to 8 pixels at a time (one packet per sample), each
+// sample's stream drawn in the same order as a path traced alone (jitter, then the path).
 void render_tile(const PathContext& context, const CameraRays& camera, const Camera& cam, int tile, int first,
                  int count, std::uint64_t seed, std::vector<PixelStats>& stats, float* single, std::uint64_t& rays,
                  std::uint64_t& invalid) {
@@ -135,12 +136,14 @@ const RenderResult& FrameRenderer::render(const PathContext& context, const Came
   }
   progress.finish();
   const double n = result_.spp;
-#pragma omp parallel for schedule(static) if (!single)
-  for (std::size_t i = 0; i < (single ? 0 : pixels); ++i)
-    for (int c = 0; c < 3; ++c) {
-      result_.mean.rgb[3 * i + c] = static_cast<float>(stats_[i].mean[c]);
-      result_.variance.rgb[3 * i + c] = static_cast<float>(n > 1 ? stats_[i].m2[c] / (n - 1) / n : 0.0);
-    }
+  if (!single) {  // (a single sample went straight into the image)
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < pixels; ++i)
+      for (int c = 0; c < 3; ++c) {
+        result_.mean.rgb[3 * i + c] = static_cast<float>(stats_[i].mean[c]);
+        result_.variance.rgb[3 * i + c] = static_cast<float>(n > 1 ? stats_[i].m2[c] / (n - 1) / n : 0.0);
+      }
+  }
   result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result_;
 }

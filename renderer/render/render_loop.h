@@ -1,8 +1,9 @@
 #pragma once
 // Renders a whole image: the image is cut into 16x16 tiles shared among threads, and
 // samples are taken in passes over all pixels. Each pixel keeps a running mean and
-// variance (Welford) of its samples (a frame of one sample writes it as the mean); the random stream of a sample is
-// keyed by (seed, pixel, sample index), so the image is bitwise identical at any thread count.
+// variance (Welford) of its samples (a frame of one sample writes it as the mean); the
+// random stream of a sample is keyed by (seed, pixel, sample index), so the image is
+// bitwise identical at any thread count.
 #include <cstdint>
 #include <utility>
 #include <vector>

@@ -274,6 +274,61 @@ TEST_F(PathTracer, FramesOfOneSampleAndOfManyShareARendererBitForBit) {
   EXPECT_TRUE(same(again.variance, many.variance));
 }
 
+// Camera paths that end at their primary hit skip trace_path (trace_camera_path_end): for
+// every pixel of a scene with misses, an emitter, a host Lambert floor, the checker plugin
+// (which covers its pixel) and the layers plugin (half coverage: the path goes on), at
+// max_depth 1 and 3, the shortcut either declines or gives trace_path's radiance and ray
+// count bit for bit, and it takes the misses, the plugin hits and (at max_depth 1) all.
+TEST_F(PathTracer, CameraPathsEndingAtTheirFirstHitGiveTracePathsRadianceBitForBit) {
+  test::write_quad_obj(dir.path("floor.obj"), 2, -1);
+  test::write_quad_obj(dir.path("checker.obj"), 0.5, 0);
+  test::write_quad_obj(dir.path("half.obj"), 0.5, 0.2);
+  test::write_quad_obj(dir.path("lamp.obj"), 0.3, 1.5);
+  for (const int depth : {1, 3}) {
+    const Scene scene = parse_scene(R"({
+      "camera": {"eye": [0.3, 2, 3], "look_at": [0, 0, 0], "fov": 70, "resolution": [24, 16]},
+      "environment": {"color": [0.2, 0.3, 0.4]},
+      "materials": {"floor": {"type": "lambert", "albedo": [0.6, 0.5, 0.4]},
+                    "lamp": {"type": "emitter", "radiance": [3, 3, 3]},
+                    "checker": {"type": "plugin", "plugin": "test_checker", "parameters": {"color": [0.1, 0.7, 0.2]}},
+                    "half": {"type": "plugin", "plugin": "test_layers", "parameters": {}}},
+      "objects": [{"mesh": "floor.obj", "material": "floor"}, {"mesh": "lamp.obj", "material": "lamp"},
+                  {"name": "checker", "mesh": "checker.obj", "material": "checker",
+                   "transform": {"translate": [-0.6, 0, 0]}},
+                  {"name": "half", "mesh": "half.obj", "material": "half", "transform": {"translate": [0.6, 0, 0]}}],
+      "integrator": {"max_depth": )" + std::to_string(depth) +
+                                        "}}",
+                                    "test.json", dir.path(""));
+    const RenderScene geometry(scene, {TEST_PLUGIN_DIR});
+    const EnvironmentLight environment(scene.environment);
+    const LightSet lights(scene, environment);
+    const PathContext context{geometry, lights, environment, scene.integrator};
+    const CameraRays camera(scene.camera);
+    int ended = 0, declined = 0;
+    for (int y = 0; y < scene.camera.height; ++y)
+      for (int x = 0; x < scene.camera.width; ++x) {
+        const Vec3 d = camera.direction(x + 0.5, y + 0.5);
+        SurfaceHit hit;
+        const bool found = geometry.intersect(camera.origin(), d, 1e30, BRT_RAY_CAMERA, hit);
+        std::uint64_t short_rays = 0, full_rays = 0;
+        Rgb shortcut;
+        if (!trace_camera_path_end(context, d, found ? &hit : nullptr, short_rays, shortcut)) {
+          EXPECT_EQ(short_rays, 0u);
+          ++declined;
+          continue;
+        }
+        ++ended;
+        Sampler sampler(1, std::uint64_t(y) * scene.camera.width + x, 0);
+        const PrimaryHit primary{found ? &hit : nullptr};
+        const Rgb full = trace_path(context, camera.origin(), d, sampler, full_rays, &primary);
+        ASSERT_EQ(std::memcmp(&shortcut, &full, sizeof(Rgb)), 0) << depth << " " << x << " " << y;
+        ASSERT_EQ(short_rays, full_rays) << depth << " " << x << " " << y;
+      }
+    EXPECT_GT(ended, 0) << depth;
+    EXPECT_GT(declined, 0) << depth << ": the half-covering plugin's pixels go on";
+  }
+}
+
 // Rays leave surfaces by an offset relative to float precision, not a fixed distance: a
 // meso patch of box bumps over a ground plane, scaled as a whole by 1, 1e-2 and 1e-4
 // (camera included), renders the same image. With a fixed offset of 1e-4 the smallest
