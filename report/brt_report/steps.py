@@ -4,10 +4,10 @@ its inputs and settings have not changed.
 A step's key is a SHA-256 over the tool (its version, and the content of its executable
 and of the plugins it can load: a rebuilt tool reruns its steps even with the same version
 string), its command line (paths relative to the report) and the content hashes of every
-input file. After a step ran, a stamp beside
-its first output (`.steps/<output name>.json` in that folder, so a scene's assets are
-reused by every report that needs them) records the key, the seconds it took and what the
-tool printed; a later run with the same key and every output present reuses it.
+input file. After a step ran, a stamp beside its first output (`.steps/<output name>.json`
+in that folder, so a scene's assets are reused by every report that needs them) records
+the key, the seconds it took and what the tool printed; a later run with the same key and
+every output present reuses it.
 """
 
 import dataclasses
