@@ -79,6 +79,10 @@ uint32_t accept_needs(const brt_plugin_instance* instance, uint32_t) {
   return instance->shading.keeps_every_hit() ? BRT_KEEPS_EVERY_HIT : 0;  // it reads no position, normal or uv
 }
 
+// shade and coverage interpolate the surface from the bound mesh themselves (triangle and
+// barycentrics): none of the three fields.
+uint32_t shade_needs(const brt_plugin_instance*, uint32_t) { return 0; }
+
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
                                   BRT_SHADING_ABI_MINOR,
@@ -94,7 +98,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   pdf,
                                   sample,
                                   coverage,
-                                  accept_needs};
+                                  accept_needs,
+                                  shade_needs};
 
 }  // namespace
 

@@ -76,8 +76,13 @@ PluginLibrary::CoverageFunction PluginLibrary::coverage() const {
 }
 
 PluginLibrary::NeedsFunction PluginLibrary::accept_needs() const {
-  if (table_->abi_minor < 4 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  if (table_->abi_minor < 4 || table_->struct_size < BRT_SHADING_TABLE_SIZE_1_4) return nullptr;
   return table_->accept_needs;
+}
+
+PluginLibrary::NeedsFunction PluginLibrary::shade_needs() const {
+  if (table_->abi_minor < 5 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
+  return table_->shade_needs;
 }
 
 void PluginInstance::begin_frame(const brt_frame& frame) const {
@@ -96,10 +101,15 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
   surface_model_ = library_->has_surface_model() && library_->table().surface_model(instance_) != 0;
   coverage_ = library_->coverage();
   accept_needs_ = library_->accept_needs();
+  shade_needs_ = library_->shade_needs();
 }
 
 std::uint32_t PluginInstance::accept_needs(std::uint32_t mesh_id) const {
   return accept_needs_ ? accept_needs_(instance_, mesh_id) : BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
+}
+
+std::uint32_t PluginInstance::shade_needs(std::uint32_t mesh_id) const {
+  return shade_needs_ ? shade_needs_(instance_, mesh_id) : BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
 }
 
 double PluginInstance::coverage(const brt_hit& hit) const {

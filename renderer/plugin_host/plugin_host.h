@@ -32,6 +32,8 @@ class PluginLibrary {
   // The 1.4 accept_needs of the table, or null.
   using NeedsFunction = std::uint32_t (*)(const brt_plugin_instance*, std::uint32_t);
   NeedsFunction accept_needs() const;
+  // The 1.5 shade_needs of the table, or null.
+  NeedsFunction shade_needs() const;
   const std::string& path() const { return path_; }
 
  private:
@@ -72,6 +74,9 @@ class PluginInstance {
   // ABI 1.4: what accept() needs on a bound mesh (BRT_KEEPS_EVERY_HIT, or the BRT_HIT_*
   // fields it reads); every field for an older plugin.
   std::uint32_t accept_needs(std::uint32_t mesh_id) const;
+  // ABI 1.5: the BRT_HIT_* fields shade() and coverage() read on a bound mesh; every field
+  // for an older plugin.
+  std::uint32_t shade_needs(std::uint32_t mesh_id) const;
 
  private:
   std::shared_ptr<PluginLibrary> library_;
@@ -79,7 +84,7 @@ class PluginInstance {
   std::string material_name_;
   bool surface_model_ = false;
   PluginLibrary::CoverageFunction coverage_ = nullptr;
-  PluginLibrary::NeedsFunction accept_needs_ = nullptr;
+  PluginLibrary::NeedsFunction accept_needs_ = nullptr, shade_needs_ = nullptr;
 };
 
 }  // namespace brt

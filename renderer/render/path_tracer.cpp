@@ -74,6 +74,11 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const SurfaceHit* found = nullptr;
     if (primary_hit) {
       found = primary_hit->hit;
+      if (found && found->partial) {  // the path goes on from it: every field
+        traced = *found;
+        c.geometry.complete(traced);
+        found = &traced;
+      }
       primary_hit = nullptr;
     } else if (c.geometry.intersect(origin, direction, kInfinity, kind, traced, travelled))
       found = &traced;

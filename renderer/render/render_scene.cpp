@@ -110,7 +110,8 @@ void RenderScene::add_plain_object(std::uint32_t index) {
     rtcCommitGeometry(g);
   }
   if (placements_.size() <= id) placements_.resize(id + 1);
-  placements_[id] = {index, nullptr};
+  placements_[id] = {index, nullptr,
+                     plugin && !plugin->surface_model() ? plugin->shade_needs(index) & kAllFields : kAllFields};
 }
 
 void RenderScene::add_instanced_object(std::uint32_t index) {
@@ -181,7 +182,7 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
   RTCRayHit r = make_ray(origin, direction, t_max);
   rtcIntersect1(top_->get(), &context.base, &r);
   if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  fill_hit(r.hit.geomID, r.hit.instID[0], r.hit.primID, r.hit.u, r.hit.v, r.ray.tfar, hit);
+  fill_hit(placement(r.hit.geomID, r.hit.instID[0]), r.hit.primID, r.hit.u, r.hit.v, r.ray.tfar, hit);
   return true;
 }
 
@@ -201,46 +202,63 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
   rtcIntersect8(valid, top_->get(), &context.base, &packet);
   for (int i = 0; i < count; ++i) {
     found[i] = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-    if (found[i])
-      fill_hit(packet.hit.geomID[i], packet.hit.instID[0][i], packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
-               packet.ray.tfar[i], hits[i]);
+    if (!found[i]) continue;
+    const Placement& place = placement(packet.hit.geomID[i], packet.hit.instID[0][i]);
+    fill_hit(place, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i], hits[i],
+             place.camera_fields);
   }
 }
 
-// The hit record of Embree's hit (geometry, instance, primitive, barycentrics, distance).
-void RenderScene::fill_hit(unsigned geom, unsigned inst, unsigned prim, float u, float v, float t,
-                           SurfaceHit& hit) const {
-  const unsigned top_id = inst != RTC_INVALID_GEOMETRY_ID ? inst : geom;
-  const Placement& place = placements_[top_id];
+// The hit record of Embree's hit (primitive, barycentrics, distance) on `place`: whole, or
+// partial with `fields` (the vertex loads of the others skipped: they are most of a
+// record's cost, cache misses after traversal).
+void RenderScene::fill_hit(const Placement& place, unsigned prim, float u, float v, float t, SurfaceHit& hit,
+                           std::uint32_t fields) const {
   const SceneObject& object = scene_.objects[place.object];
   const std::uint32_t* tri = &object.mesh.indices[3 * prim];
-  // Plain objects are stored in world space; only instances need their transform.
-  const Affine* a = place.instance;
-  Vec3 p0 = object.mesh.position(tri[0]), p1 = object.mesh.position(tri[1]), p2 = object.mesh.position(tri[2]);
-  if (a) {
-    p0 = a->point(p0);
-    p1 = a->point(p1);
-    p2 = a->point(p2);
-  }
+  const bool whole = fields == kAllFields;
   const double b1 = u, b2 = v;
   hit.distance = t;
-  hit.position = (1 - b1 - b2) * p0 + b1 * p1 + b2 * p2;
-  hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
-  Vec3 ns = object.mesh.normals.empty() ? Vec3{} : interpolate3(object.mesh.normals, tri, b1, b2);
-  if (a && !object.mesh.normals.empty()) ns = a->normal(ns);
-  const double ns_length = length(ns);  // one square root per hit, not two
-  hit.shading_normal = ns_length > 0 ? (1 / ns_length) * ns : hit.geometric_normal;
-  for (int c = 0; c < 2; ++c)  // every field is set: hit records are reused
-    hit.uv[c] = object.mesh.uvs.empty()
-                    ? 0.0
-                    : (1 - b1 - b2) * object.mesh.uvs[2 * tri[0] + c] + b1 * object.mesh.uvs[2 * tri[1] + c] +
-                          b2 * object.mesh.uvs[2 * tri[2] + c];
+  // Every field is set, 0 if not asked for: hit records are reused.
+  hit.position = hit.geometric_normal = hit.shading_normal = Vec3{};
+  // The shading normal falls back to the geometric one, which needs the positions.
+  if (whole || (fields & (BRT_HIT_POSITION | BRT_HIT_NORMAL))) {
+    // Plain objects are stored in world space; only instances need their transform.
+    const Affine* a = place.instance;
+    Vec3 p0 = object.mesh.position(tri[0]), p1 = object.mesh.position(tri[1]), p2 = object.mesh.position(tri[2]);
+    if (a) {
+      p0 = a->point(p0);
+      p1 = a->point(p1);
+      p2 = a->point(p2);
+    }
+    hit.position = (1 - b1 - b2) * p0 + b1 * p1 + b2 * p2;
+    hit.geometric_normal = normalized(cross(p1 - p0, p2 - p0));
+  }
+  if (whole || (fields & BRT_HIT_NORMAL)) {
+    Vec3 ns = object.mesh.normals.empty() ? Vec3{} : interpolate3(object.mesh.normals, tri, b1, b2);
+    if (place.instance && !object.mesh.normals.empty()) ns = place.instance->normal(ns);
+    const double ns_length = length(ns);  // one square root per hit, not two
+    hit.shading_normal = ns_length > 0 ? (1 / ns_length) * ns : hit.geometric_normal;
+  }
+  const bool uvs = !object.mesh.uvs.empty() && (whole || (fields & BRT_HIT_UV));
+  for (int c = 0; c < 2; ++c)
+    hit.uv[c] = uvs ? (1 - b1 - b2) * object.mesh.uvs[2 * tri[0] + c] + b1 * object.mesh.uvs[2 * tri[1] + c] +
+                          b2 * object.mesh.uvs[2 * tri[2] + c]
+                    : 0.0;
   hit.barycentric[0] = u;
   hit.barycentric[1] = v;
   hit.object = place.object;
   hit.triangle = prim;
   hit.material_index = object.material_of(prim);
   hit.material = &scene_.materials[hit.material_index];
+  hit.partial = !whole;
+}
+
+void RenderScene::complete(SurfaceHit& hit) const {
+  if (!hit.partial) return;
+  // Partial records come only from plain objects (Placement::camera_fields).
+  fill_hit(Placement{hit.object, nullptr}, hit.triangle, hit.barycentric[0], hit.barycentric[1],
+           static_cast<float>(hit.distance), hit);
 }
 
 bool RenderScene::occluded(Vec3 origin, Vec3 direction, double t_max) const {

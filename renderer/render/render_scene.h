@@ -22,6 +22,10 @@ struct SurfaceHit {
   std::uint32_t object = 0, triangle = 0;
   std::uint32_t material_index = 0;
   const Material* material = nullptr;
+  // A camera hit on a plugin surface that shades itself has only what the plugin's shade
+  // reads (ABI 1.5 shade_needs; the rest 0, the geometric normal too) until
+  // RenderScene::complete() fills it: trace_path does when the path goes on.
+  bool partial = false;
 };
 
 class RenderScene {
@@ -38,10 +42,13 @@ class RenderScene {
   bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit,
                  double travelled = 0) const;
   // Up to 8 camera rays from one origin at once (an Embree packet, traversed as coherent
-  // rays): the same hits as intersect() one by one, for less traversal per ray.
+  // rays): the same hits as intersect() one by one, for less traversal per ray, except that
+  // hits on a plugin surface that shades itself may be partial (SurfaceHit::partial).
   static constexpr int kPacket = 8;
   void intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits) const;
   bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
+  // A partial hit record made whole: the same fields as intersect() gives.
+  void complete(SurfaceHit& hit) const;
 
   // The plugin instance of a plugin material, else null.
   const PluginInstance* plugin_of(std::uint32_t material) const { return plugins_[material].get(); }
@@ -56,7 +63,11 @@ class RenderScene {
   struct Placement {  // what a top-level geometry id stands for
     std::uint32_t object;
     const Affine* instance;  // null for plain objects (already in world space)
+    // The BRT_HIT_* fields a camera hit's record needs: all but on a plain object whose
+    // plugin shades it itself (what its shade_needs says), where the path mostly ends.
+    std::uint32_t camera_fields = kAllFields;
   };
+  static constexpr std::uint32_t kAllFields = BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
   struct FilterBinding {
     const PluginInstance* plugin;
     const SceneObject* object;
@@ -64,8 +75,14 @@ class RenderScene {
     std::uint32_t needs;  // the BRT_HIT_* fields the plugin's accept_hit reads
   };
   void add_plain_object(std::uint32_t index);
-  void fill_hit(unsigned geom, unsigned inst, unsigned prim, float u, float v, float t, SurfaceHit& hit) const;
+  // `fields`: kAllFields for a whole record, else a partial one with those BRT_HIT_* fields.
+  void fill_hit(const Placement& place, unsigned prim, float u, float v, float t, SurfaceHit& hit,
+                std::uint32_t fields = kAllFields) const;
   void add_instanced_object(std::uint32_t index);
+  // The placement of Embree's hit: its instance's, else its geometry's.
+  const Placement& placement(unsigned geom, unsigned inst) const {
+    return placements_[inst != RTC_INVALID_GEOMETRY_ID ? inst : geom];
+  }
   static void plugin_filter(const RTCFilterFunctionNArguments* args);
 
   const Scene& scene_;

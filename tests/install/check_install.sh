@@ -22,7 +22,7 @@ cmake -S "$source/tiny_host" -B "$work/host" -DCMAKE_PREFIX_PATH="$work/prefix" 
 cmake --build "$work/host" > /dev/null
 out=$("$work/host/tiny_host")
 echo "$out"
-grep -q "plugin brt_shading, ABI 1.4" <<< "$out"
+grep -q "plugin brt_shading, ABI 1.5" <<< "$out"
 grep -q "create refused: parameters: material: missing" <<< "$out"
 # The installed brt-render looks in ../lib/brt: a brt-mode render gets as far as the
 # plugin's own refusal of a missing transfer, not "plugin not found".

@@ -69,6 +69,7 @@ const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
                                   nullptr,
                                   nullptr,
                                   nullptr,
+                                  nullptr,
                                   nullptr};
 
 }  // namespace

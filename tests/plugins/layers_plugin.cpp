@@ -1,7 +1,9 @@
-// Test plugin (ABI 1.3; no 1.4 accept_needs): every camera hit covers half its pixel (coverage 0.5), and a
-// surface shades as the distance the host reports for the hit (all three channels), so a
-// test sees which distance a camera ray continued behind a partly covering surface gets.
-// No parameters.
+// Test plugin (ABI 1.5, without accept_needs): every camera hit covers half its pixel
+// (coverage 0.5), and a surface shades as the distance the host reports for the hit (all
+// three channels), so a test sees which distance a camera ray continued behind a partly
+// covering surface gets. Its shade reads none of position, normal and uv (shade_needs 0):
+// its camera hits come partial, and the host completes them for the path behind. No
+// parameters.
 #include <cstdio>
 
 #include "brt/shading_plugin.h"
@@ -18,6 +20,7 @@ void shade(const brt_plugin_instance*, const brt_hit* hit, const float*, float r
   for (int c = 0; c < 3; ++c) radiance[c] = hit->distance;
 }
 float coverage(const brt_plugin_instance*, const brt_hit* hit) { return hit->ray_kind == BRT_RAY_CAMERA ? 0.5f : 1.0f; }
+uint32_t shade_needs(const brt_plugin_instance*, uint32_t) { return 0; }  // shade reads the distance alone
 
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
@@ -34,7 +37,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   nullptr,
                                   nullptr,
                                   coverage,
-                                  nullptr};
+                                  nullptr,
+                                  shade_needs};
 
 }  // namespace
 

@@ -1,15 +1,18 @@
-// Test plugin (ABI 1.4): declares through accept_needs what its accept_hit reads, and
-// accept_hit keeps a hit only when the host kept to that declaration, so a surface that
-// renders at all proves it. Parameters: {"needs": "keeps"} declares BRT_KEEPS_EVERY_HIT
-// and rejects every hit it is asked about (the host must not ask); {"needs": "uv"}
-// declares BRT_HIT_UV and keeps hits whose position and normal are 0 and whose uv is not;
-// {"needs": "all"} declares all three and keeps hits with every one of them set. Shades 1.
+// Test plugin (ABI 1.5): declares through accept_needs what its accept_hit reads and
+// through shade_needs what its shade reads, and each keeps to it only if the host did, so
+// a surface that renders 1 proves it. Parameter "needs": "keeps" declares
+// BRT_KEEPS_EVERY_HIT and rejects every hit it is asked about (the host must not ask);
+// "uv" declares BRT_HIT_UV and keeps hits whose position and normal are 0 and whose uv is
+// not; "all" declares all three and keeps hits with every one of them set. Parameter
+// "shade": "uv" declares BRT_HIT_UV for shade, which then gives 1 for a hit whose position
+// and normal are 0 and whose uv is not (else 0.5); "all" (the default) declares all three
+// and gives 1 for a hit with every one of them set.
 #include <cstring>
 
 #include "brt/shading_plugin.h"
 
 struct brt_plugin_instance {
-  uint32_t needs;
+  uint32_t needs, shade_needs;
 };
 
 namespace {
@@ -20,22 +23,40 @@ bool set(const float* v, int n) {
   return false;
 }
 
+constexpr uint32_t kAll = BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
+
+// Whether a hit has exactly the fields `needs` asks for among position, normal and uv.
+bool kept_to(uint32_t needs, const brt_hit* hit) {
+  if (needs == BRT_HIT_UV) return !set(hit->position, 3) && !set(hit->normal, 3) && set(hit->uv, 2);
+  return set(hit->position, 3) && set(hit->normal, 3) && set(hit->uv, 2);
+}
+
+// Whether the string parameter `key` is `value` in the parameters' JSON text.
+bool is(const char* parameters, const char* key, const char* value) {
+  const char* at = std::strstr(parameters, key);
+  if (!at) return false;
+  at += std::strlen(key);
+  while (*at == '"' || *at == ':' || *at == ' ') ++at;
+  return std::strncmp(at, value, std::strlen(value)) == 0 && at[std::strlen(value)] == '"';
+}
+
 brt_plugin_instance* create(const char* parameters, const char*, char*, size_t) {
-  if (std::strstr(parameters, "\"keeps\"")) return new brt_plugin_instance{BRT_KEEPS_EVERY_HIT};
-  if (std::strstr(parameters, "\"uv\"")) return new brt_plugin_instance{BRT_HIT_UV};
-  return new brt_plugin_instance{BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV};
+  const uint32_t shade_needs = is(parameters, "\"shade\"", "uv") ? BRT_HIT_UV : kAll;
+  if (is(parameters, "\"needs\"", "keeps")) return new brt_plugin_instance{BRT_KEEPS_EVERY_HIT, shade_needs};
+  if (is(parameters, "\"needs\"", "uv")) return new brt_plugin_instance{BRT_HIT_UV, shade_needs};
+  return new brt_plugin_instance{kAll, shade_needs};
 }
 void destroy(brt_plugin_instance* instance) { delete instance; }
 int bind_mesh(brt_plugin_instance*, uint32_t, const brt_mesh_view*, char*, size_t) { return 1; }
 int accept_hit(const brt_plugin_instance* instance, const brt_hit* hit) {
   if (instance->needs == BRT_KEEPS_EVERY_HIT) return 0;
-  if (instance->needs == BRT_HIT_UV) return !set(hit->position, 3) && !set(hit->normal, 3) && set(hit->uv, 2);
-  return set(hit->position, 3) && set(hit->normal, 3) && set(hit->uv, 2);
+  return kept_to(instance->needs, hit);
 }
-void shade(const brt_plugin_instance*, const brt_hit*, const float*, float radiance[3]) {
-  radiance[0] = radiance[1] = radiance[2] = 1;
+void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float*, float radiance[3]) {
+  radiance[0] = radiance[1] = radiance[2] = kept_to(instance->shade_needs, hit) ? 1.0f : 0.5f;
 }
 uint32_t accept_needs(const brt_plugin_instance* instance, uint32_t) { return instance->needs; }
+uint32_t shade_needs(const brt_plugin_instance* instance, uint32_t) { return instance->shade_needs; }
 
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,
@@ -52,7 +73,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   nullptr,
                                   nullptr,
                                   nullptr,
-                                  accept_needs};
+                                  accept_needs,
+                                  shade_needs};
 
 }  // namespace
 

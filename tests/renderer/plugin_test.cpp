@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "core/math/constants.h"
 #include "renderer/plugin_host/plugin_host.h"
@@ -113,24 +114,69 @@ TEST(PluginLayers, DistanceBehindAPartlyCoveringSurfaceIsFromTheCamera) {
     }
 }
 
-// ABI 1.4 accept_needs: the host keeps to what a plugin declares its accept_hit reads. The
-// test plugin keeps a hit only when the host did (see tests/plugins/needs_plugin.cpp), so
-// each declaration's plane renders at every pixel (radiance 1, a black environment) only
-// if the host never asked about a mesh declared to keep every hit, left position and
-// normal 0 when only uv was asked for, and filled all three when all were.
+// ABI 1.4 accept_needs and 1.5 shade_needs: the host keeps to what a plugin declares its
+// accept_hit and its shade read. The test plugin keeps a hit, and shades it 1, only when
+// the host did (see tests/plugins/needs_plugin.cpp), so each declaration's plane renders 1
+// at every pixel (a black environment) only if the host never asked about a mesh declared
+// to keep every hit, left position and normal 0 when only uv was asked for, and filled all
+// three when all were.
 TEST(PluginNeeds, TheHostFillsAndAsksOnlyWhatThePluginDeclares) {
   test::TempDir dir;
   test::write_quad_obj(dir.path("plane.obj"), 10, 0.5);
-  for (const std::string needs : {"keeps", "uv", "all"}) {
-    const RenderResult r = test::render_text(
-        R"({"camera": {"eye": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 20, "resolution": [8, 8]},
-            "materials": {"m": {"type": "plugin", "plugin": "test_needs", "parameters": {"needs": ")" +
-            needs + R"("}}},
-            "objects": [{"name": "plane", "mesh": "plane.obj", "material": "m"}],
-            "integrator": {"max_depth": 2}})",
-        dir.path(""), {1, 1, true, kPluginPath});
-    for (int y = 0; y < 8; ++y)
-      for (int x = 0; x < 8; ++x) ASSERT_EQ(r.mean.at(x, y).r, 1.0f) << needs << " " << x << " " << y;
+  for (const std::string needs : {"keeps", "uv", "all"})
+    for (const std::string shade : {"uv", "all"}) {
+      const RenderResult r = test::render_text(
+          R"({"camera": {"eye": [0, 3, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 20, "resolution": [8, 8]},
+              "materials": {"m": {"type": "plugin", "plugin": "test_needs",
+                                  "parameters": {"needs": ")" +
+              needs + R"(", "shade": ")" + shade + R"("}}},
+              "objects": [{"name": "plane", "mesh": "plane.obj", "material": "m"}],
+              "integrator": {"max_depth": 2}})",
+          dir.path(""), {1, 1, true, kPluginPath});
+      for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) ASSERT_EQ(r.mean.at(x, y).r, 1.0f) << needs << " " << shade << " " << x << " " << y;
+    }
+}
+
+// A camera packet's hits on a surface whose plugin shades it from the uv alone are
+// partial; complete() makes each the record intersect() gives for the same ray, field by
+// field (what trace_path goes on from when the path does not end there).
+TEST(PluginNeeds, CompletedPartialCameraHitsAreIntersectsRecords) {
+  test::TempDir dir;
+  test::write_quad_obj(dir.path("plane.obj"), 10, 0.5);
+  const Scene scene = parse_scene(
+      R"({"camera": {"eye": [0.2, 3, 0.1], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 40, "resolution": [8, 1]},
+          "materials": {"m": {"type": "plugin", "plugin": "test_needs", "parameters": {"shade": "uv"}}},
+          "objects": [{"name": "plane", "mesh": "plane.obj", "material": "m"}]})",
+      "test.json", dir.path(""));
+  const RenderScene geometry(scene, kPluginPath);
+  const CameraRays camera(scene.camera);
+  Vec3 d[8];
+  for (int x = 0; x < 8; ++x) d[x] = camera.direction(x + 0.5, 0.5);
+  bool found[8];
+  SurfaceHit packet[8];
+  geometry.intersect_camera_packet(camera.origin(), d, 8, found, packet);
+  for (int x = 0; x < 8; ++x) {
+    ASSERT_TRUE(found[x]) << x;
+    EXPECT_TRUE(packet[x].partial) << x;
+    EXPECT_EQ(length(packet[x].position), 0) << x;
+    geometry.complete(packet[x]);
+    SurfaceHit single;
+    ASSERT_TRUE(geometry.intersect(camera.origin(), d[x], 1e30, BRT_RAY_CAMERA, single));
+    const SurfaceHit& p = packet[x];
+    EXPECT_FALSE(p.partial) << x;
+    EXPECT_EQ(p.distance, single.distance) << x;
+    for (const auto& [a, b] : {std::pair{p.position, single.position},
+                               {p.geometric_normal, single.geometric_normal},
+                               {p.shading_normal, single.shading_normal}}) {
+      EXPECT_EQ(a.x, b.x) << x;
+      EXPECT_EQ(a.y, b.y) << x;
+      EXPECT_EQ(a.z, b.z) << x;
+    }
+    EXPECT_EQ(p.uv[0], single.uv[0]) << x;
+    EXPECT_EQ(p.uv[1], single.uv[1]) << x;
+    EXPECT_EQ(p.triangle, single.triangle) << x;
+    EXPECT_EQ(p.material, single.material) << x;
   }
 }
 

@@ -12,9 +12,9 @@
  * for the same primitive and ray, so it must be a pure function of its arguments.
  *
  * Versions: 1.0 is the table up to shade; 1.1 appends begin_frame; 1.2 the surface model
- * (surface_model, eval, pdf, sample); 1.3 coverage; 1.4 accept_needs. An older plugin (a
- * table of BRT_SHADING_TABLE_SIZE_1_0, _1_1, _1_2 or _1_3 bytes) still loads: the host then
- * never reads past its table.
+ * (surface_model, eval, pdf, sample); 1.3 coverage; 1.4 accept_needs; 1.5 shade_needs. An
+ * older plugin (a table of BRT_SHADING_TABLE_SIZE_1_0, _1_1, _1_2, _1_3 or _1_4 bytes) still
+ * loads: the host then never reads past its table.
  *
  * Errors: functions that can fail return 0 and write a NUL-terminated message of at most
  * error_size bytes into error; they return 1 on success. */
@@ -29,7 +29,7 @@ extern "C" {
 #endif
 
 #define BRT_SHADING_ABI_MAJOR 1
-#define BRT_SHADING_ABI_MINOR 4
+#define BRT_SHADING_ABI_MINOR 5
 #define BRT_SHADING_PLUGIN_ENTRY "brt_shading_plugin_entry"
 
 /* One plugin instance: a material of the scene. Opaque to the host. */
@@ -71,10 +71,10 @@ typedef struct brt_hit {
   int32_t ray_kind;       /* brt_ray_kind */
 } brt_hit;
 
-/* accept_needs flags (ABI 1.4). */
-#define BRT_HIT_POSITION 1u    /* accept_hit reads brt_hit.position */
-#define BRT_HIT_NORMAL 2u      /* accept_hit reads brt_hit.normal */
-#define BRT_HIT_UV 4u          /* accept_hit reads brt_hit.uv */
+/* accept_needs (ABI 1.4) and shade_needs (ABI 1.5) flags. */
+#define BRT_HIT_POSITION 1u    /* the function reads brt_hit.position */
+#define BRT_HIT_NORMAL 2u      /* the function reads brt_hit.normal */
+#define BRT_HIT_UV 4u          /* the function reads brt_hit.uv */
 #define BRT_KEEPS_EVERY_HIT 8u /* accept_hit keeps every hit on the mesh: it need not be called */
 
 /* What changes between the frames of an animation (ABI 1.1). */
@@ -138,17 +138,26 @@ typedef struct brt_shading_plugin {
    * host does no work for nothing: BRT_KEEPS_EVERY_HIT, and the host never calls accept_hit
    * for that mesh; else the mask of the brt_hit fields among position, normal and uv that
    * accept_hit reads (BRT_HIT_*): the host leaves the others 0 in the hits it filters (the
-   * hits given to shade, eval, pdf, sample and coverage always have every field). NULL:
-   * every field, every hit. */
+   * hits given to shade, eval, pdf, sample and coverage have the fields shade_needs asks
+   * for). NULL: every field, every hit. */
   uint32_t (*accept_needs)(const brt_plugin_instance* instance, uint32_t mesh_id);
+
+  /* ABI 1.5: the mask of the brt_hit fields among position, normal and uv (BRT_HIT_*) that
+   * shade and coverage read on a bound mesh (asked once, after bind_mesh): the host may
+   * leave the others 0 in the hits it gives them, and then skips the vertex loads that fill
+   * them (a camera ray's hit on a surface that shades itself is most of a frame's hits).
+   * eval, pdf and sample always get every field. NULL: every field. */
+  uint32_t (*shade_needs)(const brt_plugin_instance* instance, uint32_t mesh_id);
 } brt_shading_plugin;
 
 /* The sizes of older tables: a 1.0 table ends before begin_frame, a 1.1 table before
- * surface_model, a 1.2 table before coverage, a 1.3 table before accept_needs. */
+ * surface_model, a 1.2 table before coverage, a 1.3 table before accept_needs, a 1.4 table
+ * before shade_needs. */
 #define BRT_SHADING_TABLE_SIZE_1_0 offsetof(brt_shading_plugin, begin_frame)
 #define BRT_SHADING_TABLE_SIZE_1_1 offsetof(brt_shading_plugin, surface_model)
 #define BRT_SHADING_TABLE_SIZE_1_2 offsetof(brt_shading_plugin, coverage)
 #define BRT_SHADING_TABLE_SIZE_1_3 offsetof(brt_shading_plugin, accept_needs)
+#define BRT_SHADING_TABLE_SIZE_1_4 offsetof(brt_shading_plugin, shade_needs)
 
 /* The entry symbol every plugin exports:
  *   BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void); */
