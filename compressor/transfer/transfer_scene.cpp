@@ -66,7 +66,8 @@ TransferScene::TransferScene(const Scene& scene, bool meso_visibility, bool unoc
     if (m.kind == Material::Kind::bi_scale) {
       t.tangents = compute_tangents(o.mesh);
       t.evaluator = std::make_unique<MaterialEvaluator>(*m.bi_scale.material);
-      const SurfaceArrays arrays{o.mesh.normals.data(), o.mesh.uvs.data(), t.tangents.data(), o.mesh.indices.data()};
+      const SurfaceArrays arrays{o.mesh.vertex_count(), o.mesh.normals.data(), o.mesh.uvs.data(), t.tangents.data(),
+                                 o.mesh.indices.data()};
       t.surface = std::make_unique<BiScaleSurface>(arrays, m.bi_scale.tile_size, *t.evaluator);
       grey_ = grey_ && t.evaluator->grey();
     } else {

@@ -4,19 +4,28 @@
 
 namespace brt {
 
+BiScaleSurface::BiScaleSurface(SurfaceArrays arrays, double tile_size, const MaterialEvaluator& material)
+    : vertices_(arrays.vertex_count), indices_(arrays.indices), tile_size_(tile_size), material_(material) {
+  for (std::size_t v = 0; v < arrays.vertex_count; ++v) {
+    Vertex& r = vertices_[v];
+    std::copy_n(arrays.normals + 3 * v, 3, r.normal);
+    std::copy_n(arrays.tangents + 4 * v, 4, r.tangent);
+    std::copy_n(arrays.uvs + 2 * v, 2, r.uv);
+  }
+}
+
 SurfacePoint BiScaleSurface::point(std::uint32_t triangle, double b1, double b2) const {
-  const std::uint32_t* i = &a_.indices[3 * triangle];
+  const std::uint32_t* i = &indices_[3 * triangle];
   const double w[3] = {1 - b1 - b2, b1, b2};
   Vec3 n{}, t{};
   double u = 0, v = 0, handedness = 0;
   for (int k = 0; k < 3; ++k) {
-    const float* nk = &a_.normals[3 * i[k]];
-    const float* tk = &a_.tangents[4 * i[k]];
-    n = n + w[k] * Vec3{nk[0], nk[1], nk[2]};
-    t = t + w[k] * Vec3{tk[0], tk[1], tk[2]};
-    handedness += w[k] * tk[3];
-    u += w[k] * a_.uvs[2 * i[k]];
-    v += w[k] * a_.uvs[2 * i[k] + 1];
+    const Vertex& c = vertices_[i[k]];
+    n = n + w[k] * Vec3{c.normal[0], c.normal[1], c.normal[2]};
+    t = t + w[k] * Vec3{c.tangent[0], c.tangent[1], c.tangent[2]};
+    handedness += w[k] * c.tangent[3];
+    u += w[k] * c.uv[0];
+    v += w[k] * c.uv[1];
   }
   SurfacePoint p;
   p.normal = normalized(n);

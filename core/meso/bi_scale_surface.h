@@ -8,16 +8,18 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/meso/material_evaluation.h"
 
 namespace brt {
 
 struct SurfaceArrays {
-  const float* normals = nullptr;   // 3 per vertex, unit
-  const float* uvs = nullptr;       // 2 per vertex, world lengths
-  const float* tangents = nullptr;  // 4 per vertex: tangent and handedness (compute_tangents)
-  const std::uint32_t* indices = nullptr;
+  std::size_t vertex_count = 0;
+  const float* normals = nullptr;          // 3 per vertex, unit
+  const float* uvs = nullptr;              // 2 per vertex, world lengths
+  const float* tangents = nullptr;         // 4 per vertex: tangent and handedness (compute_tangents)
+  const std::uint32_t* indices = nullptr;  // kept by pointer: must outlive the surface
 };
 
 struct SurfacePoint {
@@ -28,8 +30,8 @@ struct SurfacePoint {
 
 class BiScaleSurface {
  public:
-  BiScaleSurface(SurfaceArrays arrays, double tile_size, const MaterialEvaluator& material)
-      : a_(arrays), tile_size_(tile_size), material_(material) {}
+  // Copies the per-vertex arrays (not the indices) into one record per vertex.
+  BiScaleSurface(SurfaceArrays arrays, double tile_size, const MaterialEvaluator& material);
 
   // At barycentrics (b1, b2) of `triangle` (Embree's u, v).
   SurfacePoint point(std::uint32_t triangle, double b1, double b2) const;
@@ -60,7 +62,14 @@ class BiScaleSurface {
   const MaterialEvaluator& material() const { return material_; }
 
  private:
-  SurfaceArrays a_;
+  // A vertex's normal, tangent and handedness, and uv in one record: every hit reads all
+  // three at its triangle's corners, one or two cache lines each instead of three (the
+  // occlusion filter's point() was bound by those misses).
+  struct Vertex {
+    float normal[3], tangent[4], uv[2];
+  };
+  std::vector<Vertex> vertices_;
+  const std::uint32_t* indices_;
   double tile_size_;
   const MaterialEvaluator& material_;
 };

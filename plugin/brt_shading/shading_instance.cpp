@@ -138,11 +138,8 @@ void ShadingInstance::store(std::uint32_t mesh_id, BoundMesh mesh) {
 }
 
 void ShadingInstance::bind_surface(BoundMesh& b, const brt_mesh_view& m) const {
-  b.normals.assign(m.normals, m.normals + 3 * std::size_t(m.vertex_count));
-  b.uvs.assign(m.uvs, m.uvs + 2 * std::size_t(m.vertex_count));
-  b.tangents.assign(m.tangents, m.tangents + 4 * std::size_t(m.vertex_count));
   b.surface = std::make_unique<BiScaleSurface>(
-      SurfaceArrays{b.normals.data(), b.uvs.data(), b.tangents.data(), b.indices.data()}, tile_size_, *evaluator_);
+      SurfaceArrays{m.vertex_count, m.normals, m.uvs, m.tangents, b.indices.data()}, tile_size_, *evaluator_);
 }
 
 Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {

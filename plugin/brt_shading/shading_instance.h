@@ -74,7 +74,6 @@ class ShadingInstance {
 
  private:
   struct BoundMesh {
-    std::vector<float> normals, uvs, tangents;
     std::vector<std::uint32_t> indices;
     std::unique_ptr<BiScaleSurface> surface;
     std::unique_ptr<VertexRadiance> radiance;
