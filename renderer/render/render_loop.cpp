@@ -76,7 +76,8 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
           py[i] = y + samplers[i].next();
         }
         camera.directions(px, py, lanes, directions);
-        context.geometry.intersect_camera_packet(camera.origin(), directions, lanes, found, hits);
+        context.geometry.intersect_camera_packet(camera.origin(), directions, lanes, found, hits,
+                                                 context.integrator.max_depth <= 1);
         for (int i = 0; i < lanes; ++i) {
           const SurfaceHit* hit = found[i] ? &hits[i] : nullptr;
           Rgb L;

@@ -40,6 +40,14 @@ double unit_direction(const float d[3], float out[3]) {
   return len;
 }
 
+// Whether any of the object's materials emits.
+bool emits(const Scene& scene, const SceneObject& object) {
+  if (max_component(scene.materials[object.material].emission) > 0) return true;
+  for (const std::uint32_t m : object.triangle_materials)
+    if (max_component(scene.materials[m].emission) > 0) return true;
+  return false;
+}
+
 }  // namespace
 
 RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plugin_path)
@@ -110,8 +118,12 @@ void RenderScene::add_plain_object(std::uint32_t index) {
     rtcCommitGeometry(g);
   }
   if (placements_.size() <= id) placements_.resize(id + 1);
-  placements_[id] = {index, nullptr,
-                     plugin && !plugin->surface_model() ? plugin->shade_needs(index) & kAllFields : kAllFields};
+  const bool shades_itself = plugin && !plugin->surface_model();
+  const std::uint32_t shade_fields = shades_itself ? plugin->shade_needs(index) & kAllFields : kAllFields;
+  // A path's last vertex on a host surface adds only its emission, whose front-side test
+  // needs the geometric normal: nothing where the object does not emit.
+  const std::uint32_t last_fields = shades_itself ? shade_fields : emits(scene_, object) ? kAllFields : 0u;
+  placements_[id] = {index, nullptr, shade_fields, last_fields};
 }
 
 void RenderScene::add_instanced_object(std::uint32_t index) {
@@ -186,8 +198,8 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
   return true;
 }
 
-void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found,
-                                          SurfaceHit* hits) const {
+void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits,
+                                          bool last_vertex) const {
   RayContext context;
   rtcInitIntersectContext(&context.base);
   context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -205,7 +217,7 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
     if (!found[i]) continue;
     const Placement& place = placement(packet.hit.geomID[i], packet.hit.instID[0][i]);
     fill_hit(place, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i], hits[i],
-             place.camera_fields);
+             last_vertex ? place.last_vertex_fields : place.camera_fields);
   }
 }
 

@@ -22,9 +22,11 @@ struct SurfaceHit {
   std::uint32_t object = 0, triangle = 0;
   std::uint32_t material_index = 0;
   const Material* material = nullptr;
-  // A camera hit on a plugin surface that shades itself has only what the plugin's shade
-  // reads (ABI 1.5 shade_needs; the rest 0, the geometric normal too) until
-  // RenderScene::complete() fills it: trace_path does when the path goes on.
+  // A camera hit has only what its path's use of it needs (the rest 0, the geometric normal
+  // too) when that is not everything: on a plugin surface that shades itself, what the
+  // plugin's shade reads (ABI 1.5 shade_needs); at a path's only vertex, on a surface that
+  // does not emit, nothing. RenderScene::complete() fills the rest: trace_path does when the
+  // path goes on.
   bool partial = false;
 };
 
@@ -43,9 +45,11 @@ class RenderScene {
                  double travelled = 0) const;
   // Up to 8 camera rays from one origin at once (an Embree packet, traversed as coherent
   // rays): the same hits as intersect() one by one, for less traversal per ray, except that
-  // hits on a plugin surface that shades itself may be partial (SurfaceHit::partial).
+  // records may be partial (SurfaceHit::partial); `last_vertex`: the hits end their paths
+  // (max_depth 1).
   static constexpr int kPacket = 8;
-  void intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits) const;
+  void intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits,
+                               bool last_vertex = false) const;
   bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
   // A partial hit record made whole: the same fields as intersect() gives.
   void complete(SurfaceHit& hit) const;
@@ -64,8 +68,9 @@ class RenderScene {
     std::uint32_t object;
     const Affine* instance;  // null for plain objects (already in world space)
     // The BRT_HIT_* fields a camera hit's record needs: all but on a plain object whose
-    // plugin shades it itself (what its shade_needs says), where the path mostly ends.
-    std::uint32_t camera_fields = kAllFields;
+    // plugin shades it itself (what its shade_needs says), where the path mostly ends; and
+    // when the hit is the path's last vertex: those, or none where nothing emits.
+    std::uint32_t camera_fields = kAllFields, last_vertex_fields = kAllFields;
   };
   static constexpr std::uint32_t kAllFields = BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
   struct FilterBinding {

@@ -278,12 +278,13 @@ TEST_F(PathTracer, FramesOfOneSampleAndOfManyShareARendererBitForBit) {
 // every pixel of a scene with misses, an emitter, a host Lambert floor, the checker plugin
 // (which covers its pixel) and the layers plugin (half coverage: the path goes on), at
 // max_depth 1 and 3, the shortcut either declines or gives trace_path's radiance and ray
-// count bit for bit, and it takes the misses, the plugin hits and (at max_depth 1) all.
+// count bit for bit, and it takes the misses, the plugin hits and (at max_depth 1) all;
+// and the frame loop's pixels are trace_path's.
 TEST_F(PathTracer, CameraPathsEndingAtTheirFirstHitGiveTracePathsRadianceBitForBit) {
   test::write_quad_obj(dir.path("floor.obj"), 2, -1);
   test::write_quad_obj(dir.path("checker.obj"), 0.5, 0);
   test::write_quad_obj(dir.path("half.obj"), 0.5, 0.2);
-  test::write_quad_obj(dir.path("lamp.obj"), 0.3, 1.5);
+  test::write_quad_obj(dir.path("lamp.obj"), 0.3, 0.8);
   for (const int depth : {1, 3}) {
     const Scene scene = parse_scene(R"({
       "camera": {"eye": [0.3, 2, 3], "look_at": [0, 0, 0], "fov": 70, "resolution": [24, 16]},
@@ -292,7 +293,7 @@ TEST_F(PathTracer, CameraPathsEndingAtTheirFirstHitGiveTracePathsRadianceBitForB
                     "lamp": {"type": "emitter", "radiance": [3, 3, 3]},
                     "checker": {"type": "plugin", "plugin": "test_checker", "parameters": {"color": [0.1, 0.7, 0.2]}},
                     "half": {"type": "plugin", "plugin": "test_layers", "parameters": {}}},
-      "objects": [{"mesh": "floor.obj", "material": "floor"}, {"mesh": "lamp.obj", "material": "lamp"},
+      "objects": [{"mesh": "floor.obj", "material": "floor"}, {"mesh": "lamp.obj", "material": "lamp", "transform": {"translate": [0, 0, 1]}},
                   {"name": "checker", "mesh": "checker.obj", "material": "checker",
                    "transform": {"translate": [-0.6, 0, 0]}},
                   {"name": "half", "mesh": "half.obj", "material": "half", "transform": {"translate": [0.6, 0, 0]}}],
@@ -326,6 +327,24 @@ TEST_F(PathTracer, CameraPathsEndingAtTheirFirstHitGiveTracePathsRadianceBitForB
       }
     EXPECT_GT(ended, 0) << depth;
     EXPECT_GT(declined, 0) << depth << ": the half-covering plugin's pixels go on";
+    // The frame loop (camera packets, whose records are partial where the path needs less,
+    // and completed where it goes on) gives every pixel what trace_path alone gives for
+    // the pixel's jittered ray, bit for bit.
+    const RenderResult frame = render_image(context, scene.camera, {1, 0, 5});
+    int lamp = 0;
+    for (int y = 0; y < scene.camera.height; ++y)
+      for (int x = 0; x < scene.camera.width; ++x) {
+        Sampler sampler(5, std::uint64_t(y) * scene.camera.width + x, 0);
+        const double px = x + sampler.next(), py = y + sampler.next();
+        std::uint64_t rays = 0;
+        const Rgb alone = trace_path(context, camera.origin(), camera.direction(px, py), sampler, rays);
+        const auto pixel = frame.mean.at(x, y);
+        ASSERT_EQ(pixel.r, static_cast<float>(alone.r)) << depth << " " << x << " " << y;
+        ASSERT_EQ(pixel.g, static_cast<float>(alone.g)) << depth << " " << x << " " << y;
+        ASSERT_EQ(pixel.b, static_cast<float>(alone.b)) << depth << " " << x << " " << y;
+        lamp += alone.r == 3;
+      }
+    EXPECT_GT(lamp, 0) << depth << ": pixels that see the emitter";
   }
 }
 
