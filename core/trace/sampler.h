@@ -13,8 +13,15 @@ namespace brt {
 
 class Sampler {
  public:
-  Sampler(std::uint64_t seed, std::uint64_t stream, std::uint64_t sample)
-      : key_(mix64(mix64(mix64(seed) ^ stream) ^ sample)) {}
+  Sampler(std::uint64_t seed, std::uint64_t stream, std::uint64_t sample) : Sampler(SeedKey(seed), stream, sample) {}
+  // The seed's part of the key, for many samplers of one seed (a frame's pixels): hashed
+  // once, the same streams.
+  struct SeedKey {
+    explicit SeedKey(std::uint64_t seed) : hash(mix64(seed)) {}
+    std::uint64_t hash;
+  };
+  Sampler(SeedKey seed, std::uint64_t stream, std::uint64_t sample) : key_(mix64(mix64(seed.hash ^ stream) ^ sample)) {}
+  Sampler() = default;  // a slot of an array, assigned a sampler before use
 
   // Uniform in [0, 1): the next dimension of this sample's stream.
   double next() {
@@ -32,7 +39,7 @@ class Sampler {
     for (std::size_t i = 0; i < kTabulated; ++i) t[i] = mix64(i);
     return t;
   }();
-  std::uint64_t key_;
+  std::uint64_t key_ = 0;
   std::uint64_t dimension_ = 0;
 };
 

@@ -59,7 +59,8 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
   const int tiles_x = (cam.width + kTile - 1) / kTile;
   const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
   const int x1 = std::min(x0 + kTile, cam.width);
-  std::vector<Sampler> samplers;
+  const Sampler::SeedKey seed_key(seed);
+  Sampler samplers[kPacket];  // an array, not a vector: the lanes' hashes interleave in registers
   Vec3 directions[kPacket];
   bool found[kPacket];
   SurfaceHit hits[kPacket];
@@ -67,11 +68,10 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
     for (int xs = x0; xs < x1; xs += kPacket) {
       const int lanes = std::min(kPacket, x1 - xs);
       for (int s = first; s < first + count; ++s) {
-        samplers.clear();
         double px[kPacket], py[kPacket];
         for (int i = 0; i < lanes; ++i) {
           const std::uint64_t pixel = static_cast<std::uint64_t>(y) * cam.width + xs + i;
-          samplers.emplace_back(seed, pixel, static_cast<std::uint64_t>(s));
+          samplers[i] = Sampler(seed_key, pixel, static_cast<std::uint64_t>(s));
           px[i] = xs + i + samplers[i].next();
           py[i] = y + samplers[i].next();
         }
