@@ -79,7 +79,10 @@ void plain_packets(RTCScene scene, const Camera& cam) {
 }
 
 // One frame of camera packets through the render scene: hit records, and on plugin
-// surfaces the occlusion filter (the VOTF), but no shading.
+// surfaces the occlusion filter (the VOTF), but no shading. The records are those of paths
+// that end at their hits, as a BRT frame's do (brt_shading's shade reads none of the
+// optional fields): the opaque scene's and the BRT scene's alike, so that their difference
+// is the VOTF.
 void host_packets(const RenderScene& geometry, const Camera& cam) {
   const CameraRays camera(cam);
 #pragma omp parallel for schedule(dynamic, 4)
@@ -90,7 +93,7 @@ void host_packets(const RenderScene& geometry, const Camera& cam) {
       SurfaceHit hits[8];
       const int lanes = std::min(8, cam.width - x0);
       for (int i = 0; i < lanes; ++i) d[i] = camera.direction(x0 + i + 0.5, y + 0.5);
-      geometry.intersect_camera_packet(camera.origin(), d, lanes, found, hits);
+      geometry.intersect_camera_packet(camera.origin(), d, lanes, found, hits, true);
     }
 }
 
