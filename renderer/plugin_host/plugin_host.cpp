@@ -105,11 +105,11 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
 }
 
 std::uint32_t PluginInstance::accept_needs(std::uint32_t mesh_id) const {
-  return accept_needs_ ? accept_needs_(instance_, mesh_id) : BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
+  return accept_needs_ ? accept_needs_(instance_, mesh_id) : kEveryHitField;
 }
 
 std::uint32_t PluginInstance::shade_needs(std::uint32_t mesh_id) const {
-  return shade_needs_ ? shade_needs_(instance_, mesh_id) : BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
+  return shade_needs_ ? shade_needs_(instance_, mesh_id) : kEveryHitField;
 }
 
 double PluginInstance::coverage(const brt_hit& hit) const {

@@ -2,6 +2,7 @@
 // Loading shading plugins (plugin/include/brt/shading_plugin.h) and holding their
 // instances. Every failure — file not found, dlopen or dlsym failure (dlerror() quoted
 // verbatim), ABI mismatch, or the plugin's own error — is a brt::Error; never a crash.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,6 +11,10 @@
 #include "core/math/vec3.h"
 
 namespace brt {
+
+// The optional brt_hit fields a plugin may declare it reads (ABI 1.4 and 1.5): all of them
+// for a plugin that declares nothing.
+constexpr std::uint32_t kEveryHitField = BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
 
 class PluginLibrary {
  public:

@@ -119,10 +119,10 @@ void RenderScene::add_plain_object(std::uint32_t index) {
   }
   if (placements_.size() <= id) placements_.resize(id + 1);
   const bool shades_itself = plugin && !plugin->surface_model();
-  const std::uint32_t shade_fields = shades_itself ? plugin->shade_needs(index) & kAllFields : kAllFields;
+  const std::uint32_t shade_fields = shades_itself ? plugin->shade_needs(index) & kEveryHitField : kEveryHitField;
   // A path's last vertex on a host surface adds only its emission, whose front-side test
   // needs the geometric normal: nothing where the object does not emit.
-  const std::uint32_t last_fields = shades_itself ? shade_fields : emits(scene_, object) ? kAllFields : 0u;
+  const std::uint32_t last_fields = shades_itself ? shade_fields : emits(scene_, object) ? kEveryHitField : 0u;
   placements_[id] = {index, nullptr, shade_fields, last_fields};
 }
 
@@ -228,7 +228,7 @@ void RenderScene::fill_hit(const Placement& place, unsigned prim, float u, float
                            std::uint32_t fields) const {
   const SceneObject& object = scene_.objects[place.object];
   const std::uint32_t* tri = &object.mesh.indices[3 * prim];
-  const bool whole = fields == kAllFields;
+  const bool whole = fields == kEveryHitField;
   const double b1 = u, b2 = v;
   hit.distance = t;
   // Every field is set, 0 if not asked for: hit records are reused.

@@ -70,9 +70,8 @@ class RenderScene {
     // The BRT_HIT_* fields a camera hit's record needs: all but on a plain object whose
     // plugin shades it itself (what its shade_needs says), where the path mostly ends; and
     // when the hit is the path's last vertex: those, or none where nothing emits.
-    std::uint32_t camera_fields = kAllFields, last_vertex_fields = kAllFields;
+    std::uint32_t camera_fields = kEveryHitField, last_vertex_fields = kEveryHitField;
   };
-  static constexpr std::uint32_t kAllFields = BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;
   struct FilterBinding {
     const PluginInstance* plugin;
     const SceneObject* object;
@@ -80,9 +79,9 @@ class RenderScene {
     std::uint32_t needs;  // the BRT_HIT_* fields the plugin's accept_hit reads
   };
   void add_plain_object(std::uint32_t index);
-  // `fields`: kAllFields for a whole record, else a partial one with those BRT_HIT_* fields.
+  // `fields`: kEveryHitField for a whole record, else a partial one with those BRT_HIT_* fields.
   void fill_hit(const Placement& place, unsigned prim, float u, float v, float t, SurfaceHit& hit,
-                std::uint32_t fields = kAllFields) const;
+                std::uint32_t fields = kEveryHitField) const;
   void add_instanced_object(std::uint32_t index);
   // The placement of Embree's hit: its instance's, else its geometry's.
   const Placement& placement(unsigned geom, unsigned inst) const {
