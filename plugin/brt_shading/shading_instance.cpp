@@ -143,7 +143,7 @@ void ShadingInstance::bind_surface(BoundMesh& b, const brt_mesh_view& m) const {
 }
 
 Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
-  const SurfacePoint p = point(hit);
+  const SurfacePoint p = facing_point(hit);
   const Vec3 view = to_tile_frame(wo, p.tangent, p.normal, p.handedness);
   const Vec3 light = to_tile_frame(wi, p.tangent, p.normal, p.handedness);
   if (!(view.y > 0 && light.y > 0)) return {0, 0, 0};
@@ -152,11 +152,11 @@ Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
 }
 
 double ShadingInstance::pdf(const brt_hit& hit, Vec3 wi) const {
-  return std::max(0.0, dot(point(hit).normal, wi)) / kPi;
+  return std::max(0.0, dot(facing_point(hit).normal, wi)) / kPi;
 }
 
 Vec3 ShadingInstance::sample(const brt_hit& hit, double u1, double u2) const {
-  const SurfacePoint p = point(hit);
+  const SurfacePoint p = facing_point(hit);
   const double r = std::sqrt(u1), phi = 2 * kPi * u2, z = std::sqrt(std::max(0.0, 1 - u1));
   const Vec3 bitangent = p.handedness * cross(p.normal, p.tangent);
   return r * std::cos(phi) * p.tangent + r * std::sin(phi) * bitangent + z * p.normal;

@@ -13,8 +13,8 @@
 // Mode "path" (bi-scale path tracing, ABI 1.2) instead makes the instance a surface model
 // inside the host's path tracer: eval is the material's BTF for a pair of directions at the
 // hit (tile frame, texel interpolated), sampling is cosine-weighted about the normal, and
-// the occlusion rule still decides every hit. No transfer or lighting is read. Only the
-// surface's outer side reflects (the BTF's views are above it).
+// the occlusion rule still decides every hit. No transfer or lighting is read. Both sides
+// reflect, the inner one as the tile mirrored through the surface (facing_point).
 //
 // Parameters (JSON object, every key checked):
 //   "material":  the material asset (.brt from brt-compress material), or "lambert"
@@ -66,7 +66,7 @@ class ShadingInstance {
   double coverage(const brt_hit& hit) const;
   bool surface_model() const { return path_; }
   // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
-  // sample, and a cosine-weighted direction about the shading normal.
+  // sample, and a cosine-weighted direction about the normal on the ray's side.
   Rgb eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
   double pdf(const brt_hit& hit, Vec3 wi) const;
   Vec3 sample(const brt_hit& hit, double u1, double u2) const;
@@ -89,6 +89,15 @@ class ShadingInstance {
   }
   SurfacePoint point(const brt_hit& hit) const {
     return mesh(hit.mesh_id).surface->point(hit.triangle, hit.barycentric[0], hit.barycentric[1]);
+  }
+  // The surface point in the frame of the side the ray arrived from: on the inner side the
+  // tile mirrored through the surface (normal and handedness turned, so a direction's tile
+  // coordinates go (x, y, z) -> (x, -y, z)), since the BTF is tabulated above the surface.
+  SurfacePoint facing_point(const brt_hit& hit) const {
+    SurfacePoint p = point(hit);
+    const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
+    if (dot(d, p.normal) > 0) p.normal = -1.0 * p.normal, p.handedness = -p.handedness;
+    return p;
   }
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;

@@ -400,38 +400,43 @@ TEST_F(BrtMode, TurningTheEnvironmentEqualsLightingFromATurnedMap) {
 // Bi-scale path tracing (--mode path: the plugin as a surface model, ABI 1.2): the flat
 // tile's plane, lit by a sky colour and a sun, against the host's own Lambert plane of the
 // tile's albedo, per pixel: within 4 sigma of both renders plus 2 % (the BTF's light side
-// interpolated between 73 directions; measured 1 % for BRT above).
-TEST_F(BrtMode, PathModeOfAFlatTileIsTheHostsLambertPlane) {
+// interpolated between 73 directions; measured 1 % for BRT above). Seen from above and lit
+// from above, and seen and lit from below: the back side is the tile mirrored through the
+// surface (the flat tile's mirror image is itself), not black.
+TEST_F(BrtMode, PathModeOfAFlatTileIsTheHostsLambertPlaneOnBothSides) {
   Image flat(8, 8);
   for (float& v : flat.rgb) v = 0.5f;
   write_image(flat, dir.path("flat.exr"));
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
-  auto lit = [](const std::string& material) {
-    return R"({"camera": {"eye": [0.2, 2.5, 0.3], "look_at": [0, 0, 0], "fov": 30, "resolution": [16, 16]},
-      "environment": {"color": [0.4, 0.5, 0.6]},
-      "lights": [{"type": "directional", "direction": [0.4, 1, 0.2], "irradiance": [3, 3, 3]}],
-      "materials": {"tile": )" +
-           material + R"(},
-      "objects": [{"name": "plane", "mesh": "plane.obj", "material": "tile"}]})";
-  };
-  test::write_text(dir.path("path.json"), lit(R"({"type": "bi_scale", "asset": "flat.brt", "tile_size": 0.5})"));
-  test::write_text(dir.path("host.json"), lit(R"({"type": "lambert", "albedo": [0.8, 0.8, 0.8]})"));
-  const test::CommandRun a = render(dir.path("path.json") + " --mode path --spp 64 -o " + dir.path("a.exr") +
-                                    " --variance " + dir.path("va.exr"));
-  const test::CommandRun b =
-      render(dir.path("host.json") + " --spp 64 -o " + dir.path("b.exr") + " --variance " + dir.path("vb.exr"));
-  ASSERT_EQ(a.exit_code, 0) << a.output;
-  ASSERT_EQ(b.exit_code, 0) << b.output;
-  const Image ia = read_image(dir.path("a.exr")), ib = read_image(dir.path("b.exr"));
-  const Image va = read_image(dir.path("va.exr")), vb = read_image(dir.path("vb.exr"));
-  double largest = 0;
-  for (std::size_t i = 0; i < ia.rgb.size(); ++i) {
-    const double d = std::fabs(double(ia.rgb[i]) - ib.rgb[i]);
-    const double allowed = 4 * std::sqrt(double(va.rgb[i]) + vb.rgb[i]) + 0.02 * ib.rgb[i];
-    ASSERT_LT(d, allowed) << "value " << i << ": path " << ia.rgb[i] << ", host " << ib.rgb[i];
-    largest = std::max(largest, double(ib.rgb[i]));
+  for (const std::string side : {"", "-"}) {  // the sign of y for the eye and the sun
+    auto lit = [&](const std::string& material) {
+      return R"({"camera": {"eye": [0.2, )" + side + R"(2.5, 0.3], "look_at": [0, 0, 0], "fov": 30,
+        "resolution": [16, 16]}, "environment": {"color": [0.4, 0.5, 0.6]},
+        "lights": [{"type": "directional", "direction": [0.4, )" +
+             side + R"(1, 0.2], "irradiance": [3, 3, 3]}],
+        "materials": {"tile": )" +
+             material + R"(},
+        "objects": [{"name": "plane", "mesh": "plane.obj", "material": "tile"}]})";
+    };
+    test::write_text(dir.path("path.json"), lit(R"({"type": "bi_scale", "asset": "flat.brt", "tile_size": 0.5})"));
+    test::write_text(dir.path("host.json"), lit(R"({"type": "lambert", "albedo": [0.8, 0.8, 0.8]})"));
+    const test::CommandRun a = render(dir.path("path.json") + " --mode path --spp 64 -o " + dir.path("a.exr") +
+                                      " --variance " + dir.path("va.exr"));
+    const test::CommandRun b =
+        render(dir.path("host.json") + " --spp 64 -o " + dir.path("b.exr") + " --variance " + dir.path("vb.exr"));
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    ASSERT_EQ(b.exit_code, 0) << b.output;
+    const Image ia = read_image(dir.path("a.exr")), ib = read_image(dir.path("b.exr"));
+    const Image va = read_image(dir.path("va.exr")), vb = read_image(dir.path("vb.exr"));
+    double largest = 0;
+    for (std::size_t i = 0; i < ia.rgb.size(); ++i) {
+      const double d = std::fabs(double(ia.rgb[i]) - ib.rgb[i]);
+      const double allowed = 4 * std::sqrt(double(va.rgb[i]) + vb.rgb[i]) + 0.02 * ib.rgb[i];
+      ASSERT_LT(d, allowed) << "side " << side << "1, value " << i << ": path " << ia.rgb[i] << ", host " << ib.rgb[i];
+      largest = std::max(largest, double(ib.rgb[i]));
+    }
+    EXPECT_GT(largest, 0.5) << "side " << side << "1";  // lit
   }
-  EXPECT_GT(largest, 0.5);  // lit
 }
 
 // BRT against bi-scale path tracing, direct light only, on a convex object (a ball with
