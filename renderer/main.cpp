@@ -76,6 +76,7 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
   const double base = environment.rotation_degrees();
   double total = 0;
   brt::FrameRenderer renderer;
+  renderer.prepare(scene.camera, o.spp);
   for (int k = 0; k < o.frames; ++k) {
     const double t = double(k) / o.frames;
     const auto start = std::chrono::steady_clock::now();

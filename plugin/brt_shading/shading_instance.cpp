@@ -96,7 +96,21 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   if (path_) return;
   transfer_ = read_transfer_asset(transfer_path_);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
-  lighting_ = rotated(map_lighting_, Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180));
+  // Through the frame's float matrix, as a host's begin_frame turns it: a first frame at
+  // rotate_y (brt-render's) then finds the lighting already turned and relights nothing.
+  const Rotation r = Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180);
+  float m[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m[3 * i + j] = static_cast<float>(r.m[i][j]);
+  turn_lighting(m);
+}
+
+void ShadingInstance::turn_lighting(const float rotation[9]) {
+  std::copy(rotation, rotation + 9, frame_rotation_);
+  Rotation r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.m[i][j] = rotation[3 * i + j];
+  lighting_ = rotated(map_lighting_, r);
 }
 
 void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
@@ -178,11 +192,7 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
   if (path_) return;  // the host lights a surface model itself
   // A camera orbit keeps the environment: nothing to redo.
   if (std::equal(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_)) return;
-  std::copy(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_);
-  Rotation r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r.m[i][j] = frame.environment_rotation[3 * i + j];
-  lighting_ = rotated(map_lighting_, r);
+  turn_lighting(frame.environment_rotation);
   for (const auto& mesh : meshes_)
     if (mesh) mesh->radiance->relight(lighting_);
 }

@@ -99,6 +99,8 @@ class ShadingInstance {
     if (dot(d, p.normal) > 0) p.normal = -1.0 * p.normal, p.handedness = -p.handedness;
     return p;
   }
+  // lighting_ = map_lighting_ turned by a frame's rotation matrix (row-major floats).
+  void turn_lighting(const float rotation[9]);
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
   void store(std::uint32_t mesh_id, BoundMesh mesh);
@@ -114,7 +116,7 @@ class ShadingInstance {
   std::unique_ptr<MaterialEvaluator> evaluator_;
   TransferAsset transfer_;
   LobeSet map_lighting_, lighting_;                 // as fitted to the map; turned to world space
-  float frame_rotation_[9] = {};                    // the last frame's (none yet: all zero)
+  float frame_rotation_[9] = {};                    // what lighting_ is turned by (row-major)
   std::vector<std::unique_ptr<BoundMesh>> meshes_;  // by mesh id; null where none is bound
   // Distinct for every instance of the process (the key of its kept hits; an address can be reused).
   const std::uint64_t id_ = next_id_++;

@@ -97,19 +97,24 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
 
 }  // namespace
 
+void FrameRenderer::prepare(const Camera& cam, int spp) {
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  if (spp > 1 && stats_.size() != pixels) stats_.assign(pixels, {});  // each pixel is reset by its first sample
+  if (result_.mean.width != cam.width || result_.mean.height != cam.height || result_.mean.rgb.size() != 3 * pixels) {
+    result_.mean = Image(cam.width, cam.height);
+    result_.variance = Image(cam.width, cam.height);
+    variance_zero_ = true;
+  }
+}
+
 const RenderResult& FrameRenderer::render(const PathContext& context, const Camera& cam, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const CameraRays camera(cam);
   const int tiles = ((cam.width + kTile - 1) / kTile) * ((cam.height + kTile - 1) / kTile);
   const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
   const bool single = options.spp == 1;
-  if (!single && stats_.size() != pixels) stats_.assign(pixels, {});  // else each pixel is reset by its first sample
-  if (result_.mean.width != cam.width || result_.mean.height != cam.height || result_.mean.rgb.size() != 3 * pixels) {
-    result_.mean = Image(cam.width, cam.height);
-    result_.variance = Image(cam.width, cam.height);  // zero, as a single sample's is
-  } else if (single && !variance_zero_) {
-    std::fill(result_.variance.rgb.begin(), result_.variance.rgb.end(), 0.0f);
-  }
+  prepare(cam, options.spp);
+  if (single && !variance_zero_) std::fill(result_.variance.rgb.begin(), result_.variance.rgb.end(), 0.0f);
   variance_zero_ = single;
   result_.spp = 0, result_.rays = 0, result_.invalid_samples = 0;
   // Without a time limit all samples go in one pass (best locality); with one, a pass per

@@ -33,6 +33,10 @@ struct RenderResult {
 class FrameRenderer {
  public:
   const RenderResult& render(const PathContext& context, const Camera& camera, const RenderOptions& options);
+  // Allocates (and so faults in) the buffers of frames of this camera and sample count,
+  // which the first render() would otherwise do: at 512² that is a frame's worth of page
+  // faults, so an animation prepares before its first frame is timed.
+  void prepare(const Camera& camera, int spp);
   RenderResult take_result() { return std::move(result_); }
 
   struct PixelStats {  // Welford's running mean and sum of squared deviations

@@ -244,7 +244,8 @@ TEST_F(PathTracer, ImageIsBitwiseIdenticalAtAnyThreadCount) {
 // Interactive frames reuse one FrameRenderer, and a frame of one sample per pixel writes its
 // image directly instead of through the running statistics: such a frame after a 4-sample
 // one equals a fresh 1-sample render bit for bit, with a variance of exactly 0, and the
-// 4-sample frame after it equals the first one (the statistics are not left stale).
+// 4-sample frame after it equals the first one (the statistics are not left stale); the
+// renderer prepared for 1-sample frames first.
 TEST_F(PathTracer, FramesOfOneSampleAndOfManyShareARendererBitForBit) {
   test::write_inward_box_obj(dir.path("box.obj"));
   const Scene scene = parse_scene(R"({
@@ -262,6 +263,7 @@ TEST_F(PathTracer, FramesOfOneSampleAndOfManyShareARendererBitForBit) {
     return a.rgb.size() == b.rgb.size() && std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0;
   };
   FrameRenderer frames;
+  frames.prepare(scene.camera, 1);  // as an animation does; the 4-sample frame then adds its statistics
   const RenderResult many = frames.render(context, scene.camera, {4, 0, 3});
   EXPECT_GT(*std::max_element(many.variance.rgb.begin(), many.variance.rgb.end()), 0.0f);
   const RenderResult one = frames.render(context, scene.camera, {1, 0, 3});
