@@ -22,7 +22,7 @@ EnvironmentLight::EnvironmentLight(const Environment& environment, bool importan
     return;
   }
   grid_ = {env_.map->width, env_.map->height};
-  for (int y = 0; y <= grid_.height; ++y) row_cos_.push_back(std::cos(kPi * y / grid_.height));
+  locator_ = LatLongLocator(grid_);
   for (int y = 0; y < grid_.height; ++y) row_solid_angle_.push_back(grid_.solid_angle(y));
   std::vector<double> weights(static_cast<std::size_t>(grid_.width) * grid_.height);
   for (int y = 0; y < grid_.height; ++y)
@@ -44,7 +44,7 @@ Vec3 EnvironmentLight::to_map(Vec3 w) const { return {cos_r_ * w.x - sin_r_ * w.
 Rgb EnvironmentLight::radiance(Vec3 w) const {
   if (!env_.map) return env_.scale * env_.color;
   int x, y;
-  grid_.pixel_of(to_map(w), x, y);
+  locator_.pixel_of(to_map(w), x, y);
   return env_.scale * env_.map->at(x, y);
 }
 
@@ -54,7 +54,7 @@ Rgb EnvironmentLight::evaluate(Vec3 w, double& pdf) const {
     return env_.scale * env_.color;
   }
   int x, y;
-  grid_.pixel_of(to_map(w), x, y);
+  locator_.pixel_of(to_map(w), x, y);
   pdf = black_ ? 0 : importance_ ? distribution_.probability(x, y) / row_solid_angle_[y] : 1 / (4 * kPi);
   return env_.scale * env_.map->at(x, y);
 }
@@ -76,7 +76,7 @@ Vec3 EnvironmentLight::sample(double u1, double u2, double& pdf, Rgb& radiance) 
   double ox, oy;
   distribution_.sample(u1, u2, x, y, ox, oy);
   // Uniform in solid angle within the texel: linear in cos(theta), linear in phi.
-  const double c0 = row_cos_[y], c1 = row_cos_[y + 1];
+  const double c0 = locator_.row_top_cos(y), c1 = locator_.row_top_cos(y + 1);
   const double cos_t = c0 + oy * (c1 - c0), sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
   const double phi = 2 * kPi * (x + ox) / grid_.width;
   pdf = distribution_.probability(x, y) / row_solid_angle_[y];

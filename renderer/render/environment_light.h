@@ -35,8 +35,8 @@ class EnvironmentLight {
 
   Environment env_;
   LatLongGrid grid_;
+  LatLongLocator locator_;
   Distribution2D distribution_;
-  std::vector<double> row_cos_;          // cos(theta) at the top of each row, and the bottom of the last
   std::vector<double> row_solid_angle_;  // of one texel of each row (two sines per lookup otherwise)
   double cos_r_ = 1, sin_r_ = 0;
   bool importance_ = true;
