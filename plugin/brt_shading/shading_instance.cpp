@@ -98,19 +98,14 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
   // Through the frame's float matrix, as a host's begin_frame turns it: a first frame at
   // rotate_y (brt-render's) then finds the lighting already turned and relights nothing.
-  const Rotation r = Rotation::axis_angle({0, 1, 0}, rotate_y * kPi / 180);
   float m[9];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m[3 * i + j] = static_cast<float>(r.m[i][j]);
+  Rotation::about_y_degrees(rotate_y).to_floats(m);
   turn_lighting(m);
 }
 
 void ShadingInstance::turn_lighting(const float rotation[9]) {
   std::copy(rotation, rotation + 9, frame_rotation_);
-  Rotation r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r.m[i][j] = rotation[3 * i + j];
-  lighting_ = rotated(map_lighting_, r);
+  lighting_ = rotated(map_lighting_, Rotation::from_floats(rotation));
 }
 
 void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {

@@ -15,9 +15,7 @@ Camera orbited(const Camera& camera, double degrees) {
 brt_frame frame_at(int index, double environment_degrees) {
   brt_frame f{};
   f.index = static_cast<std::uint32_t>(index);
-  const Rotation r = Rotation::axis_angle({0, 1, 0}, environment_degrees * kPi / 180);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) f.environment_rotation[3 * i + j] = static_cast<float>(r.m[i][j]);
+  Rotation::about_y_degrees(environment_degrees).to_floats(f.environment_rotation);
   return f;
 }
 

@@ -40,14 +40,6 @@ double unit_direction(const float d[3], float out[3]) {
   return len;
 }
 
-// Whether any of the object's materials emits.
-bool emits(const Scene& scene, const SceneObject& object) {
-  if (max_component(scene.materials[object.material].emission) > 0) return true;
-  for (const std::uint32_t m : object.triangle_materials)
-    if (max_component(scene.materials[m].emission) > 0) return true;
-  return false;
-}
-
 }  // namespace
 
 RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plugin_path)
@@ -122,7 +114,7 @@ void RenderScene::add_plain_object(std::uint32_t index) {
   const std::uint32_t shade_fields = shades_itself ? plugin->shade_needs(index) & kEveryHitField : kEveryHitField;
   // A path's last vertex on a host surface adds only its emission, whose front-side test
   // needs the geometric normal: nothing where the object does not emit.
-  const std::uint32_t last_fields = shades_itself ? shade_fields : emits(scene_, object) ? kEveryHitField : 0u;
+  const std::uint32_t last_fields = shades_itself ? shade_fields : object.emits(scene_.materials) ? kEveryHitField : 0u;
   placements_[id] = {index, nullptr, shade_fields, last_fields};
 }
 

@@ -65,6 +65,13 @@ struct SceneObject {
   std::uint32_t material_of(std::size_t triangle) const {
     return triangle_materials.empty() ? material : triangle_materials[triangle];
   }
+  // Whether any triangle's material emits (`materials`: the scene's).
+  bool emits(const std::vector<Material>& materials) const {
+    if (triangle_materials.empty()) return max_component(materials[material].emission) > 0;
+    for (const std::uint32_t m : triangle_materials)
+      if (max_component(materials[m].emission) > 0) return true;
+    return false;
+  }
 };
 
 // A plain, non-emitting Lambert material on a whole mesh object: what takes part in a

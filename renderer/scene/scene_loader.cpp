@@ -338,13 +338,10 @@ class SceneReader {
     } else {
       f.fail("material", "missing (required unless an OBJ file brings MTL materials)");
     }
-    bool emits = false, plugin = false;
-    for (std::size_t t = 0; t < object.mesh.triangle_count(); ++t) {
-      const Material& m = scene_.materials[object.material_of(t)];
-      emits = emits || max_component(m.emission) > 0;
-      plugin = plugin || m.kind == Material::Kind::plugin;
-    }
-    if (object.is_instanced() && (emits || plugin))
+    bool plugin = false;
+    for (std::size_t t = 0; t < object.mesh.triangle_count(); ++t)
+      plugin = plugin || scene_.materials[object.material_of(t)].kind == Material::Kind::plugin;
+    if (object.is_instanced() && (object.emits(scene_.materials) || plugin))
       f.fail("material", "meso objects take surface materials only (no emission, no plugin)");
     if (plugin && object.mesh.normals.empty()) compute_vertex_normals(object.mesh);  // the ABI passes normals
   }
