@@ -9,7 +9,6 @@
 #include "core/util/error.h"
 
 namespace brt {
-namespace {}
 
 Direction direction_from_degrees(double theta, double phi) {
   const double t = theta * kPi / 180, p = phi * kPi / 180;
@@ -18,10 +17,14 @@ Direction direction_from_degrees(double theta, double phi) {
 
 std::vector<Direction> direction_set(const std::string& spec, const std::string& option) {
   std::vector<Direction> out;
-  if (spec == "bonn81") {
+  if (spec == "bonn81" || spec == "bonn162") {
     const int rings[6][2] = {{0, 1}, {15, 6}, {30, 12}, {45, 18}, {60, 20}, {75, 24}};
-    for (const auto& ring : rings)
-      for (int k = 0; k < ring[1]; ++k) out.push_back(direction_from_degrees(ring[0], 360.0 * k / ring[1]));
+    for (const int side : {1, -1}) {
+      if (side < 0 && spec == "bonn81") break;
+      for (const auto& ring : rings)
+        for (int k = 0; k < ring[1]; ++k)
+          out.push_back(direction_from_degrees(side > 0 ? ring[0] : 180 - ring[0], 360.0 * k / ring[1]));
+    }
     return out;
   }
   if (spec.rfind("icosa:", 0) == 0) {
@@ -42,7 +45,7 @@ std::vector<Direction> direction_set(const std::string& spec, const std::string&
     }
     return out;
   }
-  throw Error(fmt::format("{} {}: expected bonn81 or icosa:N", option, spec));
+  throw Error(fmt::format("{} {}: expected bonn81, bonn162 or icosa:N", option, spec));
 }
 
 std::string angle_name(const Direction& d, char kind) {

@@ -143,8 +143,12 @@ Command add_meso_command(CLI::App& parent) {
                   "tile size in world units along x and z (default: 1 1, or the level set's extent)")
       ->expected(2);
   app->add_option("-o,--output", a->output, "dataset folder to create")->required();
-  app->add_option("--lights", a->lights, "light directions: bonn81 or icosa:N")->capture_default_str();
-  app->add_option("--views", a->views, "view directions: bonn81 or icosa:N")->capture_default_str();
+  app->add_option("--lights", a->lights,
+                  "light directions: bonn81, bonn162 (bonn81 and its mirror image below the surface) or icosa:N")
+      ->capture_default_str();
+  app->add_option("--views", a->views,
+                  "view directions: bonn81, bonn162 (bonn81 and its mirror image below the surface) or icosa:N")
+      ->capture_default_str();
   app->add_option("--res", a->resolution, "texels along each side")->check(CLI::Range(1, 4096))->capture_default_str();
   app->add_option("--spp", a->spp, "rays per texel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
   app->add_option("--bounces", a->bounces, "indirect bounces inside the structure")

@@ -43,6 +43,14 @@ Rgb trace(const PeriodicTracer& tracer, const Bsdf& bsdf, Vec3 origin, Vec3 dire
   return radiance;
 }
 
+// Where the view ray that crosses the top of the shell at (x, z) starts: there for a view
+// from above; for one from below (it travels up), on the line's entry into the bottom, so
+// that texel (x, z) is where it reaches the macro surface either way.
+Vec3 view_ray_origin(const PeriodicTracer& tracer, double x, double z, Vec3 view) {
+  const Vec3 top{x, tracer.top(), z};
+  return view.y > 0 ? top : top - ((tracer.top() - tracer.bottom()) / view.y) * view;
+}
+
 Image render_btf_image(const PeriodicTracer& tracer, const MesoTile& tile, const SimulationOptions& o, std::size_t v,
                        std::size_t l) {
   const int res = o.resolution;
@@ -54,8 +62,8 @@ Image render_btf_image(const PeriodicTracer& tracer, const MesoTile& tile, const
       Rgb sum{};
       for (int s = 0; s < o.spp; ++s) {
         Sampler rng(o.seed, stream + static_cast<std::uint64_t>(j) * res + i, static_cast<std::uint64_t>(s));
-        const Vec3 origin{(i + rng.next()) / res, tracer.top(), (j + rng.next()) / res};
-        sum += trace(tracer, tile.bsdf, origin, -view, light, o.bounces, rng);
+        const double x = (i + rng.next()) / res, z = (j + rng.next()) / res;
+        sum += trace(tracer, tile.bsdf, view_ray_origin(tracer, x, z, view), -view, light, o.bounces, rng);
       }
       image.set(i, j, (1.0 / o.spp) * sum);
     }
@@ -67,8 +75,8 @@ std::vector<float> render_votf(const PeriodicTracer& tracer, const SimulationOpt
   std::vector<bool> mask(static_cast<std::size_t>(res) * res);
   for (int j = 0; j < res; ++j)
     for (int i = 0; i < res; ++i)
-      mask[static_cast<std::size_t>(j) * res + i] =
-          tracer.occluded({(i + 0.5) / res, tracer.top(), (j + 0.5) / res}, -o.views[v].vector);
+      mask[static_cast<std::size_t>(j) * res + i] = tracer.occluded(
+          view_ray_origin(tracer, (i + 0.5) / res, (j + 0.5) / res, o.views[v].vector), -o.views[v].vector);
   return periodic_signed_distance(mask, res, res, static_cast<float>(res));
 }
 

@@ -15,7 +15,8 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, std::si
   TransferScene::Hit hit;
   if (!scene.first_hit(origin, direction, hit)) return false;
   const TransferObject& q = scene.objects()[hit.object];
-  if (!(dot(q.normal(hit.triangle, hit.b1, hit.b2), direction) < 0)) return false;  // q's back side
+  // q's back side sends nothing, unless its material is tabulated from below.
+  if (!(dot(q.normal(hit.triangle, hit.b1, hit.b2), direction) < 0) && !q.seen_from_below()) return false;
   const std::size_t rows = q.light_basis_size();
   weights.resize(3 * rows);
   q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * direction, weights.data());
@@ -51,9 +52,11 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
   Eigen::RowVectorXf light[3];
   const int channels = scene.grey() ? 1 : 3;
   for (const Vec3& d : dirs) {
-    if (!(dot(d, frame.normal) > 0)) continue;
+    const bool above = dot(d, frame.normal) > 0;
+    if (!above && !scene.gathers_below(object)) continue;
     ++rays;
-    if (!arriving(scene, previous, object, frame.origin, d, channels, weights, light)) continue;
+    if (!arriving(scene, previous, object, above ? frame.origin : frame.origin_below, d, channels, weights, light))
+      continue;
     t.light_basis(frame.to_tile(d), basis.data());
     u.insert(u.end(), basis.begin(), basis.end());
     for (int ch = 0; ch < channels; ++ch) w[ch].push_back(light[ch]);

@@ -4,7 +4,8 @@
 // occlusion rule accepts sends back towards p: q's BTF at (t_q, view towards p), i.e. its
 // light weights, applied to q's transfer of the previous order interpolated over q's
 // triangle. Orders are RGB (the BTF colours them). Surfaces reflect on the side their
-// normal faces: a hit on a back side sends nothing.
+// normal faces, and on both where the material is tabulated from below (bonn162 views); a
+// material lit from below gathers light over the whole sphere.
 #include <array>
 #include <vector>
 
@@ -28,7 +29,7 @@ TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& proj
                            std::uint64_t* rays);
 
 // Vertex v of `object` in the next order, sampling the lattice directions `dirs` above its
-// tangent plane; counts its rays.
+// tangent plane (all of them for a material lit from below); counts its rays.
 RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
                           const std::vector<Vec3>& dirs, std::uint64_t& rays);
 

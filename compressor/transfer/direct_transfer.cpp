@@ -9,7 +9,7 @@ namespace brt {
 constexpr std::size_t kErrorEvery = 16;
 
 // Vertex v's sampled function: one column per lattice direction above its tangent plane
-// that escapes.
+// (over the whole sphere for a material lit from below) that escapes.
 DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
                            const SrbfProjector& projector) {
   const TransferObject& t = scene.objects()[object];
@@ -21,9 +21,10 @@ DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::
   DirectVertex r;
   const std::vector<Vec3>& dirs = projector.directions();
   for (std::uint32_t k = 0; k < dirs.size(); ++k) {
-    if (!(dot(dirs[k], frame.normal) > 0)) continue;
+    const bool above = dot(dirs[k], frame.normal) > 0;
+    if (!above && !scene.gathers_below(object)) continue;
     ++r.rays;
-    if (!scene.escapes(frame.origin, dirs[k])) continue;
+    if (!scene.escapes(above ? frame.origin : frame.origin_below, dirs[k])) continue;
     t.light_basis(frame.to_tile(dirs[k]), basis.data());
     active.push_back(k);
     columns.insert(columns.end(), basis.begin(), basis.end());

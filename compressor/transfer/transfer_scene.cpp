@@ -42,6 +42,7 @@ TransferObject::VertexFrame TransferObject::vertex_frame(std::size_t v, double s
   f.tangent = length(ortho) > 0 ? normalized(ortho) : any_perpendicular(f.normal);
   f.handedness = tangents.empty() ? 1.0 : tangents[4 * v + 3];
   f.origin = offset_ray_origin(m.position(v), f.normal, scene_scale);
+  f.origin_below = offset_ray_origin(m.position(v), -1.0 * f.normal, scene_scale);
   return f;
 }
 

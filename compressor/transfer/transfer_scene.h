@@ -22,15 +22,21 @@ struct TransferObject {
   Rgb albedo;                                    // Lambert only
   bool bi_scale() const { return surface != nullptr; }
   std::size_t light_basis_size() const { return surface ? evaluator->light_basis_size() : 1; }
+  // The material takes light from below its surface (bonn162 lights): the transfer gathers
+  // light over the whole sphere of directions instead of above the tangent plane.
+  bool lit_from_below() const { return surface && evaluator->lit_from_below(); }
+  // The material's underside is tabulated (bonn162 views): a hit on it sends light back.
+  bool seen_from_below() const { return surface && evaluator->seen_from_below(); }
   // The light basis at tile-frame direction `light` (y = cos theta).
   void light_basis(Vec3 light, float* out) const;
   // The light weights (3 x light_basis_size(), channel-major) of the surface at a hit seen
   // from world direction `towards_viewer`: B = light basis . weights (MaterialEvaluator).
   void light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out) const;
   // Vertex v's tile frame (unit normal, tangent orthogonal to it, handedness; Lambert
-  // objects have no uvs: any tangent) and the origin of rays leaving it.
+  // objects have no uvs: any tangent) and the origins of rays leaving it above and below
+  // the surface.
   struct VertexFrame {
-    Vec3 normal, tangent, origin;
+    Vec3 normal, tangent, origin, origin_below;
     double handedness = 1;
     Vec3 to_tile(Vec3 d) const;
   };
@@ -54,6 +60,10 @@ class TransferScene {
   // channels): light stays grey through every bounce, so the bounce orders need one
   // channel's work (bounce_transfer.cpp copies it to the other two).
   bool grey() const { return grey_; }
+  // Light from below the surface is gathered for `object`: its material is lit from
+  // below, and rays are traced (unoccluded, the object itself blocks it: a convex object's
+  // body lies there).
+  bool gathers_below(std::size_t object) const { return objects_[object].lit_from_below() && !unoccluded_; }
   // Whether the ray from `origin` along `direction` escapes to the environment.
   bool escapes(Vec3 origin, Vec3 direction) const;
 

@@ -81,7 +81,8 @@ DirectionInterpolator::DirectionInterpolator(const std::vector<Vec3>& directions
                         i, directions[i].x, directions[i].y, directions[i].z));
   if (directions.size() < 3) return;  // nearest direction
   std::vector<Vec3> points = directions;
-  points.push_back({0, -1, 0});
+  // A hemisphere's hull needs a closing point below; a set reaching below closes itself.
+  if (std::all_of(directions.begin(), directions.end(), [](Vec3 d) { return d.y > 0; })) points.push_back({0, -1, 0});
   for (const auto& t : convex_hull(points)) {
     Triangle tri;
     Vec3 v[3];

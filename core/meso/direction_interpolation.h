@@ -1,11 +1,13 @@
 #pragma once
-// Interpolating tabulated hemisphere directions (a material's light or view directions)
-// at any direction (docs/design.md, "Directions between samples"): the directions are
-// triangulated on the sphere (the convex hull of the unit vectors and the south pole, with
-// Qhull: a spherical Delaunay triangulation) and a direction takes the barycentric weights
-// of the three enclosing directions. Beyond the outermost ring, and below the horizon,
-// the triangles that reach the pole give their two ring directions renormalised weights:
-// values are clamped at the outermost ring. Sets of one or two directions take the nearest.
+// Interpolating tabulated directions (a material's light or view directions) at any
+// direction (docs/design.md, "Directions between samples"): the directions are
+// triangulated on the sphere (the convex hull of the unit vectors, with Qhull: a spherical
+// Delaunay triangulation) and a direction takes the barycentric weights of the three
+// enclosing directions. A set above the horizon is closed by the south pole: beyond its
+// outermost ring, and below the horizon, the triangles that reach the pole give their two
+// ring directions renormalised weights, so values are clamped at the outermost ring. A set
+// reaching below the horizon (lights on both sides, bonn162) is triangulated as it is.
+// Sets of one or two directions take the nearest.
 // A lookup starts at the triangle a coarse octahedral grid stores for the
 // direction's cell and walks across the edge with the most negative weight until all
 // three are non-negative (a visibility walk, which ends on a Delaunay triangulation): a
@@ -25,8 +27,9 @@ struct DirectionWeights {
 
 class DirectionInterpolator {
  public:
-  // `directions`: unit vectors in the tile frame (+Y the normal), y > 0, surrounding the
-  // normal. Throws brt::Error for repeated directions or when Qhull cannot triangulate them.
+  // `directions`: unit vectors in the tile frame (+Y the normal) surrounding the normal
+  // (all above the horizon, or surrounding the origin). Throws brt::Error for repeated directions or when Qhull cannot
+  // triangulate them.
   explicit DirectionInterpolator(const std::vector<Vec3>& directions);
 
   DirectionWeights weights(Vec3 direction) const;

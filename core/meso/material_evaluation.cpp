@@ -40,7 +40,11 @@ double* scratch_buffer(std::size_t size) {
 }  // namespace
 
 MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t table_limit_bytes)
-    : m_(material), lights_(material.lights), views_(material.views) {
+    : m_(material),
+      lights_(material.lights),
+      views_(material.views),
+      lit_from_below_(std::any_of(material.lights.begin(), material.lights.end(), [](Vec3 l) { return l.y < 0; })),
+      seen_from_below_(std::any_of(material.views.begin(), material.views.end(), [](Vec3 v) { return v.y < 0; })) {
   for (const TuckerCluster& c : m_.btf.model.clusters) {
     basis_offset_.push_back(basis_size_);
     basis_size_ += c.factors[0].cols;

@@ -85,6 +85,11 @@ class MaterialEvaluator {
   double coverage(const DirectionWeights& view, double s, double t, double footprint) const;
   int texels_across() const { return m_.width; }  // per tile, along s
 
+  // The material has light directions below the surface (an open structure lit through
+  // from behind, bonn162): light from below reaches what is seen from above.
+  bool lit_from_below() const { return lit_from_below_; }
+  // The material has view directions below the surface: its underside is tabulated too.
+  bool seen_from_below() const { return seen_from_below_; }
   // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t).
   Rgb btf(Vec3 light, Vec3 view, double s, double t) const;
 
@@ -116,6 +121,7 @@ class MaterialEvaluator {
   // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
   std::vector<float> table_;
   bool grey_ = false;
+  bool lit_from_below_ = false, seen_from_below_ = false;
   // What shade() reads: table_ and its coarser levels in bfloat16 (shading reads rows
   // scattered over texels and views, bound by memory: half the bytes of float, for a
   // rounding of at most 2^-9 per weight). Level L averages 2^L x 2^L texels of table_ (in

@@ -152,23 +152,33 @@ void ShadingInstance::bind_surface(BoundMesh& b, const brt_mesh_view& m) const {
 }
 
 Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
-  const SurfacePoint p = facing_point(hit);
+  // A material tabulated from below is looked up as it is; otherwise the inner side is the
+  // tile mirrored through the surface.
+  const SurfacePoint p = evaluator_->seen_from_below() ? point(hit) : facing_point(hit);
   const Vec3 view = to_tile_frame(wo, p.tangent, p.normal, p.handedness);
   const Vec3 light = to_tile_frame(wi, p.tangent, p.normal, p.handedness);
-  if (!(view.y > 0 && light.y > 0)) return {0, 0, 0};
+  const bool seen = view.y > 0 || (view.y < 0 && evaluator_->seen_from_below());
+  const bool lit = light.y > 0 || (light.y < 0 && evaluator_->lit_from_below());
+  if (!(seen && lit)) return {0, 0, 0};
   const Rgb f = evaluator_->btf(light, view, p.s, p.t);
   return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};  // compressed BTFs can ring below zero
 }
 
+double ShadingInstance::far_side_share() const { return evaluator_->lit_from_below() ? kFarSideShare : 0; }
+
 double ShadingInstance::pdf(const brt_hit& hit, Vec3 wi) const {
-  return std::max(0.0, dot(facing_point(hit).normal, wi)) / kPi;
+  const double c = dot(facing_point(hit).normal, wi), q = far_side_share();
+  return ((1 - q) * std::max(0.0, c) + q * std::max(0.0, -c)) / kPi;
 }
 
 Vec3 ShadingInstance::sample(const brt_hit& hit, double u1, double u2) const {
   const SurfacePoint p = facing_point(hit);
+  const double q = far_side_share();
+  const bool far = u1 < q;
+  u1 = far ? u1 / q : (u1 - q) / (1 - q);  // reused: still uniform on [0, 1)
   const double r = std::sqrt(u1), phi = 2 * kPi * u2, z = std::sqrt(std::max(0.0, 1 - u1));
   const Vec3 bitangent = p.handedness * cross(p.normal, p.tangent);
-  return r * std::cos(phi) * p.tangent + r * std::sin(phi) * bitangent + z * p.normal;
+  return r * std::cos(phi) * p.tangent + r * std::sin(phi) * bitangent + (far ? -z : z) * p.normal;
 }
 
 void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const {

@@ -12,8 +12,9 @@
 //
 // Mode "path" (bi-scale path tracing, ABI 1.2) instead makes the instance a surface model
 // inside the host's path tracer: eval is the material's BTF for a pair of directions at the
-// hit (tile frame, texel interpolated), sampling is cosine-weighted about the normal, and
-// the occlusion rule still decides every hit. No transfer or lighting is read. Both sides
+// hit (tile frame, texel interpolated; light from behind where the material has lights
+// below), sampling is cosine-weighted about the normal, and the occlusion rule still
+// decides every hit. No transfer or lighting is read. Both sides
 // reflect, the inner one as the tile mirrored through the surface (facing_point).
 //
 // Parameters (JSON object, every key checked):
@@ -66,7 +67,9 @@ class ShadingInstance {
   double coverage(const brt_hit& hit) const;
   bool surface_model() const { return path_; }
   // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
-  // sample, and a cosine-weighted direction about the normal on the ray's side.
+  // sample, and a cosine-weighted direction about the normal on the ray's side; for a
+  // material lit from below (light through the structure from behind, bonn162 lights),
+  // wi on the far side too, which sample picks with probability kFarSideShare.
   Rgb eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
   double pdf(const brt_hit& hit, Vec3 wi) const;
   Vec3 sample(const brt_hit& hit, double u1, double u2) const;
@@ -83,6 +86,10 @@ class ShadingInstance {
   const BoundMesh& mesh(std::uint32_t id) const { return *meshes_[id]; }
 
   bool lambert() const { return evaluator_ == nullptr; }
+  // The share of sampled directions on the far side: about what light from behind gives
+  // an open weave (a wool plate lit from behind: 11 % of its light from the front).
+  static constexpr double kFarSideShare = 0.2;
+  double far_side_share() const;
   // A camera hit decided by visibility anti-aliasing's coverage rather than the 0/1 rule.
   bool anti_aliased(const brt_hit& hit) const {
     return visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA;

@@ -123,6 +123,11 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     const Frame& frame = side.frame;
     const Vec3 wo = frame.to_local(-direction);
     const Vec3 from = offset_ray_origin(hit.position, ng, c.geometry.scale());  // on the side the ray leaves to
+    // A plugin's surface model may pass light through the surface (its eval on the far
+    // side). Below the true surface but above the shading normal is neither side: a
+    // shading-normal artefact, no light.
+    const Vec3 through = offset_ray_origin(hit.position, -1.0 * ng, c.geometry.scale());
+    auto passes_through = [&](Vec3 wi) { return plugin && dot(wi, ng) <= 0 && dot(wi, frame.n) <= 0; };
     // What scatters here: the material's BSDF in the shading frame, or a plugin's surface
     // model (ABI 1.2) with world directions.
     const brt_hit ph = plugin ? c.geometry.plugin_hit(hit, direction, kind, travelled) : brt_hit{};
@@ -136,12 +141,13 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     if (!c.lights.empty()) {
       const double u[3] = {sampler.next(), sampler.next(), sampler.next()};
       const LightSample ls = c.lights.sample(hit.position, u);
-      if (ls.pdf > 0 && max_component(ls.value) > 0 && dot(ls.direction, ng) > 0) {
+      const bool near = dot(ls.direction, ng) > 0;
+      if (ls.pdf > 0 && max_component(ls.value) > 0 && (near || passes_through(ls.direction))) {
         const Rgb f = eval(ls.direction);
         if (max_component(f) > 0) {
           ++rays;
           const double t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4);
-          if (!c.geometry.occluded(from, ls.direction, t_max)) {
+          if (!c.geometry.occluded(near ? from : through, ls.direction, t_max)) {
             const double w = ls.delta ? 1.0 : power_heuristic(ls.pdf, pdf(ls.direction));
             radiance += (w / ls.pdf) * (throughput * f * ls.value);
           }
@@ -166,9 +172,10 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
       previous_bsdf_pdf = bs.pdf;
       direction = frame.to_world(bs.wi);
     }
-    if (dot(direction, ng) <= 0) break;  // below the true surface: shading-normal artefact
+    const bool near = dot(direction, ng) > 0;
+    if (!near && !passes_through(direction)) break;
     throughput = throughput * weight;
-    origin = from;
+    origin = near ? from : through;
     primary = false;
     kind = BRT_RAY_INDIRECT;
     travelled = 0;

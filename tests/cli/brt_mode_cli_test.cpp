@@ -66,36 +66,44 @@ class BrtMode : public testing::Test {
 // mode gets it through the transfer (lobe projection, compression), the BTF's light basis
 // (interpolated between the material's light directions) and its light weights; the bound
 // is the transfer's reported errors plus 3 % for the light-basis interpolation between the
-// 73 light directions of icosa:2 (measured 1 % in all; 6 % at icosa:1's 17).
+// 73 light directions of icosa:2 (measured 1 % in all; 6 % at icosa:1's 17). A material
+// tabulated on both sides (bonn162) seen from below is its underside lit from below: the
+// transfer gathers the light under the plane too (without it that side is black).
 TEST_F(BrtMode, FlatTileUnderSrbfLightIsAlbedoOverPiTimesIrradiance) {
   Image flat(8, 8);
   for (float& v : flat.rgb) v = 0.5f;
   write_image(flat, dir.path("flat.exr"));
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
-  test::write_text(dir.path("scene.json"), scene("flat.brt"));
-  const test::CommandRun t = compress("transfer " + dir.path("scene.json") +
-                                      " --bounces 0 --srbf 642 --directions 8192 -o " + dir.path("t.brt"));
-  ASSERT_EQ(t.exit_code, 0) << t.output;
-  const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
-                                    " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const TransferAsset transfer = read_transfer_asset(dir.path("t.brt"));
-  EXPECT_LT(transfer.objects[0].compression_error, 1e-4);  // every vertex the same: rank 1
-  const double bound = transfer.objects[0].projection_error + transfer.objects[0].compression_error + 0.03;
-  Rgb irradiance{0, 0, 0};
-  for (const Lobe& l : light)
-    irradiance = irradiance + gaussian_srbf_clamped_cosine_integral(l.centre.y, l.bandwidth) * l.weight;
-  const Rgb expected = (0.8 / kPi) * irradiance;  // meso's default albedo
-  const Image image = read_image(dir.path("brt.exr"));
-  double worst = 0;
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const Rgb c = image.at(x, y);
-      worst = std::max(
-          {worst, std::fabs(c.r / expected.r - 1), std::fabs(c.g / expected.g - 1), std::fabs(c.b / expected.b - 1)});
-    }
-  std::printf("flat plane: worst relative error %.4f (bound %.4f)\n", worst, bound);
-  EXPECT_LT(worst, bound);
+  make_material(dir.path("flat.exr"), "flat2", "bonn162");
+  for (const auto& [material, below] : {std::pair{"flat", false}, {"flat2", false}, {"flat2", true}}) {
+    const std::string name = std::string(material) + (below ? " from below" : "");
+    test::write_text(dir.path("scene.json"),
+                     scene(std::string(material) + ".brt", below ? "[0.2, -2.5, 0.3]" : "[0.2, 2.5, 0.3]"));
+    const test::CommandRun t = compress("transfer " + dir.path("scene.json") +
+                                        " --bounces 0 --srbf 642 --directions 8192 -o " + dir.path("t.brt"));
+    ASSERT_EQ(t.exit_code, 0) << t.output;
+    const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
+                                      " --lighting " + dir.path("light.brt") + " --spp 1 -o " + dir.path("brt.exr"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const TransferAsset transfer = read_transfer_asset(dir.path("t.brt"));
+    EXPECT_LT(transfer.objects[0].compression_error, 1e-4) << name;  // every vertex the same: rank 1
+    const double bound = transfer.objects[0].projection_error + transfer.objects[0].compression_error + 0.03;
+    Rgb irradiance{0, 0, 0};
+    for (const Lobe& l : light)
+      irradiance =
+          irradiance + gaussian_srbf_clamped_cosine_integral(below ? -l.centre.y : l.centre.y, l.bandwidth) * l.weight;
+    const Rgb expected = (0.8 / kPi) * irradiance;  // meso's default albedo
+    const Image image = read_image(dir.path("brt.exr"));
+    double worst = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const Rgb c = image.at(x, y);
+        worst = std::max(
+            {worst, std::fabs(c.r / expected.r - 1), std::fabs(c.g / expected.g - 1), std::fabs(c.b / expected.b - 1)});
+      }
+    std::printf("%s: worst relative error %.4f (bound %.4f)\n", name.c_str(), worst, bound);
+    EXPECT_LT(worst, bound) << name;
+  }
 }
 
 // A Lambert plane in BRT mode (the transfer's flat rank-1 object, shaded by the plugin)
@@ -402,41 +410,47 @@ TEST_F(BrtMode, TurningTheEnvironmentEqualsLightingFromATurnedMap) {
 // tile's albedo, per pixel: within 4 sigma of both renders plus 2 % (the BTF's light side
 // interpolated between 73 directions; measured 1 % for BRT above). Seen from above and lit
 // from above, and seen and lit from below: the back side is the tile mirrored through the
-// surface (the flat tile's mirror image is itself), not black.
+// surface (the flat tile's mirror image is itself), not black; a material tabulated on both
+// sides (bonn162) is looked up there as it is, and the sun on the far side does not shine
+// through the opaque tile.
 TEST_F(BrtMode, PathModeOfAFlatTileIsTheHostsLambertPlaneOnBothSides) {
   Image flat(8, 8);
   for (float& v : flat.rgb) v = 0.5f;
   write_image(flat, dir.path("flat.exr"));
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
-  for (const std::string side : {"", "-"}) {  // the sign of y for the eye and the sun
-    auto lit = [&](const std::string& material) {
-      return R"({"camera": {"eye": [0.2, )" + side + R"(2.5, 0.3], "look_at": [0, 0, 0], "fov": 30,
+  make_material(dir.path("flat.exr"), "flat2", "bonn162");
+  for (const std::string material : {"flat", "flat2"})
+    for (const std::string side : {"", "-"}) {  // the sign of y for the eye and the sun
+      auto lit = [&](const std::string& material) {
+        return R"({"camera": {"eye": [0.2, )" + side + R"(2.5, 0.3], "look_at": [0, 0, 0], "fov": 30,
         "resolution": [16, 16]}, "environment": {"color": [0.4, 0.5, 0.6]},
         "lights": [{"type": "directional", "direction": [0.4, )" +
-             side + R"(1, 0.2], "irradiance": [3, 3, 3]}],
+               side + R"(1, 0.2], "irradiance": [3, 3, 3]}],
         "materials": {"tile": )" +
-             material + R"(},
+               material + R"(},
         "objects": [{"name": "plane", "mesh": "plane.obj", "material": "tile"}]})";
-    };
-    test::write_text(dir.path("path.json"), lit(R"({"type": "bi_scale", "asset": "flat.brt", "tile_size": 0.5})"));
-    test::write_text(dir.path("host.json"), lit(R"({"type": "lambert", "albedo": [0.8, 0.8, 0.8]})"));
-    const test::CommandRun a = render(dir.path("path.json") + " --mode path --spp 64 -o " + dir.path("a.exr") +
-                                      " --variance " + dir.path("va.exr"));
-    const test::CommandRun b =
-        render(dir.path("host.json") + " --spp 64 -o " + dir.path("b.exr") + " --variance " + dir.path("vb.exr"));
-    ASSERT_EQ(a.exit_code, 0) << a.output;
-    ASSERT_EQ(b.exit_code, 0) << b.output;
-    const Image ia = read_image(dir.path("a.exr")), ib = read_image(dir.path("b.exr"));
-    const Image va = read_image(dir.path("va.exr")), vb = read_image(dir.path("vb.exr"));
-    double largest = 0;
-    for (std::size_t i = 0; i < ia.rgb.size(); ++i) {
-      const double d = std::fabs(double(ia.rgb[i]) - ib.rgb[i]);
-      const double allowed = 4 * std::sqrt(double(va.rgb[i]) + vb.rgb[i]) + 0.02 * ib.rgb[i];
-      ASSERT_LT(d, allowed) << "side " << side << "1, value " << i << ": path " << ia.rgb[i] << ", host " << ib.rgb[i];
-      largest = std::max(largest, double(ib.rgb[i]));
+      };
+      test::write_text(dir.path("path.json"),
+                       lit(R"({"type": "bi_scale", "asset": ")" + material + R"(.brt", "tile_size": 0.5})"));
+      test::write_text(dir.path("host.json"), lit(R"({"type": "lambert", "albedo": [0.8, 0.8, 0.8]})"));
+      const test::CommandRun a = render(dir.path("path.json") + " --mode path --spp 64 -o " + dir.path("a.exr") +
+                                        " --variance " + dir.path("va.exr"));
+      const test::CommandRun b =
+          render(dir.path("host.json") + " --spp 64 -o " + dir.path("b.exr") + " --variance " + dir.path("vb.exr"));
+      ASSERT_EQ(a.exit_code, 0) << a.output;
+      ASSERT_EQ(b.exit_code, 0) << b.output;
+      const Image ia = read_image(dir.path("a.exr")), ib = read_image(dir.path("b.exr"));
+      const Image va = read_image(dir.path("va.exr")), vb = read_image(dir.path("vb.exr"));
+      double largest = 0;
+      for (std::size_t i = 0; i < ia.rgb.size(); ++i) {
+        const double d = std::fabs(double(ia.rgb[i]) - ib.rgb[i]);
+        const double allowed = 4 * std::sqrt(double(va.rgb[i]) + vb.rgb[i]) + 0.02 * ib.rgb[i];
+        ASSERT_LT(d, allowed) << material << ", side " << side << "1, value " << i << ": path " << ia.rgb[i]
+                              << ", host " << ib.rgb[i];
+        largest = std::max(largest, double(ib.rgb[i]));
+      }
+      EXPECT_GT(largest, 0.5) << material << ", side " << side << "1";  // lit
     }
-    EXPECT_GT(largest, 0.5) << "side " << side << "1";  // lit
-  }
 }
 
 // BRT against bi-scale path tracing, direct light only, on a convex object (a ball with

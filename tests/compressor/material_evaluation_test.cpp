@@ -95,6 +95,33 @@ TEST(DirectionInterpolation, ExactAtSamplesConvexContinuousAndClampedAtTheOuterR
   EXPECT_EQ(single.weights(normalized(Vec3{1, 0.1, 0})).weight[0], 1.0);
 }
 
+// bonn162 (bonn81 and its mirror image below) spans the sphere: no pole is added, every
+// direction, the equator's included, is enclosed by samples (linear precision everywhere),
+// and a direction between the 75 and 105 degree rings mixes both instead of clamping.
+TEST(DirectionInterpolation, BothSidedSetsInterpolateAcrossTheHorizon) {
+  const std::vector<Vec3> sphere = vectors(direction_set("bonn162", "test"));
+  ASSERT_EQ(sphere.size(), 162u);
+  const DirectionInterpolator interpolate(sphere);
+  EXPECT_EQ(interpolate.triangle_count(), 2 * sphere.size() - 4) << "a closed triangulation of the samples alone";
+  for (int a = 0; a < 180; ++a)
+    for (int b = 0; b < 90; ++b) {
+      const double theta = (b + 0.5) * kPi / 90, phi = (a + 0.37) * kTwoPi / 180;
+      const Vec3 d{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+      const DirectionWeights w = interpolate.weights(d);
+      Vec3 mix{};
+      bool above = false, below = false;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(w.weight[k], 0);
+        mix = mix + w.weight[k] * sphere[w.index[k]];
+        if (w.weight[k] > 1e-9) (sphere[w.index[k]].y > 0 ? above : below) = true;
+      }
+      ASSERT_LT(length(cross(normalized(mix), d)), 1e-9) << theta << " " << phi;
+      if (std::fabs(d.y) < std::sin(10 * kPi / 180)) {
+        EXPECT_TRUE(above && below) << "theta " << theta * 180 / kPi << ": both rings take part";
+      }
+    }
+}
+
 class MaterialEvaluation : public testing::Test {
  protected:
   static void SetUpTestSuite() {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "compressor/meso/signed_distance.h"
@@ -43,17 +44,22 @@ MesoTile lambert_tile(TriangleMesh mesh, double albedo) {
   return t;
 }
 
-TEST(MesoSimulation, FlatLambertTileIsAlbedoCosOverPiEverywhere) {
+// Seen from above or (its underside) from below, the plate is lit only by the lights on
+// the side it is seen from: albedo |cos theta_l| / pi there, 0 from the other side.
+TEST(MesoSimulation, FlatLambertTileIsAlbedoCosOverPiOnTheSideItIsSeenFrom) {
   SimulationOptions o;
-  o.lights = {direction_from_degrees(0, 0), direction_from_degrees(40, 30), direction_from_degrees(80, 200)};
-  o.views = {direction_from_degrees(0, 0), direction_from_degrees(60, 90), direction_from_degrees(85, 10)};
+  o.lights = {direction_from_degrees(0, 0), direction_from_degrees(40, 30), direction_from_degrees(80, 200),
+              direction_from_degrees(180, 0), direction_from_degrees(130, 70)};
+  o.views = {direction_from_degrees(0, 0), direction_from_degrees(60, 90), direction_from_degrees(85, 10),
+             direction_from_degrees(180, 0), direction_from_degrees(110, 250)};
   o.resolution = 8;
   o.spp = 2;
   o.bounces = 3;
   const MesoDataset d = simulate(lambert_tile(plate(), 0.6), o);
   for (std::size_t v = 0; v < o.views.size(); ++v) {
     for (std::size_t l = 0; l < o.lights.size(); ++l) {
-      const double expected = 0.6 * std::cos(o.lights[l].theta_degrees * kPi / 180) / kPi;
+      const double c = std::cos(o.lights[l].theta_degrees * kPi / 180) * (o.views[v].vector.y > 0 ? 1 : -1);
+      const double expected = 0.6 * std::max(0.0, c) / kPi;
       for (float value : d.image(v, l).rgb) ASSERT_NEAR(value, expected, 1e-6) << "view " << v << " light " << l;
     }
     for (float sd : d.votf[v]) ASSERT_EQ(sd, 8.0f) << "covered everywhere";
@@ -130,6 +136,12 @@ TEST(MesoSimulation, HoleCoverageAtAGrazingViewMatchesTheGeometry) {
         }
       }
   }
+  // From below, a texel's ray is the same line as the opposite view's from above: the
+  // same coverage, texel for texel.
+  o.views = {direction_from_degrees(45, 0), direction_from_degrees(135, 180)};
+  const MesoDataset both = simulate(lambert_tile(mesh, 0.5), o);
+  EXPECT_EQ(both.votf[0], both.votf[1]);
+  EXPECT_LT(*std::min_element(both.votf[1].begin(), both.votf[1].end()), 0) << "the hole is open from below";
 }
 
 // Shifting the tile's geometry by half a period rolls the BTF images by half their width.

@@ -118,7 +118,9 @@ typedef struct brt_shading_plugin {
    * returns 1 when the host should path trace this instance's surfaces with eval, pdf and
    * sample (next-event estimation and MIS as for its own materials) instead of calling
    * shade; 0 (or a NULL surface_model) keeps shade. Directions are world-space unit
-   * vectors pointing away from the hit: wo towards the viewer, wi towards the light. */
+   * vectors pointing away from the hit: wo towards the viewer, wi towards the light; wi
+   * may lie on either side of the surface (the far side's is light through it: 0 where
+   * nothing passes, and sample may pick it). */
   int (*surface_model)(const brt_plugin_instance* instance);
   /* The reflected radiance per unit irradiance, f(wo, wi) cos(theta_i), RGB. */
   void (*eval)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], const float wi[3],
