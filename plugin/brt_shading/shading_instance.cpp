@@ -164,21 +164,23 @@ Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
   return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};  // compressed BTFs can ring below zero
 }
 
-double ShadingInstance::far_side_share() const { return evaluator_->lit_from_below() ? kFarSideShare : 0; }
+double ShadingInstance::uniform_share() const { return evaluator_->lit_from_below() ? kUniformShare : 0; }
 
 double ShadingInstance::pdf(const brt_hit& hit, Vec3 wi) const {
-  const double c = dot(facing_point(hit).normal, wi), q = far_side_share();
-  return ((1 - q) * std::max(0.0, c) + q * std::max(0.0, -c)) / kPi;
+  const double c = dot(facing_point(hit).normal, wi), q = uniform_share();
+  return (1 - q) * std::max(0.0, c) / kPi + q / (4 * kPi);
 }
 
 Vec3 ShadingInstance::sample(const brt_hit& hit, double u1, double u2) const {
   const SurfacePoint p = facing_point(hit);
-  const double q = far_side_share();
-  const bool far = u1 < q;
-  u1 = far ? u1 / q : (u1 - q) / (1 - q);  // reused: still uniform on [0, 1)
-  const double r = std::sqrt(u1), phi = 2 * kPi * u2, z = std::sqrt(std::max(0.0, 1 - u1));
+  const double q = uniform_share();
+  const bool uniform = u1 < q;
+  u1 = uniform ? u1 / q : (u1 - q) / (1 - q);  // reused: still uniform on [0, 1)
+  // Cosine-weighted about the normal on the ray's side, or uniform over the sphere.
+  const double z = uniform ? 1 - 2 * u1 : std::sqrt(std::max(0.0, 1 - u1));
+  const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * kPi * u2;
   const Vec3 bitangent = p.handedness * cross(p.normal, p.tangent);
-  return r * std::cos(phi) * p.tangent + r * std::sin(phi) * bitangent + (far ? -z : z) * p.normal;
+  return r * std::cos(phi) * p.tangent + r * std::sin(phi) * bitangent + z * p.normal;
 }
 
 void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const {

@@ -69,7 +69,8 @@ class ShadingInstance {
   // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
   // sample, and a cosine-weighted direction about the normal on the ray's side; for a
   // material lit from below (light through the structure from behind, bonn162 lights),
-  // wi on the far side too, which sample picks with probability kFarSideShare.
+  // wi on the far side too, and then sample picks a direction uniformly over the sphere
+  // with probability kUniformShare.
   Rgb eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
   double pdf(const brt_hit& hit, Vec3 wi) const;
   Vec3 sample(const brt_hit& hit, double u1, double u2) const;
@@ -86,10 +87,12 @@ class ShadingInstance {
   const BoundMesh& mesh(std::uint32_t id) const { return *meshes_[id]; }
 
   bool lambert() const { return evaluator_ == nullptr; }
-  // The share of sampled directions on the far side: about what light from behind gives
-  // an open weave (a wool plate lit from behind: 11 % of its light from the front).
-  static constexpr double kFarSideShare = 0.2;
-  double far_side_share() const;
+  // The share of uniformly sampled directions for a material lit from below: its light
+  // from behind (a wool plate: 11 % of its light from the front), and a 3D structure's
+  // BTF, per unit irradiance on a surface facing the light, does not vanish towards the
+  // horizon as a cosine does (cosine sampling alone gave fireflies of 20x the pixel there).
+  static constexpr double kUniformShare = 0.5;
+  double uniform_share() const;
   // A camera hit decided by visibility anti-aliasing's coverage rather than the 0/1 rule.
   bool anti_aliased(const brt_hit& hit) const {
     return visibility_aa_ && pixel_angle_ > 0 && hit.ray_kind == BRT_RAY_CAMERA;
