@@ -28,8 +28,8 @@ struct DirectionWeights {
 class DirectionInterpolator {
  public:
   // `directions`: unit vectors in the tile frame (+Y the normal) surrounding the normal
-  // (all above the horizon, or surrounding the origin). Throws brt::Error for repeated directions or when Qhull cannot
-  // triangulate them.
+  // (all above the horizon, or surrounding the origin). Throws brt::Error for repeated
+  // directions or when Qhull cannot triangulate them.
   explicit DirectionInterpolator(const std::vector<Vec3>& directions);
 
   DirectionWeights weights(Vec3 direction) const;

@@ -13,9 +13,10 @@
 // Mode "path" (bi-scale path tracing, ABI 1.2) instead makes the instance a surface model
 // inside the host's path tracer: eval is the material's BTF for a pair of directions at the
 // hit (tile frame, texel interpolated; light from behind where the material has lights
-// below), sampling is cosine-weighted about the normal, and the occlusion rule still
-// decides every hit. No transfer or lighting is read. Both sides
-// reflect, the inner one as the tile mirrored through the surface (facing_point).
+// below), sampling is cosine-weighted about the normal (half uniform over the sphere for a
+// material lit from below), and the occlusion rule still decides every hit. No transfer or
+// lighting is read. Both sides reflect: a material with views below is looked up there as
+// it is, any other's inner side is the tile mirrored through the surface (facing_point).
 //
 // Parameters (JSON object, every key checked):
 //   "material":  the material asset (.brt from brt-compress material), or "lambert"
