@@ -19,12 +19,11 @@ std::vector<Direction> direction_set(const std::string& spec, const std::string&
   std::vector<Direction> out;
   if (spec == "bonn81" || spec == "bonn162") {
     const int rings[6][2] = {{0, 1}, {15, 6}, {30, 12}, {45, 18}, {60, 20}, {75, 24}};
-    for (const int side : {1, -1}) {
-      if (side < 0 && spec == "bonn81") break;
-      for (const auto& ring : rings)
-        for (int k = 0; k < ring[1]; ++k)
-          out.push_back(direction_from_degrees(side > 0 ? ring[0] : 180 - ring[0], 360.0 * k / ring[1]));
-    }
+    for (const auto& ring : rings)
+      for (int k = 0; k < ring[1]; ++k) out.push_back(direction_from_degrees(ring[0], 360.0 * k / ring[1]));
+    if (spec == "bonn162")  // the mirror image below, in the same order
+      for (std::size_t i = 0, n = out.size(); i < n; ++i)
+        out.push_back(direction_from_degrees(180 - out[i].theta_degrees, out[i].phi_degrees));
     return out;
   }
   if (spec.rfind("icosa:", 0) == 0) {

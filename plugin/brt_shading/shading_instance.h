@@ -91,7 +91,8 @@ class ShadingInstance {
   // The share of uniformly sampled directions for a material lit from below: its light
   // from behind (a wool plate: 11 % of its light from the front), and a 3D structure's
   // BTF, per unit irradiance on a surface facing the light, does not vanish towards the
-  // horizon as a cosine does (cosine sampling alone gave fireflies of 30x the pixel there).
+  // horizon as a cosine does (with cosine sampling alone cloth_wool's largest pixel error
+  // was 163, against 5 with this).
   static constexpr double kUniformShare = 0.5;
   double uniform_share() const;
   // A camera hit decided by visibility anti-aliasing's coverage rather than the 0/1 rule.
