@@ -15,13 +15,16 @@
 namespace brt {
 namespace {
 
-// Radiance towards -direction of the view ray (origin, direction), lit from `light`.
+// Radiance towards -direction of the view ray (origin, direction), lit from `light`;
+// `hits`: whether the ray hits the structure at all.
 Rgb trace(const PeriodicTracer& tracer, const Bsdf& bsdf, Vec3 origin, Vec3 direction, Vec3 light, int bounces,
-          Sampler& rng) {
+          Sampler& rng, bool& hits) {
   Rgb radiance{}, throughput{1, 1, 1};
+  hits = false;
   for (int bounce = 0;; ++bounce) {
     TileHit hit;
     if (!tracer.intersect(origin, direction, hit)) break;
+    hits = true;
     const SurfaceSide side = surface_side(hit.geometric_normal, hit.normal, -direction);
     const Vec3 ng = side.geometric_normal;
     const Frame& frame = side.frame;
@@ -51,22 +54,62 @@ Vec3 view_ray_origin(const PeriodicTracer& tracer, double x, double z, Vec3 view
   return view.y > 0 ? top : top - ((tracer.top() - tracer.bottom()) / view.y) * view;
 }
 
+// Gives every texel without a value (`filled` false) the mean of its filled neighbours
+// (8-connected, periodic), ring by ring inwards from the filled ones, until all are filled
+// (an image with none stays as it is). Each ring reads only the rings before it, so the
+// result does not depend on the order texels are visited.
+void fill_from_neighbours(Image& image, std::vector<bool>& filled) {
+  const int w = image.width, h = image.height;
+  std::vector<int> ring;
+  for (;;) {
+    ring.clear();
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        if (filled[std::size_t(j) * w + i]) continue;
+        Rgb sum{};
+        int n = 0;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int x = (i + di + w) % w, y = (j + dj + h) % h;
+            if (filled[std::size_t(y) * w + x]) sum += image.at(x, y), ++n;
+          }
+        if (n == 0) continue;
+        image.set(i, j, (1.0 / n) * sum);
+        ring.push_back(j * w + i);
+      }
+    if (ring.empty()) return;
+    for (int k : ring) filled[std::size_t(k)] = true;
+  }
+}
+
+// A texel is the mean of its rays that hit the structure: the radiance of the structure
+// where the VOTF says a ray stops, not diluted by the rays of the same texel that fall
+// through a hole (the VOTF already takes those out: counting them as black as well would
+// darken every edge). Texels none of whose rays hit (inside a hole) are filled from their
+// neighbours, so that interpolating between texels across the VOTF's boundary blends in
+// the structure's radiance rather than the black of the hole.
 Image render_btf_image(const PeriodicTracer& tracer, const MesoTile& tile, const SimulationOptions& o, std::size_t v,
                        std::size_t l) {
   const int res = o.resolution;
   Image image(res, res);
+  std::vector<bool> filled(std::size_t(res) * res);
   const Vec3 light = o.lights[l].vector, view = o.views[v].vector;
   const std::uint64_t stream = (v * o.lights.size() + l) * static_cast<std::uint64_t>(res) * res;
   for (int j = 0; j < res; ++j)
     for (int i = 0; i < res; ++i) {
       Rgb sum{};
+      int hits = 0;
       for (int s = 0; s < o.spp; ++s) {
         Sampler rng(o.seed, stream + static_cast<std::uint64_t>(j) * res + i, static_cast<std::uint64_t>(s));
         const double x = (i + rng.next()) / res, z = (j + rng.next()) / res;
-        sum += trace(tracer, tile.bsdf, view_ray_origin(tracer, x, z, view), -view, light, o.bounces, rng);
+        bool hit = false;
+        sum += trace(tracer, tile.bsdf, view_ray_origin(tracer, x, z, view), -view, light, o.bounces, rng, hit);
+        hits += hit;
       }
-      image.set(i, j, (1.0 / o.spp) * sum);
+      if (hits > 0) image.set(i, j, (1.0 / hits) * sum);
+      filled[std::size_t(j) * res + i] = hits > 0;
     }
+  fill_from_neighbours(image, filled);
   return image;
 }
 

@@ -4,7 +4,8 @@
 //    the view ray entering the top of the shell at texel (x, y) in direction -v, lit by a
 //    directional light from l of unit irradiance (on a surface facing it), with global
 //    illumination inside the structure (`bounces` indirect bounces, periodic boundary).
-//    Texels are averaged over `spp` jittered rays.
+//    A texel is the mean of those of its `spp` jittered rays that hit the structure (the
+//    VOTF says where rays fall through); one none of whose rays hit holds its neighbours'.
 //  VOTF(v, x, y): whether the ray through the texel centre hits the structure before it
 //    leaves the shell, stored as a periodic 2D signed distance in texels (positive covered).
 // Random streams are keyed by (seed, view, light, texel, sample): the result does not

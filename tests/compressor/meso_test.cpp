@@ -37,6 +37,16 @@ TriangleMesh plate() {
   return m;
 }
 
+// A 0.1 thick plate with a square hole [0.25, 0.75]^2.
+TriangleMesh holed_plate() {
+  TriangleMesh mesh;
+  add_box(mesh, {0, 0, 0}, {0.25, 0.1, 1});
+  add_box(mesh, {0.75, 0, 0}, {1, 0.1, 1});
+  add_box(mesh, {0.25, 0, 0}, {0.75, 0.1, 0.25});
+  add_box(mesh, {0.25, 0, 0.75}, {0.75, 0.1, 1});
+  return mesh;
+}
+
 MesoTile lambert_tile(TriangleMesh mesh, double albedo) {
   MesoTile t;
   t.mesh = std::move(mesh);
@@ -104,11 +114,7 @@ TEST(MesoSimulation, BoxBumpShadowMatchesTheGeometryAcrossTheTileEdge) {
 // opening narrows to x in [0.35, 0.75]; the signed distance changes sign there, its linear
 // zero crossing within half a texel of the geometric boundary.
 TEST(MesoSimulation, HoleCoverageAtAGrazingViewMatchesTheGeometry) {
-  TriangleMesh mesh;
-  add_box(mesh, {0, 0, 0}, {0.25, 0.1, 1});
-  add_box(mesh, {0.75, 0, 0}, {1, 0.1, 1});
-  add_box(mesh, {0.25, 0, 0}, {0.75, 0.1, 0.25});
-  add_box(mesh, {0.25, 0, 0.75}, {0.75, 0.1, 1});
+  const TriangleMesh mesh = holed_plate();
   SimulationOptions o;
   o.lights = {direction_from_degrees(0, 0)};
   o.views = {direction_from_degrees(45, 0), direction_from_degrees(0, 0)};
@@ -142,6 +148,25 @@ TEST(MesoSimulation, HoleCoverageAtAGrazingViewMatchesTheGeometry) {
   const MesoDataset both = simulate(lambert_tile(mesh, 0.5), o);
   EXPECT_EQ(both.votf[0], both.votf[1]);
   EXPECT_LT(*std::min_element(both.votf[1].begin(), both.votf[1].end()), 0) << "the hole is open from below";
+}
+
+// Seen and lit straight from above (or both from below), every ray that hits the holed
+// plate sees albedo / pi. So does every texel: one the hole's edge crosses (the hole spans
+// texels 4.25 to 12.75) averages only its rays that hit, and one inside the hole, which
+// none of its rays hit, holds its neighbours' value. The VOTF alone says where the hole is.
+TEST(MesoSimulation, HoledPlateTexelsHoldTheStructuresRadianceAcrossTheHole) {
+  SimulationOptions o;
+  o.lights = {direction_from_degrees(0, 0), direction_from_degrees(180, 0)};
+  o.views = {direction_from_degrees(0, 0), direction_from_degrees(180, 0)};
+  o.resolution = 17;
+  o.spp = 16;
+  o.bounces = 0;
+  const MesoDataset d = simulate(lambert_tile(holed_plate(), 0.5), o);
+  for (std::size_t side = 0; side < 2; ++side) {
+    for (float value : d.image(side, side).rgb) ASSERT_NEAR(value, 0.5 / kPi, 1e-6) << "side " << side;
+    const auto open = std::count_if(d.votf[side].begin(), d.votf[side].end(), [](float sd) { return sd < 0; });
+    EXPECT_EQ(open, 9 * 9) << "texel centres inside the hole, side " << side;
+  }
 }
 
 // Shifting the tile's geometry by half a period rolls the BTF images by half their width.
