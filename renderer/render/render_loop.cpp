@@ -39,7 +39,7 @@ void accumulate(PixelStats& p, Rgb sample_radiance, int sample, std::uint64_t& i
 }
 
 // A frame of one sample per pixel: the sample is the pixel (its variance 0), written
-// straight into the image instead of through the running statistics (a 48-byte record
+// as it is instead of through the running statistics (a 48-byte record
 // written and read back per pixel: a quarter of a camera-ray frame's memory traffic).
 void store(float* rgb, Rgb sample_radiance, std::uint64_t& invalid) {
   const Rgb L = finite_or_zero(sample_radiance, invalid);
@@ -48,10 +48,13 @@ void store(float* rgb, Rgb sample_radiance, std::uint64_t& invalid) {
   rgb[2] = static_cast<float>(L.b);
 }
 
-// Samples [first, first + count) of every pixel of one tile, into `stats`, or straight into
-// `single` (the mean image's floats) when the frame has one sample per pixel. Camera rays
-// go to Embree a row segment of up to 8 pixels at a time (one packet per sample), each
-// sample's stream drawn in the same order as a path traced alone (jitter, then the path).
+// Samples [first, first + count) of every pixel of one tile, into `stats`, or into
+// `single` (the mean image's floats) when the frame has one sample per pixel: through a
+// tile of floats on the stack, copied out a row at a time at the end (stored pixel by pixel
+// into the image, whose rows of a tile lie a frame row apart, the host's 512² camera-ray
+// frame took 5.5 ms more than plain Embree packets instead of 3.6). Camera rays go to
+// Embree a row segment of up to 8 pixels at a time (one packet per sample), each sample's
+// stream drawn in the same order as a path traced alone (jitter, then the path).
 void render_tile(const PathContext& context, const CameraRays& camera, const Camera& cam, int tile, int first,
                  int count, std::uint64_t seed, std::vector<PixelStats>& stats, float* single, std::uint64_t& rays,
                  std::uint64_t& invalid) {
@@ -64,7 +67,9 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
   Vec3 directions[kPacket];
   bool found[kPacket];
   SurfaceHit hits[kPacket];
-  for (int y = y0; y < std::min(y0 + kTile, cam.height); ++y)
+  const int y1 = std::min(y0 + kTile, cam.height);
+  float tile_rgb[3 * kTile * kTile];
+  for (int y = y0; y < y1; ++y)
     for (int xs = x0; xs < x1; xs += kPacket) {
       const int lanes = std::min(kPacket, x1 - xs);
       for (int s = first; s < first + count; ++s) {
@@ -87,12 +92,15 @@ void render_tile(const PathContext& context, const CameraRays& camera, const Cam
           }
           const std::size_t pixel = static_cast<std::size_t>(y) * cam.width + xs + i;
           if (single)
-            store(single + 3 * pixel, L, invalid);
+            store(tile_rgb + 3 * ((y - y0) * kTile + xs + i - x0), L, invalid);
           else
             accumulate(stats[pixel], L, s, invalid);
         }
       }
     }
+  if (single)
+    for (int y = y0; y < y1; ++y)
+      std::copy_n(tile_rgb + 3 * (y - y0) * kTile, 3 * (x1 - x0), single + 3 * (std::size_t(y) * cam.width + x0));
 }
 
 }  // namespace
