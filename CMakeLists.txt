@@ -19,6 +19,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # library call for negative input, and no loop with a square root is vectorised (camera
 # directions, per pixel). Results are unchanged (IEEE square roots are exact either way).
 add_compile_options(-fno-math-errno)
+# Eigen threads its own matrix products when OpenMP is on, and picks their blocking by the
+# thread count: float sums then change with --threads (the transfer's payload differed in a
+# million bytes between 1 and 2 threads). Our parallel loops split work in fixed blocks
+# instead, so every product runs single-threaded with one blocking at any thread count.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)

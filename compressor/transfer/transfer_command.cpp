@@ -239,10 +239,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
       {"k", std::to_string(a.k)},
       {"seed", std::to_string(a.seed)},
-      {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)},
-      {"seconds",
-       fmt::format("lobe bases {:.2f}, direct {:.2f}, bounces {:.2f}, compression {:.2f} (this run{})", basis_seconds,
-                   direct_seconds, bounce_seconds, compress_seconds, a.resume ? ", resumed" : "")}};
+      {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)}};
   write_transfer_asset(a.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
   checkpoint.remove();
   fmt::print(

@@ -88,6 +88,37 @@ TEST_F(TransferCli, WritesATransferAssetTheSameAtAnyThreadCount) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("t.brt.checkpoint")));  // removed on completion
 }
 
+// The whole asset, byte for byte, at 1, 2 and 3 threads (OMP_NUM_THREADS, so that the
+// provenance's command line is the same too), on a scene with a holed bi-scale plate (the
+// VOTF's occlusion filter), a coloured Lambert ball and ground, two RGB bounces and 642
+// lobes: products of that depth are where a thread-count-dependent blocking (Eigen's own
+// threading, before it was switched off) changed float sums.
+TEST_F(TransferCli, TheAssetIsByteIdenticalAtOneTwoAndThreeThreads) {
+  ASSERT_EQ(compress("meso --procedural roughhole --param radius=0.3 --views icosa:1 --lights icosa:1 --res 8 "
+                     "--spp 1 --bounces 0 -o " + dir.path("hole_ds")).exit_code, 0);
+  ASSERT_EQ(compress("material " + dir.path("hole_ds") + " --clusters 2 -o " + dir.path("hole.brt")).exit_code, 0);
+  write_obj(ground_plane(1, 4), dir.path("plate.obj"), {});
+  test::write_text(dir.path("holes.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.7, 0.6, 0.5]}, "grey": {"type": "lambert"},
+                    "hole": {"type": "bi_scale", "asset": "hole.brt", "tile_size": 0.25}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "white", "transform": {"translate": [0, 0.5, 0]}},
+                  {"name": "plate", "mesh": "plate.obj", "material": "hole", "transform": {"translate": [0, 1.2, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})");
+  std::vector<std::string> assets;
+  for (const int threads : {1, 2, 3}) {
+    const test::CommandRun r = test::run_command(
+        "OMP_NUM_THREADS=" + std::to_string(threads) + " " + BRT_COMPRESS + " -q transfer " +
+        dir.path("holes.json") + " --directions 2048 --bounce-directions 256 --clusters 3 -o " + dir.path("t.brt"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(dir.path("t.brt"), std::ios::binary);
+    assets.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(assets[0].size(), 100000u);
+  EXPECT_TRUE(assets[0] == assets[1]) << "1 and 2 threads";
+  EXPECT_TRUE(assets[0] == assets[2]) << "1 and 3 threads";
+  EXPECT_EQ(read_transfer_asset(dir.path("t.brt")).bounces, 2);
+}
+
 // Interrupted in the direct stage, the reduction, bounce 1 and bounce 2 (after 2, 6, 10 and
 // 14 chunks of 64 vertices: the ball's 153 and the ground's 49 vertices make 3 + 1 chunks
 // per stage), each run resumed gives the uninterrupted payload.
