@@ -20,7 +20,8 @@ add_executable(brt_core_tests
   core/environment_map_test.cpp
   core/asset_test.cpp
   core/tensor_test.cpp
-  core/metrics_test.cpp)
+  core/metrics_test.cpp
+  core/parallel_test.cpp)
 target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers)
 gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 

@@ -97,19 +97,22 @@ std::vector<Rgb> project_onto_lobes(const Image& map, const LobeSet& lobes) {
   std::vector<Rgb> projections(lobes.size());
   Progress progress("projecting map onto " + std::to_string(lobes.size()) + " lobes", lobes.size());
   // One lobe per task with a fixed summation order inside: the same result at any thread count.
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 8) if (worth_parallel(lobes.size() * map.rgb.size() / 8))
-  for (std::size_t k = 0; k < lobes.size(); ++k) {
-    const Lobe& lobe = lobes[k];
-    if (lobe_subsamples(lobe.bandwidth, map.height) == 1) {
-      projections[k] = project_wide(map, grid, directions, solid_angle, lobe);
-    } else {
-      Rgb sum;
-      for (const LobePixel& p : lobe_pixel_averages(lobe, map.width, map.height))
-        sum += (solid_angle[p.y] * p.average) * map.at(p.x, p.y);
-      projections[k] = sum;
-    }
-    progress.advance();
-  }
+  for (std::size_t k = 0; k < lobes.size(); ++k)
+    errors.run(k, [&] {
+      const Lobe& lobe = lobes[k];
+      if (lobe_subsamples(lobe.bandwidth, map.height) == 1) {
+        projections[k] = project_wide(map, grid, directions, solid_angle, lobe);
+      } else {
+        Rgb sum;
+        for (const LobePixel& p : lobe_pixel_averages(lobe, map.width, map.height))
+          sum += (solid_angle[p.y] * p.average) * map.at(p.x, p.y);
+        projections[k] = sum;
+      }
+      progress.advance();
+    });
+  errors.rethrow();
   return projections;
 }
 

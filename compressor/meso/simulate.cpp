@@ -10,6 +10,7 @@
 #include "core/trace/ray_offset.h"
 #include "core/trace/sampler.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -140,14 +141,17 @@ MesoDataset simulate(const MesoTile& tile, const SimulationOptions& o) {
   d.btf.resize(images);
   d.votf.resize(o.views.size());
   Progress progress("simulating", images + o.views.size());
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t k = 0; k < images + o.views.size(); ++k) {
-    if (k < images)
-      d.btf[k] = render_btf_image(tracer, tile, o, k / o.lights.size(), k % o.lights.size());
-    else
-      d.votf[k - images] = render_votf(tracer, o, k - images);
-    progress.advance();
-  }
+  for (std::size_t k = 0; k < images + o.views.size(); ++k)
+    errors.run(k, [&] {
+      if (k < images)
+        d.btf[k] = render_btf_image(tracer, tile, o, k / o.lights.size(), k % o.lights.size());
+      else
+        d.votf[k - images] = render_votf(tracer, o, k - images);
+      progress.advance();
+    });
+  errors.rethrow();
   progress.finish();
   return d;
 }

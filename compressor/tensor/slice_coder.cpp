@@ -42,8 +42,11 @@ class Coder {
     // Each slice tries every cluster for each of its k terms: a small joint solve each.
     const std::size_t rank = static_cast<std::size_t>(gram_[0][0].rows());
     const std::size_t work = static_cast<std::size_t>(slices) * gram_.size() * k * (rank * rank * rank + 1);
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic) if (worth_parallel(work))
-    for (int s = 0; s < slices; ++s) residual[s] = code_slice(s, k, threshold, terms[s]);
+    for (int s = 0; s < slices; ++s)
+      errors.run(std::size_t(s), [&] { residual[s] = code_slice(s, k, threshold, terms[s]); });
+    errors.rethrow();
     return terms;
   }
 

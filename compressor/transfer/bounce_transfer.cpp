@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/math/constants.h"
+#include "core/util/parallel.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -102,11 +103,14 @@ TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& prev
     std::vector<RgbTransfer> vertices(n);
     std::vector<std::uint64_t> counts(n, 0);
     Progress progress("bounce transfer of '" + t.object->name + "'", n);
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 16)
-    for (std::size_t v = 0; v < n; ++v) {
-      vertices[v] = bounce_vertex(scene, previous, o, v, dirs, counts[v]);
-      progress.advance();
-    }
+    for (std::size_t v = 0; v < n; ++v)
+      errors.run(v, [&] {
+        vertices[v] = bounce_vertex(scene, previous, o, v, dirs, counts[v]);
+        progress.advance();
+      });
+    errors.rethrow();
     progress.finish();
     if (rays)
       for (std::uint64_t c : counts) *rays += c;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/util/parallel.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -49,11 +50,14 @@ DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, c
   out.vertices.resize(n);
   std::vector<DirectVertex> results(n);
   Progress progress("direct transfer of '" + t.object->name + "'", n);
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t v = 0; v < n; ++v) {
-    results[v] = direct_vertex(scene, object, v, projector);
-    progress.advance();
-  }
+  for (std::size_t v = 0; v < n; ++v)
+    errors.run(v, [&] {
+      results[v] = direct_vertex(scene, object, v, projector);
+      progress.advance();
+    });
+  errors.rethrow();
   progress.finish();
   double norm2 = 0, residual2 = 0;
   for (std::size_t v = 0; v < n; ++v) {  // in vertex order: the same sums at any thread count

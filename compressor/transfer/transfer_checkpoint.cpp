@@ -3,20 +3,76 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/asset/atomic_file.h"
+#include "core/util/crc.h"
 #include "core/util/error.h"
 #include "core/util/interrupt.h"
 
 namespace brt {
 namespace {
+
+// A record file starts with this header: what its records are, so that a file of another
+// layout (an edited settings.json, a file copied from another run) is never read as this one.
+struct FileHeader {
+  char magic[8] = {'B', 'R', 'T', 'C', 'K', 'P', 'T', '1'};
+  std::uint32_t version = 1;  // of this header and the record encoding
+  std::uint32_t reserved = 0;
+  std::uint64_t record_bytes = 0, counters = 0, sums = 0, records = 0;
+};
+static_assert(sizeof(FileHeader) == 48, "the header is written as it is laid out");
+
+FileHeader header_for(const RecordLayout& l) {
+  FileHeader h;
+  h.record_bytes = l.record_bytes;
+  h.counters = l.counters;
+  h.sums = l.sums;
+  h.records = l.records;
+  return h;
+}
+
+// Why the header read from a file does not describe `layout`, or nothing when it does.
+std::optional<std::string> header_mismatch(const FileHeader& read, const RecordLayout& layout) {
+  const FileHeader want = header_for(layout);
+  if (std::memcmp(read.magic, want.magic, sizeof want.magic) != 0) return std::string("not a checkpoint record file");
+  if (read.version != want.version)
+    return fmt::format("record encoding version {}, this build writes {}", read.version, want.version);
+  if (read.record_bytes != want.record_bytes || read.counters != want.counters || read.sums != want.sums ||
+      read.records != want.records)
+    return fmt::format("records of {} bytes ({} counters, {} sums), {} of them; this run writes {} bytes ({}, {}), {}",
+                       read.record_bytes, read.counters, read.sums, read.records, want.record_bytes, want.counters,
+                       want.sums, want.records);
+  return std::nullopt;
+}
+
+// The first record holding a non-finite sum or float, if any.
+std::optional<std::size_t> first_non_finite(const RecordLayout& l, const char* records, std::size_t count) {
+  const std::size_t floats_from = 8 * (l.counters + l.sums);
+  for (std::size_t r = 0; r < count; ++r) {
+    const char* record = records + r * l.record_bytes;
+    for (std::size_t s = 0; s < l.sums; ++s) {
+      double v;
+      std::memcpy(&v, record + 8 * (l.counters + s), 8);
+      if (!std::isfinite(v)) return r;
+    }
+    for (std::size_t at = floats_from; at + 4 <= l.record_bytes; at += 4) {
+      float v;
+      std::memcpy(&v, record + at, 4);
+      if (!std::isfinite(v)) return r;
+    }
+  }
+  return std::nullopt;
+}
 
 nlohmann::json read_json(const std::string& path) {
   const std::vector<std::uint8_t> bytes = read_whole_file(path);
@@ -51,11 +107,15 @@ int interrupt_after_from_environment() {
   return value ? std::atoi(value) : 0;
 }
 
+void warn(const std::string& message) { fmt::print(stderr, "brt-compress: warning: {}\n", message); }
+
 }  // namespace
 
 TransferCheckpoint::TransferCheckpoint(const std::string& output, const nlohmann::json& settings, bool resume,
-                                       const std::string& resume_command)
-    : folder_(output + ".checkpoint"), interrupt_after_(interrupt_after_from_environment()) {
+                                       const std::string& resume_command, std::size_t chunk)
+    : folder_(output + ".checkpoint"),
+      chunk_(std::max<std::size_t>(1, chunk)),
+      interrupt_after_(interrupt_after_from_environment()) {
   const std::string settings_path = folder_ + "/settings.json", state_path = folder_ + "/state.json";
   const bool exists = std::filesystem::exists(settings_path);
   if (resume && !exists)
@@ -72,11 +132,28 @@ TransferCheckpoint::TransferCheckpoint(const std::string& output, const nlohmann
           fmt::format("--resume: {} was made with other inputs or settings: {}; remove the folder to start "
                       "afresh",
                       folder_, diff));
-    const nlohmann::json state = read_json(state_path);
+    // A state.json that cannot be read loses nothing but time: every stage is checked
+    // against its file anyway, so its progress is recomputed.
+    nlohmann::json state;
+    try {
+      state = read_json(state_path);
+    } catch (const Error& e) {
+      warn(std::string(e.what()) + ": computing every stage again");
+    }
+    if (!state.is_object()) state = nlohmann::json::object();
     for (const auto& [key, value] : state.items()) {
-      if (!value.is_number_unsigned())
-        throw Error(fmt::format("{}: '{}' is not a vertex count; remove the folder to start afresh", state_path, key));
-      done_[key] = value.get<std::size_t>();
+      Progress p;
+      const auto done = value.find("done");
+      const auto crcs = value.find("chunks");
+      if (!value.is_object() || done == value.end() || !done->is_number_unsigned() || crcs == value.end() ||
+          !crcs->is_array()) {
+        warn(fmt::format("{}: '{}' is not a stage's progress: computing it again", state_path, key));
+        continue;
+      }
+      p.done = done->get<std::size_t>();
+      for (const auto& c : *crcs)
+        if (c.is_number_unsigned()) p.chunk_crcs.push_back(c.get<std::uint32_t>());
+      progress_[key] = p;
     }
   } else {
     std::error_code ec;
@@ -88,57 +165,111 @@ TransferCheckpoint::TransferCheckpoint(const std::string& output, const nlohmann
   set_interrupt_note(fmt::format("the checkpoint {} is kept: continue with\n  {} --resume", folder_, resume_command));
 }
 
-std::size_t TransferCheckpoint::done(const std::string& stage, std::size_t object) const {
-  const auto it = done_.find(fmt::format("{}/{}", stage, object));
-  return it == done_.end() ? 0 : it->second;
-}
-
 std::string TransferCheckpoint::records_path(const std::string& stage, std::size_t object) const {
   return fmt::format("{}/{}-{}.bin", folder_, stage, object);
 }
 
+// Keeps the resumed progress of a stage only as far as its file holds it intact.
+void TransferCheckpoint::check_resumed(const std::string& stage, std::size_t object, const RecordLayout& layout,
+                                       Progress& p) {
+  p.checked = true;
+  const std::string path = records_path(stage, object);
+  const std::size_t claimed = std::min(p.done, layout.records);
+  std::size_t intact = 0;  // complete chunks that pass every check
+  std::string why;
+  std::ifstream in(path, std::ios::binary);
+  FileHeader header;
+  if (claimed == 0) {
+    why = "";
+  } else if (!in || !in.read(reinterpret_cast<char*>(&header), sizeof header)) {
+    why = "missing or shorter than its header";
+  } else if (const auto mismatch = header_mismatch(header, layout)) {
+    why = *mismatch;
+  } else {
+    std::vector<char> chunk;
+    const std::size_t chunks = (claimed + chunk_ - 1) / chunk_;
+    for (std::size_t k = 0; k < chunks && why.empty(); ++k) {
+      const std::size_t count = std::min(chunk_, claimed - k * chunk_);
+      chunk.resize(count * layout.record_bytes);
+      if (!in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())))
+        why = fmt::format("records {}..{} are cut off", k * chunk_, k * chunk_ + count - 1);
+      else if (k >= p.chunk_crcs.size() || bytes_crc32(chunk.data(), chunk.size()) != p.chunk_crcs[k])
+        why = fmt::format("records {}..{} do not match their checksum", k * chunk_, k * chunk_ + count - 1);
+      else if (const auto bad = first_non_finite(layout, chunk.data(), count))
+        why = fmt::format("record {} holds a non-finite value", k * chunk_ + *bad);
+      else
+        ++intact;
+    }
+  }
+  const std::size_t kept = std::min(claimed, intact * chunk_);
+  if (kept == p.done && why.empty()) return;
+  if (!why.empty())
+    warn(fmt::format("{}: {}: computing it again from record {} of {}", path, why, kept, layout.records));
+  p.done = kept;
+  p.chunk_crcs.resize(kept == 0 ? 0 : (kept + chunk_ - 1) / chunk_);
+  write_state();
+}
+
+std::size_t TransferCheckpoint::done(const std::string& stage, std::size_t object, const RecordLayout& layout) {
+  const auto it = progress_.find(fmt::format("{}/{}", stage, object));
+  if (it == progress_.end()) return 0;
+  if (!it->second.checked) check_resumed(stage, object, layout, it->second);
+  return it->second.done;
+}
+
 void TransferCheckpoint::write_state() const {
   nlohmann::json state = nlohmann::json::object();
-  for (const auto& [key, value] : done_) state[key] = value;
+  for (const auto& [key, p] : progress_) state[key] = {{"done", p.done}, {"chunks", p.chunk_crcs}};
   DeferInterrupts hold;  // the count and the records it counts agree whenever we stop
   write_json(folder_ + "/state.json", state);
 }
 
-void TransferCheckpoint::append(const std::string& stage, std::size_t object, const std::vector<char>& records,
-                                std::size_t vertices) {
+void TransferCheckpoint::append(const std::string& stage, std::size_t object, const RecordLayout& layout,
+                                const std::vector<char>& records, std::size_t count) {
+  if (const auto bad = first_non_finite(layout, records.data(), count))
+    throw Error(fmt::format("{} stage of object {}: record {} holds a non-finite value; nothing of it is kept", stage,
+                            object, done(stage, object, layout) + *bad));
   const std::string path = records_path(stage, object);
-  const std::size_t first = done(stage, object), record_bytes = vertices > 0 ? records.size() / vertices : 0;
+  const std::size_t first = done(stage, object, layout);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT, 0644);
   if (fd < 0) throw Error(fmt::format("{}: cannot open the checkpoint file: {}", path, std::strerror(errno)));
-  const off_t offset = static_cast<off_t>(first * record_bytes);
+  const FileHeader header = header_for(layout);
+  const off_t offset = static_cast<off_t>(sizeof header + first * layout.record_bytes);
   // A killed run may have written part of a chunk it never counted: cut it off.
   bool ok = ::ftruncate(fd, offset) == 0;
-  for (std::size_t at = 0; ok && at < records.size();) {
-    const ssize_t n = ::pwrite(fd, records.data() + at, records.size() - at, offset + static_cast<off_t>(at));
-    ok = n > 0;
-    at += ok ? static_cast<std::size_t>(n) : 0;
-  }
+  auto write_all = [&](const char* data, std::size_t size, off_t at) {
+    for (std::size_t written = 0; ok && written < size;) {
+      const ssize_t n = ::pwrite(fd, data + written, size - written, at + static_cast<off_t>(written));
+      ok = n > 0;
+      written += ok ? static_cast<std::size_t>(n) : 0;
+    }
+  };
+  if (first == 0) write_all(reinterpret_cast<const char*>(&header), sizeof header, 0);
+  write_all(records.data(), records.size(), offset);
   ok = ok && ::fdatasync(fd) == 0;
   const int error = errno;
   ::close(fd);
   if (!ok) throw Error(fmt::format("{}: writing the checkpoint failed: {}", path, std::strerror(error)));
-  done_[fmt::format("{}/{}", stage, object)] = first + vertices;
+  Progress& p = progress_[fmt::format("{}/{}", stage, object)];
+  p.checked = true;
+  p.done = first + count;
+  p.chunk_crcs.push_back(bytes_crc32(records.data(), records.size()));
   write_state();
   if (interrupt_after_ > 0 && ++chunks_written_ == interrupt_after_) std::raise(SIGINT);
 }
 
-std::vector<char> TransferCheckpoint::read(const std::string& stage, std::size_t object, std::size_t first,
-                                           std::size_t count, std::size_t record_bytes) const {
+std::vector<char> TransferCheckpoint::read(const std::string& stage, std::size_t object, const RecordLayout& layout,
+                                           std::size_t first, std::size_t count) const {
   const std::string path = records_path(stage, object);
   std::ifstream in(path, std::ios::binary);
-  std::vector<char> out(count * record_bytes);
-  in.seekg(static_cast<std::streamoff>(first * record_bytes));
+  std::vector<char> out(count * layout.record_bytes);
+  in.seekg(static_cast<std::streamoff>(sizeof(FileHeader) + first * layout.record_bytes));
   in.read(out.data(), static_cast<std::streamsize>(out.size()));
   if (!in || static_cast<std::size_t>(in.gcount()) != out.size())
     throw Error(
-        fmt::format("{}: the checkpoint is shorter than state.json says (records {}..{} of {} bytes); remove "
-                    "the folder to start afresh",
-                    path, first, first + count, record_bytes));
+        fmt::format("{}: the checkpoint lost records {}..{} of {} bytes while the run was reading it; run again "
+                    "with --resume to compute them again",
+                    path, first, first + count - 1, layout.record_bytes));
   return out;
 }
 

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
 #include "compressor/commands.h"
 #include "compressor/transfer/transfer_stages.h"
 #include "compressor/transfer/vertex_clusters.h"
@@ -53,7 +55,7 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
     if (m.kind == Material::Kind::bi_scale) materials[m.bi_scale.asset] = file_crc32(m.bi_scale.asset);
   }
   return {{"tool", std::string("brt-compress ") + BRT_VERSION},
-          {"records", 4},  // the checkpoint's record layout and meaning (4: Gram-metric coordinates)
+          {"records", 5},  // the checkpoint's record meaning (4: Gram-metric coordinates; 5: files with headers)
           {"scene", a.scene},
           {"scene_crc", file_crc32(a.scene)},
           {"meshes", meshes},
@@ -176,7 +178,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
   check_resources(ts, projector.lobe_count(), rank, a);
   const nlohmann::json settings = run_settings(a, scene);
-  TransferCheckpoint checkpoint(a.output, settings, a.resume, resume_command(invocation));
+  TransferCheckpoint checkpoint(a.output, settings, a.resume, resume_command(invocation), a.checkpoint_every);
   const StageContext context{ts, projector, checkpoint, a.checkpoint_every};
 
   auto stage_start = std::chrono::steady_clock::now();

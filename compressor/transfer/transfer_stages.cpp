@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/util/parallel.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -25,9 +26,6 @@ std::size_t vertex_count(const StageContext& c, std::size_t o) {
   return c.scene.objects()[o].object->mesh.vertex_count();
 }
 std::size_t rows_of(const StageContext& c, std::size_t o) { return c.scene.objects()[o].light_basis_size(); }
-std::size_t sample_bytes(const StageContext& c, std::size_t o) {
-  return kReducedHeader + rows_of(c, o) * c.projector.lobe_count() * sizeof(float);
-}
 // Every step-th vertex of object o is in its lobe sample: about 2048 of them.
 std::size_t sample_step(const StageContext& c, std::size_t o) {
   return std::max<std::size_t>(1, vertex_count(c, o) / 2048);
@@ -35,11 +33,14 @@ std::size_t sample_step(const StageContext& c, std::size_t o) {
 std::size_t sample_size(const StageContext& c, std::size_t o) {
   return (vertex_count(c, o) + sample_step(c, o) - 1) / sample_step(c, o);
 }
-std::size_t reduced_bytes(const StageContext& c, std::size_t o, std::size_t rank) {
-  return kReducedHeader + rows_of(c, o) * rank * sizeof(float);
+RecordLayout sample_layout(const StageContext& c, std::size_t o) {
+  return {kReducedHeader + rows_of(c, o) * c.projector.lobe_count() * sizeof(float), 1, 2, sample_size(c, o)};
 }
-std::size_t bounce_bytes(const StageContext& c, std::size_t o, std::size_t rank) {
-  return kBounceHeader + 3 * rows_of(c, o) * rank * sizeof(float);
+RecordLayout reduced_layout(const StageContext& c, std::size_t o, std::size_t rank) {
+  return {kReducedHeader + rows_of(c, o) * rank * sizeof(float), 1, 2, vertex_count(c, o)};
+}
+RecordLayout bounce_layout(const StageContext& c, std::size_t o, std::size_t rank) {
+  return {kBounceHeader + 3 * rows_of(c, o) * rank * sizeof(float), 1, 0, vertex_count(c, o)};
 }
 std::string bounce_stage(int bounce) { return fmt::format("bounce{}", bounce); }
 
@@ -54,44 +55,47 @@ Eigen::Map<const Eigen::MatrixXf> matrix_at(const char* at, std::size_t rows, st
   return {reinterpret_cast<const float*>(at), static_cast<Index>(rows), static_cast<Index>(cols)};
 }
 
-// Computes the records of the first `items` records the checkpoint lacks (vertices, or
-// the lobe sample's vertices), a chunk at a time (in parallel within it), appending each
-// chunk as it completes. compute(item, record) writes every byte of the record;
-// prepare(begin, count) runs before each chunk.
+// Computes the records the checkpoint lacks (vertices, or the lobe sample's vertices), a
+// chunk at a time (in parallel within it), appending each chunk as it completes.
+// compute(item, record) writes every byte of the record; prepare(begin, count) runs before
+// each chunk.
 template <typename Compute, typename Prepare>
-void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t items,
-                std::size_t record_bytes, const std::string& label, Compute compute, Prepare prepare) {
-  const std::size_t first = c.checkpoint.done(stage, o);
+void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, const RecordLayout& layout,
+                const std::string& label, Compute compute, Prepare prepare) {
+  const std::size_t first = c.checkpoint.done(stage, o, layout), items = layout.records;
   if (first >= items) return;
   Progress progress(first > 0 ? fmt::format("{} (resumed at {})", label, first) : label, items - first);
   std::vector<char> records;
   for (std::size_t begin = first; begin < items; begin += c.chunk) {
     const std::size_t count = std::min(c.chunk, items - begin);
-    records.resize(count * record_bytes);
+    records.resize(count * layout.record_bytes);
     prepare(begin, count);
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 8)
-    for (std::size_t i = 0; i < count; ++i) {
-      compute(begin + i, records.data() + i * record_bytes);
-      progress.advance();
-    }
-    c.checkpoint.append(stage, o, records, count);
+    for (std::size_t i = 0; i < count; ++i)
+      errors.run(i, [&] {
+        compute(begin + i, records.data() + i * layout.record_bytes);
+        progress.advance();
+      });
+    errors.rethrow();
+    c.checkpoint.append(stage, o, layout, records, count);
   }
   progress.finish();
 }
 
 template <typename Compute>
-void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, std::size_t items,
-                std::size_t record_bytes, const std::string& label, Compute compute) {
-  run_chunks(c, stage, o, items, record_bytes, label, compute, [](std::size_t, std::size_t) {});
+void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, const RecordLayout& layout,
+                const std::string& label, Compute compute) {
+  run_chunks(c, stage, o, layout, label, compute, [](std::size_t, std::size_t) {});
 }
 
 template <typename Visit>
-void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t o, std::size_t record_bytes,
+void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t o, const RecordLayout& layout,
                     Visit visit) {
-  const std::size_t n = vertex_count(c, o);
+  const std::size_t n = layout.records;
   for (std::size_t begin = 0; begin < n; begin += c.chunk) {
     const std::size_t count = std::min(c.chunk, n - begin);
-    const std::vector<char> records = c.checkpoint.read(stage, o, begin, count, record_bytes);
+    const std::vector<char> records = c.checkpoint.read(stage, o, layout, begin, count);
     visit(begin, count, records.data());
   }
 }
@@ -115,22 +119,26 @@ SymmetricRoots symmetric_roots(const Eigen::MatrixXd& m) {
 // partial sums per fixed group of vertices, added in order (the same at any thread count).
 ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
-  const std::size_t rows = rows_of(c, o), bytes = sample_bytes(c, o), n = vertex_count(c, o);
-  const std::size_t sampled = sample_size(c, o);
+  const RecordLayout layout = sample_layout(c, o);
+  const std::size_t rows = rows_of(c, o), bytes = layout.record_bytes, n = vertex_count(c, o);
+  const std::size_t sampled = layout.records;
   constexpr std::size_t kGroup = 32;
   const std::size_t groups = (sampled + kGroup - 1) / kGroup;
   std::vector<Eigen::MatrixXf> partial(groups);
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t g = 0; g < groups; ++g) {
-    const std::size_t first = g * kGroup, count = std::min(sampled, first + kGroup) - first;
-    const std::vector<char> records = c.checkpoint.read("sample", o, first, count, bytes);
-    Eigen::MatrixXf stacked(static_cast<Index>(count * rows), lobes);  // D_v stacked
-    for (std::size_t i = 0; i < count; ++i)
-      stacked.middleRows(static_cast<Index>(i * rows), static_cast<Index>(rows)).noalias() =
-          matrix_at(records.data() + i * bytes + kReducedHeader, rows, static_cast<std::size_t>(lobes)) *
-          c.projector.inverse_gram();
-    partial[g].noalias() = stacked.transpose() * stacked;
-  }
+  for (std::size_t g = 0; g < groups; ++g)
+    errors.run(g, [&] {
+      const std::size_t first = g * kGroup, count = std::min(sampled, first + kGroup) - first;
+      const std::vector<char> records = c.checkpoint.read("sample", o, layout, first, count);
+      Eigen::MatrixXf stacked(static_cast<Index>(count * rows), lobes);  // D_v stacked
+      for (std::size_t i = 0; i < count; ++i)
+        stacked.middleRows(static_cast<Index>(i * rows), static_cast<Index>(rows)).noalias() =
+            matrix_at(records.data() + i * bytes + kReducedHeader, rows, static_cast<std::size_t>(lobes)) *
+            c.projector.inverse_gram();
+      partial[g].noalias() = stacked.transpose() * stacked;
+    });
+  errors.rethrow();
   Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(lobes, lobes);  // sum_v D_v^T D_v
   for (const Eigen::MatrixXf& p : partial) scatter += p.cast<double>();
   // The subspace that keeps most of the sampled functions' L2 energy over the sphere
@@ -174,8 +182,8 @@ void write_header(const DirectVertex& d, char* record) {
 
 std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o)
-    run_chunks(c, "sample", o, sample_size(c, o), sample_bytes(c, o),
-               "lobe sample of '" + c.scene.objects()[o].object->name + "'", [&](std::size_t i, char* record) {
+    run_chunks(c, "sample", o, sample_layout(c, o), "lobe sample of '" + c.scene.objects()[o].object->name + "'",
+               [&](std::size_t i, char* record) {
                  const DirectVertex d = direct_vertex(c.scene, o, i * sample_step(c, o), c.projector);
                  write_header(d, record);
                  std::memcpy(record + kReducedHeader, d.inner.data(), d.inner.size() * sizeof(float));
@@ -192,13 +200,14 @@ std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank)
 
 void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>& bases) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
+    const RecordLayout in_layout = sample_layout(c, o);
     const std::size_t rows = rows_of(c, o), lobes = c.projector.lobe_count(), step = sample_step(c, o),
-                      in_bytes = sample_bytes(c, o);
+                      in_bytes = in_layout.record_bytes;
     const Index rank = bases[o].basis.cols();
     std::vector<char> sampled;  // the sample records of the chunk's vertices
     std::size_t first = 0;      // the first of them
     run_chunks(
-        c, "direct", o, vertex_count(c, o), reduced_bytes(c, o, std::size_t(rank)),
+        c, "direct", o, reduced_layout(c, o, std::size_t(rank)),
         "direct transfer of '" + c.scene.objects()[o].object->name + "'",
         [&](std::size_t v, char* record) {
           auto reduced =
@@ -215,8 +224,8 @@ void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>&
         },
         [&](std::size_t begin, std::size_t count) {
           first = (begin + step - 1) / step;
-          const std::size_t end = std::min(sample_size(c, o), (begin + count + step - 1) / step);
-          sampled = c.checkpoint.read("sample", o, first, end - first, in_bytes);
+          const std::size_t end = std::min(in_layout.records, (begin + count + step - 1) / step);
+          sampled = c.checkpoint.read("sample", o, in_layout, first, end - first);
         });
   }
 }
@@ -232,9 +241,9 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
     const std::size_t rows = rows_of(c, o), rank = static_cast<std::size_t>(bases[o].basis.cols());
     std::vector<RgbTransfer> vertices(vertex_count(c, o));
-    const std::size_t bytes = bounce == 0 ? reduced_bytes(c, o, rank) : bounce_bytes(c, o, rank);
-    const std::size_t header = bounce == 0 ? kReducedHeader : kBounceHeader;
-    for_each_chunk(c, bounce == 0 ? std::string("direct") : bounce_stage(bounce), o, bytes,
+    const RecordLayout layout = bounce == 0 ? reduced_layout(c, o, rank) : bounce_layout(c, o, rank);
+    const std::size_t bytes = layout.record_bytes, header = bounce == 0 ? kReducedHeader : kBounceHeader;
+    for_each_chunk(c, bounce == 0 ? std::string("direct") : bounce_stage(bounce), o, layout,
                    [&](std::size_t begin, std::size_t count, const char* records) {
                      for (std::size_t i = 0; i < count; ++i)
                        for (int ch = 0; ch < (bounce == 0 ? 1 : 3); ++ch)
@@ -251,7 +260,7 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
     const std::size_t rank = static_cast<std::size_t>(previous.objects[o].front()[0].cols()),
                       per_channel = rows_of(c, o) * rank * sizeof(float);
-    run_chunks(c, bounce_stage(bounce), o, vertex_count(c, o), bounce_bytes(c, o, rank),
+    run_chunks(c, bounce_stage(bounce), o, bounce_layout(c, o, rank),
                fmt::format("bounce {} of '{}'", bounce, c.scene.objects()[o].object->name),
                [&](std::size_t v, char* record) {
                  std::uint64_t rays = 0;
@@ -276,8 +285,9 @@ ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t
         out.features(static_cast<Index>(v), static_cast<Index>((ch * rows + r) * rank + k)) +=
             m(static_cast<Index>(r), static_cast<Index>(k));
   };
-  const std::size_t reduced = reduced_bytes(c, o, rank);
-  for_each_chunk(c, "direct", o, reduced, [&](std::size_t begin, std::size_t count, const char* records) {
+  const RecordLayout direct = reduced_layout(c, o, rank);
+  const std::size_t reduced = direct.record_bytes;
+  for_each_chunk(c, "direct", o, direct, [&](std::size_t begin, std::size_t count, const char* records) {
     for (std::size_t i = 0; i < count; ++i) {
       const char* record = records + i * reduced;
       out.direct_rays += read_value<std::uint64_t>(record);
@@ -286,9 +296,10 @@ ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t
       for (int ch = 0; ch < 3; ++ch) add(begin + i, ch, record + kReducedHeader);
     }
   });
-  const std::size_t bytes = bounce_bytes(c, o, rank);
+  const RecordLayout bounce = bounce_layout(c, o, rank);
+  const std::size_t bytes = bounce.record_bytes;
   for (int b = 1; b <= bounces; ++b)
-    for_each_chunk(c, bounce_stage(b), o, bytes, [&](std::size_t begin, std::size_t count, const char* records) {
+    for_each_chunk(c, bounce_stage(b), o, bounce, [&](std::size_t begin, std::size_t count, const char* records) {
       for (std::size_t i = 0; i < count; ++i) {
         out.bounce_rays += read_value<std::uint64_t>(records + i * bytes);
         for (int ch = 0; ch < 3; ++ch)

@@ -10,6 +10,7 @@
 
 #include "core/math/random.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -23,11 +24,14 @@ constexpr Index kBlock = 256;  // vertices per parallel block
 Eigen::MatrixXf blocked_product(const FeatureMatrix& a, const Eigen::MatrixXf& b) {
   Eigen::MatrixXf out(a.rows(), b.cols());
   const Index blocks = (a.rows() + kBlock - 1) / kBlock;
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
-  for (Index k = 0; k < blocks; ++k) {
-    const Index begin = k * kBlock, rows = std::min(kBlock, a.rows() - begin);
-    out.middleRows(begin, rows).noalias() = a.middleRows(begin, rows) * b;
-  }
+  for (Index k = 0; k < blocks; ++k)
+    errors.run(std::size_t(k), [&] {
+      const Index begin = k * kBlock, rows = std::min(kBlock, a.rows() - begin);
+      out.middleRows(begin, rows).noalias() = a.middleRows(begin, rows) * b;
+    });
+  errors.rethrow();
   return out;
 }
 
@@ -183,12 +187,15 @@ class Alternation {
     // The reported error from the reconstruction itself, in double: the float products of
     // the coder leave about 1e-6 of |f|^2 of rounding in |f|^2 - explained.
     std::vector<double> residual(terms_.size());
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 64)
-    for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v) {
-      Eigen::VectorXd r = f_.row(v).transpose().cast<double>();
-      for (const SliceTerm& t : terms_[v]) r -= bases_[t.cluster].cast<double>() * t.coefficients;
-      residual[v] = r.squaredNorm();
-    }
+    for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v)
+      errors.run(std::size_t(v), [&] {
+        Eigen::VectorXd r = f_.row(v).transpose().cast<double>();
+        for (const SliceTerm& t : terms_[v]) r -= bases_[t.cluster].cast<double>() * t.coefficients;
+        residual[v] = r.squaredNorm();
+      });
+    errors.rethrow();
     for (const double r : residual) out.residual2 += r;
     return out;
   }
@@ -207,17 +214,20 @@ class Alternation {
     for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v)
       for (const SliceTerm& t : terms_[v]) members[t.cluster].push_back(v);
     std::vector<Eigen::MatrixXf> bases(clusters_);
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
-    for (int c = 0; c < clusters_; ++c) {
-      if (members[c].empty()) {  // unused: keeps its basis, or a zero one before the first fit
-        bases[c] = bases_.empty() ? Eigen::MatrixXf::Zero(f_.cols(), 1) : bases_[c];
-        continue;
-      }
-      Eigen::MatrixXf targets(static_cast<Index>(members[c].size()), f_.cols());
-      for (std::size_t i = 0; i < members[c].size(); ++i)
-        targets.row(static_cast<Index>(i)) = target(members[c][i], c).transpose().cast<float>();
-      bases[c] = principal_basis(targets, o_.rank);
-    }
+    for (int c = 0; c < clusters_; ++c)
+      errors.run(std::size_t(c), [&] {
+        if (members[c].empty()) {  // unused: keeps its basis, or a zero one before the first fit
+          bases[c] = bases_.empty() ? Eigen::MatrixXf::Zero(f_.cols(), 1) : bases_[c];
+          return;
+        }
+        Eigen::MatrixXf targets(static_cast<Index>(members[c].size()), f_.cols());
+        for (std::size_t i = 0; i < members[c].size(); ++i)
+          targets.row(static_cast<Index>(i)) = target(members[c][i], c).transpose().cast<float>();
+        bases[c] = principal_basis(targets, o_.rank);
+      });
+    errors.rethrow();
     return bases;
   }
 
@@ -232,18 +242,21 @@ class Alternation {
     const Index n = f_.rows();
     std::vector<std::vector<SliceTerm>> terms(static_cast<std::size_t>(n));
     residual.assign(static_cast<std::size_t>(n), 0.0);
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 64)
-    for (Index v = 0; v < n; ++v) {
-      int best = 0;
-      double explained = -1;
-      for (int c = 0; c < clusters_; ++c) {
-        const double e = projections.row(v).segment(start[c], bases[c].cols()).cast<double>().squaredNorm();
-        if (e > explained) explained = e, best = c;
-      }
-      terms[v] = {{best, projections.row(v).segment(start[best], bases[best].cols()).transpose().cast<double>()}};
-      if (k > 1) explained = add_terms(v, bases, k, terms[v]);
-      residual[v] = std::max(0.0, norms2_[v] - explained);
-    }
+    for (Index v = 0; v < n; ++v)
+      errors.run(std::size_t(v), [&] {
+        int best = 0;
+        double explained = -1;
+        for (int c = 0; c < clusters_; ++c) {
+          const double e = projections.row(v).segment(start[c], bases[c].cols()).cast<double>().squaredNorm();
+          if (e > explained) explained = e, best = c;
+        }
+        terms[v] = {{best, projections.row(v).segment(start[best], bases[best].cols()).transpose().cast<double>()}};
+        if (k > 1) explained = add_terms(v, bases, k, terms[v]);
+        residual[v] = std::max(0.0, norms2_[v] - explained);
+      });
+    errors.rethrow();
     return terms;
   }
 

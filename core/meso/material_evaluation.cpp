@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/math/bfloat16.h"
+#include "core/util/parallel.h"
 
 namespace brt {
 namespace {
@@ -120,20 +121,23 @@ void MaterialEvaluator::tabulate_light_weights(std::size_t floats) {
   }
   std::vector<float> table(floats);
   const std::size_t w = std::size_t(m_.width), h = std::size_t(m_.height);
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t view = 0; view < m_.views.size(); ++view) {
-    const Tensor slice = reconstruct_slice(weights_model, view);  // (basis, x, y, ch)
-    const std::size_t used = view_used_[view];
-    for (std::size_t y = 0; y < h; ++y)
-      for (std::size_t x = 0; x < w; ++x) {
-        float* row = &table[view_start_[view] + (y * w + x) * 3 * used];
-        for (std::size_t ch = 0; ch < 3; ++ch) {
-          std::size_t j = ch * used;
-          for (const auto& [begin, end] : view_rows_[view])
-            for (std::size_t k = begin; k < end; ++k) row[j++] = slice[((k * w + x) * h + y) * 3 + ch];
+  for (std::size_t view = 0; view < m_.views.size(); ++view)
+    errors.run(view, [&] {
+      const Tensor slice = reconstruct_slice(weights_model, view);  // (basis, x, y, ch)
+      const std::size_t used = view_used_[view];
+      for (std::size_t y = 0; y < h; ++y)
+        for (std::size_t x = 0; x < w; ++x) {
+          float* row = &table[view_start_[view] + (y * w + x) * 3 * used];
+          for (std::size_t ch = 0; ch < 3; ++ch) {
+            std::size_t j = ch * used;
+            for (const auto& [begin, end] : view_rows_[view])
+              for (std::size_t k = begin; k < end; ++k) row[j++] = slice[((k * w + x) * h + y) * 3 + ch];
+          }
         }
-      }
-  }
+    });
+  errors.rethrow();
   table_ = std::move(table);
 }
 

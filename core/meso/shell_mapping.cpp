@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -410,36 +411,40 @@ ShellMapping map_tile_over_surface(const TriangleMesh& macro, const TriangleMesh
   std::vector<Piece> pieces(n);
   Progress progress("mapping tiles over the surface", n);
   std::vector<std::size_t> degenerate(n, 0);
+  WorkerErrors errors;  // a bad_alloc in a worker reaches the caller as an error, not an abort
 #pragma omp parallel
   {
-    std::vector<std::uint32_t> stamp(clipped.size(), std::numeric_limits<std::uint32_t>::max());
+    std::vector<std::uint32_t> stamp;
     std::uint32_t query = 0;
+    errors.run(0, [&] { stamp.assign(clipped.size(), std::numeric_limits<std::uint32_t>::max()); });
 #pragma omp for schedule(dynamic, 64)
-    for (std::size_t t = 0; t < n; ++t) {
-      const std::uint32_t* i = &macro.indices[3 * t];
-      const std::array<Corner, 3> c = {corner_of(macro, i[0], o.tile_size), corner_of(macro, i[1], o.tile_size),
-                                       corner_of(macro, i[2], o.tile_size)};
-      const double area2 =
-          (c[1].uv.x - c[0].uv.x) * (c[2].uv.z - c[0].uv.z) - (c[1].uv.z - c[0].uv.z) * (c[2].uv.x - c[0].uv.x);
-      progress.advance();
-      if (!(std::fabs(area2) > 0) || !std::isfinite(area2)) {
-        degenerate[t] = 1;
-        continue;
-      }
-      const TriangleMapper mapper(c, area2 > 0 ? 1 : -1, o);
-      double lo[2] = {c[0].uv.x, c[0].uv.z}, hi[2] = {c[0].uv.x, c[0].uv.z};
-      for (const Corner& k : c) {
-        lo[0] = std::min(lo[0], k.uv.x), hi[0] = std::max(hi[0], k.uv.x);
-        lo[1] = std::min(lo[1], k.uv.z), hi[1] = std::max(hi[1], k.uv.z);
-      }
-      for (double cz = std::floor(lo[1]); cz <= std::floor(hi[1]); ++cz)
-        for (double cx = std::floor(lo[0]); cx <= std::floor(hi[0]); ++cx) {
-          ++pieces[t].copies;
-          clipped.for_each_in(lo[0] - cx, hi[0] - cx, lo[1] - cz, hi[1] - cz, stamp, query++,
-                              [&](std::uint32_t k) { mapper.map(clipped.polygon(k), cx, cz, pieces[t]); });
+    for (std::size_t t = 0; t < n; ++t)
+      errors.run(t, [&] {
+        const std::uint32_t* i = &macro.indices[3 * t];
+        const std::array<Corner, 3> c = {corner_of(macro, i[0], o.tile_size), corner_of(macro, i[1], o.tile_size),
+                                         corner_of(macro, i[2], o.tile_size)};
+        const double area2 =
+            (c[1].uv.x - c[0].uv.x) * (c[2].uv.z - c[0].uv.z) - (c[1].uv.z - c[0].uv.z) * (c[2].uv.x - c[0].uv.x);
+        progress.advance();
+        if (!(std::fabs(area2) > 0) || !std::isfinite(area2)) {
+          degenerate[t] = 1;
+          return;
         }
-    }
+        const TriangleMapper mapper(c, area2 > 0 ? 1 : -1, o);
+        double lo[2] = {c[0].uv.x, c[0].uv.z}, hi[2] = {c[0].uv.x, c[0].uv.z};
+        for (const Corner& k : c) {
+          lo[0] = std::min(lo[0], k.uv.x), hi[0] = std::max(hi[0], k.uv.x);
+          lo[1] = std::min(lo[1], k.uv.z), hi[1] = std::max(hi[1], k.uv.z);
+        }
+        for (double cz = std::floor(lo[1]); cz <= std::floor(hi[1]); ++cz)
+          for (double cx = std::floor(lo[0]); cx <= std::floor(hi[0]); ++cx) {
+            ++pieces[t].copies;
+            clipped.for_each_in(lo[0] - cx, hi[0] - cx, lo[1] - cz, hi[1] - cz, stamp, query++,
+                                [&](std::uint32_t k) { mapper.map(clipped.polygon(k), cx, cz, pieces[t]); });
+          }
+      });
   }
+  errors.rethrow();
   progress.finish();
   // Concatenated in macro-triangle order: the same mesh at any thread count.
   ShellMapping out;

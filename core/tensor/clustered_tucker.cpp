@@ -227,13 +227,16 @@ Tensor reconstruct_slice(const ClusteredTucker& model, std::size_t s) {
 Tensor reconstruct(const ClusteredTucker& model) {
   Tensor full(model.shape);
   const std::size_t outer = full.outer(model.mode), inner = full.inner(model.mode), slices = model.slices();
+  WorkerErrors errors;
 #pragma omp parallel for schedule( \
     dynamic) if (worth_parallel(full.size() * (model.clusters.empty() ? 1 : model.clusters.front().core.size())))
-  for (std::size_t s = 0; s < slices; ++s) {
-    const Tensor slice = reconstruct_slice(model, s);
-    for (std::size_t o = 0; o < outer; ++o)
-      std::copy_n(slice.data() + o * inner, inner, full.data() + (o * slices + s) * inner);
-  }
+  for (std::size_t s = 0; s < slices; ++s)
+    errors.run(s, [&] {
+      const Tensor slice = reconstruct_slice(model, s);
+      for (std::size_t o = 0; o < outer; ++o)
+        std::copy_n(slice.data() + o * inner, inner, full.data() + (o * slices + s) * inner);
+    });
+  errors.rethrow();
   return full;
 }
 

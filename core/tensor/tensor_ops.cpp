@@ -71,14 +71,17 @@ Tensor mode_product(const Tensor& x, const Eigen::MatrixXd& m, int mode) {
   Tensor y(shape);
   const Blocks b = blocks_of(x, mode);
   const std::size_t rows = shape[mode];
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic) if (worth_parallel(rows * x.size()))
-  for (std::size_t k = 0; k < b.count(); ++k) {
-    const std::size_t slab = b.slab(k), c0 = b.first_column(k), w = b.width(k);
-    const Eigen::MatrixXd in = slab_of(x, b, slab).middleCols(c0, w).cast<double>();
-    const Eigen::MatrixXd product = m * in;
-    Eigen::Map<RowMajorFloat> out(y.data() + slab * rows * b.inner, rows, b.inner);
-    out.middleCols(c0, w) = product.cast<float>();
-  }
+  for (std::size_t k = 0; k < b.count(); ++k)
+    errors.run(k, [&] {
+      const std::size_t slab = b.slab(k), c0 = b.first_column(k), w = b.width(k);
+      const Eigen::MatrixXd in = slab_of(x, b, slab).middleCols(c0, w).cast<double>();
+      const Eigen::MatrixXd product = m * in;
+      Eigen::Map<RowMajorFloat> out(y.data() + slab * rows * b.inner, rows, b.inner);
+      out.middleCols(c0, w) = product.cast<float>();
+    });
+  errors.rethrow();
   return y;
 }
 
@@ -89,12 +92,16 @@ Eigen::MatrixXd mode_gram(const Tensor& x, int mode) {
   // same rounding whatever the thread count.
   constexpr std::size_t kGroups = 16;
   std::vector<Eigen::MatrixXd> partial(kGroups, Eigen::MatrixXd::Zero(b.dim, b.dim));
+  WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic) if (worth_parallel(b.dim * x.size()))
   for (std::size_t g = 0; g < kGroups; ++g)
-    for (std::size_t k = g; k < b.count(); k += kGroups) {
-      const Eigen::MatrixXd in = slab_of(x, b, b.slab(k)).middleCols(b.first_column(k), b.width(k)).cast<double>();
-      partial[g].noalias() += in * in.transpose();
-    }
+    errors.run(g, [&] {
+      for (std::size_t k = g; k < b.count(); k += kGroups) {
+        const Eigen::MatrixXd in = slab_of(x, b, b.slab(k)).middleCols(b.first_column(k), b.width(k)).cast<double>();
+        partial[g].noalias() += in * in.transpose();
+      }
+    });
+  errors.rethrow();
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(b.dim, b.dim);
   for (const Eigen::MatrixXd& p : partial) gram += p;
   return gram;

@@ -8,6 +8,8 @@
 
 namespace brt {
 
+std::uint32_t bytes_crc32(const void* data, std::size_t size);
+
 // Throws brt::Error naming the file when it cannot be read.
 std::uint32_t file_crc32(const std::string& path);
 

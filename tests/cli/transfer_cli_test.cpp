@@ -9,11 +9,15 @@
 #include <fstream>
 #include <iterator>
 
+#include <cstring>
+#include <nlohmann/json.hpp>
+
 #include "core/asset/transfer_asset.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
 #include "core/runtime/vertex_radiance.h"
 #include "core/srbf/gaussian.h"
+#include "core/util/crc.h"
 #include "tests/cli/tool_runs.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
@@ -156,6 +160,96 @@ TEST_F(TransferCli, ResumedRunsGiveTheUninterruptedResult) {
       compress("transfer " + dir.path("scene.json") + two_bounces + " --resume -o " + dir.path("none.brt"));
   EXPECT_NE(nothing.exit_code, 0);
   EXPECT_NE(nothing.output.find("--resume: no checkpoint"), std::string::npos) << nothing.output;
+}
+
+// A damaged checkpoint is never used: on --resume every chunk is checked (its CRC-32, its
+// length, finite values; the file's header against the layout this run writes), and from
+// the first bad chunk of a stage its records are computed again, saying so. Interrupted in
+// bounce 1 (after 10 chunks of 64: the lobe sample, the direct order and half of bounce 1
+// of the ball), then: a flipped byte in the ball's complete sample, the ball's bounce-1
+// file cut inside its second chunk, the ground's direct file deleted, and a NaN written into
+// the ball's direct records with their checksum made to match. The resumed asset equals the
+// uninterrupted one.
+TEST_F(TransferCli, ResumeRecomputesDamagedCheckpointRecords) {
+  std::string two_bounces = settings + " --checkpoint-every 64";
+  two_bounces.replace(two_bounces.find("--bounces 1"), 11, "--bounces 2");
+  ASSERT_EQ(compress("transfer " + dir.path("scene.json") + two_bounces + " -o " + dir.path("w.brt")).exit_code, 0);
+  const std::string out = dir.path("r.brt"), command = "transfer " + dir.path("scene.json") + two_bounces + " -o " + out;
+  const test::CommandRun stopped =
+      test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=10 " + std::string(BRT_COMPRESS) + " -q " + command);
+  ASSERT_EQ(stopped.exit_code, 130) << stopped.output;
+  const std::string folder = out + ".checkpoint/";
+  auto bytes_of = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  auto record_bytes = [](const std::string& file) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, file.data() + 16, 8);  // after the magic, the version and a reserved word
+    return std::size_t(n);
+  };
+  constexpr std::size_t kHeader = 48;
+  std::string sample = bytes_of(folder + "sample-0.bin");
+  sample[kHeader + 70 * record_bytes(sample) + 30] ^= 0x10;
+  test::write_text(folder + "sample-0.bin", sample);
+  const std::string bounce = bytes_of(folder + "bounce1-0.bin");
+  test::write_text(folder + "bounce1-0.bin", bounce.substr(0, kHeader + 100 * record_bytes(bounce)));
+  std::filesystem::remove(folder + "direct-1.bin");
+  std::string direct = bytes_of(folder + "direct-0.bin");
+  const std::size_t record = record_bytes(direct);
+  const float nan = std::nanf("");
+  std::memcpy(&direct[kHeader + 3 * record + 40], &nan, 4);
+  test::write_text(folder + "direct-0.bin", direct);
+  nlohmann::json state = nlohmann::json::parse(bytes_of(folder + "state.json"));
+  state["direct/0"]["chunks"][0] = bytes_crc32(direct.data() + kHeader, 64 * record);
+  test::write_text(folder + "state.json", state.dump());
+
+  const test::CommandRun resumed = compress(command + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("sample-0.bin: records 64..127 do not match their checksum: computing it again "
+                                "from record 64"),
+            std::string::npos)
+      << resumed.output;
+  EXPECT_NE(resumed.output.find("bounce1-0.bin: records 64..127 are cut off"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("direct-1.bin: missing"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("direct-0.bin: record 3 holds a non-finite value"), std::string::npos)
+      << resumed.output;
+  expect_same_payload(read_transfer_asset(dir.path("w.brt")), read_transfer_asset(out));
+}
+
+// Records are read only as the layout they were written in: a settings.json edited to
+// match a run with another lobe rank resumes that run, and the direct records of rank 162
+// in the checkpoint (the file's header says so) are computed again at rank 100. The lobe
+// sample's records do not depend on the rank and are kept. An unreadable state.json loses
+// the progress, not the run.
+TEST_F(TransferCli, ResumeReadsRecordsOnlyInTheLayoutTheyWereWrittenIn) {
+  const std::string base = " --srbf 162 --directions 2048 --bounces 0 --clusters 1 --checkpoint-every 64";
+  const std::string out = dir.path("r.brt"), folder = out + ".checkpoint/";
+  const test::CommandRun stopped = test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=6 " +
+                                                     std::string(BRT_COMPRESS) + " -q transfer " +
+                                                     dir.path("scene.json") + base + " --ranks 162,400 -o " + out);
+  ASSERT_EQ(stopped.exit_code, 130) << stopped.output;
+  std::ifstream in(folder + "settings.json");
+  nlohmann::json s = nlohmann::json::parse(in);
+  s["ranks"] = {100, 400};
+  test::write_text(folder + "settings.json", s.dump());
+  const std::string rank100 = "transfer " + dir.path("scene.json") + base + " --ranks 100,400 -o ";
+  const test::CommandRun resumed = compress(rank100 + out + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("direct-0.bin: records of 672 bytes"), std::string::npos) << resumed.output;
+  EXPECT_EQ(resumed.output.find("sample-0.bin"), std::string::npos) << resumed.output;
+  ASSERT_EQ(compress(rank100 + dir.path("fresh.brt")).exit_code, 0);
+  expect_same_payload(read_transfer_asset(dir.path("fresh.brt")), read_transfer_asset(out));
+
+  ASSERT_EQ(test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=3 " + std::string(BRT_COMPRESS) + " -q " + rank100 +
+                              dir.path("g.brt"))
+                .exit_code,
+            130);
+  test::write_text(dir.path("g.brt.checkpoint/state.json"), "{not json");
+  const test::CommandRun garbled = compress(rank100 + dir.path("g.brt") + " --resume");
+  ASSERT_EQ(garbled.exit_code, 0) << garbled.output;
+  EXPECT_NE(garbled.output.find("state.json: not a valid checkpoint file"), std::string::npos) << garbled.output;
+  expect_same_payload(read_transfer_asset(dir.path("fresh.brt")), read_transfer_asset(dir.path("g.brt")));
 }
 
 // A checkpoint is refused when an input changed: here the ground's albedo (the scene file).
