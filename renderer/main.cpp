@@ -106,7 +106,9 @@ std::string default_mode(const brt::Scene& scene) {
 
 int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
-  if (fs::path(o.output).extension() != ".exr") throw brt::Error(o.output + ": --output must be an .exr file");
+  brt::check_output_extension(o.output, ".exr", "--output");
+  if (!o.variance.empty()) brt::check_image_format(o.variance);
+  brt::check_output_paths({o.scene}, {o.output});
   const std::string preview = with_suffix(o.output, ".png"), stats_path = with_suffix(o.output, ".json"),
                     error_path = with_suffix(o.output, "_error.exr");
   brt::Scene scene = brt::load_scene(o.scene);
@@ -114,7 +116,7 @@ int run(const Options& o) {
   brt::BrtModeAssets assets = o.brt;
   if (assets.transfer.empty()) assets.transfer = scene.brt_transfer;
   if (assets.lighting.empty()) assets.lighting = scene.brt_lighting;
-  std::vector<std::string> inputs = {o.scene}, outputs = {o.output, preview, stats_path};
+  std::vector<std::string> inputs = brt::input_paths(scene), outputs = {o.output, preview, stats_path};
   if (mode == "brt") {
     if (assets.transfer.empty() || assets.lighting.empty())
       throw brt::Error(fmt::format(

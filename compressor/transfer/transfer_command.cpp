@@ -168,11 +168,13 @@ std::string resume_command(const Invocation& invocation) {
 }
 
 void run_transfer(const TransferArgs& a, const Invocation& invocation) {
+  check_output_extension(a.output, ".brt", "--output");
   check_output_paths({a.scene}, {a.output});
   if (a.ranks.size() != 2 || a.ranks[0] < 1 || a.ranks[1] < 1)
     throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = load_scene(a.scene);
+  check_output_paths(input_paths(scene), {a.output});  // the scene's meshes, materials, maps, ...
   const TransferScene ts(scene, !a.no_meso_visibility, a.unoccluded);
   const SrbfProjector projector(a.srbf, a.directions);
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());

@@ -76,6 +76,8 @@ bool inside(const std::filesystem::path& path, const std::filesystem::path& fold
 
 void check_output_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (std::filesystem::is_directory(outputs[i]))
+      throw Error(outputs[i] + ": is a folder; expected the name of a file to write");
     check_writable_destination(outputs[i]);
     const std::filesystem::path out = resolved(outputs[i]);
     for (const std::string& input : inputs) {
@@ -87,6 +89,11 @@ void check_output_paths(const std::vector<std::string>& inputs, const std::vecto
     for (std::size_t j = 0; j < i; ++j)
       if (out == resolved(outputs[j])) throw Error(outputs[i] + ": is the same file as the output " + outputs[j]);
   }
+}
+
+void check_output_extension(const std::string& path, const std::string& extension, const std::string& option) {
+  if (std::filesystem::path(path).extension() != extension)
+    throw Error(path + ": " + option + " must end in " + extension);
 }
 
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes) {

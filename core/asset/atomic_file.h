@@ -42,11 +42,14 @@ class OutputGroup {
   std::vector<std::unique_ptr<TemporaryOutput>> outputs_;
 };
 
-// Checked before any work: every output's folder exists and is writable, no output is one
-// of the inputs or lies inside an input folder, and no two outputs are the same file
-// (paths compared after resolving the folders, links and "..": a.json and ./x/../a.json
-// are the same). Throws brt::Error naming both paths.
+// Checked before any work: every output's folder exists and is writable, no output is an
+// existing folder, one of the inputs or inside an input folder, and no two outputs are the
+// same file (paths compared after resolving the folders, links and "..": a.json and
+// ./x/../a.json are the same). Throws brt::Error naming both paths.
 void check_output_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
+
+// Throws brt::Error naming `path` and `option` unless the path ends in `extension` (".brt").
+void check_output_extension(const std::string& path, const std::string& extension, const std::string& option);
 
 void write_file_atomically(const std::string& destination, const std::vector<std::uint8_t>& bytes);
 

@@ -17,12 +17,13 @@ struct MtlMaterial {
 
 struct LoadedMesh {
   TriangleMesh mesh;
-  std::vector<MtlMaterial> mtl;  // parallel to mesh.material_names (empty for PLY)
+  std::vector<MtlMaterial> mtl;    // parallel to mesh.material_names (empty for PLY)
+  std::vector<std::string> files;  // the files read besides the mesh itself (an OBJ's MTL files)
 };
 
 // By extension (.obj or .ply, case-insensitive). Polygons are fan-triangulated; meshes
-// without normals keep none (they shade flat). Throws
-// brt::Error naming the file and line or element on malformed input.
+// without normals keep none (they shade flat). Throws brt::Error naming the file and line
+// or element on malformed input, a number that is not finite included.
 LoadedMesh load_mesh(const std::string& path);
 
 LoadedMesh load_obj(const std::string& path);

@@ -73,12 +73,18 @@ void check_mesh(const TriangleMesh& mesh, const std::string& source) {
     if (mesh.indices[i] >= mesh.vertex_count())
       throw Error(source + ": triangle " + std::to_string(i / 3) + " refers to vertex " +
                   std::to_string(mesh.indices[i]) + " of " + std::to_string(mesh.vertex_count()));
-  for (float v : mesh.positions)
-    if (!std::isfinite(v)) throw Error(source + ": vertex position is not finite");
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
     throw Error(source + ": normal count differs from vertex count");
-  if (!mesh.uvs.empty() && mesh.uvs.size() / 2 != mesh.vertex_count())
+  if (!mesh.uvs.empty() && mesh.uvs.size() != 2 * mesh.vertex_count())
     throw Error(source + ": uv count differs from vertex count");
+  auto check_finite = [&](const std::vector<float>& values, std::size_t per_vertex, const char* what) {
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (!std::isfinite(values[i]))
+        throw Error(source + ": vertex " + std::to_string(i / per_vertex) + ": its " + what + " is not finite");
+  };
+  check_finite(mesh.positions, 3, "position");
+  check_finite(mesh.normals, 3, "normal");
+  check_finite(mesh.uvs, 2, "uv");
 }
 
 }  // namespace brt

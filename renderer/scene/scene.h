@@ -86,8 +86,20 @@ struct Integrator {
   int rr_depth = 4;   // Russian roulette from this vertex on
 };
 
+// A file the scene reads, and the key that names it ("objects[0].mesh"; "" for the scene
+// file itself; "materials.x.asset: tile source" for what an asset records).
+struct SceneInput {
+  std::string path;
+  std::string key;
+};
+
 struct Scene {
   std::string file, base_dir;
+  // Every file loading and rendering the scene reads, in the order the loader met them:
+  // what outputs are checked against (no command overwrites a file its scene reads) and
+  // what brt-report keys a step on. The "brt" key's assets are not in it: they are read
+  // only by --mode brt, which adds them itself, and are what a transfer writes.
+  std::vector<SceneInput> inputs;
   // The "brt" key: this scene's transfer and lighting assets for brt-render --mode brt
   // (resolved paths; empty when the scene names none).
   std::string brt_transfer, brt_lighting;
@@ -98,6 +110,9 @@ struct Scene {
   std::vector<SceneObject> objects;
   Integrator integrator;
 };
+
+// The paths of scene.inputs.
+std::vector<std::string> input_paths(const Scene& scene);
 
 // Reads and validates a scene file. Throws brt::Error naming the file and key path for an
 // unknown key, a wrong type or value, or a missing or unreadable referenced file.

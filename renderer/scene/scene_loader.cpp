@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/asset/atomic_file.h"
@@ -74,11 +75,19 @@ Camera read_camera(JsonFields f) {
   return c;
 }
 
-Environment read_environment(JsonFields f, const std::string& base_dir) {
+// Records the file at `key` of `f` as an input of the scene.
+void add_input(Scene& scene, const JsonFields& f, const std::string& key, const std::string& path,
+               const std::string& what = "") {
+  scene.inputs.push_back({path, f.path_of(key) + what});
+}
+
+Environment read_environment(JsonFields f, Scene& scene) {
+  const std::string& base_dir = scene.base_dir;
   Environment e;
   if (f.has("map") == f.has("color")) f.fail("map", "give exactly one of 'map' (lat-long image) and 'color'");
   if (f.has("map")) {
     const std::string path = resolve(f, "map", base_dir);
+    add_input(scene, f, "map", path);
     e.map = std::make_shared<const Image>(load_environment_map(path).image);
   } else {
     e.color = f.rgb("color", {});
@@ -120,7 +129,28 @@ void check_albedo(JsonFields& f, const char* key, Rgb c) {
   if (c.r > 1 || c.g > 1 || c.b > 1) f.fail(key, "expected values in [0, 1]");
 }
 
-Material read_material(JsonFields f, const std::string& name, const std::string& base_dir) {
+// The files a plugin's parameters name: every string value that is an existing file,
+// relative to the scene's folder (the host cannot know which keys a plugin reads as paths).
+void add_plugin_inputs(Scene& scene, const JsonFields& f, const nlohmann::json& parameters) {
+  for (auto it = parameters.begin(); it != parameters.end(); ++it) {
+    if (!it->is_string()) continue;
+    const fs::path p(it->get<std::string>());
+    const fs::path full = p.is_absolute() ? p : fs::path(scene.base_dir) / p;
+    std::error_code ec;
+    if (!p.empty() && fs::is_regular_file(full, ec)) add_input(scene, f, "parameters", full.string(), "." + it.key());
+  }
+}
+
+// What a bi-scale material's asset records of its tile's geometry: the ground truth reads it.
+void add_tile_source_input(Scene& scene, const JsonFields& f, const std::string& asset, const TileSource& tile) {
+  if (tile.path.empty() || (tile.kind != TileSource::Kind::level_set && tile.kind != TileSource::Kind::height_field))
+    return;
+  const fs::path p(tile.path);
+  add_input(scene, f, "asset", (p.is_absolute() ? p : fs::path(asset).parent_path() / p).string(), ": tile source");
+}
+
+Material read_material(JsonFields f, const std::string& name, Scene& scene) {
+  const std::string& base_dir = scene.base_dir;
   Material m;
   m.name = name;
   const std::string type = f.string("type");
@@ -149,12 +179,14 @@ Material read_material(JsonFields f, const std::string& name, const std::string&
       const nlohmann::json& p = f.raw("parameters");
       if (!p.is_object()) f.fail("parameters", "expected an object");
       m.parameters_json = p.dump();
+      add_plugin_inputs(scene, f, p);
     } else {
       m.parameters_json = "{}";
     }
   } else if (type == "bi_scale") {
     m.kind = Material::Kind::bi_scale;
     m.bi_scale.asset = resolve(f, "asset", base_dir);
+    add_input(scene, f, "asset", m.bi_scale.asset);
     m.bi_scale.tile_size = f.number("tile_size");
     if (!(m.bi_scale.tile_size > 0)) f.fail("tile_size", "expected a positive world length (one tile)");
     try {
@@ -162,6 +194,7 @@ Material read_material(JsonFields f, const std::string& name, const std::string&
     } catch (const Error& e) {
       f.fail("asset", e.what());
     }
+    add_tile_source_input(scene, f, m.bi_scale.asset, m.bi_scale.material->tile);
   } else {
     f.fail("type", "expected 'lambert', 'conductor', 'coated', 'emitter', 'plugin' or 'bi_scale', got '" + type + "'");
   }
@@ -213,19 +246,25 @@ class SceneReader {
     JsonFields materials(all, scene_.file, "materials");
     for (auto it = all.begin(); it != all.end(); ++it) {
       material_index_[it.key()] = static_cast<std::uint32_t>(scene_.materials.size());
-      scene_.materials.push_back(read_material(materials.object(it.key()), it.key(), scene_.base_dir));
+      scene_.materials.push_back(read_material(materials.object(it.key()), it.key(), scene_));
     }
   }
 
   void read_object(JsonFields f, std::size_t index) {
     SceneObject object;
     object.name = f.string("name", "objects[" + std::to_string(index) + "]");
+    // Transfers and plugins find an object's data by its name.
+    if (!object_names_.insert(object.name).second)
+      f.fail("name", "another object is named '" + object.name + "' already: object names must be unique");
     const Affine transform = f.has("transform") ? read_transform(f.object("transform")) : Affine{};
     if (f.has("mesh") == f.has("meso")) f.fail("mesh", "give exactly one of 'mesh' and 'meso'");
     std::vector<MtlMaterial> mtl;
     double uv_scale = 1;
     if (f.has("mesh")) {
-      LoadedMesh loaded = load_mesh(resolve(f, "mesh", scene_.base_dir));
+      const std::string path = resolve(f, "mesh", scene_.base_dir);
+      add_input(scene_, f, "mesh", path);
+      LoadedMesh loaded = load_mesh(path);
+      for (const std::string& file : loaded.files) add_input(scene_, f, "mesh", file, ": MTL");
       object.mesh = std::move(loaded.mesh);
       mtl = std::move(loaded.mtl);
       if (f.boolean("smooth_normals", false)) compute_vertex_normals(object.mesh);
@@ -245,6 +284,7 @@ class SceneReader {
  private:
   void displace_mesh(JsonFields f, TriangleMesh& mesh) {
     const std::string height_path = resolve(f, "height", scene_.base_dir);
+    add_input(scene_, f, "height", height_path);
     const double scale = f.number("scale");
     const int subdivisions = f.integer("subdivisions", 4);
     if (subdivisions < 1 || subdivisions > 64) f.fail("subdivisions", "expected an integer in [1, 64]");
@@ -254,6 +294,7 @@ class SceneReader {
 
   void read_meso(JsonFields f, const Affine& transform, SceneObject& object) {
     const std::string tile = resolve(f, "tile", scene_.base_dir);
+    add_input(scene_, f, "tile", tile);
     if (lower_extension(tile) == ".vdb") {
       object.mesh = mesh_level_set(tile, f.string("grid", ""));
     } else {
@@ -360,6 +401,7 @@ class SceneReader {
 
   Scene& scene_;
   std::map<std::string, std::uint32_t> material_index_;
+  std::set<std::string> object_names_;
 };
 
 }  // namespace
@@ -375,8 +417,9 @@ Scene parse_scene(const std::string& json_text, const std::string& file, const s
   scene.file = file;
   scene.base_dir = base_dir;
   JsonFields f(root, file, "");
+  scene.inputs.push_back({file, ""});
   scene.camera = read_camera(f.object("camera"));
-  if (f.has("environment")) scene.environment = read_environment(f.object("environment"), base_dir);
+  if (f.has("environment")) scene.environment = read_environment(f.object("environment"), scene);
   if (f.has("lights")) {
     const nlohmann::json& lights = f.array("lights");
     for (std::size_t i = 0; i < lights.size(); ++i)
@@ -405,6 +448,12 @@ Scene parse_scene(const std::string& json_text, const std::string& file, const s
   }
   f.finish();
   return scene;
+}
+
+std::vector<std::string> input_paths(const Scene& scene) {
+  std::vector<std::string> out;
+  for (const SceneInput& i : scene.inputs) out.push_back(i.path);
+  return out;
 }
 
 Scene load_scene(const std::string& path) {

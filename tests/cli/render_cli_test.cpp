@@ -122,7 +122,7 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
     EXPECT_FALSE(exists(dir.path("out.exr")) || exists(dir.path("out.json"))) << c.arguments;
   }
   const CliRun png = run(dir.path("scene.json") + " -o " + dir.path("out.png"));
-  EXPECT_NE(png.output.find("--output must be an .exr file"), std::string::npos) << png.output;
+  EXPECT_NE(png.output.find("--output must end in .exr"), std::string::npos) << png.output;
   const CliRun folder = run(dir.path("scene.json") + " -o " + dir.path("no/such/out.exr"));
   EXPECT_NE(folder.exit_code, 0);
   Image small(4, 4);
@@ -164,6 +164,46 @@ TEST_F(RenderCli, OutputsThatWouldOverwriteAnInputAreRefused) {
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
     EXPECT_EQ(dir.files(), before) << c.arguments;
   }
+}
+
+// No output replaces a file the scene reads: its environment map, a displacement's height
+// image, a mesh, its MTL file. An unknown image extension of --variance is refused naming
+// the user's path, and an existing folder as an output at once.
+TEST_F(RenderCli, OutputsThatWouldReplaceAFileTheSceneReadsAreRefused) {
+  Image sky(8, 4), height(4, 4);
+  for (float& v : sky.rgb) v = 0.5f;
+  write_image(sky, dir.path("sky.exr"));
+  write_image(height, dir.path("height.exr"));
+  test::write_text(dir.path("lit.mtl"), "newmtl lit\nKd 0.5 0.5 0.5\n");
+  test::write_text(dir.path("card.obj"), "mtllib lit.mtl\nv -1 0 -1\nv 1 0 -1\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                         "usemtl lit\nf 1/1 3/3 2/2\n");
+  test::write_text(dir.path("reads.json"), R"({"camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0], "resolution": [8, 8]},
+      "environment": {"map": "sky.exr"},
+      "materials": {"white": {"type": "lambert"}},
+      "objects": [{"mesh": "floor.obj", "material": "white",
+                   "displacement": {"height": "height.exr", "scale": 0.1, "subdivisions": 1}},
+                  {"mesh": "card.obj"}]})");
+  std::filesystem::create_directory(dir.path("folder.exr"));
+  const std::vector<std::string> before = dir.files();
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {" -o " + dir.path("sky.exr"), "sky.exr: is also an input"},
+      {" -o " + dir.path("x.exr") + " --variance " + dir.path("height.exr"), "height.exr: is also an input"},
+      {" -o " + dir.path("x.exr") + " --variance " + dir.path("card.obj"), "card.obj: cannot write images"},
+      {" -o " + dir.path("x.exr") + " --variance " + dir.path("var.xyz"),
+       dir.path("var.xyz") + ": cannot write images with extension '.xyz'"},
+      {" -o " + dir.path("folder.exr"), "folder.exr: is a folder"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(dir.path("reads.json") + c.arguments);
+    EXPECT_EQ(r.exit_code, 1) << c.arguments;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
+    EXPECT_EQ(dir.files(), before) << c.arguments;
+  }
+  const CliRun ok = run(dir.path("reads.json") + " -o " + dir.path("x.exr") + " --spp 1");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
 }
 
 // SIGINT or SIGTERM at any point (starting, rendering): exit 130 / 143, and nothing but

@@ -290,6 +290,34 @@ TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("big.brt")));
 }
 
+// The transfer never replaces a file its scene reads (checked before the precompute, not
+// only against the scene file): its meshes, its material asset; its output must be a .brt
+// file, and an existing folder is refused at once, before the scene is even loaded.
+TEST_F(TransferCli, OutputsThatWouldReplaceAFileTheSceneReadsAreRefused) {
+  ASSERT_EQ(compress("meso --procedural roughhole --views icosa:1 --lights icosa:1 --res 8 --spp 1 --bounces 0 -o " +
+                     dir.path("hole_ds"))
+                .exit_code,
+            0);
+  ASSERT_EQ(compress("material " + dir.path("hole_ds") + " -o " + dir.path("hole.brt")).exit_code, 0);
+  test::write_text(dir.path("holes.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"hole": {"type": "bi_scale", "asset": "hole.brt", "tile_size": 0.25}},
+      "objects": [{"name": "plate", "mesh": "ground.obj", "material": "hole"}]})");
+  std::filesystem::create_directory(dir.path("folder.brt"));
+  const std::vector<std::string> before = dir.files();
+  struct Case {
+    std::string output, expected;
+  };
+  for (const Case& c : std::vector<Case>{{"hole.brt", "hole.brt: is also an input"},
+                                         {"ground.obj", "ground.obj: --output must end in .brt"},
+                                         {"holes.json", "holes.json: --output must end in .brt"},
+                                         {"folder.brt", "folder.brt: is a folder"}}) {
+    const test::CommandRun r = compress("transfer " + dir.path("holes.json") + " -o " + dir.path(c.output));
+    EXPECT_EQ(r.exit_code, 1) << c.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
+    EXPECT_EQ(dir.files(), before) << c.output;
+  }
+}
+
 // BRT run-time step 1 on the asset: a lone Lambert plane (nothing occludes it, no
 // bounces) lit by free lobes of very different widths that are not the transfer's own:
 // r_p = T_p A l is the irradiance at every vertex, sum_j w_j (clamped cosine integral of

@@ -1,7 +1,10 @@
 // Scene files: what loads, and every kind of mistake refused naming file and key path.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/geometry/mesh_io.h"
+#include "core/image/image_io.h"
 #include "renderer/scene/scene.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/error_of.h"
@@ -152,6 +155,57 @@ TEST_F(SceneLoader, ObjMtlMaterialsBecomeSceneMaterials) {
   ASSERT_EQ(o.triangle_materials.size(), 2u);
   EXPECT_DOUBLE_EQ(s.materials[o.material_of(0)].bsdf.albedo.r, 0.9f);
   EXPECT_DOUBLE_EQ(s.materials[o.material_of(1)].emission.g, 4.0f);
+}
+
+// The list of every file the scene reads (what outputs are checked against and the report
+// keys its steps on), each with the key that names it.
+TEST_F(SceneLoader, ListsEveryFileItReadsWithItsKey) {
+  test::write_text(dir.path("two.mtl"), "newmtl red\nKd 0.9 0.1 0.1\n");
+  test::write_text(dir.path("two.obj"), "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                        "usemtl red\nf 1/1 2/2 3/3\n");
+  Image sky(8, 4), height(4, 4);
+  write_image(sky, dir.path("sky.exr"));
+  write_image(height, dir.path("height.exr"));
+  test::write_text(dir.path("checks.json"), "{}");
+  const Scene s = parse_scene(std::string("{") + kCamera + R"(,
+    "environment": {"map": "sky.exr"},
+    "materials": {"m": {"type": "lambert"},
+                  "p": {"type": "plugin", "plugin": "x", "parameters": {"table": "checks.json", "name": "quad.obj2"}}},
+    "objects": [{"mesh": "two.obj"},
+                {"name": "d", "mesh": "quad.obj", "material": "p",
+                 "displacement": {"height": "height.exr", "scale": 0.1, "subdivisions": 1}},
+                {"name": "t", "meso": {"tile": "quad.obj", "repeat": [1, 1]}, "material": "m"}],
+    "brt": {"transfer": "t.brt", "lighting": "l.brt"}})",
+                              "s.json", dir.path(""));
+  std::vector<std::pair<std::string, std::string>> found;
+  for (const SceneInput& i : s.inputs)
+    found.emplace_back(std::filesystem::path(i.path).filename().string(), i.key);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"s.json", ""},
+      {"sky.exr", "environment.map"},
+      {"checks.json", "materials.p.parameters.table"},
+      {"two.obj", "objects[0].mesh"},
+      {"two.mtl", "objects[0].mesh: MTL"},
+      {"quad.obj", "objects[1].mesh"},
+      {"height.exr", "objects[1].displacement.height"},
+      {"quad.obj", "objects[2].meso.tile"}};
+  EXPECT_EQ(found, expected);  // not the brt key's assets: --mode brt adds those, a transfer writes them
+  EXPECT_EQ(input_paths(s).size(), expected.size());
+}
+
+TEST_F(SceneLoader, RefusesDuplicateObjectNamesAndNonFiniteObjNumbers) {
+  const std::string twice = error(std::string("{") + kCamera + R"(, "materials": {"m": {"type": "lambert"}},
+    "objects": [{"name": "a", "mesh": "quad.obj", "material": "m"}, {"name": "a", "mesh": "quad.obj", "material": "m"}]})");
+  EXPECT_NE(twice.find("objects[1].name: another object is named 'a' already"), std::string::npos) << twice;
+  for (const char* bad : {"nan", "inf", "-inf", "1e999", "1x"}) {
+    test::write_text(dir.path("bad.obj"), std::string("v 0 0 0\nv 1 0 0\nv 0 ") + bad + " 0\nf 1 2 3\n");
+    const std::string e = test::error_of([&] { load_mesh(dir.path("bad.obj")); });
+    EXPECT_NE(e.find("bad.obj:3: '" + std::string(bad) + "' in a 'v' line is not a finite number"), std::string::npos)
+        << e;
+  }
+  test::write_text(dir.path("uv.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 nan\nf 1/1 2/1 3/1\n");
+  const std::string uv = test::error_of([&] { load_mesh(dir.path("uv.obj")); });
+  EXPECT_NE(uv.find("uv.obj:4: 'nan' in a 'vt' line"), std::string::npos) << uv;
 }
 
 TEST_F(SceneLoader, PlyAsciiAndBinaryGiveTheSameMesh) {
