@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cctype>
 #include <filesystem>
 
 #include "core/util/error.h"
@@ -9,15 +10,25 @@
 namespace brt {
 namespace {
 
+// Plugins are looked up by bare name in the plugin folders only: a scene file is data a
+// user may have downloaded, and dlopen runs a library's constructors, so a path in a scene
+// ("/tmp/x/evil.so", "../lib/x") must never reach it.
+bool is_bare_name(const std::string& name) {
+  if (name.empty() || name.size() > 128 || name[0] == '.' || name[0] == '-') return false;
+  for (const char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return name.find("..") == std::string::npos;
+}
+
 std::string find_plugin(const std::string& name, const std::vector<std::string>& search_path) {
-  if (name.find('/') != std::string::npos) {
-    if (!std::filesystem::exists(name)) throw Error("plugin '" + name + "': no such file");
-    return name;
-  }
+  if (!is_bare_name(name))
+    throw Error("plugin '" + name +
+                "': expected a bare name (letters, digits, '_', '-', '.'; no '/', '\\' or '..'): plugins are loaded "
+                "only from the plugin folders (--plugin-path, next to brt-render, ../lib/brt), never by path");
   std::string looked;
   for (const std::string& dir : search_path) {
     const std::filesystem::path candidate = std::filesystem::path(dir) / (name + ".so");
-    if (std::filesystem::exists(candidate)) return candidate.string();
+    if (std::filesystem::is_regular_file(candidate)) return candidate.string();
     looked += (looked.empty() ? "" : ", ") + dir;
   }
   throw Error("plugin '" + name + "' not found: looked for " + name + ".so in " +

@@ -94,6 +94,11 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
   write_scene("missing.json", R"("material": "white", "transform": {"scale": "big"})");
   write_scene("plugin.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "no_such_plugin"})");
   write_scene("abi.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_bad_abi"})");
+  // A scene must not make brt-render load a library by path (dlopen runs its constructors).
+  write_scene("by_path.json", R"("material": "p")",
+              R"(, "p": {"type": "plugin", "plugin": ")" + std::string(TEST_PLUGIN_DIR) + R"(/test_checker.so"})");
+  write_scene("up.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "../plugins/test_checker"})");
+  write_scene("backslash.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "x\\test_checker"})");
   write_scene("symbol.json", R"("material": "p")", R"(, "p": {"type": "plugin", "plugin": "test_no_entry"})");
   write_scene("params.json", R"("material": "p")",
               R"(, "p": {"type": "plugin", "plugin": "test_checker", "parameters": {"checks": -1}})");
@@ -108,6 +113,9 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
       {dir.path("broken.json"), "broken.json: not valid JSON"},
       {dir.path("plugin.json"), "plugin 'no_such_plugin' not found"},
       {dir.path("abi.json") + plugins, "major versions must match"},
+      {dir.path("by_path.json") + plugins, "/test_checker.so': expected a bare name"},
+      {dir.path("up.json") + plugins, "plugin '../plugins/test_checker': expected a bare name"},
+      {dir.path("backslash.json") + plugins, "test_checker': expected a bare name"},
       {dir.path("symbol.json") + plugins, "undefined symbol: brt_shading_plugin_entry"},
       {dir.path("params.json") + plugins,
        "material 'p': plugin 'test_checker' refused its parameters: parameters.checks"},
