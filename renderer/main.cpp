@@ -165,6 +165,9 @@ int run(const Options& o) {
   brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
   const brt::PathContext context{geometry, lights, environment, scene.integrator};
+  fmt::print("rendering {}: {}x{}, {}{} spp, {} frame(s), {} mode, {} threads\n", o.output, scene.camera.width,
+             scene.camera.height, o.time_limit > 0 ? "up to " : "", o.spp, o.frames, mode, omp_get_max_threads());
+  std::fflush(stdout);  // what is being done, before the render
   const Frames frames = render_frames(o, scene, geometry, environment, context);
   const brt::RenderResult& result = frames.last;
 

@@ -65,6 +65,10 @@ void run_light(const LightArgs& args, const Invocation& invocation) {
   }
   check_output_paths({args.input}, outputs);
   EnvironmentMap map = load_environment_map(args.input);
+  fmt::print("fitting {} ({} x {}) with {} uniform lobes", args.input, map.image.width, map.image.height, args.fit.set_size);
+  if (args.fit.free != 0) fmt::print(" and free lobes");
+  fmt::print("\n");
+  std::fflush(stdout);  // what is being done, before the minute it may take
   const LightFit fit = fit_lighting(map.image, args.fit);
   print_report(args, map, fit);
   LightingAsset asset;

@@ -107,6 +107,7 @@ void run_meso(const MesoArgs& a) {
   const MesoTile tile = make_tile(a);
   fmt::print("tile: {} ({} triangles), {} lights x {} views, {}x{} texels, {} spp, {} bounces\n", describe(tile.source),
              tile.mesh.triangle_count(), o.lights.size(), o.views.size(), o.resolution, o.resolution, o.spp, o.bounces);
+  std::fflush(stdout);  // what is being done, before the minutes it may take
   const auto start = std::chrono::steady_clock::now();
   MesoDataset d = simulate(tile, o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

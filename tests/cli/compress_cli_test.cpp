@@ -2,6 +2,8 @@
 // with a message naming the problem, a non-zero exit and no output file left behind.
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -256,12 +258,16 @@ TEST_F(CompressCli, InterruptedLightFitLeavesNothingBehind) {
   const std::string map = dir.path("big.exr");
   ASSERT_EQ(run("sky -o " + map + " --size 1024 512").exit_code, 0);
   const std::vector<std::string> before = dir.files();
-  for (const char* after : {"0.3", "2", "5"}) {
-    const CliRun r =
-        test::run_command("timeout --preserve-status -s INT " + std::string(after) + " " + BRT_COMPRESS + " -q light " +
-                          map + " -o " + dir.path("l.brt") + " --preview " + dir.path("p.exr"));
-    EXPECT_EQ(r.exit_code, 130) << after << ": " << r.output;
-    EXPECT_EQ(dir.files(), before) << "interrupted after " << after << " s";
+  // At once (starting), and once it says what it fits (the map is read, the fit begins).
+  for (const char* ready : {"", "fitting "}) {
+    const test::SignalledRun r = test::signal_when_ready(
+        std::string(BRT_COMPRESS) + " -q light " + map + " -o " + dir.path("l.brt") + " --preview " + dir.path("p.exr"),
+        ready, SIGINT);
+    EXPECT_EQ(r.exit_code, 130) << ready << ": " << r.output;
+    if (*ready) {
+      EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
+    }
+    EXPECT_EQ(dir.files(), before) << "interrupted at '" << ready << "'";
   }
 }
 

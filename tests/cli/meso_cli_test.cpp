@@ -2,8 +2,10 @@
 // tiles, level sets and height fields, compressed into materials whose reconstruction
 // matches the reported error; bad input refused with the problem named.
 #include <gtest/gtest.h>
+
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetSphere.h>
+#include <csignal>
 
 #include <cmath>
 #include <filesystem>
@@ -168,11 +170,16 @@ TEST(MesoCli, DatasetsAreNeverDamagedOrLeftHalfWritten) {
   EXPECT_EQ(into.exit_code, 1);
   EXPECT_NE(into.output.find("lies inside the input folder"), std::string::npos) << into.output;
   EXPECT_NO_THROW(read_dataset(dir.path("d")));
-  for (const char* after : {"0.5", "2"}) {
-    const CliRun r = test::run_command("timeout --preserve-status -s INT " + std::string(after) + " " + BRT_COMPRESS +
-                                       " -q meso --procedural sponge --res 64 --spp 16 -o " + dir.path("big"));
+  // At once (starting), and once it says what it simulates (its temporary folder exists).
+  for (const char* ready : {"", "tile: procedural sponge"}) {
+    const test::SignalledRun r = test::signal_when_ready(
+        std::string(BRT_COMPRESS) + " -q meso --procedural sponge --res 64 --spp 16 -o " + dir.path("big"), ready,
+        SIGINT);
     EXPECT_EQ(r.exit_code, 130) << r.output;
-    EXPECT_EQ(dir.files(), before) << "interrupted after " << after << " s";
+    if (*ready) {
+      EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
+    }
+    EXPECT_EQ(dir.files(), before) << "interrupted at '" << ready << "'";
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -183,8 +184,9 @@ TEST_F(RenderCli, OutputsThatWouldReplaceAFileTheSceneReadsAreRefused) {
   write_image(sky, dir.path("sky.exr"));
   write_image(height, dir.path("height.exr"));
   test::write_text(dir.path("lit.mtl"), "newmtl lit\nKd 0.5 0.5 0.5\n");
-  test::write_text(dir.path("card.obj"), "mtllib lit.mtl\nv -1 0 -1\nv 1 0 -1\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
-                                         "usemtl lit\nf 1/1 3/3 2/2\n");
+  test::write_text(dir.path("card.obj"),
+                   "mtllib lit.mtl\nv -1 0 -1\nv 1 0 -1\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                   "usemtl lit\nf 1/1 3/3 2/2\n");
   test::write_text(dir.path("reads.json"), R"({"camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0], "resolution": [8, 8]},
       "environment": {"map": "sky.exr"},
       "materials": {"white": {"type": "lambert"}},
@@ -218,18 +220,21 @@ TEST_F(RenderCli, OutputsThatWouldReplaceAFileTheSceneReadsAreRefused) {
 // complete outputs (here: none) is left.
 TEST_F(RenderCli, InterruptedRenderLeavesNothingBehind) {
   const std::vector<std::string> before = dir.files();
-  for (const char* signal : {"INT", "TERM"})
-    for (const char* after : {"0.3", "1.5"}) {
-      const CliRun r = test::run_command("timeout --preserve-status -s " + std::string(signal) + " " + after + " " +
-                                         BRT_RENDER + " -q " + dir.path("scene.json") + " -o " + dir.path("out.exr") +
-                                         " --spp 1000000 --variance " + dir.path("var.exr"));
-      EXPECT_EQ(r.exit_code, std::string(signal) == "INT" ? 130 : 143) << signal << " " << after << ": " << r.output;
-      // Within the first half second the program may still be starting (before its handler).
-      if (std::string(after) != "0.3") {
-        EXPECT_NE(r.output.find(std::string(signal) == "INT" ? "interrupted" : "terminated"), std::string::npos);
-      }
-      EXPECT_EQ(dir.files(), before) << signal << " after " << after << "s";
-    }
+  const std::string command = std::string(BRT_RENDER) + " -q " + dir.path("scene.json") + " -o " + dir.path("out.exr") +
+                              " --spp 1000000 --variance " + dir.path("var.exr");
+  for (const auto& [signal, message] : {std::pair{SIGINT, "interrupted"}, {SIGTERM, "terminated"}}) {
+    // Once it says it is rendering, the handler is in place: it exits 128 + signal, saying so.
+    const test::SignalledRun r = test::signal_when_ready(command, "rendering " + dir.path("out.exr"), signal);
+    ASSERT_TRUE(r.ready_seen) << r.output;
+    EXPECT_EQ(r.exit_code, 128 + signal) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_EQ(dir.files(), before) << message << " while rendering";
+    // At once, while it may still be starting: whether its handler or the signal ends it,
+    // nothing is left.
+    const test::SignalledRun early = test::signal_when_ready(command, "", signal);
+    EXPECT_EQ(early.exit_code, 128 + signal) << early.output;
+    EXPECT_EQ(dir.files(), before) << message << " while starting";
+  }
 }
 
 }  // namespace

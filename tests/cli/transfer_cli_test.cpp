@@ -99,7 +99,10 @@ TEST_F(TransferCli, WritesATransferAssetTheSameAtAnyThreadCount) {
 // threading, before it was switched off) changed float sums.
 TEST_F(TransferCli, TheAssetIsByteIdenticalAtOneTwoAndThreeThreads) {
   ASSERT_EQ(compress("meso --procedural roughhole --param radius=0.3 --views icosa:1 --lights icosa:1 --res 8 "
-                     "--spp 1 --bounces 0 -o " + dir.path("hole_ds")).exit_code, 0);
+                     "--spp 1 --bounces 0 -o " +
+                     dir.path("hole_ds"))
+                .exit_code,
+            0);
   ASSERT_EQ(compress("material " + dir.path("hole_ds") + " --clusters 2 -o " + dir.path("hole.brt")).exit_code, 0);
   write_obj(ground_plane(1, 4), dir.path("plate.obj"), {});
   test::write_text(dir.path("holes.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
@@ -111,8 +114,8 @@ TEST_F(TransferCli, TheAssetIsByteIdenticalAtOneTwoAndThreeThreads) {
   std::vector<std::string> assets;
   for (const int threads : {1, 2, 3}) {
     const test::CommandRun r = test::run_command(
-        "OMP_NUM_THREADS=" + std::to_string(threads) + " " + BRT_COMPRESS + " -q transfer " +
-        dir.path("holes.json") + " --directions 2048 --bounce-directions 256 --clusters 3 -o " + dir.path("t.brt"));
+        "OMP_NUM_THREADS=" + std::to_string(threads) + " " + BRT_COMPRESS + " -q transfer " + dir.path("holes.json") +
+        " --directions 2048 --bounce-directions 256 --clusters 3 -o " + dir.path("t.brt"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     std::ifstream in(dir.path("t.brt"), std::ios::binary);
     assets.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -174,7 +177,8 @@ TEST_F(TransferCli, ResumeRecomputesDamagedCheckpointRecords) {
   std::string two_bounces = settings + " --checkpoint-every 64";
   two_bounces.replace(two_bounces.find("--bounces 1"), 11, "--bounces 2");
   ASSERT_EQ(compress("transfer " + dir.path("scene.json") + two_bounces + " -o " + dir.path("w.brt")).exit_code, 0);
-  const std::string out = dir.path("r.brt"), command = "transfer " + dir.path("scene.json") + two_bounces + " -o " + out;
+  const std::string out = dir.path("r.brt"),
+                    command = "transfer " + dir.path("scene.json") + two_bounces + " -o " + out;
   const test::CommandRun stopped =
       test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=10 " + std::string(BRT_COMPRESS) + " -q " + command);
   ASSERT_EQ(stopped.exit_code, 130) << stopped.output;
@@ -225,9 +229,9 @@ TEST_F(TransferCli, ResumeRecomputesDamagedCheckpointRecords) {
 TEST_F(TransferCli, ResumeReadsRecordsOnlyInTheLayoutTheyWereWrittenIn) {
   const std::string base = " --srbf 162 --directions 2048 --bounces 0 --clusters 1 --checkpoint-every 64";
   const std::string out = dir.path("r.brt"), folder = out + ".checkpoint/";
-  const test::CommandRun stopped = test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=6 " +
-                                                     std::string(BRT_COMPRESS) + " -q transfer " +
-                                                     dir.path("scene.json") + base + " --ranks 162,400 -o " + out);
+  const test::CommandRun stopped =
+      test::run_command("BRT_TEST_INTERRUPT_AFTER_CHUNKS=6 " + std::string(BRT_COMPRESS) + " -q transfer " +
+                        dir.path("scene.json") + base + " --ranks 162,400 -o " + out);
   ASSERT_EQ(stopped.exit_code, 130) << stopped.output;
   std::ifstream in(folder + "settings.json");
   nlohmann::json s = nlohmann::json::parse(in);
