@@ -3,12 +3,17 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <fmt/format.h>
 
 #include "core/asset/atomic_file.h"
 #include "core/asset/flatbuffer_access.h"
+#include "core/asset/lighting_asset.h"
+#include "core/asset/material_asset.h"
+#include "core/asset/tensor_asset.h"
+#include "core/asset/transfer_asset.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -109,6 +114,18 @@ std::vector<std::uint8_t> read_verified(const std::string& path) {
 
 const fb::Asset* root(const std::vector<std::uint8_t>& bytes) { return fb::GetAsset(bytes.data()); }
 
+void check_stored_values(const float* values, std::size_t count, const std::string& where) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!(std::fabs(values[i]) <= kMaxStoredMagnitude))
+      throw Error(fmt::format("{}[{}]: {:g} is not a finite value within +-{:g} (a corrupt or hand-made file)", where, i,
+                              values[i], kMaxStoredMagnitude));
+}
+
+void check_stored_number(double value, const std::string& where, double lo, double hi) {
+  if (!(value >= lo && value <= hi))
+    throw Error(fmt::format("{}: {:g} is outside [{:g}, {:g}] (a corrupt or hand-made file)", where, value, lo, hi));
+}
+
 std::string payload_kind(fb::Payload type) {
   switch (type) {
     case fb::Payload::SrbfLighting:
@@ -167,6 +184,24 @@ std::string describe_asset(const std::string& path) {
   std::string out = fmt::format("{}: brt asset, format {}.{}, {} bytes\n", path, asset->format_major(),
                                 asset->format_minor(), bytes.size());
   out += "kind: " + payload_kind(asset->payload_type()) + "\n";
+  // The reader a renderer uses first: info shows only what it would accept (every field
+  // checked against the others, every value finite).
+  switch (asset->payload_type()) {
+    case fb::Payload::SrbfLighting:
+      read_lighting_asset(path);
+      break;
+    case fb::Payload::TensorModel:
+      read_tensor_asset(path);
+      break;
+    case fb::Payload::Material:
+      read_material_asset(path);
+      break;
+    case fb::Payload::Transfer:
+      read_transfer_asset(path);
+      break;
+    default:
+      break;
+  }
   if (asset->payload_type() == fb::Payload::SrbfLighting) out += describe_lighting(*asset->payload_as_SrbfLighting());
   if (asset->payload_type() == fb::Payload::TensorModel) out += describe_tensor(*asset->payload_as_TensorModel());
   if (asset->payload_type() == fb::Payload::Material) out += describe_material(*asset->payload_as_Material());

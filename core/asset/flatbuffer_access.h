@@ -34,6 +34,18 @@ flatbuffers::Offset<fb::Provenance> build_provenance(flatbuffers::FlatBufferBuil
                                                      const Provenance& provenance);
 Provenance read_provenance(const fb::Provenance* provenance);
 
+// Stored values beyond this magnitude are refused as corrupt: no lighting weight, BTF,
+// VOTF or transfer value comes near it, and the product of two stays finite in float.
+constexpr double kMaxStoredMagnitude = 1e18;
+
+// Throws brt::Error naming `where`[index] unless every value is finite and within
+// +-kMaxStoredMagnitude (a checksum only says the bytes are the ones written: a writer's
+// bug or an edited file with a recomputed checksum must still not reach a renderer).
+void check_stored_values(const float* values, std::size_t count, const std::string& where);
+// The same for one number, which must also lie in [lo, hi].
+void check_stored_number(double value, const std::string& where, double lo = -kMaxStoredMagnitude,
+                         double hi = kMaxStoredMagnitude);
+
 // Finishes the Asset table with the identifier and writes it atomically.
 void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string& path, const Provenance& provenance,
                       fb::Payload type, flatbuffers::Offset<void> payload);

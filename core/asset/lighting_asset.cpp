@@ -16,8 +16,8 @@ void check_lobe(const Lobe& lobe, std::size_t index, const std::string& path) {
   if (!(std::abs(length(lobe.centre) - 1.0) < 1e-6)) throw Error(field("centre") + ": expected a unit vector");
   if (!(lobe.bandwidth > 0 && lobe.bandwidth <= kMaxBandwidth))
     throw Error(field("bandwidth") + fmt::format(": {} is outside (0, {:g}]", lobe.bandwidth, kMaxBandwidth));
-  if (!std::isfinite(lobe.weight.r) || !std::isfinite(lobe.weight.g) || !std::isfinite(lobe.weight.b))
-    throw Error(field("weight") + ": expected finite values");
+  for (const double w : {lobe.weight.r, lobe.weight.g, lobe.weight.b})
+    asset_detail::check_stored_number(w, field("weight"));
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 
 #include "core/asset/flatbuffer_access.h"
 #include "core/util/error.h"
@@ -21,7 +23,11 @@ std::vector<Vec3> unflatten(const flatbuffers::Vector<float>* v, const std::stri
   if (v->size() == 0 || v->size() % 3 != 0)
     throw Error(fmt::format("{}: {} has {} values, expected a positive multiple of 3", path, field, v->size()));
   std::vector<Vec3> out;
-  for (flatbuffers::uoffset_t i = 0; i < v->size(); i += 3) out.push_back({v->Get(i), v->Get(i + 1), v->Get(i + 2)});
+  for (flatbuffers::uoffset_t i = 0; i < v->size(); i += 3) {
+    out.push_back({v->Get(i), v->Get(i + 1), v->Get(i + 2)});
+    if (!(std::fabs(length(out.back()) - 1) < 1e-4))
+      throw Error(fmt::format("{}: {}[{}]: expected a unit vector", path, field, i / 3));
+  }
   return out;
 }
 
@@ -71,6 +77,14 @@ TileSource read_tile_source(const fb::TileSource* in, const std::string& path) {
   t.shell_bottom = in->shell_bottom();
   t.shell_top = in->shell_top();
   t.mesh_crc = in->mesh_crc();
+  for (const auto& [value, name] : std::initializer_list<std::pair<double, const char*>>{
+           {t.voxel, "voxel"}, {t.height_scale, "height_scale"}, {t.reflectance.albedo, "albedo"},
+           {t.reflectance.tint.r, "tint"}, {t.reflectance.tint.g, "tint"}, {t.reflectance.tint.b, "tint"},
+           {t.reflectance.specular, "specular"}, {t.reflectance.roughness, "roughness"},
+           {t.shell_bottom, "shell_bottom"}, {t.shell_top, "shell_top"}})
+    asset_detail::check_stored_number(value, fmt::format("{}: tile.{}", path, name), -1e6, 1e6);
+  for (const auto& [key, value] : t.parameters)
+    asset_detail::check_stored_number(value, fmt::format("{}: tile.parameters.{}", path, key), -1e6, 1e6);
   return t;
 }
 
@@ -105,6 +119,7 @@ MaterialAsset read_material_asset(const std::string& path, Provenance* provenanc
   if (in->tile_size() && in->tile_size()->size() == 2) {
     m.tile_size[0] = in->tile_size()->Get(0);
     m.tile_size[1] = in->tile_size()->Get(1);
+    for (const double t : m.tile_size) asset_detail::check_stored_number(t, path + ": tile_size", 0);
   }
   m.units = in->units() ? in->units()->str() : "";
   m.cosine_included = in->cosine_included();

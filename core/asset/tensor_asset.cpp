@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "core/asset/flatbuffer_access.h"
 #include "core/util/error.h"
 
@@ -29,8 +31,12 @@ TuckerCluster read_cluster(const fb::TuckerCluster& in, std::size_t index, const
                             in.core()->size(), shape_text(shape), count));
   TuckerCluster cluster{Tensor(shape), {}};
   std::copy(in.core()->begin(), in.core()->end(), cluster.core.data());
+  asset_detail::check_stored_values(cluster.core.data(), cluster.core.size(),
+                                    fmt::format("{}: clusters[{}].core", path, index));
   for (const fb::Factor* f : *in.factors()) {
     Factor factor{f->rows(), f->cols(), std::vector<float>(f->values()->begin(), f->values()->end())};
+    asset_detail::check_stored_values(factor.values.data(), factor.values.size(),
+                                      fmt::format("{}: clusters[{}].factors[{}]", path, index, cluster.factors.size()));
     cluster.factors.push_back(std::move(factor));
   }
   return cluster;
@@ -72,9 +78,12 @@ TensorAsset read_tensor_model(const fb::TensorModel& model, const std::string& p
   m.term_cluster.assign(in->term_cluster()->begin(), in->term_cluster()->end());
   m.term_offset.assign(in->term_offset()->begin(), in->term_offset()->end());
   m.coefficients.assign(in->coefficients()->begin(), in->coefficients()->end());
+  check_stored_values(m.coefficients.data(), m.coefficients.size(), where + ": coefficients");
   check_model(m, where);
   out.relative_error = in->relative_error();
   out.psnr_db = in->psnr_db();
+  check_stored_number(out.relative_error, where + ": relative_error", 0);
+  check_stored_number(out.psnr_db, where + ": psnr_db", -kMaxStoredMagnitude, HUGE_VAL);  // inf: exact
   out.max_terms = in->max_terms();
   out.threshold = in->threshold();
   return out;

@@ -33,6 +33,7 @@ TransferAsset read_transfer_asset(const std::string& path, Provenance* provenanc
   t.bounces = in->bounces();
   if (t.srbf_level < 0 || t.srbf_level > 5)
     throw Error(fmt::format("{}: srbf_level is {}, expected 0..5", path, t.srbf_level));
+  asset_detail::check_stored_number(t.srbf_bandwidth, path + ": srbf_bandwidth", 1e-6, 1e6);
   const std::size_t lobes = static_cast<std::size_t>(icosphere_size(t.srbf_level));
   for (flatbuffers::uoffset_t i = 0; i < in->objects()->size(); ++i) {
     const fb::TransferObject* o = in->objects()->Get(i);
@@ -50,6 +51,9 @@ TransferAsset read_transfer_asset(const std::string& path, Provenance* provenanc
     a.model = asset_detail::read_tensor_model(*o->model(), path, field + ".model");
     a.projection_error = o->projection_error();
     a.compression_error = o->compression_error();
+    asset_detail::check_stored_number(a.tile_size, path + ": " + field + ".tile_size", 0);
+    asset_detail::check_stored_number(a.projection_error, path + ": " + field + ".projection_error", 0);
+    asset_detail::check_stored_number(a.compression_error, path + ": " + field + ".compression_error", 0);
     const std::vector<std::size_t> expected = {3 * std::size_t(a.light_basis_size), lobes, a.vertex_count};
     if (a.model.model.shape != expected)
       throw Error(fmt::format("{}: {}.model.shape is {}, expected {} (3 x light basis, lobes, vertices)", path, field,

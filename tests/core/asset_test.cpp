@@ -1,7 +1,10 @@
 // The .brt container: round trips, and every kind of damaged file refused cleanly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <random>
 
 #include "brt_generated.h"
@@ -9,6 +12,7 @@
 #include "core/asset/lighting_asset.h"
 #include "core/asset/material_asset.h"
 #include "core/asset/tensor_asset.h"
+#include "core/asset/transfer_asset.h"
 #include "core/util/error.h"
 #include "tests/support/error_of.h"
 #include "tests/support/synthetic_tensor.h"
@@ -213,6 +217,73 @@ TEST(TensorAsset, RoundTripsAndRefusesTruncationsAndBadIndices) {
   EXPECT_NE(
       error_of([&] { read_lighting_asset(dir.path("t.brt")); }).find("holds tensor model, expected SRBF lighting"),
       std::string::npos);
+}
+
+// A checksum says the bytes are the ones written, not that they make sense: every reader
+// refuses a non-finite or absurd (beyond +-1e18) value however the file got it, naming the
+// field and the index.
+TEST(AssetReaders, RefuseNonFiniteAndAbsurdValuesUnderAValidChecksum) {
+  test::TempDir dir;
+  const float inf = std::numeric_limits<float>::infinity();
+  struct Case {
+    std::function<void(ClusteredTucker&)> spoil;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {[&](ClusteredTucker& m) { m.clusters[0].core[1] = inf; }, "clusters[0].core[1]: inf is not a finite value"},
+      {[](ClusteredTucker& m) { m.clusters[0].factors[1].values[4] = 1e30f; }, "clusters[0].factors[1][4]: 1e+30"},
+      {[](ClusteredTucker& m) { m.coefficients[1] = std::nanf(""); }, "coefficients[1]: nan"}};
+  for (const Case& c : cases) {
+    TensorAsset t;
+    t.model = test::small_cta_model();
+    c.spoil(t.model);
+    write_tensor_asset(dir.path("t.brt"), t, sample_provenance());
+    EXPECT_NE(error_of([&] { read_tensor_asset(dir.path("t.brt")); }).find(c.expected), std::string::npos)
+        << c.expected;
+    EXPECT_NE(error_of([&] { describe_asset(dir.path("t.brt")); }), "") << "info reads through the same checks";
+  }
+  // A transfer (12 lobes, one Lambert row, two vertices) with one value of 1e30.
+  TransferAsset transfer;
+  transfer.srbf_level = 0;
+  transfer.srbf_bandwidth = 2;
+  TransferObjectAsset o;
+  o.name = "plane";
+  o.vertex_count = 2;
+  o.material = "lambert";
+  o.light_basis_offsets = {0};
+  o.light_basis_size = 1;
+  ClusteredTucker& m = o.model.model;
+  m.method = TensorMethod::Cta;
+  m.shape = {3, 12, 2};
+  m.mode = 2;
+  TuckerCluster cluster{Tensor({3, 12, 1}), std::vector<Factor>(3)};
+  for (std::size_t i = 0; i < cluster.core.size(); ++i) cluster.core[i] = 0.1f;
+  cluster.factors[0] = {3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  cluster.factors[1] = {12, 12, std::vector<float>(144, 0.0f)};
+  for (int k = 0; k < 12; ++k) cluster.factors[1].values[13 * k] = 1;
+  m.clusters = {cluster};
+  m.term_begin = {0, 1, 2};
+  m.term_cluster = {0, 0};
+  m.term_offset = {0, 1};
+  m.coefficients = {1, 1};
+  transfer.objects = {o};
+  write_transfer_asset(dir.path("ok.brt"), transfer, sample_provenance());
+  EXPECT_EQ(read_transfer_asset(dir.path("ok.brt")).objects.size(), 1u);
+  transfer.objects[0].model.model.clusters[0].core[7] = 1e30f;
+  write_transfer_asset(dir.path("x.brt"), transfer, sample_provenance());
+  EXPECT_NE(error_of([&] { read_transfer_asset(dir.path("x.brt")); })
+                .find("x.brt: objects[0].model: clusters[0].core[7]: 1e+30 is not a finite value within"),
+            std::string::npos);
+  transfer.objects[0].model.model.clusters[0].core[7] = 0.1f;
+  transfer.objects[0].compression_error = std::nan("");
+  write_transfer_asset(dir.path("e.brt"), transfer, sample_provenance());
+  EXPECT_NE(error_of([&] { read_transfer_asset(dir.path("e.brt")); }).find("objects[0].compression_error: nan"),
+            std::string::npos);
+  LightingAsset l = sample_lighting();
+  l.lobes[1].weight.g = 1e30;
+  write_lighting_asset(dir.path("l.brt"), l, sample_provenance());
+  EXPECT_NE(error_of([&] { read_lighting_asset(dir.path("l.brt")); }).find("lobes[1].weight: 1e+30 is outside"),
+            std::string::npos);
 }
 
 // A material without a VOTF says why: complete coverage, or a dataset that never had one.
