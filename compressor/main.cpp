@@ -10,6 +10,7 @@
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
+#include "core/util/memory_budget.h"
 #include "core/util/progress.h"
 
 int main(int argc, char** argv) {
@@ -22,6 +23,12 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no progress lines on stderr");
   app.add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
+  double memory_limit = 0;
+  app.add_option("--memory-limit", memory_limit,
+                 "GB of memory a command may use, checked before large allocations (default: what this machine has "
+                 "available)")
+      ->check(CLI::PositiveNumber);
+  app.fallthrough();  // global options may also follow the command
   app.set_version_flag("--version", std::string("brt-compress ") + BRT_VERSION);
   const brt::Invocation invocation{argc, argv};
   const std::vector<brt::Command> commands = {brt::add_light_command(app, invocation),
@@ -43,6 +50,7 @@ int main(int argc, char** argv) {
   brt::Progress::set_enabled(!quiet);
   brt::install_interrupt_cleanup("brt-compress");
   if (threads > 0) omp_set_num_threads(threads);
+  brt::set_memory_limit_gb(memory_limit);
   try {
     for (const brt::Command& command : commands)
       if (command.app->parsed()) command.run();

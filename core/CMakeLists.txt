@@ -3,6 +3,7 @@ add_library(brt_core STATIC
   util/progress.cpp
   util/interrupt.cpp
   util/crc.cpp
+  util/memory_budget.cpp
   sphere/icosphere.cpp
   sphere/latlong.cpp
   srbf/gaussian.cpp

@@ -18,6 +18,7 @@
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
+#include "core/util/memory_budget.h"
 #include "core/util/progress.h"
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
@@ -36,7 +37,7 @@ struct Options {
   double rotate_y = 0, orbit = 0, light_orbit = 0;
   int frames = 1;
   int spp = 16, threads = 0;
-  double time_limit = 0;
+  double time_limit = 0, memory_limit = 0;
   std::uint64_t seed = 0;
   bool quiet = false, visibility_aa = false, no_votf = false;
 };
@@ -133,6 +134,11 @@ int run(const Options& o) {
   if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
   brt::check_output_paths(inputs, outputs);
+  // The frame: its mean and variance, the running statistics of a pixel's samples, the
+  // preview, error image and the writers' copies, about 100 bytes a pixel.
+  const double pixels = double(scene.camera.width) * scene.camera.height;
+  brt::check_memory(pixels * (60 + (o.spp > 1 ? 48 : 0)),
+                    fmt::format("{}: the frame of {}x{} pixels", o.scene, scene.camera.width, scene.camera.height));
   brt::Image reference;
   if (!o.reference.empty()) reference = brt::read_image(o.reference);
 
@@ -284,6 +290,10 @@ int main(int argc, char** argv) {
       ->check(brt::kPositive);
   app.add_option("--threads", o.threads, "render threads (default: all cores); the image does not depend on it")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--memory-limit", o.memory_limit,
+                 "GB of memory the render may use, checked before large allocations (default: what this machine has "
+                 "available)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed, "seed of the random streams")->check(brt::kWholeNumber)->capture_default_str();
   app.add_option("--reference", o.reference,
                  "reference image: print RMSE, PSNR and relative error, write OUT_error.exr")
@@ -317,6 +327,7 @@ int main(int argc, char** argv) {
   brt::Progress::set_enabled(!o.quiet);
   brt::install_interrupt_cleanup("brt-render");
   if (o.threads > 0) omp_set_num_threads(o.threads);
+  brt::set_memory_limit_gb(o.memory_limit);
   try {
     return run(o);
   } catch (const brt::Error& e) {

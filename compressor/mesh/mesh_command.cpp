@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -19,6 +21,7 @@
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
 #include "core/util/error.h"
+#include "core/util/memory_budget.h"
 
 namespace brt {
 namespace {
@@ -82,6 +85,15 @@ Prepared auto_charts(const TriangleMesh& in, int levels, double max_angle, const
   return p;
 }
 
+// Each level of Loop subdivision makes four triangles of one; the subdivision tables, the
+// atlas and the written mesh hold about 700 bytes per triangle of the result (measured:
+// 607 MB for the bunny at level 4, 0.94 M triangles; 990 MB for a plane of 1024^2 quads).
+void check_mesh_memory(double triangles, int levels, const std::string& source) {
+  const double result = triangles * std::pow(4.0, levels);
+  check_memory(700 * result,
+               fmt::format("{} ({:.3g} triangles after {} levels of subdivision)", source, result, levels));
+}
+
 TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
   if (a.input.empty() == a.procedural.empty()) throw Error("give exactly one of IN (.obj or .ply) and --procedural");
   if (a.procedural == "cloth") {
@@ -98,6 +110,7 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
   }
   if (a.procedural == "plane") {
     source = fmt::format("procedural plane {:g} x {:g}", a.plane_size, a.plane_size);
+    check_mesh_memory(2.0 * a.plane_quads * a.plane_quads, a.subdivide, source);  // before it is made
     if (a.plane_fine == 0) return ground_plane(a.plane_size, a.plane_quads);
     if (a.plane_fine >= a.plane_size)
       throw Error(fmt::format("--fine {:g}: expected less than --size {:g}", a.plane_fine, a.plane_size));
@@ -111,6 +124,18 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
   return mesh;
 }
 
+// A surface to parametrise: at least one triangle with a positive area.
+void check_surface(const TriangleMesh& mesh, const std::string& source) {
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const std::uint32_t* i = &mesh.indices[3 * t];
+    if (length(cross(mesh.position(i[1]) - mesh.position(i[0]), mesh.position(i[2]) - mesh.position(i[0]))) > 0) return;
+  }
+  throw Error(
+      fmt::format("{}: all {} triangles are degenerate (zero area: repeated or collinear corners); there is "
+                  "no surface to parametrise",
+                  source, mesh.triangle_count()));
+}
+
 void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   if (std::filesystem::path(a.output).extension() != ".obj")
     throw Error(a.output + ": --output must be an .obj file (the mesh is written as Wavefront OBJ)");
@@ -118,6 +143,8 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   std::string source;
   const auto start = std::chrono::steady_clock::now();
   const TriangleMesh in = input_mesh(a, source);
+  check_surface(in, source);
+  check_mesh_memory(double(in.triangle_count()), a.subdivide, source);
   const std::string charts = a.charts.empty() ? (in.uvs.empty() ? "auto" : "keep") : a.charts;
   std::size_t chart_count = 0;
   Prepared p = charts == "keep" ? keep_uvs(in, a.subdivide, source)
@@ -143,6 +170,7 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
       "command: " + make_provenance(invocation.argc, invocation.argv, {}).command_line};
   comments.insert(comments.end(), report.begin(), report.end());
   comments.push_back("uvs are world lengths (tile coordinates = uv / tile_size); tangent frames follow from the uvs");
+  check_mesh(p.mesh, source + " (the result)");  // every value finite and within range before it is written
   write_obj(p.mesh, a.output, comments);
   fmt::print("wrote {} in {:.2f} s\n", a.output, seconds);
 }
@@ -168,7 +196,14 @@ Command add_mesh_command(CLI::App& parent, const Invocation& invocation) {
                   "auto: largest angle between a triangle's normal and its chart's mean normal, degrees")
       ->check(CLI::Range(1.0, 89.0))
       ->capture_default_str();
-  app->add_option("--size", a->plane_size, "plane: side length")->check(CLI::PositiveNumber)->capture_default_str();
+  app->add_option("--size", a->plane_size, "plane: side length (at most 1e15, as every coordinate)")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            const double x = std::atof(v.c_str());
+            return x > 0 && x <= kMaxCoordinate ? "" : "expected a side length in (0, 1e15], got " + v;
+          },
+          "(0, 1e15]"))
+      ->capture_default_str();
   app->add_option("--fine", a->plane_fine,
                   "plane: graded: --quads across the central FINE x FINE square, each ring beyond 1.3x wider "
                   "(a ground for precomputed transfer, fine where shadows fall); 0: uniform")

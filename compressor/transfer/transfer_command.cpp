@@ -22,6 +22,7 @@
 #include "core/util/crc.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
+#include "core/util/memory_budget.h"
 
 namespace brt {
 namespace {
@@ -30,7 +31,6 @@ struct TransferArgs {
   std::string scene, output, method = "cta";
   int srbf = 642, bounces = 2, directions = 8192, bounce_directions = 1024, clusters = 0, k = 2;
   std::vector<std::size_t> ranks = {64, 12};
-  double memory_limit_gb = 8;
   std::size_t checkpoint_every = 1024;
   bool resume = false, no_meso_visibility = false, unoccluded = false;
   std::uint64_t seed = 1;
@@ -104,11 +104,7 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
     disk += sample * rows * double(lobes) * sizeof(float) + order * (1 + a.bounces) / 3;
   }
   const double memory = peak_memory_gb() * (1u << 30) + std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
-  if (memory > a.memory_limit_gb * (1u << 30))
-    throw Error(
-        fmt::format("{}: the transfer needs about {:.2f} GB of memory, above --memory-limit {:g} GB (fewer "
-                    "vertices, a lower lobe rank, or a higher limit)",
-                    a.scene, memory / (1u << 30), a.memory_limit_gb));
+  check_memory(memory, fmt::format("{}: the transfer (fewer vertices or a lower lobe rank need less)", a.scene));
   std::error_code ec;
   const std::filesystem::space_info space =
       std::filesystem::space(std::filesystem::absolute(a.output).parent_path(), ec);
@@ -281,9 +277,6 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--clusters", a->clusters, "vertex clusters (default: one per 200 vertices, 1 to 180)")
       ->check(CLI::Range(1, 100000));
   app->add_option("--k", a->k, "kcta: most clusters per vertex")->check(CLI::Range(1, 64))->capture_default_str();
-  app->add_option("--memory-limit", a->memory_limit_gb, "GB of memory this run may hold (checked up front)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
   app->add_option("--checkpoint-every", a->checkpoint_every, "vertices per checkpoint (OUTPUT.checkpoint/)")
       ->check(CLI::Range(1, 1 << 24))
       ->capture_default_str();

@@ -83,6 +83,10 @@ void check_mesh(const TriangleMesh& mesh, const std::string& source) {
         throw Error(source + ": vertex " + std::to_string(i / per_vertex) + ": its " + what + " is not finite");
   };
   check_finite(mesh.positions, 3, "position");
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+    if (std::fabs(mesh.positions[i]) > kMaxCoordinate)
+      throw Error(source + ": vertex " + std::to_string(i / 3) + ": a coordinate of " +
+                  std::to_string(mesh.positions[i]) + " lies beyond +-1e15");
   check_finite(mesh.normals, 3, "normal");
   check_finite(mesh.uvs, 2, "uv");
 }

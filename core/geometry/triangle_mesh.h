@@ -40,7 +40,12 @@ void compute_vertex_normals(TriangleMesh& mesh);
 // when present, else any frame orthogonal to the normal. Requires normals.
 std::vector<float> compute_tangents(const TriangleMesh& mesh);
 
-// Throws brt::Error naming `source` if an index is out of range or a value is not finite.
+// Coordinates beyond this are refused wherever meshes are read or made: Embree's rays and
+// float32 vertices lose all precision long before Embree's own limit (1.8e18) is reached.
+constexpr double kMaxCoordinate = 1e15;
+
+// Throws brt::Error naming `source` and the vertex if an index is out of range, a value is
+// not finite or a position lies beyond +-kMaxCoordinate.
 void check_mesh(const TriangleMesh& mesh, const std::string& source);
 
 }  // namespace brt

@@ -9,6 +9,7 @@
 
 #include "core/asset/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/memory_budget.h"
 
 namespace brt {
 namespace {
@@ -32,6 +33,9 @@ Image read_image(const std::string& path) {
   const OIIO::ImageSpec spec = input->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw Error(path + ": image has no pixels");
   const int channels = spec.nchannels;
+  // Checked before any pixel is decoded: a small compressed file can claim 20000^2 pixels.
+  check_memory(double(spec.width) * spec.height * (8.0 * channels + 12),
+               fmt::format("{} ({} x {} pixels, {} channels)", path, spec.width, spec.height, channels));
   std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * channels);
   if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
     throw Error(path + ": cannot read pixels (truncated or corrupt?): " + input->geterror());

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/util/error.h"
+#include "core/util/memory_budget.h"
 #include "core/util/parallel.h"
 #include "core/util/progress.h"
 
@@ -406,6 +407,9 @@ ShellMapping map_tile_over_surface(const TriangleMesh& macro, const TriangleMesh
         "tile_size {:g}: the object would be covered by {:.0f} tiles of {} triangles (~{:.3g} triangles, at most {} "
         "allowed): give a larger tile_size or a coarser tile (--voxel)",
         o.tile_size, tiles_covered, clipped.size(), estimate, o.max_triangles));
+  // Positions, normals and indices of the mapped mesh, its pieces while they are made, and
+  // Embree's copy and hierarchy: about 150 bytes a triangle.
+  check_memory(estimate * 150, fmt::format("the ground truth's {:.3g} triangles", estimate));
 
   const std::size_t n = macro.triangle_count();
   std::vector<Piece> pieces(n);

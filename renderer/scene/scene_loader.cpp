@@ -44,10 +44,6 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// Coordinates beyond this (after every transform) are refused: Embree's rays and float32
-// vertices lose all precision long before its own limit (1.8e18) is reached.
-constexpr double kMaxCoordinate = 1e15;
-
 bool within_extent(Vec3 p) {
   return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;
 }
@@ -338,6 +334,15 @@ class SceneReader {
     if (!(uv_scale > 0)) f.fail("transform", "a bi_scale object takes a uniform scale only (uvs are world lengths)");
     for (float& uv : object.mesh.uvs) uv = static_cast<float>(uv * uv_scale);
     if (object.mesh.normals.empty()) compute_vertex_normals(object.mesh);
+    // A tile a millionth of the object (a trillion tiles: every pixel an average) or a
+    // thousand times it (one texel) is a typo, not a material.
+    const double size = length(bounds_of(object.mesh).extent()),
+                 tile = scene_.materials[object.material].bi_scale.tile_size;
+    if (!(tile >= 1e-6 * size && tile <= 1e3 * size))
+      f.fail("material",
+             fmt::format("material '{}': tile_size {:g} is {:.3g} times the object's size {:.3g} (its bounding box "
+                         "diagonal): expected 1e-6 to 1e3 times it",
+                         scene_.materials[object.material].name, tile, tile / size, size));
   }
 
   // The transform's uniform scale factor, or 0 when it scales unevenly.

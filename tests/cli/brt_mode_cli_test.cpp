@@ -306,6 +306,27 @@ TEST_F(BrtMode, VisibilityAntiAliasingConvergesToTheSupersampledCoverage) {
   EXPECT_NE(other.output.find("--visibility-aa is for --mode brt"), std::string::npos) << other.output;
 }
 
+// A tile_size that is a typo (1e-30: 1e30 tiles across the plane; 1e30: the plane is a
+// sliver of one texel) is refused naming the material and its ratio to the object's size,
+// in every mode (the loader checks it).
+TEST_F(BrtMode, TileSizesFarFromTheObjectsSizeAreRefused) {
+  Image flat(8, 8);
+  for (float& v : flat.rgb) v = 0.5f;
+  write_image(flat, dir.path("flat.exr"));
+  make_material(dir.path("flat.exr"), "flat");
+  for (const auto& [tile, shown] : {std::pair{"1e-30", "1e-30"}, {"1e30", "1e+30"}}) {
+    std::string text = scene("flat.brt");
+    const std::string key = "\"tile_size\": 0.5";
+    text.replace(text.find(key), key.size(), "\"tile_size\": " + std::string(tile));
+    test::write_text(dir.path("scene.json"), text);
+    const test::CommandRun r = render(dir.path("scene.json") + " --mode ground-truth --spp 1 -o " + dir.path("x.exr"));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("objects[0].material: material 'tile': tile_size " + std::string(shown)), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("expected 1e-6 to 1e3 times it"), std::string::npos) << r.output;
+  }
+}
+
 // A transfer only renders the scene it was made for: another mesh, another material or
 // another tile size is refused naming the transfer, and so is brt mode without its assets.
 TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {

@@ -158,5 +158,35 @@ TEST_F(MeshCli, NonManifoldMeshesAndMissingUvsAreRefused) {
   EXPECT_NE(both.output.find("exactly one of IN"), std::string::npos) << both.output;
 }
 
+// Meshes without a surface, numbers that are not finite, sizes beyond what float rays
+// resolve and requests beyond the memory limit are refused with a message and exit 1:
+// no crash (an all-degenerate or collinear mesh segfaulted), no -inf vertices written, no
+// std::bad_alloc after a minute of work.
+TEST_F(MeshCli, DegenerateHugeAndNonFiniteRequestsAreRefusedUpFront) {
+  std::ofstream(dir.path("line.obj")) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 2 3 4\n";
+  std::ofstream(dir.path("point.obj")) << "v 1 1 1\nv 1 1 1\nv 1 1 1\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n";
+  std::ofstream(dir.path("nan.obj")) << "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n";
+  std::ofstream(dir.path("far.obj")) << "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n";
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {dir.path("line.obj"), "line.obj: all 2 triangles are degenerate"},
+      {dir.path("point.obj") + " --subdivide 1", "point.obj: all 1 triangles are degenerate"},
+      {dir.path("nan.obj"), "nan.obj:3: 'nan' in a 'v' line is not a finite number"},
+      {dir.path("far.obj"), "far.obj: vertex 1: a coordinate of"},
+      {"--procedural plane --size 1e308", "--size: expected a side length in (0, 1e15], got 1e308"},
+      {kBunny + " --subdivide 6 --memory-limit 4",
+       "(1.5e+07 triangles after 6 levels of subdivision) needs about 9.81 GB of memory, above the limit of 4.00 GB"},
+      {"--procedural plane --quads 4096 --memory-limit 2", "3.36e+07 triangles after 0 levels of subdivision"},
+  };
+  for (const Case& c : cases) {
+    const test::CommandRun r = compress("mesh " + c.arguments + " -o " + dir.path("out.obj"));
+    EXPECT_TRUE(r.exit_code == 1 || r.exit_code >= 100) << c.arguments << ": " << r.exit_code;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.arguments << ": " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("out.obj"))) << c.arguments;
+  }
+}
+
 }  // namespace
 }  // namespace brt

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/image/image_io.h"
+#include "core/util/crc.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
@@ -214,6 +215,46 @@ TEST_F(RenderCli, OutputsThatWouldReplaceAFileTheSceneReadsAreRefused) {
   }
   const CliRun ok = run(dir.path("reads.json") + " -o " + dir.path("x.exr") + " --spp 1");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
+// Inputs that ask for more memory than the run may use are refused before the allocation,
+// naming the estimate: a map that claims 20000 x 20000 pixels in a 138-byte PNG, and the
+// largest frame the loader accepts.
+TEST_F(RenderCli, RequestsBeyondTheMemoryLimitAreRefusedNamingTheEstimate) {
+  auto chunk = [](const std::string& type, const std::string& data) {
+    std::string out(4, '\0');
+    const std::uint32_t size = static_cast<std::uint32_t>(data.size());
+    for (int k = 0; k < 4; ++k) out[k] = static_cast<char>(size >> (24 - 8 * k));
+    const std::string body = type + data;
+    const std::uint32_t crc = bytes_crc32(body.data(), body.size());
+    std::string tail(4, '\0');
+    for (int k = 0; k < 4; ++k) tail[k] = static_cast<char>(crc >> (24 - 8 * k));
+    return out + body + tail;
+  };
+  // IHDR: 20000 x 20000 (big-endian), 8-bit RGB; a zlib stream of one byte of pixel data.
+  const std::string ihdr = {0, 0, 0x4e, 0x20, 0, 0, 0x4e, 0x20, 8, 2, 0, 0, 0};
+  const std::string idat = {0x78, 0x01, 0x01, 0x01, 0x00, static_cast<char>(0xfe), static_cast<char>(0xff),
+                            0,    0,    1,    0,    1};
+  test::write_text(dir.path("huge.png"),
+                   std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", idat) + chunk("IEND", ""));
+  test::write_text(dir.path("huge_map.json"),
+                   R"({"camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0], "resolution": [8, 8]},
+      "environment": {"map": "huge.png"}, "materials": {"white": {"type": "lambert"}},
+      "objects": [{"mesh": "floor.obj", "material": "white"}]})");
+  test::write_text(dir.path("huge_frame.json"), R"({"camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0],
+      "resolution": [16384, 16384]}, "materials": {"white": {"type": "lambert"}},
+      "objects": [{"mesh": "floor.obj", "material": "white"}]})");
+  const CliRun map = run(dir.path("huge_map.json") + " -o " + dir.path("out.exr") + " --memory-limit 1");
+  EXPECT_EQ(map.exit_code, 1) << map.output;
+  EXPECT_NE(map.output.find("huge.png (20000 x 20000 pixels, 3 channels) needs about 13.41 GB of memory, above the "
+                            "limit of 1.00 GB (--memory-limit)"),
+            std::string::npos)
+      << map.output;
+  const CliRun frame = run(dir.path("huge_frame.json") + " -o " + dir.path("out.exr") + " --spp 4 --memory-limit 1");
+  EXPECT_EQ(frame.exit_code, 1) << frame.output;
+  EXPECT_NE(frame.output.find("the frame of 16384x16384 pixels needs about 27.00 GB"), std::string::npos)
+      << frame.output;
+  EXPECT_FALSE(exists(dir.path("out.exr")));
 }
 
 // SIGINT or SIGTERM at any point (starting, rendering): exit 130 / 143, and nothing but

@@ -282,9 +282,9 @@ TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {
   EXPECT_NE(metal.exit_code, 0);
   EXPECT_NE(metal.output.find("object 'ball': material 'metal' cannot take part"), std::string::npos) << metal.output;
   const test::CommandRun big =
-      compress("transfer " + dir.path("scene.json") + " --memory-limit 0.0001 -o " + dir.path("big.brt"));
+      compress("transfer " + dir.path("scene.json") + " --memory-limit 0.01 -o " + dir.path("big.brt"));
   EXPECT_NE(big.exit_code, 0);
-  EXPECT_NE(big.output.find("above --memory-limit"), std::string::npos) << big.output;
+  EXPECT_NE(big.output.find("above the limit of 0.01 GB (--memory-limit)"), std::string::npos) << big.output;
   const test::CommandRun zero =
       compress("transfer " + dir.path("scene.json") + " --ranks 0,12 -o " + dir.path("zero.brt"));
   EXPECT_NE(zero.exit_code, 0);

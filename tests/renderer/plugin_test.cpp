@@ -192,8 +192,13 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   EXPECT_NE(entry.find("undefined symbol"), std::string::npos) << "dlerror() quoted: " << entry;
   const std::string missing = test::error_of([] { PluginLibrary::load("no_such_plugin", kPluginPath); });
   EXPECT_NE(missing.find("no_such_plugin.so"), std::string::npos) << missing;
-  const std::string not_elf = test::error_of([] { PluginLibrary::load(TEST_PLUGIN_DIR "/CMakeFiles", kPluginPath); });
+  test::TempDir dir;
+  test::write_text(dir.path("fake.so"), "not a shared object");
+  const std::string not_elf = test::error_of([&] { PluginLibrary::load("fake", {dir.path("")}); });
   EXPECT_NE(not_elf.find("cannot load"), std::string::npos) << not_elf;
+  // Never by path: a scene must not choose which library is loaded.
+  const std::string by_path = test::error_of([&] { PluginLibrary::load(dir.path("fake.so"), {dir.path("")}); });
+  EXPECT_NE(by_path.find("expected a bare name"), std::string::npos) << by_path;
 }
 
 // The checker is a 1.0 plugin (its table ends at shade): it loads, renders (the tests
