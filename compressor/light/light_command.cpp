@@ -8,6 +8,7 @@
 #include "core/image/environment_map.h"
 #include "core/image/image_io.h"
 #include "core/sphere/icosphere.h"
+#include "core/util/crc.h"
 
 namespace brt {
 namespace {
@@ -83,6 +84,8 @@ void run_light(const LightArgs& args, const Invocation& invocation) {
   asset.sh_order = fit.sh.order;
   asset.sh_errors = errors_of(fit.sh.quality);
   asset.negative_pixels_clamped = map.negative_values_clamped;
+  asset.source_path = args.input;  // a renderer lighting a scene with it can tell another map
+  asset.source_crc = file_crc32(args.input);
   write_lighting_asset(args.output, asset,
                        make_provenance(invocation.argc, invocation.argv, parameters(args, map.image)));
   fmt::print("wrote {}\n", args.output);

@@ -132,6 +132,12 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   out.mesh_crc = mesh_crc(t.object->mesh);
   out.light_basis_size = static_cast<std::uint32_t>(t.light_basis_size());
   const Material& m = scene.materials[t.object->material];
+  // What the plugin checks besides the positions and the material file (TransferDependencies).
+  const TriangleMesh& mesh = t.object->mesh;
+  out.has_dependencies = true;
+  out.uv_crc = bytes_crc32(mesh.uvs.data(), mesh.uvs.size() * sizeof(float));
+  out.normal_crc = bytes_crc32(mesh.normals.data(), mesh.normals.size() * sizeof(float));
+  if (!t.bi_scale()) out.albedo = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};
   if (t.bi_scale()) {
     out.material = m.bi_scale.asset;
     out.material_crc = settings["materials"][m.bi_scale.asset].get<std::uint32_t>();

@@ -9,7 +9,9 @@
 namespace brt {
 
 constexpr std::uint16_t kAssetFormatMajor = 1;
-constexpr std::uint16_t kAssetFormatMinor = 4;  // 1.1 Material, 1.2 hybrid lighting, 1.3 tile source, 1.4 Transfer
+// 1.1 Material, 1.2 hybrid lighting, 1.3 tile source, 1.4 Transfer, 1.5 what a transfer and a
+// lighting depend on (TransferDependencies, LightingSource)
+constexpr std::uint16_t kAssetFormatMinor = 5;
 
 struct Provenance {
   std::string tool_version;

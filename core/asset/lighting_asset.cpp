@@ -33,10 +33,13 @@ void write_lighting_asset(const std::string& path, const LightingAsset& lighting
                                                                    : fb::LobeBasis::Hybrid;
   const LightingErrors& e = lighting.errors;
   const LightingErrors& sh = lighting.sh_errors;
+  const auto source = lighting.has_source()
+                          ? fb::CreateLightingSourceDirect(builder, lighting.source_path.c_str(), lighting.source_crc)
+                          : flatbuffers::Offset<fb::LightingSource>();
   const auto payload = fb::CreateSrbfLightingDirect(
       builder, basis, lighting.icosphere_level, &lobes, lighting.source_width, lighting.source_height, e.relative_l2,
       lighting.uniform_relative_l2_error, lighting.sh_order, sh.relative_l2, lighting.negative_pixels_clamped,
-      lighting.free_lobes, e.energy_ratio, e.irradiance, e.glossy, sh.energy_ratio, sh.irradiance, sh.glossy);
+      lighting.free_lobes, e.energy_ratio, e.irradiance, e.glossy, sh.energy_ratio, sh.irradiance, sh.glossy, source);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::SrbfLighting, payload.Union());
 }
 
@@ -64,6 +67,10 @@ LightingAsset read_lighting_asset(const std::string& path, Provenance* provenanc
   out.sh_order = in->sh_order();
   out.sh_errors = {in->sh_relative_l2_error(), in->sh_energy_ratio(), in->sh_irradiance_error(), in->sh_glossy_error()};
   out.negative_pixels_clamped = in->negative_pixels_clamped();
+  if (in->source() && in->source()->path()) {
+    out.source_path = in->source()->path()->str();
+    out.source_crc = in->source()->content_crc();
+  }
   if (provenance) *provenance = asset_detail::read_provenance(asset_detail::root(bytes)->provenance());
   return out;
 }
@@ -84,8 +91,11 @@ std::string describe_lighting(const fb::SrbfLighting& lighting) {
           : fmt::format("uniform, icosphere level {}", lighting.icosphere_level());
   std::string out = fmt::format("lobes: {} ({}), bandwidth {:.4g} .. {:.4g}\n", lighting.lobes()->size(), basis,
                                 lighting.lobes()->size() ? min_bandwidth : 0.0, max_bandwidth);
-  out += fmt::format("fitted to: {} x {} lat-long map ({} negative values clamped)\n", lighting.source_width(),
+  out += fmt::format("fitted to: {} x {} lat-long map ({} negative values clamped)", lighting.source_width(),
                      lighting.source_height(), lighting.negative_pixels_clamped());
+  if (lighting.source() && lighting.source()->path())
+    out += fmt::format(", {} (CRC-32 {:08x})", lighting.source()->path()->str(), lighting.source()->content_crc());
+  out += "\n";
   out += fmt::format("relative L2 error: {:.6g}, energy ratio {:.6g}, irradiance error {:.6g}, glossy error {:.6g}\n",
                      lighting.relative_l2_error(), lighting.energy_ratio(), lighting.irradiance_error(),
                      lighting.glossy_error());

@@ -31,6 +31,10 @@ struct LightingAsset {
   int sh_order = 0;
   LightingErrors sh_errors;
   std::uint64_t negative_pixels_clamped = 0;
+  // The map that was fitted (format 1.5; empty path and crc 0 in older files).
+  std::string source_path;
+  std::uint32_t source_crc = 0;
+  bool has_source() const { return !source_path.empty(); }
 };
 
 void write_lighting_asset(const std::string& path, const LightingAsset& lighting, const Provenance& provenance);

@@ -13,9 +13,12 @@ void write_transfer_asset(const std::string& path, const TransferAsset& t, const
   std::vector<flatbuffers::Offset<fb::TransferObject>> objects;
   for (const TransferObjectAsset& o : t.objects) {
     const auto model = asset_detail::build_tensor_model(builder, o.model);
+    const auto depends = o.has_dependencies
+                             ? fb::CreateTransferDependenciesDirect(builder, o.uv_crc, o.normal_crc, &o.albedo)
+                             : flatbuffers::Offset<fb::TransferDependencies>();
     objects.push_back(fb::CreateTransferObjectDirect(
         builder, o.name.c_str(), o.vertex_count, o.mesh_crc, o.tile_size, o.material.c_str(), o.material_crc,
-        &o.light_basis_offsets, o.light_basis_size, model, o.projection_error, o.compression_error));
+        &o.light_basis_offsets, o.light_basis_size, model, o.projection_error, o.compression_error, depends));
   }
   const auto payload = fb::CreateTransferDirect(builder, t.srbf_level, t.srbf_bandwidth, t.directions,
                                                 t.bounce_directions, t.bounces, &objects);
@@ -51,6 +54,13 @@ TransferAsset read_transfer_asset(const std::string& path, Provenance* provenanc
     a.model = asset_detail::read_tensor_model(*o->model(), path, field + ".model");
     a.projection_error = o->projection_error();
     a.compression_error = o->compression_error();
+    if (const fb::TransferDependencies* d = o->depends()) {
+      a.has_dependencies = true;
+      a.uv_crc = d->uv_crc();
+      a.normal_crc = d->normal_crc();
+      if (d->albedo()) a.albedo.assign(d->albedo()->begin(), d->albedo()->end());
+      for (const double v : a.albedo) asset_detail::check_stored_number(v, path + ": " + field + ".depends.albedo", 0, 1);
+    }
     asset_detail::check_stored_number(a.tile_size, path + ": " + field + ".tile_size", 0);
     asset_detail::check_stored_number(a.projection_error, path + ": " + field + ".projection_error", 0);
     asset_detail::check_stored_number(a.compression_error, path + ": " + field + ".compression_error", 0);

@@ -20,6 +20,12 @@ struct TransferObjectAsset {
   std::uint32_t light_basis_size = 0;
   TensorAsset model;
   double projection_error = 0, compression_error = 0;
+  // What else the transfer depends on (format 1.5; has_dependencies false in older files):
+  // the uvs and normals as the scene gives them (CRC-32 of the float arrays) and, for
+  // Lambert objects, the albedo.
+  bool has_dependencies = false;
+  std::uint32_t uv_crc = 0, normal_crc = 0;
+  std::vector<double> albedo;
 };
 
 struct TransferAsset {

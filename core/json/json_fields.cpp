@@ -86,6 +86,16 @@ std::string JsonFields::string(const std::string& key, const std::string& fallba
   return has(key) ? string(key) : fallback;
 }
 
+std::vector<std::string> JsonFields::string_list(const std::string& key) {
+  const nlohmann::json& v = get(key);
+  std::vector<std::string> out;
+  if (v.is_array())
+    for (const nlohmann::json& e : v)
+      if (e.is_string()) out.push_back(e.get<std::string>());
+  if (!v.is_array() || out.size() != v.size()) fail(key, "expected an array of strings");
+  return out;
+}
+
 Vec3 JsonFields::vec3(const std::string& key) {
   const nlohmann::json& v = get(key);
   if (!v.is_array() || v.size() != 3) fail(key, "expected an array of 3 numbers");

@@ -7,6 +7,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "core/math/vec3.h"
 
@@ -25,6 +26,7 @@ class JsonFields {
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);
+  std::vector<std::string> string_list(const std::string& key);
   Vec3 vec3(const std::string& key);
   Vec3 vec3(const std::string& key, Vec3 fallback);
   Rgb rgb(const std::string& key, Rgb fallback);

@@ -78,14 +78,18 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   votf_ = p.boolean("votf", true);
   if (path_ && material == "lambert") p.fail("material", "a material asset (lambert is the host's own in path mode)");
   std::string lighting_path;
-  double rotate_y = 0;
+  std::vector<std::string> scene_objects;
+  double rotate_y = 0, lighting_scale = 1;
   if (!path_) {
     transfer_path_ = resolved(p.string("transfer"), base_dir);
     lighting_path = resolved(p.string("lighting"), base_dir);
     rotate_y = p.number("rotate_y", 0);
+    lighting_scale = p.number("lighting_scale", 1);
+    if (!(lighting_scale >= 0)) p.fail("lighting_scale", "a factor >= 0 (the environment's scale)");
     pixel_angle_ = p.number("pixel_angle", 0);
     if (!(pixel_angle_ >= 0 && pixel_angle_ < 1)) p.fail("pixel_angle", "radians per pixel in [0, 1)");
     visibility_aa_ = p.boolean("visibility_aa", false);
+    if (p.has("scene_objects")) scene_objects = p.string_list("scene_objects");
   }
   p.finish();
   if (material != "lambert") {
@@ -95,7 +99,9 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   }
   if (path_) return;
   transfer_ = read_transfer_asset(transfer_path_);
+  if (!scene_objects.empty()) check_same_objects(scene_objects);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
+  for (Lobe& l : map_lighting_) l.weight = lighting_scale * l.weight;  // as the host scales the map
   // Through the frame's float matrix, as a host's begin_frame turns it: a first frame at
   // rotate_y (brt-render's) then finds the lighting already turned and relights nothing.
   float m[9];
@@ -133,6 +139,7 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
     throw Error(fmt::format("{}: object '{}': the transfer was made for material {}, the scene gives it {}",
                             transfer_path_, name, t.material, material_path_));
   if (!lambert()) check_bi_scale(t, m);
+  check_dependencies(t, m);
   BoundMesh b;
   b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
   if (!lambert()) bind_surface(b, m);
@@ -193,6 +200,51 @@ void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mes
     throw Error(fmt::format("{}: object '{}': the transfer was made with tile_size {:g}, the material has {:g}",
                             transfer_path_, t.name, t.tile_size, tile_size_));
   if (!m.uvs) throw Error(fmt::format("object '{}': a bi-scale material needs a mesh with uvs", t.name));
+}
+
+// The transfer holds every object of its scene's light transport (each one's shadows and
+// bounce light are in the others' transfers): a scene with an object more or less renders
+// light that is not there. The host says which objects its scene has.
+void ShadingInstance::check_same_objects(const std::vector<std::string>& scene_objects) const {
+  for (const TransferObjectAsset& t : transfer_.objects)
+    if (std::find(scene_objects.begin(), scene_objects.end(), t.name) == scene_objects.end())
+      throw Error(fmt::format("{}: the transfer has object '{}', which the scene does not: it was made for another "
+                              "scene (make it again for this one)",
+                              transfer_path_, t.name));
+  for (const std::string& name : scene_objects)
+    if (std::none_of(transfer_.objects.begin(), transfer_.objects.end(),
+                     [&](const TransferObjectAsset& t) { return t.name == name; }))
+      throw Error(fmt::format("{}: the scene has object '{}', which the transfer was not made with (its shadows and "
+                              "bounce light are missing): make the transfer again for this scene",
+                              transfer_path_, name));
+}
+
+// What else the transfer depends on than positions, indices and the material file.
+void ShadingInstance::check_dependencies(const TransferObjectAsset& t, const brt_mesh_view& m) const {
+  if (!t.has_dependencies) return;  // written before format 1.5: nothing recorded to compare
+  const std::uint32_t uvs = m.uvs ? bytes_crc32(m.uvs, 2 * std::size_t(m.vertex_count) * sizeof(float)) : 0;
+  const std::uint32_t normals = m.normals ? bytes_crc32(m.normals, 3 * std::size_t(m.vertex_count) * sizeof(float)) : 0;
+  const std::uint32_t none = bytes_crc32(nullptr, 0);
+  if (t.uv_crc != uvs && !(t.uv_crc == none && !m.uvs))
+    throw Error(fmt::format("{}: object '{}': the transfer was made with other uvs (CRC-32 {:08x}; the scene's are "
+                            "{:08x}: rotated, scaled or re-parametrised uvs turn every tile frame)",
+                            transfer_path_, t.name, t.uv_crc, uvs));
+  if (t.normal_crc != normals && !(t.normal_crc == none && !m.normals))
+    throw Error(fmt::format("{}: object '{}': the transfer was made with other normals (CRC-32 {:08x}, the scene's "
+                            "are {:08x})",
+                            transfer_path_, t.name, t.normal_crc, normals));
+  if (lambert()) {
+    const double albedo[3] = {albedo_.r, albedo_.g, albedo_.b};
+    for (int c = 0; c < 3; ++c)
+      if (t.albedo.size() != 3 || std::fabs(t.albedo[std::size_t(c)] - albedo[c]) > 1e-9)
+        throw Error(fmt::format("{}: object '{}': the transfer was made with Lambert albedo {}, the scene gives it "
+                                "[{:g}, {:g}, {:g}] (its bounce light differs)",
+                                transfer_path_, t.name,
+                                t.albedo.size() == 3 ? fmt::format("[{:g}, {:g}, {:g}]", t.albedo[0], t.albedo[1],
+                                                                   t.albedo[2])
+                                                     : std::string("(none)"),
+                                albedo[0], albedo[1], albedo[2]));
+  }
 }
 
 void ShadingInstance::begin_frame(const brt_frame& frame) {

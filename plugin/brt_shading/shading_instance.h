@@ -53,8 +53,10 @@ class ShadingInstance {
  public:
   ShadingInstance(const std::string& parameters_json, const std::string& base_dir);
 
-  // Refuses a mesh the transfer was not made for (name, vertex count, mesh CRC) or a
-  // transfer made for another material or tile size.
+  // Refuses a mesh the transfer was not made for (name, vertex count, mesh CRC, uvs,
+  // normals) or a transfer made for another material, tile size or Lambert albedo. The
+  // parameter "scene_objects" (the names of every object of the host's scene) refuses a
+  // transfer made for a scene with other objects.
   void bind(std::uint32_t mesh_id, const brt_mesh_view& mesh);
   // Relights every bound mesh for the frame's environment rotation (which replaces
   // rotate_y: the host's frame says the whole turn).
@@ -114,6 +116,8 @@ class ShadingInstance {
   // lighting_ = map_lighting_ turned by a frame's rotation matrix (row-major floats).
   void turn_lighting(const float rotation[9]);
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
+  void check_dependencies(const TransferObjectAsset& t, const brt_mesh_view& m) const;
+  void check_same_objects(const std::vector<std::string>& scene_objects) const;
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
   void store(std::uint32_t mesh_id, BoundMesh mesh);
 

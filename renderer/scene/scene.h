@@ -22,6 +22,7 @@ struct Camera {
 
 struct Environment {
   std::shared_ptr<const Image> map;  // lat-long, +Y up (core/sphere/latlong.h); null: constant
+  std::string map_path;              // the map's file (resolved), when there is one
   Rgb color{};                       // used when map is null
   double rotation_degrees = 0;       // about +Y
   double scale = 1;

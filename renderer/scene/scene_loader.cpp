@@ -84,6 +84,7 @@ Environment read_environment(JsonFields f, Scene& scene) {
   if (f.has("map")) {
     const std::string path = resolve(f, "map", base_dir);
     add_input(scene, f, "map", path);
+    e.map_path = path;
     e.map = std::make_shared<const Image>(load_environment_map(path).image);
   } else {
     e.color = f.rgb("color", {});

@@ -381,6 +381,90 @@ TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {
   EXPECT_EQ(nlohmann::json::parse(sidecar)["mode"], "brt");
 }
 
+// Everything else a transfer depends on is checked too, each refusal naming what differs:
+// the uvs (scaled on the same positions), the normals, a Lambert albedo, a moved object,
+// an object removed from the scene or added to it. The environment's scale scales BRT's
+// lighting as it scales the map, and a lighting asset fitted to another map than the
+// scene's is used with a warning naming both.
+TEST_F(BrtMode, RefusesATransferOfAnotherSceneNamingWhatDiffers) {
+  Image flat(8, 8);
+  for (float& v : flat.rgb) v = 0.5f;
+  write_image(flat, dir.path("flat.exr"));
+  make_material(dir.path("flat.exr"), "flat");
+  write_obj(uv_sphere(0.3, 12, 6), dir.path("ball.obj"), {});
+  auto two = [&](const std::string& ball, const std::string& extra = "",
+                 const std::string& environment = R"({"color": [0, 0, 0]})") {
+    return R"({"camera": {"eye": [0.2, 2.5, 0.3], "look_at": [0, 0, 0], "fov": 30, "resolution": [24, 24]},
+      "environment": )" +
+           environment + R"(,
+      "materials": {"tile": {"type": "bi_scale", "asset": "flat.brt", "tile_size": 0.5},
+                    "white": {"type": "lambert", "albedo": [0.6, 0.6, 0.6]}, "lamp": {"type": "emitter"}},
+      "objects": [{"name": "plane", "mesh": "plane.obj", "material": "tile"})" +
+           (ball.empty() ? "" : ", " + ball) + extra + "]}";
+  };
+  const std::string ball =
+      R"({"name": "ball", "mesh": "ball.obj", "material": "white", "transform": {"translate": [0, 0.5, 0]}})";
+  test::write_text(dir.path("scene.json"), two(ball));
+  ASSERT_EQ(
+      compress("transfer " + dir.path("scene.json") + " --bounces 0 --srbf 42 --directions 512 -o " + dir.path("t.brt"))
+          .exit_code,
+      0);
+  const std::string assets = " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt") +
+                             " --spp 1 -o " + dir.path("out.exr");
+  auto refused = [&](const std::string& scene_text, const std::string& expected) {
+    test::write_text(dir.path("other.json"), scene_text);
+    const test::CommandRun r = render(dir.path("other.json") + assets);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("out.exr")));
+  };
+  auto replaced = [&](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  refused(replaced(two(ball), "[0.6, 0.6, 0.6]", "[0.6, 0.6, 0.5]"),
+          "t.brt: object 'ball': the transfer was made with Lambert albedo [0.6, 0.6, 0.6], the scene gives it [0.6, "
+          "0.6, 0.5]");
+  refused(two(replaced(ball, "[0, 0.5, 0]", "[0, 0.6, 0]")), "object 'ball': the transfer was made for another mesh");
+  refused(two(replaced(ball, "\"material\"", "\"smooth_normals\": true, \"material\"")),
+          "object 'ball': the transfer was made with other normals");
+  refused(two(""), "t.brt: the transfer has object 'ball', which the scene does not");
+  refused(two(ball, R"(, {"name": "extra", "mesh": "ball.obj", "material": "white"})"),
+          "t.brt: the scene has object 'extra', which the transfer was not made with");
+  TriangleMesh stretched = ground_plane(2, 8);
+  for (float& uv : stretched.uvs) uv *= 2;
+  write_obj(stretched, dir.path("stretched.obj"), {});
+  refused(replaced(two(ball), "plane.obj", "stretched.obj"), "object 'plane': the transfer was made with other uvs");
+
+  // The environment's scale scales the lighting, as it scales the map the host shows.
+  ASSERT_EQ(render(dir.path("scene.json") + assets).exit_code, 0);
+  test::write_text(dir.path("brighter.json"), two(ball, "", R"({"color": [0, 0, 0], "scale": 2})"));
+  const test::CommandRun bright = render(dir.path("brighter.json") + assets.substr(0, assets.size() - 7) + "bright.exr");
+  ASSERT_EQ(bright.exit_code, 0) << bright.output;
+  const Image one = read_image(dir.path("out.exr")), twice = read_image(dir.path("bright.exr"));
+  double sum = 0;
+  for (std::size_t i = 0; i < one.rgb.size(); ++i) {
+    EXPECT_NEAR(twice.rgb[i], 2 * one.rgb[i], 1e-5 * (1 + one.rgb[i])) << i;
+    sum += one.rgb[i];
+  }
+  EXPECT_GT(sum, 1.0);
+
+  // A lighting fitted to one map, a scene showing another: rendered, with a warning.
+  ASSERT_EQ(compress("sky -o " + dir.path("a.exr") + " --size 32 16 --sun-elevation 20").exit_code, 0);
+  ASSERT_EQ(compress("sky -o " + dir.path("b.exr") + " --size 32 16 --sun-elevation 50").exit_code, 0);
+  ASSERT_EQ(compress("light " + dir.path("a.exr") + " --set 42 --free 0 -o " + dir.path("la.brt")).exit_code, 0);
+  const std::string lit = " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("la.brt") +
+                          " --spp 1 -o " + dir.path("lit.exr");
+  for (const char* map : {"a.exr", "b.exr"}) {
+    test::write_text(dir.path("mapped.json"), two(ball, "", std::string(R"({"map": ")") + map + "\"}"));
+    const test::CommandRun r = render(dir.path("mapped.json") + lit);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const bool warned = r.output.find("la.brt was fitted to " + dir.path("a.exr")) != std::string::npos &&
+                        r.output.find("but the scene's environment map is " + dir.path("b.exr")) != std::string::npos;
+    EXPECT_EQ(warned, std::string(map) == "b.exr") << r.output;
+  }
+}
+
 // Relighting without a new precompute: the lighting turned by --rotate-y, the last of two
 // --light-orbit frames (relit by the ABI 1.1 begin_frame) and a lighting asset whose lobes
 // were turned before it was written all give the same image.
