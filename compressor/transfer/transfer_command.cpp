@@ -113,6 +113,20 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
                             a.output, disk / (1u << 30), double(space.available) / (1u << 30)));
 }
 
+// The clusters used, and why when they are fewer than asked for.
+void say_clusters(const TransferArgs& a, const std::string& name, std::size_t vertices, const VertexClusters& vc) {
+  const std::size_t asked = a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, vertices);
+  if (asked > vertices)
+    fmt::print("object '{}': --clusters {} is more than its {} vertices: at most {} are possible\n", name, asked,
+               vertices, vertices);
+  const std::size_t possible = std::min(asked, vertices), used = vc.bases.size();
+  if (used < possible)
+    fmt::print(
+        "object '{}': {} clusters used of the {} asked for: k-means++ found only {} distinct transfers among the {} "
+        "vertices it seeds from\n",
+        name, used, possible, used, vc.candidates);
+}
+
 TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
                                     const ObjectLobeBasis& lobes, const nlohmann::json& settings,
                                     const TransferArgs& a) {
@@ -126,6 +140,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   o.seed = a.seed;
   const FeatureMatrix f = std::move(features.features);
   const VertexClusters vc = cluster_vertices(f, o);
+  say_clusters(a, t.object->name, vertices, vc);
   TransferObjectAsset out;
   out.name = t.object->name;
   out.vertex_count = static_cast<std::uint32_t>(vertices);

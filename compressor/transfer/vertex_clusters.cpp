@@ -88,10 +88,12 @@ Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank
 
 // k-means++ seeds drawn from a fixed subsample (every step-th vertex), then Lloyd steps on
 // every vertex with distances |f|^2 - 2 f.c + |c|^2 from one matrix product per step.
-std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed) {
+std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed,
+                        std::size_t& candidates) {
   const Index n = f.rows(), step = std::max<Index>(1, n / 4096);
   std::vector<Index> sample;
   for (Index v = 0; v < n; v += step) sample.push_back(v);
+  candidates = sample.size();
   SplitMix64 random{seed};
   std::vector<Index> seeds = {
       sample[std::min(sample.size() - 1, static_cast<std::size_t>(random.uniform() * sample.size()))]};
@@ -150,18 +152,24 @@ class Alternation {
  public:
   Alternation(const FeatureMatrix& f, const VertexClusterOptions& o) : f_(f), o_(o) {
     norms2_ = f.cast<double>().rowwise().squaredNorm();
-    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed);
+    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_);
     clusters_ = 1 + *std::max_element(start.begin(), start.end());
-    terms_.resize(start.size());
-    for (std::size_t v = 0; v < start.size(); ++v) terms_[v] = {{start[v], {}}};
+    assignment_.resize(start.size());
+    for (std::size_t v = 0; v < start.size(); ++v) assignment_[v] = {{start[v], {}}};
   }
 
+  // Fit every cluster to its members, code every vertex by the fitted bases, and keep the
+  // result while the error falls. The kept state (bases_, terms_) is always a coding by
+  // those bases; clusters left empty are reseeded only in the assignment the next fit
+  // starts from (a reseeded vertex has no coefficients in its new cluster's old basis: kept
+  // as it was, it added its whole energy to the error, which is how --clusters 4000 made
+  // the small bunny's ground 0.277 from the ground truth instead of 0.033).
   void run_phase(int k, Progress& progress) {
+    if (!terms_.empty()) assignment_ = terms_;
     for (int round = 0; round < o_.max_iterations; ++round) {
-      std::vector<Eigen::MatrixXf> bases = fit();
+      std::vector<Eigen::MatrixXf> bases = fit(assignment_);
       std::vector<double> residual;
       std::vector<std::vector<SliceTerm>> terms = code(bases, k, residual);
-      reseed_empty(terms, residual, bases);
       double total = 0;
       for (const double r : residual) total += r;
       ++iterations_;
@@ -174,16 +182,18 @@ class Alternation {
       terms_ = std::move(terms);
       error2_ = total;
       if (converged) return;
+      assignment_ = terms_;
+      reseed_empty(assignment_, residual, bases_);
     }
   }
 
   VertexClusters finish() {
-    if (bases_.empty()) bases_ = fit();
     VertexClusters out;
     out.bases = bases_;
     out.terms = terms_;
     out.norm2 = norms2_.sum();
     out.iterations = iterations_;
+    out.candidates = candidates_;
     // The reported error from the reconstruction itself, in double: the float products of
     // the coder leave about 1e-6 of |f|^2 of rounding in |f|^2 - explained.
     std::vector<double> residual(terms_.size());
@@ -201,18 +211,19 @@ class Alternation {
   }
 
  private:
-  // What vertex v needs from cluster c: f_v minus its terms from other clusters.
-  Eigen::VectorXd target(Index v, int c) const {
+  // What vertex v needs from cluster c: f_v minus its terms from other clusters (their
+  // coefficients are in the kept bases).
+  Eigen::VectorXd target(const std::vector<SliceTerm>& terms, Index v, int c) const {
     Eigen::VectorXd t = f_.row(v).transpose().cast<double>();
-    for (const SliceTerm& term : terms_[v])
+    for (const SliceTerm& term : terms)
       if (term.cluster != c && !bases_.empty()) t -= bases_[term.cluster].cast<double>() * term.coefficients;
     return t;
   }
 
-  std::vector<Eigen::MatrixXf> fit() const {
+  std::vector<Eigen::MatrixXf> fit(const std::vector<std::vector<SliceTerm>>& assignment) const {
     std::vector<std::vector<Index>> members(clusters_);
-    for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v)
-      for (const SliceTerm& t : terms_[v]) members[t.cluster].push_back(v);
+    for (Index v = 0; v < static_cast<Index>(assignment.size()); ++v)
+      for (const SliceTerm& t : assignment[v]) members[t.cluster].push_back(v);
     std::vector<Eigen::MatrixXf> bases(clusters_);
     WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
@@ -224,7 +235,8 @@ class Alternation {
         }
         Eigen::MatrixXf targets(static_cast<Index>(members[c].size()), f_.cols());
         for (std::size_t i = 0; i < members[c].size(); ++i)
-          targets.row(static_cast<Index>(i)) = target(members[c][i], c).transpose().cast<float>();
+          targets.row(static_cast<Index>(i)) =
+              target(assignment[members[c][i]], members[c][i], c).transpose().cast<float>();
         bases[c] = principal_basis(targets, o_.rank);
       });
     errors.rethrow();
@@ -325,9 +337,11 @@ class Alternation {
   Eigen::VectorXd norms2_;
   int clusters_ = 0;
   std::vector<Eigen::MatrixXf> bases_;
-  std::vector<std::vector<SliceTerm>> terms_;
+  std::vector<std::vector<SliceTerm>> terms_;       // the kept coding by bases_
+  std::vector<std::vector<SliceTerm>> assignment_;  // what the next fit starts from
   double error2_ = std::numeric_limits<double>::infinity();
   int iterations_ = 0;
+  std::size_t candidates_ = 0;
 };
 
 }  // namespace

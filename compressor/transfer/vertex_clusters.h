@@ -40,6 +40,10 @@ struct VertexClusters {
   std::vector<std::vector<SliceTerm>> terms;  // per vertex
   double norm2 = 0, residual2 = 0;            // |F|^2 and |F - model|^2, in double
   int iterations = 0;
+  // k-means++ draws its seeds from `candidates` vertices (every step-th one) and stops when
+  // every candidate equals a seed: fewer clusters than asked when the candidates hold
+  // fewer distinct transfers (a ground's far vertices all see the same open sky).
+  std::size_t candidates = 0;
   double relative_error() const;
 };
 

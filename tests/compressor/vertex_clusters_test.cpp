@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "compressor/transfer/vertex_clusters.h"
 #include "core/math/random.h"
@@ -109,6 +110,40 @@ TEST(VertexClusters, KctaCodesSumsOfTwoClustersFarBetterThanCta) {
   // (clusters fitted one by one to residual targets are coupled), so not exactly 0.
   EXPECT_LT(kcta.relative_error(), cta.relative_error() / 3);
   EXPECT_NEAR(model_residual2(kcta, f), kcta.residual2, 1e-5 * kcta.norm2);
+}
+
+// More clusters at equal ranks never code worse, and the result is always a coding by its
+// own bases: clusters the alternation leaves empty are reseeded for the next fit only (a
+// reseeded vertex kept with no coefficients counted its whole energy: with a cluster per
+// few vertices the small bunny's ground went from 0.033 to 0.277). Vertices with equal
+// features get no cluster of their own, and the clusters used are fewer than asked.
+TEST(VertexClusters, MoreClustersNeverCodeWorseAndDuplicatesLimitTheirCount) {
+  // Features of low dimension (3, as a ground's under an open sky): a few clusters of rank
+  // 12 span them all, so with many clusters most lose every member to the first that
+  // explains them exactly, and are reseeded.
+  const Eigen::MatrixXf f = clustered_features(1500, 30, 1, 3);
+  double previous = std::numeric_limits<double>::infinity();
+  for (const int clusters : {1, 10, 100, 500}) {
+    VertexClusterOptions o;
+    o.clusters = clusters;
+    o.rank = 12;
+    const VertexClusters vc = cluster_vertices(f, o);
+    EXPECT_NEAR(vc.residual2, model_residual2(vc, f), 1e-4 * vc.norm2) << clusters;
+    EXPECT_LT(vc.relative_error(), 1e-3) << clusters << " clusters";  // rank 12 > 3: exact
+    EXPECT_LE(vc.relative_error(), std::max(1e-5, previous * 1.01)) << clusters << " clusters";
+    previous = vc.relative_error();
+  }
+  // Exact duplicates: half the vertices repeat 7 of the others. k-means++ seeds only
+  // distinct rows, so 1200 clusters asked for become the 600 distinct ones, coded exactly.
+  Eigen::MatrixXf d = clustered_features(1200, 30, 40, 4, true);
+  for (Eigen::Index v = 600; v < d.rows(); ++v) d.row(v) = d.row(v % 7);
+  VertexClusterOptions all;
+  all.clusters = 1200;
+  all.rank = 2;
+  const VertexClusters vc = cluster_vertices(d, all);
+  EXPECT_EQ(vc.bases.size(), 600u);
+  EXPECT_EQ(vc.candidates, 1200u);
+  EXPECT_LT(vc.relative_error(), 1e-3);
 }
 
 TEST(VertexClusters, TheSameAtOneAndTwoThreads) {
