@@ -20,6 +20,7 @@ add_library(brt_compressor STATIC
   sky/sky_model.cpp
   sky/sky_command.cpp
   info/info_command.cpp
+  facts/scene_facts_command.cpp
   dataset/directions.cpp
   meso/periodic_tracer.cpp
   meso/signed_distance.cpp

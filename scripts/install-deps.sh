@@ -14,8 +14,8 @@ PACKAGES=(
   # Loop subdivision of macro meshes; spherical triangulation of direction sets
   libosd-dev libqhull-dev
   libgtest-dev libbenchmark-dev
-  # brt-report: its plots, the grids' captions, and the test that opens index.html
-  python3 python3-matplotlib fonts-dejavu-core chromium
+  # brt-report: its plots, its config schema check, the grids' captions, and the test that opens index.html
+  python3 python3-matplotlib python3-jsonschema fonts-dejavu-core chromium
 )
 
 missing=()

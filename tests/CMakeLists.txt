@@ -135,6 +135,7 @@ foreach(report_test
     "test_report.py;ReportConfig;Report.BadConfigsAreRefusedNamingTheKey"
     "test_report.py;StabilitySuite;Report.StabilitySuiteStaysWithinItsBounds"
     "test_report.py;InterruptedTransfer;Report.AnInterruptedTransferContinuesFromItsCheckpoint"
+    "test_report.py;ReportHardening;Report.NoUserFileIsDestroyedAndNothingIsReusedUnvouched"
     "test_skips.py;SolidMaterials;ReportSkips.CompleteCoverageNeedsNoVotfAndNoOcclusionTests"
     "test_skips.py;LoneConvexObject;ReportSkips.LoneConvexObjectNeedsNoVisibilityRaysOrBounces"
     "test_skips.py;DirectOnlyScene;ReportSkips.DirectOnlySceneNeedsNoBounces"

@@ -30,6 +30,48 @@ TriangleMesh weld_positions(const TriangleMesh& mesh, std::vector<std::uint32_t>
   return out;
 }
 
+bool is_closed_convex(const TriangleMesh& mesh) {
+  if (mesh.triangle_count() < 4) return false;
+  std::vector<std::uint32_t> welded_of;
+  const TriangleMesh w = weld_positions(mesh, welded_of);
+  const std::size_t n = w.triangle_count();
+  std::vector<Vec3> normal(n);
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::uint32_t* i = &w.indices[3 * t];
+    const Vec3 c = cross(w.position(i[1]) - w.position(i[0]), w.position(i[2]) - w.position(i[0]));
+    if (!(length(c) > 0)) return false;
+    normal[t] = normalized(c);
+  }
+  const Vec3 extent = bounds_of(w).extent();
+  const double limit = 1e-9 * std::max({extent.x, extent.y, extent.z});
+  // The corner of triangle t that is not on edge (a, b).
+  auto opposite = [&](std::uint32_t t, const Edge& edge) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = w.indices[3 * t + k];
+      if (v != edge.first && v != edge.second) return v;
+    }
+    return w.indices[3 * t];
+  };
+  std::vector<std::uint32_t> component(n);  // union-find over triangles sharing an edge
+  for (std::uint32_t t = 0; t < n; ++t) component[t] = t;
+  auto root = [&](std::uint32_t t) {
+    while (component[t] != t) t = component[t] = component[component[t]];
+    return t;
+  };
+  for (const auto& [edge, triangles] : edge_triangles(w)) {
+    if (triangles.size() != 2) return false;
+    const std::uint32_t f = triangles[0], g = triangles[1];
+    const Vec3 at_f = w.position(w.indices[3 * f]), at_g = w.position(w.indices[3 * g]);
+    if (dot(normal[f], w.position(opposite(g, edge)) - at_f) > limit ||
+        dot(normal[g], w.position(opposite(f, edge)) - at_g) > limit)
+      return false;
+    component[root(f)] = root(g);
+  }
+  for (std::uint32_t t = 1; t < n; ++t)
+    if (root(t) != root(0)) return false;
+  return true;
+}
+
 TriangleMesh welded_surface(const TriangleMesh& split, const std::vector<std::uint32_t>& welded_of) {
   TriangleMesh welded;
   welded.positions.resize(3 * (*std::max_element(welded_of.begin(), welded_of.end()) + 1));

@@ -33,4 +33,12 @@ std::size_t remove_degenerate_triangles(TriangleMesh& mesh);
 // than two triangles.
 void check_manifold(const TriangleMesh& mesh, const std::string& source);
 
+// Whether the surface bounds one convex body: with corners at the same position welded (uv
+// seams split vertices, not the surface), no triangle of zero area, every edge shared by
+// exactly two triangles, all triangles connected, and each triangle's neighbour across an
+// edge on or below its plane (within 1e-9 of the mesh's extent). A ray leaving such a
+// surface above its tangent plane never meets it again: the transfer of a lone convex
+// object needs no visibility rays and has no bounces.
+bool is_closed_convex(const TriangleMesh& mesh);
+
 }  // namespace brt

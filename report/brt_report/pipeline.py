@@ -1,15 +1,15 @@
 """The work a report needs for one scene, as steps (steps.Step), with the skip rules
 applied and said: README "brt-report" lists the steps and the rules."""
 
-import json
 import os
 import re
-import subprocess
 
+from . import facts as facts_of
 from . import scenes
 from .steps import Step
 
-# What every scene entry of a config may set (README "brt-report", the config keys).
+# What every scene entry of a config may set (README "brt-report", the config keys; their
+# types and ranges: schemas/report-config.schema.json).
 DEFAULTS = {
     "scene": None,                   # required: the scene file, relative to the config
     "name": None,                    # default: the scene file's name
@@ -23,51 +23,17 @@ DEFAULTS = {
     "transfer": {"ranks": [64, 12], "srbf": 642},
     "variants": ["materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"],
 }
-VARIANTS = {"materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"}
 MATERIAL_METHODS = ["raw", "nsvd", "cta", "kcta"]
 
 
 def scene_settings(entry, config_dir, where):
-    unknown = set(entry) - set(DEFAULTS)
-    if unknown:
-        raise ValueError(f"{where}: unknown key(s) {', '.join(sorted(unknown))} (expected {', '.join(DEFAULTS)})")
-    if not isinstance(entry.get("scene"), str):
-        raise ValueError(f"{where}.scene: expected the path of a scene file")
-    for key, value in entry.items():  # the type of each default (name and fps_resolution: str, [w, h])
-        expected = type(DEFAULTS[key]) if DEFAULTS[key] is not None else {"name": str, "fps_resolution": list}.get(key)
-        if expected and not isinstance(value, expected) or isinstance(value, bool) and expected is not bool:
-            raise ValueError(f"{where}.{key}: expected {_type_name(expected)}, got {json.dumps(value)}")
+    """A validated scene entry (the schema checked its keys and types) with its defaults."""
     s = {**DEFAULTS, **entry}
     s["scene"] = os.path.normpath(os.path.join(config_dir, entry["scene"]))
     if not os.path.exists(s["scene"]):
         raise ValueError(f"{where}.scene: {s['scene']}: no such file")
     s["name"] = s["name"] or os.path.splitext(os.path.basename(s["scene"]))[0]
-    bad = set(s["variants"]) - VARIANTS
-    if bad:
-        raise ValueError(f"{where}.variants: unknown {', '.join(sorted(bad))} (expected some of {', '.join(sorted(VARIANTS))})")
     return s
-
-
-def _type_name(t):
-    return {int: "a whole number", list: "a list", dict: "an object", str: "a string"}.get(t, t.__name__)
-
-
-def obj_vertex_count(path):
-    try:
-        with open(path) as f:
-            return sum(1 for line in f if line.startswith("v "))
-    except OSError:
-        return 0
-
-
-def material_info(compress, path):
-    """What `brt-compress info` says of a built material: whether it stores a VOTF."""
-    if not os.path.exists(path):
-        return None
-    text = subprocess.run([compress, "info", path], capture_output=True, text=True).stdout
-    btf = text.split("\nVOTF")[0]
-    rows = sum(int(m) for m in re.findall(r"cluster \d+ core (\d+)x", btf))
-    return {"votf": "\nVOTF:\nmethod" in text, "rows": rows or 32, "grey": "\ncolour: grey" in text}
 
 
 def asset_steps(scene_path, name):
@@ -82,9 +48,11 @@ def asset_steps(scene_path, name):
                 raise ValueError(f"{scene_path}: {asset} does not exist and recipes.json beside it has no recipe")
             continue
         for k, args in enumerate(recipes[asset]):
-            outputs = [os.path.join(folder, args[i + 1]) for i, a in enumerate(args) if a == "-o"]
-            inputs = [os.path.join(folder, a) for a in args[1:]
-                      if "/" in a and not a.startswith("-") and os.path.join(folder, a) not in outputs]
+            outputs = [os.path.normpath(os.path.join(folder, args[i + 1])) for i, a in enumerate(args) if a == "-o"]
+            # An argument is an input when it names a file: a path, or a name in the scene's folder.
+            inputs = [os.path.normpath(os.path.join(folder, a)) for a in args[1:]
+                      if not a.startswith("-") and ("/" in a or os.path.exists(os.path.join(folder, a)))
+                      and os.path.normpath(os.path.join(folder, a)) not in outputs]
             kind = args[0]
             why = {"meso": f"the dataset (BTF + VOTF) behind {asset}",
                    "material": f"the compressed material {asset} the scene names",
@@ -92,26 +60,33 @@ def asset_steps(scene_path, name):
             steps.append(Step(f"{name}.asset.{os.path.basename(asset)}.{k}", kind, why, ["brt-compress", "-q"] + args,
                               outputs, inputs, folder, {"meso": 60, "material": 20}.get(kind, 5)))
             if kind == "material":
-                material_recipes[os.path.join(folder, asset)] = args
+                material_recipes[os.path.normpath(os.path.join(folder, asset))] = args
     return steps, material_recipes
 
 
 class ScenePlan:
-    """The steps of one scene entry, and where their results are (for the report)."""
+    """The steps of one scene entry, and where their results are (for the report). Until
+    the scene's assets are built its facts are unknown, and only the asset steps are
+    planned (`complete` is False): the rest is planned from the facts once they are."""
 
-    def __init__(self, settings, report_dir, tools):
+    def __init__(self, settings, report_dir, facts, generated):
         self.s = settings
         self.name = settings["name"]
         self.scene = settings["scene"]
         self.folder = os.path.dirname(os.path.abspath(self.scene))
         self.work = os.path.join(report_dir, "work", self.name)
-        self.tools = tools
-        self.data = scenes.load(self.scene)
+        self.generated = generated
         self.steps = []
         self.notes = []   # skip rules applied, said in the plan and the report
         self.renders = {}  # role -> render output (.exr; its .json holds the numbers)
         self.transfers = {}  # variant -> transfer asset
         self._asset_steps()
+        self.facts = facts.of(self.scene)
+        self.complete = self.facts is not None
+        if not self.complete:
+            why = facts.failed.get(os.path.abspath(self.scene), "not known yet")
+            self.notes.append(f"the rest of its steps are planned once its assets are built ({why})")
+            return
         self._lighting_step()
         self._material_steps()
         self._transfer_steps()
@@ -120,9 +95,10 @@ class ScenePlan:
     def path(self, *parts):
         return os.path.join(self.work, *parts)
 
-    def add(self, step_id, kind, why, argv, outputs, inputs=(), estimate=1.0, skip="", cwd=".", checkpoint=""):
+    def add(self, step_id, kind, why, argv, outputs, inputs=(), estimate=1.0, skip="", cwd=".", checkpoint="",
+            scene=""):
         step = Step(f"{self.name}.{step_id}", kind, why, argv, list(outputs), list(inputs), cwd, estimate, skip,
-                    checkpoint)
+                    checkpoint, scene)
         self.steps.append(step)
         return step
 
@@ -131,10 +107,9 @@ class ScenePlan:
         self.steps += steps
 
     def _lighting_step(self):
-        env = self.data.get("environment", {}).get("map")
+        env = self.facts["environment"]["map"]
         if not env:
             raise ValueError(f"{self.scene}: BRT needs an environment map (environment.map) to fit SRBF lighting to")
-        env = os.path.join(self.folder, env)
         lighting = self.s["lighting"]
         self.lighting = self.path("lighting.brt")
         self.add("light", "light", "the environment's SRBF lighting, for every BRT render",
@@ -144,26 +119,19 @@ class ScenePlan:
     # -- material variants: raw, N-SVD, CTA, K-CTA of each bi_scale material's dataset -------
     def _material_steps(self):
         self.material_variants = {}  # method -> {material name: asset}
-        self.materials = scenes.bi_scale_materials(self.data)
-        self.has_votf = False
-        self.rows = {}  # material name -> light-basis rows (32 until built)
-        self.grey = True  # every material grey (a material not built yet counts as coloured)
+        used = facts_of.used_materials(self.facts)
+        self.materials = {n: m for n, m in facts_of.bi_scale_materials(self.facts).items() if n in used}
+        self.has_votf = any(m["votf"] for m in self.materials.values())
+        self.rows = {n: m["light_basis"] for n, m in self.materials.items()}
         for name, m in self.materials.items():
-            asset = os.path.join(self.folder, m["asset"])
-            info = material_info(self.tools["brt-compress"], asset)
-            self.rows[name] = info["rows"] if info else 32
-            self.grey = self.grey and bool(info and info["grey"])
-            if info is None or info["votf"]:
-                self.has_votf = True  # not built yet: decided by its dataset; assume it has one
-            elif info is not None:
+            if not m["votf"]:
                 self.notes.append(f"material '{name}': no VOTF stored (coverage complete or none in the "
                                   "dataset): no occlusion test on it anywhere")
         if "materials" not in self.s["variants"] or not self.materials:
             self.material_variants = {"scene": {}}
             return
         for name, m in self.materials.items():
-            asset = os.path.join(self.folder, m["asset"])
-            recipe = self.material_recipes.get(asset)
+            recipe = self.material_recipes.get(os.path.abspath(m["asset"]))
             if not recipe:
                 self.notes.append(f"material '{name}': no recipe, so no raw/N-SVD/CTA/K-CTA variants")
                 continue
@@ -188,8 +156,8 @@ class ScenePlan:
         """What the scene's transfer leaves out (said in self.notes): bounces and macro
         visibility rays for a lone convex object, bounces for a direct-only scene."""
         self.bounces, self.transfer_flags = 2, []
-        convex = scenes.lone_convex_object(self.data, self.folder)
-        depth = scenes.integrator_depth(self.data)
+        convex = facts_of.lone_convex_object(self.facts)
+        depth = self.facts["integrator"]["max_depth"]
         if convex:
             self.notes.append(f"'{convex}' is a lone convex object: no macro visibility rays (--unoccluded) and "
                               "no bounces (nothing to inter-reflect with)")
@@ -200,20 +168,17 @@ class ScenePlan:
             self.bounces = 0
         if not self.has_votf:
             self.notes.append("no material has a VOTF: the transfer traces no occlusion tests on them")
-        lambert = [m for m in self.data.get("materials", {}).values() if m.get("type") == "lambert"]
-        if self.bounces and self.grey and all(len(set(m.get("albedo", [0.5] * 3))) == 1 for m in lambert):
+        used = facts_of.used_materials(self.facts)
+        if self.bounces and all(self.facts["materials"][m].get("grey") for m in used):
             self.notes.append("every material is grey: the bounces are computed in one colour channel, not three")
 
     def _transfer_estimate(self):
         """Seconds, fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny
         523 s): per vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces."""
         work = 0.0
-        materials = self.data.get("materials", {})
-        for o in self.data.get("objects", []):
-            if "mesh" in o:
-                bi_scale = materials.get(o.get("material"), {}).get("type") == "bi_scale"
-                rows = self.rows.get(o["material"], 32) if bi_scale else 1
-                work += obj_vertex_count(os.path.join(self.folder, o["mesh"])) * (1.2e-4 * rows + 1.2e-3)
+        for o in self.facts["objects"]:
+            rows = self.rows.get(o["material"], 1)
+            work += o["vertices"] * (1.2e-4 * rows + 1.2e-3)
         return 2 + work * (0.6 + 0.2 * self.bounces)
 
     def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", scale=1.0):
@@ -224,8 +189,8 @@ class ScenePlan:
         out = self.path(f"transfer_{variant}.brt")
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
-        self.add(f"transfer.{variant}", "transfer", why, argv, [out], scenes.scene_inputs(scene_file),
-                 estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint")
+        self.add(f"transfer.{variant}", "transfer", why, argv, [out], estimate=self._transfer_estimate() * scale,
+                 skip=skip, checkpoint=out + ".checkpoint", scene=scene_file)
         if not skip:
             self.transfers[variant] = out
 
@@ -260,19 +225,19 @@ class ScenePlan:
         assets = self.material_variants[method]
         if not assets:
             return self.scene
-        return scenes.write_variant(self.scene, self.path(f"scene_material_{method}.json"), assets)
+        return self.generated.add(self.path(f"scene_material_{method}.json"), scenes.variant(self.scene, assets))
 
     # -- renders --------------------------------------------------------------------------
     def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6):
         out = self.path("renders", f"{role}.exr")
-        w, h = scenes.load(scene_file).get("camera", {}).get("resolution", [512, 512])
+        w, h = self.facts["camera"]["resolution"]
         argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
-        inputs = scenes.scene_inputs(scene_file) + [a for a in args if a.endswith(".brt")]
+        inputs = [a for a in args if a.endswith(".brt")]
         if reference:
             argv += ["--reference", self.renders["ground_truth"]]
             inputs.append(self.renders["ground_truth"])
         self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
-                 estimate=1 + w * h * spp * cost)
+                 estimate=1 + w * h * spp * cost, scene=scene_file)
         self.renders[role] = out
 
     def _render_steps(self):
@@ -287,7 +252,8 @@ class ScenePlan:
             self._render(f"bi_scale_path_{method}", f"bi-scale path tracing with the {method} material: the "
                          "error of the material itself", scene_file, ["--mode", "path", "--seed", "1"],
                          s["bi_scale_path_spp"], cost=5e-7)
-        fps_scene = (scenes.write_variant(self.scene, self.path("scene_fps.json"), resolution=s["fps_resolution"])
+        fps_scene = (self.generated.add(self.path("scene_fps.json"),
+                                        scenes.variant(self.scene, resolution=s["fps_resolution"]))
                      if s["fps_resolution"] else self.scene)
         for variant, transfer in self.transfers.items():
             scene_file = self.material_scene(variant[9:]) if variant.startswith("material_") else self.scene

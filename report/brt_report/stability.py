@@ -8,7 +8,6 @@ import os
 import re
 import subprocess
 
-from . import scenes
 from .steps import Step, read_stamp, write_text
 
 # A non-finite number in what a tool printed; "PSNR inf dB" is an exact match (zero error).
@@ -33,10 +32,11 @@ def render_error(path):
 
 
 class Suite:
-    def __init__(self, report_dir, tools):
+    def __init__(self, report_dir, tools, generated):
         self.dir = os.path.join(report_dir, "work", "stability")
         self.report_dir = report_dir
         self.tools = tools
+        self.generated = generated  # the suite's scene files and meshes, written when the run needs them
         self.steps = []
         self.cases = []  # (name, what it checks, bound text, check function -> (measured text, ok))
         self.images = []  # every image a case renders (all must be finite)
@@ -48,22 +48,24 @@ class Suite:
     def p(self, *parts):
         return os.path.join(self.dir, *parts)
 
-    def add(self, sid, kind, why, argv, outputs, inputs=(), estimate=2):
-        self.steps.append(Step(f"stability.{sid}", kind, why, argv, list(outputs), list(inputs), self.dir, estimate))
+    def add(self, sid, kind, why, argv, outputs, inputs=(), estimate=2, scene=""):
+        self.steps.append(Step(f"stability.{sid}", kind, why, argv, list(outputs), list(inputs), self.dir, estimate,
+                               scene=scene))
         return outputs[0]
 
-    def compress(self, sid, why, args, out, inputs=(), estimate=2):
-        return self.add(sid, args[0], why, ["brt-compress", "-q"] + args + ["-o", out], [out], inputs, estimate)
+    def compress(self, sid, why, args, out, inputs=(), estimate=2, scene=""):
+        return self.add(sid, args[0], why, ["brt-compress", "-q"] + args + ["-o", out], [out], inputs, estimate, scene)
 
     def render(self, sid, scene, mode, spp=8, extra=(), reference=None):
         out = self.p("renders", f"{sid}.exr")
         argv = ["brt-render", "-q", scene, "-o", out, "--mode", mode, "--spp", str(spp)] + list(extra)
-        inputs = [scene] + [a for a in extra if a.endswith(".brt")]
+        inputs = [a for a in extra if a.endswith(".brt")]
         if reference:
             argv += ["--reference", reference]
             inputs.append(reference)
         self.images.append(out)
-        return self.add(f"render.{sid}", "render", f"stability: {sid}", argv, [out, out[:-4] + ".json"], inputs)
+        return self.add(f"render.{sid}", "render", f"stability: {sid}", argv, [out, out[:-4] + ".json"], inputs,
+                        scene=scene)
 
     def scene(self, name, material, env, mesh=None, tile=0.25, eye=(0.0, 1.4, 2.2)):
         """A plane (or `mesh`) with `material` under `env`, 64x64 pixels."""
@@ -72,19 +74,13 @@ class Suite:
                 "materials": {"m": {"type": "bi_scale", "asset": material, "tile_size": tile}},
                 "objects": [{"name": "surface", "mesh": mesh or self.plane, "material": "m"}],
                 "integrator": {"max_depth": 3}}
-        path = self.p(f"{name}.json")
-        os.makedirs(self.dir, exist_ok=True)
-        text = json.dumps(data, indent=1)
-        if not os.path.exists(path) or open(path).read() != text:
-            write_text(path, text)
-        return path
+        return self.generated.add(self.p(f"{name}.json"), json.dumps(data, indent=1))
 
     def brt_chain(self, sid, scene, lighting, transfer_args=(), ground_truth=True):
         """Transfer + BRT render (+ ground truth, the BRT render compared against it)."""
         transfer = self.compress(f"transfer.{sid}", f"stability: {sid}: the transfer",
                                  ["transfer", scene, "--srbf", "162", "--directions", "2048", "--bounce-directions",
-                                  "256"] + list(transfer_args), self.p(f"{sid}_transfer.brt"),
-                                 scenes.scene_inputs(scene))
+                                  "256"] + list(transfer_args), self.p(f"{sid}_transfer.brt"), scene=scene)
         gt = self.render(f"{sid}_gt", scene, "ground-truth", 16) if ground_truth else None
         brt = self.render(f"{sid}_brt", scene, "brt", 4, ["--transfer", transfer, "--lighting", lighting],
                           reference=gt)
@@ -157,7 +153,7 @@ class Suite:
                               self.p("sky_2562.brt"), [self.sky], estimate=10)
         t2562 = self.compress("transfer.2562", "stability: a transfer on 2562 SRBFs",
                               ["transfer", sun, "--srbf", "2562", "--directions", "16384", "--bounce-directions",
-                               "256"], self.p("sun_transfer_2562.brt"), scenes.scene_inputs(sun), estimate=45)
+                               "256"], self.p("sun_transfer_2562.brt"), estimate=45, scene=sun)
         b2562 = self.render("sun_brt_2562", sun, "brt", 4, ["--transfer", t2562, "--lighting", dense], reference=gt)
         self.case("2562 SRBFs", "the densest uniform set the spec uses, for lighting and transfer",
                   "BRT vs ground truth within 1.5x of the 162-lobe transfer's (+0.02)",
@@ -219,11 +215,10 @@ class Suite:
 
     # -- geometry: degenerate and sliver triangles, tile sizes 1e-4 to 1 ------------------
     def _geometry_cases(self):
-        raw = self.p("degenerate_in.obj")
-        os.makedirs(self.dir, exist_ok=True)
-        with open(raw, "w") as f:  # a 2 x 2 quad fan, plus a zero-area and a sliver triangle
-            f.write("v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nv 0 0 0\nv 0.5 0 0.5\nv 1 0 1.000001\n"
-                    "f 1 5 2\nf 2 5 3\nf 3 5 4\nf 4 5 1\nf 5 6 6\nf 3 6 7\n")
+        # a 2 x 2 quad fan, plus a zero-area and a sliver triangle
+        raw = self.generated.add(self.p("degenerate_in.obj"),
+                                 "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nv 0 0 0\nv 0.5 0 0.5\nv 1 0 1.000001\n"
+                                 "f 1 5 2\nf 2 5 3\nf 3 5 4\nf 4 5 1\nf 5 6 6\nf 3 6 7\n")
         mesh = self.compress("mesh.degenerate", "stability: degenerate and sliver triangles through `mesh`",
                              ["mesh", raw], self.p("degenerate.obj"), [raw])
         scene = self.scene("degenerate", self.material, self.sky, mesh=mesh)

@@ -183,7 +183,16 @@ class ReportConfig(unittest.TestCase):
                                       ({"scenes": [{"scene": bad, "lighting": 5}]},
                                        "scenes[0].lighting: expected an object, got 5"),
                                       ({"scenes": [{"scene": bad, "brt_spp": "16"}]},
-                                       "scenes[0].brt_spp: expected a whole number, got \"16\"")):
+                                       "scenes[0].brt_spp: expected a whole number, got \"16\""),
+                                      ({"scenes": [], "stability": "no"}, "stability: expected true or false, got \"no\""),
+                                      ({"scenes": [{"scene": bad, "lighting": {"sett": 642}}]},
+                                       "scenes[0].lighting: unknown key(s) sett (expected some of free, set)"),
+                                      ({"scenes": [{"scene": bad, "transfer": {"ranks": [64, "12"]}}]},
+                                       "scenes[0].transfer.ranks[1]: expected a whole number, got \"12\""),
+                                      ({"scenes": [{"scene": bad, "variants": ["kcta", "typo"]}]},
+                                       "scenes[0].variants[1]: expected one of"),
+                                      ({"scenes": [{"scene": bad, "path_tracer_spp": [0]}]},
+                                       "scenes[0].path_tracer_spp[0]: expected a value at least 1, got 0")):
                 with open(bad, "w") as f:
                     json.dump(content, f)
                 code, out = support.run([support.REPORT, "run", bad, "-o", os.path.join(d, "out")])
@@ -191,6 +200,143 @@ class ReportConfig(unittest.TestCase):
                 self.assertIn(f"{bad}: ", out)
                 self.assertIn(expected, out)
                 self.assertFalse(os.path.exists(os.path.join(d, "out", "index.html")))
+
+
+class ReportHardening(unittest.TestCase):
+    """The report never destroys a user's file, never reuses what it cannot vouch for, and
+    refuses what would: each case below failed before (README "brt-report")."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = support.temp_dir()
+        d = cls.dir = cls.tmp.name
+        cls.scene = support.tiny_scene(d, objects=[
+            {"name": "plane", "mesh": "assets/plane.obj", "material": "m",
+             "displacement": {"height": "bumps.exr", "scale": 0.02, "subdivisions": 1}}])
+        code, out = support.run(["oiiotool", "--pattern", "constant:color=0.5", "8x8", "1", "-d", "float", "-o",
+                                 os.path.join(d, "bumps.exr")])
+        assert code == 0, out
+        cls.config = config(d, cls.scene, variants=[], path_tracer_spp=[1])
+        cls.out = os.path.join(d, "report")
+        cls.code, cls.first = support.run([support.REPORT, "run", cls.config, "-o", cls.out])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def plan(self):
+        code, out = support.run([support.REPORT, "run", self.config, "-o", self.out, "--dry-run"])
+        self.assertEqual(code, 0, out)
+        return dict(re.findall(r"\] (\S+): (run|reuse)", out))
+
+    def test_a_step_reruns_when_a_file_its_scene_reads_changes_or_an_output_is_swapped(self):
+        self.assertEqual(self.code, 0, self.first)
+        self.assertEqual(set(self.plan().values()), {"reuse"})
+        # The displacement's height image is read by the scene (not named in it by an assets/ path).
+        bumps = os.path.join(self.dir, "bumps.exr")
+        saved = bumps + ".saved"
+        shutil.copy(bumps, saved)
+        code, out = support.run(["oiiotool", "--pattern", "constant:color=0.6", "8x8", "1", "-d", "float", "-o",
+                                 bumps])
+        self.assertEqual(code, 0, out)
+        planned = self.plan()
+        shutil.move(saved, bumps)
+        self.assertEqual(planned["tiny.transfer.cta"], "run", planned)
+        self.assertEqual(planned["tiny.render.ground_truth"], "run", planned)
+        self.assertEqual(planned["tiny.light"], "reuse", planned)  # the map is the same
+        # An output replaced by other bytes is not reused: its step runs again.
+        self.assertEqual(set(self.plan().values()), {"reuse"})
+        ground_truth = os.path.join(self.out, "work", "tiny", "renders", "ground_truth.exr")
+        first_1spp = os.path.join(self.out, "work", "tiny", "renders", "path_tracer_1spp.exr")
+        saved = ground_truth + ".saved"
+        shutil.copy(ground_truth, saved)
+        shutil.copy(first_1spp, ground_truth)
+        planned = self.plan()
+        shutil.move(saved, ground_truth)
+        self.assertEqual(planned["tiny.render.ground_truth"], "run", planned)
+        self.assertEqual(set(self.plan().values()), {"reuse"})
+
+    def test_a_dry_run_writes_nothing(self):
+        self.assertEqual(self.code, 0, self.first)
+        fresh = os.path.join(self.dir, "fresh")
+        code, out = support.run([support.REPORT, "run", self.config, "-o", fresh, "--dry-run"])
+        self.assertEqual(code, 0, out)
+        self.assertFalse(os.path.exists(fresh), out)
+        stability = os.path.join(self.dir, "stability.json")
+        with open(stability, "w") as f:
+            json.dump({"stability": True}, f)
+        code, out = support.run([support.REPORT, "run", stability, "-o", fresh, "--dry-run"])
+        self.assertEqual(code, 0, out)
+        self.assertFalse(os.path.exists(fresh), out)
+        before = sorted((root, sorted(files)) for root, _, files in os.walk(self.out))
+        self.plan()
+        self.assertEqual(sorted((root, sorted(files)) for root, _, files in os.walk(self.out)), before)
+
+    def test_paths_outside_the_report_folder_are_refused_naming_the_key(self):
+        for name in ("../../x", "/tmp/elsewhere", ".hidden", "a/b"):
+            cfg = config(self.dir, self.scene, name=name)
+            code, out = support.run([support.REPORT, "run", cfg, "-o", os.path.join(self.dir, "r2"), "--dry-run"])
+            self.assertNotEqual(code, 0, out)
+            self.assertIn("scenes[0].name: expected the scene's name in the report", out)
+        config(self.dir, self.scene, variants=[], path_tracer_spp=[1])
+        # A recipe whose output lies outside the scene's assets/ folder.
+        with support.temp_dir() as d:
+            scene = support.tiny_scene(d)
+            with open(os.path.join(d, "recipes.json")) as f:
+                recipes = json.load(f)
+            recipes["assets/plane.obj"] = [["mesh", "--procedural", "plane", "-o", "../plane.obj"]]
+            with open(os.path.join(d, "recipes.json"), "w") as f:
+                json.dump(recipes, f)
+            code, out = support.run([support.REPORT, "run", config(d, scene), "-o", os.path.join(d, "r")])
+            self.assertNotEqual(code, 0, out)
+            self.assertIn("lies outside the report folder and the scenes' assets/ folders", out)
+            self.assertFalse(os.path.exists(os.path.join(os.path.dirname(d), "plane.obj")))
+
+    def test_a_recipe_whose_output_is_its_own_input_fails_and_keeps_the_input(self):
+        with support.temp_dir() as d:
+            scene = support.tiny_scene(d)
+            os.makedirs(os.path.join(d, "assets"))
+            support.compress("mesh", "--procedural", "plane", "--size", "2", "--quads", "6", "-o",
+                             os.path.join(d, "assets", "plane.obj"))
+            with open(os.path.join(d, "recipes.json")) as f:
+                recipes = json.load(f)
+            recipes["assets/plane.obj"] = [["mesh", "assets/plane.obj", "-o", "assets/plane.obj"]]
+            with open(os.path.join(d, "recipes.json"), "w") as f:
+                json.dump(recipes, f)
+            with open(os.path.join(d, "assets", "plane.obj")) as f:
+                before = f.read()
+            code, out = support.run([support.REPORT, "assets", scene])
+            self.assertNotEqual(code, 0, out)
+            self.assertIn("is also an input", out)
+            with open(os.path.join(d, "assets", "plane.obj")) as f:
+                self.assertEqual(f.read(), before)
+
+    def test_a_second_run_on_the_same_folder_is_refused_naming_the_first(self):
+        self.assertEqual(self.code, 0, self.first)
+        import fcntl
+        with open(os.path.join(self.out, ".lock"), "a+") as held:
+            fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            held.seek(0)
+            held.truncate()
+            held.write("process 4242")
+            held.flush()
+            code, out = support.run([support.REPORT, "run", self.config, "-o", self.out])
+        self.assertNotEqual(code, 0, out)
+        self.assertIn("another brt-report run is using this report folder (process 4242)", out)
+
+    def test_force_starts_the_transfer_afresh(self):
+        with support.temp_dir() as d:
+            scene = support.tiny_scene(d)
+            cfg = config(d, scene, variants=[])
+            out = os.path.join(d, "report")
+            code, first = support.run([support.REPORT, "run", cfg, "-o", out],
+                                      env={"BRT_TEST_INTERRUPT_AFTER_CHUNKS": "1"})
+            self.assertNotEqual(code, 0, first)
+            self.assertTrue(os.path.isdir(os.path.join(out, "work", "tiny", "transfer_cta.brt.checkpoint")))
+            code, again = support.run([support.REPORT, "run", cfg, "-o", out, "--force"])
+            self.assertEqual(code, 0, again)
+            self.assertIn("--force: removed the interrupted run's checkpoint", again)
+            self.assertNotIn("continuing the interrupted run", again)
 
 
 def chromium_image_check(index):

@@ -146,19 +146,46 @@ class SolidMaterials(unittest.TestCase):
         self.assertLess(_relative(skipped, kept), 1e-4)
 
 
+def facts(scene):
+    """What brt-compress scene-facts says of a scene (the report plans from it)."""
+    return json.loads(support.compress("scene-facts", scene, "--json"))
+
+
 class LoneConvexObject(unittest.TestCase):
-    def test_convexity_is_detected_only_for_closed_convex_meshes(self):
+    def test_convexity_is_that_of_the_surface_as_built(self):
+        """Closed, convex at every edge, connected, of positive area: after the object's
+        transform and displacement (a displaced ball is not convex: skipping its bounces
+        made it 20 % too bright), with uv seams not opening it."""
         with support.temp_dir() as d:
             ball = icosphere(os.path.join(d, "ball.obj"))
-            self.assertTrue(scenes.is_closed_convex(*scenes.read_obj(ball)))
-            dented = icosphere(os.path.join(d, "dented.obj"), dent=0.2)
-            self.assertFalse(scenes.is_closed_convex(*scenes.read_obj(dented)))
-            v, f = scenes.read_obj(ball)
-            self.assertFalse(scenes.is_closed_convex(v, f[1:]))  # a hole: open
-            # uv seams (split corners) do not open it: the mesh command's charts
-            charted = os.path.join(d, "charted.obj")
-            support.compress("mesh", ball, "-o", charted)
-            self.assertTrue(scenes.is_closed_convex(*scenes.read_obj(charted)))
+            icosphere(os.path.join(d, "dented.obj"), dent=0.2)
+            with open(ball) as f:
+                lines = f.read().splitlines()
+            faces = [line for line in lines if line.startswith("f ")]
+            with open(os.path.join(d, "open.obj"), "w") as f:  # a triangle removed: a hole
+                f.write("\n".join([line for line in lines if line.startswith("v ")] + faces[1:]) + "\n")
+            vertices = [line for line in lines if line.startswith("v ")]
+            shifted = [f"v {float(x) + 3} {y} {z}" for _, x, y, z in (v.split() for v in vertices)]
+            n = len(vertices)
+            moved = [f"f {' '.join(str(int(i) + n) for i in face.split()[1:])}" for face in faces]
+            with open(os.path.join(d, "two.obj"), "w") as f:  # two balls in one mesh: rays of one meet the other
+                f.write("\n".join(vertices + shifted + faces + moved) + "\n")
+            support.compress("mesh", ball, "-o", os.path.join(d, "charted.obj"))
+            code, out = support.run(["oiiotool", "--pattern", "noise:type=uniform:min=0:max=1", "32x32", "1", "-d",
+                                     "float", "-o", os.path.join(d, "bumps.exr")])
+            self.assertEqual(code, 0, out)
+            cases = {"ball.obj": ({}, True), "dented.obj": ({}, False), "open.obj": ({}, False),
+                     "two.obj": ({}, False), "charted.obj": ({}, True),
+                     "squashed": ({"mesh": "charted.obj", "transform": {"scale": [1, 0.3, 2]}}, True),
+                     "displaced": ({"mesh": "charted.obj", "displacement": {"height": "bumps.exr", "scale": 0.2,
+                                                                             "subdivisions": 2}}, False)}
+            for name, (extra, convex) in cases.items():
+                obj = {"name": "o", "mesh": name, "material": "white", **extra}
+                scene = os.path.join(d, f"{name}.json")
+                with open(scene, "w") as f:
+                    json.dump({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+                               "materials": {"white": {"type": "lambert"}}, "objects": [obj]}, f)
+                self.assertEqual(facts(scene)["objects"][0]["closed_convex"], convex, name)
 
     def test_no_macro_visibility_and_no_bounces_for_a_lone_convex_object(self):
         with support.temp_dir() as d:
@@ -181,6 +208,21 @@ class LoneConvexObject(unittest.TestCase):
                 {"name": "ball", "mesh": "ball.obj", "material": "m", "transform": {"scale": 0.6}},
                 {"name": "floor", "mesh": "assets/plane.obj", "material": "m"}])
             self.assertNotIn("lone convex", plan_of(d, scene2))
+            # a material lit from below with holes passes light through the ball's far side,
+            # which --unoccluded would not gather: not skipped either
+            support.compress("meso", "--procedural", "roughhole", "--lights", "bonn162", "--views", "bonn162",
+                             "--res", "8", "--spp", "1", "--bounces", "0", "-o", os.path.join(d, "through_ds"))
+            support.compress("material", os.path.join(d, "through_ds"), "--clusters", "2", "--btf-ranks",
+                             "4,4,4,4,3", "--votf-ranks", "4,4,4", "-o", os.path.join(d, "through.brt"))
+            through = support.tiny_scene(d, "through.json", objects=[{"name": "ball", "mesh": "ball.obj",
+                                                                      "material": "m", "transform": {"scale": 0.6}}])
+            data = scenes.load(through)
+            data["materials"]["m"]["asset"] = "through.brt"
+            with open(through, "w") as f:
+                json.dump(data, f)
+            material = facts(through)["materials"]["m"]
+            self.assertTrue(material["lit_from_below"] and material["votf"], material)
+            self.assertNotIn("lone convex", plan_of(d, through))
 
 
 class DirectOnlyScene(unittest.TestCase):

@@ -1,0 +1,131 @@
+// brt-compress scene-facts SCENE --json: what a scene is, as data for whoever plans work
+// on it (brt-report): every file it reads (the loader's list, with the key naming each),
+// per object its size and whether it is a lone convex body's surface as built (after its
+// transform and displacement), per material what the transfer and the renderer will do
+// with it (a VOTF, grey light weights, light from below). The report plans from this and
+// keeps no copy of scene knowledge of its own.
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <iterator>
+
+#include "compressor/commands.h"
+#include "compressor/mesh/mesh_topology.h"
+#include "core/meso/material_evaluation.h"
+#include "core/util/error.h"
+#include "renderer/scene/scene.h"
+
+namespace brt {
+namespace {
+
+std::string type_of(const Material& m) {
+  switch (m.kind) {
+    case Material::Kind::emitter:
+      return "emitter";
+    case Material::Kind::plugin:
+      return "plugin";
+    case Material::Kind::bi_scale:
+      return "bi_scale";
+    case Material::Kind::surface:
+      break;
+  }
+  switch (m.bsdf.type) {
+    case Bsdf::Type::lambert:
+      return "lambert";
+    case Bsdf::Type::coated:
+      return "coated";
+    case Bsdf::Type::conductor:
+      return "conductor";
+  }
+  return "surface";
+}
+
+nlohmann::json material_facts(const Material& m) {
+  nlohmann::json out = {{"type", type_of(m)}};
+  if (m.kind == Material::Kind::bi_scale) {
+    const MaterialEvaluator evaluator(*m.bi_scale.material);
+    out["asset"] = m.bi_scale.asset;
+    out["tile_size"] = m.bi_scale.tile_size;
+    out["votf"] = evaluator.has_votf();
+    out["grey"] = evaluator.grey();
+    out["light_basis"] = evaluator.light_basis_size();
+    out["lit_from_below"] = evaluator.lit_from_below();
+    out["seen_from_below"] = evaluator.seen_from_below();
+  } else if (m.kind == Material::Kind::surface) {
+    out["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};
+    out["grey"] = m.bsdf.albedo.r == m.bsdf.albedo.g && m.bsdf.albedo.r == m.bsdf.albedo.b;
+    out["emits"] = max_component(m.emission) > 0;
+  }
+  return out;
+}
+
+nlohmann::json scene_facts(const Scene& scene) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const SceneInput& i : scene.inputs) inputs.push_back({{"path", i.path}, {"key", i.key}});
+  nlohmann::json objects = nlohmann::json::array();
+  for (const SceneObject& o : scene.objects)
+    objects.push_back({{"name", o.name},
+                       {"kind", o.is_instanced() ? "meso" : "mesh"},
+                       {"vertices", o.mesh.vertex_count()},
+                       {"triangles", o.mesh.triangle_count()},
+                       // one material, or (OBJ with MTL materials) one per triangle: null
+                       {"material", o.triangle_materials.empty() ? nlohmann::json(scene.materials[o.material].name)
+                                                                 : nlohmann::json()},
+                       {"closed_convex", !o.is_instanced() && is_closed_convex(o.mesh)}});
+  nlohmann::json materials = nlohmann::json::object();
+  for (const Material& m : scene.materials) materials[m.name] = material_facts(m);
+  const Environment& e = scene.environment;
+  return {{"scene", scene.file},
+          {"inputs", inputs},
+          {"camera", {{"resolution", {scene.camera.width, scene.camera.height}}}},
+          {"environment", {{"map", e.map_path.empty() ? nlohmann::json() : nlohmann::json(e.map_path)}}},
+          {"integrator", {{"max_depth", scene.integrator.max_depth}}},
+          {"objects", objects},
+          {"materials", materials},
+          {"brt", {{"transfer", scene.brt_transfer}, {"lighting", scene.brt_lighting}}}};
+}
+
+void print_summary(const nlohmann::json& f) {
+  fmt::print("scene: {}\nreads {} files:\n", f["scene"].get<std::string>(), f["inputs"].size());
+  for (const auto& i : f["inputs"])
+    fmt::print("  {}{}\n", i["path"].get<std::string>(),
+               i["key"].get<std::string>().empty() ? "" : " (" + i["key"].get<std::string>() + ")");
+  for (const auto& o : f["objects"])
+    fmt::print("object '{}': {} vertices, {} triangles{}\n", o["name"].get<std::string>(), o["vertices"].get<int>(),
+               o["triangles"].get<int>(), o["closed_convex"].get<bool>() ? ", closed and convex" : "");
+}
+
+}  // namespace
+
+Command add_scene_facts_command(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "scene-facts", "what a scene is: the files it reads, its objects and materials (--json: as JSON on stdout)");
+  auto path = std::make_shared<std::string>();
+  auto as = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  app->add_option("SCENE", *path, "scene file, or - to read the scene from stdin (with --as)")->required();
+  app->add_option("--as", *as,
+                  "with -: the path the scene on stdin will have (its folder resolves relative paths; messages name "
+                  "it): facts of a scene not written yet");
+  app->add_flag("--json", *json, "print the facts as one JSON object (the format brt-report reads)");
+  return {app, [path, as, json] {
+            if ((*path == "-") != !as->empty()) throw Error("--as goes with SCENE - (a scene read from stdin)");
+            Scene scene;
+            if (*path == "-") {
+              const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
+              const std::string folder = std::filesystem::path(*as).parent_path().string();
+              scene = parse_scene(text, *as, folder.empty() ? "." : folder);
+            } else {
+              scene = load_scene(*path);
+            }
+            const nlohmann::json facts = scene_facts(scene);
+            if (*json)
+              fmt::print("{}\n", facts.dump(1));
+            else
+              print_summary(facts);
+          }};
+}
+
+}  // namespace brt
