@@ -11,6 +11,7 @@
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
 #include "core/util/memory_budget.h"
+#include "core/util/program.h"
 #include "core/util/progress.h"
 
 int main(int argc, char** argv) {
@@ -52,15 +53,9 @@ int main(int argc, char** argv) {
   brt::install_interrupt_cleanup("brt-compress");
   if (threads > 0) omp_set_num_threads(threads);
   brt::set_memory_limit_gb(memory_limit);
-  try {
+  return brt::run_program("brt-compress", [&] {
     for (const brt::Command& command : commands)
       if (command.app->parsed()) command.run();
-  } catch (const brt::Error& e) {
-    fmt::print(stderr, "brt-compress: error: {}\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "brt-compress: internal error: {}\n", e.what());
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

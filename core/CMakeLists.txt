@@ -4,6 +4,7 @@ add_library(brt_core STATIC
   util/interrupt.cpp
   util/crc.cpp
   util/memory_budget.cpp
+  util/program.cpp
   sphere/icosphere.cpp
   sphere/latlong.cpp
   srbf/gaussian.cpp

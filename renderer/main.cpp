@@ -19,6 +19,7 @@
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
 #include "core/util/memory_budget.h"
+#include "core/util/program.h"
 #include "core/util/progress.h"
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
@@ -328,13 +329,5 @@ int main(int argc, char** argv) {
   brt::install_interrupt_cleanup("brt-render");
   if (o.threads > 0) omp_set_num_threads(o.threads);
   brt::set_memory_limit_gb(o.memory_limit);
-  try {
-    return run(o);
-  } catch (const brt::Error& e) {
-    fmt::print(stderr, "brt-render: error: {}\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "brt-render: internal error: {}\n", e.what());
-    return 2;
-  }
+  return brt::run_program("brt-render", [&] { return run(o); });
 }

@@ -92,6 +92,8 @@ add_executable(brt_reader_fuzz fuzz/reader_fuzz.cpp)
 target_link_libraries(brt_reader_fuzz PRIVATE brt_test_support brt_compressor brt_renderer ZLIB::ZLIB)
 add_test(NAME ReaderFuzz.EveryReaderReadsOrRefuses COMMAND brt_reader_fuzz --iterations 1500)
 set_tests_properties(ReaderFuzz.EveryReaderReadsOrRefuses PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+add_test(NAME ReaderFuzz.EveryReportConfigIsReadOrRefused
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/config_fuzz.py --iterations 2000)
 
 # Bi-scale scenes end to end: materials made by brt-compress, rendered by brt-render and
 # through the library.

@@ -8,12 +8,14 @@ import os
 
 
 def load(path):
-    """A JSON file; a missing or malformed one is a ValueError naming it."""
+    """A JSON file; a missing, malformed or non-UTF-8 one is a ValueError naming it."""
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             return json.load(f)
     except OSError as e:
         raise ValueError(f"{path}: cannot read: {e.strerror}")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not UTF-8 text (byte {e.start})")
     except json.JSONDecodeError as e:
         raise ValueError(f"{path}: not JSON: {e}")
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -251,6 +252,27 @@ TEST_F(CompressCli, InputsThatAreNoRegularFilesAreRefused) {
     EXPECT_NE(r.output.find(expected), std::string::npos) << arguments << ": " << r.output;
   }
   EXPECT_EQ(dir.files(), std::vector<std::string>{});
+}
+
+// No failure escapes main or a worker thread: each kind becomes one line and an exit code
+// (brt::Error and bad_alloc 1, any other exception 2), never an abort. BRT_TEST_FAULT
+// throws each inside the real program, the worker's from inside a parallel loop.
+TEST_F(CompressCli, EveryFailureBecomesAMessageAndAnExitCode) {
+  struct Case {
+    std::string fault, expected;
+    int code;
+  };
+  for (const Case& c :
+       std::vector<Case>{{"error", "brt-compress: error: BRT_TEST_FAULT: an input error", 1},
+                         {"bad_alloc", "brt-compress: error: out of memory", 1},
+                         {"exception", "brt-compress: internal error: BRT_TEST_FAULT", 2},
+                         {"worker", "internal error: BRT_TEST_FAULT: a failure in worker iteration 37", 2}}) {
+    const CliRun r = test::run_command("BRT_TEST_FAULT=" + c.fault + " " + BRT_COMPRESS + " sky -o " +
+                                       dir.path("s.exr") + " --size 64 32");
+    EXPECT_EQ(r.exit_code, c.code) << c.fault << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.fault << ": " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("s.exr")));
+  }
 }
 
 // An interrupted fit leaves no asset and no temporary behind.

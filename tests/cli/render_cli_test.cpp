@@ -143,6 +143,25 @@ TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
   EXPECT_TRUE(dir.files().size() > 0 && !exists(dir.path("out.exr")));
 }
 
+// No failure escapes main or a worker thread (see the brt-compress test of the same name).
+TEST_F(RenderCli, EveryFailureBecomesAMessageAndAnExitCode) {
+  struct Case {
+    std::string fault, expected;
+    int code;
+  };
+  for (const Case& c :
+       std::vector<Case>{{"error", "brt-render: error: BRT_TEST_FAULT: an input error", 1},
+                         {"bad_alloc", "brt-render: error: out of memory", 1},
+                         {"exception", "brt-render: internal error: BRT_TEST_FAULT", 2},
+                         {"worker", "internal error: BRT_TEST_FAULT: a failure in worker iteration 37", 2}}) {
+    const CliRun r = test::run_command("BRT_TEST_FAULT=" + c.fault + " " + BRT_RENDER + " " + dir.path("scene.json") +
+                                       " -o " + dir.path("out.exr"));
+    EXPECT_EQ(r.exit_code, c.code) << c.fault << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.fault << ": " << r.output;
+    EXPECT_FALSE(exists(dir.path("out.exr")));
+  }
+}
+
 TEST_F(RenderCli, TimeLimitStopsEarly) {
   const CliRun r = run(dir.path("scene.json") + " -o " + dir.path("t.exr") + " --spp 1000000 --time-limit 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
