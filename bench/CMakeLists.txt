@@ -32,3 +32,9 @@ target_link_libraries(brt_fps_bench PRIVATE brt_renderer)
 target_compile_definitions(brt_fps_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BRT_PLUGIN_DIR="$<TARGET_FILE_DIR:brt_shading>")
 add_dependencies(brt_fps_bench brt_shading)
+
+add_executable(brt_plugin_load_bench plugin_load_bench.cpp)
+target_link_libraries(brt_plugin_load_bench PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(brt_plugin_load_bench PRIVATE BRT_PLUGIN="$<TARGET_FILE:brt_shading>"
+  BRT_BASELINE_PLUGIN="$<TARGET_FILE:test_checker>")
+add_dependencies(brt_plugin_load_bench brt_shading test_checker)

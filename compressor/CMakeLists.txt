@@ -49,7 +49,7 @@ add_library(brt_compressor STATIC
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
 target_include_directories(brt_compressor PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
-target_link_libraries(brt_compressor PUBLIC brt_core brt_trace brt_renderer Eigen3::Eigen Ceres::ceres CLI11::CLI11
+target_link_libraries(brt_compressor PUBLIC brt_core brt_trace brt_scene Eigen3::Eigen Ceres::ceres CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE ${OPENSUBDIV_CPU_LIBRARY} ZLIB::ZLIB)
 
 add_executable(brt-compress main.cpp)

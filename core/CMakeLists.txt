@@ -14,9 +14,7 @@ add_library(brt_core STATIC
   tensor/tensor_ops.cpp
   tensor/npy.cpp
   tensor/clustered_tucker.cpp
-  image/image_io.cpp
-  image/environment_map.cpp
-  asset/atomic_file.cpp
+  util/atomic_file.cpp
   asset/asset_file.cpp
   asset/lighting_asset.cpp
   asset/tensor_asset.cpp
@@ -32,7 +30,14 @@ target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core
   PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO brt_schema_headers ZLIB::ZLIB Qhull::qhull_r)
+  PRIVATE brt_schema_headers ZLIB::ZLIB Qhull::qhull_r)
+
+# brt_image: image files through OpenImageIO, on their own because OpenImageIO brings about
+# 250 shared libraries (OpenCV, ffmpeg, GDAL, OpenVDB): a plugin links brt_core without it.
+add_library(brt_image STATIC
+  image/image_io.cpp
+  image/environment_map.cpp)
+target_link_libraries(brt_image PUBLIC brt_core PRIVATE OpenImageIO::OpenImageIO)
 
 # brt_trace: geometry and ray tracing shared by the renderer and the meso-structure
 # simulator (Embree, OpenVDB, tinyobjloader). The plugin does not link it.
@@ -49,5 +54,13 @@ add_library(brt_trace STATIC
   trace/bsdf.cpp
   trace/embree_device.cpp)
 target_link_libraries(brt_trace
-  PUBLIC brt_core embree
+  PUBLIC brt_core brt_image embree
   PRIVATE OpenVDB::openvdb tinyobjloader::tinyobjloader ZLIB::ZLIB)
+
+# brt_scene: the scene model below both programs: a scene file described (parsed, checked,
+# its paths resolved and its inputs listed) and built (meshes read, displaced, transformed;
+# tiles meshed and instanced). The renderer and the transfer precompute both use it.
+add_library(brt_scene STATIC
+  scene/scene_description.cpp
+  scene/scene_builder.cpp)
+target_link_libraries(brt_scene PUBLIC brt_trace nlohmann_json::nlohmann_json)

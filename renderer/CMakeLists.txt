@@ -1,7 +1,6 @@
-# brt_renderer: scene loading, the Embree scene, lights, the path tracer and the plugin
-# host, as a library so that tests and benchmarks drive it without the command line.
+# brt_renderer: the Embree scene, lights, the path tracer and the plugin host, as a library
+# so that tests and benchmarks drive it without the command line.
 add_library(brt_renderer STATIC
-  scene/scene_loader.cpp
   bi_scale/ground_truth.cpp
   bi_scale/brt_mode.cpp
   plugin_host/plugin_host.cpp
@@ -13,7 +12,7 @@ add_library(brt_renderer STATIC
   render/render_loop.cpp
   render/animation.cpp)
 target_include_directories(brt_renderer PUBLIC ${PROJECT_SOURCE_DIR}/plugin/include)
-target_link_libraries(brt_renderer PUBLIC brt_trace nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(brt_renderer PUBLIC brt_scene nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_executable(brt-render main.cpp)
 target_link_libraries(brt-render PRIVATE brt_renderer CLI11::CLI11)

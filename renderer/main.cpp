@@ -11,10 +11,11 @@
 #include <filesystem>
 #include <numeric>
 
-#include "core/asset/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
 #include "core/math/rotation.h"
+#include "core/scene/scene_description.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 #include "core/util/interrupt.h"
@@ -100,8 +101,8 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
 }
 
 // Scenes with bi_scale materials render with their precomputed transfer unless told otherwise.
-std::string default_mode(const brt::Scene& scene) {
-  for (const brt::Material& m : scene.materials)
+std::string default_mode(const std::vector<brt::Material>& materials) {
+  for (const brt::Material& m : materials)
     if (m.kind == brt::Material::Kind::bi_scale) return "brt";
   return "ground-truth";
 }
@@ -113,12 +114,14 @@ int run(const Options& o) {
   brt::check_output_paths({o.scene}, {o.output});
   const std::string preview = with_suffix(o.output, ".png"), stats_path = with_suffix(o.output, ".json"),
                     error_path = with_suffix(o.output, "_error.exr");
-  brt::Scene scene = brt::load_scene(o.scene);
-  const std::string mode = o.mode.empty() ? default_mode(scene) : o.mode;
+  // Described first: the outputs are checked against every file the scene reads before any
+  // mesh, tile or map is read.
+  const brt::SceneDescription description = brt::describe_scene(o.scene);
+  const std::string mode = o.mode.empty() ? default_mode(description.materials) : o.mode;
   brt::BrtModeAssets assets = o.brt;
-  if (assets.transfer.empty()) assets.transfer = scene.brt_transfer;
-  if (assets.lighting.empty()) assets.lighting = scene.brt_lighting;
-  std::vector<std::string> inputs = brt::input_paths(scene), outputs = {o.output, preview, stats_path};
+  if (assets.transfer.empty()) assets.transfer = description.brt_transfer;
+  if (assets.lighting.empty()) assets.lighting = description.brt_lighting;
+  std::vector<std::string> inputs = brt::input_paths(description.inputs), outputs = {o.output, preview, stats_path};
   if (mode == "brt") {
     if (assets.transfer.empty() || assets.lighting.empty())
       throw brt::Error(fmt::format(
@@ -137,9 +140,11 @@ int run(const Options& o) {
   brt::check_output_paths(inputs, outputs);
   // The frame: its mean and variance, the running statistics of a pixel's samples, the
   // preview, error image and the writers' copies, about 100 bytes a pixel.
-  const double pixels = double(scene.camera.width) * scene.camera.height;
+  const brt::Camera& camera = description.camera;
+  const double pixels = double(camera.width) * camera.height;
   brt::check_memory(pixels * (60 + (o.spp > 1 ? 48 : 0)),
-                    fmt::format("{}: the frame of {}x{} pixels", o.scene, scene.camera.width, scene.camera.height));
+                    fmt::format("{}: the frame of {}x{} pixels", o.scene, camera.width, camera.height));
+  brt::Scene scene = brt::build_scene(description);
   brt::Image reference;
   if (!o.reference.empty()) reference = brt::read_image(o.reference);
 

@@ -10,7 +10,7 @@ set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
   support/synthetic_tensor.cpp support/run_command.cpp support/dfmf_file.cpp)
 target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brt_test_support PUBLIC brt_core GTest::gtest)
+target_link_libraries(brt_test_support PUBLIC brt_core brt_image GTest::gtest)
 
 add_executable(brt_core_tests
   core/gaussian_test.cpp
@@ -40,7 +40,7 @@ add_executable(brt_compressor_tests
   compressor/srbf_projection_test.cpp
   compressor/transfer_test.cpp
   compressor/vertex_clusters_test.cpp)
-target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor)
+target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor brt_renderer)
 target_compile_definitions(brt_compressor_tests PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
@@ -124,6 +124,11 @@ target_compile_definitions(brt_brt_mode_tests PRIVATE BRT_COMPRESS="$<TARGET_FIL
   BRT_RENDER="$<TARGET_FILE:brt-render>")
 add_dependencies(brt_brt_mode_tests brt-compress brt-render brt_shading)
 gtest_discover_tests(brt_brt_mode_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+# The layering (no core/ file includes compressor/ or renderer/, neither of those the other)
+# and the plugin's contract with hosts (no heavy library needed, only the entry exported).
+add_test(NAME Architecture.LayersAndThePluginsDependencies
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:brt_shading>)
 
 # cmake --install and a tiny host built against the installed package (find_package(brt)).
 add_test(NAME Install.ATinyHostBuildsAgainstTheInstalledAbi

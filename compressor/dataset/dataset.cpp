@@ -8,7 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/json/json_fields.h"
 #include "core/util/error.h"

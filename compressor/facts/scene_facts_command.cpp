@@ -15,7 +15,7 @@
 #include "compressor/mesh/mesh_topology.h"
 #include "core/meso/material_evaluation.h"
 #include "core/util/error.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 namespace {

@@ -3,7 +3,7 @@
 
 #include "compressor/commands.h"
 #include "compressor/light/light_fit.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/image/environment_map.h"
 #include "core/image/image_io.h"

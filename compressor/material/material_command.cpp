@@ -10,7 +10,7 @@
 #include "compressor/dataset/dataset.h"
 #include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/asset/material_asset.h"
 #include "core/meso/tile_geometry.h"
 #include "core/util/error.h"

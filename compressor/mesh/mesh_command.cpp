@@ -16,7 +16,7 @@
 #include "compressor/mesh/mesh_topology.h"
 #include "compressor/mesh/subdivide.h"
 #include "core/asset/asset_file.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"

@@ -8,7 +8,7 @@
 
 #include "compressor/commands.h"
 #include "compressor/meso/simulate.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 

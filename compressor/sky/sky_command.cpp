@@ -5,7 +5,7 @@
 
 #include "compressor/commands.h"
 #include "compressor/sky/sky_model.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/image/image_io.h"
 
 namespace brt {

@@ -7,7 +7,7 @@
 #include "compressor/commands.h"
 #include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/asset/tensor_asset.h"
 #include "core/tensor/npy.h"
 #include "core/util/error.h"

@@ -15,10 +15,11 @@
 #include "compressor/commands.h"
 #include "compressor/transfer/transfer_stages.h"
 #include "compressor/transfer/vertex_clusters.h"
-#include "core/asset/atomic_file.h"
 #include "core/asset/transfer_asset.h"
 #include "core/meso/tile_geometry.h"
+#include "core/scene/scene_description.h"
 #include "core/sphere/icosphere.h"
+#include "core/util/atomic_file.h"
 #include "core/util/crc.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
@@ -190,8 +191,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   if (a.ranks.size() != 2 || a.ranks[0] < 1 || a.ranks[1] < 1)
     throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
   const auto start = std::chrono::steady_clock::now();
-  const Scene scene = load_scene(a.scene);
-  check_output_paths(input_paths(scene), {a.output});  // the scene's meshes, materials, maps, ...
+  const SceneDescription description = describe_scene(a.scene);
+  check_output_paths(input_paths(description.inputs), {a.output});  // the scene's meshes, materials, maps, ...
+  const Scene scene = build_scene(description);
   const TransferScene ts(scene, !a.no_meso_visibility, a.unoccluded);
   const SrbfProjector projector(a.srbf, a.directions);
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());

@@ -10,7 +10,7 @@
 
 #include "core/meso/bi_scale_surface.h"
 #include "core/trace/embree_device.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/asset/flatbuffer_access.h"
 #include "core/asset/lighting_asset.h"
 #include "core/asset/material_asset.h"

@@ -17,8 +17,7 @@ struct MtlMaterial {
 
 struct LoadedMesh {
   TriangleMesh mesh;
-  std::vector<MtlMaterial> mtl;    // parallel to mesh.material_names (empty for PLY)
-  std::vector<std::string> files;  // the files read besides the mesh itself (an OBJ's MTL files)
+  std::vector<MtlMaterial> mtl;  // parallel to mesh.material_names (empty for PLY)
 };
 
 // By extension (.obj or .ply, case-insensitive). Polygons are fan-triangulated; meshes
@@ -27,6 +26,9 @@ struct LoadedMesh {
 LoadedMesh load_mesh(const std::string& path);
 
 LoadedMesh load_obj(const std::string& path);
+// The MTL files an OBJ names (its mtllib lines, resolved from its folder), without reading
+// the rest: what a scene description lists as inputs before any mesh is read.
+std::vector<std::string> obj_material_libraries(const std::string& path);
 TriangleMesh load_ply(const std::string& path);
 
 }  // namespace brt

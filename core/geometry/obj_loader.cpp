@@ -21,38 +21,42 @@ namespace {
 
 // tinyobjloader reads a coordinate it cannot parse ("nan", "inf", "1e999", "abc") as 0 and
 // says nothing, so a broken file would load as a mesh with vertices at the origin. Every
-// number of the v, vn and vt lines is checked here first, naming the line; the MTL files
-// the OBJ names are returned (they are inputs too).
-std::vector<std::string> check_obj_numbers(const std::string& path) {
+// number of the v, vn and vt lines is checked here first, naming the line.
+void check_obj_numbers(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot open");
-  std::vector<std::string> mtl;
   std::string line, keyword, token;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
     std::istringstream words(line);
     if (!(words >> keyword)) continue;
-    if (keyword == "mtllib") {
-      while (words >> token) mtl.push_back((std::filesystem::path(path).parent_path() / token).string());
-      continue;
-    }
     if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
     while (words >> token) {
       errno = 0;
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
-      if (end != token.c_str() + token.size() || !std::isfinite(value) || errno == ERANGE ||
-          std::fabs(value) > 3.4e38)
+      if (end != token.c_str() + token.size() || !std::isfinite(value) || errno == ERANGE || std::fabs(value) > 3.4e38)
         throw Error(fmt::format("{}:{}: '{}' in a '{}' line is not a finite number", path, number, token, keyword));
     }
   }
-  return mtl;
 }
 
 }  // namespace
 
+std::vector<std::string> obj_material_libraries(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  std::string line, keyword, token;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    if (!(words >> keyword) || keyword != "mtllib") continue;
+    while (words >> token) out.push_back((std::filesystem::path(path).parent_path() / token).string());
+  }
+  return out;
+}
+
 LoadedMesh load_obj(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
-  std::vector<std::string> mtl_files = check_obj_numbers(path);
+  check_obj_numbers(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
@@ -62,8 +66,6 @@ LoadedMesh load_obj(const std::string& path) {
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
 
   LoadedMesh out;
-  for (const std::string& f : mtl_files)
-    if (std::filesystem::is_regular_file(f)) out.files.push_back(f);
   for (const tinyobj::material_t& m : reader.GetMaterials()) {
     out.mesh.material_names.push_back(m.name);
     out.mtl.push_back(

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 
 namespace brt {
 

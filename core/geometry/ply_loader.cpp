@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/util/error.h"
 
@@ -212,7 +212,7 @@ LoadedMesh load_mesh(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".obj") return load_obj(path);
-  if (ext == ".ply") return {load_ply(path), {}, {}};
+  if (ext == ".ply") return {load_ply(path), {}};
   throw Error(path + ": unknown mesh format (expected .obj or .ply)");
 }
 

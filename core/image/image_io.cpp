@@ -7,7 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/memory_budget.h"
 

@@ -7,7 +7,7 @@
 // paths end at the plugin's surfaces, which do their own lighting).
 #include <string>
 
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 

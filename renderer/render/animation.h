@@ -3,7 +3,7 @@
 // vertical through look_at (--orbit), the environment turned about +y (--light-orbit), the
 // latter told to plugins as a brt_frame (ABI 1.1).
 #include "brt/shading_plugin.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core/math/constants.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -7,7 +7,7 @@
 #include "core/math/vec3.h"
 #include "core/sphere/latlong.h"
 #include "renderer/render/distribution.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -10,7 +10,7 @@
 #include "brt/shading_plugin.h"
 #include "core/trace/embree_device.h"
 #include "renderer/plugin_host/plugin_host.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <limits>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/asset/tensor_asset.h"
 #include "core/image/image_io.h"

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "brt_generated.h"
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/asset/material_asset.h"
 #include "core/asset/tensor_asset.h"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <random>
 
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 #include "core/tensor/clustered_tucker.h"
 #include "core/tensor/npy.h"
 #include "core/tensor/tensor_ops.h"

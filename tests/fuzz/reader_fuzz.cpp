@@ -43,7 +43,7 @@
 #include "core/tensor/npy.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 #include "tests/support/dfmf_file.h"
 #include "tests/support/synthetic_tensor.h"
 

@@ -5,7 +5,7 @@
 
 #include "core/geometry/mesh_io.h"
 #include "core/image/image_io.h"
-#include "renderer/scene/scene.h"
+#include "core/scene/scene.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
@@ -190,7 +190,7 @@ TEST_F(SceneLoader, ListsEveryFileItReadsWithItsKey) {
       {"height.exr", "objects[1].displacement.height"},
       {"quad.obj", "objects[2].meso.tile"}};
   EXPECT_EQ(found, expected);  // not the brt key's assets: --mode brt adds those, a transfer writes them
-  EXPECT_EQ(input_paths(s).size(), expected.size());
+  EXPECT_EQ(input_paths(s.inputs).size(), expected.size());
 }
 
 TEST_F(SceneLoader, RefusesDuplicateObjectNamesAndNonFiniteObjNumbers) {

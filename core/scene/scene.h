@@ -1,7 +1,8 @@
 #pragma once
-// A loaded scene: what the JSON file describes, with meshes read, transformed to world
-// space and checked. The file format is documented in schemas/scene.schema.json and the
-// README; scene_loader.cpp is the only place that reads it.
+// A built scene: what the JSON file describes (core/scene/scene_description.h), with meshes
+// read, displaced, transformed to world space, instanced and checked. The file format is
+// documented in schemas/scene.schema.json and the README; scene_description.cpp is the
+// only place that reads it, scene_builder.cpp the only place that builds it.
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,11 +113,12 @@ struct Scene {
   Integrator integrator;
 };
 
-// The paths of scene.inputs.
-std::vector<std::string> input_paths(const Scene& scene);
+// The paths of a list of scene inputs.
+std::vector<std::string> input_paths(const std::vector<SceneInput>& inputs);
 
-// Reads and validates a scene file. Throws brt::Error naming the file and key path for an
-// unknown key, a wrong type or value, or a missing or unreadable referenced file.
+// Describes and builds a scene file (describe_scene, then build_scene). Throws brt::Error
+// naming the file and key path for an unknown key, a wrong type or value, or a missing or
+// unreadable referenced file.
 Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& json_text, const std::string& file, const std::string& base_dir);
 

@@ -1,4 +1,4 @@
-#include "core/asset/atomic_file.h"
+#include "core/util/atomic_file.h"
 
 #include <unistd.h>
 
