@@ -21,6 +21,7 @@ add_library(brt_compressor STATIC
   sky/sky_command.cpp
   info/info_command.cpp
   facts/scene_facts_command.cpp
+  facts/output_facts.cpp
   dataset/directions.cpp
   meso/periodic_tracer.cpp
   meso/signed_distance.cpp

@@ -14,8 +14,9 @@ PACKAGES=(
   # Loop subdivision of macro meshes; spherical triangulation of direction sets
   libosd-dev libqhull-dev
   libgtest-dev libbenchmark-dev
-  # brt-report: its plots, its config schema check, the grids' captions, and the test that opens index.html
-  python3 python3-matplotlib python3-jsonschema fonts-dejavu-core chromium
+  # brt-report: its plots, its config schema check, reading images (OIIO's Python module),
+  # the grids' captions, and the test that opens index.html
+  python3 python3-matplotlib python3-jsonschema python3-openimageio fonts-dejavu-core chromium
 )
 
 missing=()

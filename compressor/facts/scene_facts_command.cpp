@@ -15,7 +15,7 @@
 #include "compressor/mesh/mesh_topology.h"
 #include "core/meso/material_evaluation.h"
 #include "core/util/error.h"
-#include "core/scene/scene.h"
+#include "core/scene/scene_description.h"
 
 namespace brt {
 namespace {
@@ -61,7 +61,52 @@ nlohmann::json material_facts(const Material& m) {
   return out;
 }
 
-nlohmann::json scene_facts(const Scene& scene) {
+nlohmann::json rgb(Rgb c) { return {c.r, c.g, c.b}; }
+
+// A material as the transfer sees it: everything that changes its light transport.
+nlohmann::json material_description(const Material& m) {
+  return {{"type", type_of(m)},
+          {"albedo", rgb(m.bsdf.albedo)},
+          {"specular", rgb(m.bsdf.specular)},
+          {"roughness", m.bsdf.roughness},
+          {"ior", m.bsdf.ior},
+          {"emission", rgb(m.emission)},
+          {"plugin", m.plugin},
+          {"parameters", m.parameters_json},
+          {"asset", m.bi_scale.asset},
+          {"tile_size", m.bi_scale.tile_size}};
+}
+
+// What `brt-compress transfer` reads of a scene: its objects and their materials, and the
+// files they name, but neither the camera, the environment, the lights nor the
+// integrator, so that a step keyed on this is not rerun when only those change (relighting
+// and new views need no new precompute).
+nlohmann::json transfer_reads(const SceneDescription& d) {
+  nlohmann::json objects = nlohmann::json::array(), materials = nlohmann::json::object();
+  for (const ObjectDescription& o : d.objects) {
+    std::vector<double> transform;
+    for (const auto& row : o.transform.m) transform.insert(transform.end(), std::begin(row), std::end(row));
+    transform.insert(transform.end(), {o.transform.t.x, o.transform.t.y, o.transform.t.z});
+    nlohmann::json object = {{"name", o.name},
+                             {"mesh", o.mesh},
+                             {"smooth_normals", o.smooth_normals},
+                             {"transform", transform},
+                             {"material", o.material}};
+    if (o.displacement)
+      object["displacement"] = {{"height", o.displacement->height},
+                                {"scale", o.displacement->scale},
+                                {"subdivisions", o.displacement->subdivisions}};
+    if (o.meso) object["meso"] = {{"tile", o.meso->tile}, {"grid", o.meso->grid}, {"repeat", {o.meso->nx, o.meso->nz}}};
+    objects.push_back(object);
+  }
+  for (const Material& m : d.materials) materials[m.name] = material_description(m);
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const SceneInput& i : d.inputs)
+    if (i.path != d.file && i.path != d.environment_map) inputs.push_back(i.path);
+  return {{"inputs", inputs}, {"description", {{"objects", objects}, {"materials", materials}}}};
+}
+
+nlohmann::json scene_facts(const SceneDescription& description, const Scene& scene) {
   nlohmann::json inputs = nlohmann::json::array();
   for (const SceneInput& i : scene.inputs) inputs.push_back({{"path", i.path}, {"key", i.key}});
   nlohmann::json objects = nlohmann::json::array();
@@ -84,7 +129,8 @@ nlohmann::json scene_facts(const Scene& scene) {
           {"integrator", {{"max_depth", scene.integrator.max_depth}}},
           {"objects", objects},
           {"materials", materials},
-          {"brt", {{"transfer", scene.brt_transfer}, {"lighting", scene.brt_lighting}}}};
+          {"brt", {{"transfer", scene.brt_transfer}, {"lighting", scene.brt_lighting}}},
+          {"transfer", transfer_reads(description)}};
 }
 
 void print_summary(const nlohmann::json& f) {
@@ -112,15 +158,15 @@ Command add_scene_facts_command(CLI::App& parent) {
   app->add_flag("--json", *json, "print the facts as one JSON object (the format brt-report reads)");
   return {app, [path, as, json] {
             if ((*path == "-") != !as->empty()) throw Error("--as goes with SCENE - (a scene read from stdin)");
-            Scene scene;
+            SceneDescription description;
             if (*path == "-") {
               const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
               const std::string folder = std::filesystem::path(*as).parent_path().string();
-              scene = parse_scene(text, *as, folder.empty() ? "." : folder);
+              description = describe_scene_text(text, *as, folder.empty() ? "." : folder);
             } else {
-              scene = load_scene(*path);
+              description = describe_scene(*path);
             }
-            const nlohmann::json facts = scene_facts(scene);
+            const nlohmann::json facts = scene_facts(description, build_scene(description));
             if (*json)
               fmt::print("{}\n", facts.dump(1));
             else

@@ -1,7 +1,10 @@
 // brt-compress light: fits SRBF lighting to a lat-long HDR map and writes a .brt asset.
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include "compressor/commands.h"
+#include "compressor/facts/output_facts.h"
 #include "compressor/light/light_fit.h"
 #include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
@@ -49,6 +52,38 @@ LightingErrors errors_of(const LightingQuality& q) {
   return {q.l2, q.energy_ratio, q.irradiance_error, q.glossy_error};
 }
 
+nlohmann::json quality_facts(const LightingQuality& q, double seconds) {
+  return {{"relative_l2", q.l2},
+          {"energy_ratio", q.energy_ratio},
+          {"irradiance", q.irradiance_error},
+          {"glossy", q.glossy_error},
+          {"seconds", seconds}};
+}
+
+// What the report's table says, as data (the sidecar).
+nlohmann::json fit_facts(const LightArgs& args, const EnvironmentMap& map, const LightFit& fit) {
+  double widest = 0, narrowest = 0;
+  for (const Lobe& l : fit.lobes) narrowest = std::max(narrowest, l.bandwidth);
+  widest = fit.lobes.empty() ? 0 : fit.lobes.front().bandwidth;
+  for (const Lobe& l : fit.lobes) widest = std::min(widest, l.bandwidth);
+  return {{"input", args.input},
+          {"size", {map.image.width, map.image.height}},
+          {"negative_values_clamped", map.negative_values_clamped},
+          {"set", fit.uniform.size()},
+          {"icosphere_level", fit.level},
+          {"uniform_bandwidth", icosphere_bandwidth(fit.level)},
+          {"free_lobes", fit.free_count},
+          {"lobes", fit.lobes.size()},
+          {"bandwidth", {widest, narrowest}},
+          {"refine", {{"iterations", fit.refine_stats.iterations}, {"rounds", fit.refine_stats.rounds},
+                      {"samples", fit.refine_stats.samples}}},
+          {"uniform", quality_facts(fit.uniform_quality, fit.uniform_seconds)},
+          {"hybrid", fit.free_count > 0 ? quality_facts(fit.quality, fit.seconds) : nlohmann::json()},
+          {"sh", {{"order", fit.sh.order}, {"coefficients", (fit.sh.order + 1) * (fit.sh.order + 1)},
+                  {"fit", quality_facts(fit.sh.quality, fit.sh.seconds)}}},
+          {"seconds", fit.seconds}};
+}
+
 std::vector<std::pair<std::string, std::string>> parameters(const LightArgs& args, const Image& map) {
   return {{"input", args.input},
           {"input_size", fmt::format("{}x{}", map.width, map.height)},
@@ -59,7 +94,7 @@ std::vector<std::pair<std::string, std::string>> parameters(const LightArgs& arg
 }
 
 void run_light(const LightArgs& args, const Invocation& invocation) {
-  std::vector<std::string> outputs = {args.output};
+  std::vector<std::string> outputs = {args.output, sidecar_path(args.output)};
   if (!args.preview.empty()) {
     check_image_format(args.preview);
     outputs.push_back(args.preview);
@@ -86,13 +121,16 @@ void run_light(const LightArgs& args, const Invocation& invocation) {
   asset.negative_pixels_clamped = map.negative_values_clamped;
   asset.source_path = args.input;  // a renderer lighting a scene with it can tell another map
   asset.source_crc = file_crc32(args.input);
-  write_lighting_asset(args.output, asset,
+  // The asset, its sidecar and the preview appear together or not at all.
+  OutputGroup files;
+  write_lighting_asset(files.add(args.output), asset,
                        make_provenance(invocation.argc, invocation.argv, parameters(args, map.image)));
+  write_sidecar(files, args.output, fit_facts(args, map, fit));
+  if (!args.preview.empty())
+    write_image(render_latlong_average(fit.lobes, map.image.width, map.image.height), files.add(args.preview));
+  files.commit();
   fmt::print("wrote {}\n", args.output);
-  if (!args.preview.empty()) {
-    write_image(render_latlong_average(fit.lobes, map.image.width, map.image.height), args.preview);
-    fmt::print("wrote {}\n", args.preview);
-  }
+  if (!args.preview.empty()) fmt::print("wrote {}\n", args.preview);
 }
 
 }  // namespace

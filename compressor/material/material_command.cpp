@@ -6,7 +6,10 @@
 #include <filesystem>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
 #include "compressor/commands.h"
+#include "compressor/facts/output_facts.h"
 #include "compressor/dataset/dataset.h"
 #include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
@@ -67,8 +70,17 @@ std::string report_line(const char* what, const Tensor& x, const TensorAsset& t,
   return line;
 }
 
+// A compressed tensor's facts, with its raw size and the clusters asked for (the sidecar).
+nlohmann::json compressed_facts(const Tensor& x, const TensorAsset& t, const MaterialArgs& a) {
+  nlohmann::json f = tensor_facts(t);
+  f["raw_bytes"] = x.size() * sizeof(float);
+  f["clusters"] = t.model.clusters.size();
+  f["clusters_asked"] = a.method == "nsvd" ? 1 : std::min<std::size_t>(a.clusters, x.shape()[t.model.mode]);
+  return f;
+}
+
 void run_material(const MaterialArgs& a, const Invocation& invocation) {
-  check_output_paths({a.dataset}, {a.output});
+  check_output_paths({a.dataset}, {a.output, sidecar_path(a.output)});
   if (a.btf_ranks.size() != 5) throw Error("--btf-ranks: expected 5 ranks (light, view, x, y, rgb)");
   if (a.votf_ranks.size() != 3) throw Error("--votf-ranks: expected 3 ranks (view, x, y)");
   const MesoDataset d = read_dataset(a.dataset);
@@ -89,6 +101,8 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
   const Tensor btf = btf_tensor(d);
   m.btf = compress(btf, a.btf_ranks, 1, a);
   fmt::print("{}\n", report_line("BTF", btf, m.btf, a));
+  nlohmann::json facts = {
+      {"dataset", a.dataset}, {"method", a.method}, {"btf", compressed_facts(btf, m.btf, a)}, {"votf", nullptr}};
   std::string votf_note;
   if (d.votf.empty()) {
     votf_note = "none: the dataset has no VOTF";
@@ -99,6 +113,7 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
     const Tensor votf = votf_tensor(d);
     m.votf = compress(votf, a.votf_ranks, 0, a);
     fmt::print("{}\n", report_line("VOTF", votf, *m.votf, a));
+    facts["votf"] = compressed_facts(votf, *m.votf, a);
     votf_note = fmt::format("relative error {:.6g}", m.votf->relative_error);
   }
   if (!m.votf) fmt::print("VOTF: {}\n", votf_note);
@@ -116,7 +131,12 @@ void run_material(const MaterialArgs& a, const Invocation& invocation) {
       {"btf_relative_error", fmt::format("{:.6g}", m.btf.relative_error)},
       {"votf", votf_note}};
   for (const auto& [key, value] : d.generation) parameters.emplace_back("dataset." + key, value);
-  write_material_asset(a.output, m, make_provenance(invocation.argc, invocation.argv, parameters));
+  facts["votf_note"] = votf_note;
+  facts["seconds"] = seconds;
+  OutputGroup files;  // the asset and its sidecar together
+  write_material_asset(files.add(a.output), m, make_provenance(invocation.argc, invocation.argv, parameters));
+  write_sidecar(files, a.output, facts);
+  files.commit();
   fmt::print("wrote {}\n", a.output);
 }
 

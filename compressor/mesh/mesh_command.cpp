@@ -10,7 +10,10 @@
 #include <memory>
 #include <numeric>
 
+#include <nlohmann/json.hpp>
+
 #include "compressor/commands.h"
+#include "compressor/facts/output_facts.h"
 #include "compressor/mesh/atlas.h"
 #include "compressor/mesh/atlas_quality.h"
 #include "compressor/mesh/mesh_topology.h"
@@ -139,7 +142,8 @@ void check_surface(const TriangleMesh& mesh, const std::string& source) {
 void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   if (std::filesystem::path(a.output).extension() != ".obj")
     throw Error(a.output + ": --output must be an .obj file (the mesh is written as Wavefront OBJ)");
-  check_output_paths(a.input.empty() ? std::vector<std::string>{} : std::vector<std::string>{a.input}, {a.output});
+  check_output_paths(a.input.empty() ? std::vector<std::string>{} : std::vector<std::string>{a.input},
+                     {a.output, sidecar_path(a.output)});
   std::string source;
   const auto start = std::chrono::steady_clock::now();
   const TriangleMesh in = input_mesh(a, source);
@@ -171,7 +175,22 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   comments.insert(comments.end(), report.begin(), report.end());
   comments.push_back("uvs are world lengths (tile coordinates = uv / tile_size); tangent frames follow from the uvs");
   check_mesh(p.mesh, source + " (the result)");  // every value finite and within range before it is written
-  write_obj(p.mesh, a.output, comments);
+  const nlohmann::json facts = {{"source", source},
+                                {"vertices", p.mesh.vertex_count()},
+                                {"triangles", p.mesh.triangle_count()},
+                                {"levels", a.subdivide},
+                                {"charts", {{"kind", charts}, {"count", q.charts}, {"max_angle", a.max_chart_angle}}},
+                                {"seam_fraction", q.seam_fraction},
+                                {"uv_per_world", q.uv_per_world},
+                                {"stretch", {{"mean", q.stretch_mean}, {"p95", q.stretch_p95}}},
+                                {"flipped", q.flipped},
+                                {"uv_scale", {{"p05", q.scale_p05}, {"p95", q.scale_p95}}},
+                                {"degenerate_removed", p.degenerate},
+                                {"seconds", seconds}};
+  OutputGroup files;  // the mesh and its sidecar together
+  write_obj(p.mesh, files.add(a.output), comments);
+  write_sidecar(files, a.output, facts);
+  files.commit();
   fmt::print("wrote {} in {:.2f} s\n", a.output, seconds);
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compressor/commands.h"
+#include "compressor/facts/output_facts.h"
 #include "compressor/transfer/transfer_stages.h"
 #include "compressor/transfer/vertex_clusters.h"
 #include "core/asset/transfer_asset.h"
@@ -187,12 +188,13 @@ std::string resume_command(const Invocation& invocation) {
 
 void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_output_extension(a.output, ".brt", "--output");
-  check_output_paths({a.scene}, {a.output});
+  check_output_paths({a.scene}, {a.output, sidecar_path(a.output)});
   if (a.ranks.size() != 2 || a.ranks[0] < 1 || a.ranks[1] < 1)
     throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
   const auto start = std::chrono::steady_clock::now();
   const SceneDescription description = describe_scene(a.scene);
-  check_output_paths(input_paths(description.inputs), {a.output});  // the scene's meshes, materials, maps, ...
+  // the scene's meshes, materials, maps, ...
+  check_output_paths(input_paths(description.inputs), {a.output, sidecar_path(a.output)});
   const Scene scene = build_scene(description);
   const TransferScene ts(scene, !a.no_meso_visibility, a.unoccluded);
   const SrbfProjector projector(a.srbf, a.directions);
@@ -224,6 +226,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   asset.bounces = a.bounces;
   stage_start = std::chrono::steady_clock::now();
   std::uint64_t direct_rays = 0, bounce_rays = 0;
+  nlohmann::json objects = nlohmann::json::array();  // the sidecar's
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
     // Minutes at tens of thousands of vertices before the clustering's first iteration
     // reports: say what is being done.
@@ -245,6 +248,19 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
         object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(), object.projection_error,
         object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
         double(raw) / model_bytes(object.model.model));
+    objects.push_back({{"name", object.name},
+                       {"vertices", object.vertex_count},
+                       {"rows", 3 * object.light_basis_size},
+                       {"lobes", projector.lobe_count()},
+                       {"lobe_rank", bases[o].basis.cols()},
+                       {"projection_error", object.projection_error},
+                       {"clusters", object.model.model.clusters.size()},
+                       {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
+                       {"relative_error", object.compression_error},
+                       {"raw_bytes", raw},
+                       {"compressed_bytes", model_bytes(object.model.model)},
+                       {"direct_rays", f.direct_rays},
+                       {"bounce_rays", f.bounce_rays}});
     asset.objects.push_back(std::move(object));
   }
   const double compress_seconds = seconds_since(stage_start);
@@ -263,7 +279,28 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"k", std::to_string(a.k)},
       {"seed", std::to_string(a.seed)},
       {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)}};
-  write_transfer_asset(a.output, asset, make_provenance(invocation.argc, invocation.argv, parameters));
+  const nlohmann::json facts = {
+      {"scene", a.scene},
+      {"objects", objects},
+      {"srbf", a.srbf},
+      {"ranks", a.ranks},
+      {"method", a.method},
+      {"bounces", a.bounces},
+      {"grey", ts.grey()},
+      {"resumed", a.resume},
+      {"seconds",
+       {{"lobe_bases", basis_seconds},
+        {"direct", direct_seconds},
+        {"bounces", bounce_seconds},
+        {"precompute", basis_seconds + direct_seconds + bounce_seconds},
+        {"compression", compress_seconds},
+        {"total", seconds_since(start)}}},
+      {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
+      {"peak_memory_gb", peak_memory_gb()}};
+  OutputGroup files;  // the asset and its sidecar together
+  write_transfer_asset(files.add(a.output), asset, make_provenance(invocation.argc, invocation.argv, parameters));
+  write_sidecar(files, a.output, facts);
+  files.commit();
   checkpoint.remove();
   fmt::print(
       "compressed in {:.2f} s; wrote {} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",

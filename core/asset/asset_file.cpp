@@ -177,6 +177,14 @@ void finish_and_write(flatbuffers::FlatBufferBuilder& builder, const std::string
 
 }  // namespace asset_detail
 
+AssetHeader read_asset_header(const std::string& path) {
+  using namespace asset_detail;
+  const std::vector<std::uint8_t> bytes = read_verified(path);
+  const fb::Asset* asset = root(bytes);
+  return {payload_kind(asset->payload_type()), asset->format_major(), asset->format_minor(), bytes.size(),
+          read_provenance(asset->provenance())};
+}
+
 std::string describe_asset(const std::string& path) {
   using namespace asset_detail;
   const std::vector<std::uint8_t> bytes = read_verified(path);

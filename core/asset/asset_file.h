@@ -24,6 +24,18 @@ struct Provenance {
 Provenance make_provenance(int argc, const char* const* argv,
                            std::vector<std::pair<std::string, std::string>> parameters);
 
+// What an asset file is, read from its verified buffer: its payload's kind ("SRBF
+// lighting", "tensor model", "meso-structure material", "radiance transfer"), format
+// version, size and provenance. Throws brt::Error naming the file when it is not a valid
+// asset (the typed readers check the payload itself).
+struct AssetHeader {
+  std::string kind;
+  std::uint16_t format_major = 0, format_minor = 0;
+  std::size_t bytes = 0;
+  Provenance provenance;
+};
+AssetHeader read_asset_header(const std::string& path);
+
 // A human-readable account of an asset: kind, sizes, errors, provenance.
 // Throws brt::Error naming the file when it is not a valid asset.
 std::string describe_asset(const std::string& path);

@@ -6,6 +6,8 @@ import subprocess
 
 import matplotlib
 
+from . import images
+
 matplotlib.use("Agg")  # no display: files only
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -49,9 +51,7 @@ def error_vs_time(results, path):
 
 def _tile(image, exposure, line1, line2, gain, out):
     """One grid cell: the EXR at the scene's exposure in sRGB, TILE_WIDTH wide, a caption below."""
-    w = subprocess.run(["oiiotool", image, "--echo", "{TOP.width}x{TOP.height}"], capture_output=True,
-                       text=True, check=True).stdout.split()[0]
-    width, height = map(int, w.split("x"))
+    width, height = images.size(image)
     h = round(TILE_WIDTH * height / width)
     k = exposure * gain
     subprocess.run(["oiiotool", image, "--ch", "R,G,B", "--mulc", f"{k},{k},{k}", "--colorconvert", "linear", "sRGB",
@@ -72,10 +72,10 @@ def grid(cells, columns, path, work):
         if cell:
             _tile(*cell, tile)
         tiles.append(tile if cell else None)
-    size = subprocess.run(["oiiotool", next(t for t in tiles if t), "--echo", "{TOP.width}x{TOP.height}"],
-                          capture_output=True, text=True, check=True).stdout.split()[0]
+    width, height = images.size(next(t for t in tiles if t))
     blank = os.path.join(work, "blank.png")
-    subprocess.run(["oiiotool", "--create", size, "3", "-d", "uint8", "-o", blank], check=True, capture_output=True)
+    subprocess.run(["oiiotool", "--create", f"{width}x{height}", "3", "-d", "uint8", "-o", blank], check=True,
+                   capture_output=True)
     tiles = [t or blank for t in tiles]
     rows = (len(tiles) + columns - 1) // columns
     subprocess.run(["oiiotool"] + tiles + ["--mosaic:pad=6", f"{columns}x{rows}", "-o", path + ".tmp.png"],

@@ -2,11 +2,10 @@
 applied and said: README "brt-report" lists the steps and the rules."""
 
 import os
-import re
 
 from . import facts as facts_of
 from . import scenes
-from .steps import Step
+from .steps import Step, with_sidecar
 
 # What every scene entry of a config may set (README "brt-report", the config keys; their
 # types and ranges: schemas/report-config.schema.json).
@@ -57,8 +56,9 @@ def asset_steps(scene_path, name):
             why = {"meso": f"the dataset (BTF + VOTF) behind {asset}",
                    "material": f"the compressed material {asset} the scene names",
                    "mesh": f"the macro mesh {asset} (uvs, normals, subdivision)"}.get(kind, asset)
-            steps.append(Step(f"{name}.asset.{os.path.basename(asset)}.{k}", kind, why, ["brt-compress", "-q"] + args,
-                              outputs, inputs, folder, {"meso": 60, "material": 20}.get(kind, 5)))
+            argv = ["brt-compress", "-q"] + args
+            steps.append(Step(f"{name}.asset.{os.path.basename(asset)}.{k}", kind, why, argv,
+                              with_sidecar(argv, outputs), inputs, folder, {"meso": 60, "material": 20}.get(kind, 5)))
             if kind == "material":
                 material_recipes[os.path.normpath(os.path.join(folder, asset))] = args
     return steps, material_recipes
@@ -97,8 +97,8 @@ class ScenePlan:
 
     def add(self, step_id, kind, why, argv, outputs, inputs=(), estimate=1.0, skip="", cwd=".", checkpoint="",
             scene=""):
-        step = Step(f"{self.name}.{step_id}", kind, why, argv, list(outputs), list(inputs), cwd, estimate, skip,
-                    checkpoint, scene)
+        step = Step(f"{self.name}.{step_id}", kind, why, argv, with_sidecar(argv, outputs), list(inputs), cwd,
+                    estimate, skip, checkpoint, scene)
         self.steps.append(step)
         return step
 
@@ -189,8 +189,10 @@ class ScenePlan:
         out = self.path(f"transfer_{variant}.brt")
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
-        self.add(f"transfer.{variant}", "transfer", why, argv, [out], estimate=self._transfer_estimate() * scale,
-                 skip=skip, checkpoint=out + ".checkpoint", scene=scene_file)
+        step = self.add(f"transfer.{variant}", "transfer", why, argv, [out],
+                        estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint",
+                        scene=scene_file)
+        step.scene_reads = "transfer"
         if not skip:
             self.transfers[variant] = out
 
@@ -292,20 +294,3 @@ def _without(args, names):
             continue
         out.append(a)
     return out
-
-
-def parse_transfer_stdout(text):
-    """Table 9.4's transfer numbers from what `brt-compress transfer` printed."""
-    objects = []
-    for m in re.finditer(r"object '([^']*)': (\d+) vertices x (\d+) rows x (\d+) lobes, projection error ([\d.eE+-]+), "
-                         r"(\d+) clusters, relative error ([\d.eE+-]+), (\d+) -> (\d+) bytes", text):
-        objects.append({"name": m[1], "vertices": int(m[2]), "rows": int(m[3]), "lobes": int(m[4]),
-                        "projection_error": float(m[5]), "clusters": int(m[6]), "relative_error": float(m[7]),
-                        "raw_bytes": int(m[8]), "compressed_bytes": int(m[9])})
-    pre = re.search(r"precomputed \d+ objects?: lobe bases ([\d.]+) s, direct ([\d.]+) s(?:, \d+ bounces? ([\d.]+) s)?",
-                    text)
-    comp = re.search(r"compressed in ([\d.]+) s; .*peak memory ([\d.]+) GB", text)
-    return {"objects": objects,
-            "precompute_seconds": sum(float(x) for x in pre.groups() if x) if pre else None,
-            "compression_seconds": float(comp[1]) if comp else None,
-            "peak_gb": float(comp[2]) if comp else None}

@@ -1,5 +1,6 @@
 """The numbers of a finished run: per scene, Table 9.4's column and the error
-decomposition, read from the renders' JSON files and what the transfer printed."""
+decomposition, read from the JSON the tools wrote (the renders' OUT.json, the transfers'
+TRANSFER.brt.json)."""
 
 import csv
 import io
@@ -7,7 +8,6 @@ import json
 import math
 import os
 
-from .pipeline import parse_transfer_stdout
 from .steps import write_text
 
 
@@ -24,6 +24,18 @@ def render_stats(path):
             "error_image": j.get("error_image"), "invalid_samples": j.get("invalid_samples", 0)}
 
 
+def transfer_stats(path):
+    """A transfer's sidecar (brt-compress transfer writes TRANSFER.brt.json): its objects,
+    stage times and peak memory."""
+    try:
+        with open(path + ".json") as f:
+            j = json.load(f)
+    except OSError:
+        return None
+    return {"objects": j["objects"], "precompute_seconds": j["seconds"]["precompute"],
+            "compression_seconds": j["seconds"]["compression"], "peak_gb": j["peak_memory_gb"]}
+
+
 def time_to_error(progression, error):
     """Seconds the path tracer needs to reach `error`: a Monte Carlo error falls as
     1/sqrt(time), so error * sqrt(time) is fitted (least squares in log space) over the
@@ -36,15 +48,11 @@ def time_to_error(progression, error):
 
 
 class SceneResults:
-    def __init__(self, plan, stamps):
+    def __init__(self, plan):
         self.plan = plan
         self.name = plan.name
         self.renders = {role: render_stats(path) for role, path in plan.renders.items()}
-        self.transfers = {}
-        for variant in plan.transfers:
-            stamp = stamps.get(f"{plan.name}.transfer.{variant}")
-            if stamp:
-                self.transfers[variant] = parse_transfer_stdout(stamp["stdout"])
+        self.transfers = {variant: transfer_stats(path) for variant, path in plan.transfers.items()}
         self.progression = [self.renders[r] for r in sorted(self.renders, key=_spp_key)
                             if r.startswith("path_tracer_")]
 

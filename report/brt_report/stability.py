@@ -1,34 +1,42 @@
 """The stability suite: stiff and extreme inputs through the whole pipeline (lighting
 fit, material, transfer, the three renders), each case with what it measured against a
 documented bound (README "brt-report", "Stability suite"). Every case also requires that
-no image holds a NaN or Inf and that no tool printed one."""
+no image holds a NaN or Inf and that every number the tools wrote (their JSON facts) is
+finite."""
 
 import json
+import math
 import os
-import re
-import subprocess
 
-from .steps import Step, read_stamp, write_text
+from . import images
+from .steps import Step, with_sidecar, write_text
 
-# A non-finite number in what a tool printed; "PSNR inf dB" is an exact match (zero error).
-NON_FINITE = re.compile(r"(?<!PSNR )\b(nan|inf|infinity)\b", re.IGNORECASE)
 SIZE = 2.0  # the stability plane's side (world units)
 
 
-def image_stats(path):
-    """NaN and Inf counts and the largest value of an EXR (oiiotool --stats)."""
-    text = subprocess.run(["oiiotool", "--stats", path], capture_output=True, text=True, check=True).stdout
-
-    def numbers(name):
-        m = re.search(rf"Stats {name}: ([^\n(]*)", text)
-        return [float(x) for x in m[1].split()] if m else [float("nan")]
-
-    return {"nan": sum(numbers("NanCount")), "inf": sum(numbers("InfCount")), "max": max(numbers("Max"))}
+def facts(path):
+    """The JSON a tool wrote: a render's OUT.json, or an asset's sidecar ASSET.json."""
+    with open(path[:-4] + ".json" if path.endswith(".exr") else path + ".json") as f:
+        return json.load(f)
 
 
 def render_error(path):
-    with open(path[:-4] + ".json") as f:
-        return json.load(f)["error"]["relative"]
+    return facts(path)["error"]["relative"]
+
+
+def non_finite(value, where=""):
+    """Where a JSON value holds a number that is not finite (written as null by the tools,
+    NaN or Infinity by others); the keys whose absence is a plain null are skipped."""
+    if isinstance(value, dict):
+        return [p for k, v in value.items() if not (v is None and k in OPTIONAL) for p in non_finite(v, f"{where}.{k}")]
+    if isinstance(value, list):
+        return [p for i, v in enumerate(value) for p in non_finite(v, f"{where}[{i}]")]
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return [where]
+    return []
+
+
+OPTIONAL = {"hybrid", "votf", "reference", "error", "error_image"}  # null: not made, not a number
 
 
 class Suite:
@@ -49,8 +57,8 @@ class Suite:
         return os.path.join(self.dir, *parts)
 
     def add(self, sid, kind, why, argv, outputs, inputs=(), estimate=2, scene=""):
-        self.steps.append(Step(f"stability.{sid}", kind, why, argv, list(outputs), list(inputs), self.dir, estimate,
-                               scene=scene))
+        self.steps.append(Step(f"stability.{sid}", kind, why, argv, with_sidecar(argv, outputs), list(inputs), self.dir,
+                               estimate, scene=scene))
         return outputs[0]
 
     def compress(self, sid, why, args, out, inputs=(), estimate=2, scene=""):
@@ -81,6 +89,7 @@ class Suite:
         transfer = self.compress(f"transfer.{sid}", f"stability: {sid}: the transfer",
                                  ["transfer", scene, "--srbf", "162", "--directions", "2048", "--bounce-directions",
                                   "256"] + list(transfer_args), self.p(f"{sid}_transfer.brt"), scene=scene)
+        self.steps[-1].scene_reads = "transfer"
         gt = self.render(f"{sid}_gt", scene, "ground-truth", 16) if ground_truth else None
         brt = self.render(f"{sid}_brt", scene, "brt", 4, ["--transfer", transfer, "--lighting", lighting],
                           reference=gt)
@@ -145,8 +154,8 @@ class Suite:
         path = self.render("grazing_path", grazing, "path", 16)
         self.case("grazing views and lights", "a camera 0.5 degree above the plane; a sun 1 degree above the horizon",
                   "finite images (the views below the dataset's outer ring are clamped to it)",
-                  lambda: (f"BRT max {image_stats(b1)['max']:.3g}, low sun max {image_stats(b2)['max']:.3g}, "
-                           f"path max {image_stats(path)['max']:.3g}", True))
+                  lambda: (f"BRT max {images.stats(b1)['max']:.3g}, low sun max {images.stats(b2)['max']:.3g}, "
+                           f"path max {images.stats(path)['max']:.3g}", True))
 
         dense = self.compress("light.2562", "stability: 2562 uniform SRBFs", ["light", self.sky, "--set", "2562",
                                                                                "--free", "0"],
@@ -154,6 +163,7 @@ class Suite:
         t2562 = self.compress("transfer.2562", "stability: a transfer on 2562 SRBFs",
                               ["transfer", sun, "--srbf", "2562", "--directions", "16384", "--bounce-directions",
                                "256"], self.p("sun_transfer_2562.brt"), estimate=45, scene=sun)
+        self.steps[-1].scene_reads = "transfer"
         b2562 = self.render("sun_brt_2562", sun, "brt", 4, ["--transfer", t2562, "--lighting", dense], reference=gt)
         self.case("2562 SRBFs", "the densest uniform set the spec uses, for lighting and transfer",
                   "BRT vs ground truth within 1.5x of the 162-lobe transfer's (+0.02)",
@@ -169,7 +179,7 @@ class Suite:
         k1_brt, k1_gt = self.brt_chain("kcta_k1", k1_scene, sky)
         self.case("K-CTA with K = 1", "every view in one cluster: K-CTA reduces to CTA",
                   "material error within 1.05x of CTA's at the same ranks",
-                  lambda: _within(self._material_error("material.kcta_k1"), self._material_error("material"), 1.05, 1e-6))
+                  lambda: _within(self._material_error(k1), self._material_error(self.material), 1.05, 1e-6))
 
         r1 = self.compress("material.rank1", "stability: rank-1 BTF and VOTF",
                            ["material", self.dataset, "--clusters", "1", "--btf-ranks", "1,1,1,1,1", "--votf-ranks",
@@ -178,7 +188,7 @@ class Suite:
         r1_brt, _ = self.brt_chain("rank1", r1_scene, sky, ["--ranks", "1,1", "--clusters", "1"])
         self.case("rank-1 models", "rank-1 material and rank-1 transfer (lobes 1, vertices 1)",
                   "reported relative errors <= 1 (a best rank-1 fit never exceeds the data)",
-                  lambda: self._rank1_check("material.rank1", "transfer.rank1"))
+                  lambda: self._rank1_check(r1, self.p("rank1_transfer.brt")))
 
         height = self.add("height", "image", "stability: a smooth height field (no holes)",
                           ["oiiotool", "--pattern", "fill:topleft=0:topright=1:bottomleft=1:bottomright=0", "16x16", "1",
@@ -238,18 +248,11 @@ class Suite:
     def case(self, name, checks, bound, check):
         self.cases.append((name, checks, bound, check))
 
-    def stdout(self, sid):
-        """What step `stability.SID` printed when it ran ("" if it has not)."""
-        step = next(s for s in self.steps if s.id == f"stability.{sid}")
-        stamp = read_stamp(step)
-        return stamp["stdout"] if stamp else ""
-
     def lighting_info(self, asset):
-        """The fit's energy ratio and largest bandwidth, from `brt-compress info`."""
-        info = subprocess.run([self.tools["brt-compress"], "info", asset], capture_output=True, text=True).stdout
-        energy = re.search(r"energy ratio ([\d.eE+-]+)", info)
-        band = re.search(r"bandwidth [\d.eE+-]+ \.\. ([\d.eE+-]+)", info) or re.search(r"bandwidth ([\d.eE+-]+)", info)
-        return float(energy[1]) if energy else float("nan"), float(band[1]) if band else float("nan")
+        """The fit's energy ratio and largest bandwidth, from the light command's sidecar."""
+        f = facts(asset)
+        fit = f["hybrid"] or f["uniform"]
+        return fit["energy_ratio"], f["bandwidth"][1]
 
     def _fit_and_error(self, asset, brt, bound):
         energy, _ = self.lighting_info(asset)
@@ -261,22 +264,20 @@ class Suite:
         return (f"energy {energy:.6f}, largest lambda {top:.4g}", abs(energy - 1) < 1e-3 and 0 < top <= 1e6)
 
     def _black_check(self, brt, gt):
-        a, b = image_stats(brt)["max"], image_stats(gt)["max"]
+        a, b = images.stats(brt)["max"], images.stats(gt)["max"]
         return (f"BRT max {a:g}, ground truth max {b:g}", a == 0 and b == 0)
 
-    def _material_error(self, step):
-        m = re.search(r"BTF[^\n]*relative error ([\d.eE+-]+)", self.stdout(step))
-        return float(m[1]) if m else float("nan")
+    def _material_error(self, material):
+        return facts(material)["btf"]["relative_error"]
 
-    def _rank1_check(self, material_step, transfer_step):
-        btf = self._material_error(material_step)
-        t = [float(x) for x in re.findall(r"relative error ([\d.eE+-]+), \d+ ->", self.stdout(transfer_step))]
+    def _rank1_check(self, material, transfer):
+        btf = self._material_error(material)
+        t = [o["relative_error"] for o in facts(transfer)["objects"]]
         return (f"BTF {btf:.4f}, transfer {', '.join(f'{x:.4f}' for x in t)}",
                 btf <= 1 and bool(t) and all(x <= 1 for x in t))
 
     def _solid_check(self, material, brt, path):
-        info = subprocess.run([self.tools["brt-compress"], "info", material], capture_output=True, text=True).stdout
-        skipped = "coverage is complete" in info
+        skipped = facts(material)["votf"] is None
         error = _relative(brt, path)
         return (f"VOTF {'left out' if skipped else 'STORED'}, BRT vs path {error:.4f}", skipped and error < 0.3)
 
@@ -284,19 +285,22 @@ class Suite:
         """Rows (case, checks, measured, bound, ok), after the steps ran."""
         bad = []
         for img in self.images:
-            s = image_stats(img)
+            s = images.stats(img)
             if s["nan"] or s["inf"]:
                 bad.append(f"{os.path.basename(img)}: {s['nan']:.0f} NaN, {s['inf']:.0f} Inf")
-        for step in self.steps:
-            if NON_FINITE.search(self.stdout(step.id[len("stability."):])):
-                bad.append(f"{step.id} printed a non-finite number")
+        written = [o for step in self.steps for o in step.outputs if o.endswith(".json")]
+        for path in written:
+            with open(path) as f:
+                where = non_finite(json.load(f))
+            if where:
+                bad.append(f"{os.path.basename(path)}: not finite at {', '.join(where[:3])}")
         rows = [{"case": "every image and tool output", "checks": "no NaN or Inf anywhere",
-                 "measured": "; ".join(bad) or f"{len(self.images)} images, {len(self.steps)} steps: all finite",
+                 "measured": "; ".join(bad) or f"{len(self.images)} images, {len(written)} JSON facts: all finite",
                  "bound": "none", "ok": not bad}]
         for name, checks, bound, fn in self.cases:
             try:
                 measured, ok = fn()
-            except (OSError, ValueError, KeyError, subprocess.CalledProcessError) as e:
+            except (OSError, ValueError, KeyError, TypeError) as e:
                 measured, ok = f"could not measure: {e}", False
             rows.append({"case": name, "checks": checks, "measured": measured, "bound": bound, "ok": bool(ok)})
         return rows
@@ -309,14 +313,8 @@ class Suite:
 
 
 def _relative(image, reference):
-    """Relative L2 difference of two EXRs (oiiotool --diff's RMS over the reference's)."""
-    diff = subprocess.run(["oiiotool", image, reference, "--sub", "--abs", "--powc", "2", "--printstats"],
-                          capture_output=True, text=True, check=True).stdout
-    ref = subprocess.run(["oiiotool", reference, "--powc", "2", "--printstats"], capture_output=True, text=True,
-                         check=True).stdout
-    mean = lambda t: sum(float(x) for x in re.search(r"Stats Avg: ([^\n(]*)", t)[1].split())  # noqa: E731
-    r = mean(ref)
-    return (mean(diff) / r) ** 0.5 if r > 0 else float("inf")
+    """Relative L2 difference of two EXRs."""
+    return images.relative_difference(image, reference)
 
 
 def _below(x, bound):

@@ -40,10 +40,26 @@ class Step:
     skip: str = ""           # non-empty: left out of this run, and why
     checkpoint: str = ""     # a folder an interrupted run leaves (transfer): continue it, --resume
     scene: str = ""          # a scene file the step reads: every file it reads is an input too
+    # "all" of the scene, or only what a "transfer" reads of it (its objects and materials and
+    # their files: not the camera, environment or lights, which a relit or new view keeps)
+    scene_reads: str = "all"
 
 
 class StepFailed(RuntimeError):
     pass
+
+
+# brt-compress commands that write their facts beside their output as OUTPUT.json.
+SIDECAR_COMMANDS = {"light", "material", "transfer", "mesh"}
+
+
+def with_sidecar(argv, outputs):
+    """`outputs` and, for a command that writes one, its output's sidecar (the facts the
+    report reads)."""
+    command = next((a for a in argv[1:] if not a.startswith("-")), "")
+    if argv[0] == "brt-compress" and command in SIDECAR_COMMANDS:
+        return list(outputs) + [outputs[0] + ".json"]
+    return list(outputs)
 
 
 class Generated:
@@ -145,7 +161,7 @@ class Runner:
             facts = self.facts.of(step.scene)
             if facts is None:
                 return None
-            files += [i["path"] for i in facts["inputs"]]
+            files += facts["transfer"]["inputs"] if step.scene_reads == "transfer" else [i["path"] for i in facts["inputs"]]
         return list(dict.fromkeys(os.path.abspath(f) for f in files))
 
     def check_roots(self, steps):
@@ -173,6 +189,8 @@ class Runner:
                  "argv": [rel(a) if os.path.isabs(a) else a for a in step.argv],
                  "cwd": rel(step.cwd),
                  "inputs": {rel(p): self.hashes.of(p) for p in files}}
+        if step.scene and step.scene_reads == "transfer":  # the scene file itself is not an input
+            parts["scene"] = _relative_paths(self.facts.of(step.scene)["transfer"]["description"], rel)
         return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
 
     def output_hashes(self, step):
@@ -268,6 +286,15 @@ class Runner:
         write_text(stamp_path(step), json.dumps(stamp, indent=1))
         print(f"   ({seconds:.1f} s)", file=self.log)
         return stamp
+
+
+def _relative_paths(value, rel):
+    """A JSON value with every absolute path in it made relative (a moved tree keeps its keys)."""
+    if isinstance(value, dict):
+        return {k: _relative_paths(v, rel) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_relative_paths(v, rel) for v in value]
+    return rel(value) if isinstance(value, str) and os.path.isabs(value) else value
 
 
 def _move_folders_aside(outputs):

@@ -256,6 +256,38 @@ class ReportHardening(unittest.TestCase):
         self.assertEqual(planned["tiny.render.ground_truth"], "run", planned)
         self.assertEqual(set(self.plan().values()), {"reuse"})
 
+    def test_a_new_view_or_environment_reruns_the_renders_but_not_the_transfer(self):
+        """A transfer reads the objects and materials (scene-facts' "transfer" part), not the
+        camera or the environment: relighting and new views need no new precompute."""
+        self.assertEqual(self.code, 0, self.first)
+        with open(self.scene) as f:
+            original = f.read()
+        scene = json.loads(original)
+        try:
+            scene["camera"]["eye"] = [0.2, 1.5, 2.0]
+            with open(self.scene, "w") as f:
+                json.dump(scene, f)
+            planned = self.plan()
+            self.assertEqual(planned["tiny.transfer.cta"], "reuse", planned)
+            self.assertEqual(planned["tiny.light"], "reuse", planned)
+            self.assertEqual(planned["tiny.render.ground_truth"], "run", planned)
+            sky = os.path.join(self.dir, "other_sky.exr")
+            support.compress("sky", "-o", sky, "--size", "64", "32", "--sun-elevation", "50")
+            scene["environment"]["map"] = sky
+            with open(self.scene, "w") as f:
+                json.dump(scene, f)
+            planned = self.plan()
+            self.assertEqual(planned["tiny.transfer.cta"], "reuse", planned)
+            self.assertEqual(planned["tiny.light"], "run", planned)
+            scene["objects"][0]["transform"] = {"translate": [0, 0.01, 0]}
+            with open(self.scene, "w") as f:
+                json.dump(scene, f)
+            self.assertEqual(self.plan()["tiny.transfer.cta"], "run")  # what it does read
+        finally:
+            with open(self.scene, "w") as f:
+                f.write(original)
+        self.assertEqual(set(self.plan().values()), {"reuse"})
+
     def test_a_dry_run_writes_nothing(self):
         self.assertEqual(self.code, 0, self.first)
         fresh = os.path.join(self.dir, "fresh")
