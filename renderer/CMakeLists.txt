@@ -9,6 +9,7 @@ add_library(brt_renderer STATIC
   render/light_set.cpp
   render/render_scene.cpp
   render/path_tracer.cpp
+  render/surface_scattering.cpp
   render/render_loop.cpp
   render/animation.cpp)
 target_include_directories(brt_renderer PUBLIC ${PROJECT_SOURCE_DIR}/plugin/include)

@@ -15,6 +15,13 @@ std::atomic<bool> g_enabled{true};
 
 void Progress::set_enabled(bool enabled) { g_enabled = enabled; }
 
+void Progress::log(const std::string& line) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  fmt::print(stderr, "{}{}\n", ::isatty(STDERR_FILENO) ? "\r\033[K" : "", line);
+  std::fflush(stderr);
+}
+
 Progress::Progress(std::string label, std::size_t total)
     : label_(std::move(label)),
       total_(total == 0 ? 1 : total),

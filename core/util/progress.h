@@ -29,6 +29,9 @@ class Progress {
 
   // Globally silences every progress line (tests, --quiet).
   static void set_enabled(bool enabled);
+  // A line of the program's log on stderr, from any thread: on a terminal it clears the
+  // progress line first (which the next advance draws again below it).
+  static void log(const std::string& line);
 
  private:
   void draw(std::size_t done, bool final, bool status_changed = false);

@@ -27,29 +27,7 @@ std::uint32_t view_crc(const brt_mesh_view& m) {
   return mesh_arrays_crc32(m.positions, std::size_t(m.vertex_count) * 3, m.indices, std::size_t(m.triangle_count) * 3);
 }
 
-// Hits accept() kept on this thread, with their surface point and located view: the host
-// shades the hit a ray kept last (the closest), so shade() takes them from here instead of
-// interpolating the frame and walking the view triangulation again. A small table by hash,
-// since a packet of camera rays is filtered before any of them is shaded.
-struct KeptHit {
-  std::uint64_t owner = 0;  // ShadingInstance::id_ (0: empty)
-  std::uint32_t mesh_id = 0, triangle = 0;
-  float b1 = 0, b2 = 0, direction[3] = {0, 0, 0};
-  BiScaleSurface::Lookup lookup;
-  bool front = false;   // the ray arrived from the outer side: the located view is -direction
-  double coverage = 1;  // with visibility anti-aliasing, the covered fraction of its pixel
-};
-constexpr std::size_t kKeptHits = 32;
-thread_local KeptHit kept_hits[kKeptHits];
-
-KeptHit& kept_slot(const brt_hit& h) {
-  std::uint32_t b1 = 0, b2 = 0;
-  std::memcpy(&b1, &h.barycentric[0], 4);
-  std::memcpy(&b2, &h.barycentric[1], 4);
-  return kept_hits[((h.triangle * 2654435761u) ^ b1 ^ (b2 * 40503u)) % kKeptHits];
-}
-
-bool same_hit(const KeptHit& k, std::uint64_t owner, const brt_hit& h) {
+bool same_hit(const ShadingInstance::KeptHit& k, std::uint64_t owner, const brt_hit& h) {
   return k.owner == owner && k.front && k.mesh_id == h.mesh_id && k.triangle == h.triangle &&
          k.b1 == h.barycentric[0] && k.b2 == h.barycentric[1] && k.direction[0] == h.ray_direction[0] &&
          k.direction[1] == h.ray_direction[1] && k.direction[2] == h.ray_direction[2];
@@ -57,7 +35,9 @@ bool same_hit(const KeptHit& k, std::uint64_t owner, const brt_hit& h) {
 
 }  // namespace
 
-ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::string& base_dir) {
+ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::string& base_dir,
+                                 const brt_host_services* host)
+    : ray_states_(host && host->struct_size >= sizeof(brt_host_services) && host->abi_minor >= 6) {
   const nlohmann::json parsed = nlohmann::json::parse(parameters_json, nullptr, false);
   if (parsed.is_discarded()) throw Error("parameters: not valid JSON");
   JsonFields p(parsed, "parameters", "");
@@ -269,22 +249,24 @@ bool ShadingInstance::accept(const brt_hit& hit) const {
   } else if (!surface.stops(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, &lookup)) {
     return false;
   }
-  kept_slot(hit) = {id_,
-                    hit.mesh_id,
-                    hit.triangle,
-                    hit.barycentric[0],
-                    hit.barycentric[1],
-                    {hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]},
-                    lookup,
-                    dot(d, lookup.point.normal) < 0,
-                    covered};
+  KeptHit* k = hit.ray_kind == BRT_RAY_SHADOW ? nullptr : kept(hit);  // a shadow ray's hit is never shaded
+  if (k)
+    *k = {id_,
+          hit.mesh_id,
+          hit.triangle,
+          hit.barycentric[0],
+          hit.barycentric[1],
+          {hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]},
+          lookup,
+          dot(d, lookup.point.normal) < 0,
+          covered};
   return true;
 }
 
 double ShadingInstance::coverage(const brt_hit& hit) const {
   if (lambert() || !votf_ || !anti_aliased(hit)) return 1;
-  const KeptHit& k = kept_slot(hit);
-  if (same_hit(k, id_, hit)) return k.coverage;  // what accept() found for this hit
+  const KeptHit* k = kept(hit);
+  if (k && same_hit(*k, id_, hit)) return k->coverage;  // what accept() found for this hit
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   return mesh(hit.mesh_id)
       .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);
@@ -307,17 +289,17 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
     }
     return;
   }
-  const KeptHit& k = kept_slot(hit);
-  const bool kept = same_hit(k, id_, hit) && view[0] == -hit.ray_direction[0] && view[1] == -hit.ray_direction[1] &&
-                    view[2] == -hit.ray_direction[2];
-  const SurfacePoint p = kept ? k.lookup.point : b.surface->point(hit.triangle, b1, b2);
+  const KeptHit* k = keeps_every_hit() ? nullptr : kept(hit);  // accept() was asked, and wrote it
+  const bool reuse = k && same_hit(*k, id_, hit) && view[0] == -hit.ray_direction[0] &&
+                     view[1] == -hit.ray_direction[1] && view[2] == -hit.ray_direction[2];
+  const SurfacePoint p = reuse ? k->lookup.point : b.surface->point(hit.triangle, b1, b2);
   const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
   const float* const r[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
   // A camera ray's pixel footprint picks the mip level; a later path segment (a host
   // surface's bounce onto this one) has no pixel cone to go by: the texels themselves.
   const double footprint =
       hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
-  const DirectionWeights located = kept ? k.lookup.view : evaluator_->view_weights(v);
+  const DirectionWeights located = reuse ? k->lookup.view : evaluator_->view_weights(v);
   const Rgb L = evaluator_->shade(located, p.s, p.t, r, w, footprint);  // only the view's cluster rows
   // Compressed transfers can ring below zero.
   radiance[0] = static_cast<float>(std::max(0.0, L.r));

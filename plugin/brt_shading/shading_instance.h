@@ -51,7 +51,25 @@ namespace brt {
 
 class ShadingInstance {
  public:
-  ShadingInstance(const std::string& parameters_json, const std::string& base_dir);
+  // `host`: the host's services (ABI 1.6), or null for a host older than 1.6 (whose hits
+  // then have no ray state).
+  ShadingInstance(const std::string& parameters_json, const std::string& base_dir, const brt_host_services* host);
+  // Not movable: the evaluator refers to the material it holds.
+  ShadingInstance(const ShadingInstance&) = delete;
+  ShadingInstance& operator=(const ShadingInstance&) = delete;
+
+  // What accept() found for the hit it kept on a ray, in the ray's state (ABI 1.6): the
+  // host gives shade and coverage the state of the ray whose hit they are given, so they
+  // reuse its surface point and located view instead of interpolating the frame and
+  // walking the view triangulation again.
+  struct KeptHit {
+    std::uint64_t owner = 0;  // ShadingInstance::id_
+    std::uint32_t mesh_id = 0, triangle = 0;
+    float b1 = 0, b2 = 0, direction[3] = {0, 0, 0};
+    BiScaleSurface::Lookup lookup;
+    bool front = false;   // the ray arrived from the outer side: the located view is -direction
+    double coverage = 1;  // with visibility anti-aliasing, the covered fraction of its pixel
+  };
 
   // Refuses a mesh the transfer was not made for (name, vertex count, mesh CRC, uvs,
   // normals) or a transfer made for another material, tile size or Lambert albedo. The
@@ -90,6 +108,10 @@ class ShadingInstance {
   const BoundMesh& mesh(std::uint32_t id) const { return *meshes_[id]; }
 
   bool lambert() const { return evaluator_ == nullptr; }
+  // The ray's state of a hit from a host of ABI 1.6 or later, else null.
+  KeptHit* kept(const brt_hit& hit) const {
+    return ray_states_ && hit.struct_size >= sizeof(brt_hit) ? static_cast<KeptHit*>(hit.ray_state) : nullptr;
+  }
   // The share of uniformly sampled directions for a material lit from below: its light
   // from behind (a wool plate: 11 % of its light from the front), and a 3D structure's
   // BTF, per unit irradiance on a surface facing the light, does not vanish towards the
@@ -121,6 +143,7 @@ class ShadingInstance {
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
   void store(std::uint32_t mesh_id, BoundMesh mesh);
 
+  const bool ray_states_;  // the host gives each ray's state (ABI 1.6)
   std::string material_path_, transfer_path_;
   double tile_size_ = 0, pixel_angle_ = 0;
   bool path_ = false;  // mode "path"
@@ -134,7 +157,7 @@ class ShadingInstance {
   LobeSet map_lighting_, lighting_;                 // as fitted to the map; turned to world space
   float frame_rotation_[9] = {};                    // what lighting_ is turned by (row-major)
   std::vector<std::unique_ptr<BoundMesh>> meshes_;  // by mesh id; null where none is bound
-  // Distinct for every instance of the process (the key of its kept hits; an address can be reused).
+  // Distinct for every instance of the process (the owner of its kept hits; an address can be reused).
   const std::uint64_t id_ = next_id_++;
   static inline std::atomic<std::uint64_t> next_id_{1};
 };

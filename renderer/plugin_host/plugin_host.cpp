@@ -2,10 +2,13 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <iterator>
 
 #include "core/util/error.h"
+#include "core/util/progress.h"
 
 namespace brt {
 namespace {
@@ -69,58 +72,71 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::string& name,
 
 PluginLibrary::~PluginLibrary() { dlclose(handle_); }
 
-PluginLibrary::FrameFunction PluginLibrary::begin_frame() const {
-  // A table older than 1.1 is shorter: its begin_frame field is not there to read.
-  if (table_->abi_minor < 1 || table_->struct_size < BRT_SHADING_TABLE_SIZE_1_1) return nullptr;
-  return table_->begin_frame;
-}
+namespace {
+// The size of the table of each minor version (the end of that minor's fields).
+constexpr std::size_t kTableSize[] = {BRT_SHADING_TABLE_SIZE_1_0, BRT_SHADING_TABLE_SIZE_1_1, BRT_SHADING_TABLE_SIZE_1_2,
+                                      BRT_SHADING_TABLE_SIZE_1_3, BRT_SHADING_TABLE_SIZE_1_4, BRT_SHADING_TABLE_SIZE_1_5,
+                                      BRT_SHADING_TABLE_SIZE_1_6};
+static_assert(std::size(kTableSize) == BRT_SHADING_ABI_MINOR + 1, "a table size for every minor version");
+}  // namespace
 
-bool PluginLibrary::has_surface_model() const {
-  const brt_shading_plugin& t = *table_;
-  return t.abi_minor >= 2 && t.struct_size >= BRT_SHADING_TABLE_SIZE_1_2 && t.surface_model && t.eval && t.pdf &&
-         t.sample;
-}
-
-PluginLibrary::CoverageFunction PluginLibrary::coverage() const {
-  if (table_->abi_minor < 3 || table_->struct_size < BRT_SHADING_TABLE_SIZE_1_3) return nullptr;
-  return table_->coverage;
-}
-
-PluginLibrary::NeedsFunction PluginLibrary::accept_needs() const {
-  if (table_->abi_minor < 4 || table_->struct_size < BRT_SHADING_TABLE_SIZE_1_4) return nullptr;
-  return table_->accept_needs;
-}
-
-PluginLibrary::NeedsFunction PluginLibrary::shade_needs() const {
-  if (table_->abi_minor < 5 || table_->struct_size < sizeof(brt_shading_plugin)) return nullptr;
-  return table_->shade_needs;
-}
-
-void PluginInstance::begin_frame(const brt_frame& frame) const {
-  if (const PluginLibrary::FrameFunction f = library_->begin_frame()) f(instance_, &frame);
+bool PluginLibrary::has(int minor) const {
+  return minor <= BRT_SHADING_ABI_MINOR && table_->abi_minor >= minor && table_->struct_size >= kTableSize[minor];
 }
 
 PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std::string& parameters_json,
                                const std::string& base_dir, const std::string& material_name)
     : library_(std::move(library)), material_name_(material_name) {
+  const PluginLibrary& l = *library_;
+  services_ = {sizeof(brt_host_services), BRT_SHADING_ABI_MAJOR, BRT_SHADING_ABI_MINOR, this, &log, &occluded,
+               &intersect};
   char error[1024] = "";
-  instance_ = library_->table().create(parameters_json.c_str(), base_dir.c_str(), error, sizeof error);
+  const auto create_with_host = l.since(6, &brt_shading_plugin::create_with_host);
+  instance_ = create_with_host ? create_with_host(parameters_json.c_str(), base_dir.c_str(), &services_, error, sizeof error)
+                               : l.table().create(parameters_json.c_str(), base_dir.c_str(), error, sizeof error);
   error[sizeof error - 1] = '\0';
   if (!instance_)
-    throw Error("material '" + material_name + "': plugin '" + library_->table().name +
+    throw Error("material '" + material_name + "': plugin '" + l.table().name +
                 "' refused its parameters: " + (error[0] ? error : "(no message)"));
-  surface_model_ = library_->has_surface_model() && library_->table().surface_model(instance_) != 0;
-  coverage_ = library_->coverage();
-  accept_needs_ = library_->accept_needs();
-  shade_needs_ = library_->shade_needs();
+  const auto surface_model = l.since(2, &brt_shading_plugin::surface_model);
+  surface_model_ = surface_model && l.table().eval && l.table().pdf && l.table().sample && surface_model(instance_) != 0;
+  begin_frame_ = l.since(1, &brt_shading_plugin::begin_frame);
+  coverage_ = l.since(3, &brt_shading_plugin::coverage);
+  accept_needs_ = l.since(4, &brt_shading_plugin::accept_needs);
+  shade_needs_ = l.since(5, &brt_shading_plugin::shade_needs);
+  accept_hits_ = l.since(6, &brt_shading_plugin::accept_hits);
+  filters_hits_ = l.since(6, &brt_shading_plugin::filters_hits);
+  sample_weighted_ = l.since(6, &brt_shading_plugin::sample_weighted);
+  ray_state_size_ = l.since(6, &brt_shading_plugin::ray_state_size);
+  if (ray_state_size_ > BRT_MAX_RAY_STATE) {
+    l.table().destroy(instance_);
+    throw Error("plugin '" + std::string(l.table().name) + "' (" + l.path() + "): ray_state_size " +
+                std::to_string(ray_state_size_) + " bytes, expected at most " + std::to_string(BRT_MAX_RAY_STATE));
+  }
+}
+
+void PluginInstance::begin_frame(brt_frame frame) const {
+  frame.struct_size = sizeof(brt_frame);
+  if (begin_frame_) begin_frame_(instance_, &frame);
+}
+
+void PluginInstance::accept(const brt_hit* const* hits, std::uint32_t count, std::int32_t* keep) const {
+  if (accept_hits_) return accept_hits_(instance_, hits, count, keep);
+  for (std::uint32_t i = 0; i < count; ++i)
+    if (library_->table().accept_hit(instance_, hits[i]) == 0) keep[i] = 0;
+}
+
+bool PluginInstance::filters_hits(std::uint32_t mesh_id) const {
+  if (library_->has(6)) return !filters_hits_ || filters_hits_(instance_, mesh_id) != 0;
+  return !accept_needs_ || !(accept_needs_(instance_, mesh_id) & BRT_KEEPS_EVERY_HIT);
 }
 
 std::uint32_t PluginInstance::accept_needs(std::uint32_t mesh_id) const {
-  return accept_needs_ ? accept_needs_(instance_, mesh_id) : kEveryHitField;
+  return accept_needs_ ? accept_needs_(instance_, mesh_id) & kEveryHitField : kEveryHitField;
 }
 
 std::uint32_t PluginInstance::shade_needs(std::uint32_t mesh_id) const {
-  return shade_needs_ ? shade_needs_(instance_, mesh_id) : kEveryHitField;
+  return shade_needs_ ? shade_needs_(instance_, mesh_id) & kEveryHitField : kEveryHitField;
 }
 
 double PluginInstance::coverage(const brt_hit& hit) const {
@@ -133,13 +149,33 @@ PluginInstance::~PluginInstance() {
   if (instance_) library_->table().destroy(instance_);
 }
 
-void PluginInstance::bind_mesh(std::uint32_t mesh_id, const brt_mesh_view& mesh) {
+void PluginInstance::bind_mesh(std::uint32_t mesh_id, brt_mesh_view mesh) {
+  mesh.struct_size = sizeof(brt_mesh_view);
   char error[1024] = "";
   if (!library_->table().bind_mesh(instance_, mesh_id, &mesh, error, sizeof error)) {
     error[sizeof error - 1] = '\0';
     throw Error("material '" + material_name_ + "': plugin '" + library_->table().name + "' cannot bind object '" +
                 mesh.name + "': " + (error[0] ? error : "(no message)"));
   }
+}
+
+void PluginInstance::log(void* host, std::int32_t level, const char* message) {
+  const auto* self = static_cast<const PluginInstance*>(host);
+  Progress::log(std::string(level == BRT_LOG_WARNING ? "warning: " : "") + "plugin '" + self->library_->table().name +
+                "' (material '" + self->material_name_ + "'): " + (message ? message : ""));
+}
+
+void PluginInstance::occluded(void* host, const brt_ray* rays, std::uint32_t count, std::uint8_t* occluded) {
+  const PluginQueries* queries = static_cast<const PluginInstance*>(host)->queries_;
+  if (queries) return queries->occluded(rays, count, occluded);
+  std::fill_n(occluded, count, std::uint8_t{0});
+}
+
+void PluginInstance::intersect(void* host, const brt_ray* rays, std::uint32_t count, brt_hit* hits,
+                               std::uint32_t hit_size, std::uint8_t* found) {
+  const PluginQueries* queries = static_cast<const PluginInstance*>(host)->queries_;
+  if (queries) return queries->intersect(rays, count, hits, hit_size, found);
+  std::fill_n(found, count, std::uint8_t{0});
 }
 
 namespace {
@@ -165,14 +201,18 @@ double PluginInstance::pdf(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
   return library_->table().pdf(instance_, &hit, o, i);
 }
 
-bool PluginInstance::sample(const brt_hit& hit, Vec3 wo, double u1, double u2, Vec3& wi, double& pdf) const {
-  float o[3], i[3] = {0, 0, 0}, p = 0;
+bool PluginInstance::sample(const brt_hit& hit, Vec3 wo, double u1, double u2, Vec3& wi, Rgb& weight,
+                            double& pdf) const {
+  float o[3], i[3] = {0, 0, 0}, w[3] = {0, 0, 0}, p = 0;
   to_floats(wo, o);
-  if (!library_->table().sample(instance_, &hit, o, static_cast<float>(u1), static_cast<float>(u2), i, &p))
-    return false;
+  const float f1 = static_cast<float>(u1), f2 = static_cast<float>(u2);
+  const bool found = sample_weighted_ ? sample_weighted_(instance_, &hit, o, f1, f2, i, w, &p) != 0
+                                      : library_->table().sample(instance_, &hit, o, f1, f2, i, &p) != 0;
+  if (!found || !(p > 0)) return false;
   wi = {i[0], i[1], i[2]};
   pdf = p;
-  return p > 0;
+  weight = sample_weighted_ ? Rgb{w[0], w[1], w[2]} : (1 / pdf) * eval(hit, wo, wi);
+  return true;
 }
 
 }  // namespace brt

@@ -38,69 +38,102 @@ void accumulate(PixelStats& p, Rgb sample_radiance, int sample, std::uint64_t& i
   }
 }
 
-// A frame of one sample per pixel: the sample is the pixel (its variance 0), written
-// as it is instead of through the running statistics (a 48-byte record
-// written and read back per pixel: a quarter of a camera-ray frame's memory traffic).
-void store(float* rgb, Rgb sample_radiance, std::uint64_t& invalid) {
-  const Rgb L = finite_or_zero(sample_radiance, invalid);
-  rgb[0] = static_cast<float>(L.r);
-  rgb[1] = static_cast<float>(L.g);
-  rgb[2] = static_cast<float>(L.b);
-}
+// Where a frame's samples go: each pixel's running statistics, or, in a frame of one sample
+// per pixel, the mean image itself (the sample is the pixel, its variance 0: a 48-byte
+// record written and read back per pixel was a quarter of a camera-ray frame's memory
+// traffic).
+struct Film {
+  int width;
+  std::vector<PixelStats>* stats;
+  float* single;  // the mean image's floats, or null
+};
 
-// Samples [first, first + count) of every pixel of one tile, into `stats`, or into
-// `single` (the mean image's floats) when the frame has one sample per pixel: through a
-// tile of floats on the stack, copied out a row at a time at the end (stored pixel by pixel
-// into the image, whose rows of a tile lie a frame row apart, the host's 512² camera-ray
-// frame took 5.5 ms more than plain Embree packets instead of 3.6). Camera rays go to
-// Embree a row segment of up to 8 pixels at a time (one packet per sample), each sample's
-// stream drawn in the same order as a path traced alone (jitter, then the path).
-void render_tile(const PathContext& context, const CameraRays& camera, const Camera& cam, int tile, int first,
-                 int count, std::uint64_t seed, std::vector<PixelStats>& stats, float* single, std::uint64_t& rays,
-                 std::uint64_t& invalid) {
+// The pixels of one tile: [x0, x1) x [y0, y1).
+struct TileRect {
+  int x0, y0, x1, y1;
+  TileRect(int tile, const Camera& cam) {
+    const int tiles_x = (cam.width + kTile - 1) / kTile;
+    x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    x1 = std::min(x0 + kTile, cam.width), y1 = std::min(y0 + kTile, cam.height);
+  }
+};
+
+// One tile's share of the film, written by one thread. A single-sample frame goes through a
+// tile of floats on the stack, copied out a row at a time at the end (stored pixel by
+// pixel into the image, whose rows of a tile lie a frame row apart, the host's 512²
+// camera-ray frame took 5.5 ms more than plain Embree packets instead of 3.6).
+class TileFilm {
+ public:
+  TileFilm(const Film& film, const TileRect& rect) : film_(film), rect_(rect) {}
+  void add(int x, int y, int sample, Rgb radiance) {
+    if (film_.single) {
+      const Rgb L = finite_or_zero(radiance, invalid);
+      float* rgb = tile_rgb_ + 3 * ((y - rect_.y0) * kTile + x - rect_.x0);
+      rgb[0] = static_cast<float>(L.r), rgb[1] = static_cast<float>(L.g), rgb[2] = static_cast<float>(L.b);
+    } else {
+      accumulate((*film_.stats)[static_cast<std::size_t>(y) * film_.width + x], radiance, sample, invalid);
+    }
+  }
+  void finish() const {
+    if (!film_.single) return;
+    for (int y = rect_.y0; y < rect_.y1; ++y)
+      std::copy_n(tile_rgb_ + 3 * (y - rect_.y0) * kTile, 3 * (rect_.x1 - rect_.x0),
+                  film_.single + 3 * (std::size_t(y) * film_.width + rect_.x0));
+  }
+  std::uint64_t invalid = 0;  // non-finite samples, stored as 0
+
+ private:
+  const Film& film_;
+  const TileRect& rect_;
+  float tile_rgb_[3 * kTile * kTile];
+};
+
+// What every tile of a pass shares.
+struct Pass {
+  const PathContext& context;
+  const CameraRays& camera;
+  const Camera& cam;
+  int first, count;  // the samples [first, first + count) of every pixel
+  std::uint64_t seed;
+};
+
+// One tile's samples of a pass. Camera rays go to Embree a row segment of up to 8 pixels
+// at a time (one packet per sample), each sample's stream drawn in the same order as a
+// path traced alone (jitter, then the path).
+void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::uint64_t& rays) {
   constexpr int kPacket = RenderScene::kPacket;
-  const int tiles_x = (cam.width + kTile - 1) / kTile;
-  const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-  const int x1 = std::min(x0 + kTile, cam.width);
-  const Sampler::SeedKey seed_key(seed);
+  const Sampler::SeedKey seed_key(pass.seed);
   Sampler samplers[kPacket];  // an array, not a vector: the lanes' hashes interleave in registers
   Vec3 directions[kPacket];
   bool found[kPacket];
   SurfaceHit hits[kPacket];
-  const int y1 = std::min(y0 + kTile, cam.height);
-  float tile_rgb[3 * kTile * kTile];
-  for (int y = y0; y < y1; ++y)
-    for (int xs = x0; xs < x1; xs += kPacket) {
-      const int lanes = std::min(kPacket, x1 - xs);
-      for (int s = first; s < first + count; ++s) {
+  const PathContext& context = pass.context;
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int xs = rect.x0; xs < rect.x1; xs += kPacket) {
+      const int lanes = std::min(kPacket, rect.x1 - xs);
+      for (int s = pass.first; s < pass.first + pass.count; ++s) {
         double px[kPacket], py[kPacket];
         for (int i = 0; i < lanes; ++i) {
-          const std::uint64_t pixel = static_cast<std::uint64_t>(y) * cam.width + xs + i;
+          const std::uint64_t pixel = static_cast<std::uint64_t>(y) * pass.cam.width + xs + i;
           samplers[i] = Sampler(seed_key, pixel, static_cast<std::uint64_t>(s));
           px[i] = xs + i + samplers[i].next();
           py[i] = y + samplers[i].next();
         }
-        camera.directions(px, py, lanes, directions);
-        context.geometry.intersect_camera_packet(camera.origin(), directions, lanes, found, hits,
+        pass.camera.directions(px, py, lanes, directions);
+        context.geometry.intersect_camera_packet(pass.camera.origin(), directions, lanes, found, hits,
                                                  context.integrator.max_depth <= 1);
         for (int i = 0; i < lanes; ++i) {
           const SurfaceHit* hit = found[i] ? &hits[i] : nullptr;
           Rgb L;
           if (!trace_camera_path_end(context, directions[i], hit, rays, L)) {
             const PrimaryHit primary{hit};
-            L = trace_path(context, camera.origin(), directions[i], samplers[i], rays, &primary);
+            L = trace_path(context, pass.camera.origin(), directions[i], samplers[i], rays, &primary);
           }
-          const std::size_t pixel = static_cast<std::size_t>(y) * cam.width + xs + i;
-          if (single)
-            store(tile_rgb + 3 * ((y - y0) * kTile + xs + i - x0), L, invalid);
-          else
-            accumulate(stats[pixel], L, s, invalid);
+          film.add(xs + i, y, s, L);
         }
       }
     }
-  if (single)
-    for (int y = y0; y < y1; ++y)
-      std::copy_n(tile_rgb + 3 * (y - y0) * kTile, 3 * (x1 - x0), single + 3 * (std::size_t(y) * cam.width + x0));
+  film.finish();
 }
 
 }  // namespace
@@ -137,10 +170,14 @@ const RenderResult& FrameRenderer::render(const PathContext& context, const Came
     const auto pass_start = std::chrono::steady_clock::now();
     const int first = pass * per_pass, count = std::min(per_pass, options.spp - first);
     std::uint64_t rays = 0, invalid = 0;
+    const Film film{cam.width, &stats_, single ? result_.mean.rgb.data() : nullptr};
+    const Pass this_pass{context, camera, cam, first, count, options.seed};
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : rays, invalid)
     for (int tile = 0; tile < tiles; ++tile) {
-      render_tile(context, camera, cam, tile, first, count, options.seed, stats_,
-                  single ? result_.mean.rgb.data() : nullptr, rays, invalid);
+      const TileRect rect(tile, cam);
+      TileFilm tile_film(film, rect);
+      render_tile(this_pass, rect, tile_film, rays);
+      invalid += tile_film.invalid;
       progress.advance();
     }
     result_.rays += rays;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstring>
 #include <limits>
 #include <map>
 
@@ -17,6 +19,9 @@ struct RayContext {
   RTCIntersectContext base;
   brt_ray_kind kind;
   double travelled = 0;  // added to the distances plugins see (RenderScene::intersect)
+  // The hit records of the traced rays, by ray id, whose ray_state the filter hands the
+  // plugin; null for rays whose state nothing reads after (shadow rays, queries).
+  SurfaceHit* records = nullptr;
 };
 
 Vec3 interpolate3(const std::vector<float>& data, const std::uint32_t* i, double b1, double b2) {
@@ -68,10 +73,16 @@ RenderScene::RenderScene(const Scene& scene, const std::vector<std::string>& plu
   }
   top_->commit("building the scene's ray-tracing structure");
   scale_ = top_->scale();
-  for (const auto& plugin : plugins_) has_plugins_ = has_plugins_ || plugin != nullptr;
+  for (const auto& plugin : plugins_) {
+    has_plugins_ = has_plugins_ || plugin != nullptr;
+    if (plugin) plugin->serve(this);
+  }
 }
 
-RenderScene::~RenderScene() = default;
+RenderScene::~RenderScene() {
+  for (const auto& plugin : plugins_)
+    if (plugin) plugin->serve(nullptr);
+}
 
 void RenderScene::begin_frame(const brt_frame& frame) const {
   for (const auto& plugin : plugins_)
@@ -92,13 +103,14 @@ void RenderScene::add_plain_object(std::uint32_t index) {
                        object.mesh.uvs.empty() ? nullptr : object.mesh.uvs.data(),
                        tangents.data(),
                        object.mesh.indices.data(),
-                       object.name.c_str()};
+                       object.name.c_str(),
+                       sizeof(brt_mesh_view)};
     plugins_[object.material]->bind_mesh(index, view);
     // A mesh whose every hit the plugin keeps gets no filter (ABI 1.4): Embree then keeps
     // its hits without a call per candidate.
-    const std::uint32_t needs = plugin->accept_needs(index);
-    if (!(needs & BRT_KEEPS_EVERY_HIT)) {
-      bindings_.push_back(std::make_unique<FilterBinding>(FilterBinding{plugin, &object, index, needs}));
+    if (plugin->filters_hits(index)) {
+      bindings_.push_back(std::make_unique<FilterBinding>(
+          FilterBinding{plugin, &object, index, plugin->accept_needs(index), plugin->ray_state_size()}));
       binding = bindings_.back().get();
     }
   }
@@ -111,7 +123,7 @@ void RenderScene::add_plain_object(std::uint32_t index) {
   }
   if (placements_.size() <= id) placements_.resize(id + 1);
   const bool shades_itself = plugin && !plugin->surface_model();
-  const std::uint32_t shade_fields = shades_itself ? plugin->shade_needs(index) & kEveryHitField : kEveryHitField;
+  const std::uint32_t shade_fields = shades_itself ? plugin->shade_needs(index) : kEveryHitField;
   // A path's last vertex on a host surface adds only its emission, whose front-side test
   // needs the geometric normal: nothing where the object does not emit.
   const std::uint32_t last_fields = shades_itself ? shade_fields : object.emits(scene_.materials) ? kEveryHitField : 0u;
@@ -140,15 +152,24 @@ void RenderScene::add_instanced_object(std::uint32_t index) {
   device_.check("instancing meso tile '" + object.name + "'");
 }
 
-// Called by Embree for each candidate hit on a plugin object, for camera, indirect and
-// shadow rays; rejecting sets valid to 0 and traversal continues behind the surface.
+// Called by Embree for the candidate hits on a plugin object (up to 16 lanes, the valid
+// ones of a packet), for camera, indirect and shadow rays; rejecting sets valid to 0 and
+// traversal continues behind the surface. The plugin is asked about them all at once.
 void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
   const auto* binding = static_cast<const FilterBinding*>(args->geometryUserPtr);
   const auto* context = reinterpret_cast<const RayContext*>(args->context);
   const TriangleMesh& mesh = binding->object->mesh;
-  for (unsigned i = 0; i < args->N; ++i) {
+  constexpr unsigned kLanes = 16;
+  brt_hit hits[kLanes];
+  const brt_hit* asked[kLanes] = {};
+  std::int32_t keep[kLanes];
+  unsigned lane[kLanes], count = 0;
+  // States of rays nothing reads after (the plugin may still write them).
+  SurfaceHit::RayState scratch[kLanes];
+  for (unsigned i = 0; i < args->N && i < kLanes; ++i) {
     if (args->valid[i] == 0) continue;
-    brt_hit h{};
+    brt_hit& h = hits[count];
+    h = brt_hit{};
     h.mesh_id = binding->mesh_id;
     h.triangle = RTCHitN_primID(args->hit, args->N, i);
     h.barycentric[0] = RTCHitN_u(args->hit, args->N, i);
@@ -173,8 +194,17 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
                                      h.barycentric[1] * mesh.uvs[2 * tri[2] + c]);
     }
     h.ray_kind = context->kind;
-    if (!binding->plugin->accept(h)) args->valid[i] = 0;
+    h.struct_size = sizeof(brt_hit);
+    if (binding->ray_state_size > 0)
+      h.ray_state = context->records ? context->records[RTCRayN_id(args->ray, args->N, i)].ray_state.bytes
+                                     : scratch[count].bytes;
+    asked[count] = &h;
+    keep[count] = 1;
+    lane[count++] = i;
   }
+  binding->plugin->accept(asked, count, keep);
+  for (unsigned k = 0; k < count; ++k)
+    if (!keep[k]) args->valid[lane[k]] = 0;
 }
 
 bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit,
@@ -183,6 +213,7 @@ bool RenderScene::intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_k
   rtcInitIntersectContext(&context.base);
   context.kind = kind;
   context.travelled = travelled;
+  context.records = &hit;
   RTCRayHit r = make_ray(origin, direction, t_max);
   rtcIntersect1(top_->get(), &context.base, &r);
   if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
@@ -196,12 +227,14 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
   rtcInitIntersectContext(&context.base);
   context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   context.kind = BRT_RAY_CAMERA;
+  context.records = hits;
   alignas(32) RTCRayHit8 packet;
   alignas(32) int valid[kPacket];
   for (int i = 0; i < kPacket; ++i) {
     const bool active = i < count;
     valid[i] = active ? -1 : 0;
     set_packet_ray(packet, i, origin, active ? directions[i] : Vec3{0, 0, 1}, kInfinity);
+    packet.ray.id[i] = static_cast<unsigned>(i);  // the lane's record, for the filter
   }
   rtcIntersect8(valid, top_->get(), &context.base, &packet);
   for (int i = 0; i < count; ++i) {
@@ -289,7 +322,39 @@ brt_hit RenderScene::plugin_hit(const SurfaceHit& hit, Vec3 direction, brt_ray_k
   unit_direction(d, h.ray_direction);
   h.distance = static_cast<float>(travelled + hit.distance);
   h.ray_kind = kind;
+  h.struct_size = sizeof(brt_hit);
+  const PluginInstance* plugin = plugin_of(hit.material_index);
+  h.ray_state = plugin && plugin->ray_state_size() > 0 ? hit.ray_state.bytes : nullptr;
   return h;
+}
+
+namespace {
+Vec3 ray_point(const float* p) { return {p[0], p[1], p[2]}; }
+}  // namespace
+
+void RenderScene::occluded(const brt_ray* rays, std::uint32_t count, std::uint8_t* occluded) const {
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const brt_ray& r = rays[i];
+    const Vec3 d = ray_point(r.direction);
+    occluded[i] = r.t_max > r.t_min && this->occluded(ray_point(r.origin) + double(r.t_min) * d, d,
+                                                      double(r.t_max) - r.t_min);
+  }
+}
+
+void RenderScene::intersect(const brt_ray* rays, std::uint32_t count, brt_hit* hits, std::uint32_t hit_size,
+                            std::uint8_t* found) const {
+  SurfaceHit hit;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const brt_ray& r = rays[i];
+    const Vec3 d = ray_point(r.direction), o = ray_point(r.origin) + double(r.t_min) * d;
+    found[i] = r.t_max > r.t_min && intersect(o, d, double(r.t_max) - r.t_min, BRT_RAY_INDIRECT, hit);
+    if (!found[i]) continue;
+    hit.distance += r.t_min;  // along the caller's ray
+    brt_hit h = plugin_hit(hit, d, BRT_RAY_INDIRECT);
+    h.ray_state = nullptr;  // the query's ray is not the caller's
+    std::memcpy(reinterpret_cast<unsigned char*>(hits) + std::size_t(i) * hit_size, &h,
+                std::min<std::size_t>(hit_size, sizeof h));
+  }
 }
 
 }  // namespace brt

@@ -28,13 +28,21 @@ struct SurfaceHit {
   // does not emit, nothing. RenderScene::complete() fills the rest: trace_path does when the
   // path goes on.
   bool partial = false;
+  // The plugin's state of the ray that found this hit (ABI 1.6 brt_hit.ray_state): what its
+  // accept wrote, for its shade. Never initialised by the host (only the plugin reads it).
+  struct alignas(16) RayState {
+    unsigned char bytes[BRT_MAX_RAY_STATE];
+  };
+  mutable RayState ray_state;
 };
 
-class RenderScene {
+// The scene as the services of the ABI 1.6 see it is the same: RenderScene answers their
+// queries once built.
+class RenderScene : public PluginQueries {
  public:
   // Loads the plugins the scene's materials name (from `plugin_path`) and binds them.
   RenderScene(const Scene& scene, const std::vector<std::string>& plugin_path);
-  ~RenderScene();
+  ~RenderScene() override;
 
   const Scene& scene() const { return scene_; }
   // The top-level Embree scene, for baselines that cast rays without shading.
@@ -51,6 +59,10 @@ class RenderScene {
   void intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits,
                                bool last_vertex = false) const;
   bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
+  // The plugins' queries (ABI 1.6 brt_host_services): shadow rays and indirect rays.
+  void occluded(const brt_ray* rays, std::uint32_t count, std::uint8_t* occluded) const override;
+  void intersect(const brt_ray* rays, std::uint32_t count, brt_hit* hits, std::uint32_t hit_size,
+                 std::uint8_t* found) const override;
   // A partial hit record made whole: the same fields as intersect() gives.
   void complete(SurfaceHit& hit) const;
 
@@ -77,6 +89,7 @@ class RenderScene {
     const SceneObject* object;
     std::uint32_t mesh_id;
     std::uint32_t needs;  // the BRT_HIT_* fields the plugin's accept_hit reads
+    std::uint32_t ray_state_size;
   };
   void add_plain_object(std::uint32_t index);
   // `fields`: kEveryHitField for a whole record, else a partial one with those BRT_HIT_* fields.

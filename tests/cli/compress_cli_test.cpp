@@ -1,6 +1,7 @@
 // brt-compress as a user runs it: the happy path, and every kind of bad input refused
 // with a message naming the problem, a non-zero exit and no output file left behind.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <csignal>
 
@@ -66,7 +67,22 @@ TEST_F(CompressCli, SkyLightInfo) {
   EXPECT_NE(info.output.find("--free 8"), std::string::npos);
   EXPECT_NE(info.output.find("icosphere level 2 + 8 free lobes"), std::string::npos)
       << info.output;  // provenance keeps the command
-  EXPECT_EQ(dir.files(), (std::vector<std::string>{"preview.exr", "sky.brt", "sky.exr"}));
+  // The facts as JSON: the sidecar written with the asset, and info --json of the asset,
+  // agree with what the asset holds.
+  std::ifstream sidecar_file(dir.path("sky.brt.json"));
+  const nlohmann::json sidecar = nlohmann::json::parse(sidecar_file);
+  EXPECT_EQ(sidecar["lobes"], 170);
+  EXPECT_EQ(sidecar["free_lobes"], 8);
+  EXPECT_EQ(sidecar["size"], (nlohmann::json{128, 64}));
+  const CliRun facts = run("info --json " + dir.path("sky.brt"));
+  ASSERT_EQ(facts.exit_code, 0) << facts.output;
+  const nlohmann::json info_json = nlohmann::json::parse(facts.output);
+  EXPECT_EQ(info_json["kind"], "SRBF lighting");
+  EXPECT_EQ(info_json["lighting"]["lobes"], 170);
+  EXPECT_EQ(info_json["lighting"]["basis"], "hybrid");
+  EXPECT_DOUBLE_EQ(info_json["lighting"]["errors"]["relative_l2"].get<double>(), asset.errors.relative_l2);
+  EXPECT_DOUBLE_EQ(sidecar["hybrid"]["relative_l2"].get<double>(), asset.errors.relative_l2);
+  EXPECT_EQ(dir.files(), (std::vector<std::string>{"preview.exr", "sky.brt", "sky.brt.json", "sky.exr"}));
 }
 
 TEST_F(CompressCli, NanPixelIsRefusedAndNothingWritten) {

@@ -22,7 +22,8 @@ cmake -S "$source/tiny_host" -B "$work/host" -DCMAKE_PREFIX_PATH="$work/prefix" 
 cmake --build "$work/host" > /dev/null
 out=$("$work/host/tiny_host")
 echo "$out"
-grep -q "plugin brt_shading, ABI 1.5" <<< "$out"
+minor=$(sed -n 's/^#define BRT_SHADING_ABI_MINOR \([0-9]*\)$/\1/p' "$work/prefix/include/brt/shading_plugin.h")
+grep -q "plugin brt_shading, ABI 1.$minor," <<< "$out"
 grep -q "create refused: parameters: material: missing" <<< "$out"
 # The installed brt-render looks in ../lib/brt: a brt-mode render gets as far as the
 # plugin's own refusal of a missing transfer, not "plugin not found".

@@ -22,9 +22,9 @@ void shade(const brt_plugin_instance*, const brt_hit* hit, const float*, float r
 float coverage(const brt_plugin_instance*, const brt_hit* hit) { return hit->ray_kind == BRT_RAY_CAMERA ? 0.5f : 1.0f; }
 uint32_t shade_needs(const brt_plugin_instance*, uint32_t) { return 0; }  // shade reads the distance alone
 
-const brt_shading_plugin table = {sizeof(brt_shading_plugin),
+const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_5,
                                   BRT_SHADING_ABI_MAJOR,
-                                  BRT_SHADING_ABI_MINOR,
+                                  5,
                                   "test_layers",
                                   create,
                                   destroy,
@@ -38,7 +38,12 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   nullptr,
                                   coverage,
                                   nullptr,
-                                  shade_needs};
+                                  shade_needs,
+                                  0,  // past struct_size: never read
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
+                                  nullptr};
 
 }  // namespace
 

@@ -58,9 +58,9 @@ void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float*
 uint32_t accept_needs(const brt_plugin_instance* instance, uint32_t) { return instance->needs; }
 uint32_t shade_needs(const brt_plugin_instance* instance, uint32_t) { return instance->shade_needs; }
 
-const brt_shading_plugin table = {sizeof(brt_shading_plugin),
+const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_5,
                                   BRT_SHADING_ABI_MAJOR,
-                                  BRT_SHADING_ABI_MINOR,
+                                  5,
                                   "test_needs",
                                   create,
                                   destroy,
@@ -74,7 +74,12 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   nullptr,
                                   nullptr,
                                   accept_needs,
-                                  shade_needs};
+                                  shade_needs,
+                                  0,  // past struct_size: never read
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
+                                  nullptr};
 
 }  // namespace
 

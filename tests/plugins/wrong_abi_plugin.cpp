@@ -20,6 +20,11 @@ const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
                                   nullptr,
                                   nullptr,
                                   nullptr,
+                                  nullptr,
+                                  0,  // no ray state (ABI 1.6)
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
                                   nullptr};
 }
 

@@ -201,15 +201,110 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
   EXPECT_NE(by_path.find("expected a bare name"), std::string::npos) << by_path;
 }
 
-// The checker is a 1.0 plugin (its table ends at shade): it loads, renders (the tests
-// above) and is never asked for the 1.1 begin_frame it does not have.
-TEST(PluginHost, LoadsAnAbi10PluginWithoutItsLaterFunctions) {
-  auto library = PluginLibrary::load("test_checker", kPluginPath);
-  EXPECT_EQ(library->table().abi_minor, 0);
-  EXPECT_EQ(library->table().struct_size, BRT_SHADING_TABLE_SIZE_1_0);
-  EXPECT_EQ(library->begin_frame(), nullptr);
-  PluginInstance instance(library, "{}", ".", "tiles");
-  instance.begin_frame(brt_frame{});  // nothing to call: no read past the 1.0 table
+// A plane (x, z in [-5, 5], y = 0) of a test_abi_1_N plugin seen from below, a black
+// background; `blocker`: a host surface one unit above it over z < 0.
+RenderResult render_versioned(int minor, const std::string& parameters, bool blocker, test::TempDir& dir) {
+  test::write_quad_obj(dir.path("plane.obj"), 5, 0);
+  test::write_quad_obj(dir.path("blocker.obj"), 5, 1);
+  const std::string objects =
+      R"([{"name": "plane", "mesh": "plane.obj", "material": "m"})" +
+      std::string(blocker ? R"(, {"name": "blocker", "mesh": "blocker.obj", "material": "host",
+                                  "transform": {"translate": [0, 0, -5]}})"
+                          : "") +
+      "]";
+  return test::render_text(
+      R"({"camera": {"eye": [0, -20, 0], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov": 28.0724869, "resolution": [16, 16]},
+          "materials": {"m": {"type": "plugin", "plugin": "test_abi_1_)" +
+          std::to_string(minor) + R"(", "parameters": )" + parameters + R"(},
+                        "host": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+          "objects": )" + objects + R"(, "integrator": {"max_depth": 2}})",
+      dir.path(""), {1, 1, true, kPluginPath});
+}
+
+// The world x of a pixel's column, z of its row, on the plane (the view spans it exactly:
+// tan(fov / 2) = 5 / 20).
+double column_x(int x) { return -5 + 10 * (x + 0.5) / 16; }
+double row_z(int y) { return 5 - 10 * (y + 0.5) / 16; }
+
+// Every minor version of the ABI loads and renders with exactly the functions its table
+// has: each field past it aborts (tests/plugins/versioned_plugin.cpp), and each function
+// the host must call leaves a mark the shading shows. x < 0 is the plugin's hole (1.0
+// accept_hit, or 1.6 accept_hits); 1.1 shades 1 only after begin_frame; from 1.3 on a
+// camera hit covers half its pixel; 1.6 shades 1 only with the ray state its accept_hits
+// wrote for the hit and sized structs.
+TEST(PluginVersions, EveryMinorVersionLoadsAndIsCalledOnlyWithinItsTable) {
+  for (int minor = 0; minor <= BRT_SHADING_ABI_MINOR; ++minor) {
+    auto library = PluginLibrary::load("test_abi_1_" + std::to_string(minor), kPluginPath);
+    EXPECT_EQ(library->table().abi_minor, minor);
+    for (int m = 0; m <= BRT_SHADING_ABI_MINOR; ++m) EXPECT_EQ(library->has(m), m <= minor) << minor << " " << m;
+    test::TempDir dir;
+    const RenderResult r = render_versioned(minor, "{}", false, dir);
+    const double covered = minor >= 3 ? 0.5 : 1;
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x)
+        ASSERT_FLOAT_EQ(r.mean.at(x, y).r, column_x(x) < 0 ? 0 : covered) << "ABI 1." << minor << " " << x << " " << y;
+  }
+}
+
+// ABI 1.6: filters_hits alone says a mesh needs no filter; the BRT_KEEPS_EVERY_HIT bit in
+// accept_needs' answer means nothing from a 1.6 plugin (the plugin sets it the other way
+// round, and the hole stays where filters_hits asks for the filter).
+TEST(PluginVersions, Abi16FiltersHitsAloneDecidesWhetherAMeshIsFiltered) {
+  test::TempDir dir;
+  const RenderResult kept = render_versioned(6, R"({"keeps": true})", false, dir);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) ASSERT_FLOAT_EQ(kept.mean.at(x, y).r, 0.5f) << "no hole: " << x << " " << y;
+}
+
+// ABI 1.6 services: the plugin's shade asks the host's occluded and intersect about a ray
+// from its hit straight up; they agree with the scene (blocked by object 1 one unit up
+// over z < 0, free elsewhere) at every pixel, and its log line reaches stderr naming the
+// plugin and material.
+TEST(PluginVersions, Abi16ServicesTraceTheHostsSceneAndLogNamingThePlugin) {
+  test::TempDir dir;
+  testing::internal::CaptureStderr();
+  const RenderResult r = render_versioned(6, R"({"occlusion": true})", true, dir);
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("plugin 'test_abi_1_6' (material 'm'): created by a host of ABI 1.6 or later"),
+            std::string::npos)
+      << log;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      if (column_x(x) < 0) continue;  // the hole: the unlit blocker or nothing behind it
+      ASSERT_FLOAT_EQ(r.mean.at(x, y).r, row_z(y) < 0 ? 0 : 0.5f) << x << " " << y;
+    }
+}
+
+// ABI 1.6 sample_weighted: the host takes the weight from it (the plugin's (0.25, 0.5,
+// 0.75), which its sample, eval and pdf cannot give); a 1.2 plugin's weight is eval / pdf.
+TEST(PluginVersions, Abi16SampleWeightedGivesTheWeightOlderPluginsComputeByEvalOverPdf) {
+  for (const int minor : {2, 6}) {
+    auto library = PluginLibrary::load("test_abi_1_" + std::to_string(minor), kPluginPath);
+    const PluginInstance instance(library, R"({"surface": true})", ".", "m");
+    ASSERT_TRUE(instance.surface_model());
+    brt_hit hit{};
+    Vec3 wi;
+    Rgb weight;
+    double pdf = 0;
+    ASSERT_TRUE(instance.sample(hit, {0, 1, 0}, 0.3, 0.7, wi, weight, pdf));
+    EXPECT_NEAR(pdf, std::sqrt(0.7) / kPi, 1e-6);
+    EXPECT_NEAR(wi.y, std::sqrt(0.7), 1e-6);
+    const Rgb expected = minor == 6 ? Rgb{0.25, 0.5, 0.75} : Rgb{1, 1, 1};
+    EXPECT_NEAR(weight.r, expected.r, 1e-6) << minor;
+    EXPECT_NEAR(weight.g, expected.g, 1e-6) << minor;
+    EXPECT_NEAR(weight.b, expected.b, 1e-6) << minor;
+  }
+}
+
+// A 1.5 table's 1.6 fields are never read: its ray_state_size there is 0xFFFFFFFF (read,
+// the plugin would be refused) and its filters_hits aborts; what 1.4 and 1.5 declared holds.
+TEST(PluginVersions, AnOlderTablesFieldsPastItsEndAreNeverRead) {
+  auto library = PluginLibrary::load("test_abi_1_5", kPluginPath);
+  const PluginInstance instance(library, "{}", ".", "m");
+  EXPECT_EQ(instance.ray_state_size(), 0u);
+  EXPECT_TRUE(instance.filters_hits(0));
+  EXPECT_EQ(instance.accept_needs(0), static_cast<std::uint32_t>(BRT_HIT_UV));
+  EXPECT_EQ(instance.shade_needs(0), 0u);
 }
 
 TEST(PluginHost, PluginErrorsNameTheMaterial) {
@@ -220,7 +315,7 @@ TEST(PluginHost, PluginErrorsNameTheMaterial) {
   PluginInstance instance(library, "{}", ".", "tiles");
   const float p[3] = {0, 0, 0};
   const std::uint32_t tri[3] = {0, 0, 0};
-  const brt_mesh_view no_uvs{1, 1, p, p, nullptr, p, tri, "flat"};
+  const brt_mesh_view no_uvs{1, 1, p, p, nullptr, p, tri, "flat", sizeof(brt_mesh_view)};
   const std::string bind = test::error_of([&] { instance.bind_mesh(0, no_uvs); });
   EXPECT_NE(bind.find("needs a mesh with uvs"), std::string::npos) << bind;
 }

@@ -1,6 +1,7 @@
 #include "tests/renderer/render_helpers.h"
 
 #include "renderer/bi_scale/ground_truth.h"
+#include "renderer/render/animation.h"
 
 #include <cmath>
 #include <fstream>
@@ -58,6 +59,7 @@ RenderResult render_text(const std::string& json, const std::string& dir, const 
   const EnvironmentLight environment(scene.environment, s.env_importance);
   const LightSet lights(scene, environment);
   const PathContext context{geometry, lights, environment, scene.integrator};
+  geometry.begin_frame(frame_at(0, environment.rotation_degrees()));  // as brt-render does before every frame
   return render_image(context, scene.camera, {s.spp, 0, s.seed});
 }
 
