@@ -21,6 +21,7 @@
 
 #include "compressor/transfer/srbf_projection.h"
 #include "compressor/transfer/transfer_scene.h"
+#include "core/sphere/fibonacci.h"
 #include "core/trace/embree_device.h"
 #include "core/util/progress.h"
 

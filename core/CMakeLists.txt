@@ -5,6 +5,8 @@ add_library(brt_core STATIC
   util/crc.cpp
   util/memory_budget.cpp
   util/program.cpp
+  math/eigen_pairs.cpp
+  sphere/fibonacci.cpp
   sphere/icosphere.cpp
   sphere/latlong.cpp
   srbf/gaussian.cpp
@@ -24,6 +26,9 @@ add_library(brt_core STATIC
   json/json_fields.cpp
   meso/direction_interpolation.cpp
   meso/material_evaluation.cpp
+  meso/light_basis.cpp
+  meso/light_weight_table.cpp
+  meso/votf_field.cpp
   meso/bi_scale_surface.cpp
   runtime/vertex_radiance.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 
 #include "compressor/light/lobe_weights.h"
 #include "core/math/constants.h"
+#include "core/sphere/fibonacci.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
 #include "core/util/parallel.h"
@@ -86,18 +87,8 @@ std::vector<Rgb> lobe_irradiance(const LobeSet& lobes, const std::vector<Vec3>& 
 
 }  // namespace
 
-std::vector<Vec3> fibonacci_directions(int n) {
-  std::vector<Vec3> out;
-  const double golden_angle = kPi * (3 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double y = 1 - (2 * i + 1.0) / n, r = std::sqrt(std::max(0.0, 1 - y * y));
-    out.push_back({r * std::cos(golden_angle * i), y, r * std::sin(golden_angle * i)});
-  }
-  return out;
-}
-
 LightingReference::LightingReference(const Image& map)
-    : map_(map), energy_(latlong_energy(map)), normals_(fibonacci_directions(kNormals)) {
+    : map_(map), energy_(latlong_energy(map)), normals_(fibonacci_sphere(kNormals)) {
   const LatLongGrid grid{map.width, map.height};
   std::vector<Vec3> directions = grid.directions();
   std::vector<Rgb> weighted(directions.size());

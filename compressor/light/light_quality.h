@@ -46,7 +46,4 @@ class LightingReference {
   std::vector<Rgb> irradiance_, glossy_;
 };
 
-// n directions evenly spread over the sphere (a Fibonacci spiral about +Y).
-std::vector<Vec3> fibonacci_directions(int n);
-
 }  // namespace brt

@@ -31,33 +31,10 @@ Eigen::MatrixXd distances_to_means(const Eigen::MatrixXd& g, const std::vector<i
   return d;
 }
 
-// k-means++: each next seed is drawn among the slices not yet identical to a seed, with
-// probability proportional to its squared distance to the nearest seed. Stops early when
-// every slice is identical to some seed.
+// k-means++ among the slices; slices identical to a seed are never drawn.
 std::vector<int> seed_clusters(const Eigen::MatrixXd& g, int clusters, std::uint64_t seed) {
-  const int n = static_cast<int>(g.rows());
-  const double same = identical_below(g);
-  SplitMix64 random{seed};
-  std::vector<int> seeds = {std::min(n - 1, static_cast<int>(random.uniform() * n))};
-  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  while (static_cast<int>(seeds.size()) < clusters) {
-    for (int s = 0; s < n; ++s) {
-      nearest[s] = std::min(nearest[s], distance2(g, s, seeds.back()));
-      if (nearest[s] <= same) nearest[s] = 0;  // a seed, or identical to one: never drawn
-    }
-    const double total = nearest.sum();
-    if (total <= 0) break;
-    double target = random.uniform() * total;
-    int pick = -1;
-    for (int s = 0; s < n; ++s) {
-      if (nearest[s] <= 0) continue;
-      pick = s;  // the last candidate takes whatever rounding leaves of the target
-      if (target < nearest[s]) break;
-      target -= nearest[s];
-    }
-    seeds.push_back(pick);
-  }
-  return seeds;
+  return kmeans_plus_plus(static_cast<int>(g.rows()), clusters, seed, identical_below(g),
+                          [&](int a, int b) { return distance2(g, a, b); });
 }
 
 // Gives every empty cluster the slice farthest from its own cluster's mean, taken from a

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/math/eigen_pairs.h"
 #include "core/math/random.h"
 #include "core/tensor/tensor_ops.h"
 #include "core/util/error.h"
@@ -31,20 +32,8 @@ Tensor project_except(const Tensor& x, const std::vector<Eigen::MatrixXd>& facto
   return y.size() ? y : x;
 }
 
-// Leading `rank` eigenvectors of a symmetric matrix, in decreasing eigenvalue order, with
-// a deterministic sign (largest-magnitude entry positive).
 Eigen::MatrixXd leading_eigenvectors(const Eigen::MatrixXd& symmetric, std::size_t rank) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
-  const Eigen::Index n = symmetric.rows();
-  Eigen::MatrixXd out(n, static_cast<Eigen::Index>(rank));
-  for (std::size_t k = 0; k < rank; ++k) {
-    Eigen::VectorXd v = solver.eigenvectors().col(n - 1 - static_cast<Eigen::Index>(k));  // ascending order
-    Eigen::Index largest = 0;
-    v.cwiseAbs().maxCoeff(&largest);
-    if (v[largest] < 0) v = -v;
-    out.col(static_cast<Eigen::Index>(k)) = v;
-  }
-  return out;
+  return leading_eigenpairs(symmetric, static_cast<Eigen::Index>(rank)).vectors;
 }
 
 // x x_n U_n^T for every mode: the core of x in the given factors.
@@ -103,11 +92,7 @@ Eigen::MatrixXd randomized_left_vectors(const Tensor& x, int mode, std::size_t r
 Eigen::MatrixXd leading_left_vectors(const Tensor& x, int mode, std::size_t rank, std::size_t gram_limit) {
   if (x.dim(mode) <= gram_limit) return leading_eigenvectors(mode_gram(x, mode), rank);
   Eigen::MatrixXd u = randomized_left_vectors(x, mode, rank);
-  for (Eigen::Index c = 0; c < u.cols(); ++c) {  // the same sign rule as leading_eigenvectors
-    Eigen::Index largest = 0;
-    u.col(c).cwiseAbs().maxCoeff(&largest);
-    if (u(largest, c) < 0) u.col(c) = -u.col(c);
-  }
+  sign_by_largest_entry(u);  // as the eigenvectors are
   return u;
 }
 

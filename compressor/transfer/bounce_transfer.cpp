@@ -3,8 +3,6 @@
 #include <cmath>
 
 #include "core/math/constants.h"
-#include "core/util/parallel.h"
-#include "core/util/progress.h"
 
 namespace brt {
 namespace {
@@ -12,7 +10,8 @@ namespace {
 // The light of the previous order arriving along one direction: per channel a row over
 // the lobes (the first `channels`: 1 in a grey scene, where the others equal it).
 bool arriving(const TransferScene& scene, const TransferOrder& previous, std::size_t receiver, Vec3 origin,
-              Vec3 direction, int channels, std::vector<float>& weights, Eigen::RowVectorXf out[3]) {
+              Vec3 direction, int channels, std::vector<float>& weights, EvaluationScratch& scratch,
+              Eigen::RowVectorXf out[3]) {
   TransferScene::Hit hit;
   if (!scene.first_hit(origin, direction, hit)) return false;
   const TransferObject& q = scene.objects()[hit.object];
@@ -20,7 +19,7 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, std::si
   if (!(dot(q.normal(hit.triangle, hit.b1, hit.b2), direction) < 0) && !q.seen_from_below()) return false;
   const std::size_t rows = q.light_basis_size();
   weights.resize(3 * rows);
-  q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * direction, weights.data());
+  q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * direction, weights.data(), scratch);
   const std::uint32_t* corner = &q.object->mesh.indices[3 * hit.triangle];
   const double b[3] = {1 - hit.b1 - hit.b2, hit.b1, hit.b2};
   for (int ch = 0; ch < channels; ++ch) {
@@ -49,6 +48,7 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
   const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
   std::vector<float> basis(rows), weights, u;
+  EvaluationScratch scratch;
   std::vector<Eigen::RowVectorXf> w[3];
   Eigen::RowVectorXf light[3];
   const int channels = scene.grey() ? 1 : 3;
@@ -56,7 +56,7 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
     const bool above = dot(d, frame.normal) > 0;
     if (!above && !scene.gathers_below(object)) continue;
     ++rays;
-    if (!arriving(scene, previous, object, above ? frame.origin : frame.origin_below, d, channels, weights, light))
+    if (!arriving(scene, previous, object, above ? frame.origin : frame.origin_below, d, channels, weights, scratch, light))
       continue;
     t.light_basis(frame.to_tile(d), basis.data());
     u.insert(u.end(), basis.begin(), basis.end());
@@ -73,51 +73,6 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
   }
   for (int ch = channels; ch < 3; ++ch) out[ch] = out[0];
   return out;
-}
-
-TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& projector, double* projection_error,
-                           std::uint64_t* rays) {
-  TransferOrder order;
-  double norm_weighted = 0, count = 0;
-  for (std::size_t o = 0; o < scene.objects().size(); ++o) {
-    DirectTransfer d = direct_transfer(scene, o, projector);
-    norm_weighted += d.projection_error * static_cast<double>(d.vertices.size());
-    count += static_cast<double>(d.vertices.size());
-    if (rays) *rays += d.rays;
-    std::vector<RgbTransfer> vertices;
-    vertices.reserve(d.vertices.size());
-    for (Eigen::MatrixXf& m : d.vertices) vertices.push_back({m, m, m});
-    order.objects.push_back(std::move(vertices));
-  }
-  if (projection_error) *projection_error = count > 0 ? norm_weighted / count : 0;
-  return order;
-}
-
-TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& previous, int directions,
-                           std::uint64_t* rays) {
-  const std::vector<Vec3> dirs = fibonacci_sphere(directions);
-  TransferOrder order;
-  for (std::size_t o = 0; o < scene.objects().size(); ++o) {
-    const TransferObject& t = scene.objects()[o];
-    const std::size_t n = t.object->mesh.vertex_count();
-    std::vector<RgbTransfer> vertices(n);
-    std::vector<std::uint64_t> counts(n, 0);
-    Progress progress("bounce transfer of '" + t.object->name + "'", n);
-    WorkerErrors errors;
-#pragma omp parallel for schedule(dynamic, 16)
-    for (std::size_t v = 0; v < n; ++v)
-      errors.run(v, [&] {
-        vertices[v] = bounce_vertex(scene, previous, o, v, dirs, counts[v]);
-        progress.advance();
-      });
-    errors.rethrow();
-    progress.finish();
-    if (rays)
-      for (std::uint64_t c : counts) *rays += c;
-    order.objects.push_back(std::move(vertices));
-  }
-  order.change = previous.change;
-  return order;
 }
 
 }  // namespace brt

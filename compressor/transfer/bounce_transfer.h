@@ -24,18 +24,9 @@ struct TransferOrder {
   std::vector<std::vector<Eigen::MatrixXf>> change;
 };
 
-// The direct transfer of every object as an order (the same matrix in each channel).
-TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& projector, double* projection_error,
-                           std::uint64_t* rays);
-
 // Vertex v of `object` in the next order, sampling the lattice directions `dirs` above its
 // tangent plane (all of them for a material lit from below); counts its rays.
 RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
                           const std::vector<Vec3>& dirs, std::uint64_t& rays);
-
-// The next order, sampling `directions` lattice directions over the sphere (those above
-// each vertex's tangent plane). Deterministic at any thread count.
-TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& previous, int directions,
-                           std::uint64_t* rays);
 
 }  // namespace brt

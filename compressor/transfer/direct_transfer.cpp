@@ -2,9 +2,6 @@
 
 #include <cmath>
 
-#include "core/util/parallel.h"
-#include "core/util/progress.h"
-
 namespace brt {
 
 constexpr std::size_t kErrorEvery = 16;
@@ -41,33 +38,6 @@ DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::
   r.norm2 = f.squaredNorm();
   r.residual2 = (f - fit).squaredNorm();
   return r;
-}
-
-DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, const SrbfProjector& projector) {
-  const TransferObject& t = scene.objects()[object];
-  const std::size_t n = t.object->mesh.vertex_count();
-  DirectTransfer out;
-  out.vertices.resize(n);
-  std::vector<DirectVertex> results(n);
-  Progress progress("direct transfer of '" + t.object->name + "'", n);
-  WorkerErrors errors;
-#pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t v = 0; v < n; ++v)
-    errors.run(v, [&] {
-      results[v] = direct_vertex(scene, object, v, projector);
-      progress.advance();
-    });
-  errors.rethrow();
-  progress.finish();
-  double norm2 = 0, residual2 = 0;
-  for (std::size_t v = 0; v < n; ++v) {  // in vertex order: the same sums at any thread count
-    out.vertices[v] = results[v].inner * projector.inverse_gram();
-    norm2 += results[v].norm2;
-    residual2 += results[v].residual2;
-    out.rays += results[v].rays;
-  }
-  out.projection_error = norm2 > 0 ? std::sqrt(residual2 / norm2) : 0;
-  return out;
 }
 
 }  // namespace brt

@@ -11,12 +11,6 @@
 
 namespace brt {
 
-struct DirectTransfer {
-  std::vector<Eigen::MatrixXf> vertices;  // per vertex: light basis rows x lobes
-  double projection_error = 0;            // relative L2 of f against its projection (every 16th vertex)
-  std::uint64_t rays = 0;
-};
-
 // One vertex's direct transfer before the Gram solve: inner(r, k) = integral of row r of
 // f times G_k, so that the transfer is inner * Gram^-1 (the stages fold Gram^-1 into the
 // lobe basis instead of paying a lobes x lobes product per vertex). With the squared norms
@@ -29,8 +23,5 @@ struct DirectVertex {
 };
 DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
                            const SrbfProjector& projector);
-
-// Every vertex of an object. Deterministic at any thread count (vertices are independent).
-DirectTransfer direct_transfer(const TransferScene& scene, std::size_t object, const SrbfProjector& projector);
 
 }  // namespace brt

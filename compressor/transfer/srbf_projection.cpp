@@ -4,21 +4,12 @@
 #include <cmath>
 
 #include "core/math/constants.h"
+#include "core/sphere/fibonacci.h"
 #include "core/sphere/icosphere.h"
 #include "core/srbf/gaussian.h"
 #include "core/util/error.h"
 
 namespace brt {
-
-std::vector<Vec3> fibonacci_sphere(int n) {
-  std::vector<Vec3> out;
-  const double golden = kPi * (3 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double y = 1 - (2 * i + 1.0) / n, r = std::sqrt(std::max(0.0, 1 - y * y)), phi = golden * i;
-    out.push_back({r * std::cos(phi), y, r * std::sin(phi)});
-  }
-  return out;
-}
 
 SrbfProjector::SrbfProjector(int lobes, int directions) {
   const int level = icosphere_level_for_size(lobes);

@@ -46,7 +46,4 @@ class SrbfProjector {
   Eigen::MatrixXf inverse_gram_;                        // K x K
 };
 
-// N points of the spherical Fibonacci lattice (nearly uniform, deterministic).
-std::vector<Vec3> fibonacci_sphere(int n);
-
 }  // namespace brt

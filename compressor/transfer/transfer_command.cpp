@@ -154,7 +154,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   out.has_dependencies = true;
   out.uv_crc = bytes_crc32(mesh.uvs.data(), mesh.uvs.size() * sizeof(float));
   out.normal_crc = bytes_crc32(mesh.normals.data(), mesh.normals.size() * sizeof(float));
-  if (!t.bi_scale()) out.albedo = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};
+  if (!t.bi_scale()) out.albedo = {t.lambert.albedo.r, t.lambert.albedo.g, t.lambert.albedo.b};
   if (t.bi_scale()) {
     out.material = m.bi_scale.asset;
     out.material_crc = settings["materials"][m.bi_scale.asset].get<std::uint32_t>();

@@ -13,22 +13,17 @@
 namespace brt {
 
 void TransferObject::light_basis(Vec3 light, float* out) const {
-  if (surface) {
+  if (surface)
     evaluator->light_basis(light, out);
-  } else {
-    out[0] = static_cast<float>(std::max(0.0, light.y));
-  }
+  else
+    out[0] = FlatLambert::light_basis(light);
 }
 
-void TransferObject::light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer,
-                                   float* out) const {
-  if (!surface) {
-    const double rgb[3] = {albedo.r, albedo.g, albedo.b};
-    for (int ch = 0; ch < 3; ++ch) out[ch] = static_cast<float>(rgb[ch] / kPi);
-    return;
-  }
+void TransferObject::light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out,
+                                   EvaluationScratch& scratch) const {
+  if (!surface) return lambert.light_weights(out);
   const SurfacePoint p = surface->point(triangle, b1, b2);
-  evaluator->light_weights(to_tile_frame(towards_viewer, p.tangent, p.normal, p.handedness), p.s, p.t, out);
+  evaluator->light_weights(to_tile_frame(towards_viewer, p.tangent, p.normal, p.handedness), p.s, p.t, out, scratch);
 }
 
 Vec3 TransferObject::VertexFrame::to_tile(Vec3 d) const { return to_tile_frame(d, tangent, normal, handedness); }
@@ -36,11 +31,11 @@ Vec3 TransferObject::VertexFrame::to_tile(Vec3 d) const { return to_tile_frame(d
 TransferObject::VertexFrame TransferObject::vertex_frame(std::size_t v, double scene_scale) const {
   const TriangleMesh& m = object->mesh;
   VertexFrame f;
-  f.normal = normalized(m.normal(v));
   const Vec3 t = tangents.empty() ? Vec3{} : Vec3{tangents[4 * v], tangents[4 * v + 1], tangents[4 * v + 2]};
-  const Vec3 ortho = t - dot(t, f.normal) * f.normal;
-  f.tangent = length(ortho) > 0 ? normalized(ortho) : any_perpendicular(f.normal);
-  f.handedness = tangents.empty() ? 1.0 : tangents[4 * v + 3];
+  const TileFrame frame = tile_frame(m.normal(v), t, tangents.empty() ? 1.0 : tangents[4 * v + 3]);
+  f.normal = frame.normal;
+  f.tangent = frame.tangent;
+  f.handedness = frame.handedness;
   f.origin = offset_ray_origin(m.position(v), f.normal, scene_scale);
   f.origin_below = offset_ray_origin(m.position(v), -1.0 * f.normal, scene_scale);
   return f;
@@ -72,8 +67,8 @@ TransferScene::TransferScene(const Scene& scene, bool meso_visibility, bool unoc
       t.surface = std::make_unique<BiScaleSurface>(arrays, m.bi_scale.tile_size, *t.evaluator);
       grey_ = grey_ && t.evaluator->grey();
     } else {
-      t.albedo = m.bsdf.albedo;
-      grey_ = grey_ && t.albedo.r == t.albedo.g && t.albedo.r == t.albedo.b;
+      t.lambert = {m.bsdf.albedo};
+      grey_ = grey_ && t.lambert.grey();
     }
     objects_.push_back(std::move(t));
   }

@@ -3,12 +3,12 @@
 // object's macro mesh in one Embree scene. Objects with a bi_scale material stop a ray only
 // where their VOTF says covered (BiScaleSurface::stops, called from Embree's occlusion
 // filter: Fig. 9.6); Lambert objects always stop it and take part as a flat rank-1
-// material (light basis cos theta, BTF albedo cos theta / pi). Any other material is
-// refused, naming the object.
+// material (core/meso/flat_lambert.h). Any other material is refused, naming the object.
 #include <memory>
 #include <vector>
 
 #include "core/meso/bi_scale_surface.h"
+#include "core/meso/flat_lambert.h"
 #include "core/trace/embree_device.h"
 #include "core/scene/scene.h"
 
@@ -19,9 +19,11 @@ struct TransferObject {
   std::vector<float> tangents;                   // compute_tangents of the mesh
   std::unique_ptr<MaterialEvaluator> evaluator;  // bi_scale only
   std::unique_ptr<BiScaleSurface> surface;       // bi_scale only
-  Rgb albedo;                                    // Lambert only
+  FlatLambert lambert;                           // Lambert only
   bool bi_scale() const { return surface != nullptr; }
-  std::size_t light_basis_size() const { return surface ? evaluator->light_basis_size() : 1; }
+  std::size_t light_basis_size() const {
+    return surface ? evaluator->light_basis_size() : FlatLambert::kLightBasisSize;
+  }
   // The material takes light from below its surface (bonn162 lights): the transfer gathers
   // light over the whole sphere of directions instead of above the tangent plane.
   bool lit_from_below() const { return surface && evaluator->lit_from_below(); }
@@ -31,7 +33,8 @@ struct TransferObject {
   void light_basis(Vec3 light, float* out) const;
   // The light weights (3 x light_basis_size(), channel-major) of the surface at a hit seen
   // from world direction `towards_viewer`: B = light basis . weights (MaterialEvaluator).
-  void light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out) const;
+  void light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out,
+                     EvaluationScratch& scratch) const;
   // Vertex v's tile frame (unit normal, tangent orthogonal to it, handedness; Lambert
   // objects have no uvs: any tangent) and the origins of rays leaving it above and below
   // the surface.

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "core/math/eigen_pairs.h"
+#include "core/sphere/fibonacci.h"
 #include "core/util/parallel.h"
 #include "core/util/progress.h"
 
@@ -153,18 +155,14 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
   // coefficients, not functions).
   const Eigen::MatrixXd& gram = c.projector.gram();
   const SymmetricRoots metric = symmetric_roots(gram);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(metric.root * scatter * metric.root);
   const Index r = std::min<Index>(static_cast<Index>(rank), lobes);
   ObjectLobeBasis out;
-  out.basis.resize(lobes, r);
-  double kept = 0;
-  for (Index k = 0; k < r; ++k) {  // decreasing energy (a lower rank is a prefix); largest entry positive
-    Eigen::VectorXd v = metric.inverse_root * solver.eigenvectors().col(lobes - 1 - k);
-    Index largest = 0;
-    v.cwiseAbs().maxCoeff(&largest);
-    out.basis.col(k) = (v[largest] < 0 ? Eigen::VectorXd(-v) : v).cast<float>();
-    kept += solver.eigenvalues()[lobes - 1 - k];
-  }
+  // Decreasing energy (a lower rank is a prefix), each direction signed by its largest entry.
+  const EigenPairs pairs = leading_eigenpairs(metric.root * scatter * metric.root, r);
+  Eigen::MatrixXd directions = metric.inverse_root * pairs.vectors;
+  sign_by_largest_entry(directions);
+  out.basis = directions.cast<float>();
+  const double kept = pairs.values.sum();
   // The sample's energy over the sphere is trace(Gram S); the projection onto W in the
   // Gram metric keeps the leading eigenvalues of it.
   const double total = (scatter.cwiseProduct(gram)).sum();

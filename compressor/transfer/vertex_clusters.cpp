@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "compressor/tensor/kmeans.h"
+#include "core/math/eigen_pairs.h"
 #include "core/math/random.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
@@ -35,22 +37,6 @@ Eigen::MatrixXf blocked_product(const FeatureMatrix& a, const Eigen::MatrixXf& b
   return out;
 }
 
-// The leading `rank` eigenvectors (decreasing eigenvalues) of a symmetric matrix, with the
-// largest-magnitude entry of each positive, and their eigenvalues.
-void leading_pairs(const Eigen::MatrixXd& symmetric, Index rank, Eigen::MatrixXd& vectors, Eigen::VectorXd& values) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
-  const Index n = symmetric.rows();
-  vectors.resize(n, rank);
-  values.resize(rank);
-  for (Index k = 0; k < rank; ++k) {
-    Eigen::VectorXd v = solver.eigenvectors().col(n - 1 - k);
-    Index largest = 0;
-    v.cwiseAbs().maxCoeff(&largest);
-    vectors.col(k) = v[largest] < 0 ? Eigen::VectorXd(-v) : v;
-    values[k] = std::max(0.0, solver.eigenvalues()[n - 1 - k]);
-  }
-}
-
 // An orthonormal basis of up to `rank` leading principal directions of the rows of
 // `targets` (no mean removed). Works on the smaller of the two Gram matrices, a float
 // product: its eigenvalues below 1e-6 of the largest are rounding (an exactly rank-1
@@ -60,16 +46,12 @@ void leading_pairs(const Eigen::MatrixXd& symmetric, Index rank, Eigen::MatrixXd
 Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank) {
   const Index n = targets.rows(), d = targets.cols();
   const Index q = std::max<Index>(1, std::min<Index>({static_cast<Index>(rank), n, d}));
-  Eigen::MatrixXd vectors;
-  Eigen::VectorXd values;
-  Eigen::MatrixXd basis;
-  if (n < d) {
-    leading_pairs(Eigen::MatrixXf(targets * targets.transpose()).cast<double>(), q, vectors, values);
-    basis = targets.transpose().cast<double>() * vectors;
-  } else {
-    leading_pairs(Eigen::MatrixXf(targets.transpose() * targets).cast<double>(), q, vectors, values);
-    basis = vectors;
-  }
+  const EigenPairs pairs = leading_eigenpairs(
+      (n < d ? Eigen::MatrixXf(targets * targets.transpose()) : Eigen::MatrixXf(targets.transpose() * targets))
+          .cast<double>(),
+      q);
+  const Eigen::VectorXd values = pairs.values.cwiseMax(0.0);
+  Eigen::MatrixXd basis = n < d ? Eigen::MatrixXd(targets.transpose().cast<double>() * pairs.vectors) : pairs.vectors;
   const double negligible = 1e-6 * std::max(1e-300, values[0]);
   for (Index k = 0; k < q; ++k) {
     if (values[k] <= negligible) {
@@ -94,31 +76,14 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
   std::vector<Index> sample;
   for (Index v = 0; v < n; v += step) sample.push_back(v);
   candidates = sample.size();
-  SplitMix64 random{seed};
-  std::vector<Index> seeds = {
-      sample[std::min(sample.size() - 1, static_cast<std::size_t>(random.uniform() * sample.size()))]};
-  std::vector<double> nearest(sample.size(), std::numeric_limits<double>::infinity());
-  while (static_cast<int>(seeds.size()) < clusters) {
-    double total = 0;
-    for (std::size_t s = 0; s < sample.size(); ++s) {
-      const double d = (f.row(sample[s]) - f.row(seeds.back())).cast<double>().squaredNorm();
-      nearest[s] = std::min(nearest[s], d);
-      total += nearest[s];
-    }
-    if (total <= 0) break;  // every sampled vertex equals a seed
-    double target = random.uniform() * total;
-    std::size_t pick = 0;
-    for (std::size_t s = 0; s < sample.size(); ++s) {
-      if (nearest[s] <= 0) continue;
-      pick = s;
-      if (target < nearest[s]) break;
-      target -= nearest[s];
-    }
-    seeds.push_back(sample[pick]);
-  }
+  // (Stops early once every sampled vertex equals a seed.)
+  const std::vector<int> seeds =
+      kmeans_plus_plus(static_cast<int>(sample.size()), clusters, seed, 0.0, [&](int a, int b) {
+        return (f.row(sample[std::size_t(a)]) - f.row(sample[std::size_t(b)])).cast<double>().squaredNorm();
+      });
   const int k = static_cast<int>(seeds.size());
   Eigen::MatrixXf centres(k, f.cols());
-  for (int c = 0; c < k; ++c) centres.row(c) = f.row(seeds[c]);
+  for (int c = 0; c < k; ++c) centres.row(c) = f.row(sample[std::size_t(seeds[std::size_t(c)])]);
   std::vector<int> assignment(static_cast<std::size_t>(n), -1);
   for (int iteration = 0; iteration < 10; ++iteration) {
     const Eigen::MatrixXf cross = blocked_product(f, Eigen::MatrixXf(centres.transpose()));

@@ -27,12 +27,11 @@ SurfacePoint BiScaleSurface::point(std::uint32_t triangle, double b1, double b2)
     u += w[k] * c.uv[0];
     v += w[k] * c.uv[1];
   }
+  const TileFrame frame = tile_frame(n, t, handedness);
   SurfacePoint p;
-  p.normal = normalized(n);
-  const Vec3 ortho = t - dot(t, p.normal) * p.normal;
-  const double ortho_length = length(ortho);  // one square root, not two (every hit asks)
-  p.tangent = ortho_length > 1e-12 ? (1 / ortho_length) * ortho : any_perpendicular(p.normal);
-  p.handedness = handedness < 0 ? -1 : 1;
+  p.normal = frame.normal;
+  p.tangent = frame.tangent;
+  p.handedness = frame.handedness;
   const TileCoordinates tc = tile_coordinates(u, v, tile_size_);
   p.s = tc.s;
   p.t = tc.t;

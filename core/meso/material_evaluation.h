@@ -4,41 +4,46 @@
 // directions (core/meso/direction_interpolation.h), tile coordinates interpolate texels
 // bilinearly with periodic wrap (texel (i, j) centred at ((i + 0.5)/W, (j + 0.5)/H),
 // core/meso/tile_coordinates.h). The transfer precompute, the path tracer's bi-scale mode
-// and the plugin evaluate materials only through this class.
-#include <algorithm>
+// and the plugin evaluate materials only through this class, a facade over the light basis
+// (core/meso/light_basis.h), the light-weight table (core/meso/light_weight_table.h) and
+// the VOTF field (core/meso/votf_field.h). Lookups work in a caller's EvaluationScratch
+// (one per thread).
 #include <cstdint>
-#include <vector>
 
 #include "core/asset/material_asset.h"
 #include "core/meso/direction_interpolation.h"
+#include "core/meso/light_basis.h"
+#include "core/meso/light_weight_table.h"
+#include "core/meso/votf_field.h"
 
 namespace brt {
 
 class MaterialEvaluator {
  public:
-  // Light weights and VOTF distances of every (view, texel) are tabulated when a table
-  // takes at most `table_limit_bytes` (a lookup is then 12 table rows instead of 36 core
-  // contractions: the bounce transfer was 10x slower without it, and the VOTF lookups in
-  // the occlusion filter a quarter of the direct transfer's time).
+  // The light-weight and VOTF tables are built when each takes at most `table_limit_bytes`.
   explicit MaterialEvaluator(const MaterialAsset& material, std::size_t table_limit_bytes = std::size_t(256) << 20);
-  // The tables' memory: light weights (float, for light_weights and btf; bfloat16 levels
-  // for shade) and VOTF distances.
-  std::size_t table_bytes() const;
+  // Not copyable or movable: its parts refer to one another and to the material.
+  MaterialEvaluator(const MaterialEvaluator&) = delete;
+  MaterialEvaluator& operator=(const MaterialEvaluator&) = delete;
+  // The tables' memory: light weights (float, and bfloat16 levels for shade) and VOTF distances.
+  std::size_t table_bytes() const { return weights_.table_bytes() + votf_.table_bytes(); }
 
-  // The light basis of the compressed BTF: for each cluster c of its view clustering, the
-  // rows of its light factor U^c_l, interpolated at `light` (tile frame). Layout: cluster
-  // c's R_c values start at light_basis_offset(c); light_basis_size() in all.
-  std::size_t light_basis_size() const { return basis_size_; }
-  std::size_t light_basis_offset(std::size_t cluster) const { return basis_offset_[cluster]; }
-  void light_basis(Vec3 light, float* out) const;
+  // The light basis of the compressed BTF (LightBasis): cluster c's R_c values start at
+  // light_basis_offset(c); light_basis_size() in all.
+  std::size_t light_basis_size() const { return basis_.size(); }
+  std::size_t light_basis_offset(std::size_t cluster) const { return basis_.offset(cluster); }
+  void light_basis(Vec3 light, float* out) const { basis_.evaluate(light, out); }
 
   // The other side of the factored BTF: B(light, view, s, t, ch) =
   // sum_k light_basis(light)[k] * weights[ch * light_basis_size() + k], for a view and tile
   // coordinates (views interpolated, texels bilinear). `weights` gets 3 * light_basis_size().
-  void light_weights(Vec3 view, double s, double t, float* weights) const {
-    light_weights(view_weights(view), s, t, weights);
+  void light_weights(Vec3 view, double s, double t, float* weights, EvaluationScratch& scratch) const {
+    weights_.light_weights(view_weights(view), s, t, weights, scratch);
   }
-  void light_weights(const DirectionWeights& view, double s, double t, float* weights) const;
+  void light_weights(const DirectionWeights& view, double s, double t, float* weights,
+                     EvaluationScratch& scratch) const {
+    weights_.light_weights(view, s, t, weights, scratch);
+  }
   // BRT's shading of a hit (spec §9.2.2, step 5): per channel, the light weights at (view,
   // s, t) dotted with incident light per basis row, the incident light interpolated over a
   // triangle's three corners (`corners[j]`: 3 * light_basis_size() values, layout as the
@@ -52,25 +57,29 @@ class MaterialEvaluator {
   // themselves. With a table the weights are read in bfloat16: each weight within 2^-9 of
   // light_weights()' (relative), so the result is within 2^-9 sum |weight x incident|.
   Rgb shade(Vec3 view, double s, double t, const float* const corners[3], const double corner_weights[3],
-            double footprint = 0) const {
-    return shade(view_weights(view), s, t, corners, corner_weights, footprint);
+            double footprint, EvaluationScratch& scratch) const {
+    return weights_.shade(view_weights(view), s, t, corners, corner_weights, footprint, scratch);
   }
   // The same for a view already located among the view samples (a hit's occlusion test
   // located it: the lookup is not repeated for its shading).
   Rgb shade(const DirectionWeights& view, double s, double t, const float* const corners[3],
-            const double corner_weights[3], double footprint = 0) const;
+            const double corner_weights[3], double footprint, EvaluationScratch& scratch) const {
+    return weights_.shade(view, s, t, corners, corner_weights, footprint, scratch);
+  }
   DirectionWeights view_weights(Vec3 view) const { return views_.weights(view); }
-  bool has_votf() const { return m_.votf.has_value(); }
+  bool has_votf() const { return votf_.exists(); }
   // Every light weight the same in the three channels (to 1e-4 of the largest): a grey
   // material, whose light needs one channel, not three. Decided from the weights table;
   // a material too large for one is taken as coloured.
-  bool grey() const { return grey_; }
+  bool grey() const { return weights_.grey(); }
   // With the texels themselves (1 without a table).
-  std::size_t mip_levels() const { return std::max<std::size_t>(1, shade_levels_.size()); }
+  std::size_t mip_levels() const { return weights_.mip_levels(); }
   // The VOTF's signed distance (texels, positive covered) seen from `view` at tile
   // coordinates (s, t); a material without a VOTF returns +infinity (always covers).
   double signed_distance(Vec3 view, double s, double t) const { return signed_distance(view_weights(view), s, t); }
-  double signed_distance(const DirectionWeights& view, double s, double t) const;
+  double signed_distance(const DirectionWeights& view, double s, double t) const {
+    return votf_.signed_distance(view, s, t);
+  }
   // The occlusion rule's test (Fig. 9.6): does the meso-structure stop a ray that leaves
   // or enters the surface at (s, t) towards `view`? Pure: the same answer every call.
   bool covered(Vec3 view, double s, double t) const { return signed_distance(view, s, t) > 0; }
@@ -82,7 +91,9 @@ class MaterialEvaluator {
   double coverage(Vec3 view, double s, double t, double footprint) const {
     return coverage(view_weights(view), s, t, footprint);
   }
-  double coverage(const DirectionWeights& view, double s, double t, double footprint) const;
+  double coverage(const DirectionWeights& view, double s, double t, double footprint) const {
+    return votf_.coverage(view, s, t, footprint);
+  }
   int texels_across() const { return m_.width; }  // per tile, along s
 
   // The material has light directions below the surface (an open structure lit through
@@ -91,61 +102,15 @@ class MaterialEvaluator {
   // The material has view directions below the surface: its underside is tabulated too.
   bool seen_from_below() const { return seen_from_below_; }
   // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t).
-  Rgb btf(Vec3 light, Vec3 view, double s, double t) const;
+  Rgb btf(Vec3 light, Vec3 view, double s, double t, EvaluationScratch& scratch) const;
 
  private:
-  // The four texels around (s, t) and their bilinear weights.
-  struct Texels {
-    std::size_t x[4], y[4];
-    double w[4];
-  };
-  Texels texels(double s, double t) const { return texels(s, t, m_.width, m_.height); }
-  static Texels texels(double s, double t, int width, int height);
-  // sum[ch * basis + k] += w * (the BTF at view sample `view` and texel (x, y), contracted
-  // over everything but the light mode).
-  void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
-  void tabulate_light_weights(std::size_t floats);
-  void build_shade_levels();
-  bool channels_equal() const;
-
   const MaterialAsset& m_;
-  DirectionInterpolator lights_, views_;
-  std::vector<std::size_t> basis_offset_;
-  std::size_t basis_size_ = 0;
-  std::size_t scratch_btf_ = 0, scratch_votf_ = 0;
-  // Per view sample, the ranges of basis rows its clusters own: the weights are zero
-  // elsewhere, so the table holds only those (an eighth of a row for 8 clusters: 8x less
-  // memory, and a lookup reads a few cache lines instead of 36).
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> view_rows_;
-  std::vector<std::size_t> view_used_, view_start_;  // rows used; the view's first float in table_
-  // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
-  std::vector<float> table_;
-  bool grey_ = false;
+  DirectionInterpolator views_;
+  LightBasis basis_;
+  LightWeightTable weights_;
+  VotfField votf_;
   bool lit_from_below_ = false, seen_from_below_ = false;
-  // What shade() reads: table_ and its coarser levels in bfloat16 (shading reads rows
-  // scattered over texels and views, bound by memory: half the bytes of float, for a
-  // rounding of at most 2^-9 per weight). Level L averages 2^L x 2^L texels of table_ (in
-  // float, then rounded), view v's first value at view_start_[v] / 4^L; levels are added
-  // while both sides of the texel grid stay even.
-  struct ShadeLevel {
-    int width = 0, height = 0;
-    std::vector<std::uint16_t> table;
-  };
-  std::vector<ShadeLevel> shade_levels_;
-  // Where a shade reads: its level's table, texels, and each view sample's rows there.
-  struct ShadeRows {
-    ShadeRows(const MaterialEvaluator& e, double s, double t, double footprint);
-    const std::uint16_t* row(const MaterialEvaluator& e, std::size_t view_sample, int texel) const {
-      return table + (e.view_start_[view_sample] >> (2 * level)) +
-             (texels.y[texel] * std::size_t(width) + texels.x[texel]) * 3 * e.view_used_[view_sample];
-    }
-    void prefetch(const MaterialEvaluator& e, const DirectionWeights& view, const float* const corners[3]) const;
-    std::size_t level = 0;
-    const std::uint16_t* table = nullptr;
-    int width = 0;
-    Texels texels;
-  };
-  Tensor votf_table_;  // (view, x, y)
 };
 
 }  // namespace brt

@@ -40,6 +40,24 @@ inline int texel_index(double c, int texels) {
 // Centre of texel i along an axis of `texels` texels, in tile coordinates.
 inline double texel_centre(int i, int texels) { return (i + 0.5) / texels; }
 
+// The tile frame (T, N, handedness) of a surface point from its normal, tangent and
+// handedness as interpolated there: N made unit, T made orthogonal to it and unit (any
+// perpendicular where the tangent is missing or along the normal), the handedness a sign.
+// The one rule of the plugin, the path tracer and the transfer, at vertices and at hits.
+struct TileFrame {
+  Vec3 normal, tangent;
+  double handedness = 1;
+};
+inline TileFrame tile_frame(Vec3 normal, Vec3 tangent, double handedness) {
+  TileFrame f;
+  f.normal = normalized(normal);
+  const Vec3 ortho = tangent - dot(tangent, f.normal) * f.normal;
+  const double ortho_length = length(ortho);  // one square root, not two (every hit asks)
+  f.tangent = ortho_length > 1e-12 ? (1 / ortho_length) * ortho : any_perpendicular(f.normal);
+  f.handedness = handedness < 0 ? -1 : 1;
+  return f;
+}
+
 // A world direction in the tile frame of a surface point (x along T, y along N, z along B).
 inline Vec3 to_tile_frame(Vec3 d, Vec3 tangent, Vec3 normal, double handedness) {
   const Vec3 b = handedness * cross(normal, tangent);

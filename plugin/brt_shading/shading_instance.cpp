@@ -27,6 +27,13 @@ std::uint32_t view_crc(const brt_mesh_view& m) {
   return mesh_arrays_crc32(m.positions, std::size_t(m.vertex_count) * 3, m.indices, std::size_t(m.triangle_count) * 3);
 }
 
+// The evaluator's scratch on this render thread: the host calls shade and eval from its
+// threads with no context of theirs to keep it in (the shading path's one thread-local).
+EvaluationScratch& thread_scratch() {
+  thread_local EvaluationScratch scratch;
+  return scratch;
+}
+
 bool same_hit(const ShadingInstance::KeptHit& k, std::uint64_t owner, const brt_hit& h) {
   return k.owner == owner && k.front && k.mesh_id == h.mesh_id && k.triangle == h.triangle &&
          k.b1 == h.barycentric[0] && k.b2 == h.barycentric[1] && k.direction[0] == h.ray_direction[0] &&
@@ -44,8 +51,9 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   const std::string material = p.string("material");
   if (material == "lambert") {
     material_path_ = material;
-    albedo_ = p.rgb("albedo", {0.8, 0.8, 0.8});
-    if (std::min({albedo_.r, albedo_.g, albedo_.b}) < 0 || std::max({albedo_.r, albedo_.g, albedo_.b}) > 1)
+    const Rgb albedo = p.rgb("albedo", {0.8, 0.8, 0.8});
+    lambert_ = {albedo};
+    if (std::min({albedo.r, albedo.g, albedo.b}) < 0 || std::max({albedo.r, albedo.g, albedo.b}) > 1)
       p.fail("albedo", "three numbers in [0, 1]");
   } else {
     material_path_ = resolved(material, base_dir);
@@ -147,7 +155,7 @@ Rgb ShadingInstance::eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const {
   const bool seen = view.y > 0 || (view.y < 0 && evaluator_->seen_from_below());
   const bool lit = light.y > 0 || (light.y < 0 && evaluator_->lit_from_below());
   if (!(seen && lit)) return {0, 0, 0};
-  const Rgb f = evaluator_->btf(light, view, p.s, p.t);
+  const Rgb f = evaluator_->btf(light, view, p.s, p.t, thread_scratch());
   return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};  // compressed BTFs can ring below zero
 }
 
@@ -214,7 +222,7 @@ void ShadingInstance::check_dependencies(const TransferObjectAsset& t, const brt
                             "are {:08x})",
                             transfer_path_, t.name, t.normal_crc, normals));
   if (lambert()) {
-    const double albedo[3] = {albedo_.r, albedo_.g, albedo_.b};
+    const double albedo[3] = {lambert_.albedo.r, lambert_.albedo.g, lambert_.albedo.b};
     for (int c = 0; c < 3; ++c)
       if (t.albedo.size() != 3 || std::fabs(t.albedo[std::size_t(c)] - albedo[c]) > 1e-9)
         throw Error(fmt::format("{}: object '{}': the transfer was made with Lambert albedo {}, the scene gives it "
@@ -281,12 +289,9 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const double b1 = hit.barycentric[0], b2 = hit.barycentric[1], w[3] = {1 - b1 - b2, b1, b2};
   const std::uint32_t* corner = &b.indices[3 * hit.triangle];
   if (lambert()) {  // r_p is the irradiance per channel
-    const double albedo[3] = {albedo_.r, albedo_.g, albedo_.b};
-    for (int ch = 0; ch < 3; ++ch) {
-      double e = 0;
-      for (int j = 0; j < 3; ++j) e += w[j] * b.radiance->at(corner[j])[ch];
-      radiance[ch] = static_cast<float>(std::max(0.0, albedo[ch] / kPi * e));
-    }
+    const float* const corners[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
+    const Rgb L = lambert_.shade(corners, w);
+    radiance[0] = static_cast<float>(L.r), radiance[1] = static_cast<float>(L.g), radiance[2] = static_cast<float>(L.b);
     return;
   }
   const KeptHit* k = keeps_every_hit() ? nullptr : kept(hit);  // accept() was asked, and wrote it
@@ -300,7 +305,7 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const double footprint =
       hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
   const DirectionWeights located = reuse ? k->lookup.view : evaluator_->view_weights(v);
-  const Rgb L = evaluator_->shade(located, p.s, p.t, r, w, footprint);  // only the view's cluster rows
+  const Rgb L = evaluator_->shade(located, p.s, p.t, r, w, footprint, thread_scratch());  // only the view's cluster rows
   // Compressed transfers can ring below zero.
   radiance[0] = static_cast<float>(std::max(0.0, L.r));
   radiance[1] = static_cast<float>(std::max(0.0, L.g));

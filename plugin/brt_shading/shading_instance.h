@@ -6,7 +6,7 @@
 // (BiScaleSurface::stops, the rule the transfer precompute used), and a kept hit is shaded
 // by its texel's light weights for the view dotted with r_p interpolated over its triangle.
 //
-// A Lambert object of the transfer (a flat rank-1 material, light basis cos theta) is
+// A Lambert object of the transfer (a flat rank-1 material, core/meso/flat_lambert.h) is
 // shaded the same way: albedo / pi times its interpolated r_p, the irradiance with the
 // scene's shadows and bounces; it keeps every hit.
 //
@@ -45,6 +45,7 @@
 #include "brt/shading_plugin.h"
 #include "core/asset/transfer_asset.h"
 #include "core/meso/bi_scale_surface.h"
+#include "core/meso/flat_lambert.h"
 #include "core/runtime/vertex_radiance.h"
 
 namespace brt {
@@ -149,7 +150,7 @@ class ShadingInstance {
   bool path_ = false;  // mode "path"
   bool visibility_aa_ = false;
   bool votf_ = true;     // the occlusion rule decides hits
-  Rgb albedo_{0, 0, 0};  // lambert only
+  FlatLambert lambert_{};  // lambert only
   std::uint32_t material_crc_ = 0;
   MaterialAsset material_;
   std::unique_ptr<MaterialEvaluator> evaluator_;

@@ -160,13 +160,14 @@ MesoDataset* MaterialEvaluation::dataset_ = nullptr;
 MaterialAsset* MaterialEvaluation::material_ = nullptr;
 
 TEST_F(MaterialEvaluation, ExactAtTabulatedDirectionsAndTexelCentres) {
+  EvaluationScratch work;
   const MaterialEvaluator e(*material_);
   const int res = material_->width;
   for (std::size_t v = 0; v < material_->views.size(); v += 3)
     for (std::size_t l = 0; l < material_->lights.size(); l += 2)
       for (int j = 0; j < res; j += 5)
         for (int i = 0; i < res; i += 3) {
-          const Rgb got = e.btf(material_->lights[l], material_->views[v], texel_centre(i, res), texel_centre(j, res));
+          const Rgb got = e.btf(material_->lights[l], material_->views[v], texel_centre(i, res), texel_centre(j, res), work);
           const Rgb want = dataset_->image(v, l).at(i, j);
           ASSERT_NEAR(got.r, want.r, 1e-4 + 1e-4 * want.r) << v << " " << l << " " << i << " " << j;
           ASSERT_NEAR(got.b, want.b, 1e-4 + 1e-4 * want.b);
@@ -207,6 +208,7 @@ Rgb interpolated_btf(const MaterialAsset& m, Vec3 light, Vec3 view, double s, do
 }
 
 TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
+  EvaluationScratch work;
   // Clustered (K-CTA, 3 clusters, up to 2 terms per view): the basis spans every cluster.
   MaterialAsset clustered = *material_;
   CompressionSettings cta;
@@ -230,8 +232,8 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
     const Vec3 light = direction(), view = direction();
     const double s = rng.next(), t = rng.next();
     e.light_basis(light, basis.data());
-    e.light_weights(view, s, t, weights.data());
-    untabulated.light_weights(view, s, t, contracted.data());
+    e.light_weights(view, s, t, weights.data(), work);
+    untabulated.light_weights(view, s, t, contracted.data(), work);
     for (std::size_t i = 0; i < 3 * n; ++i)
       ASSERT_NEAR(weights[i], contracted[i], 1e-6 * (1 + std::fabs(contracted[i]))) << k << " " << i;
     // BRT's shading: the weights dotted with incident light interpolated over three corners,
@@ -241,7 +243,7 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
       for (std::size_t i = 0; i < 3 * n; ++i) rows.push_back(static_cast<float>(rng.next() - 0.3));
     const float* const corners[3] = {corner_rows[0].data(), corner_rows[1].data(), corner_rows[2].data()};
     const double cw[3] = {0.2, 0.5, 0.3};
-    const Rgb shaded = e.shade(view, s, t, corners, cw), shaded_contracted = untabulated.shade(view, s, t, corners, cw);
+    const Rgb shaded = e.shade(view, s, t, corners, cw, 0, work), shaded_contracted = untabulated.shade(view, s, t, corners, cw, 0, work);
     for (int ch = 0; ch < 3; ++ch) {
       double want = 0, magnitude = 0;  // magnitude: sum |weight x incident|, the scale of bfloat16 rounding
       for (std::size_t i = 0; i < n; ++i) {
@@ -258,7 +260,7 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
       ASSERT_NEAR(got_contracted[ch], want, 1e-5 * (1 + std::fabs(want))) << k << " " << ch;
     }
     ASSERT_NEAR(e.signed_distance(view, s, t), untabulated.signed_distance(view, s, t), 1e-5) << k;
-    const Rgb want = interpolated_btf(clustered, light, view, s, t), got = e.btf(light, view, s, t);
+    const Rgb want = interpolated_btf(clustered, light, view, s, t), got = e.btf(light, view, s, t, work);
     const double want_rgb[3] = {want.r, want.g, want.b}, got_rgb[3] = {got.r, got.g, got.b};
     for (int ch = 0; ch < 3; ++ch) {
       double product = 0;
@@ -294,6 +296,7 @@ TEST_F(MaterialEvaluation, VotfCoversThePlateAndOpensTheHole) {
 // of the levels' bfloat16 weights: the weights are averaged), and below sqrt 2 texels it is
 // the level-0 shade itself (exactly).
 TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
+  EvaluationScratch work;
   const MaterialEvaluator e(*material_);
   ASSERT_EQ(e.mip_levels(), 3u);  // 12, 6 and 3 texels across
   const std::size_t n = e.light_basis_size();
@@ -309,14 +312,14 @@ TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
   for (int j = 0; j < res / 2; j += 2)
     for (int i = 0; i < res / 2; i += 2) {
       const double s = (i + 0.5) / (res / 2), t = (j + 0.5) / (res / 2);
-      const Rgb coarse = e.shade(view, s, t, corners, cw, 2.5);
+      const Rgb coarse = e.shade(view, s, t, corners, cw, 2.5, work);
       Rgb mean{0, 0, 0};
       double magnitude[3] = {0, 0, 0};  // the mean of sum |weight x incident|: the scale of the rounding
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
           const double fs = (2 * i + dx + 0.5) / res, ft = (2 * j + dy + 0.5) / res;
-          mean = mean + 0.25 * e.shade(view, fs, ft, corners, cw, 0);
-          e.light_weights(view, fs, ft, weights.data());
+          mean = mean + 0.25 * e.shade(view, fs, ft, corners, cw, 0, work);
+          e.light_weights(view, fs, ft, weights.data(), work);
           for (int ch = 0; ch < 3; ++ch)
             for (std::size_t k = 0; k < n; ++k) {
               const std::size_t r = ch * n + k;
@@ -327,11 +330,11 @@ TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
       // Both sides round each weight to bfloat16 once (2^-9), the coarse one after averaging.
       ASSERT_NEAR(coarse.r, mean.r, 2 * kBfloat16Epsilon * magnitude[0] + 1e-5) << i << " " << j;
       ASSERT_NEAR(coarse.b, mean.b, 2 * kBfloat16Epsilon * magnitude[2] + 1e-5) << i << " " << j;
-      const Rgb fine = e.shade(view, s, t, corners, cw, 1.4), exact = e.shade(view, s, t, corners, cw, 0);
+      const Rgb fine = e.shade(view, s, t, corners, cw, 1.4, work), exact = e.shade(view, s, t, corners, cw, 0, work);
       ASSERT_EQ(fine.g, exact.g);
     }
   // Beyond the coarsest level: the coarsest level.
-  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6), coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4);
+  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6, work), coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4, work);
   EXPECT_EQ(widest.r, coarsest.r);
 }
 

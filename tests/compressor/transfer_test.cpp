@@ -26,6 +26,7 @@
 #include "core/util/error.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/whole_object_transfer.h"
 
 namespace brt {
 namespace {
@@ -312,7 +313,8 @@ TEST_F(Transfer, DirectAndFirstBounceAgreeWithMonteCarloOnTheBunny) {
           basis.resize(qrows);
           weights.resize(3 * qrows);
           q.light_basis(local_q, basis.data());
-          q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * w, weights.data());
+          EvaluationScratch scratch;
+          q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * w, weights.data(), scratch);
           for (int ch = 0; ch < 3; ++ch)
             for (std::size_t j = 0; j < qrows; ++j)
               arriving[ch] += weights[ch * qrows + j] * basis[j] * two_lobes(wq) * kTwoPi;

@@ -1,0 +1,280 @@
+#include "core/meso/light_weight_table.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/math/bfloat16.h"
+#include "core/util/parallel.h"
+
+namespace brt {
+namespace {
+
+// a . b over n floats in eight running sums (a fixed order, so the same result every call,
+// and one the compiler can vectorise, which a single running sum would forbid it).
+float dot(const float* a, const float* b, std::size_t n) {
+  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int j = 0; j < 8; ++j) acc[j] += a[i + j] * b[i + j];
+  float sum = 0;
+  for (; i < n; ++i) sum += a[i] * b[i];
+  for (float x : acc) sum += x;
+  return sum;
+}
+
+// Asks the cache for the lines of [p, p + bytes) without waiting for them.
+void prefetch(const void* p, std::size_t bytes) {
+  const char* first = static_cast<const char*>(p);
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(first + b);
+  __builtin_prefetch(first + bytes - 1);  // the last line, when [p, p + bytes) is not line-aligned
+}
+
+}  // namespace
+
+LightWeightTable::LightWeightTable(const MaterialAsset& material, const LightBasis& basis,
+                                   std::size_t table_limit_bytes)
+    : m_(material), basis_(basis) {
+  const std::size_t texels = std::size_t(m_.width) * std::size_t(m_.height);
+  // The basis rows a view's weights can use: its clusters' (all of them when the model is
+  // not clustered along the views); the table holds only those.
+  const ClusteredTucker& btf = m_.btf.model;
+  view_rows_.resize(m_.views.size());
+  std::size_t table_floats = 0;
+  for (std::size_t v = 0; v < m_.views.size(); ++v) {
+    if (btf.mode != 1) {
+      view_rows_[v] = {{0, basis_.size()}};
+    } else {
+      for (std::uint32_t t = btf.term_begin[v]; t < btf.term_begin[v + 1]; ++t) {
+        const std::uint32_t c = btf.term_cluster[t];
+        view_rows_[v].push_back({basis_.offset(c), basis_.offset(c) + btf.clusters[c].factors[0].cols});
+      }
+    }
+    std::size_t used = 0;
+    for (const auto& [begin, end] : view_rows_[v]) used += end - begin;
+    view_used_.push_back(used);
+    view_start_.push_back(table_floats);
+    table_floats += texels * 3 * used;
+  }
+  if (table_floats * sizeof(float) <= table_limit_bytes) {
+    tabulate(table_floats);
+    build_shade_levels();
+    grey_ = channels_equal();
+  }
+}
+
+std::size_t LightWeightTable::table_bytes() const {
+  std::size_t bytes = table_.size() * sizeof(float);
+  for (const ShadeLevel& level : shade_levels_) bytes += level.table.size() * sizeof(std::uint16_t);
+  return bytes;
+}
+
+bool LightWeightTable::channels_equal() const {
+  float largest = 0;
+  for (float v : table_) largest = std::max(largest, std::abs(v));
+  const float tolerance = 1e-4f * largest;
+  const std::size_t texels = std::size_t(m_.width) * std::size_t(m_.height);
+  for (std::size_t view = 0; view < m_.views.size(); ++view) {
+    const std::size_t used = view_used_[view];
+    for (std::size_t t = 0; t < texels; ++t) {
+      const float* row = &table_[view_start_[view] + t * 3 * used];
+      for (std::size_t k = 0; k < used; ++k)
+        if (std::abs(row[k] - row[used + k]) > tolerance || std::abs(row[k] - row[2 * used + k]) > tolerance)
+          return false;
+    }
+  }
+  return true;
+}
+
+// The light weights of every view and texel at once: the BTF model with each cluster's
+// light factor replaced by its block of the identity (basis rows at the cluster's offset)
+// reconstructs, slice by slice along the views, exactly the weights, with the engine's
+// mode-by-mode expansion instead of a full core contraction per texel.
+void LightWeightTable::tabulate(std::size_t floats) {
+  ClusteredTucker weights_model = m_.btf.model;
+  weights_model.shape[0] = basis_.size();
+  for (std::size_t c = 0; c < weights_model.clusters.size(); ++c) {
+    Factor& u = weights_model.clusters[c].factors[0];
+    const std::size_t rank = u.cols;
+    u.rows = basis_.size();
+    u.values.assign(basis_.size() * rank, 0.0f);
+    for (std::size_t r = 0; r < rank; ++r) u.values[(basis_.offset(c) + r) * rank + r] = 1.0f;
+  }
+  std::vector<float> table(floats);
+  const std::size_t w = std::size_t(m_.width), h = std::size_t(m_.height);
+  WorkerErrors errors;
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t view = 0; view < m_.views.size(); ++view)
+    errors.run(view, [&] {
+      const Tensor slice = reconstruct_slice(weights_model, view);  // (basis, x, y, ch)
+      const std::size_t used = view_used_[view];
+      for (std::size_t y = 0; y < h; ++y)
+        for (std::size_t x = 0; x < w; ++x) {
+          float* row = &table[view_start_[view] + (y * w + x) * 3 * used];
+          for (std::size_t ch = 0; ch < 3; ++ch) {
+            std::size_t j = ch * used;
+            for (const auto& [begin, end] : view_rows_[view])
+              for (std::size_t k = begin; k < end; ++k) row[j++] = slice[((k * w + x) * h + y) * 3 + ch];
+          }
+        }
+    });
+  errors.rethrow();
+  table_ = std::move(table);
+}
+
+void LightWeightTable::build_shade_levels() {
+  auto store = [this](int width, int height, const std::vector<float>& table) {
+    ShadeLevel level{width, height, std::vector<std::uint16_t>(table.size())};
+    for (std::size_t i = 0; i < table.size(); ++i) level.table[i] = to_bfloat16(table[i]);
+    shade_levels_.push_back(std::move(level));
+  };
+  int w = m_.width, h = m_.height;
+  store(w, h, table_);
+  std::vector<float> finer_level;  // the float level the next one averages (table_ first)
+  const float* finer = table_.data();
+  for (int level = 1; w % 2 == 0 && h % 2 == 0; ++level) {
+    const int nw = w / 2, nh = h / 2;
+    std::vector<float> next(table_.size() >> (2 * level));
+    for (std::size_t view = 0; view < m_.views.size(); ++view) {
+      const std::size_t n = 3 * view_used_[view];
+      const float* src = finer + (view_start_[view] >> (2 * (level - 1)));
+      float* dst = next.data() + (view_start_[view] >> (2 * level));
+      for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x) {
+          const float* a = src + (std::size_t(2 * y) * w + 2 * x) * n;
+          const float* b = a + std::size_t(w) * n;  // the row below
+          float* out = dst + (std::size_t(y) * nw + x) * n;
+          for (std::size_t i = 0; i < n; ++i) out[i] = 0.25f * (a[i] + a[n + i] + b[i] + b[n + i]);
+        }
+    }
+    store(nw, nh, next);
+    finer_level = std::move(next);
+    finer = finer_level.data();
+    w = nw, h = nh;
+  }
+}
+
+void LightWeightTable::add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const {
+  if (!table_.empty()) {
+    const std::size_t used = view_used_[view];
+    const float* row = &table_[view_start_[view] + (y * std::size_t(m_.width) + x) * 3 * used];
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (const auto& [begin, end] : view_rows_[view]) {
+        double* out = sum + ch * basis_.size() + begin;
+        for (std::size_t k = 0; k < end - begin; ++k) out[k] += w * row[k];
+        row += end - begin;
+      }
+    return;
+  }
+  // Without a table (a material over the table limit) a lookup contracts the model: its
+  // scratch is allocated here, a small cost beside that.
+  std::vector<double> scratch(reconstruction_scratch_size(m_.btf.model));
+  for (std::size_t ch = 0; ch < 3; ++ch) {
+    const std::size_t index[5] = {0, view, x, y, ch};
+    for_each_open_term(m_.btf.model, index, 0, scratch.data(), [&](std::uint32_t cluster, const double* values) {
+      double* out = &sum[ch * basis_.size() + basis_.offset(cluster)];
+      for (std::size_t r = 0; r < m_.btf.model.clusters[cluster].factors[0].cols; ++r) out[r] += w * values[r];
+    });
+  }
+}
+
+void LightWeightTable::light_weights(const DirectionWeights& wv, double s, double t, float* weights,
+                                     EvaluationScratch& scratch) const {
+  const Texels k = bilinear_texels(s, t, m_.width, m_.height);
+  std::vector<double>& sum = scratch.sum;
+  sum.assign(3 * basis_.size(), 0.0);
+  for (int v = 0; v < 3; ++v)
+    for (int c = 0; c < 4; ++c)
+      if (wv.weight[v] > 0 && k.w[c] > 0)
+        add_texel_weights(wv.index[v], k.x[c], k.y[c], wv.weight[v] * k.w[c], sum.data());
+  for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
+}
+
+Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, const float* const corners[3],
+                            const double corner_weights[3], double footprint, EvaluationScratch& scratch) const {
+  std::vector<float>& incident = scratch.incident;
+  std::vector<float>& weights = scratch.weights;
+  std::vector<float>* const group_rows = scratch.group_rows;
+  incident.resize(3 * basis_.size());
+  const float cw[3] = {static_cast<float>(corner_weights[0]), static_cast<float>(corner_weights[1]),
+                       static_cast<float>(corner_weights[2])};
+  auto interpolate = [&](std::size_t begin, std::size_t end) {  // incident light of rows [begin, end)
+    for (std::size_t i = begin; i < end; ++i)
+      incident[i] = cw[0] * corners[0][i] + cw[1] * corners[1][i] + cw[2] * corners[2][i];
+  };
+  double sum[3] = {0, 0, 0};
+  if (table_.empty()) {  // contracted lookups: every row
+    weights.resize(3 * basis_.size());
+    light_weights(wv, s, t, weights.data(), scratch);
+    interpolate(0, 3 * basis_.size());
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (std::size_t i = ch * basis_.size(); i < (ch + 1) * basis_.size(); ++i) sum[ch] += weights[i] * incident[i];
+    return {sum[0], sum[1], sum[2]};
+  }
+  const ShadeRows where(*this, s, t, footprint);
+  where.prefetch(*this, wv, corners);
+  // View samples with the same rows (the same clusters: neighbouring views mostly are) blend
+  // their texels' rows into one group first (element-wise: vectorised), so the incident
+  // light is interpolated and dotted once per group instead of once per view sample.
+  std::size_t group_view[3];  // a view sample of each group, for its rows
+  int groups = 0;
+  for (int v = 0; v < 3; ++v) {
+    if (!(wv.weight[v] > 0)) continue;
+    const std::size_t view_sample = wv.index[v], used = view_used_[view_sample];
+    int g = 0;
+    while (g < groups && view_rows_[group_view[g]] != view_rows_[view_sample]) ++g;
+    if (g == groups) {
+      group_view[groups++] = view_sample;
+      if (group_rows[g].size() < 3 * used) group_rows[g].resize(3 * used);  // grows once, then only zeroed
+      std::fill_n(group_rows[g].begin(), 3 * used, 0.0f);
+    }
+    float* rows = group_rows[g].data();
+    for (int c = 0; c < 4; ++c) {
+      if (!(where.texels.w[c] > 0)) continue;
+      const float w = static_cast<float>(wv.weight[v] * where.texels.w[c]);
+      const std::uint16_t* row = where.row(*this, view_sample, c);
+      for (std::size_t i = 0; i < 3 * used; ++i) rows[i] += w * from_bfloat16(row[i]);
+    }
+  }
+  for (int g = 0; g < groups; ++g) {
+    const auto& ranges = view_rows_[group_view[g]];
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (const auto& [begin, end] : ranges) interpolate(ch * basis_.size() + begin, ch * basis_.size() + end);
+    const float* row = group_rows[g].data();
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (const auto& [begin, end] : ranges) {
+        sum[ch] += dot(row, incident.data() + ch * basis_.size() + begin, end - begin);
+        row += end - begin;
+      }
+  }
+  return {sum[0], sum[1], sum[2]};
+}
+
+// The mip level whose texels are nearest the footprint in scale (log2 rounded: measured at
+// level 2 of the bunny against the ground truth 0.0759, rounding down 0.0765): level L for
+// footprints in [2^(L - 1/2), 2^(L + 1/2)), without a log2 per hit.
+LightWeightTable::ShadeRows::ShadeRows(const LightWeightTable& e, double s, double t, double footprint) {
+  for (double edge = std::sqrt(2.0); level + 1 < e.shade_levels_.size() && footprint >= edge; edge *= 2) ++level;
+  const ShadeLevel& tables = e.shade_levels_[level];
+  table = tables.table.data();
+  width = tables.width;
+  texels = bilinear_texels(s, t, tables.width, tables.height);
+}
+
+// Every table row and incident-light row a shade reads: they are scattered (mostly cache
+// misses), and asking for all at once overlaps the waits.
+void LightWeightTable::ShadeRows::prefetch(const LightWeightTable& e, const DirectionWeights& wv,
+                                            const float* const corners[3]) const {
+  for (int v = 0; v < 3; ++v) {
+    if (!(wv.weight[v] > 0)) continue;
+    const std::size_t view_sample = wv.index[v], bytes = 3 * e.view_used_[view_sample] * sizeof(std::uint16_t);
+    for (int c = 0; c < 4; ++c)
+      if (texels.w[c] > 0) brt::prefetch(row(e, view_sample, c), bytes);
+    for (const auto& [begin, end] : e.view_rows_[view_sample])
+      for (int j = 0; j < 3; ++j)
+        for (std::size_t ch = 0; ch < 3; ++ch)
+          brt::prefetch(corners[j] + ch * e.basis_.size() + begin, (end - begin) * sizeof(float));
+  }
+}
+
+
+}  // namespace brt
