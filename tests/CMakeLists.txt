@@ -5,10 +5,13 @@ include(GoogleTest)
 # starve each other (small parallel regions run 1000x slower), so they sleep instead.
 set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
-# Shared by every test program: quadrature rules, temporary folders, a main() that
-# silences progress lines.
+# Shared by every test program: quadrature rules, temporary folders, small mesh files, a
+# main() that silences progress lines. Tests are grouped by the library they test, one
+# program per folder (tests/core: brt_core, tests/image: brt_image, tests/trace:
+# brt_trace, tests/scene: brt_scene, tests/compressor, tests/renderer), plus the command
+# lines' end-to-end tests (tests/cli) and the report's (tests/report).
 add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
-  support/synthetic_tensor.cpp support/run_command.cpp support/dfmf_file.cpp)
+  support/synthetic_tensor.cpp support/run_command.cpp support/dfmf_file.cpp support/mesh_files.cpp)
 target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brt_test_support PUBLIC brt_core brt_image GTest::gtest)
 
@@ -17,13 +20,24 @@ add_executable(brt_core_tests
   core/icosphere_test.cpp
   core/latlong_test.cpp
   core/spherical_harmonics_test.cpp
-  core/environment_map_test.cpp
   core/asset_test.cpp
   core/tensor_test.cpp
   core/metrics_test.cpp
-  core/parallel_test.cpp)
-target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers)
+  core/parallel_test.cpp
+  core/material_evaluation_test.cpp
+  core/bi_scale_surface_test.cpp)
+# brt_compressor only for fixtures: materials are made the way brt-compress makes them.
+target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers brt_compressor)
 gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+add_executable(brt_image_tests image/environment_map_test.cpp)
+target_link_libraries(brt_image_tests PRIVATE brt_test_support)
+gtest_discover_tests(brt_image_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+add_executable(brt_scene_tests scene/scene_loader_test.cpp scene/example_scenes_test.cpp)
+target_link_libraries(brt_scene_tests PRIVATE brt_test_support brt_scene)
+target_compile_definitions(brt_scene_tests PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(brt_scene_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_compressor_tests
   compressor/nnls_test.cpp
@@ -36,7 +50,6 @@ add_executable(brt_compressor_tests
   compressor/kcta_test.cpp
   compressor/meso_test.cpp
   compressor/dataset_test.cpp
-  compressor/material_evaluation_test.cpp
   compressor/srbf_projection_test.cpp
   compressor/transfer_test.cpp
   support/whole_object_transfer.cpp
@@ -64,10 +77,8 @@ gtest_discover_tests(brt_trace_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONM
 add_executable(brt_renderer_tests
   renderer/render_helpers.cpp
   renderer/environment_light_test.cpp
-  renderer/scene_loader_test.cpp
   renderer/path_tracer_test.cpp
-  renderer/plugin_test.cpp
-  renderer/example_scenes_test.cpp)
+  renderer/plugin_test.cpp)
 target_link_libraries(brt_renderer_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
   BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

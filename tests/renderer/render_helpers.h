@@ -1,20 +1,12 @@
 #pragma once
-// Helpers for renderer tests: small meshes written as OBJ files, and rendering a scene
-// given as JSON text through the library (as brt-render does, without the command line).
+// Helpers for renderer tests: rendering a scene given as JSON text through the library
+// (as brt-render does, without the command line); the mesh files too.
 #include <string>
 
 #include "renderer/render/render_loop.h"
+#include "tests/support/mesh_files.h"
 
 namespace brt::test {
-
-void write_text(const std::string& path, const std::string& text);
-// Axis-aligned quad y = height over x, z in [-half, half], uvs (x, z) mapped to [0, 1],
-// facing +y.
-void write_quad_obj(const std::string& path, double half, double height);
-// The cube [-1, 1]^3 with faces wound to face inwards (normals point into the box).
-void write_inward_box_obj(const std::string& path);
-// A UV sphere of radius 1 at the origin, smooth normals.
-void write_sphere_obj(const std::string& path, int segments, int rings);
 
 struct RenderSettings {
   int spp = 16;

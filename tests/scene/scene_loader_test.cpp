@@ -6,7 +6,7 @@
 #include "core/geometry/mesh_io.h"
 #include "core/image/image_io.h"
 #include "core/scene/scene.h"
-#include "tests/renderer/render_helpers.h"
+#include "tests/support/mesh_files.h"
 #include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
 
