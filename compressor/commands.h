@@ -1,8 +1,13 @@
 #pragma once
 // The subcommands of brt-compress. Each registers its options on the parent app and returns
-// the action to run once parsing succeeded; actions throw brt::Error on bad input.
-#include <CLI/CLI.hpp>
+// the action to run once parsing succeeded; actions throw brt::Error on bad input. CLI11
+// (2.1, header-only: about 3 s of parsing per file) is declared here, not included: only the
+// files that register options include it.
 #include <functional>
+
+namespace CLI {
+class App;
+}
 
 namespace brt {
 

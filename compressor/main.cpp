@@ -2,6 +2,8 @@
 // assets.
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
+
 #include <fmt/format.h>
 
 #include <vector>

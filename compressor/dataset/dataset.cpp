@@ -8,9 +8,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "core/util/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/json/json_fields.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/interrupt.h"
 #include "core/util/progress.h"

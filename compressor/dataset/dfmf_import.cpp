@@ -25,9 +25,9 @@
 #include <fstream>
 
 #include "compressor/dataset/importers.h"
-#include "core/util/atomic_file.h"
 #include "core/image/image_io.h"
 #include "core/math/constants.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
 namespace brt {

@@ -1,6 +1,8 @@
 // brt-compress import: measured BTF data (image sets, DFMF files) into a dataset folder.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <memory>
 

@@ -30,13 +30,18 @@ nlohmann::json lighting_facts(const LightingAsset& l) {
     lo = hi = l.lobes.front().bandwidth;
     for (const Lobe& lobe : l.lobes) lo = std::min(lo, lobe.bandwidth), hi = std::max(hi, lobe.bandwidth);
   }
-  return {{"basis", l.basis == LobeBasis::Uniform ? "uniform" : l.basis == LobeBasis::Free ? "free" : "hybrid"},
+  return {{"basis", l.basis == LobeBasis::Uniform ? "uniform"
+                    : l.basis == LobeBasis::Free  ? "free"
+                                                  : "hybrid"},
           {"icosphere_level", l.icosphere_level},
           {"lobes", l.lobes.size()},
           {"free_lobes", l.free_lobes},
           {"bandwidth", {lo, hi}},
-          {"source", {{"width", l.source_width}, {"height", l.source_height}, {"path", l.source_path},
-                      {"content_crc", l.source_crc}}},
+          {"source",
+           {{"width", l.source_width},
+            {"height", l.source_height},
+            {"path", l.source_path},
+            {"content_crc", l.source_crc}}},
           {"negative_pixels_clamped", l.negative_pixels_clamped},
           {"errors", errors_facts(l.errors)},
           {"uniform_relative_l2", l.uniform_relative_l2_error},
@@ -59,8 +64,14 @@ nlohmann::json material_facts(const MaterialAsset& m) {
           {"grey", evaluator.grey()},
           {"lit_from_below", evaluator.lit_from_below()},
           {"seen_from_below", evaluator.seen_from_below()},
-          {"tile", {{"kind", kind_name(t.kind)}, {"name", t.name}, {"parameters", t.parameters}, {"voxel", t.voxel},
-                    {"path", t.path}, {"shell", {t.shell_bottom, t.shell_top}}, {"mesh_crc", t.mesh_crc}}}};
+          {"tile",
+           {{"kind", kind_name(t.kind)},
+            {"name", t.name},
+            {"parameters", t.parameters},
+            {"voxel", t.voxel},
+            {"path", t.path},
+            {"shell", {t.shell_bottom, t.shell_top}},
+            {"mesh_crc", t.mesh_crc}}}};
 }
 
 nlohmann::json transfer_facts(const TransferAsset& t) {
@@ -74,13 +85,10 @@ nlohmann::json transfer_facts(const TransferAsset& t) {
                        {"projection_error", o.projection_error},
                        {"compression_error", o.compression_error},
                        {"model", tensor_facts(o.model)}});
-  return {{"srbf_level", t.srbf_level},
-          {"lobes", icosphere_size(t.srbf_level)},
-          {"srbf_bandwidth", t.srbf_bandwidth},
-          {"directions", t.directions},
-          {"bounce_directions", t.bounce_directions},
-          {"bounces", t.bounces},
-          {"objects", objects}};
+  return {
+      {"srbf_level", t.srbf_level}, {"lobes", icosphere_size(t.srbf_level)},    {"srbf_bandwidth", t.srbf_bandwidth},
+      {"directions", t.directions}, {"bounce_directions", t.bounce_directions}, {"bounces", t.bounces},
+      {"objects", objects}};
 }
 
 }  // namespace
@@ -106,9 +114,10 @@ nlohmann::json asset_facts(const std::string& path) {
                         {"kind", h.kind},
                         {"format", {h.format_major, h.format_minor}},
                         {"bytes", h.bytes},
-                        {"provenance", {{"tool", h.provenance.tool_version},
-                                        {"command_line", h.provenance.command_line},
-                                        {"parameters", h.provenance.parameters}}}};
+                        {"provenance",
+                         {{"tool", h.provenance.tool_version},
+                          {"command_line", h.provenance.command_line},
+                          {"parameters", h.provenance.parameters}}}};
   if (h.kind == "SRBF lighting") out["lighting"] = lighting_facts(read_lighting_asset(path));
   if (h.kind == "tensor model") out["tensor"] = tensor_facts(read_tensor_asset(path));
   if (h.kind == "meso-structure material") out["material"] = material_facts(read_material_asset(path));

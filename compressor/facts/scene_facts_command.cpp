@@ -5,6 +5,7 @@
 // with it (a VOTF, grey light weights, light from below). The report plans from this and
 // keeps no copy of scene knowledge of its own.
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -14,8 +15,8 @@
 #include "compressor/commands.h"
 #include "compressor/mesh/mesh_topology.h"
 #include "core/meso/material_evaluation.h"
-#include "core/util/error.h"
 #include "core/scene/scene_description.h"
+#include "core/util/error.h"
 
 namespace brt {
 namespace {

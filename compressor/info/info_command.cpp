@@ -1,5 +1,6 @@
 // brt-compress info FILE [--json]: what an asset holds.
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "compressor/commands.h"

@@ -1,16 +1,18 @@
 // brt-compress light: fits SRBF lighting to a lat-long HDR map and writes a .brt asset.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include "compressor/commands.h"
 #include "compressor/facts/output_facts.h"
 #include "compressor/light/light_fit.h"
-#include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/image/environment_map.h"
 #include "core/image/image_io.h"
 #include "core/sphere/icosphere.h"
+#include "core/util/atomic_file.h"
 #include "core/util/crc.h"
 
 namespace brt {
@@ -75,12 +77,16 @@ nlohmann::json fit_facts(const LightArgs& args, const EnvironmentMap& map, const
           {"free_lobes", fit.free_count},
           {"lobes", fit.lobes.size()},
           {"bandwidth", {widest, narrowest}},
-          {"refine", {{"iterations", fit.refine_stats.iterations}, {"rounds", fit.refine_stats.rounds},
-                      {"samples", fit.refine_stats.samples}}},
+          {"refine",
+           {{"iterations", fit.refine_stats.iterations},
+            {"rounds", fit.refine_stats.rounds},
+            {"samples", fit.refine_stats.samples}}},
           {"uniform", quality_facts(fit.uniform_quality, fit.uniform_seconds)},
           {"hybrid", fit.free_count > 0 ? quality_facts(fit.quality, fit.seconds) : nlohmann::json()},
-          {"sh", {{"order", fit.sh.order}, {"coefficients", (fit.sh.order + 1) * (fit.sh.order + 1)},
-                  {"fit", quality_facts(fit.sh.quality, fit.sh.seconds)}}},
+          {"sh",
+           {{"order", fit.sh.order},
+            {"coefficients", (fit.sh.order + 1) * (fit.sh.order + 1)},
+            {"fit", quality_facts(fit.sh.quality, fit.sh.seconds)}}},
           {"seconds", fit.seconds}};
 }
 
@@ -101,7 +107,8 @@ void run_light(const LightArgs& args, const Invocation& invocation) {
   }
   check_output_paths({args.input}, outputs);
   EnvironmentMap map = load_environment_map(args.input);
-  fmt::print("fitting {} ({} x {}) with {} uniform lobes", args.input, map.image.width, map.image.height, args.fit.set_size);
+  fmt::print("fitting {} ({} x {}) with {} uniform lobes", args.input, map.image.width, map.image.height,
+             args.fit.set_size);
   if (args.fit.free != 0) fmt::print(" and free lobes");
   fmt::print("\n");
   std::fflush(stdout);  // what is being done, before the minute it may take

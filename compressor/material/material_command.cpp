@@ -1,6 +1,8 @@
 // brt-compress material: compress a BTF (+ VOTF) dataset into one material asset.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -9,13 +11,13 @@
 #include <nlohmann/json.hpp>
 
 #include "compressor/commands.h"
-#include "compressor/facts/output_facts.h"
 #include "compressor/dataset/dataset.h"
+#include "compressor/facts/output_facts.h"
 #include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "core/util/atomic_file.h"
 #include "core/asset/material_asset.h"
 #include "core/meso/tile_geometry.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 

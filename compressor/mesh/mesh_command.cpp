@@ -3,6 +3,8 @@
 // as OBJ with its parametrisation report.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -19,10 +21,10 @@
 #include "compressor/mesh/mesh_topology.h"
 #include "compressor/mesh/subdivide.h"
 #include "core/asset/asset_file.h"
-#include "core/util/atomic_file.h"
 #include "core/geometry/mesh_io.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/memory_budget.h"
 

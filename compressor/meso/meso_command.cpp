@@ -1,6 +1,8 @@
 // brt-compress meso: simulate a meso-structure tile into a BTF + VOTF dataset.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>

@@ -1,12 +1,14 @@
 // brt-compress sky: writes the procedural default environment.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 
 #include "compressor/commands.h"
 #include "compressor/sky/sky_model.h"
-#include "core/util/atomic_file.h"
 #include "core/image/image_io.h"
+#include "core/util/atomic_file.h"
 
 namespace brt {
 

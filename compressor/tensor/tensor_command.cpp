@@ -1,15 +1,17 @@
 // brt-compress tensor / decompress: compress a .npy tensor into a .brt model and back.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 
 #include "compressor/commands.h"
 #include "compressor/tensor/compress.h"
 #include "compressor/tensor/model_error.h"
-#include "core/util/atomic_file.h"
 #include "core/asset/tensor_asset.h"
 #include "core/tensor/npy.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
 

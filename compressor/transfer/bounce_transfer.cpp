@@ -56,7 +56,8 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
     const bool above = dot(d, frame.normal) > 0;
     if (!above && !scene.gathers_below(object)) continue;
     ++rays;
-    if (!arriving(scene, previous, object, above ? frame.origin : frame.origin_below, d, channels, weights, scratch, light))
+    if (!arriving(scene, previous, object, above ? frame.origin : frame.origin_below, d, channels, weights, scratch,
+                  light))
       continue;
     t.light_basis(frame.to_tile(d), basis.data());
     u.insert(u.end(), basis.begin(), basis.end());

@@ -4,6 +4,8 @@
 // (transfer_stages.h) run through a checkpoint, so an interrupted run resumes.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <sys/resource.h>
 
 #include <chrono>
@@ -248,19 +250,20 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
         object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(), object.projection_error,
         object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
         double(raw) / model_bytes(object.model.model));
-    objects.push_back({{"name", object.name},
-                       {"vertices", object.vertex_count},
-                       {"rows", 3 * object.light_basis_size},
-                       {"lobes", projector.lobe_count()},
-                       {"lobe_rank", bases[o].basis.cols()},
-                       {"projection_error", object.projection_error},
-                       {"clusters", object.model.model.clusters.size()},
-                       {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
-                       {"relative_error", object.compression_error},
-                       {"raw_bytes", raw},
-                       {"compressed_bytes", model_bytes(object.model.model)},
-                       {"direct_rays", f.direct_rays},
-                       {"bounce_rays", f.bounce_rays}});
+    objects.push_back(
+        {{"name", object.name},
+         {"vertices", object.vertex_count},
+         {"rows", 3 * object.light_basis_size},
+         {"lobes", projector.lobe_count()},
+         {"lobe_rank", bases[o].basis.cols()},
+         {"projection_error", object.projection_error},
+         {"clusters", object.model.model.clusters.size()},
+         {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
+         {"relative_error", object.compression_error},
+         {"raw_bytes", raw},
+         {"compressed_bytes", model_bytes(object.model.model)},
+         {"direct_rays", f.direct_rays},
+         {"bounce_rays", f.bounce_rays}});
     asset.objects.push_back(std::move(object));
   }
   const double compress_seconds = seconds_since(stage_start);
@@ -279,24 +282,23 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"k", std::to_string(a.k)},
       {"seed", std::to_string(a.seed)},
       {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)}};
-  const nlohmann::json facts = {
-      {"scene", a.scene},
-      {"objects", objects},
-      {"srbf", a.srbf},
-      {"ranks", a.ranks},
-      {"method", a.method},
-      {"bounces", a.bounces},
-      {"grey", ts.grey()},
-      {"resumed", a.resume},
-      {"seconds",
-       {{"lobe_bases", basis_seconds},
-        {"direct", direct_seconds},
-        {"bounces", bounce_seconds},
-        {"precompute", basis_seconds + direct_seconds + bounce_seconds},
-        {"compression", compress_seconds},
-        {"total", seconds_since(start)}}},
-      {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
-      {"peak_memory_gb", peak_memory_gb()}};
+  const nlohmann::json facts = {{"scene", a.scene},
+                                {"objects", objects},
+                                {"srbf", a.srbf},
+                                {"ranks", a.ranks},
+                                {"method", a.method},
+                                {"bounces", a.bounces},
+                                {"grey", ts.grey()},
+                                {"resumed", a.resume},
+                                {"seconds",
+                                 {{"lobe_bases", basis_seconds},
+                                  {"direct", direct_seconds},
+                                  {"bounces", bounce_seconds},
+                                  {"precompute", basis_seconds + direct_seconds + bounce_seconds},
+                                  {"compression", compress_seconds},
+                                  {"total", seconds_since(start)}}},
+                                {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
+                                {"peak_memory_gb", peak_memory_gb()}};
   OutputGroup files;  // the asset and its sidecar together
   write_transfer_asset(files.add(a.output), asset, make_provenance(invocation.argc, invocation.argv, parameters));
   write_sidecar(files, a.output, facts);

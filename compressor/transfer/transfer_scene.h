@@ -9,8 +9,8 @@
 
 #include "core/meso/bi_scale_surface.h"
 #include "core/meso/flat_lambert.h"
-#include "core/trace/embree_device.h"
 #include "core/scene/scene.h"
+#include "core/trace/embree_device.h"
 
 namespace brt {
 

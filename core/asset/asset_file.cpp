@@ -8,12 +8,12 @@
 
 #include <fmt/format.h>
 
-#include "core/util/atomic_file.h"
 #include "core/asset/flatbuffer_access.h"
 #include "core/asset/lighting_asset.h"
 #include "core/asset/material_asset.h"
 #include "core/asset/tensor_asset.h"
 #include "core/asset/transfer_asset.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -117,8 +117,8 @@ const fb::Asset* root(const std::vector<std::uint8_t>& bytes) { return fb::GetAs
 void check_stored_values(const float* values, std::size_t count, const std::string& where) {
   for (std::size_t i = 0; i < count; ++i)
     if (!(std::fabs(values[i]) <= kMaxStoredMagnitude))
-      throw Error(fmt::format("{}[{}]: {:g} is not a finite value within +-{:g} (a corrupt or hand-made file)", where, i,
-                              values[i], kMaxStoredMagnitude));
+      throw Error(fmt::format("{}[{}]: {:g} is not a finite value within +-{:g} (a corrupt or hand-made file)", where,
+                              i, values[i], kMaxStoredMagnitude));
 }
 
 void check_stored_number(double value, const std::string& where, double lo, double hi) {

@@ -77,11 +77,17 @@ TileSource read_tile_source(const fb::TileSource* in, const std::string& path) {
   t.shell_bottom = in->shell_bottom();
   t.shell_top = in->shell_top();
   t.mesh_crc = in->mesh_crc();
-  for (const auto& [value, name] : std::initializer_list<std::pair<double, const char*>>{
-           {t.voxel, "voxel"}, {t.height_scale, "height_scale"}, {t.reflectance.albedo, "albedo"},
-           {t.reflectance.tint.r, "tint"}, {t.reflectance.tint.g, "tint"}, {t.reflectance.tint.b, "tint"},
-           {t.reflectance.specular, "specular"}, {t.reflectance.roughness, "roughness"},
-           {t.shell_bottom, "shell_bottom"}, {t.shell_top, "shell_top"}})
+  for (const auto& [value, name] :
+       std::initializer_list<std::pair<double, const char*>>{{t.voxel, "voxel"},
+                                                             {t.height_scale, "height_scale"},
+                                                             {t.reflectance.albedo, "albedo"},
+                                                             {t.reflectance.tint.r, "tint"},
+                                                             {t.reflectance.tint.g, "tint"},
+                                                             {t.reflectance.tint.b, "tint"},
+                                                             {t.reflectance.specular, "specular"},
+                                                             {t.reflectance.roughness, "roughness"},
+                                                             {t.shell_bottom, "shell_bottom"},
+                                                             {t.shell_top, "shell_top"}})
     asset_detail::check_stored_number(value, fmt::format("{}: tile.{}", path, name), -1e6, 1e6);
   for (const auto& [key, value] : t.parameters)
     asset_detail::check_stored_number(value, fmt::format("{}: tile.parameters.{}", path, key), -1e6, 1e6);

@@ -59,7 +59,8 @@ TransferAsset read_transfer_asset(const std::string& path, Provenance* provenanc
       a.uv_crc = d->uv_crc();
       a.normal_crc = d->normal_crc();
       if (d->albedo()) a.albedo.assign(d->albedo()->begin(), d->albedo()->end());
-      for (const double v : a.albedo) asset_detail::check_stored_number(v, path + ": " + field + ".depends.albedo", 0, 1);
+      for (const double v : a.albedo)
+        asset_detail::check_stored_number(v, path + ": " + field + ".depends.albedo", 0, 1);
     }
     asset_detail::check_stored_number(a.tile_size, path + ": " + field + ".tile_size", 0);
     asset_detail::check_stored_number(a.projection_error, path + ": " + field + ".projection_error", 0);

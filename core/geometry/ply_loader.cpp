@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/util/atomic_file.h"
 #include "core/geometry/mesh_io.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
 namespace brt {

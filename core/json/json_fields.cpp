@@ -1,5 +1,7 @@
 #include "core/json/json_fields.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -3,7 +3,7 @@
 // manifests): every read names the file and its key path ("objects[2].transform.scale") in
 // errors, numbers are checked for type, finiteness and range, and finish() refuses keys
 // nobody read, so a misspelt key is an error instead of a silently ignored setting.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <set>
 #include <string>

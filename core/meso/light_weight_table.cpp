@@ -263,7 +263,7 @@ LightWeightTable::ShadeRows::ShadeRows(const LightWeightTable& e, double s, doub
 // Every table row and incident-light row a shade reads: they are scattered (mostly cache
 // misses), and asking for all at once overlaps the waits.
 void LightWeightTable::ShadeRows::prefetch(const LightWeightTable& e, const DirectionWeights& wv,
-                                            const float* const corners[3]) const {
+                                           const float* const corners[3]) const {
   for (int v = 0; v < 3; ++v) {
     if (!(wv.weight[v] > 0)) continue;
     const std::size_t view_sample = wv.index[v], bytes = 3 * e.view_used_[view_sample] * sizeof(std::uint16_t);
@@ -275,6 +275,5 @@ void LightWeightTable::ShadeRows::prefetch(const LightWeightTable& e, const Dire
           brt::prefetch(corners[j] + ch * e.basis_.size() + begin, (end - begin) * sizeof(float));
   }
 }
-
 
 }  // namespace brt

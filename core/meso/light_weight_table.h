@@ -33,7 +33,8 @@ class LightWeightTable {
   bool grey() const { return grey_; }
   std::size_t mip_levels() const { return std::max<std::size_t>(1, shade_levels_.size()); }
   // `weights` gets 3 * basis size: views interpolated, texels bilinear.
-  void light_weights(const DirectionWeights& view, double s, double t, float* weights, EvaluationScratch& scratch) const;
+  void light_weights(const DirectionWeights& view, double s, double t, float* weights,
+                     EvaluationScratch& scratch) const;
   // The weights dotted with incident light per basis row interpolated over a triangle's
   // corners (MaterialEvaluator::shade), reading only the rows of the view samples' clusters.
   Rgb shade(const DirectionWeights& view, double s, double t, const float* const corners[3],

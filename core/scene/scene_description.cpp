@@ -2,6 +2,8 @@
 // wrong types and missing files are errors naming the file and key path.
 #include "core/scene/scene_description.h"
 
+#include <nlohmann/json.hpp>
+
 #include <fmt/format.h>
 
 #include <cmath>

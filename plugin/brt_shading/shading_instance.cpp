@@ -1,5 +1,7 @@
 #include "plugin/brt_shading/shading_instance.h"
 
+#include <nlohmann/json.hpp>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -196,15 +198,17 @@ void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mes
 void ShadingInstance::check_same_objects(const std::vector<std::string>& scene_objects) const {
   for (const TransferObjectAsset& t : transfer_.objects)
     if (std::find(scene_objects.begin(), scene_objects.end(), t.name) == scene_objects.end())
-      throw Error(fmt::format("{}: the transfer has object '{}', which the scene does not: it was made for another "
-                              "scene (make it again for this one)",
-                              transfer_path_, t.name));
+      throw Error(
+          fmt::format("{}: the transfer has object '{}', which the scene does not: it was made for another "
+                      "scene (make it again for this one)",
+                      transfer_path_, t.name));
   for (const std::string& name : scene_objects)
     if (std::none_of(transfer_.objects.begin(), transfer_.objects.end(),
                      [&](const TransferObjectAsset& t) { return t.name == name; }))
-      throw Error(fmt::format("{}: the scene has object '{}', which the transfer was not made with (its shadows and "
-                              "bounce light are missing): make the transfer again for this scene",
-                              transfer_path_, name));
+      throw Error(
+          fmt::format("{}: the scene has object '{}', which the transfer was not made with (its shadows and "
+                      "bounce light are missing): make the transfer again for this scene",
+                      transfer_path_, name));
 }
 
 // What else the transfer depends on than positions, indices and the material file.
@@ -214,24 +218,26 @@ void ShadingInstance::check_dependencies(const TransferObjectAsset& t, const brt
   const std::uint32_t normals = m.normals ? bytes_crc32(m.normals, 3 * std::size_t(m.vertex_count) * sizeof(float)) : 0;
   const std::uint32_t none = bytes_crc32(nullptr, 0);
   if (t.uv_crc != uvs && !(t.uv_crc == none && !m.uvs))
-    throw Error(fmt::format("{}: object '{}': the transfer was made with other uvs (CRC-32 {:08x}; the scene's are "
-                            "{:08x}: rotated, scaled or re-parametrised uvs turn every tile frame)",
-                            transfer_path_, t.name, t.uv_crc, uvs));
+    throw Error(
+        fmt::format("{}: object '{}': the transfer was made with other uvs (CRC-32 {:08x}; the scene's are "
+                    "{:08x}: rotated, scaled or re-parametrised uvs turn every tile frame)",
+                    transfer_path_, t.name, t.uv_crc, uvs));
   if (t.normal_crc != normals && !(t.normal_crc == none && !m.normals))
-    throw Error(fmt::format("{}: object '{}': the transfer was made with other normals (CRC-32 {:08x}, the scene's "
-                            "are {:08x})",
-                            transfer_path_, t.name, t.normal_crc, normals));
+    throw Error(
+        fmt::format("{}: object '{}': the transfer was made with other normals (CRC-32 {:08x}, the scene's "
+                    "are {:08x})",
+                    transfer_path_, t.name, t.normal_crc, normals));
   if (lambert()) {
     const double albedo[3] = {lambert_.albedo.r, lambert_.albedo.g, lambert_.albedo.b};
     for (int c = 0; c < 3; ++c)
       if (t.albedo.size() != 3 || std::fabs(t.albedo[std::size_t(c)] - albedo[c]) > 1e-9)
-        throw Error(fmt::format("{}: object '{}': the transfer was made with Lambert albedo {}, the scene gives it "
-                                "[{:g}, {:g}, {:g}] (its bounce light differs)",
-                                transfer_path_, t.name,
-                                t.albedo.size() == 3 ? fmt::format("[{:g}, {:g}, {:g}]", t.albedo[0], t.albedo[1],
-                                                                   t.albedo[2])
-                                                     : std::string("(none)"),
-                                albedo[0], albedo[1], albedo[2]));
+        throw Error(
+            fmt::format("{}: object '{}': the transfer was made with Lambert albedo {}, the scene gives it "
+                        "[{:g}, {:g}, {:g}] (its bounce light differs)",
+                        transfer_path_, t.name,
+                        t.albedo.size() == 3 ? fmt::format("[{:g}, {:g}, {:g}]", t.albedo[0], t.albedo[1], t.albedo[2])
+                                             : std::string("(none)"),
+                        albedo[0], albedo[1], albedo[2]));
   }
 }
 
@@ -305,7 +311,8 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const double footprint =
       hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
   const DirectionWeights located = reuse ? k->lookup.view : evaluator_->view_weights(v);
-  const Rgb L = evaluator_->shade(located, p.s, p.t, r, w, footprint, thread_scratch());  // only the view's cluster rows
+  const Rgb L =
+      evaluator_->shade(located, p.s, p.t, r, w, footprint, thread_scratch());  // only the view's cluster rows
   // Compressed transfers can ring below zero.
   radiance[0] = static_cast<float>(std::max(0.0, L.r));
   radiance[1] = static_cast<float>(std::max(0.0, L.g));

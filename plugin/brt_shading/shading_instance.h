@@ -149,7 +149,7 @@ class ShadingInstance {
   double tile_size_ = 0, pixel_angle_ = 0;
   bool path_ = false;  // mode "path"
   bool visibility_aa_ = false;
-  bool votf_ = true;     // the occlusion rule decides hits
+  bool votf_ = true;       // the occlusion rule decides hits
   FlatLambert lambert_{};  // lambert only
   std::uint32_t material_crc_ = 0;
   MaterialAsset material_;

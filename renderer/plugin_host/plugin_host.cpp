@@ -74,9 +74,9 @@ PluginLibrary::~PluginLibrary() { dlclose(handle_); }
 
 namespace {
 // The size of the table of each minor version (the end of that minor's fields).
-constexpr std::size_t kTableSize[] = {BRT_SHADING_TABLE_SIZE_1_0, BRT_SHADING_TABLE_SIZE_1_1, BRT_SHADING_TABLE_SIZE_1_2,
-                                      BRT_SHADING_TABLE_SIZE_1_3, BRT_SHADING_TABLE_SIZE_1_4, BRT_SHADING_TABLE_SIZE_1_5,
-                                      BRT_SHADING_TABLE_SIZE_1_6};
+constexpr std::size_t kTableSize[] = {
+    BRT_SHADING_TABLE_SIZE_1_0, BRT_SHADING_TABLE_SIZE_1_1, BRT_SHADING_TABLE_SIZE_1_2, BRT_SHADING_TABLE_SIZE_1_3,
+    BRT_SHADING_TABLE_SIZE_1_4, BRT_SHADING_TABLE_SIZE_1_5, BRT_SHADING_TABLE_SIZE_1_6};
 static_assert(std::size(kTableSize) == BRT_SHADING_ABI_MINOR + 1, "a table size for every minor version");
 }  // namespace
 
@@ -88,18 +88,20 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
                                const std::string& base_dir, const std::string& material_name)
     : library_(std::move(library)), material_name_(material_name) {
   const PluginLibrary& l = *library_;
-  services_ = {sizeof(brt_host_services), BRT_SHADING_ABI_MAJOR, BRT_SHADING_ABI_MINOR, this, &log, &occluded,
-               &intersect};
+  services_ = {
+      sizeof(brt_host_services), BRT_SHADING_ABI_MAJOR, BRT_SHADING_ABI_MINOR, this, &log, &occluded, &intersect};
   char error[1024] = "";
   const auto create_with_host = l.since(6, &brt_shading_plugin::create_with_host);
-  instance_ = create_with_host ? create_with_host(parameters_json.c_str(), base_dir.c_str(), &services_, error, sizeof error)
-                               : l.table().create(parameters_json.c_str(), base_dir.c_str(), error, sizeof error);
+  instance_ = create_with_host
+                  ? create_with_host(parameters_json.c_str(), base_dir.c_str(), &services_, error, sizeof error)
+                  : l.table().create(parameters_json.c_str(), base_dir.c_str(), error, sizeof error);
   error[sizeof error - 1] = '\0';
   if (!instance_)
     throw Error("material '" + material_name + "': plugin '" + l.table().name +
                 "' refused its parameters: " + (error[0] ? error : "(no message)"));
   const auto surface_model = l.since(2, &brt_shading_plugin::surface_model);
-  surface_model_ = surface_model && l.table().eval && l.table().pdf && l.table().sample && surface_model(instance_) != 0;
+  surface_model_ =
+      surface_model && l.table().eval && l.table().pdf && l.table().sample && surface_model(instance_) != 0;
   begin_frame_ = l.since(1, &brt_shading_plugin::begin_frame);
   coverage_ = l.since(3, &brt_shading_plugin::coverage);
   accept_needs_ = l.since(4, &brt_shading_plugin::accept_needs);

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "core/math/vec3.h"
+#include "core/scene/scene.h"
 #include "core/sphere/latlong.h"
 #include "renderer/render/distribution.h"
-#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -93,9 +93,8 @@ const SurfaceHit* next_surface(const PathContext& c, Path& path, const PrimaryHi
     const PluginInstance* plugin = self_shading(c.geometry, *found);
     if (!plugin) return found;
     double alpha;
-    const Rgb own =
-        plugin_radiance(c.geometry, *plugin, *found, path.direction, path.kind, path.travelled, layers < kMaxLayers,
-                        alpha);
+    const Rgb own = plugin_radiance(c.geometry, *plugin, *found, path.direction, path.kind, path.travelled,
+                                    layers < kMaxLayers, alpha);
     path.radiance += alpha * (path.throughput * own);
     if (alpha >= 1) return nullptr;
     path.throughput = (1 - alpha) * path.throughput;
@@ -162,7 +161,7 @@ Rgb trace_path(const PathContext& c, Vec3 origin, Vec3 direction, Sampler& sampl
     if (vertex >= c.integrator.max_depth || hit.material->kind == Material::Kind::emitter) break;
 
     const SurfaceScattering scattering(c.geometry, hit, surface_model(c.geometry, hit), path.direction, path.kind,
-                                           path.travelled);
+                                       path.travelled);
     if (!c.lights.empty()) sample_light(c, hit, scattering, sampler, path, rays);
     if (vertex + 1 >= c.integrator.max_depth && !last_segment_finds_light) break;
     const double u[3] = {sampler.next(), sampler.next(), sampler.next()};

@@ -196,8 +196,8 @@ void RenderScene::plugin_filter(const RTCFilterFunctionNArguments* args) {
     h.ray_kind = context->kind;
     h.struct_size = sizeof(brt_hit);
     if (binding->ray_state_size > 0)
-      h.ray_state = context->records ? context->records[RTCRayN_id(args->ray, args->N, i)].ray_state.bytes
-                                     : scratch[count].bytes;
+      h.ray_state =
+          context->records ? context->records[RTCRayN_id(args->ray, args->N, i)].ray_state.bytes : scratch[count].bytes;
     asked[count] = &h;
     keep[count] = 1;
     lane[count++] = i;
@@ -336,8 +336,8 @@ void RenderScene::occluded(const brt_ray* rays, std::uint32_t count, std::uint8_
   for (std::uint32_t i = 0; i < count; ++i) {
     const brt_ray& r = rays[i];
     const Vec3 d = ray_point(r.direction);
-    occluded[i] = r.t_max > r.t_min && this->occluded(ray_point(r.origin) + double(r.t_min) * d, d,
-                                                      double(r.t_max) - r.t_min);
+    occluded[i] =
+        r.t_max > r.t_min && this->occluded(ray_point(r.origin) + double(r.t_min) * d, d, double(r.t_max) - r.t_min);
   }
 }
 

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "brt/shading_plugin.h"
+#include "core/scene/scene.h"
 #include "core/trace/embree_device.h"
 #include "renderer/plugin_host/plugin_host.h"
-#include "core/scene/scene.h"
 
 namespace brt {
 

@@ -439,7 +439,8 @@ TEST_F(BrtMode, RefusesATransferOfAnotherSceneNamingWhatDiffers) {
   // The environment's scale scales the lighting, as it scales the map the host shows.
   ASSERT_EQ(render(dir.path("scene.json") + assets).exit_code, 0);
   test::write_text(dir.path("brighter.json"), two(ball, "", R"({"color": [0, 0, 0], "scale": 2})"));
-  const test::CommandRun bright = render(dir.path("brighter.json") + assets.substr(0, assets.size() - 7) + "bright.exr");
+  const test::CommandRun bright =
+      render(dir.path("brighter.json") + assets.substr(0, assets.size() - 7) + "bright.exr");
   ASSERT_EQ(bright.exit_code, 0) << bright.output;
   const Image one = read_image(dir.path("out.exr")), twice = read_image(dir.path("bright.exr"));
   double sum = 0;

@@ -11,12 +11,12 @@
 #include <fstream>
 #include <limits>
 
-#include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/asset/tensor_asset.h"
 #include "core/image/image_io.h"
 #include "core/sphere/latlong.h"
 #include "core/tensor/npy.h"
+#include "core/util/atomic_file.h"
 #include "tests/support/run_command.h"
 #include "tests/support/synthetic_tensor.h"
 #include "tests/support/temp_dir.h"

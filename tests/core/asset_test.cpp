@@ -8,11 +8,11 @@
 #include <random>
 
 #include "brt_generated.h"
-#include "core/util/atomic_file.h"
 #include "core/asset/lighting_asset.h"
 #include "core/asset/material_asset.h"
 #include "core/asset/tensor_asset.h"
 #include "core/asset/transfer_asset.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "tests/support/error_of.h"
 #include "tests/support/synthetic_tensor.h"
@@ -271,8 +271,9 @@ TEST(AssetReaders, RefuseNonFiniteAndAbsurdValuesUnderAValidChecksum) {
   EXPECT_EQ(read_transfer_asset(dir.path("ok.brt")).objects.size(), 1u);
   transfer.objects[0].model.model.clusters[0].core[7] = 1e30f;
   write_transfer_asset(dir.path("x.brt"), transfer, sample_provenance());
-  EXPECT_NE(error_of([&] { read_transfer_asset(dir.path("x.brt")); })
-                .find("x.brt: objects[0].model: clusters[0].core[7]: 1e+30 is not a finite value within"),
+  EXPECT_NE(error_of([&] {
+              read_transfer_asset(dir.path("x.brt"));
+            }).find("x.brt: objects[0].model: clusters[0].core[7]: 1e+30 is not a finite value within"),
             std::string::npos);
   transfer.objects[0].model.model.clusters[0].core[7] = 0.1f;
   transfer.objects[0].compression_error = std::nan("");

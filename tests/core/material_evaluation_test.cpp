@@ -167,7 +167,8 @@ TEST_F(MaterialEvaluation, ExactAtTabulatedDirectionsAndTexelCentres) {
     for (std::size_t l = 0; l < material_->lights.size(); l += 2)
       for (int j = 0; j < res; j += 5)
         for (int i = 0; i < res; i += 3) {
-          const Rgb got = e.btf(material_->lights[l], material_->views[v], texel_centre(i, res), texel_centre(j, res), work);
+          const Rgb got =
+              e.btf(material_->lights[l], material_->views[v], texel_centre(i, res), texel_centre(j, res), work);
           const Rgb want = dataset_->image(v, l).at(i, j);
           ASSERT_NEAR(got.r, want.r, 1e-4 + 1e-4 * want.r) << v << " " << l << " " << i << " " << j;
           ASSERT_NEAR(got.b, want.b, 1e-4 + 1e-4 * want.b);
@@ -243,7 +244,8 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
       for (std::size_t i = 0; i < 3 * n; ++i) rows.push_back(static_cast<float>(rng.next() - 0.3));
     const float* const corners[3] = {corner_rows[0].data(), corner_rows[1].data(), corner_rows[2].data()};
     const double cw[3] = {0.2, 0.5, 0.3};
-    const Rgb shaded = e.shade(view, s, t, corners, cw, 0, work), shaded_contracted = untabulated.shade(view, s, t, corners, cw, 0, work);
+    const Rgb shaded = e.shade(view, s, t, corners, cw, 0, work),
+              shaded_contracted = untabulated.shade(view, s, t, corners, cw, 0, work);
     for (int ch = 0; ch < 3; ++ch) {
       double want = 0, magnitude = 0;  // magnitude: sum |weight x incident|, the scale of bfloat16 rounding
       for (std::size_t i = 0; i < n; ++i) {
@@ -334,7 +336,8 @@ TEST_F(MaterialEvaluation, WideFootprintsShadeFromTheMipmapOfTheTexels) {
       ASSERT_EQ(fine.g, exact.g);
     }
   // Beyond the coarsest level: the coarsest level.
-  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6, work), coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4, work);
+  const Rgb widest = e.shade(view, 0.3, 0.6, corners, cw, 1e6, work),
+            coarsest = e.shade(view, 0.3, 0.6, corners, cw, 4, work);
   EXPECT_EQ(widest.r, coarsest.r);
 }
 

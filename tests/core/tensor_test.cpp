@@ -5,10 +5,10 @@
 #include <fstream>
 #include <random>
 
-#include "core/util/atomic_file.h"
 #include "core/tensor/clustered_tucker.h"
 #include "core/tensor/npy.h"
 #include "core/tensor/tensor_ops.h"
+#include "core/util/atomic_file.h"
 #include "tests/support/error_of.h"
 #include "tests/support/temp_dir.h"
 

@@ -40,10 +40,10 @@
 #include "core/math/random.h"
 #include "core/meso/material_evaluation.h"
 #include "core/runtime/vertex_radiance.h"
+#include "core/scene/scene.h"
 #include "core/tensor/npy.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
-#include "core/scene/scene.h"
 #include "tests/support/dfmf_file.h"
 #include "tests/support/synthetic_tensor.h"
 

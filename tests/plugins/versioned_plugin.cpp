@@ -77,7 +77,8 @@ void accept_hits(const brt_plugin_instance*, const brt_hit* const* hits, uint32_
       keep[i] = 0;
       continue;
     }
-    if (h->ray_state) *static_cast<RayState*>(h->ray_state) = {kMagic, h->triangle, h->barycentric[0], h->barycentric[1]};
+    if (h->ray_state)
+      *static_cast<RayState*>(h->ray_state) = {kMagic, h->triangle, h->barycentric[0], h->barycentric[1]};
   }
 }
 bool state_is_the_hits(const brt_hit* hit) {

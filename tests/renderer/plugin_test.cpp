@@ -206,18 +206,18 @@ TEST(PluginHost, RefusesBadPluginsWithClearMessages) {
 RenderResult render_versioned(int minor, const std::string& parameters, bool blocker, test::TempDir& dir) {
   test::write_quad_obj(dir.path("plane.obj"), 5, 0);
   test::write_quad_obj(dir.path("blocker.obj"), 5, 1);
-  const std::string objects =
-      R"([{"name": "plane", "mesh": "plane.obj", "material": "m"})" +
-      std::string(blocker ? R"(, {"name": "blocker", "mesh": "blocker.obj", "material": "host",
+  const std::string objects = R"([{"name": "plane", "mesh": "plane.obj", "material": "m"})" +
+                              std::string(blocker ? R"(, {"name": "blocker", "mesh": "blocker.obj", "material": "host",
                                   "transform": {"translate": [0, 0, -5]}})"
-                          : "") +
-      "]";
+                                                  : "") +
+                              "]";
   return test::render_text(
       R"({"camera": {"eye": [0, -20, 0], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov": 28.0724869, "resolution": [16, 16]},
           "materials": {"m": {"type": "plugin", "plugin": "test_abi_1_)" +
           std::to_string(minor) + R"(", "parameters": )" + parameters + R"(},
                         "host": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
-          "objects": )" + objects + R"(, "integrator": {"max_depth": 2}})",
+          "objects": )" +
+          objects + R"(, "integrator": {"max_depth": 2}})",
       dir.path(""), {1, 1, true, kPluginPath});
 }
 
@@ -265,8 +265,7 @@ TEST(PluginVersions, Abi16ServicesTraceTheHostsSceneAndLogNamingThePlugin) {
   testing::internal::CaptureStderr();
   const RenderResult r = render_versioned(6, R"({"occlusion": true})", true, dir);
   const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find("plugin 'test_abi_1_6' (material 'm'): created by a host of ABI 1.6 or later"),
-            std::string::npos)
+  EXPECT_NE(log.find("plugin 'test_abi_1_6' (material 'm'): created by a host of ABI 1.6 or later"), std::string::npos)
       << log;
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 16; ++x) {

@@ -6,8 +6,8 @@
 #include "core/geometry/mesh_io.h"
 #include "core/image/image_io.h"
 #include "core/scene/scene.h"
-#include "tests/support/mesh_files.h"
 #include "tests/support/error_of.h"
+#include "tests/support/mesh_files.h"
 #include "tests/support/temp_dir.h"
 
 namespace brt {
@@ -161,8 +161,9 @@ TEST_F(SceneLoader, ObjMtlMaterialsBecomeSceneMaterials) {
 // keys its steps on), each with the key that names it.
 TEST_F(SceneLoader, ListsEveryFileItReadsWithItsKey) {
   test::write_text(dir.path("two.mtl"), "newmtl red\nKd 0.9 0.1 0.1\n");
-  test::write_text(dir.path("two.obj"), "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-                                        "usemtl red\nf 1/1 2/2 3/3\n");
+  test::write_text(dir.path("two.obj"),
+                   "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                   "usemtl red\nf 1/1 2/2 3/3\n");
   Image sky(8, 4), height(4, 4);
   write_image(sky, dir.path("sky.exr"));
   write_image(height, dir.path("height.exr"));
@@ -178,17 +179,15 @@ TEST_F(SceneLoader, ListsEveryFileItReadsWithItsKey) {
     "brt": {"transfer": "t.brt", "lighting": "l.brt"}})",
                               "s.json", dir.path(""));
   std::vector<std::pair<std::string, std::string>> found;
-  for (const SceneInput& i : s.inputs)
-    found.emplace_back(std::filesystem::path(i.path).filename().string(), i.key);
-  const std::vector<std::pair<std::string, std::string>> expected = {
-      {"s.json", ""},
-      {"sky.exr", "environment.map"},
-      {"checks.json", "materials.p.parameters.table"},
-      {"two.obj", "objects[0].mesh"},
-      {"two.mtl", "objects[0].mesh: MTL"},
-      {"quad.obj", "objects[1].mesh"},
-      {"height.exr", "objects[1].displacement.height"},
-      {"quad.obj", "objects[2].meso.tile"}};
+  for (const SceneInput& i : s.inputs) found.emplace_back(std::filesystem::path(i.path).filename().string(), i.key);
+  const std::vector<std::pair<std::string, std::string>> expected = {{"s.json", ""},
+                                                                     {"sky.exr", "environment.map"},
+                                                                     {"checks.json", "materials.p.parameters.table"},
+                                                                     {"two.obj", "objects[0].mesh"},
+                                                                     {"two.mtl", "objects[0].mesh: MTL"},
+                                                                     {"quad.obj", "objects[1].mesh"},
+                                                                     {"height.exr", "objects[1].displacement.height"},
+                                                                     {"quad.obj", "objects[2].meso.tile"}};
   EXPECT_EQ(found, expected);  // not the brt key's assets: --mode brt adds those, a transfer writes them
   EXPECT_EQ(input_paths(s.inputs).size(), expected.size());
 }

@@ -121,9 +121,9 @@ typedef struct brt_ray {
  * begin_frame; before the host's first begin_frame (while it is still building its scene)
  * they find nothing. */
 typedef struct brt_host_services {
-  uint32_t struct_size; /* sizeof(brt_host_services) the host was built with */
+  uint32_t struct_size;          /* sizeof(brt_host_services) the host was built with */
   uint16_t abi_major, abi_minor; /* the host's ABI */
-  void* host;           /* passed back to every function */
+  void* host;                    /* passed back to every function */
   /* A message for the host's log (brt-render: its standard error, above the progress
    * line), naming the plugin. */
   void (*log)(void* host, int32_t level, const char* message);
@@ -133,8 +133,7 @@ typedef struct brt_host_services {
    * else 0. hit_size: the plugin's sizeof(brt_hit), the stride of hits; the host writes
    * no more of each. A hit's mesh_id is the scene object's index (the id bind_mesh gave
    * for the meshes bound to a plugin), every field filled. */
-  void (*intersect)(void* host, const brt_ray* rays, uint32_t count, brt_hit* hits, uint32_t hit_size,
-                    uint8_t* found);
+  void (*intersect)(void* host, const brt_ray* rays, uint32_t count, brt_hit* hits, uint32_t hit_size, uint8_t* found);
 } brt_host_services;
 
 /* What changes between the frames of an animation (ABI 1.1). */
@@ -224,16 +223,15 @@ typedef struct brt_shading_plugin {
    * entry; set it to 0 to reject *hits[i]. The hits may be of different rays (pointers, so
    * that a later, longer brt_hit changes no stride). NULL: the host calls accept_hit per
    * candidate. */
-  void (*accept_hits)(const brt_plugin_instance* instance, const brt_hit* const* hits, uint32_t count,
-                      int32_t* keep);
+  void (*accept_hits)(const brt_plugin_instance* instance, const brt_hit* const* hits, uint32_t count, int32_t* keep);
   /* 0 when accept_hit keeps every hit on a bound mesh (asked once, after bind_mesh): the
    * host then never asks about it. NULL: every mesh is filtered. */
   int (*filters_hits)(const brt_plugin_instance* instance, uint32_t mesh_id);
   /* sample, eval and pdf in one call for a surface model: picks wi as sample does and
    * gives its weight f(wo, wi) cos(theta_i) / pdf(wi) (RGB) and pdf. Returns 0 when there
    * is none. NULL: the host calls sample, eval and pdf. */
-  int (*sample_weighted)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], float u1,
-                         float u2, float wi[3], float weight[3], float* pdf);
+  int (*sample_weighted)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], float u1, float u2,
+                         float wi[3], float weight[3], float* pdf);
 } brt_shading_plugin;
 
 #define BRT_MAX_RAY_STATE 256u
