@@ -23,6 +23,7 @@ add_library(brt_core STATIC
   asset/material_asset.cpp
   asset/transfer_asset.cpp
   image/metrics.cpp
+  image/regions.cpp
   json/json_fields.cpp
   meso/direction_interpolation.cpp
   meso/material_evaluation.cpp

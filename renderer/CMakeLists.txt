@@ -10,6 +10,8 @@ add_library(brt_renderer STATIC
   render/render_scene.cpp
   render/path_tracer.cpp
   render/surface_scattering.cpp
+  render/pixel_ids.cpp
+  compare/reference_errors.cpp
   render/render_loop.cpp
   render/animation.cpp)
 target_include_directories(brt_renderer PUBLIC ${PROJECT_SOURCE_DIR}/plugin/include)

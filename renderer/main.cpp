@@ -24,7 +24,9 @@
 #include "core/util/progress.h"
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
+#include "renderer/compare/reference_errors.h"
 #include "renderer/render/animation.h"
+#include "renderer/render/pixel_ids.h"
 #include "renderer/render/render_loop.h"
 
 namespace {
@@ -33,7 +35,8 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string command_line;
-  std::string scene, output, reference, variance, env_sampling = "importance", exposure = "auto", mode;
+  std::string scene, output, variance, env_sampling = "importance", exposure = "auto", mode;
+  std::vector<std::string> references;  // one ground truth, or two at different seeds
   std::vector<std::string> plugin_path;
   brt::BrtModeAssets brt;
   double rotate_y = 0, orbit = 0, light_orbit = 0;
@@ -59,12 +62,6 @@ std::string executable_dir() {
 std::vector<std::string> default_plugin_path() {
   const std::string dir = executable_dir();
   return {dir, (fs::path(dir).parent_path() / "lib" / "brt").string()};
-}
-
-nlohmann::json error_json(const brt::ImageError& e) {
-  return {{"rmse", e.rmse},
-          {"psnr", std::isinf(e.psnr) ? nlohmann::json("inf") : nlohmann::json(e.psnr)},
-          {"relative", e.relative}};
 }
 
 struct Frames {
@@ -98,6 +95,40 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
                out.fps, 1e3 * total / o.frames,
                1e3 * std::accumulate(out.frame_seconds.begin(), out.frame_seconds.end(), 0.0) / o.frames);
   return out;
+}
+
+// The image with the object each pixel's centre ray meets and its distance as channels
+// `object_id` and `Z`, the objects' names in the attribute brt:objects: a later render
+// given this one as --reference reports its errors per region.
+void write_image_with_ids(const brt::Image& image, const brt::RenderScene& geometry, const brt::Scene& scene,
+                          const std::string& path) {
+  brt::PixelIds ids = brt::pixel_ids(geometry, scene.camera);
+  nlohmann::json names = nlohmann::json::array();
+  for (const brt::SceneObject& object : scene.objects) names.push_back(object.name);
+  brt::write_image(image, path,
+                   {{brt::kObjectIdChannel, std::move(ids.object)}, {brt::kDepthChannel, std::move(ids.depth)}},
+                   {{brt::kObjectsAttribute, names.dump()}});
+}
+
+// A number of the error JSON as printed ("inf" and "nan" come as strings).
+std::string number_text(const nlohmann::json& v, const char* format = "{:.6g}") {
+  return v.is_number() ? fmt::format(fmt::runtime(format), v.get<double>()) : v.get<std::string>();
+}
+
+void print_errors(const std::vector<std::string>& references, const nlohmann::json& error,
+                  const std::string& error_path) {
+  fmt::print("against {}: RMSE {}, PSNR {} dB, relative error {} (error image {})\n", references.front(),
+             number_text(error["rmse"]), number_text(error["psnr"], "{:.2f}"), number_text(error["relative"]),
+             error_path);
+  if (error.contains("noise_free"))
+    fmt::print("against {} and {}: noise-free relative error {} (each reference's own noise {})\n", references[0],
+               references[1], number_text(error["noise_free"]["relative"]),
+               number_text(error["noise_free"]["reference_noise"]));
+  if (!error.contains("regions")) return;
+  for (const auto& [name, r] : error["regions"].items())
+    fmt::print("  {:<12} {:>8} pixels: relative {:<10} mean ratio {:<10}{}\n", name, r["pixels"].get<std::size_t>(),
+               number_text(r["relative"], "{:.4g}"), number_text(r["mean_ratio"], "{:.4f}"),
+               r.contains("noise_free") ? " noise-free " + number_text(r["noise_free"]["relative"], "{:.4g}") : "");
 }
 
 // Scenes with bi_scale materials render with their precomputed transfer unless told otherwise.
@@ -135,7 +166,8 @@ int run(const Options& o) {
   }
   if (o.no_votf && mode == "ground-truth")
     throw brt::Error("--no-votf is for --mode path and brt (the ground truth's holes are real geometry)");
-  if (!o.reference.empty()) inputs.push_back(o.reference), outputs.push_back(error_path);
+  for (const std::string& r : o.references) inputs.push_back(r);
+  if (!o.references.empty()) outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
   brt::check_output_paths(inputs, outputs);
   // The frame: its mean and variance, the running statistics of a pixel's samples, the
@@ -145,8 +177,8 @@ int run(const Options& o) {
   brt::check_memory(pixels * (60 + (o.spp > 1 ? 48 : 0)),
                     fmt::format("{}: the frame of {}x{} pixels", o.scene, camera.width, camera.height));
   brt::Scene scene = brt::build_scene(description);
-  brt::Image reference;
-  if (!o.reference.empty()) reference = brt::read_image(o.reference);
+  const brt::ReferenceImages references =
+      brt::read_references(o.references, description.camera.width, description.camera.height);
 
   nlohmann::json bi_scale = nlohmann::json::array();
   scene.environment.rotation_degrees += o.rotate_y;
@@ -169,10 +201,6 @@ int run(const Options& o) {
                         {"triangles", g.triangles},
                         {"build_seconds", g.seconds}});
   }
-  if (!o.reference.empty() && (reference.width != scene.camera.width || reference.height != scene.camera.height))
-    throw brt::Error(o.reference + ": reference is " + std::to_string(reference.width) + "x" +
-                     std::to_string(reference.height) + ", the scene renders " + std::to_string(scene.camera.width) +
-                     "x" + std::to_string(scene.camera.height));
   const brt::RenderScene geometry(scene, o.plugin_path.empty() ? default_plugin_path() : o.plugin_path);
   brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
@@ -185,7 +213,7 @@ int run(const Options& o) {
 
   // The image, its preview, sidecar, error image and variance appear together or not at all.
   brt::OutputGroup files;
-  brt::write_image(result.mean, files.add(o.output));
+  write_image_with_ids(result.mean, geometry, scene, files.add(o.output));
   const double exposure = o.exposure == "auto" ? brt::auto_exposure(result.mean) : std::stod(o.exposure);
   brt::write_preview(result.mean, files.add(preview), exposure);
   if (!o.variance.empty()) brt::write_image(result.variance, files.add(o.variance));
@@ -228,14 +256,14 @@ int run(const Options& o) {
              scene.camera.height, result.spp, result.seconds, result.rays, rays_per_second * 1e-6);
   if (result.invalid_samples > 0)
     fmt::print(stderr, "brt-render: warning: {} non-finite samples were dropped\n", result.invalid_samples);
-  if (!o.reference.empty()) {
-    const brt::ImageError e = brt::compare_images(result.mean, reference);
+  if (!o.references.empty()) {
+    const brt::Image& reference = references.images.front();
     brt::write_image(brt::error_image(result.mean, reference), files.add(error_path));
-    stats["reference"] = o.reference;
-    stats["error"] = error_json(e);
+    stats["reference"] = o.references.front();
+    if (o.references.size() == 2) stats["second_reference"] = o.references[1];
+    stats["error"] = brt::reference_errors(result.mean, references);
     stats["error_image"] = error_path;
-    fmt::print("against {}: RMSE {:.6g}, PSNR {:.2f} dB, relative error {:.6g} (error image {})\n", o.reference, e.rmse,
-               e.psnr, e.relative, error_path);
+    print_errors(o.references, stats["error"], error_path);
   }
   stats["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string text = stats.dump(2) + "\n";
@@ -301,8 +329,10 @@ int main(int argc, char** argv) {
                  "available)")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed, "seed of the random streams")->check(brt::kWholeNumber)->capture_default_str();
-  app.add_option("--reference", o.reference,
-                 "reference image: print RMSE, PSNR and relative error, write OUT_error.exr")
+  app.add_option("--reference", o.references,
+                 "reference image: print RMSE, PSNR and relative error, write OUT_error.exr; given twice (two "
+                 "ground truths at different seeds), also the error with the references' noise taken out; per "
+                 "region when the first is a brt-render image (its object_id channel)")
       ->check(CLI::ExistingFile);
   app.add_option("--variance", o.variance, "write the per-pixel variance of the mean to this EXR");
   app.add_option("--plugin-path", o.plugin_path,

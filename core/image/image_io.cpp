@@ -91,6 +91,52 @@ void write_image(const Image& image, const std::string& path) {
   write_rgb(path, image.width, image.height, OIIO::TypeDesc::FLOAT, image.rgb.data());
 }
 
+void write_image(const Image& image, const std::string& path, const std::vector<ImageChannel>& extra,
+                 const std::vector<std::pair<std::string, std::string>>& attributes) {
+  const std::size_t pixels = std::size_t(image.width) * image.height, channels = 3 + extra.size();
+  std::vector<float> interleaved(pixels * channels);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    for (int c = 0; c < 3; ++c) interleaved[p * channels + c] = image.rgb[3 * p + c];
+    for (std::size_t e = 0; e < extra.size(); ++e) interleaved[p * channels + 3 + e] = extra[e].values[p];
+  }
+  TemporaryOutput output(path);
+  auto writer = OIIO::ImageOutput::create(output.path());
+  if (!writer) throw Error(path + ": cannot write image of this type: " + OIIO::geterror());
+  OIIO::ImageSpec spec(image.width, image.height, static_cast<int>(channels), OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"R", "G", "B"};
+  for (const ImageChannel& e : extra) spec.channelnames.push_back(e.name);
+  spec.attribute("DateTime", "");
+  for (const auto& [key, value] : attributes) spec.attribute(key, value);
+  if (!writer->open(output.path(), spec) || !writer->write_image(OIIO::TypeDesc::FLOAT, interleaved.data()) ||
+      !writer->close())
+    throw Error(path + ": cannot write image: " + writer->geterror());
+  output.commit();
+}
+
+std::vector<float> read_channel(const std::string& path, const std::string& name) {
+  check_input_file(path);
+  auto input = OIIO::ImageInput::open(path);
+  if (!input) throw Error(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec spec = input->spec();
+  const int channel = spec.channelindex(name);
+  if (channel < 0) return {};
+  std::vector<float> values(std::size_t(spec.width) * spec.height);
+  if (!input->read_image(0, 0, channel, channel + 1, OIIO::TypeDesc::FLOAT, values.data()))
+    throw Error(path + ": cannot read channel " + name + " (truncated or corrupt?): " + input->geterror());
+  for (std::size_t p = 0; p < values.size(); ++p)
+    if (!std::isfinite(values[p]))
+      throw Error(fmt::format("{}: channel {} at pixel (x={}, y={}) is not finite", path, name, p % spec.width,
+                              p / spec.width));
+  return values;
+}
+
+std::string read_attribute(const std::string& path, const std::string& name) {
+  check_input_file(path);
+  auto input = OIIO::ImageInput::open(path);
+  if (!input) throw Error(path + ": cannot read image: " + OIIO::geterror());
+  return input->spec().get_string_attribute(name);
+}
+
 double auto_exposure(const Image& image) {
   double log_sum = 0;
   std::size_t count = 0;

@@ -1,6 +1,8 @@
 #pragma once
 // Image files through OpenImageIO (EXR, HDR, PNG, ...). The only place that includes OIIO.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/image/image.h"
 
@@ -18,6 +20,19 @@ void check_finite_image(const Image& image, const std::string& source);
 
 // Writes float RGB to a temporary file renamed onto `path` when complete.
 void write_image(const Image& image, const std::string& path);
+
+// Channels beyond RGB (brt-render's `object_id` and `Z`) and string attributes, for formats
+// that hold them (EXR).
+struct ImageChannel {
+  std::string name;
+  std::vector<float> values;  // one per pixel
+};
+void write_image(const Image& image, const std::string& path, const std::vector<ImageChannel>& extra,
+                 const std::vector<std::pair<std::string, std::string>>& attributes);
+// The named channel of an image file, or empty when it has none.
+std::vector<float> read_channel(const std::string& path, const std::string& name);
+// The named string attribute of an image file, or empty.
+std::string read_attribute(const std::string& path, const std::string& name);
 
 // Throws brt::Error naming the path unless OpenImageIO can write files of its extension:
 // checked before any work, so that a bad preview name does not fail after the main output.

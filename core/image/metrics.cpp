@@ -39,6 +39,31 @@ ImageError compare_images(const Image& image, const Image& reference) {
   return e;
 }
 
+NoiseFreeError noise_free_error(const Image& image, const Image& g1, const Image& g2, const std::vector<bool>* mask) {
+  check_same_size(image, g1);
+  check_same_size(image, g2);
+  double cross = 0, power = 0, spread = 0;
+  NoiseFreeError e;
+  for (std::size_t p = 0; p < image.rgb.size() / 3; ++p) {
+    if (mask && !(*mask)[p]) continue;
+    ++e.pixels;
+    for (std::size_t c = 3 * p; c < 3 * p + 3; ++c) {
+      const double a = image.rgb[c], r1 = g1.rgb[c], r2 = g2.rgb[c];
+      cross += (a - r1) * (a - r2);
+      power += r1 * r2;
+      spread += (r1 - r2) * (r1 - r2);
+    }
+  }
+  if (!std::isfinite(cross + power + spread) || e.pixels == 0 || !(power > 0)) {
+    e.relative = e.squared = e.reference_noise = std::numeric_limits<double>::quiet_NaN();
+    return e;
+  }
+  e.squared = cross / power;
+  e.relative = std::sqrt(std::max(0.0, e.squared));
+  e.reference_noise = std::sqrt(spread / 2 / power);
+  return e;
+}
+
 Image error_image(const Image& image, const Image& reference) {
   check_same_size(image, reference);
   Image out(image.width, image.height);

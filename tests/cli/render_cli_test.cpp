@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/image/image_io.h"
+#include "core/image/metrics.h"
 #include "core/util/crc.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
@@ -89,6 +90,35 @@ TEST_F(RenderCli, ComparesWithAReference) {
   const nlohmann::json stats = nlohmann::json::parse(stats_file);
   EXPECT_NEAR(stats["error"]["rmse"].get<double>(), std::sqrt(diff2 / a.rgb.size()), 1e-6);
   EXPECT_GT(stats["error"]["rmse"].get<double>(), 0);
+}
+
+// Two ground truths at different seeds: the error with their noise taken out is what
+// noise_free_error gives for the three files, below the plain error against one (which
+// counts that reference's noise), and per region from the first reference's object ids
+// (written as its object_id channel, with the objects' names).
+TEST_F(RenderCli, ComparesWithTwoReferencesWithoutTheirNoiseAndPerRegion) {
+  for (const std::string seed : {"1", "2"})
+    ASSERT_EQ(
+        run(dir.path("scene.json") + " -o " + dir.path("g" + seed + ".exr") + " --spp 16 --seed " + seed).exit_code, 0);
+  const std::vector<float> ids = read_channel(dir.path("g1.exr"), "object_id");
+  ASSERT_EQ(ids.size(), 24u * 16u);
+  const CliRun r = run(dir.path("scene.json") + " -o " + dir.path("c.exr") + " --spp 2 --seed 3 --reference " +
+                       dir.path("g1.exr") + " --reference " + dir.path("g2.exr"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("noise-free relative error"), std::string::npos) << r.output;
+  std::ifstream stats_file(dir.path("c.json"));
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  const nlohmann::json& error = stats["error"];
+  const NoiseFreeError e =
+      noise_free_error(read_image(dir.path("c.exr")), read_image(dir.path("g1.exr")), read_image(dir.path("g2.exr")));
+  EXPECT_DOUBLE_EQ(error["noise_free"]["relative"].get<double>(), e.relative);
+  EXPECT_DOUBLE_EQ(error["noise_free"]["reference_noise"].get<double>(), e.reference_noise);
+  EXPECT_GT(e.reference_noise, 0);
+  EXPECT_LT(e.relative, error["relative"].get<double>());
+  ASSERT_TRUE(error.contains("regions")) << error.dump();
+  EXPECT_TRUE(error["regions"].contains("silhouette"));
+  EXPECT_GT(error["regions"]["silhouette"]["pixels"].get<int>(), 0);
+  EXPECT_EQ(stats["second_reference"], dir.path("g2.exr"));
 }
 
 TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
