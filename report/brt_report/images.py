@@ -6,17 +6,24 @@ import OpenImageIO as oiio
 
 
 def read(path):
-    """An image's pixels as float32 (height, width, channels); ValueError naming the file."""
+    """An image's colour as float32 (height, width, channels): R, G, B where the file names
+    them (brt-render's images also carry object_id and Z, which are not colour), else every
+    channel; ValueError naming the file."""
     image = oiio.ImageInput.open(path)
     if not image:
         raise ValueError(f"{path}: cannot read image: {oiio.geterror()}")
     try:
+        spec = image.spec()
         pixels = image.read_image("float")
     finally:
         image.close()
     if pixels is None:
         raise ValueError(f"{path}: cannot read pixels")
-    return numpy.asarray(pixels, dtype=numpy.float32).reshape(image.spec().height, image.spec().width, -1)
+    x = numpy.asarray(pixels, dtype=numpy.float32).reshape(spec.height, spec.width, -1)
+    names = list(spec.channelnames)
+    if all(c in names for c in ("R", "G", "B")):
+        x = x[:, :, [names.index(c) for c in ("R", "G", "B")]]
+    return x
 
 
 def size(path):

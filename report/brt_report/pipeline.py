@@ -235,17 +235,24 @@ class ScenePlan:
         w, h = self.facts["camera"]["resolution"]
         argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
         inputs = [a for a in args if a.endswith(".brt")]
-        if reference:
-            argv += ["--reference", self.renders["ground_truth"]]
-            inputs.append(self.renders["ground_truth"])
+        if reference:  # two ground truths: errors with their noise taken out
+            for gt in ("ground_truth", "ground_truth_2"):
+                argv += ["--reference", self.renders[gt]]
+                inputs.append(self.renders[gt])
         self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
                  estimate=1 + w * h * spp * cost, scene=scene_file)
         self.renders[role] = out
 
     def _render_steps(self):
         s = self.s
+        # Two, at seeds no other render uses (the noise-free error needs references independent
+        # of each other and of what they measure).
         self._render("ground_truth", "the explicit-geometry ground truth every error is measured against",
-                     self.scene, ["--mode", "ground-truth"], s["ground_truth_spp"], reference=False, cost=3e-6)
+                     self.scene, ["--mode", "ground-truth", "--seed", "1001"], s["ground_truth_spp"], reference=False,
+                     cost=3e-6)
+        self._render("ground_truth_2", "a second ground truth at another seed: takes its noise out of every error",
+                     self.scene, ["--mode", "ground-truth", "--seed", "1002"], s["ground_truth_spp"],
+                     reference=False, cost=3e-6)
         for spp in s["path_tracer_spp"]:
             self._render(f"path_tracer_{spp}spp", "the path tracer's error against time (another seed)", self.scene,
                          ["--mode", "ground-truth", "--seed", "1"], spp, cost=3e-6)

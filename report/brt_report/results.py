@@ -12,13 +12,22 @@ from .steps import write_text
 
 
 def render_stats(path):
-    """A render's JSON: error against its reference, seconds, frames per second."""
+    """A render's JSON: its error against the ground truth with the two ground truths' noise
+    taken out (brt-render's error.noise_free; the plain error against one as `plain_error`),
+    the references' own noise, the errors per region, seconds, frames per second."""
     try:
         with open(path[:-4] + ".json") as f:
             j = json.load(f)
     except OSError:
         return None
-    return {"error": j.get("error", {}).get("relative"), "psnr": j.get("error", {}).get("psnr"),
+    error = j.get("error", {})
+    noise_free = error.get("noise_free", {})
+    regions = {name: {"error": _number(r.get("noise_free", {}).get("relative", r.get("relative"))),
+                      "mean_ratio": _number(r.get("mean_ratio")), "pixels": r.get("pixels")}
+               for name, r in error.get("regions", {}).items()}
+    return {"error": _number(noise_free.get("relative", error.get("relative"))),
+            "plain_error": error.get("relative"), "reference_noise": _number(noise_free.get("reference_noise")),
+            "regions": regions, "psnr": error.get("psnr"),
             "seconds": j["render_seconds"], "spp": j["samples_per_pixel"], "fps": j["frames"]["fps"],
             "frames": j["frames"]["count"], "exposure": j.get("preview_exposure"), "image": path,
             "error_image": j.get("error_image"), "invalid_samples": j.get("invalid_samples", 0)}
@@ -80,6 +89,7 @@ class SceneResults:
             "transfer peak memory (GB)": _num(t.get("peak_gb")),
             "FPS with visibility AA": _num(self.r("fps_cta_aa", "fps")),
             "FPS without AA": _num(fps),
+            "the ground truth's own noise (relative)": _err(self.r("brt_cta", "reference_noise")),
             "error vs GT: bi-scale path tracing": _err(self._own_material_path_error()),
             "error vs GT: BRT, 1 spp": _err(brt1),
             f"error vs GT: BRT, {self.plan.s['brt_spp']} spp": _err(self.r("brt_cta", "error")),
@@ -134,6 +144,11 @@ class SceneResults:
         return rows
 
 
+def _number(x):
+    """A JSON number, or None for what brt-render writes as "nan" or "inf" (or nothing)."""
+    return x if isinstance(x, (int, float)) else None
+
+
 def _spp_key(role):
     digits = "".join(c for c in role if c.isdigit())
     return int(digits) if digits else 0
@@ -153,8 +168,38 @@ def _err(x):
     return "" if x is None else f"{x:.4f}"
 
 
+def region_rows(result):
+    """Per render of the decomposition: its noise-free error and mean ratio per region."""
+    rows = []
+    for row in result.decomposition():
+        x = result.renders.get(row["role"]) if row["role"] else None
+        if x and x.get("regions"):
+            rows.append((row["what"], x["regions"]))
+    return rows
+
+
+def _regions_markdown(result):
+    rows = region_rows(result)
+    if not rows:
+        return ""
+    names = sorted({name for _, regions in rows for name in regions})
+    out = io.StringIO()
+    out.write(f"### {result.name}: error per region (noise-free relative error, and mean ratio to the ground "
+              "truth)\n\n| render | " + " | ".join(names) + " |\n|---|" + "---|" * len(names) + "\n")
+    for what, regions in rows:
+        cells = []
+        for n in names:
+            r = regions.get(n)
+            cells.append(f"{_err(r['error'])} ({r['mean_ratio']:.3f})" if r and r["mean_ratio"] is not None else "")
+        out.write(f"| {what} | " + " | ".join(cells) + " |\n")
+    pixels = rows[0][1]
+    out.write("\npixels: " + ", ".join(f"{n} {pixels[n]['pixels']}" for n in names if n in pixels) + "\n\n")
+    return out.getvalue()
+
+
 def write_tables(results, report_dir):
-    """table.md and table.csv (one column per scene), decomposition.md; returns their texts."""
+    """table.md and table.csv (one column per scene), decomposition.md (with the errors per
+    region); returns their texts."""
     names = [r.name for r in results]
     columns = [r.column() for r in results]
     keys = list(columns[0]) if columns else []
@@ -171,10 +216,12 @@ def write_tables(results, report_dir):
     write_text(os.path.join(report_dir, "table.csv"), table.getvalue())
     dec = io.StringIO()
     for r in results:
-        dec.write(f"## {r.name}\n\n| render | error vs GT | seconds | spp | FPS | note |\n|---|---|---|---|---|---|\n")
+        dec.write(f"## {r.name}\n\nErrors are relative L2 against the converged image: measured against two ground "
+                  "truths at different seeds with their noise taken out (brt-render --reference twice).\n\n"
+                  "| render | error vs GT | seconds | spp | FPS | note |\n|---|---|---|---|---|---|\n")
         for row in r.decomposition():
             dec.write(f"| {row['what']} | {_err(row['error'])} | {_num(row['seconds'])} | {row['spp'] or ''} | "
                       f"{_num(row['fps'])} | {row['note']} |\n")
-        dec.write("\n")
+        dec.write("\n" + _regions_markdown(r))
     write_text(os.path.join(report_dir, "decomposition.md"), dec.getvalue())
     return md.getvalue(), dec.getvalue()

@@ -99,10 +99,13 @@ class ReportPipeline(unittest.TestCase):
             rows = {r[0]: r[1:] for r in csv.reader(f)}
         self.assertEqual(rows["row"], ["tiny"])
         with open(os.path.join(self.out, "work", "tiny", "renders", "brt_cta_1spp.json")) as f:
-            brt1 = json.load(f)["error"]["relative"]
-        self.assertEqual(rows["error vs GT: BRT, 1 spp"], [f"{brt1:.4f}"])
+            brt1 = json.load(f)["error"]
+        # The table's errors are noise-free: against both ground truths (two seeds).
+        self.assertEqual(rows["error vs GT: BRT, 1 spp"], [f"{brt1['noise_free']['relative']:.4f}"])
+        self.assertLess(brt1["noise_free"]["relative"], brt1["relative"])
+        self.assertEqual(rows["the ground truth's own noise (relative)"][0] != "", True)
         with open(os.path.join(self.out, "work", "tiny", "renders", "bi_scale_path_scene.json")) as f:
-            path = json.load(f)["error"]["relative"]
+            path = json.load(f)["error"]["noise_free"]["relative"]
         self.assertEqual(rows["error vs GT: bi-scale path tracing"], [f"{path:.4f}"])
         self.assertEqual(rows["SRBFs"], ["162"])
         self.assertEqual(rows["ranks (lobes, vertices)"], ["16,4"])
