@@ -8,7 +8,9 @@
 namespace brt {
 
 double sample_height(const Image& height, double u, double v) {
-  const double x = u * height.width - 0.5, y = (1.0 - v) * height.height - 0.5;
+  // The tile convention (core/meso/tile_coordinates.h): row 0, the image's top, at v near 0,
+  // as a meso height tile reads the same file.
+  const double x = u * height.width - 0.5, y = v * height.height - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const double tx = x - fx, ty = y - fy;
   auto texel = [&](double ix, double iy) {

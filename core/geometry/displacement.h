@@ -12,7 +12,10 @@ namespace brt {
 TriangleMesh displace(const TriangleMesh& mesh, const Image& height, double scale, int subdivisions,
                       const std::string& source);
 
-// Bilinear, wrapping, luminance; uv (0,0) is the image's bottom-left corner (OBJ's convention).
+// Bilinear, wrapping, luminance; texel (i, j), row j counted from the image's top, is
+// centred at uv ((i + 0.5) / W, (j + 0.5) / H): the tile convention of meso height tiles
+// (core/meso/tile_coordinates.h), so one height image displaces a plane and makes a tile
+// of the same surface.
 double sample_height(const Image& height, double u, double v);
 
 }  // namespace brt
