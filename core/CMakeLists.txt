@@ -31,7 +31,8 @@ add_library(brt_core STATIC
   meso/light_weight_table.cpp
   meso/votf_field.cpp
   meso/bi_scale_surface.cpp
-  runtime/vertex_radiance.cpp)
+  runtime/vertex_radiance.cpp
+  runtime/sharp_lights.cpp)
 target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core

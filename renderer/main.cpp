@@ -301,6 +301,12 @@ int main(int argc, char** argv) {
   app.add_flag("--visibility-aa", o.visibility_aa,
                "--mode brt: visibility anti-aliasing: camera rays blend the covered fraction of their pixel's "
                "footprint (from the VOTF's signed distance) with what lies behind, instead of a 0/1 test");
+  app.add_option("--sharp-lights", o.brt.sharp_lights,
+                 "--mode brt: the most sharp lights (lobes of the lighting far narrower than the transfer's, such as "
+                 "a sun) shaded as delta lights with shadow rays traced per hit, direct light only (experimental); 0 "
+                 "(default): all light through the transfer")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   app.add_flag("--no-votf", o.no_votf,
                "--mode path or brt: baseline without the VOTF: bi-scale surfaces keep every hit (no holes, no "
                "silhouettes)");

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "core/asset/lighting_asset.h"
 #include "core/json/json_fields.h"
 #include "core/math/constants.h"
 #include "core/meso/tile_coordinates.h"
+#include "core/srbf/gaussian.h"
 #include "core/util/crc.h"
 #include "core/util/error.h"
 
@@ -46,7 +48,8 @@ bool same_hit(const ShadingInstance::KeptHit& k, std::uint64_t owner, const brt_
 
 ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::string& base_dir,
                                  const brt_host_services* host)
-    : ray_states_(host && host->struct_size >= sizeof(brt_host_services) && host->abi_minor >= 6) {
+    : ray_states_(host && host->struct_size >= sizeof(brt_host_services) && host->abi_minor >= 6),
+      host_(ray_states_ && host->occluded ? host : nullptr) {
   const nlohmann::json parsed = nlohmann::json::parse(parameters_json, nullptr, false);
   if (parsed.is_discarded()) throw Error("parameters: not valid JSON");
   JsonFields p(parsed, "parameters", "");
@@ -70,6 +73,7 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   std::string lighting_path;
   std::vector<std::string> scene_objects;
   double rotate_y = 0, lighting_scale = 1;
+  int max_sharp = 0;
   if (!path_) {
     transfer_path_ = resolved(p.string("transfer"), base_dir);
     lighting_path = resolved(p.string("lighting"), base_dir);
@@ -79,6 +83,8 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     pixel_angle_ = p.number("pixel_angle", 0);
     if (!(pixel_angle_ >= 0 && pixel_angle_ < 1)) p.fail("pixel_angle", "radians per pixel in [0, 1)");
     visibility_aa_ = p.boolean("visibility_aa", false);
+    max_sharp = p.integer("sharp_lights", 0);
+    if (max_sharp < 0 || max_sharp > 64) p.fail("sharp_lights", "a count in [0, 64]");
     if (p.has("scene_objects")) scene_objects = p.string_list("scene_objects");
   }
   p.finish();
@@ -92,6 +98,17 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   if (!scene_objects.empty()) check_same_objects(scene_objects);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
   for (Lobe& l : map_lighting_) l.weight = lighting_scale * l.weight;  // as the host scales the map
+  if (host_ && max_sharp > 0) {
+    LightingSplit split = split_sharp_lights(map_lighting_, transfer_.srbf_bandwidth, max_sharp);
+    double sharp = 0, all = 0;
+    for (const SharpLight& l : split.sharp) sharp += luminance(l.irradiance);
+    for (const Lobe& l : map_lighting_) all += luminance(gaussian_srbf_integral(l.bandwidth) * l.weight);
+    map_lighting_ = std::move(split.smooth);
+    map_sharp_ = std::move(split.sharp);
+    const std::string line = fmt::format("{} sharp light(s) with traced shadows, {:.1f} % of the lighting's energy",
+                                         map_sharp_.size(), all > 0 ? 100 * sharp / all : 0.0);
+    if (host_->log) host_->log(host_->host, BRT_LOG_INFO, line.c_str());
+  }
   // Through the frame's float matrix, as a host's begin_frame turns it: a first frame at
   // rotate_y (brt-render's) then finds the lighting already turned and relights nothing.
   float m[9];
@@ -101,7 +118,10 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
 
 void ShadingInstance::turn_lighting(const float rotation[9]) {
   std::copy(rotation, rotation + 9, frame_rotation_);
-  lighting_ = rotated(map_lighting_, Rotation::from_floats(rotation));
+  const Rotation r = Rotation::from_floats(rotation);
+  lighting_ = rotated(map_lighting_, r);
+  sharp_ = map_sharp_;
+  for (SharpLight& s : sharp_) s.direction = r.apply(s.direction);
 }
 
 void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
@@ -111,7 +131,7 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
     BoundMesh b;
     b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
     bind_surface(b, m);
-    store(mesh_id, std::move(b));
+    store(mesh_id, std::move(b), m);
     return;
   }
   std::size_t object = transfer_.objects.size();
@@ -135,10 +155,17 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   if (!lambert()) bind_surface(b, m);
   b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
   b.radiance->relight(lighting_);
-  store(mesh_id, std::move(b));
+  store(mesh_id, std::move(b), m);
 }
 
-void ShadingInstance::store(std::uint32_t mesh_id, BoundMesh mesh) {
+void ShadingInstance::store(std::uint32_t mesh_id, BoundMesh mesh, const brt_mesh_view& view) {
+  Vec3 lo{1e300, 1e300, 1e300}, hi = -1.0 * lo;
+  for (std::uint32_t v = 0; v < view.vertex_count; ++v) {
+    const Vec3 p{view.positions[3 * v], view.positions[3 * v + 1], view.positions[3 * v + 2]};
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  mesh.ray_epsilon = static_cast<float>(1e-4 * std::max(1e-9, length(hi - lo)));
   if (meshes_.size() <= mesh_id) meshes_.resize(mesh_id + 1);
   meshes_[mesh_id] = std::make_unique<BoundMesh>(std::move(mesh));
 }
@@ -296,7 +323,7 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const std::uint32_t* corner = &b.indices[3 * hit.triangle];
   if (lambert()) {  // r_p is the irradiance per channel
     const float* const corners[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
-    const Rgb L = lambert_.shade(corners, w);
+    const Rgb L = lambert_.shade(corners, w) + sharp_light(hit, {view[0], view[1], view[2]});
     radiance[0] = static_cast<float>(L.r), radiance[1] = static_cast<float>(L.g), radiance[2] = static_cast<float>(L.b);
     return;
   }
@@ -311,12 +338,46 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const double footprint =
       hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
   const DirectionWeights located = reuse ? k->lookup.view : evaluator_->view_weights(v);
-  const Rgb L =
+  const Rgb smooth =
       evaluator_->shade(located, p.s, p.t, r, w, footprint, thread_scratch());  // only the view's cluster rows
   // Compressed transfers can ring below zero.
-  radiance[0] = static_cast<float>(std::max(0.0, L.r));
-  radiance[1] = static_cast<float>(std::max(0.0, L.g));
-  radiance[2] = static_cast<float>(std::max(0.0, L.b));
+  const Rgb L = Rgb{std::max(0.0, smooth.r), std::max(0.0, smooth.g), std::max(0.0, smooth.b)} +
+                sharp_light(hit, {view[0], view[1], view[2]});
+  radiance[0] = static_cast<float>(L.r);
+  radiance[1] = static_cast<float>(L.g);
+  radiance[2] = static_cast<float>(L.b);
+}
+
+Rgb ShadingInstance::sharp_light(const brt_hit& hit, Vec3 view) const {
+  if (sharp_.empty()) return {};
+  constexpr std::size_t kMost = 64;
+  brt_ray rays[kMost];
+  Rgb unshadowed[kMost];
+  std::uint32_t count = 0;
+  const float epsilon = mesh(hit.mesh_id).ray_epsilon;
+  for (const SharpLight& light : sharp_) {
+    Rgb c;
+    if (lambert()) {  // albedo / pi cos theta on the side seen
+      Vec3 n{hit.normal[0], hit.normal[1], hit.normal[2]};
+      if (dot(n, view) < 0) n = -1.0 * n;
+      c = std::max(0.0, dot(n, light.direction)) / kPi * lambert_.albedo;
+    } else {
+      c = eval(hit, view, light.direction);  // the BTF, cosine included, as bi-scale path tracing has it
+    }
+    if (!(luminance(c * light.irradiance) > 0)) continue;
+    unshadowed[count] = c * light.irradiance;
+    rays[count++] = {{hit.position[0], hit.position[1], hit.position[2]},
+                     {static_cast<float>(light.direction.x), static_cast<float>(light.direction.y),
+                      static_cast<float>(light.direction.z)},
+                     epsilon,
+                     std::numeric_limits<float>::infinity()};
+  }
+  std::uint8_t occluded[kMost];
+  if (count > 0) host_->occluded(host_->host, rays, count, occluded);
+  Rgb sum;
+  for (std::uint32_t k = 0; k < count; ++k)
+    if (!occluded[k]) sum += unshadowed[k];
+  return sum;
 }
 
 }  // namespace brt

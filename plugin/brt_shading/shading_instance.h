@@ -32,6 +32,13 @@
 //   "pixel_angle": brt mode: the angle (radians, >= 0) a camera ray's pixel spans: the
 //                footprint (distance x pixel_angle) picks the level of the light-weight
 //                mipmap a camera hit is shaded from. 0 (default): the texels themselves
+//   "sharp_lights": brt mode: at most this many sharp lights (default 0: none): the
+//                lighting's lobes far narrower than the transfer's (a sun) are shaded as
+//                delta lights with visibility traced per hit through the host's occlusion
+//                service (ABI 1.6; core/runtime/sharp_lights.h), the rest through the
+//                transfer. Their light is direct only: what they send on by bounces is
+//                lost (experimental; see README). Without the service (an older host)
+//                everything goes through the transfer
 //   "visibility_aa": brt mode, with pixel_angle > 0: visibility anti-aliasing (ABI 1.3):
 //                camera rays keep every hit whose footprint reaches covered
 //                meso-structure and report the covered fraction. Default false: the 0/1
@@ -46,6 +53,7 @@
 #include "core/asset/transfer_asset.h"
 #include "core/meso/bi_scale_surface.h"
 #include "core/meso/flat_lambert.h"
+#include "core/runtime/sharp_lights.h"
 #include "core/runtime/vertex_radiance.h"
 
 namespace brt {
@@ -88,6 +96,8 @@ class ShadingInstance {
   // and for Lambert objects).
   double coverage(const brt_hit& hit) const;
   bool surface_model() const { return path_; }
+  // Shading reads the hit's position and normal (BRT_HIT_*) only for sharp lights.
+  bool shades_sharp_lights() const { return !sharp_.empty(); }
   // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
   // sample, and a cosine-weighted direction about the normal on the ray's side; for a
   // material lit from below (light through the structure from behind, bonn162 lights),
@@ -101,6 +111,7 @@ class ShadingInstance {
  private:
   struct BoundMesh {
     std::vector<std::uint32_t> indices;
+    float ray_epsilon = 0;  // where a sharp light's shadow ray starts along it (1e-4 of the mesh's size)
     std::unique_ptr<BiScaleSurface> surface;
     std::unique_ptr<VertexRadiance> radiance;
   };
@@ -136,13 +147,17 @@ class ShadingInstance {
     if (dot(d, p.normal) > 0) p.normal = -1.0 * p.normal, p.handedness = -p.handedness;
     return p;
   }
-  // lighting_ = map_lighting_ turned by a frame's rotation matrix (row-major floats).
+  // lighting_ = map_lighting_ and sharp_ = map_sharp_ turned by a frame's rotation matrix
+  // (row-major floats).
   void turn_lighting(const float rotation[9]);
+  // What the sharp lights add at a hit seen from `view`: each unshadowed contribution,
+  // then one batched occlusion query for them all.
+  Rgb sharp_light(const brt_hit& hit, Vec3 view) const;
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_dependencies(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_same_objects(const std::vector<std::string>& scene_objects) const;
   void bind_surface(BoundMesh& b, const brt_mesh_view& m) const;
-  void store(std::uint32_t mesh_id, BoundMesh mesh);
+  void store(std::uint32_t mesh_id, BoundMesh mesh, const brt_mesh_view& view);
 
   const bool ray_states_;  // the host gives each ray's state (ABI 1.6)
   std::string material_path_, transfer_path_;
@@ -155,7 +170,9 @@ class ShadingInstance {
   MaterialAsset material_;
   std::unique_ptr<MaterialEvaluator> evaluator_;
   TransferAsset transfer_;
-  LobeSet map_lighting_, lighting_;                 // as fitted to the map; turned to world space
+  LobeSet map_lighting_, lighting_;                 // as fitted to the map (its smooth part); turned to world space
+  std::vector<SharpLight> map_sharp_, sharp_;       // the sharp part: as fitted; turned
+  const brt_host_services* host_ = nullptr;
   float frame_rotation_[9] = {};                    // what lighting_ is turned by (row-major)
   std::vector<std::unique_ptr<BoundMesh>> meshes_;  // by mesh id; null where none is bound
   // Distinct for every instance of the process (the owner of its kept hits; an address can be reused).

@@ -62,7 +62,8 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
                                  {"lighting_scale", scene.environment.scale},
                                  {"pixel_angle", assets.pixel_angle},
                                  {"visibility_aa", assets.visibility_aa},
-                                 {"votf", assets.votf}};
+                                 {"votf", assets.votf},
+                                 {"sharp_lights", assets.sharp_lights}};
     if (lambert[i]) {
       parameters["material"] = "lambert";
       parameters["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};

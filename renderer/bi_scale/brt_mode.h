@@ -16,6 +16,7 @@ struct BrtModeAssets {
   double pixel_angle = 0;          // radians a camera pixel spans (shading footprints); 0: none
   bool visibility_aa = false;      // visibility anti-aliasing (needs pixel_angle)
   bool votf = true;                // false: baseline without the VOTF (no holes, no silhouettes)
+  int sharp_lights = 0;            // the most sharp lights shaded with traced visibility (0: all through the transfer)
 };
 
 // The footprint angle of one camera sample: the angle a pixel spans at the image centre
