@@ -161,6 +161,7 @@ int run(const Options& o) {
           o.mode.empty() ? o.scene + " has bi_scale materials, which render in --mode brt by default; " : "",
           o.mode.empty() ? ", or --mode ground-truth or path" : ""));
     inputs.push_back(assets.transfer), inputs.push_back(assets.lighting);
+    if (!assets.direct_transfer.empty()) inputs.push_back(assets.direct_transfer);
   } else if (o.visibility_aa) {
     throw brt::Error("--visibility-aa is for --mode brt (the other modes anti-alias by their samples)");
   }
@@ -307,6 +308,11 @@ int main(int argc, char** argv) {
                  "(default): all light through the transfer")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
+  app.add_option("--direct-transfer", o.brt.direct_transfer,
+                 "--mode brt with --sharp-lights: the scene's transfer of direct light only (brt-compress transfer "
+                 "--bounces 0): the transfer then shades all the light and only the sharp lights' direct part is "
+                 "traced instead")
+      ->check(CLI::ExistingFile);
   app.add_flag("--no-votf", o.no_votf,
                "--mode path or brt: baseline without the VOTF: bi-scale surfaces keep every hit (no holes, no "
                "silhouettes)");

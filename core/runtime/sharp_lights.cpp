@@ -36,8 +36,7 @@ LightingSplit split_sharp_lights(const LobeSet& lighting, double transfer_bandwi
     out.sharp.push_back({normalized(groups[k].sum_direction), groups[k].irradiance});
     for (std::size_t i : groups[k].lobes) sharp[i] = true;
   }
-  for (std::size_t i = 0; i < lighting.size(); ++i)
-    if (!sharp[i]) out.smooth.push_back(lighting[i]);
+  for (std::size_t i = 0; i < lighting.size(); ++i) (sharp[i] ? out.sharp_lobes : out.smooth).push_back(lighting[i]);
   return out;
 }
 

@@ -22,6 +22,7 @@ struct SharpLight {
 struct LightingSplit {
   LobeSet smooth;
   std::vector<SharpLight> sharp;
+  LobeSet sharp_lobes;  // the lobes the sharp lights were made of
 };
 
 constexpr double kSharpFactor = 4;

@@ -14,6 +14,7 @@
 #include "core/json/json_fields.h"
 #include "core/math/constants.h"
 #include "core/meso/tile_coordinates.h"
+#include "core/sphere/icosphere.h"
 #include "core/srbf/gaussian.h"
 #include "core/util/crc.h"
 #include "core/util/error.h"
@@ -85,6 +86,7 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     visibility_aa_ = p.boolean("visibility_aa", false);
     max_sharp = p.integer("sharp_lights", 0);
     if (max_sharp < 0 || max_sharp > 64) p.fail("sharp_lights", "a count in [0, 64]");
+    if (p.has("direct_transfer")) direct_transfer_path_ = resolved(p.string("direct_transfer"), base_dir);
     if (p.has("scene_objects")) scene_objects = p.string_list("scene_objects");
   }
   p.finish();
@@ -103,8 +105,18 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     double sharp = 0, all = 0;
     for (const SharpLight& l : split.sharp) sharp += luminance(l.irradiance);
     for (const Lobe& l : map_lighting_) all += luminance(gaussian_srbf_integral(l.bandwidth) * l.weight);
-    map_lighting_ = std::move(split.smooth);
     map_sharp_ = std::move(split.sharp);
+    if (direct_transfer_path_.empty()) {
+      map_lighting_ = std::move(split.smooth);
+    } else {
+      map_sharp_lobes_ = std::move(split.sharp_lobes);
+      direct_transfer_ = read_transfer_asset(direct_transfer_path_);
+      if (direct_transfer_.bounces != 0 || direct_transfer_.srbf_level != transfer_.srbf_level)
+        throw Error(fmt::format("{}: expected a transfer of direct light only (brt-compress transfer --bounces 0) "
+                                "at the transfer's SRBF set ({} lobes); it has {} bounce(s) at {} lobes",
+                                direct_transfer_path_, icosphere_size(transfer_.srbf_level), direct_transfer_.bounces,
+                                icosphere_size(direct_transfer_.srbf_level)));
+    }
     const std::string line = fmt::format("{} sharp light(s) with traced shadows, {:.1f} % of the lighting's energy",
                                          map_sharp_.size(), all > 0 ? 100 * sharp / all : 0.0);
     if (host_->log) host_->log(host_->host, BRT_LOG_INFO, line.c_str());
@@ -122,6 +134,7 @@ void ShadingInstance::turn_lighting(const float rotation[9]) {
   lighting_ = rotated(map_lighting_, r);
   sharp_ = map_sharp_;
   for (SharpLight& s : sharp_) s.direction = r.apply(s.direction);
+  sharp_lobes_ = rotated(map_sharp_lobes_, r);
 }
 
 void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
@@ -154,8 +167,25 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
   if (!lambert()) bind_surface(b, m);
   b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
-  b.radiance->relight(lighting_);
+  if (!direct_transfer_.objects.empty()) {
+    std::size_t direct = direct_transfer_.objects.size();
+    for (std::size_t o = 0; o < direct_transfer_.objects.size(); ++o)
+      if (direct_transfer_.objects[o].name == name) direct = o;
+    if (direct == direct_transfer_.objects.size() || direct_transfer_.objects[direct].mesh_crc != t.mesh_crc ||
+        direct_transfer_.objects[direct].material_crc != t.material_crc)
+      throw Error(fmt::format("{}: no direct transfer of object '{}' as the transfer has it (same mesh and material)",
+                              direct_transfer_path_, name));
+    b.sharp_direct = std::make_unique<VertexRadiance>(direct_transfer_, direct);
+  }
+  relight(b);
   store(mesh_id, std::move(b), m);
+}
+
+void ShadingInstance::relight(BoundMesh& mesh) const {
+  mesh.radiance->relight(lighting_);
+  if (!mesh.sharp_direct) return;
+  mesh.sharp_direct->relight(sharp_lobes_);
+  mesh.radiance->subtract(*mesh.sharp_direct);
 }
 
 void ShadingInstance::store(std::uint32_t mesh_id, BoundMesh mesh, const brt_mesh_view& view) {
@@ -274,7 +304,7 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
   if (std::equal(frame.environment_rotation, frame.environment_rotation + 9, frame_rotation_)) return;
   turn_lighting(frame.environment_rotation);
   for (const auto& mesh : meshes_)
-    if (mesh) mesh->radiance->relight(lighting_);
+    if (mesh) relight(*mesh);
 }
 
 bool ShadingInstance::accept(const brt_hit& hit) const {

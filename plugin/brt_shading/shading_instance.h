@@ -36,9 +36,14 @@
 //                lighting's lobes far narrower than the transfer's (a sun) are shaded as
 //                delta lights with visibility traced per hit through the host's occlusion
 //                service (ABI 1.6; core/runtime/sharp_lights.h), the rest through the
-//                transfer. Their light is direct only: what they send on by bounces is
-//                lost (experimental; see README). Without the service (an older host)
-//                everything goes through the transfer
+//                transfer. Without "direct_transfer" their light is direct only (what
+//                they send on by bounces is lost); with it the transfer shades the whole
+//                lighting and the direct transfer's share of the sharp lobes is taken out
+//                per vertex, so tracing replaces only their blurred direct light (see
+//                README). Without the service (an older host) everything goes through the
+//                transfer
+//   "direct_transfer": brt mode, with sharp lights: the scene's transfer of direct light
+//                only (brt-compress transfer --bounces 0) at the same SRBF set
 //   "visibility_aa": brt mode, with pixel_angle > 0: visibility anti-aliasing (ABI 1.3):
 //                camera rays keep every hit whose footprint reaches covered
 //                meso-structure and report the covered fraction. Default false: the 0/1
@@ -114,7 +119,11 @@ class ShadingInstance {
     float ray_epsilon = 0;  // where a sharp light's shadow ray starts along it (1e-4 of the mesh's size)
     std::unique_ptr<BiScaleSurface> surface;
     std::unique_ptr<VertexRadiance> radiance;
+    std::unique_ptr<VertexRadiance> sharp_direct;  // the direct transfer's r_p of the sharp lobes
   };
+  // r_p for the frame's lighting: with a direct transfer, the whole lighting's less the
+  // direct share of the sharp lobes.
+  void relight(BoundMesh& mesh) const;
   // A mesh the host bound (it only ever passes ids it bound): an index, not a search, since
   // every hit asks.
   const BoundMesh& mesh(std::uint32_t id) const { return *meshes_[id]; }
@@ -172,6 +181,9 @@ class ShadingInstance {
   TransferAsset transfer_;
   LobeSet map_lighting_, lighting_;                 // as fitted to the map (its smooth part); turned to world space
   std::vector<SharpLight> map_sharp_, sharp_;       // the sharp part: as fitted; turned
+  LobeSet map_sharp_lobes_, sharp_lobes_;           // the lobes it was made of (with a direct transfer)
+  TransferAsset direct_transfer_;                   // empty without one
+  std::string direct_transfer_path_;
   const brt_host_services* host_ = nullptr;
   float frame_rotation_[9] = {};                    // what lighting_ is turned by (row-major)
   std::vector<std::unique_ptr<BoundMesh>> meshes_;  // by mesh id; null where none is bound
