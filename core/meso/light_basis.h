@@ -2,6 +2,16 @@
 // The light side of a material's factored BTF: for each cluster c of its view clustering,
 // the rows of its light factor U^c_l interpolated at a light direction (tile frame).
 // Cluster c's R_c values start at offset(c); size() in all.
+//
+// Light towards the horizon (docs/design.md, "Directions between samples"): a set of
+// light directions above the horizon stops at its lowest direction (a ring at 72-75
+// degrees for the Bonn layouts); beyond it the interpolation holds the value on the set's
+// boundary, which includes the boundary's cosine, so grazing light would be over-counted
+// (a flat Lambert tile lit at 89 degrees would reflect as at 75). The basis is therefore
+// scaled by min(1, cos theta / sum_k w_k cos theta_k), the interpolation weights w_k of
+// the directions used: 1 inside the set (where the weights reproduce the direction, up to
+// a chord's shortening), never above 1, falling to 0 at the horizon, and exact for a
+// Lambert surface (whose tabulated values are albedo cos theta_k / pi).
 #include <cstddef>
 #include <vector>
 
@@ -22,6 +32,8 @@ class LightBasis {
   DirectionInterpolator lights_;
   std::vector<std::size_t> offset_;
   std::size_t size_ = 0;
+  std::vector<double> heights_;  // cos theta of each light direction
+  bool above_horizon_ = false;    // every light direction is: the fade applies
 };
 
 }  // namespace brt

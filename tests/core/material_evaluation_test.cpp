@@ -4,6 +4,7 @@
 // simulated coverage of a plate with a hole.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "compressor/dataset/dataset.h"
@@ -205,7 +206,12 @@ Rgb interpolated_btf(const MaterialAsset& m, Vec3 light, Vec3 view, double s, do
         reconstruct_fibre(m.btf.model, index, 4, fibre, scratch.data());
         for (int ch = 0; ch < 3; ++ch) rgb[ch] += w * fibre[ch];
       }
-  return {rgb[0], rgb[1], rgb[2]};
+  // Beyond the lights' boundary the documented continuation: times
+  // min(1, cos theta / sum w_k cos theta_k) (core/meso/light_basis.h).
+  double height = 0;
+  for (int l = 0; l < 3; ++l) height += wl.weight[l] * m.lights[wl.index[l]].y;
+  const double fade = height > 0 ? std::min(1.0, std::max(0.0, light.y) / height) : 0.0;
+  return {fade * rgb[0], fade * rgb[1], fade * rgb[2]};
 }
 
 TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
@@ -379,6 +385,52 @@ TEST_F(MaterialEvaluation, CoverageConvergesToTheSupersampledOcclusionRule) {
   EXPECT_LT(mean_error[2], mean_error[0]) << "converges as the footprint shrinks";
   EXPECT_EQ(e.coverage(top, 0.5, 0.5, 0.0), 0.0);  // no footprint: the 0/1 rule
   EXPECT_EQ(e.coverage(top, 0.05, 0.05, 0.0), 1.0);
+}
+
+// Light to the horizon: a flat Lambert tile (BTF albedo cos theta / pi, cosine included,
+// tabulated at icosa:1's lights, whose lowest ring stops short of the horizon) lit at 85
+// and 89 degrees reflects albedo cos theta / pi within 2 %, through the light basis both
+// bi-scale path tracing (btf) and BRT's transfer (light_basis) use; clamped at the ring, it
+// would reflect as lit from the ring.
+TEST(MaterialEvaluationHorizon, GrazingLightOnAFlatLambertTileFallsWithItsCosine) {
+  MesoDataset d;
+  d.width = d.height = 4;
+  d.lights = d.views = direction_set("icosa:1", "test");
+  const double albedo = 0.6;
+  double lowest = 1;
+  for (const Direction& l : d.lights) lowest = std::min(lowest, l.vector.y);
+  ASSERT_GT(lowest, std::cos(80 * kPi / 180)) << "the set must stop short of the horizon for this test";
+  for (std::size_t v = 0; v < d.views.size(); ++v)
+    for (const Direction& l : d.lights) {
+      Image image(d.width, d.height);
+      const double value = albedo * std::max(0.0, l.vector.y) / kPi;
+      std::fill(image.rgb.begin(), image.rgb.end(), static_cast<float>(value));
+      d.btf.push_back(image);
+    }
+  MaterialAsset m;
+  for (const Direction& l : d.lights) m.lights.push_back(l.vector);
+  for (const Direction& v : d.views) m.views.push_back(v.vector);
+  m.width = m.height = d.width;
+  CompressionSettings s;
+  s.method = "nsvd";
+  s.mode = 1;
+  const Tensor btf = btf_tensor(d);
+  s.tucker.ranks = btf.shape();
+  m.btf = compress_tensor(btf, s);
+  const MaterialEvaluator e(m);
+  EvaluationScratch work;
+  std::vector<float> basis(e.light_basis_size());
+  for (const double degrees : {85.0, 89.0})
+    for (const double phi : {0.1, 1.3, 2.9, 4.4}) {
+      const double theta = degrees * kPi / 180;
+      const Vec3 light{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+      const double want = albedo * std::cos(theta) / kPi;
+      EXPECT_NEAR(e.btf(light, {0, 1, 0}, 0.3, 0.6, work).g, want, 0.02 * want) << degrees << " " << phi;
+    }
+  const Vec3 below{0.99, -0.1, 0};
+  EXPECT_EQ(e.btf(normalized(below), {0, 1, 0}, 0.3, 0.6, work).g, 0.0);
+  e.light_basis(normalized(below), basis.data());
+  for (const float b : basis) EXPECT_EQ(b, 0.0f);
 }
 
 }  // namespace
