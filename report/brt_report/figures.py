@@ -7,6 +7,7 @@ import subprocess
 import matplotlib
 
 from . import images
+from .results import time_to_error as results_time_to_error
 
 matplotlib.use("Agg")  # no display: files only
 import matplotlib.pyplot as plt  # noqa: E402
@@ -19,7 +20,8 @@ ERROR_GAIN = 4  # error images are shown 4x brighter than the renders
 
 def error_vs_time(results, path):
     """Log-log: error against the ground truth over seconds, per scene: the path tracer's
-    progression as a line, bi-scale path tracing and every BRT render as points."""
+    progression as a line, bi-scale path tracing and every BRT render as points, BRT's bias
+    floor as a line and where the path tracer's fitted progression crosses it."""
     n = len(results)
     fig, axes = plt.subplots(n, 1, figsize=(11, 4.8 * n), squeeze=False)
     markers = "^v<>DpPX*hH"
@@ -36,10 +38,18 @@ def error_vs_time(results, path):
         for k, row in enumerate(points):
             marker = "s" if row["role"].startswith("bi_scale_path") else markers[k % len(markers)]
             ax.plot(row["seconds"], row["error"], marker, markersize=7, label=f"{row['what']} ({row['spp']} spp)")
+        floor = r.r("brt_cta", "error")  # BRT at many samples: what is left is its bias
+        if floor:
+            ax.axhline(floor, color="tab:red", linestyle="--", linewidth=1,
+                       label=f"BRT's bias floor (CTA, {r.r('brt_cta', 'spp')} spp)")
+            crossing = results_time_to_error(r.progression, floor)
+            if crossing:
+                ax.plot(crossing, floor, "o", markerfacecolor="none", markeredgecolor="tab:red", markersize=11,
+                        label=f"the path tracer reaches it: {crossing:.3g} s")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("render time (s)")
-        ax.set_ylabel("relative error against the ground truth")
+        ax.set_ylabel("relative error against the converged image\n(two ground truths, their noise taken out)")
         ax.set_title(r.name)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0)

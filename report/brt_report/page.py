@@ -2,9 +2,13 @@
 only, no scripts from elsewhere). Its last paragraph checks that every image loaded,
 which the test reads back through headless Chromium."""
 
+import datetime
 import html
 import os
+import platform
+import subprocess
 
+from . import results as results_module
 from .steps import write_text
 
 STYLE = """body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em}
@@ -31,10 +35,43 @@ def _table(header, rows):
     return "\n".join(out) + "</table>"
 
 
-def write(report_dir, results, grids, stability_rows, plan_notes, title):
+METRIC = (
+    "Every error is the relative L2 error of a render a against the converged image, measured against two "
+    "ground truths g1 and g2 (explicit geometry, path traced at different seeds) with their noise taken out: "
+    "error<sup>2</sup> = &Sigma;(a&minus;g1)(a&minus;g2) / &Sigma;g1&middot;g2 over all pixels and channels, an "
+    "unbiased estimate of |a&minus;g|<sup>2</sup>/|g|<sup>2</sup> since the two references' noise is independent "
+    "(brt-render --reference twice). The ground truth's own noise is listed beside it. Per region: the "
+    "silhouette band (pixels whose 3&times;3 neighbourhood holds more than one object), each object without it, "
+    "and the ground's shadow region (ground pixels the ground truth shows darker than 0.7 of its 90th-percentile "
+    "level). The table follows Table 9.4, the decomposition Fig. 9.9 and the grids Fig. 9.8 and 9.9 of Tsai's "
+    "dissertation on all-frequency bi-scale radiance transfer (&sect;9.2), whose method brt implements.")
+
+
+def provenance(tools, source_dir):
+    """What made this page: the tools' versions, the source commit (when the tools run from
+    a git checkout), the machine and the date."""
+    def output(argv, cwd=None):
+        try:
+            return subprocess.run(argv, capture_output=True, text=True, cwd=cwd, timeout=30).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+    return {"brt-compress": output([tools["brt-compress"], "--version"]),
+            "brt-render": output([tools["brt-render"], "--version"]) if "brt-render" in tools else "",
+            "commit": output(["git", "rev-parse", "--short", "HEAD"], cwd=source_dir) or "(not a git checkout)",
+            "machine": f"{platform.node()}, {os.cpu_count()} cores, {platform.platform()}",
+            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
+
+
+def write(report_dir, results, grids, stability_rows, plan_notes, title, made_by=None):
     e = html.escape
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{e(title)}</title>"
              f"<style>{STYLE}</style></head><body><h1>{e(title)}</h1>"]
+    parts.append(f"<h2>How to read this page</h2><p>{METRIC}</p>")
+    if made_by:
+        resolutions = ", ".join(f"{r.name} {r.plan.facts['camera']['resolution'][0]}&times;"
+                                f"{r.plan.facts['camera']['resolution'][1]}" for r in results)
+        parts.append("<p class='note'>" + "; ".join(f"{e(k)}: {e(str(v))}" for k, v in made_by.items())
+                     + (f"; resolution: {resolutions}" if resolutions else "") + ".</p>")
     names = [r.name for r in results]
     columns = [r.column() for r in results]
     if columns:
@@ -53,6 +90,15 @@ def write(report_dir, results, grids, stability_rows, plan_notes, title):
                             [[d["what"], "" if d["error"] is None else f"{d['error']:.4f}",
                               "" if d["seconds"] is None else f"{d['seconds']:.3g}", d["spp"] or "",
                               "" if not d["fps"] else f"{d['fps']:.1f}", d["note"]] for d in r.decomposition()]))
+        region_rows = results_module.region_rows(r)
+        if region_rows:
+            regions = sorted({n for _, reg in region_rows for n in reg})
+            parts.append("<h3>Error per region (noise-free; mean ratio to the ground truth in brackets)</h3>")
+            parts.append(_table(["render"] + regions,
+                                [[what] + [f"{reg[n]['error']:.4f} ({reg[n]['mean_ratio']:.3f})"
+                                           if n in reg and reg[n]["error"] is not None
+                                           and reg[n]["mean_ratio"] is not None else "" for n in regions]
+                                 for what, reg in region_rows]))
         for grid_title, file in grids.get(r.name, []):
             parts.append(f"<h3>{e(grid_title)}</h3><img src='{e(file)}' alt='{e(grid_title)}'>")
     if stability_rows:
