@@ -15,7 +15,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 TILE_WIDTH = 320
 CAPTION_HEIGHT = 44
 FONT = "DejaVuSans"  # Debian fonts-dejavu-core
-ERROR_GAIN = 4  # error images are shown 4x brighter than the renders
+# Error images in false colour (inferno): black for none, yellow from ERROR_SCALE times the
+# ground truth's mean luminance on; a colour bar under the grid says so.
+ERROR_SCALE = 0.5
 
 
 def error_vs_time(results, path):
@@ -59,12 +61,18 @@ def error_vs_time(results, path):
     os.replace(path + ".tmp.png", path)
 
 
-def _tile(image, exposure, line1, line2, gain, out):
-    """One grid cell: the EXR at the scene's exposure in sRGB, TILE_WIDTH wide, a caption below."""
+def _tile(image, exposure, line1, line2, error_full, out):
+    """One grid cell, TILE_WIDTH wide with a caption below: the EXR at the scene's exposure
+    in sRGB, or for an error image (error_full: the error shown full yellow) its luminance
+    in false colour."""
     width, height = images.size(image)
     h = round(TILE_WIDTH * height / width)
-    k = exposure * gain
-    subprocess.run(["oiiotool", image, "--ch", "R,G,B", "--mulc", f"{k},{k},{k}", "--colorconvert", "linear", "sRGB",
+    if error_full:
+        look = ["--ch", "R,G,B", "--chsum:weight=0.2126,0.7152,0.0722", "--mulc", f"{1 / error_full}",
+                "--clamp:min=0:max=1", "--colormap", "inferno"]
+    else:
+        look = ["--ch", "R,G,B", "--mulc", f"{exposure},{exposure},{exposure}", "--colorconvert", "linear", "sRGB"]
+    subprocess.run(["oiiotool", image] + look + [
                     "--resize", f"{TILE_WIDTH}x{h}", "--create", f"{TILE_WIDTH}x{CAPTION_HEIGHT}", "3",
                     f"--text:x=6:y=18:size=15:color=1,1,1:font={FONT}", line1,
                     f"--text:x=6:y=38:size=13:color=0.8,0.8,0.8:font={FONT}", line2,
@@ -72,9 +80,20 @@ def _tile(image, exposure, line1, line2, gain, out):
                    check=True, capture_output=True)
 
 
+def _colour_bar(error_full, width, out):
+    """The error images' scale: inferno from 0 to error_full, labelled."""
+    subprocess.run(["oiiotool", "--pattern", "fill:left=0:right=1", f"{width}x16", "1", "--colormap", "inferno",
+                    "--create", f"{width}x{CAPTION_HEIGHT}", "3",
+                    f"--text:x=6:y=20:size=13:color=1,1,1:font={FONT}",
+                    f"error |render - ground truth|: black 0 to yellow {error_full:.3g} "
+                    f"({ERROR_SCALE:g} x the ground truth's mean)",
+                    "--mosaic", "1x2", "--cut", f"{width}x{16 + CAPTION_HEIGHT}+0+0", "-o", out],
+                   check=True, capture_output=True)
+
+
 def grid(cells, columns, path, work):
-    """cells: (image, exposure, line1, line2, gain), or None for an empty cell; a mosaic of
-    `columns` columns."""
+    """cells: (image, exposure, line1, line2, error_full), or None for an empty cell; a
+    mosaic of `columns` columns, with the error images' colour bar below when there are any."""
     os.makedirs(work, exist_ok=True)
     tiles = []
     for i, cell in enumerate(cells):
@@ -90,6 +109,12 @@ def grid(cells, columns, path, work):
     rows = (len(tiles) + columns - 1) // columns
     subprocess.run(["oiiotool"] + tiles + ["--mosaic:pad=6", f"{columns}x{rows}", "-o", path + ".tmp.png"],
                    check=True, capture_output=True)
+    error_full = next((c[4] for c in cells if c and c[4]), None)
+    if error_full:
+        bar = os.path.join(work, "colour_bar.png")
+        _colour_bar(error_full, images.size(path + ".tmp.png")[0], bar)
+        subprocess.run(["oiiotool", path + ".tmp.png", bar, "--mosaic", "1x2", "-o", path + ".tmp.png"],
+                       check=True, capture_output=True)
     os.replace(path + ".tmp.png", path)
 
 
@@ -97,10 +122,13 @@ def scene_grids(r, report_dir):
     """The scene's grids (Fig. 9.8: materials; Fig. 9.9: direct vs bounces; the
     decomposition); returns (title, file) pairs of those it could make."""
     exposure = r.r("ground_truth", "exposure") or 1.0
+    gt = r.renders.get("ground_truth")
+    gt_mean = images.mean(gt["image"]) / 3 if gt and os.path.exists(gt["image"]) else 0
+    error_full = ERROR_SCALE * gt_mean if gt_mean > 0 else None
     work = os.path.join(report_dir, "work", r.name, "tiles")
     made = []
 
-    def cell(role, title, gain=1.0, error_image=False):
+    def cell(role, title, error_image=False):
         x = r.renders.get(role)
         if not x:
             return None
@@ -113,14 +141,17 @@ def scene_grids(r, report_dir):
             facts.append(f"error {x['error']:.4f}")
         if fps:
             facts.append(f"{fps:.1f} fps")
-        return (image, exposure, title + (" (error x4)" if error_image else ""), ", ".join(facts), gain)
+        if error_image and not error_full:
+            return None
+        return (image, exposure, title + (" (error)" if error_image else ""), ", ".join(facts),
+                error_full if error_image else None)
 
     def make(file, title, roles):
         present = [(role, label) for role, label in roles if cell(role, label)]
         if len(present) < 2:
             return
         images = [cell(role, label) for role, label in present]
-        errors = [None if role == "ground_truth" else cell(role, label, ERROR_GAIN, True) for role, label in present]
+        errors = [None if role == "ground_truth" else cell(role, label, True) for role, label in present]
         path = os.path.join(report_dir, f"{r.name}_{file}.png")
         grid(images + errors, len(images), path, work)
         made.append((title, os.path.basename(path)))
