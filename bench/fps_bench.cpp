@@ -7,8 +7,10 @@
 //     the VOTF (the occlusion filter), shading and the rest, and the per-frame transfer
 //     (relighting, measured on an environment orbit); peak memory;
 //   - with a ground-truth image: BRT's error at 1 spp, and the time the explicit-geometry
-//     path tracer needs for the same error (spp doubled until it gets there).
-//   brt_fps_bench SCENE.json TRANSFER.brt LIGHTING.brt [GROUND_TRUTH.exr] [--frames N]
+//     path tracer needs for the same error (spp doubled until it gets there); with two
+//     (different seeds), every error is the noise-free one against both
+//     (core/image/metrics.h noise_free_error), the references' own noise taken out.
+//   brt_fps_bench SCENE.json TRANSFER.brt LIGHTING.brt [GROUND_TRUTH.exr [GROUND_TRUTH_2.exr]] [--frames N]
 #include <omp.h>
 
 #include <algorithm>
@@ -140,9 +142,14 @@ void host_alone(int frames) {
       1e3 * host, 1e3 * plain, 1e3 * (host - plain));
 }
 
-double relative_error(const Image& image, const Image& reference) { return compare_images(image, reference).relative; }
+// Against one reference, or the noise-free error against two.
+double relative_error(const Image& image, const std::vector<Image>& references) {
+  return references.size() == 2 ? noise_free_error(image, references[0], references[1]).relative
+                                : compare_images(image, references[0]).relative;
+}
 
-void run(const std::string& path, const BrtModeAssets& assets, const std::string& reference_path, int frames) {
+void run(const std::string& path, const BrtModeAssets& assets, const std::vector<std::string>& reference_paths,
+         int frames) {
   const Scene loaded = load_scene(path);
   const Camera& cam = loaded.camera;
   std::printf("%s: %dx%d, 1 spp, %d-frame orbit\n", path.c_str(), cam.width, cam.height, frames);
@@ -179,9 +186,13 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
       1e3 * plain, 1e3 * (records - plain), 1e3 * (votf - records), 1e3 * (frame - votf), 1e3 * relight);
   std::printf("  peak memory %.0f MiB (three copies of the scene: BRT, BRT with anti-aliasing, opaque)\n",
               peak_memory_mib());
-  if (reference_path.empty()) return;
+  if (reference_paths.empty()) return;
 
-  const Image reference = read_image(reference_path);
+  std::vector<Image> reference;
+  for (const std::string& r : reference_paths) reference.push_back(read_image(r));
+  if (reference.size() == 2)
+    std::printf("  the references' own noise: %.4f (errors below are noise-free)\n",
+                noise_free_error(reference[0], reference[0], reference[1]).reference_noise);
   brt->geometry->begin_frame(frame_at(0, 0));
   const RenderResult one = render_image(brt_context, cam, {1, 0, 0});
   // At 16 spp a sample's footprint is smaller (as brt-render passes it); the anti-aliased
@@ -195,14 +206,14 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::string
   brt16->geometry->begin_frame(frame_at(0, 0));
   const RenderResult sixteen = render_image(brt16->context(), cam, {16, 0, 0});
   const double target = relative_error(one.mean, reference);
-  std::printf("  against %s: BRT 1 spp %.4f (%.1f ms), 16 spp %.4f (%.1f ms)\n", reference_path.c_str(), target,
+  std::printf("  against %s: BRT 1 spp %.4f (%.1f ms), 16 spp %.4f (%.1f ms)\n", reference_paths[0].c_str(), target,
               1e3 * one.seconds, relative_error(sixteen.mean, reference), 1e3 * sixteen.seconds);
   Scene truth = loaded;
   expand_ground_truth(truth);
   const auto gt = prepare(truth);
   const PathContext gt_context = gt->context();
   for (int spp = 1; spp <= 4096; spp *= 2) {
-    const RenderResult r = render_image(gt_context, cam, {spp, 0, 1});  // seed 1: not the reference's samples
+    const RenderResult r = render_image(gt_context, cam, {spp, 0, 1});  // seed 1: not the references' samples
     const double error = relative_error(r.mean, reference);
     std::printf("  ground-truth path tracer %4d spp: error %.4f in %.2f s\n", spp, error, r.seconds);
     if (error <= target) {
@@ -231,14 +242,19 @@ int main(int argc, char** argv) {
     else
       args.push_back(argv[i]);
   }
-  if (args.size() != 3 && args.size() != 4) {
-    std::fprintf(stderr, "usage: brt_fps_bench SCENE.json TRANSFER.brt LIGHTING.brt [GROUND_TRUTH.exr] [--frames N]\n");
+  if (args.size() < 3 || args.size() > 5) {
+    std::fprintf(stderr,
+                 "usage: brt_fps_bench SCENE.json TRANSFER.brt LIGHTING.brt [GROUND_TRUTH.exr [GROUND_TRUTH_2.exr]] "
+                 "[--frames N]\n");
     return 2;
   }
   std::printf("threads: %d\n", omp_get_max_threads());
   try {
     brt::host_alone(frames);
-    brt::run(args[0], {args[1], args[2]}, args.size() == 4 ? args[3] : "", frames);
+    brt::BrtModeAssets assets;
+    assets.transfer = args[1];
+    assets.lighting = args[2];
+    brt::run(args[0], assets, std::vector<std::string>(args.begin() + 3, args.end()), frames);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brt_fps_bench: %s\n", e.what());
     return 1;
