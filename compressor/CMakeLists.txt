@@ -44,6 +44,7 @@ add_library(brt_compressor STATIC
   transfer/transfer_checkpoint.cpp
   transfer/transfer_stages.cpp
   transfer/vertex_clusters.cpp
+  transfer/rank_search.cpp
   transfer/transfer_command.cpp)
 # OpenSubdiv (Loop subdivision): Debian's CMake config also names static and GPU libraries
 # it does not ship, so the CPU library is found directly.

@@ -161,7 +161,7 @@ int run(const Options& o) {
           o.mode.empty() ? o.scene + " has bi_scale materials, which render in --mode brt by default; " : "",
           o.mode.empty() ? ", or --mode ground-truth or path" : ""));
     inputs.push_back(assets.transfer), inputs.push_back(assets.lighting);
-    if (!assets.direct_transfer.empty()) inputs.push_back(assets.direct_transfer);
+    if (!assets.indirect_transfer.empty()) inputs.push_back(assets.indirect_transfer);
   } else if (o.visibility_aa) {
     throw brt::Error("--visibility-aa is for --mode brt (the other modes anti-alias by their samples)");
   }
@@ -304,14 +304,13 @@ int main(int argc, char** argv) {
                "footprint (from the VOTF's signed distance) with what lies behind, instead of a 0/1 test");
   app.add_option("--sharp-lights", o.brt.sharp_lights,
                  "--mode brt: the most sharp lights (lobes of the lighting far narrower than the transfer's, such as "
-                 "a sun) shaded as delta lights with shadow rays traced per hit, direct light only (experimental); 0 "
-                 "(default): all light through the transfer")
+                 "a sun) shaded as delta lights with shadow rays traced per hit, their bounce light only with "
+                 "--indirect-transfer; 0 (default): all light through the transfer")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
-  app.add_option("--direct-transfer", o.brt.direct_transfer,
-                 "--mode brt with --sharp-lights: the scene's transfer of direct light only (brt-compress transfer "
-                 "--bounces 0): the transfer then shades all the light and only the sharp lights' direct part is "
-                 "traced instead")
+  app.add_option("--indirect-transfer", o.brt.indirect_transfer,
+                 "--mode brt with --sharp-lights: the scene's transfer of its bounces only (brt-compress transfer "
+                 "--indirect, the same bounces and SRBF set), which adds the sharp lights' bounce light")
       ->check(CLI::ExistingFile);
   app.add_flag("--no-votf", o.no_votf,
                "--mode path or brt: baseline without the VOTF: bi-scale surfaces keep every hit (no holes, no "

@@ -54,7 +54,8 @@ add_executable(brt_compressor_tests
   compressor/srbf_projection_test.cpp
   compressor/transfer_test.cpp
   support/whole_object_transfer.cpp
-  compressor/vertex_clusters_test.cpp)
+  compressor/vertex_clusters_test.cpp
+  compressor/rank_search_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor brt_renderer)
 target_compile_definitions(brt_compressor_tests PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

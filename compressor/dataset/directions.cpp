@@ -26,15 +26,18 @@ std::vector<Direction> direction_set(const std::string& spec, const std::string&
         out.push_back(direction_from_degrees(180 - out[i].theta_degrees, out[i].phi_degrees));
     return out;
   }
-  if (spec.rfind("icosa:", 0) == 0) {
+  const bool both = spec.rfind("icosa-both:", 0) == 0;
+  if (both || spec.rfind("icosa:", 0) == 0) {
+    const std::size_t prefix = both ? 11 : 6;
     int level = -1;
     try {
       std::size_t used = 0;
-      level = std::stoi(spec.substr(6), &used);
-      if (used != spec.size() - 6) level = -1;
+      level = std::stoi(spec.substr(prefix), &used);
+      if (used != spec.size() - prefix) level = -1;
     } catch (const std::exception&) {
     }
-    if (level < 0 || level > 5) throw Error(fmt::format("{} {}: expected icosa:N with N in 0..5", option, spec));
+    if (level < 0 || level > 5)
+      throw Error(fmt::format("{} {}: expected {}N with N in 0..5", option, spec, both ? "icosa-both:" : "icosa:"));
     for (const Vec3& v : icosphere_directions(level)) {
       const double theta = std::acos(std::max(-1.0, std::min(1.0, v.y))) * 180 / kPi;
       if (theta >= 89) continue;
@@ -42,9 +45,12 @@ std::vector<Direction> direction_set(const std::string& spec, const std::string&
       if (phi < 0) phi += 360;
       out.push_back({theta, phi, normalized(v)});
     }
+    if (both)  // the mirror image below, in the same order (as bonn162)
+      for (std::size_t i = 0, n = out.size(); i < n; ++i)
+        out.push_back(direction_from_degrees(180 - out[i].theta_degrees, out[i].phi_degrees));
     return out;
   }
-  throw Error(fmt::format("{} {}: expected bonn81, bonn162 or icosa:N", option, spec));
+  throw Error(fmt::format("{} {}: expected bonn81, bonn162, icosa:N or icosa-both:N", option, spec));
 }
 
 std::string angle_name(const Direction& d, char kind) {

@@ -34,8 +34,11 @@ void print_report(const LightArgs& args, const EnvironmentMap& map, const LightF
   fmt::print("uniform set: {} lobes (icosphere level {}, bandwidth {:.4g})", fit.uniform.size(), fit.level,
              icosphere_bandwidth(fit.level));
   if (fit.free_count > 0)
-    fmt::print("; {} free lobes refined with Ceres ({} iterations in {} round(s) on {} samples)", fit.free_count,
-               fit.refine_stats.iterations, fit.refine_stats.rounds, fit.refine_stats.samples);
+    fmt::print(
+        "; {} free lobes: {} sharp pixels (over 100 x the mean radiance) as pixel lobes of their exact energy, {} "
+        "refined with Ceres ({} iterations in {} round(s) on {} samples)",
+        fit.free_count, fit.sharp_pixels, fit.free_count - fit.sharp_pixels, fit.refine_stats.iterations,
+        fit.refine_stats.rounds, fit.refine_stats.samples);
   fmt::print(
       "\nerrors against the map (relative L2 over the sphere; irradiance and glossy (lambda {:g}) over 512 "
       "normals):\n",
@@ -75,6 +78,7 @@ nlohmann::json fit_facts(const LightArgs& args, const EnvironmentMap& map, const
           {"icosphere_level", fit.level},
           {"uniform_bandwidth", icosphere_bandwidth(fit.level)},
           {"free_lobes", fit.free_count},
+          {"sharp_pixels", fit.sharp_pixels},
           {"lobes", fit.lobes.size()},
           {"bandwidth", {widest, narrowest}},
           {"refine",

@@ -3,6 +3,9 @@
 // uniform SRBF set and free lobes, judged against spherical harmonics of the nearest
 // coefficient count (light_quality.h).
 //
+// 0. Sharp pixels: pixels brighter than 100 times the map's mean radiance (a sun, a lamp)
+//    become pixel lobes holding exactly their energy, the brightest first and at most half
+//    the free lobes; steps 1-4 fit the map without them.
 // 1. Uniform fit: non-negative least squares onto the uniform set, constrained to the
 //    map's total energy per channel.
 // 2. Free lobes (--free N): N lobes started at the brightest lobes of that fit and refined
@@ -43,6 +46,7 @@ struct LightFit {
 
   LobeSet lobes;       // the result: the uniform set's lobes first, then `free_count` free lobes
   int free_count = 0;  // 0: lobes == uniform
+  int sharp_pixels = 0;  // of the free lobes, the pixel lobes of step 0 (the last ones)
   LightingQuality quality;
   double seconds = 0;  // the whole fit
   RefineStats refine_stats;

@@ -19,6 +19,7 @@ Command add_sky_command(CLI::App& parent) {
     std::string output;
     SkyOptions sky;
     std::vector<int> size{1024, 512};
+    std::vector<double> lamps;  // 4 numbers per --lamp
   };
   auto args = std::make_shared<Args>();
   app->add_option(
@@ -32,18 +33,33 @@ Command add_sky_command(CLI::App& parent) {
   app->add_option("--turbidity", args->sky.turbidity, "atmospheric turbidity (1.7..10)")->capture_default_str();
   app->add_option("--sun-radius", args->sky.sun_radius_deg, "angular radius of the sun disc, degrees")
       ->capture_default_str();
+  app->add_flag("--overcast", args->sky.overcast,
+                "the CIE standard overcast sky instead: no sun, L = L_z (1 + 2 cos theta) / 3 above the horizon");
+  app->add_option("--zenith", args->sky.overcast_zenith, "--overcast: zenith luminance, kcd/m^2")
+      ->capture_default_str();
+  app->add_option("--lamp", args->lamps,
+                  "a further small disc: ELEVATION AZIMUTH RADIUS RADIANCE (degrees, degrees, degrees, peak "
+                  "channel); repeatable")
+      ->expected(4)
+      ->allow_extra_args(false);
   app->add_option("--size", args->size, "width and height in pixels (W = 2 H)")->expected(2)->capture_default_str();
   return {app, [args] {
             check_image_format(args->output);
             check_output_paths({}, {args->output});
             args->sky.width = args->size[0];
             args->sky.height = args->size[1];
+            for (std::size_t i = 0; i + 3 < args->lamps.size(); i += 4)
+              args->sky.lamps.push_back({args->lamps[i], args->lamps[i + 1], args->lamps[i + 2], args->lamps[i + 3]});
             const Image sky = make_sky(args->sky);
             write_image(sky, args->output);
             const Vec3 sun = sun_direction(args->sky);
             const float peak = *std::max_element(sky.rgb.begin(), sky.rgb.end());
-            fmt::print("wrote {} ({} x {}): sun at ({:.4f}, {:.4f}, {:.4f}), peak radiance {:.4g}\n", args->output,
-                       sky.width, sky.height, sun.x, sun.y, sun.z, peak);
+            if (args->sky.overcast)
+              fmt::print("wrote {} ({} x {}): overcast, {} lamp(s), peak radiance {:.4g}\n", args->output, sky.width,
+                         sky.height, args->sky.lamps.size(), peak);
+            else
+              fmt::print("wrote {} ({} x {}): sun at ({:.4f}, {:.4f}, {:.4f}), {} lamp(s), peak radiance {:.4g}\n",
+                         args->output, sky.width, sky.height, sun.x, sun.y, sun.z, args->sky.lamps.size(), peak);
           }};
 }
 

@@ -15,6 +15,7 @@ constexpr double kDegree = M_PI / 180.0;
 const Rgb kSunColour{1.0, 0.92, 0.80};
 const Rgb kGroundColour{0.8, 0.7, 0.6};
 constexpr double kGroundLevel = 0.25;  // ground radiance, relative to the zenith luminance
+const Rgb kOvercastColour{0.95, 1.0, 1.05};
 
 // Perez et al. distribution coefficients A..E, linear in turbidity (Preetham, table 2).
 struct Perez {
@@ -63,7 +64,9 @@ Rgb xyY_to_rgb(double x, double y, double luminance) {
 class SkyModel {
  public:
   explicit SkyModel(const SkyOptions& o)
-      : sun_(sun_direction(o)),
+      : overcast_(o.overcast),
+        overcast_zenith_(o.overcast_zenith),
+        sun_(sun_direction(o)),
         theta_s_((90.0 - o.sun_elevation_deg) * kDegree),
         fy_(luminance_coefficients(o.turbidity)),
         fx_(x_coefficients(o.turbidity)),
@@ -71,6 +74,10 @@ class SkyModel {
         zenith_(zenith_values(o.turbidity, theta_s_)) {}
 
   Rgb radiance(Vec3 w) const {
+    if (overcast_) {
+      if (w.y <= 0) return (kGroundLevel * overcast_zenith_) * kGroundColour;
+      return (overcast_zenith_ * (1 + 2 * w.y) / 3) * kOvercastColour;
+    }
     if (w.y <= 0) return (kGroundLevel * zenith_.luminance) * kGroundColour;
     const double gamma = angle_between(w, sun_);
     const double luminance = zenith_.luminance * fy_(w.y, gamma) / fy_(1.0, theta_s_);
@@ -80,6 +87,8 @@ class SkyModel {
   }
 
  private:
+  bool overcast_;
+  double overcast_zenith_;
   Vec3 sun_;
   double theta_s_;
   Perez fy_, fx_, fyc_;
@@ -117,6 +126,16 @@ void check_sky_options(const SkyOptions& o) {
     throw Error(fmt::format("--sun-radius {}: expected (0, 10] degrees", o.sun_radius_deg));
   if (!(o.sun_radiance >= 0 && std::isfinite(o.sun_radiance)))
     throw Error(fmt::format("sun radiance {}: expected a finite value >= 0", o.sun_radiance));
+  if (!(o.overcast_zenith > 0 && o.overcast_zenith <= 1e3))
+    throw Error(fmt::format("--zenith {}: expected (0, 1000] kcd/m^2", o.overcast_zenith));
+  for (std::size_t i = 0; i < o.lamps.size(); ++i) {
+    const SkyOptions::Lamp& l = o.lamps[i];
+    if (!(l.elevation_deg >= -90 && l.elevation_deg <= 90) || !std::isfinite(l.azimuth_deg) ||
+        !(l.radius_deg > 0 && l.radius_deg <= 10) || !(l.radiance >= 0 && l.radiance <= 1e6))
+      throw Error(fmt::format("--lamp {} {} {} {} (lamp {}): expected elevation -90..90, a finite azimuth, radius "
+                              "(0, 10] degrees and radiance 0..1e6",
+                              l.elevation_deg, l.azimuth_deg, l.radius_deg, l.radiance, i + 1));
+  }
   if (o.height < 2 || o.width != 2 * o.height || o.height > 16384)
     throw Error(fmt::format("--size {} {}: expected W = 2 x H with 2 <= H <= 16384", o.width, o.height));
 }
@@ -129,22 +148,31 @@ Image make_sky(const SkyOptions& options) {
   check_sky_options(options);
   const SkyModel sky(options);
   const LatLongGrid grid{options.width, options.height};
-  const Vec3 sun = sun_direction(options);
-  const double radius = options.sun_radius_deg * kDegree;
+  struct Disc {
+    Vec3 centre;
+    double radius;
+    Rgb radiance;
+  };
+  std::vector<Disc> discs;
+  if (!options.overcast)
+    discs.push_back({sun_direction(options), options.sun_radius_deg * kDegree, options.sun_radiance * kSunColour});
+  for (const SkyOptions::Lamp& l : options.lamps)
+    discs.push_back({spherical_direction((90.0 - l.elevation_deg) * kDegree, l.azimuth_deg * kDegree),
+                     l.radius_deg * kDegree, l.radiance * kSunColour});
   // A pixel spans at most pi / H by (2 pi / W) sin(theta) = pi / H radians, so one whose
-  // centre is farther than radius + sqrt(2) pi / H from the sun cannot touch the disc.
+  // centre is farther than radius + sqrt(2) pi / H from a disc's centre cannot touch it.
   const double pixel_diagonal = 1.5 * M_PI / options.height;
-  const Rgb sun_rgb = options.sun_radiance * kSunColour;
   Image image(options.width, options.height);
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < options.height; ++y)
     for (int x = 0; x < options.width; ++x) {
       const Vec3 w = grid.direction(x, y);
       Rgb value = sky.radiance(w);
-      if (angle_between(w, sun) <= radius + pixel_diagonal) {
-        const double coverage = sun_coverage(grid, x, y, sun, radius);
-        value = (1 - coverage) * value + coverage * sun_rgb;
-      }
+      for (const Disc& d : discs)
+        if (angle_between(w, d.centre) <= d.radius + pixel_diagonal) {
+          const double coverage = sun_coverage(grid, x, y, d.centre, d.radius);
+          value = (1 - coverage) * value + coverage * d.radiance;
+        }
       image.set(x, y, value);
     }
   return image;

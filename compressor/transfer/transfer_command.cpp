@@ -17,6 +17,7 @@
 #include "compressor/commands.h"
 #include "compressor/facts/output_facts.h"
 #include "compressor/transfer/transfer_stages.h"
+#include "compressor/transfer/rank_search.h"
 #include "compressor/transfer/vertex_clusters.h"
 #include "core/asset/transfer_asset.h"
 #include "core/meso/tile_geometry.h"
@@ -34,8 +35,12 @@ namespace {
 struct TransferArgs {
   std::string scene, output, method = "cta";
   int srbf = 642, bounces = 2, directions = 8192, bounce_directions = 1024, clusters = 0, k = 2;
-  std::vector<std::size_t> ranks = {64, 12};
+  std::string ranks_text = "64,12";  // "L,V" or "auto"
+  std::vector<std::size_t> ranks;     // L, V as parsed; with auto the most the search may use
+  bool auto_ranks = false;
+  double error_target = 0.05;  // --ranks auto: the relative error to reach
   std::size_t checkpoint_every = 1024;
+  std::string indirect;  // also the transfer of the bounces only (empty: not written)
   bool resume = false, no_meso_visibility = false, unoccluded = false;
   std::uint64_t seed = 1;
 };
@@ -71,7 +76,8 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
           {"meso_visibility", !a.no_meso_visibility},
           {"unoccluded", a.unoccluded},
           {"method", a.method},
-          {"ranks", a.ranks},
+          {"ranks", a.ranks_text},
+          {"error_target", a.auto_ranks ? a.error_target : 0.0},
           {"clusters", a.clusters},
           {"k", a.k},
           {"seed", a.seed},
@@ -131,20 +137,41 @@ void say_clusters(const TransferArgs& a, const std::string& name, std::size_t ve
         name, used, possible, used, vc.candidates);
 }
 
+// The object's asset; `ranks` gets the lobe and vertex ranks used.
 TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
                                     const ObjectLobeBasis& lobes, const nlohmann::json& settings,
-                                    const TransferArgs& a) {
+                                    const TransferArgs& a, int first_order, std::pair<std::size_t, std::size_t>& ranks) {
   const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
   const Eigen::MatrixXf& basis = lobes.basis;
-  const double outside_basis = lobes.outside;
+  // The lobe basis leaves out part of the direct order (estimated from its sample); the
+  // bounces are computed in the basis and leave out nothing more.
+  const double outside_basis = first_order == 0 ? lobes.outside : 0;
   VertexClusterOptions o;
   o.clusters = static_cast<int>(clusters_for(a, vertices));
   o.rank = a.ranks[1];
   o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
   o.seed = a.seed;
   const FeatureMatrix f = std::move(features.features);
-  const VertexClusters vc = cluster_vertices(f, o);
+  const TensorMethod method = a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta;
+  const std::size_t blocks = 3 * t.light_basis_size(), rank = static_cast<std::size_t>(basis.cols());
+  // The direct transfer outside the lobe basis counts in every channel.
+  const TransferCoding coding =
+      a.auto_ranks ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, a.error_target)
+                   : code_transfer(f, blocks, basis, rank, o, 3 * outside_basis, method);
+  const VertexClusters& vc = coding.clusters;
+  ranks = {coding.lobe_rank, coding.vertex_rank};
   say_clusters(a, t.object->name, vertices, vc);
+  if (a.auto_ranks)
+    fmt::print("object '{}': --ranks auto: lobe rank {} of {}, vertex rank {}: relative error {:.4g}{} ({} bytes)\n",
+               t.object->name, coding.lobe_rank, rank, coding.vertex_rank, coding.relative_error(),
+               coding.relative_error() <= coding.aimed
+                   ? fmt::format(" <= {:.4g} at the fewest bytes tried{}", coding.aimed,
+                                 coding.aimed > a.error_target
+                                     ? fmt::format(" (--error-target {:g} is below what the lobe basis leaves out)",
+                                                   a.error_target)
+                                     : "")
+                   : fmt::format(", above the {:.4g} aimed at: the closest tried", coding.aimed),
+               coding.bytes);
   TransferObjectAsset out;
   out.name = t.object->name;
   out.vertex_count = static_cast<std::uint32_t>(vertices);
@@ -167,16 +194,38 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
     out.material = "lambert";
     out.light_basis_offsets = {0};
   }
-  out.model.model =
-      clustered_model(vc, 3 * t.light_basis_size(), basis, a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta);
+  out.model.model = clustered_model(vc, blocks, basis.leftCols(static_cast<Eigen::Index>(coding.lobe_rank)), method);
   out.model.max_terms = static_cast<std::uint32_t>(o.k);
-  // The direct transfer outside the lobe basis counts in every channel.
-  const double norm2 = vc.norm2 + 3 * outside_basis, error2 = vc.residual2 + 3 * outside_basis;
-  out.model.relative_error = out.compression_error = norm2 > 0 ? std::sqrt(error2 / norm2) : 0;
+  const double error2 = coding.error2;
+  out.model.relative_error = out.compression_error = coding.relative_error();
   const double elements = double(vertices) * 3 * double(t.light_basis_size()) * double(basis.rows());
   const double peak = f.size() > 0 ? double(f.cwiseAbs().maxCoeff()) : 0;
   out.model.psnr_db = error2 > 0 && peak > 0 ? 20 * std::log10(peak / std::sqrt(error2 / elements)) : 0;
   return out;
+}
+
+// --ranks: "L,V" (lobes, vertices), or "auto": the search's caps, 128 lobe directions
+// (the features' memory grows with them) and the vertex rank up to 128 (rank_search.cpp).
+void parse_ranks(TransferArgs& a) {
+  a.auto_ranks = a.ranks_text == "auto";
+  if (a.auto_ranks) {
+    if (!(a.error_target > 0 && a.error_target < 1))
+      throw Error(fmt::format("--error-target {}: expected a relative error in (0, 1)", a.error_target));
+    a.ranks = {128, 128};
+    return;
+  }
+  a.ranks.clear();
+  std::size_t start = 0;
+  while (start <= a.ranks_text.size()) {
+    const std::size_t comma = std::min(a.ranks_text.find(',', start), a.ranks_text.size());
+    const std::string part = a.ranks_text.substr(start, comma - start);
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 9)
+      throw Error("--ranks " + a.ranks_text + ": expected \"auto\" or 2 ranks of at least 1 (lobes,vertices)");
+    a.ranks.push_back(std::stoul(part));
+    start = comma + 1;
+  }
+  if (a.ranks.size() != 2 || a.ranks[0] < 1 || a.ranks[1] < 1)
+    throw Error("--ranks " + a.ranks_text + ": expected \"auto\" or 2 ranks of at least 1 (lobes,vertices)");
 }
 
 std::string resume_command(const Invocation& invocation) {
@@ -188,15 +237,83 @@ std::string resume_command(const Invocation& invocation) {
   return out;
 }
 
+struct CompressedTransfer {
+  TransferAsset asset;
+  nlohmann::json objects = nlohmann::json::array();  // the sidecar's
+  std::uint64_t direct_rays = 0, bounce_rays = 0;
+};
+
+// Every object's orders first_order..bounces (0: the direct light), compressed.
+CompressedTransfer compress_transfer(const Scene& scene, const StageContext& context,
+                                     const std::vector<ObjectLobeBasis>& bases, const nlohmann::json& settings,
+                                     const TransferArgs& a, int first_order) {
+  const TransferScene& ts = context.scene;
+  const SrbfProjector& projector = context.projector;
+  CompressedTransfer out;
+  TransferAsset& asset = out.asset;
+  asset.srbf_level = icosphere_level_for_size(a.srbf);
+  asset.srbf_bandwidth = projector.bandwidth();
+  asset.directions = a.directions;
+  asset.bounce_directions = a.bounce_directions;
+  asset.bounces = a.bounces;
+  asset.first_order = first_order;
+  for (std::size_t o = 0; o < ts.objects().size(); ++o) {
+    // Minutes at tens of thousands of vertices before the clustering's first iteration
+    // reports: say what is being done.
+    const TransferObject& t = ts.objects()[o];
+    fmt::print("compressing '{}'{}: {} vertices x {} features, {} clusters of vertex rank {}\n", t.object->name,
+               first_order == 0 ? "" : " (bounces only)", t.object->mesh.vertex_count(),
+               3 * t.light_basis_size() * std::size_t(bases[o].basis.cols()),
+               clusters_for(a, t.object->mesh.vertex_count()), a.auto_ranks ? "auto" : std::to_string(a.ranks[1]));
+    std::fflush(stdout);
+    ObjectFeatures f =
+        object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), first_order, a.bounces);
+    out.direct_rays += f.direct_rays;
+    out.bounce_rays += f.bounce_rays;
+    std::pair<std::size_t, std::size_t> ranks;
+    TransferObjectAsset object = compress_object(scene, t, f, bases[o], settings, a, first_order, ranks);
+    object.projection_error = f.projection_error();
+    const std::size_t raw =
+        3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
+    fmt::print(
+        "object '{}': {} vertices x {} rows x {} lobes, projection error {:.4g}, {} clusters, relative error "
+        "{:.4g}, {} -> {} bytes ({:.1f}:1)\n",
+        object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(), object.projection_error,
+        object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
+        double(raw) / model_bytes(object.model.model));
+    out.objects.push_back(
+        {{"name", object.name},
+         {"vertices", object.vertex_count},
+         {"rows", 3 * object.light_basis_size},
+         {"lobes", projector.lobe_count()},
+         {"lobe_rank", ranks.first},
+         {"vertex_rank", ranks.second},
+         {"projection_error", object.projection_error},
+         {"clusters", object.model.model.clusters.size()},
+         {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
+         {"relative_error", object.compression_error},
+         {"raw_bytes", raw},
+         {"compressed_bytes", model_bytes(object.model.model)},
+         {"direct_rays", f.direct_rays},
+         {"bounce_rays", f.bounce_rays}});
+    asset.objects.push_back(std::move(object));
+  }
+  return out;
+}
+
 void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_output_extension(a.output, ".brt", "--output");
-  check_output_paths({a.scene}, {a.output, sidecar_path(a.output)});
-  if (a.ranks.size() != 2 || a.ranks[0] < 1 || a.ranks[1] < 1)
-    throw Error("--ranks: expected 2 ranks of at least 1 (lobes, vertices)");
+  std::vector<std::string> outputs = {a.output, sidecar_path(a.output)};
+  if (!a.indirect.empty()) outputs.insert(outputs.end(), {a.indirect, sidecar_path(a.indirect)});
+  check_output_paths({a.scene}, outputs);
+  if (!a.indirect.empty()) {
+    check_output_extension(a.indirect, ".brt", "--indirect");
+    if (a.bounces < 1) throw Error("--indirect: expected --bounces 1 or 2 (the bounces are all it keeps)");
+  }
   const auto start = std::chrono::steady_clock::now();
   const SceneDescription description = describe_scene(a.scene);
   // the scene's meshes, materials, maps, ...
-  check_output_paths(input_paths(description.inputs), {a.output, sidecar_path(a.output)});
+  check_output_paths(input_paths(description.inputs), outputs);
   const Scene scene = build_scene(description);
   const TransferScene ts(scene, !a.no_meso_visibility, a.unoccluded);
   const SrbfProjector projector(a.srbf, a.directions);
@@ -207,7 +324,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   const StageContext context{ts, projector, checkpoint, a.checkpoint_every};
 
   auto stage_start = std::chrono::steady_clock::now();
-  const std::vector<ObjectLobeBasis> bases = lobe_bases(context, rank);
+  // --ranks auto: lobe directions to within half the target (a quarter of its square);
+  // the compression may drop more of them (rank_search.h).
+  const std::vector<ObjectLobeBasis> bases = lobe_bases(context, rank, a.auto_ranks ? 0.5 * a.error_target : 0);
   const double basis_seconds = seconds_since(stage_start);
   stage_start = std::chrono::steady_clock::now();
   run_direct_stage(context, bases);
@@ -220,74 +339,36 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
              basis_seconds, direct_seconds, a.bounces, bounce_seconds);
   if (ts.grey() && a.bounces > 0) fmt::print("grey scene (every material's channels equal): bounces in one channel\n");
 
-  TransferAsset asset;
-  asset.srbf_level = icosphere_level_for_size(a.srbf);
-  asset.srbf_bandwidth = projector.bandwidth();
-  asset.directions = a.directions;
-  asset.bounce_directions = a.bounce_directions;
-  asset.bounces = a.bounces;
   stage_start = std::chrono::steady_clock::now();
-  std::uint64_t direct_rays = 0, bounce_rays = 0;
-  nlohmann::json objects = nlohmann::json::array();  // the sidecar's
-  for (std::size_t o = 0; o < ts.objects().size(); ++o) {
-    // Minutes at tens of thousands of vertices before the clustering's first iteration
-    // reports: say what is being done.
-    const TransferObject& t = ts.objects()[o];
-    fmt::print("compressing '{}': {} vertices x {} features, {} clusters of vertex rank {}\n", t.object->name,
-               t.object->mesh.vertex_count(), 3 * t.light_basis_size() * std::size_t(bases[o].basis.cols()),
-               clusters_for(a, t.object->mesh.vertex_count()), a.ranks[1]);
-    std::fflush(stdout);
-    ObjectFeatures f = object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), a.bounces);
-    direct_rays += f.direct_rays;
-    bounce_rays += f.bounce_rays;
-    TransferObjectAsset object = compress_object(scene, ts.objects()[o], f, bases[o], settings, a);
-    object.projection_error = f.projection_error();
-    const std::size_t raw =
-        3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
-    fmt::print(
-        "object '{}': {} vertices x {} rows x {} lobes, projection error {:.4g}, {} clusters, relative error "
-        "{:.4g}, {} -> {} bytes ({:.1f}:1)\n",
-        object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(), object.projection_error,
-        object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
-        double(raw) / model_bytes(object.model.model));
-    objects.push_back(
-        {{"name", object.name},
-         {"vertices", object.vertex_count},
-         {"rows", 3 * object.light_basis_size},
-         {"lobes", projector.lobe_count()},
-         {"lobe_rank", bases[o].basis.cols()},
-         {"projection_error", object.projection_error},
-         {"clusters", object.model.model.clusters.size()},
-         {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
-         {"relative_error", object.compression_error},
-         {"raw_bytes", raw},
-         {"compressed_bytes", model_bytes(object.model.model)},
-         {"direct_rays", f.direct_rays},
-         {"bounce_rays", f.bounce_rays}});
-    asset.objects.push_back(std::move(object));
-  }
+  const CompressedTransfer main = compress_transfer(scene, context, bases, settings, a, 0);
+  const CompressedTransfer indirect =
+      a.indirect.empty() ? CompressedTransfer{} : compress_transfer(scene, context, bases, settings, a, 1);
+  const std::uint64_t direct_rays = main.direct_rays, bounce_rays = main.bounce_rays;
   const double compress_seconds = seconds_since(stage_start);
-  const std::vector<std::pair<std::string, std::string>> parameters = {
+  std::vector<std::pair<std::string, std::string>> parameters = {
       {"scene", a.scene},
       {"srbf", std::to_string(a.srbf)},
       {"bounces", std::to_string(a.bounces)},
+      {"orders", "the direct light and the bounces"},
       {"directions", std::to_string(a.directions)},
       {"bounce_directions", std::to_string(a.bounce_directions)},
       {"meso_visibility", a.no_meso_visibility ? "off (bi_scale surfaces solid)" : "on (VOTF)"},
       {"macro_visibility", a.unoccluded ? "off (--unoccluded: no rays traced)" : "on"},
       {"channels", ts.grey() ? "grey scene: bounces computed in one channel" : "rgb"},
       {"method", a.method},
-      {"ranks", shape_text(a.ranks)},
+      {"ranks", a.auto_ranks ? fmt::format("auto (--error-target {:g})", a.error_target) : a.ranks_text},
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
       {"k", std::to_string(a.k)},
       {"seed", std::to_string(a.seed)},
       {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)}};
-  const nlohmann::json facts = {{"scene", a.scene},
-                                {"objects", objects},
+  nlohmann::json facts = {{"scene", a.scene},
+                                {"objects", main.objects},
                                 {"srbf", a.srbf},
-                                {"ranks", a.ranks},
+                                {"ranks", a.ranks_text},
+                                {"error_target", a.auto_ranks ? nlohmann::json(a.error_target) : nlohmann::json()},
                                 {"method", a.method},
                                 {"bounces", a.bounces},
+                                {"first_order", 0},
                                 {"grey", ts.grey()},
                                 {"resumed", a.resume},
                                 {"seconds",
@@ -299,14 +380,23 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                                   {"total", seconds_since(start)}}},
                                 {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
                                 {"peak_memory_gb", peak_memory_gb()}};
-  OutputGroup files;  // the asset and its sidecar together
-  write_transfer_asset(files.add(a.output), asset, make_provenance(invocation.argc, invocation.argv, parameters));
+  OutputGroup files;  // the assets and their sidecars together
+  write_transfer_asset(files.add(a.output), main.asset, make_provenance(invocation.argc, invocation.argv, parameters));
   write_sidecar(files, a.output, facts);
+  if (!a.indirect.empty()) {
+    parameters[3].second = "the bounces only (--indirect)";
+    facts["objects"] = indirect.objects;
+    facts["first_order"] = 1;
+    write_transfer_asset(files.add(a.indirect), indirect.asset,
+                         make_provenance(invocation.argc, invocation.argv, parameters));
+    write_sidecar(files, a.indirect, facts);
+  }
   files.commit();
   checkpoint.remove();
   fmt::print(
-      "compressed in {:.2f} s; wrote {} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",
-      compress_seconds, a.output, seconds_since(start), direct_rays, bounce_rays, peak_memory_gb());
+      "compressed in {:.2f} s; wrote {}{} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",
+      compress_seconds, a.output, a.indirect.empty() ? "" : " and " + a.indirect, seconds_since(start), direct_rays,
+      bounce_rays, peak_memory_gb());
 }
 
 }  // namespace
@@ -323,6 +413,9 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--bounces", a->bounces, "interreflection orders after the direct term")
       ->check(CLI::Range(0, 2))
       ->capture_default_str();
+  app->add_option("--indirect", a->indirect,
+                  "also write the transfer of the bounces only (.brt, orders 1..B, from the same precompute): "
+                  "brt-render --sharp-lights adds it for the bounce light of the sharp lights it traces");
   app->add_option("--directions", a->directions, "direct term: Fibonacci-lattice directions over the sphere")
       ->check(CLI::Range(64, 1 << 20))
       ->capture_default_str();
@@ -332,9 +425,12 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--method", a->method, "cta or kcta (clustered along the vertices)")
       ->check(CLI::IsMember({"cta", "kcta"}))
       ->capture_default_str();
-  app->add_option("--ranks", a->ranks, "core ranks: lobes,vertices (the row mode is kept whole)")
-      ->delimiter(',')
-      ->check(kWholeNumber)
+  app->add_option("--ranks", a->ranks_text,
+                  "core ranks: lobes,vertices (the row mode is kept whole), or auto: the ranks reaching "
+                  "--error-target at the fewest bytes")
+      ->capture_default_str();
+  app->add_option("--error-target,--target-error", a->error_target,
+                  "--ranks auto: the relative error (L2 over the sphere, as reported) to reach")
       ->capture_default_str();
   app->add_option("--clusters", a->clusters, "vertex clusters (default: one per 200 vertices, 1 to 180)")
       ->check(CLI::Range(1, 100000));
@@ -350,7 +446,10 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
                 "there, with --bounces 0)");
   app->add_flag("--resume", a->resume, "continue an interrupted run from its checkpoint (the same settings)");
   app->add_option("--seed", a->seed, "seed of the k-means initialisation")->check(kWholeNumber)->capture_default_str();
-  return {app, [a, invocation] { run_transfer(*a, invocation); }};
+  return {app, [a, invocation] {
+            parse_ranks(*a);
+            run_transfer(*a, invocation);
+          }};
 }
 
 }  // namespace brt

@@ -119,7 +119,7 @@ SymmetricRoots symmetric_roots(const Eigen::MatrixXd& m) {
 // A Gram-orthonormal basis of the subspace keeping most of the L2 energy over the sphere
 // of the object's lobe sample (the basis is an estimate), D_v = integrals_v Gram^-1;
 // partial sums per fixed group of vertices, added in order (the same at any thread count).
-ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank) {
+ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank, double relative_error) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
   const RecordLayout layout = sample_layout(c, o);
   const std::size_t rows = rows_of(c, o), bytes = layout.record_bytes, n = vertex_count(c, o);
@@ -155,18 +155,32 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
   // coefficients, not functions).
   const Eigen::MatrixXd& gram = c.projector.gram();
   const SymmetricRoots metric = symmetric_roots(gram);
-  const Index r = std::min<Index>(static_cast<Index>(rank), lobes);
+  Index r = std::min<Index>(static_cast<Index>(rank), lobes);
   ObjectLobeBasis out;
   // Decreasing energy (a lower rank is a prefix), each direction signed by its largest entry.
   const EigenPairs pairs = leading_eigenpairs(metric.root * scatter * metric.root, r);
-  Eigen::MatrixXd directions = metric.inverse_root * pairs.vectors;
-  sign_by_largest_entry(directions);
-  out.basis = directions.cast<float>();
-  const double kept = pairs.values.sum();
   // The sample's energy over the sphere is trace(Gram S); the projection onto W in the
   // Gram metric keeps the leading eigenvalues of it.
   const double total = (scatter.cwiseProduct(gram)).sum();
-  out.outside = std::max(0.0, total - kept) * double(n) / double(sampled);
+  if (relative_error > 0) {  // the fewest directions whose left-out energy is within the error
+    double kept = 0;
+    Index enough = r;
+    for (Index k = 0; k < r; ++k) {
+      if (total - kept <= relative_error * relative_error * total) {
+        enough = k;
+        break;
+      }
+      kept += pairs.values(k);
+    }
+    r = std::max<Index>(1, enough);
+  }
+  Eigen::MatrixXd directions = metric.inverse_root * pairs.vectors.leftCols(r);
+  sign_by_largest_entry(directions);
+  out.basis = directions.cast<float>();
+  const double kept = pairs.values.head(r).sum();
+  const double scale = double(n) / double(sampled);
+  out.outside = std::max(0.0, total - kept) * scale;
+  out.total = total * scale;
   return out;
 }
 
@@ -178,7 +192,7 @@ void write_header(const DirectVertex& d, char* record) {
 
 }  // namespace
 
-std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank) {
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank, double relative_error) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o)
     run_chunks(c, "sample", o, sample_layout(c, o), "lobe sample of '" + c.scene.objects()[o].object->name + "'",
                [&](std::size_t i, char* record) {
@@ -189,7 +203,7 @@ std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank)
   std::vector<ObjectLobeBasis> bases;
   Progress progress("lobe bases", c.scene.objects().size());
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    bases.push_back(object_lobe_basis(c, o, rank));
+    bases.push_back(object_lobe_basis(c, o, rank, relative_error));
     progress.advance();
   }
   progress.finish();
@@ -270,7 +284,7 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
   }
 }
 
-ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t rank, int bounces) {
+ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t rank, int first_order, int bounces) {
   const std::size_t rows = rows_of(c, o), n = vertex_count(c, o), per_channel = rows * rank;
   ObjectFeatures out;
   out.features = FeatureMatrix::Zero(static_cast<Index>(n), static_cast<Index>(3 * per_channel));
@@ -291,12 +305,13 @@ ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t
       out.direct_rays += read_value<std::uint64_t>(record);
       out.norm2 += read_value<double>(record + 8);
       out.residual2 += read_value<double>(record + 16);
-      for (int ch = 0; ch < 3; ++ch) add(begin + i, ch, record + kReducedHeader);
+      if (first_order == 0)
+        for (int ch = 0; ch < 3; ++ch) add(begin + i, ch, record + kReducedHeader);
     }
   });
   const RecordLayout bounce = bounce_layout(c, o, rank);
   const std::size_t bytes = bounce.record_bytes;
-  for (int b = 1; b <= bounces; ++b)
+  for (int b = std::max(1, first_order); b <= bounces; ++b)
     for_each_chunk(c, bounce_stage(b), o, bounce, [&](std::size_t begin, std::size_t count, const char* records) {
       for (std::size_t i = 0; i < count; ++i) {
         out.bounce_rays += read_value<std::uint64_t>(records + i * bytes);

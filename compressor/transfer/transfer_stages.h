@@ -39,10 +39,13 @@ struct ObjectLobeBasis {
   // vertex's coordinates D_v Gram W_o = integrals_v W_o
   Eigen::MatrixXf basis;
   double outside = 0;  // estimated sum over the vertices of the L2 energy over the sphere W_o leaves out
+  double total = 0;    // the same estimate of the direct order's whole energy
 };
 
-// Per object its lobe basis, from its sample (computed first where the checkpoint lacks it).
-std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank);
+// Per object its lobe basis, from its sample (computed first where the checkpoint lacks it):
+// `rank` directions, or with `relative_error` > 0 the fewest (up to `rank`) that leave out at
+// most that relative L2 error of the sample's direct transfer.
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank, double relative_error = 0);
 
 void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>& bases);
 
@@ -52,7 +55,7 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
 // Order `bounce` (1, 2) from the previous one, both in the lobe bases.
 void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int bounce, int directions);
 
-// Object o's transfer summed over the direct order and `bounces` bounces, as features: row
+// Object o's transfer summed over orders first_order..bounces (0: the direct order), as features: row
 // v = (channel, light basis row, reduced lobe) of vertex v, the lobe fastest. Also the
 // rays of every stage and the direct projection's sums (its every 16th vertex).
 struct ObjectFeatures {
@@ -61,6 +64,6 @@ struct ObjectFeatures {
   double norm2 = 0, residual2 = 0;
   double projection_error() const { return norm2 > 0 ? std::sqrt(residual2 / norm2) : 0; }
 };
-ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t rank, int bounces);
+ObjectFeatures object_features(const StageContext& c, std::size_t o, std::size_t rank, int first_order, int bounces);
 
 }  // namespace brt

@@ -32,6 +32,9 @@ struct TransferAsset {
   int srbf_level = 0;
   double srbf_bandwidth = 0;
   int directions = 0, bounce_directions = 0, bounces = 0;
+  // The lowest order summed (format 1.6): 0 the direct light and the bounces, 1 the bounces
+  // only (brt-compress transfer --indirect: the light traced sharp lights leave out).
+  int first_order = 0;
   std::vector<TransferObjectAsset> objects;
 };
 

@@ -12,6 +12,13 @@
 // the directions used: 1 inside the set (where the weights reproduce the direction, up to
 // a chord's shortening), never above 1, falling to 0 at the horizon, and exact for a
 // Lambert surface (whose tabulated values are albedo cos theta_k / pi).
+//
+// A set on both sides of the surface with none of its directions near the horizon (bonn162,
+// icosa-both:N) is two such sets: a light above is interpolated among the directions above
+// and a light below among those below (mirrored), each with the same rule. Triangulated
+// whole, a light at the horizon would blend the lowest ring above with the highest below
+// (measured: a closed sponge bunny with holes 15 % too bright at icosa-both:1, whose lowest
+// ring is 58 degrees from the normal).
 #include <cstddef>
 #include <vector>
 
@@ -28,12 +35,19 @@ class LightBasis {
   void evaluate(Vec3 light, float* out) const;
 
  private:
+  // Light directions interpolated together: all of them, or those on one side of the
+  // surface (mirrored above it).
+  struct Side {
+    explicit Side(const std::vector<Vec3>& directions) : lights(directions) {}
+    DirectionInterpolator lights;
+    std::vector<std::uint32_t> index;  // into the material's light directions
+    std::vector<double> heights;       // |cos theta| of each
+  };
   const ClusteredTucker& btf_;
-  DirectionInterpolator lights_;
+  std::vector<Side> sides_;  // one (fading only when all above), or above and below
+  bool fade_ = false;        // the cosine-ratio rule applies
   std::vector<std::size_t> offset_;
   std::size_t size_ = 0;
-  std::vector<double> heights_;  // cos theta of each light direction
-  bool above_horizon_ = false;    // every light direction is: the fade applies
 };
 
 }  // namespace brt

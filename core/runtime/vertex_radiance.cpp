@@ -113,12 +113,12 @@ void VertexRadiance::relight(const LobeSet& lighting) {
   }
 }
 
-void VertexRadiance::subtract(const VertexRadiance& other) {
+void VertexRadiance::add(const VertexRadiance& other) {
   if (other.rows_ != rows_ || other.vertices_ != vertices_)
-    throw Error("the direct transfer of object '" + object_.name + "' has " + std::to_string(other.vertices_) +
+    throw Error("the indirect transfer of object '" + object_.name + "' has " + std::to_string(other.vertices_) +
                 " vertices x " + std::to_string(other.rows_) + " rows, the transfer " + std::to_string(vertices_) +
                 " x " + std::to_string(rows_));
-  for (std::size_t i = 0; i < radiance_.size(); ++i) radiance_[i] -= other.radiance_[i];
+  for (std::size_t i = 0; i < radiance_.size(); ++i) radiance_[i] += other.radiance_[i];
 }
 
 }  // namespace brt

@@ -26,10 +26,10 @@ class VertexRadiance {
 
   // r_p of every vertex for `lighting` (already rotated to world space).
   void relight(const LobeSet& lighting);
-  // r_p minus another transfer's r_p of the same mesh and light basis (sharp lights: the
-  // direct transfer's share of them, which per-hit tracing replaces). Throws brt::Error
-  // when the sizes differ.
-  void subtract(const VertexRadiance& other);
+  // r_p plus another transfer's r_p of the same mesh and light basis (sharp lights: the
+  // indirect transfer's share of them, the bounce light per-hit tracing leaves out).
+  // Throws brt::Error when the sizes differ.
+  void add(const VertexRadiance& other);
 
   std::size_t rows() const { return rows_; }  // 3 x light basis size, channel-major
   std::size_t vertex_count() const { return vertices_; }

@@ -86,7 +86,7 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     visibility_aa_ = p.boolean("visibility_aa", false);
     max_sharp = p.integer("sharp_lights", 0);
     if (max_sharp < 0 || max_sharp > 64) p.fail("sharp_lights", "a count in [0, 64]");
-    if (p.has("direct_transfer")) direct_transfer_path_ = resolved(p.string("direct_transfer"), base_dir);
+    if (p.has("indirect_transfer")) indirect_transfer_path_ = resolved(p.string("indirect_transfer"), base_dir);
     if (p.has("scene_objects")) scene_objects = p.string_list("scene_objects");
   }
   p.finish();
@@ -97,6 +97,9 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
   }
   if (path_) return;
   transfer_ = read_transfer_asset(transfer_path_);
+  if (transfer_.first_order != 0)
+    throw Error(transfer_path_ + ": a transfer of the bounces only (transfer --indirect) is an \"indirect_transfer\", not the "
+                                 "scene's transfer");
   if (!scene_objects.empty()) check_same_objects(scene_objects);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
   for (Lobe& l : map_lighting_) l.weight = lighting_scale * l.weight;  // as the host scales the map
@@ -106,16 +109,17 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     for (const SharpLight& l : split.sharp) sharp += luminance(l.irradiance);
     for (const Lobe& l : map_lighting_) all += luminance(gaussian_srbf_integral(l.bandwidth) * l.weight);
     map_sharp_ = std::move(split.sharp);
-    if (direct_transfer_path_.empty()) {
-      map_lighting_ = std::move(split.smooth);
-    } else {
+    map_lighting_ = std::move(split.smooth);
+    if (!indirect_transfer_path_.empty()) {
       map_sharp_lobes_ = std::move(split.sharp_lobes);
-      direct_transfer_ = read_transfer_asset(direct_transfer_path_);
-      if (direct_transfer_.bounces != 0 || direct_transfer_.srbf_level != transfer_.srbf_level)
-        throw Error(fmt::format("{}: expected a transfer of direct light only (brt-compress transfer --bounces 0) "
-                                "at the transfer's SRBF set ({} lobes); it has {} bounce(s) at {} lobes",
-                                direct_transfer_path_, icosphere_size(transfer_.srbf_level), direct_transfer_.bounces,
-                                icosphere_size(direct_transfer_.srbf_level)));
+      indirect_transfer_ = read_transfer_asset(indirect_transfer_path_);
+      if (indirect_transfer_.first_order != 1 || indirect_transfer_.bounces != transfer_.bounces ||
+          indirect_transfer_.srbf_level != transfer_.srbf_level)
+        throw Error(fmt::format("{}: expected the bounces only (brt-compress transfer --indirect) with the "
+                                "transfer's {} bounce(s) at its SRBF set ({} lobes); it has orders {}..{} at {} lobes",
+                                indirect_transfer_path_, transfer_.bounces, icosphere_size(transfer_.srbf_level),
+                                indirect_transfer_.first_order, indirect_transfer_.bounces,
+                                icosphere_size(indirect_transfer_.srbf_level)));
     }
     const std::string line = fmt::format("{} sharp light(s) with traced shadows, {:.1f} % of the lighting's energy",
                                          map_sharp_.size(), all > 0 ? 100 * sharp / all : 0.0);
@@ -167,15 +171,15 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
   if (!lambert()) bind_surface(b, m);
   b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
-  if (!direct_transfer_.objects.empty()) {
-    std::size_t direct = direct_transfer_.objects.size();
-    for (std::size_t o = 0; o < direct_transfer_.objects.size(); ++o)
-      if (direct_transfer_.objects[o].name == name) direct = o;
-    if (direct == direct_transfer_.objects.size() || direct_transfer_.objects[direct].mesh_crc != t.mesh_crc ||
-        direct_transfer_.objects[direct].material_crc != t.material_crc)
-      throw Error(fmt::format("{}: no direct transfer of object '{}' as the transfer has it (same mesh and material)",
-                              direct_transfer_path_, name));
-    b.sharp_direct = std::make_unique<VertexRadiance>(direct_transfer_, direct);
+  if (!indirect_transfer_.objects.empty()) {
+    std::size_t indirect = indirect_transfer_.objects.size();
+    for (std::size_t o = 0; o < indirect_transfer_.objects.size(); ++o)
+      if (indirect_transfer_.objects[o].name == name) indirect = o;
+    if (indirect == indirect_transfer_.objects.size() || indirect_transfer_.objects[indirect].mesh_crc != t.mesh_crc ||
+        indirect_transfer_.objects[indirect].material_crc != t.material_crc)
+      throw Error(fmt::format("{}: no transfer of object '{}' as the transfer has it (same mesh and material)",
+                              indirect_transfer_path_, name));
+    b.sharp_indirect = std::make_unique<VertexRadiance>(indirect_transfer_, indirect);
   }
   relight(b);
   store(mesh_id, std::move(b), m);
@@ -183,9 +187,9 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
 
 void ShadingInstance::relight(BoundMesh& mesh) const {
   mesh.radiance->relight(lighting_);
-  if (!mesh.sharp_direct) return;
-  mesh.sharp_direct->relight(sharp_lobes_);
-  mesh.radiance->subtract(*mesh.sharp_direct);
+  if (!mesh.sharp_indirect) return;
+  mesh.sharp_indirect->relight(sharp_lobes_);
+  mesh.radiance->add(*mesh.sharp_indirect);
 }
 
 void ShadingInstance::store(std::uint32_t mesh_id, BoundMesh mesh, const brt_mesh_view& view) {
@@ -411,3 +415,4 @@ Rgb ShadingInstance::sharp_light(const brt_hit& hit, Vec3 view) const {
 }
 
 }  // namespace brt
+

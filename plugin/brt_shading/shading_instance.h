@@ -36,14 +36,12 @@
 //                lighting's lobes far narrower than the transfer's (a sun) are shaded as
 //                delta lights with visibility traced per hit through the host's occlusion
 //                service (ABI 1.6; core/runtime/sharp_lights.h), the rest through the
-//                transfer. Without "direct_transfer" their light is direct only (what
-//                they send on by bounces is lost); with it the transfer shades the whole
-//                lighting and the direct transfer's share of the sharp lobes is taken out
-//                per vertex, so tracing replaces only their blurred direct light (see
-//                README). Without the service (an older host) everything goes through the
-//                transfer
-//   "direct_transfer": brt mode, with sharp lights: the scene's transfer of direct light
-//                only (brt-compress transfer --bounces 0) at the same SRBF set
+//                transfer. Without "indirect_transfer" their light is direct only (what
+//                they send on by bounces is lost); with it their bounce light is added
+//                through that transfer (see README). Without the service (an older host)
+//                everything goes through the transfer
+//   "indirect_transfer": brt mode, with sharp lights: the scene's transfer of its bounces
+//                only (brt-compress transfer --indirect) at the same SRBF set
 //   "visibility_aa": brt mode, with pixel_angle > 0: visibility anti-aliasing (ABI 1.3):
 //                camera rays keep every hit whose footprint reaches covered
 //                meso-structure and report the covered fraction. Default false: the 0/1
@@ -119,10 +117,10 @@ class ShadingInstance {
     float ray_epsilon = 0;  // where a sharp light's shadow ray starts along it (1e-4 of the mesh's size)
     std::unique_ptr<BiScaleSurface> surface;
     std::unique_ptr<VertexRadiance> radiance;
-    std::unique_ptr<VertexRadiance> sharp_direct;  // the direct transfer's r_p of the sharp lobes
+    std::unique_ptr<VertexRadiance> sharp_indirect;  // the indirect transfer's r_p of the sharp lobes
   };
-  // r_p for the frame's lighting: with a direct transfer, the whole lighting's less the
-  // direct share of the sharp lobes.
+  // r_p for the frame's lighting: the smooth part's through the transfer, plus with an
+  // indirect transfer the sharp lobes' bounce light.
   void relight(BoundMesh& mesh) const;
   // A mesh the host bound (it only ever passes ids it bound): an index, not a search, since
   // every hit asks.
@@ -181,9 +179,9 @@ class ShadingInstance {
   TransferAsset transfer_;
   LobeSet map_lighting_, lighting_;                 // as fitted to the map (its smooth part); turned to world space
   std::vector<SharpLight> map_sharp_, sharp_;       // the sharp part: as fitted; turned
-  LobeSet map_sharp_lobes_, sharp_lobes_;           // the lobes it was made of (with a direct transfer)
-  TransferAsset direct_transfer_;                   // empty without one
-  std::string direct_transfer_path_;
+  LobeSet map_sharp_lobes_, sharp_lobes_;           // the lobes it was made of (with an indirect transfer)
+  TransferAsset indirect_transfer_;                 // empty without one
+  std::string indirect_transfer_path_;
   const brt_host_services* host_ = nullptr;
   float frame_rotation_[9] = {};                    // what lighting_ is turned by (row-major)
   std::vector<std::unique_ptr<BoundMesh>> meshes_;  // by mesh id; null where none is bound

@@ -64,8 +64,8 @@ int use_brt_plugin(Scene& scene, const BrtModeAssets& assets) {
                                  {"visibility_aa", assets.visibility_aa},
                                  {"votf", assets.votf},
                                  {"sharp_lights", assets.sharp_lights}};
-    if (!assets.direct_transfer.empty())
-      parameters["direct_transfer"] = std::filesystem::absolute(assets.direct_transfer).string();
+    if (!assets.indirect_transfer.empty())
+      parameters["indirect_transfer"] = std::filesystem::absolute(assets.indirect_transfer).string();
     if (lambert[i]) {
       parameters["material"] = "lambert";
       parameters["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};

@@ -13,7 +13,7 @@ namespace brt {
 
 struct BrtModeAssets {
   std::string transfer, lighting;  // paths as given (made absolute here)
-  std::string direct_transfer;     // with sharp lights: the transfer of direct light only (optional)
+  std::string indirect_transfer;   // with sharp lights: the transfer of the bounces only (optional)
   double pixel_angle = 0;          // radians a camera pixel spans (shading footprints); 0: none
   bool visibility_aa = false;      // visibility anti-aliasing (needs pixel_angle)
   bool votf = true;                // false: baseline without the VOTF (no holes, no silhouettes)

@@ -99,6 +99,13 @@ def write(report_dir, results, grids, stability_rows, plan_notes, title, made_by
                                            if n in reg and reg[n]["error"] is not None
                                            and reg[n]["mean_ratio"] is not None else "" for n in regions]
                                  for what, reg in region_rows]))
+        environments = r.environment_rows()
+        if environments:
+            parts.append("<h3>Under further environments</h3><p class='note'>The same scene and transfer, the "
+                         "lighting fitted to each map; errors noise-free against that environment's own two ground "
+                         "truths, and the ground's shadow region's error with its mean ratio.</p>")
+            parts.append(_table(results_module.ENVIRONMENT_HEADER,
+                                [results_module.environment_cells(row) for row in environments]))
         for grid_title, file in grids.get(r.name, []):
             parts.append(f"<h3>{e(grid_title)}</h3><img src='{e(file)}' alt='{e(grid_title)}'>")
     if stability_rows:

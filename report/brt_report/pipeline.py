@@ -20,6 +20,8 @@ DEFAULTS = {
     "fps_frames": 36,
     "fps_resolution": None,          # [w, h]: the FPS runs at another resolution than the scene's
     "transfer": {"ranks": [64, 12], "srbf": 642},
+    "sharp_lights": 4,               # BRT's traced sharp lights (0: all light through the transfer)
+    "environments": [],              # more lightings: {"name", "sky": [brt-compress sky options]} or {"name", "map"}
     "variants": ["materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"],
 }
 MATERIAL_METHODS = ["raw", "nsvd", "cta", "kcta"]
@@ -32,6 +34,14 @@ def scene_settings(entry, config_dir, where):
     if not os.path.exists(s["scene"]):
         raise ValueError(f"{where}.scene: {s['scene']}: no such file")
     s["name"] = s["name"] or os.path.splitext(os.path.basename(s["scene"]))[0]
+    names = [e["name"] for e in s["environments"]]
+    for k, e in enumerate(s["environments"]):
+        if names.count(e["name"]) > 1:
+            raise ValueError(f"{where}.environments[{k}].name: '{e['name']}' is used twice")
+        if "map" in e:
+            e["map"] = os.path.normpath(os.path.join(config_dir, e["map"]))
+            if not os.path.exists(e["map"]):
+                raise ValueError(f"{where}.environments[{k}].map: {e['map']}: no such file")
     return s
 
 
@@ -80,6 +90,8 @@ class ScenePlan:
         self.notes = []   # skip rules applied, said in the plan and the report
         self.renders = {}  # role -> render output (.exr; its .json holds the numbers)
         self.transfers = {}  # variant -> transfer asset
+        self.indirect = {}  # variant -> its transfer of the bounces only (sharp lights)
+        self.environments = []  # (name, why) of the extra environments, in order
         self._asset_steps()
         self.facts = facts.of(self.scene)
         self.complete = self.facts is not None
@@ -91,6 +103,7 @@ class ScenePlan:
         self._material_steps()
         self._transfer_steps()
         self._render_steps()
+        self._environment_steps()
 
     def path(self, *parts):
         return os.path.join(self.work, *parts)
@@ -110,11 +123,15 @@ class ScenePlan:
         env = self.facts["environment"]["map"]
         if not env:
             raise ValueError(f"{self.scene}: BRT needs an environment map (environment.map) to fit SRBF lighting to")
+        self.lighting = self._light(env, "lighting.brt", "the environment's SRBF lighting, for every BRT render")
+
+    def _light(self, env, name, why, step_id="light"):
         lighting = self.s["lighting"]
-        self.lighting = self.path("lighting.brt")
-        self.add("light", "light", "the environment's SRBF lighting, for every BRT render",
-                 ["brt-compress", "-q", "light", env, "-o", self.lighting, "--set", str(lighting["set"]),
-                  "--free", str(lighting["free"])], [self.lighting], [env], estimate=40)
+        out = self.path(name)
+        self.add(step_id, "light", why,
+                 ["brt-compress", "-q", "light", env, "-o", out, "--set", str(lighting["set"]),
+                  "--free", str(lighting["free"])], [out], [env], estimate=40)
+        return out
 
     # -- material variants: raw, N-SVD, CTA, K-CTA of each bi_scale material's dataset -------
     def _material_steps(self):
@@ -184,17 +201,29 @@ class ScenePlan:
     def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", scale=1.0):
         """A transfer step: the scene's settings with `options` replacing some and `flags` added."""
         t = self.s["transfer"]
-        merged = {"--srbf": str(t.get("srbf", 642)), "--ranks": ",".join(map(str, t.get("ranks", [64, 12]))),
-                  "--bounces": str(self.bounces), **(options or {})}
+        ranks = t.get("ranks", [64, 12])
+        merged = {"--srbf": str(t.get("srbf", 642)),
+                  "--ranks": "auto" if ranks == "auto" else ",".join(map(str, ranks)), "--bounces": str(self.bounces),
+                  **(options or {})}
+        if merged["--ranks"] == "auto":
+            merged["--error-target"] = str(t.get("error_target", 0.05))
         out = self.path(f"transfer_{variant}.brt")
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
-        step = self.add(f"transfer.{variant}", "transfer", why, argv, [out],
+        outputs = [out]
+        # With sharp lights, their bounce light comes from the transfer of the bounces alone.
+        indirect = self.s["sharp_lights"] > 0 and merged["--bounces"] != "0"
+        if indirect:
+            argv += ["--indirect", out[:-4] + "_indirect.brt"]
+            outputs += [out[:-4] + "_indirect.brt", out[:-4] + "_indirect.brt.json"]
+        step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs,
                         estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint",
                         scene=scene_file)
         step.scene_reads = "transfer"
         if not skip:
             self.transfers[variant] = out
+            if indirect:
+                self.indirect[variant] = out[:-4] + "_indirect.brt"
 
     def _transfer_steps(self):
         self._skip_rules()
@@ -230,18 +259,29 @@ class ScenePlan:
         return self.generated.add(self.path(f"scene_material_{method}.json"), scenes.variant(self.scene, assets))
 
     # -- renders --------------------------------------------------------------------------
-    def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6):
+    def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6,
+                references=("ground_truth", "ground_truth_2")):
         out = self.path("renders", f"{role}.exr")
         w, h = self.facts["camera"]["resolution"]
         argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
         inputs = [a for a in args if a.endswith(".brt")]
         if reference:  # two ground truths: errors with their noise taken out
-            for gt in ("ground_truth", "ground_truth_2"):
+            for gt in references:
                 argv += ["--reference", self.renders[gt]]
                 inputs.append(self.renders[gt])
         self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
                  estimate=1 + w * h * spp * cost, scene=scene_file)
         self.renders[role] = out
+
+    def brt_args(self, variant, lighting=None, sharp=True):
+        """brt-render's options for BRT with a transfer variant: its sharp lights traced, their
+        bounce light from its transfer of the bounces alone."""
+        args = ["--mode", "brt", "--transfer", self.transfers[variant], "--lighting", lighting or self.lighting]
+        if sharp and self.s["sharp_lights"] > 0:
+            args += ["--sharp-lights", str(self.s["sharp_lights"])]
+            if variant in self.indirect:
+                args += ["--indirect-transfer", self.indirect[variant]]
+        return args
 
     def _render_steps(self):
         s = self.s
@@ -266,7 +306,7 @@ class ScenePlan:
                      if s["fps_resolution"] else self.scene)
         for variant, transfer in self.transfers.items():
             scene_file = self.material_scene(variant[9:]) if variant.startswith("material_") else self.scene
-            brt = ["--mode", "brt", "--transfer", transfer, "--lighting", self.lighting]
+            brt = self.brt_args(variant)
             why = f"BRT with the {variant} transfer"
             self._render(f"brt_{variant}", why + " (error)", scene_file, brt, s["brt_spp"], cost=2e-7)
             self._render(f"brt_{variant}_1spp", why + " at 1 spp (error and time of one frame)", scene_file, brt, 1,
@@ -283,6 +323,41 @@ class ScenePlan:
                                  self.scene, brt + ["--no-votf"], s["brt_spp"], cost=2e-7)
                 self._render("brt_cta_aa", "BRT with visibility anti-aliasing (error)",
                              self.scene, brt + ["--visibility-aa"], s["brt_spp"], cost=3e-7)
+                if s["sharp_lights"] > 0:
+                    self._render("brt_no_sharp_lights", "baseline: BRT with all the light through the transfer "
+                                 "(no traced sharp lights)", self.scene, self.brt_args("cta", sharp=False),
+                                 s["brt_spp"], cost=2e-7)
+
+    # -- more environments: the same scene and transfer under other lighting ---------------
+    def _environment_steps(self):
+        if "cta" not in self.transfers:
+            return
+        for k, e in enumerate(self.s["environments"]):
+            name = e["name"]
+            if "sky" in e:
+                env = self.path(f"env_{name}.exr")
+                self.add(f"env.{name}", "sky", f"the environment '{name}' (brt-compress sky)",
+                         ["brt-compress", "-q", "sky", "-o", env] + list(e["sky"]), [env], estimate=5)
+            else:
+                env = e["map"]
+            scene_file = self.generated.add(self.path(f"scene_env_{name}.json"),
+                                            scenes.variant(self.scene, environment=env))
+            lighting = self._light(env, f"lighting_{name}.brt", f"the SRBF lighting of environment '{name}'",
+                                   f"light.{name}")
+            gts = (f"ground_truth_{name}", f"ground_truth_{name}_2")
+            for gt, seed in zip(gts, ("1001", "1002")):
+                self._render(gt, f"a ground truth under '{name}' (two seeds: errors without their noise)", scene_file,
+                             ["--mode", "ground-truth", "--seed", seed], self.s["ground_truth_spp"],
+                             reference=False, cost=3e-6)
+            self._render(f"bi_scale_path_{name}", f"bi-scale path tracing under '{name}'", scene_file,
+                         ["--mode", "path", "--seed", "1"], self.s["bi_scale_path_spp"], cost=5e-7, references=gts)
+            self._render(f"brt_{name}", f"BRT under '{name}'", scene_file, self.brt_args("cta", lighting),
+                         self.s["brt_spp"], cost=2e-7, references=gts)
+            if self.s["sharp_lights"] > 0:
+                self._render(f"brt_{name}_no_sharp_lights", f"BRT under '{name}' without traced sharp lights",
+                             scene_file, self.brt_args("cta", lighting, sharp=False), self.s["brt_spp"], cost=2e-7,
+                             references=gts)
+            self.environments.append(name)
 
 
 def _option(args, name, default):

@@ -80,7 +80,7 @@ class SceneResults:
             "vertices": " + ".join(f"{o['vertices']} ({o['name']})" for o in objects),
             "SRBFs": str(objects[0]["lobes"]) if objects else "",
             "raw transfer size (MB)": _mb(sum(o["raw_bytes"] for o in objects)),
-            "ranks (lobes, vertices)": ",".join(map(str, self.plan.s["transfer"].get("ranks", [64, 12]))),
+            "ranks (lobes, vertices)": self._ranks(objects),
             "clusters": " + ".join(str(o["clusters"]) for o in objects),
             "compressed size (MB)": _mb(sum(o["compressed_bytes"] for o in objects)),
             "transfer compression error": " / ".join(f"{o['relative_error']:.3g}" for o in objects),
@@ -98,6 +98,14 @@ class SceneResults:
             "BRT faster at equal error": f"{pt_seconds / (1 / fps):.0f}x" if pt_seconds and fps else "",
         }
         return rows
+
+    def _ranks(self, objects):
+        """The ranks each object's transfer used, and why (auto: chosen for the error target)."""
+        used = " + ".join(f"{o.get('lobe_rank')},{o.get('vertex_rank')} ({o['name']})" for o in objects)
+        t = self.plan.s["transfer"]
+        if t.get("ranks") == "auto":
+            return f"{used}: --ranks auto, the fewest bytes reaching {t.get('error_target', 0.05):g}"
+        return used
 
     def _own_material_path_error(self):
         """Bi-scale path tracing with the scene's own material (the variant replacing none)."""
@@ -137,11 +145,45 @@ class SceneResults:
         add("BRT, SRBF + K-CTA transfer", "brt_kcta")
         add("BRT, SRBF + CTA, 1 spp (one interactive frame)", "brt_cta_1spp")
         add("BRT, direct light only (Fig. 9.9 left)", "brt_direct")
+        add("baseline: BRT without traced sharp lights (all light through the transfer)", "brt_no_sharp_lights")
         add("baseline: BRT without the VOTF", "brt_no_votf")
         add("baseline: transfer without meso-scale visibility", "brt_no_meso_visibility")
         for method in self.plan.material_variants:
             add(f"BRT with the {method} material", f"brt_material_{method}")
         return rows
+
+
+    def environment_rows(self):
+        """Per further environment: the ground truths' noise and, for bi-scale path tracing, BRT
+        and BRT without sharp lights, the noise-free error of the whole image and of the
+        shadow region with its mean ratio (None where a render is missing)."""
+        rows = []
+        for name in self.plan.environments:
+            row = {"environment": name, "reference_noise": self.r(f"brt_{name}", "reference_noise")}
+            for key, role in (("bi_scale_path", f"bi_scale_path_{name}"), ("brt", f"brt_{name}"),
+                              ("brt_no_sharp_lights", f"brt_{name}_no_sharp_lights")):
+                x = self.renders.get(role)
+                shadow = (x or {}).get("regions", {}).get("shadow", {})
+                row[key] = {"error": x["error"] if x else None, "shadow": shadow.get("error"),
+                            "shadow_ratio": shadow.get("mean_ratio")}
+            rows.append(row)
+        return rows
+
+
+ENVIRONMENT_HEADER = ["environment", "GT noise", "bi-scale path tracing", "BRT", "BRT without sharp lights"]
+
+
+def environment_cells(row):
+    """A row of the environments table: each render's whole-image error, then its shadow
+    region's error and mean ratio."""
+    def cell(x):
+        if x["error"] is None:
+            return ""
+        shadow = (f"; shadow {_err(x['shadow'])} ({x['shadow_ratio']:.3f})"
+                  if x["shadow"] is not None and x["shadow_ratio"] is not None else "")
+        return _err(x["error"]) + shadow
+    return [row["environment"], _err(row["reference_noise"])] + [cell(row[k]) for k in
+                                                                  ("bi_scale_path", "brt", "brt_no_sharp_lights")]
 
 
 def _number(x):
@@ -223,5 +265,13 @@ def write_tables(results, report_dir):
             dec.write(f"| {row['what']} | {_err(row['error'])} | {_num(row['seconds'])} | {row['spp'] or ''} | "
                       f"{_num(row['fps'])} | {row['note']} |\n")
         dec.write("\n" + _regions_markdown(r))
+        environments = r.environment_rows()
+        if environments:
+            dec.write(f"### {r.name} under further environments (noise-free error; shadow region's error and mean "
+                      "ratio)\n\n| " + " | ".join(ENVIRONMENT_HEADER) + " |\n|---|" + "---|" * (len(ENVIRONMENT_HEADER) - 1)
+                      + "\n")
+            for row in environments:
+                dec.write("| " + " | ".join(environment_cells(row)) + " |\n")
+            dec.write("\n")
     write_text(os.path.join(report_dir, "decomposition.md"), dec.getvalue())
     return md.getvalue(), dec.getvalue()

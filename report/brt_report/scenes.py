@@ -40,15 +40,19 @@ def _rebase(scene, folder):
     return s
 
 
-def variant(scene_path, materials=None, resolution=None):
+def variant(scene_path, materials=None, resolution=None, environment=None):
     """The text of a copy of the scene with bi_scale material assets replaced (`materials`:
-    name -> asset path) and optionally another camera resolution, its paths absolute so
-    that the copy can live anywhere (steps.Generated writes it when a run needs it)."""
+    name -> asset path) and optionally another camera resolution or environment map, its
+    paths absolute so that the copy can live anywhere (steps.Generated writes it when a run
+    needs it)."""
     s = _rebase(load(scene_path), os.path.dirname(os.path.abspath(scene_path)))
     for name, asset in (materials or {}).items():
         s["materials"][name]["asset"] = os.path.abspath(asset)
     if resolution:
         s["camera"]["resolution"] = list(resolution)
+    if environment:
+        s["environment"] = {**{k: v for k, v in s.get("environment", {}).items() if k != "color"},
+                            "map": os.path.abspath(environment)}
     return json.dumps(s, indent=1, sort_keys=True)
 
 

@@ -51,6 +51,13 @@ class BrtMode : public testing::Test {
               0);
     ASSERT_EQ(compress("material " + dir.path(name + "_ds") + " -o " + dir.path(name + ".brt")).exit_code, 0);
   }
+  // flat.exr: a constant height field, whose tile is a flat Lambert plate.
+  Image write_flat_height() {
+    Image flat(8, 8);
+    for (float& v : flat.rgb) v = 0.5f;
+    write_image(flat, dir.path("flat.exr"));
+    return flat;
+  }
   void make_holes_scene();
   std::string scene(const std::string& material, const std::string& eye = "[0.2, 2.5, 0.3]") const {
     return R"({"camera": {"eye": )" + eye + R"(, "look_at": [0, 0, 0], "fov": 30, "resolution": [32, 32]},
@@ -70,9 +77,7 @@ class BrtMode : public testing::Test {
 // tabulated on both sides (bonn162) seen from below is its underside lit from below: the
 // transfer gathers the light under the plane too (without it that side is black).
 TEST_F(BrtMode, FlatTileUnderSrbfLightIsAlbedoOverPiTimesIrradiance) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  write_flat_height();
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
   make_material(dir.path("flat.exr"), "flat2", "bonn162");
   for (const auto& [material, below] : {std::pair{"flat", false}, {"flat2", false}, {"flat2", true}}) {
@@ -310,9 +315,7 @@ TEST_F(BrtMode, VisibilityAntiAliasingConvergesToTheSupersampledCoverage) {
 // sliver of one texel) is refused naming the material and its ratio to the object's size,
 // in every mode (the loader checks it).
 TEST_F(BrtMode, TileSizesFarFromTheObjectsSizeAreRefused) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  write_flat_height();
   make_material(dir.path("flat.exr"), "flat");
   for (const auto& [tile, shown] : {std::pair{"1e-30", "1e-30"}, {"1e30", "1e+30"}}) {
     std::string text = scene("flat.brt");
@@ -330,9 +333,7 @@ TEST_F(BrtMode, TileSizesFarFromTheObjectsSizeAreRefused) {
 // A transfer only renders the scene it was made for: another mesh, another material or
 // another tile size is refused naming the transfer, and so is brt mode without its assets.
 TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  const Image flat = write_flat_height();
   make_material(dir.path("flat.exr"), "flat");
   Image bumpy = flat;
   bumpy.rgb[0] = 0.9f;
@@ -387,9 +388,7 @@ TEST_F(BrtMode, RefusesATransferOfAnotherMeshMaterialOrTileSize) {
 // lighting as it scales the map, and a lighting asset fitted to another map than the
 // scene's is used with a warning naming both.
 TEST_F(BrtMode, RefusesATransferOfAnotherSceneNamingWhatDiffers) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  write_flat_height();
   make_material(dir.path("flat.exr"), "flat");
   write_obj(uv_sphere(0.3, 12, 6), dir.path("ball.obj"), {});
   auto two = [&](const std::string& ball, const std::string& extra = "",
@@ -520,9 +519,7 @@ TEST_F(BrtMode, TurningTheEnvironmentEqualsLightingFromATurnedMap) {
 // sides (bonn162) is looked up there as it is, and the sun on the far side does not shine
 // through the opaque tile.
 TEST_F(BrtMode, PathModeOfAFlatTileIsTheHostsLambertPlaneOnBothSides) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  write_flat_height();
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
   make_material(dir.path("flat.exr"), "flat2", "bonn162");
   for (const std::string material : {"flat", "flat2"})
@@ -567,9 +564,7 @@ TEST_F(BrtMode, PathModeOfAFlatTileIsTheHostsLambertPlaneOnBothSides) {
 // pixel within 4 sigma of both renders plus the transfer's reported errors (of the peak:
 // they are L2 figures over the sphere); measured 4e-4 of the peak against 0.12 allowed.
 TEST_F(BrtMode, BrtAgreesWithPathTracingOnAConvexObject) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  write_flat_height();
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
   write_obj(uv_sphere(0.5, 32, 16), dir.path("ball.obj"), {});
   write_image(render_latlong_average(light, 1024, 512), dir.path("env.exr"));
@@ -618,9 +613,7 @@ TEST_F(BrtMode, BrtAgreesWithPathTracingOnAConvexObject) {
 // where the bounce orders are over a third of a pixel, BRT must be within a quarter of
 // their mean with them and off by three quarters without them, or the test saw no bounces.
 TEST_F(BrtMode, BrtWithBouncesAgreesWithPathTracingWithinTheDocumentedBound) {
-  Image flat(8, 8);
-  for (float& v : flat.rgb) v = 0.5f;
-  write_image(flat, dir.path("flat.exr"));
+  write_flat_height();
   make_material(dir.path("flat.exr"), "flat", "icosa:2");
   write_obj(uv_sphere(0.4, 20, 10), dir.path("ball.obj"), {});  // 182 vertices: kept whole
   write_obj(ground_plane(3, 16), dir.path("ground.obj"), {});
@@ -687,6 +680,59 @@ TEST_F(BrtMode, BrtWithBouncesAgreesWithPathTracingWithinTheDocumentedBound) {
   EXPECT_GT(indirect, 200);
   EXPECT_LT(with_sum, 0.25 * bounce_sum);
   EXPECT_GT(without_sum, 0.75 * bounce_sum);
+}
+
+// A ball's shadow under a low sun (brt-compress sky, the sun a few pixels of the map): the
+// transfer's 17-degree lobes smear it, the sharp lights trace it. Two ground truths at
+// other seeds give the noise-free error per region (brt-render --reference twice): in the
+// ground's shadow BRT with sharp lights and the indirect transfer must keep the mean within
+// 5 % and have under half the transfer's error there (measured: 0.065 against 0.255, both
+// means within 2 %: the smeared shadow is too light at its core and too dark at its rim).
+TEST_F(BrtMode, SharpLightsCastTheSunsShadowAsTheGroundTruthDoes) {
+  write_flat_height();
+  make_material(dir.path("flat.exr"), "flat", "icosa:2");
+  write_obj(uv_sphere(0.3, 24, 12), dir.path("ball.obj"), {});
+  write_obj(graded_ground_plane(20, 2, 40), dir.path("ground.obj"), {});
+  ASSERT_EQ(compress("sky -o " + dir.path("sky.exr") +
+                     " --size 256 128 --sun-elevation 15 --sun-azimuth 250 --sun-radius 1")
+                .exit_code,
+            0);
+  const test::CommandRun fit = compress("light " + dir.path("sky.exr") + " -o " + dir.path("sky.brt"));
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  test::write_text(dir.path("scene.json"), R"({"camera": {"eye": [0.9, 1.3, 2.4], "look_at": [0, 0, -0.3], "fov": 40,
+      "resolution": [48, 48]}, "environment": {"map": "sky.exr"},
+      "materials": {"tile": {"type": "bi_scale", "asset": "flat.brt", "tile_size": 0.25},
+                    "ground": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "tile", "transform": {"translate": [0, 0.32, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "ground"}],
+      "integrator": {"max_depth": 3}})");
+  const test::CommandRun t = compress("transfer " + dir.path("scene.json") + " --bounces 1 -o " + dir.path("t.brt") +
+                                      " --indirect " + dir.path("ti.brt"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_EQ(read_transfer_asset(dir.path("ti.brt")).first_order, 1);
+  for (const char* seed : {"1", "2"})
+    ASSERT_EQ(render(dir.path("scene.json") + " --mode ground-truth --spp 256 --seed " + seed + " -o " +
+                     dir.path(std::string("gt") + seed + ".exr"))
+                  .exit_code,
+              0);
+  const std::string references = " --reference " + dir.path("gt1.exr") + " --reference " + dir.path("gt2.exr");
+  auto shadow = [&](const std::string& name, const std::string& options) {
+    const test::CommandRun r = render(dir.path("scene.json") + " --mode brt --transfer " + dir.path("t.brt") +
+                                      " --lighting " + dir.path("sky.brt") + " --spp 16 --seed 3 -o " +
+                                      dir.path(name + ".exr") + references + options);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(dir.path(name + ".json"));
+    return nlohmann::json::parse(in)["error"]["regions"]["shadow"];
+  };
+  const nlohmann::json smooth = shadow("transfer", ""),
+                       sharp = shadow("sharp", " --sharp-lights 4 --indirect-transfer " + dir.path("ti.brt"));
+  const double smooth_error = smooth["noise_free"]["relative"], sharp_error = sharp["noise_free"]["relative"];
+  std::printf("shadow (%d pixels): transfer only %.4f (mean ratio %.3f), sharp lights %.4f (%.3f)\n",
+              smooth["pixels"].get<int>(), smooth_error, smooth["mean_ratio"].get<double>(), sharp_error,
+              sharp["mean_ratio"].get<double>());
+  EXPECT_GT(smooth["pixels"].get<int>(), 30);
+  EXPECT_NEAR(sharp["mean_ratio"].get<double>(), 1.0, 0.05);
+  EXPECT_LT(sharp_error, 0.5 * smooth_error);
 }
 
 }  // namespace

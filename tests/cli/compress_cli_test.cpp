@@ -44,7 +44,8 @@ TEST_F(CompressCli, SkyLightInfo) {
       run("light " + map + " -o " + dir.path("sky.brt") + " --set 162 --free 8 --preview " + dir.path("preview.exr"));
   ASSERT_EQ(light.exit_code, 0) << light.output;
   EXPECT_NE(light.output.find("uniform set: 162 lobes"), std::string::npos) << light.output;
-  EXPECT_NE(light.output.find("8 free lobes refined with Ceres"), std::string::npos);
+  EXPECT_NE(light.output.find("8 free lobes: "), std::string::npos) << light.output;
+  EXPECT_NE(light.output.find("sharp pixels (over 100 x the mean radiance)"), std::string::npos);
   EXPECT_NE(light.output.find("hybrid 162 + 8 free"), std::string::npos);
   EXPECT_NE(light.output.find("spherical harmonics L=12 (169)"), std::string::npos);  // nearest to 170
   const LightingAsset asset = read_lighting_asset(dir.path("sky.brt"));

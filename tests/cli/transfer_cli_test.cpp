@@ -235,7 +235,7 @@ TEST_F(TransferCli, ResumeReadsRecordsOnlyInTheLayoutTheyWereWrittenIn) {
   ASSERT_EQ(stopped.exit_code, 130) << stopped.output;
   std::ifstream in(folder + "settings.json");
   nlohmann::json s = nlohmann::json::parse(in);
-  s["ranks"] = {100, 400};
+  s["ranks"] = "100,400";
   test::write_text(folder + "settings.json", s.dump());
   const std::string rank100 = "transfer " + dir.path("scene.json") + base + " --ranks 100,400 -o ";
   const test::CommandRun resumed = compress(rank100 + out + " --resume");
@@ -288,7 +288,7 @@ TEST_F(TransferCli, RefusesOtherMaterialsAndRunsAboveTheMemoryLimit) {
   const test::CommandRun zero =
       compress("transfer " + dir.path("scene.json") + " --ranks 0,12 -o " + dir.path("zero.brt"));
   EXPECT_NE(zero.exit_code, 0);
-  EXPECT_NE(zero.output.find("--ranks: expected 2 ranks of at least 1"), std::string::npos) << zero.output;
+  EXPECT_NE(zero.output.find("--ranks 0,12: expected \"auto\" or 2 ranks of at least 1"), std::string::npos) << zero.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path("zero.brt.checkpoint")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("m.brt")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("big.brt")));

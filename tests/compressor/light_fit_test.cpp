@@ -13,6 +13,7 @@
 #include "compressor/light/light_quality.h"
 #include "compressor/light/lobe_weights.h"
 #include "compressor/light/refine.h"
+#include "core/math/constants.h"
 #include "core/sphere/latlong.h"
 #include "core/srbf/gaussian.h"
 
@@ -162,6 +163,45 @@ TEST(LightFit, HybridKeepsTheSunsEnergyAndItsIrradiance) {
     if (angle_between(it->centre, sun) < 0.03) near_sun += it->weight.r * gaussian_srbf_integral(it->bandwidth);
   const double sun_energy = 1e5 * gaussian_srbf_integral(5e4);
   EXPECT_NEAR(near_sun, sun_energy, 0.02 * sun_energy);
+}
+
+// A low sun of 1 degree radius on a 256 x 128 map covers a few pixels, each its disc's
+// average over the pixel (as `brt-compress sky` draws it). Fitted by Ceres, a lobe about a
+// pixel wide is judged at pixel centres and took 11 % too much energy from the sky around
+// it; as pixel lobes (step 0) the sun keeps its pixels' energy and the sky its own.
+TEST(LightFit, ASunOfAFewPixelsKeepsItsEnergyApartFromTheSky) {
+  const double elevation = 12 * kPi / 180, radius = 1 * kPi / 180;
+  const Vec3 sun{std::cos(elevation) * std::cos(4.2), std::sin(elevation), std::cos(elevation) * std::sin(4.2)};
+  Image map(256, 128);
+  const LatLongGrid grid{map.width, map.height};
+  double sun_energy = 0, sky_energy = 0;
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      const Vec3 d = grid.direction(x, y);
+      const double sky = d.y > 0 ? 4 + 3 * d.x : 1;
+      int inside = 0;  // of 16 x 16 sub-cells, those in the disc
+      for (int j = 0; j < 16; ++j)
+        for (int i = 0; i < 16; ++i) {
+          const double theta = kPi * (y + (j + 0.5) / 16) / map.height, phi = 2 * kPi * (x + (i + 0.5) / 16) / map.width;
+          if (angle_between(spherical_direction(theta, phi), sun) < radius) ++inside;
+        }
+      const double disc = 9e4 * inside / 256.0;
+      map.set(x, y, {sky + disc, sky + disc, sky + disc});
+      sun_energy += disc * grid.solid_angle(y);
+      sky_energy += sky * grid.solid_angle(y);
+    }
+  LightFitOptions options;
+  options.set_size = 642;
+  options.free = 16;
+  const LightFit fit = fit_lighting(map, options);
+  EXPECT_GT(fit.sharp_pixels, 0);
+  double near_sun = 0, elsewhere = 0;
+  for (const Lobe& l : fit.lobes)
+    (angle_between(l.centre, sun) < 4 * radius && l.bandwidth > 1000 ? near_sun : elsewhere) +=
+        l.weight.r * gaussian_srbf_integral(l.bandwidth);
+  EXPECT_NEAR(near_sun, sun_energy, 0.01 * sun_energy);
+  EXPECT_NEAR(elsewhere, sky_energy, 0.03 * sky_energy);
+  EXPECT_LT(fit.quality.irradiance_error, 0.01);
 }
 
 }  // namespace

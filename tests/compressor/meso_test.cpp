@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "compressor/dataset/directions.h"
 #include "compressor/meso/signed_distance.h"
 #include "compressor/meso/simulate.h"
 #include "core/image/image_io.h"
@@ -330,6 +331,26 @@ TEST(MesoSimulation, HeightFieldTexelsAreBtfTexels) {
       const double expected = 0.7 / kPi * sum / (n * n);
       EXPECT_NEAR(d.image(0, 0).at(i, j).r, expected, 0.01 * expected) << "texel " << i << ", " << j;
     }
+}
+
+// icosa-both:N is icosa:N followed by its mirror image below the surface, in the same
+// order (as bonn162 is bonn81's), and refuses a level out of range naming the option.
+TEST(DirectionSets, IcosaBothIsIcosaAndItsMirrorImage) {
+  const std::vector<Direction> above = direction_set("icosa:2", "--lights"),
+                               both = direction_set("icosa-both:2", "--lights");
+  ASSERT_EQ(both.size(), 2 * above.size());
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    EXPECT_NEAR(both[i].vector.y, above[i].vector.y, 1e-12);
+    EXPECT_NEAR(both[above.size() + i].vector.y, -above[i].vector.y, 1e-12);
+    EXPECT_NEAR(both[above.size() + i].vector.x, above[i].vector.x, 1e-12);
+    EXPECT_NEAR(both[above.size() + i].theta_degrees, 180 - above[i].theta_degrees, 1e-9);
+  }
+  try {
+    direction_set("icosa-both:7", "--views");
+    ADD_FAILURE() << "icosa-both:7 was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("--views icosa-both:7: expected icosa-both:N"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

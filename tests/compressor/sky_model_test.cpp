@@ -84,6 +84,39 @@ TEST(Sky, BrighterTowardsTheSun) {
   EXPECT_GT(near_sun, 2 * luminance(sky.at(x, y)));
 }
 
+// The CIE overcast sky: L(theta) = L_z (1 + 2 cos theta) / 3, so the horizon is a third of
+// the zenith, and the irradiance of a horizontal surface is the closed form 7 pi L_z / 9
+// (by quadrature over the pixels); a lamp adds its disc's energy.
+TEST(Sky, OvercastIsTheCieDistributionAndLampsCarryTheirDiscsEnergy) {
+  SkyOptions options;
+  options.overcast = true;
+  options.overcast_zenith = 3;
+  options.width = 512;
+  options.height = 256;
+  const Image sky = make_sky(options);
+  const LatLongGrid grid{sky.width, sky.height};
+  double irradiance = 0;
+  for (int y = 0; y < sky.height; ++y)
+    for (int x = 0; x < sky.width; ++x) {
+      const Vec3 w = grid.direction(x, y);
+      if (w.y > 0) {
+        EXPECT_NEAR(sky.at(x, y).g, 3 * (1 + 2 * w.y) / 3, 1e-5);
+        irradiance += sky.at(x, y).g * w.y * grid.solid_angle(y);
+      }
+    }
+  // Integral over the upper hemisphere of L_z (1 + 2 cos) / 3 cos = L_z (pi + 4 pi / 3) / 3.
+  EXPECT_NEAR(irradiance, 3 * 7 * M_PI / 9, 2e-3 * irradiance);
+  options.lamps = {{30, 120, 1.0, 5e4}};
+  const Image lit = make_sky(options);
+  double excess = 0;
+  for (int y = 0; y < sky.height; ++y)
+    for (int x = 0; x < sky.width; ++x) excess += grid.solid_angle(y) * (lit.at(x, y).r - sky.at(x, y).r);
+  const double disc = 2 * M_PI * (1 - std::cos(M_PI / 180));
+  EXPECT_NEAR(excess, 5e4 * disc, 0.01 * 5e4 * disc);
+  options.lamps = {{30, 120, 0, 5e4}};
+  EXPECT_THROW(check_sky_options(options), std::runtime_error);
+}
+
 TEST(Sky, RefusesOptionsOutOfRange) {
   SkyOptions options;
   options.sun_elevation_deg = -5;
