@@ -10,6 +10,7 @@ using Index = Eigen::Index;
 
 // The vertex ranks searched: up to 10x the default 12, a bisection of 7 codings per lobe rank.
 constexpr std::size_t kMostVertexRank = 128;
+constexpr int kProbeIterations = 3;
 
 FeatureMatrix leading_coordinates(const FeatureMatrix& f, std::size_t blocks, std::size_t rank, std::size_t keep) {
   if (keep == rank) return f;
@@ -65,6 +66,10 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
   const double floor = total > 0 ? std::sqrt(outside2 / total) : 0;
   target = std::max(target, 1.1 * floor);
   const double budget = target * target * total;
+  // Probes stop after a few rounds: the alternation only lowers the error, so a probe that
+  // reaches the target is one the full coding reaches too; the choice is coded in full.
+  VertexClusterOptions probe = options;
+  probe.max_iterations = std::min(options.max_iterations, kProbeIterations);
   TransferCoding best, closest;
   bool found = false;
   std::vector<std::size_t> tried;
@@ -82,7 +87,7 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     TransferCoding at_hi;
     bool have_hi = false;
     while (lo < hi) {
-      VertexClusterOptions o = options;
+      VertexClusterOptions o = probe;
       o.rank = (lo + hi) / 2;
       TransferCoding c = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
       if (c.relative_error() <= target) {
@@ -94,7 +99,7 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
       }
     }
     if (!have_hi || at_hi.vertex_rank != hi) {
-      VertexClusterOptions o = options;
+      VertexClusterOptions o = probe;
       o.rank = hi;
       at_hi = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
     }
@@ -105,7 +110,10 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
       closest = std::move(at_hi);
     }
   }
-  TransferCoding& out = found ? best : closest;
+  const TransferCoding& chosen = found ? best : closest;
+  VertexClusterOptions o = options;
+  o.rank = chosen.vertex_rank;
+  TransferCoding out = code_transfer(features, blocks, lobe_basis, chosen.lobe_rank, o, outside2, method);
   out.aimed = target;
   return out;
 }

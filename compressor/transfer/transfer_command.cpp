@@ -365,7 +365,6 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                                 {"objects", main.objects},
                                 {"srbf", a.srbf},
                                 {"ranks", a.ranks_text},
-                                {"error_target", a.auto_ranks ? nlohmann::json(a.error_target) : nlohmann::json()},
                                 {"method", a.method},
                                 {"bounces", a.bounces},
                                 {"first_order", 0},
@@ -380,6 +379,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                                   {"total", seconds_since(start)}}},
                                 {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
                                 {"peak_memory_gb", peak_memory_gb()}};
+  if (a.auto_ranks) facts["error_target"] = a.error_target;
   OutputGroup files;  // the assets and their sidecars together
   write_transfer_asset(files.add(a.output), main.asset, make_provenance(invocation.argc, invocation.argv, parameters));
   write_sidecar(files, a.output, facts);

@@ -137,7 +137,7 @@ TEST(MesoCli, BadInputIsRefused) {
       {"meso --procedural fiber -o " + dir.path("exists"), "already exists"},
       {"meso --procedural fiber --views icosa:9 -o " + dir.path("a"), "--views icosa:9"},
       {"meso --procedural fiber --lights sphere -o " + dir.path("a"),
-       "--lights sphere: expected bonn81, bonn162 or icosa:N"},
+       "--lights sphere: expected bonn81, bonn162, icosa:N or icosa-both:N"},
       {"meso " + dir.path("nope.exr") + " -o " + dir.path("a"), "nope.exr"},
       {"meso --procedural fiber --tile-size 1 2 -o " + dir.path("a"), "--tile-size 1 2: expected two equal positive"},
       {"meso --procedural fiber --tile-size nan nan -o " + dir.path("a"), "--tile-size: expected a finite number"},

@@ -19,7 +19,9 @@ import support  # noqa: E402
 def config(folder, scene, **settings):
     entry = {"scene": scene, "ground_truth_spp": 16, "path_tracer_spp": [1, 4], "bi_scale_path_spp": 4,
              "brt_spp": 4, "fps_frames": 4, "lighting": {"set": 42, "free": 4},
-             "transfer": {"srbf": 162, "ranks": [16, 4]}, "variants": ["kcta", "direct_only", "no_votf"]}
+             "transfer": {"srbf": 162, "ranks": [16, 4]}, "variants": ["kcta", "direct_only", "no_votf"],
+             "environments": [{"name": "low_sun", "sky": ["--size", "64", "32", "--sun-elevation", "10",
+                                                          "--sun-radius", "3"]}]}
     entry.update(settings)
     path = os.path.join(folder, "config.json")
     with open(path, "w") as f:
@@ -108,7 +110,7 @@ class ReportPipeline(unittest.TestCase):
             path = json.load(f)["error"]["noise_free"]["relative"]
         self.assertEqual(rows["error vs GT: bi-scale path tracing"], [f"{path:.4f}"])
         self.assertEqual(rows["SRBFs"], ["162"])
-        self.assertEqual(rows["ranks (lobes, vertices)"], ["16,4"])
+        self.assertIn("16,4 (", rows["ranks (lobes, vertices)"][0])
         self.assertGreater(float(rows["FPS without AA"][0]), 0)
         self.assertGreater(float(rows["raw transfer size (MB)"][0]), float(rows["compressed size (MB)"][0]))
         with open(os.path.join(self.out, "decomposition.md")) as f:
@@ -118,6 +120,17 @@ class ReportPipeline(unittest.TestCase):
             self.assertIn(row, dec)
         with open(os.path.join(self.out, "table.md")) as f:
             self.assertIn("| vertices |", f.read())
+        # Sharp lights are traced in BRT by default (a baseline without them), and the scene is
+        # rendered again under the further environment, against that environment's own two
+        # ground truths.
+        self.assertIn("baseline: BRT without traced sharp lights", dec)
+        with open(os.path.join(self.out, "work", "tiny", "renders", "brt_low_sun.json")) as f:
+            low = json.load(f)
+        self.assertIn("--sharp-lights", low["command_line"])
+        self.assertIn("ground_truth_low_sun.exr", low["command_line"])
+        self.assertIn("ground_truth_low_sun_2.exr", low["command_line"])
+        self.assertIn(f"| low_sun | {low['error']['noise_free']['reference_noise']:.4f} |", dec)
+        self.assertIn(f"| {low['error']['noise_free']['relative']:.4f}", dec)
 
     def test_index_loads_every_image_in_headless_chromium(self):
         self.assertEqual(self.code, 0, self.first)
