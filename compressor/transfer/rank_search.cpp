@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 namespace brt {
 namespace {
 
 using Index = Eigen::Index;
 
-// The vertex ranks searched: up to 10x the default 12, a bisection of 7 codings per lobe rank.
+// The vertex ranks searched: up to 10x the default 12.
 constexpr std::size_t kMostVertexRank = 128;
 constexpr int kProbeIterations = 3;
+constexpr std::size_t kFirstRank = 12;  // the coding whose clusters predict the rest
+constexpr std::size_t kSpectrumMembers = 384;
 
 FeatureMatrix leading_coordinates(const FeatureMatrix& f, std::size_t blocks, std::size_t rank, std::size_t keep) {
   if (keep == rank) return f;
@@ -21,13 +25,46 @@ FeatureMatrix leading_coordinates(const FeatureMatrix& f, std::size_t blocks, st
   return out;
 }
 
-// The energy of lobe coordinate k summed over the blocks and vertices.
+// The energy of lobe coordinate k summed over the blocks and vertices (row by row: the
+// features are stored by rows).
 std::vector<double> coordinate_energy(const FeatureMatrix& f, std::size_t blocks, std::size_t rank) {
   std::vector<double> e(rank, 0.0);
-  for (std::size_t b = 0; b < blocks; ++b)
-    for (std::size_t k = 0; k < rank; ++k)
-      e[k] += f.col(static_cast<Index>(b * rank + k)).cast<double>().squaredNorm();
+  for (Index v = 0; v < f.rows(); ++v) {
+    const float* row = f.row(v).data();
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::size_t k = 0; k < rank; ++k) e[k] += double(row[b * rank + k]) * row[b * rank + k];
+  }
   return e;
+}
+
+// The lowest vertex rank at which coding `f` by the clusters of `coding` would leave at
+// most `budget2` (squared, over the features) with each vertex kept in its first cluster:
+// then cluster c's error at rank r is the energy beyond the r leading eigenvalues of its
+// members' Gram matrix. Coding again lets vertices move to a better cluster, which only
+// lowers the error, so the prediction errs high (measured: within a few ranks).
+std::size_t predicted_rank(const FeatureMatrix& f, const VertexClusters& coding, double budget2, std::size_t most) {
+  std::vector<std::vector<Index>> members(coding.bases.size());
+  for (std::size_t v = 0; v < coding.terms.size(); ++v)
+    if (!coding.terms[v].empty()) members[static_cast<std::size_t>(coding.terms[v][0].cluster)].push_back(Index(v));
+  // Per cluster its spectrum, decreasing, from at most kSpectrumMembers evenly spaced members
+  // scaled to all of them (a dense eigensolver is cubic in the members: 10 s at 2500).
+  std::vector<Eigen::VectorXd> spectra;
+  for (const std::vector<Index>& m : members) {
+    if (m.empty()) continue;
+    const std::size_t step = (m.size() + kSpectrumMembers - 1) / kSpectrumMembers;
+    const Index used = static_cast<Index>((m.size() + step - 1) / step);
+    Eigen::MatrixXd rows(used, f.cols());
+    for (Index i = 0; i < used; ++i) rows.row(i) = f.row(m[std::size_t(i) * step]).cast<double>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(rows * rows.transpose(), Eigen::EigenvaluesOnly);
+    spectra.push_back(eigen.eigenvalues().reverse().cwiseMax(0.0) * (double(m.size()) / double(used)));
+  }
+  for (std::size_t r = 1; r < most; ++r) {
+    double left = 0;
+    for (const Eigen::VectorXd& s : spectra)
+      if (Index(r) < s.size()) left += s.tail(s.size() - Index(r)).sum();
+    if (left <= budget2) return r;
+  }
+  return most;
 }
 
 }  // namespace
@@ -81,27 +118,29 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     while (keep > 1 && dropped + e[keep - 1] <= share * budget) dropped += e[--keep];
     if (std::find(tried.begin(), tried.end(), keep) != tried.end()) continue;
     tried.push_back(keep);
-    // The lowest vertex rank reaching the target: bisection on [1, most].
+    // The lowest vertex rank the first coding's clusters predict, raised until a coding
+    // reaches the target or the cap.
     const std::size_t most = std::min<std::size_t>(blocks * keep, kMostVertexRank);
-    std::size_t lo = 1, hi = most;
-    TransferCoding at_hi;
-    bool have_hi = false;
-    while (lo < hi) {
-      VertexClusterOptions o = probe;
-      o.rank = (lo + hi) / 2;
-      TransferCoding c = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
-      if (c.relative_error() <= target) {
-        hi = o.rank;
+    VertexClusterOptions o = probe;
+    o.rank = std::min(kFirstRank, most);
+    const TransferCoding first = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+    o.rank = predicted_rank(leading_coordinates(features, blocks, rank, keep), first.clusters,
+                            budget - (first.norm2 - first.clusters.norm2), most);
+    TransferCoding at_hi = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+    if (at_hi.relative_error() <= target) {  // the prediction errs high: step down while it holds
+      while (o.rank > 1) {
+        VertexClusterOptions lower = o;
+        --lower.rank;
+        TransferCoding c = code_transfer(features, blocks, lobe_basis, keep, lower, outside2, method);
+        if (c.relative_error() > target) break;
+        o = lower;
         at_hi = std::move(c);
-        have_hi = true;
-      } else {
-        lo = o.rank + 1;
       }
-    }
-    if (!have_hi || at_hi.vertex_rank != hi) {
-      VertexClusterOptions o = probe;
-      o.rank = hi;
-      at_hi = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+    } else {
+      while (at_hi.relative_error() > target && o.rank < most) {
+        o.rank = std::min(most, o.rank + std::max<std::size_t>(1, o.rank / 16));
+        at_hi = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+      }
     }
     if (at_hi.relative_error() <= target) {
       if (!found || at_hi.bytes < best.bytes) best = std::move(at_hi);

@@ -8,8 +8,11 @@
 // `keep` of each block is the basis truncated to `keep` directions, and what is dropped is
 // exactly the dropped coordinates' energy (the basis is orthonormal in the Gram metric).
 // The search tries lobe truncations that spend a quarter, a half and three quarters of the
-// squared error budget, each with the lowest vertex rank that reaches the target (a
-// bisection: the error falls as the rank grows), and keeps the smallest model.
+// squared error budget, each with the lowest vertex rank that reaches the target, and
+// keeps the smallest model. The vertex rank: a coding at rank 12, then the rank its
+// clusters' spectra predict (rank_search.cpp), lowered by one while a coding still reaches
+// the target, or raised by a sixteenth until one does: a few codings near the answer
+// instead of a bisection's seven, most of them at high ranks.
 #include <Eigen/Core>
 
 #include "compressor/transfer/vertex_clusters.h"

@@ -111,6 +111,46 @@ TEST_F(BrtMode, FlatTileUnderSrbfLightIsAlbedoOverPiTimesIrradiance) {
   }
 }
 
+// Light at 85 and 89 degrees from the normal, beyond the material's lowest light ring
+// (icosa:2 stops at about 72 degrees): a flat Lambert tile must reflect albedo cos theta /
+// pi times the light's integral, within 2 %, in bi-scale path tracing (the map's sun,
+// sampled by the host) and in BRT (the same sun as a sharp light). Held at the ring's
+// value, the tile lit at 89 degrees would reflect as at 72, 17 times too much.
+TEST_F(BrtMode, GrazingLightOnAFlatTileIsAlbedoCosineOverPiInPathTracingAndBrt) {
+  write_flat_height();
+  make_material(dir.path("flat.exr"), "flat", "icosa:2");
+  for (const double theta : {85.0, 89.0}) {
+    const double t = theta * kPi / 180;
+    const Lobe sun{{std::sin(t), std::cos(t), 0}, 1e5, {2e5, 2e5, 2e5}};
+    LightingAsset l;
+    l.basis = LobeBasis::Free;
+    l.lobes = {sun};
+    write_lighting_asset(dir.path("sun.brt"), l, make_provenance(0, nullptr, {}));
+    write_image(render_latlong_average({sun}, 2048, 1024), dir.path("sun.exr"));
+    nlohmann::json s = nlohmann::json::parse(scene("flat.brt"));
+    s["environment"] = {{"map", "sun.exr"}};
+    s["camera"]["resolution"] = {16, 16};
+    test::write_text(dir.path("scene.json"), s.dump());
+    ASSERT_EQ(compress("transfer " + dir.path("scene.json") + " --bounces 0 -o " + dir.path("t.brt")).exit_code, 0);
+    const double expected = 0.8 / kPi * 2e5 * gaussian_srbf_clamped_cosine_integral(std::cos(t), 1e5);
+    auto mean = [&](const std::string& options) {
+      const test::CommandRun r = render(dir.path("scene.json") + " -o " + dir.path("grazing.exr") + options);
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      const Image image = read_image(dir.path("grazing.exr"));
+      double sum = 0;
+      for (std::size_t i = 0; i < image.rgb.size(); i += 3) sum += image.rgb[i];
+      return sum / double(image.rgb.size() / 3);
+    };
+    const double path = mean(" --mode path --spp 64");
+    const double brt = mean(" --mode brt --spp 1 --sharp-lights 1 --transfer " + dir.path("t.brt") + " --lighting " +
+                            dir.path("sun.brt"));
+    std::printf("light at %.0f degrees: expected %.5g, bi-scale path tracing %.5g, BRT %.5g\n", theta, expected, path,
+                brt);
+    EXPECT_NEAR(path, expected, 0.02 * expected) << theta;
+    EXPECT_NEAR(brt, expected, 0.02 * expected) << theta;
+  }
+}
+
 // A Lambert plane in BRT mode (the transfer's flat rank-1 object, shaded by the plugin)
 // under the SRBF light: albedo / pi times the analytic irradiance at every pixel, within
 // the transfer's reported projection and compression errors.
