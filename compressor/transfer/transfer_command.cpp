@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -41,6 +43,8 @@ struct TransferArgs {
   double error_target = 0.05;  // --ranks auto: the relative error to reach
   std::size_t checkpoint_every = 1024;
   std::string indirect;  // also the transfer of the bounces only (empty: not written)
+  std::string ranks_from;  // another transfer whose objects' ranks to use (empty: --ranks)
+  std::map<std::string, std::pair<std::size_t, std::size_t>> object_ranks;  // from it: name -> lobe, vertex
   bool resume = false, no_meso_visibility = false, unoccluded = false;
   std::uint64_t seed = 1;
 };
@@ -148,7 +152,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   const double outside_basis = first_order == 0 ? lobes.outside : 0;
   VertexClusterOptions o;
   o.clusters = static_cast<int>(clusters_for(a, vertices));
-  o.rank = a.ranks[1];
+  o.rank = a.ranks_from.empty() ? a.ranks[1] : a.object_ranks.at(t.object->name).second;
   o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
   o.seed = a.seed;
   const FeatureMatrix f = std::move(features.features);
@@ -204,9 +208,33 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   return out;
 }
 
+// --ranks-from T.brt: the lobe and vertex rank of each object of T.brt, from its sidecar
+// (what `transfer` wrote beside it), so that a variant is compressed as T was.
+void read_ranks_from(TransferArgs& a) {
+  const std::string path = sidecar_path(a.ranks_from);
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read (--ranks-from needs the sidecar transfer wrote beside " + a.ranks_from + ")");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+    for (const nlohmann::json& o : j.at("objects"))
+      a.object_ranks[o.at("name").get<std::string>()] = {o.at("lobe_rank").get<std::size_t>(),
+                                                          o.at("vertex_rank").get<std::size_t>()};
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path + ": expected objects[] with name, lobe_rank and vertex_rank: " + e.what());
+  }
+}
+
 // --ranks: "L,V" (lobes, vertices), or "auto": the search's caps, 128 lobe directions
 // (the features' memory grows with them) and the vertex rank up to 128 (rank_search.cpp).
 void parse_ranks(TransferArgs& a) {
+  if (!a.ranks_from.empty()) {
+    read_ranks_from(a);
+    a.ranks_text = "from " + a.ranks_from;
+    a.ranks = {1, 1};  // the largest, for the memory estimate: every object has its own
+    for (const auto& [name, r] : a.object_ranks) a.ranks = {std::max(a.ranks[0], r.first), std::max(a.ranks[1], r.second)};
+    return;
+  }
   a.auto_ranks = a.ranks_text == "auto";
   if (a.auto_ranks) {
     if (!(a.error_target > 0 && a.error_target < 1))
@@ -264,7 +292,10 @@ CompressedTransfer compress_transfer(const Scene& scene, const StageContext& con
     fmt::print("compressing '{}'{}: {} vertices x {} features, {} clusters of vertex rank {}\n", t.object->name,
                first_order == 0 ? "" : " (bounces only)", t.object->mesh.vertex_count(),
                3 * t.light_basis_size() * std::size_t(bases[o].basis.cols()),
-               clusters_for(a, t.object->mesh.vertex_count()), a.auto_ranks ? "auto" : std::to_string(a.ranks[1]));
+               clusters_for(a, t.object->mesh.vertex_count()),
+               a.auto_ranks         ? "auto"
+               : a.ranks_from.empty() ? std::to_string(a.ranks[1])
+                                      : std::to_string(a.object_ranks.at(t.object->name).second));
     std::fflush(stdout);
     ObjectFeatures f =
         object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), first_order, a.bounces);
@@ -305,7 +336,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_output_extension(a.output, ".brt", "--output");
   std::vector<std::string> outputs = {a.output, sidecar_path(a.output)};
   if (!a.indirect.empty()) outputs.insert(outputs.end(), {a.indirect, sidecar_path(a.indirect)});
-  check_output_paths({a.scene}, outputs);
+  check_output_paths(a.ranks_from.empty() ? std::vector<std::string>{a.scene}
+                                          : std::vector<std::string>{a.scene, a.ranks_from, sidecar_path(a.ranks_from)},
+                     outputs);
   if (!a.indirect.empty()) {
     check_output_extension(a.indirect, ".brt", "--indirect");
     if (a.bounces < 1) throw Error("--indirect: expected --bounces 1 or 2 (the bounces are all it keeps)");
@@ -326,7 +359,16 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   auto stage_start = std::chrono::steady_clock::now();
   // --ranks auto: lobe directions to within half the target (a quarter of its square);
   // the compression may drop more of them (rank_search.h).
-  const std::vector<ObjectLobeBasis> bases = lobe_bases(context, rank, a.auto_ranks ? 0.5 * a.error_target : 0);
+  std::vector<std::size_t> object_lobe_ranks;
+  if (!a.ranks_from.empty())
+    for (const TransferObject& t : ts.objects()) {
+      const auto r = a.object_ranks.find(t.object->name);
+      if (r == a.object_ranks.end())
+        throw Error(fmt::format("--ranks-from {}: it has no object '{}'", a.ranks_from, t.object->name));
+      object_lobe_ranks.push_back(std::min(r->second.first, projector.lobe_count()));
+    }
+  const std::vector<ObjectLobeBasis> bases =
+      lobe_bases(context, rank, a.auto_ranks ? 0.5 * a.error_target : 0, object_lobe_ranks);
   const double basis_seconds = seconds_since(stage_start);
   stage_start = std::chrono::steady_clock::now();
   run_direct_stage(context, bases);
@@ -425,10 +467,15 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--method", a->method, "cta or kcta (clustered along the vertices)")
       ->check(CLI::IsMember({"cta", "kcta"}))
       ->capture_default_str();
-  app->add_option("--ranks", a->ranks_text,
+  CLI::Option* ranks_option = app->add_option("--ranks", a->ranks_text,
                   "core ranks: lobes,vertices (the row mode is kept whole), or auto: the ranks reaching "
                   "--error-target at the fewest bytes")
       ->capture_default_str();
+  app->add_option("--ranks-from", a->ranks_from,
+                  "the lobe and vertex rank each object of this transfer used (its sidecar TRANSFER.brt.json), "
+                  "instead of --ranks: a variant compressed as that transfer was")
+      ->check(CLI::ExistingFile)
+      ->excludes(ranks_option);
   app->add_option("--error-target,--target-error", a->error_target,
                   "--ranks auto: the relative error (L2 over the sphere, as reported) to reach")
       ->capture_default_str();

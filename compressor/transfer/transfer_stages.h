@@ -45,7 +45,9 @@ struct ObjectLobeBasis {
 // Per object its lobe basis, from its sample (computed first where the checkpoint lacks it):
 // `rank` directions, or with `relative_error` > 0 the fewest (up to `rank`) that leave out at
 // most that relative L2 error of the sample's direct transfer.
-std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank, double relative_error = 0);
+// `ranks`: per object (empty: `rank` for every object).
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank, double relative_error = 0,
+                                        const std::vector<std::size_t>& ranks = {});
 
 void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>& bases);
 

@@ -205,8 +205,14 @@ class ScenePlan:
         merged = {"--srbf": str(t.get("srbf", 642)),
                   "--ranks": "auto" if ranks == "auto" else ",".join(map(str, ranks)), "--bounces": str(self.bounces),
                   **(options or {})}
+        inputs = []
         if merged["--ranks"] == "auto":
-            merged["--error-target"] = str(t.get("error_target", 0.05))
+            if variant == "cta":
+                merged["--error-target"] = str(t.get("error_target", 0.05))
+            else:  # a variant is compressed at the ranks the scene's transfer chose
+                del merged["--ranks"]
+                merged["--ranks-from"] = self.transfers["cta"]
+                inputs = [self.transfers["cta"], self.transfers["cta"] + ".json"]
         out = self.path(f"transfer_{variant}.brt")
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
@@ -216,7 +222,7 @@ class ScenePlan:
         if indirect:
             argv += ["--indirect", out[:-4] + "_indirect.brt"]
             outputs += [out[:-4] + "_indirect.brt", out[:-4] + "_indirect.brt.json"]
-        step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs,
+        step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs, inputs,
                         estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint",
                         scene=scene_file)
         step.scene_reads = "transfer"

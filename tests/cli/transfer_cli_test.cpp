@@ -67,6 +67,39 @@ class TransferCli : public testing::Test {
       "--clusters 1";
 };
 
+// --ranks auto reaches its target and records the ranks it chose in the sidecar; a variant
+// made with --ranks-from that transfer is compressed at the same ranks per object, and a
+// transfer without a sidecar is refused naming the missing file.
+TEST_F(TransferCli, AutoRanksReachTheTargetAndRanksFromReusesThem) {
+  const std::string base = " --srbf 162 --directions 2048 --bounces 1 --bounce-directions 256";
+  const test::CommandRun a =
+      compress("transfer " + dir.path("scene.json") + base + " --ranks auto --error-target 0.1 -o " + dir.path("a.brt"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_NE(a.output.find("--ranks auto: lobe rank"), std::string::npos) << a.output;
+  const TransferAsset chosen = read_transfer_asset(dir.path("a.brt"));
+  for (const TransferObjectAsset& o : chosen.objects) EXPECT_LE(o.compression_error, 0.1) << o.name;
+  std::ifstream in(dir.path("a.brt.json"));
+  const nlohmann::json facts = nlohmann::json::parse(in);
+  EXPECT_EQ(facts["ranks"], "auto");
+  EXPECT_DOUBLE_EQ(facts["error_target"].get<double>(), 0.1);
+  const test::CommandRun b = compress("transfer " + dir.path("scene.json") + base + " --method kcta --ranks-from " +
+                                      dir.path("a.brt") + " -o " + dir.path("b.brt"));
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  std::ifstream in_b(dir.path("b.brt.json"));
+  const nlohmann::json variant = nlohmann::json::parse(in_b);
+  ASSERT_EQ(variant["objects"].size(), facts["objects"].size());
+  for (std::size_t o = 0; o < facts["objects"].size(); ++o) {
+    EXPECT_EQ(variant["objects"][o]["lobe_rank"], facts["objects"][o]["lobe_rank"]);
+    EXPECT_EQ(variant["objects"][o]["vertex_rank"], facts["objects"][o]["vertex_rank"]);
+  }
+  std::filesystem::copy_file(dir.path("a.brt"), dir.path("bare.brt"));
+  const test::CommandRun bare = compress("transfer " + dir.path("scene.json") + base + " --ranks-from " +
+                                         dir.path("bare.brt") + " -o " + dir.path("c.brt"));
+  EXPECT_NE(bare.exit_code, 0);
+  EXPECT_NE(bare.output.find("bare.brt.json: cannot read"), std::string::npos) << bare.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("c.brt")));
+}
+
 TEST_F(TransferCli, WritesATransferAssetTheSameAtAnyThreadCount) {
   const test::CommandRun r = compress("transfer " + dir.path("scene.json") + settings + " -o " + dir.path("t.brt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
