@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The README's main command: installs what is missing, builds, and runs the report pipeline
-# on the built-in default scene (scenes/bunny_sponge_small.json: simulate and compress the
-# sponge, parametrise the bunny, fit the lighting, precompute and compress the transfer,
-# render the ground truth, bi-scale path tracing and BRT, compare, report) plus the
-# stability suite, into out/report/. A second run reuses every step whose inputs and
+# on the built-in default scene (scenes/bunny_roughhole_small.json: simulate and compress
+# the roughhole material, parametrise the bunny, fit the lighting, precompute and compress
+# the transfer, render the ground truths, bi-scale path tracing and BRT, compare, again
+# under three further environments, report) plus the stability suite, into out/report/. A second run reuses every step whose inputs and
 # settings have not changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."

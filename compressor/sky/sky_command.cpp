@@ -9,6 +9,7 @@
 #include "compressor/sky/sky_model.h"
 #include "core/image/image_io.h"
 #include "core/util/atomic_file.h"
+#include "core/util/error.h"
 
 namespace brt {
 
@@ -41,13 +42,16 @@ Command add_sky_command(CLI::App& parent) {
                   "a further small disc: ELEVATION AZIMUTH RADIUS RADIANCE (degrees, degrees, degrees, peak "
                   "channel); repeatable")
       ->expected(4)
-      ->allow_extra_args(false);
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app->add_option("--size", args->size, "width and height in pixels (W = 2 H)")->expected(2)->capture_default_str();
   return {app, [args] {
             check_image_format(args->output);
             check_output_paths({}, {args->output});
             args->sky.width = args->size[0];
             args->sky.height = args->size[1];
+            if (args->lamps.size() % 4 != 0)
+              throw Error(fmt::format("--lamp: expected 4 numbers each (ELEVATION AZIMUTH RADIUS RADIANCE), got {} in all",
+                                      args->lamps.size()));
             for (std::size_t i = 0; i + 3 < args->lamps.size(); i += 4)
               args->sky.lamps.push_back({args->lamps[i], args->lamps[i + 1], args->lamps[i + 2], args->lamps[i + 3]});
             const Image sky = make_sky(args->sky);

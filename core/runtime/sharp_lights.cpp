@@ -32,7 +32,11 @@ LightingSplit split_sharp_lights(const LobeSet& lighting, double transfer_bandwi
   std::stable_sort(groups.begin(), groups.end(),
                    [](const Group& a, const Group& b) { return luminance(a.irradiance) > luminance(b.irradiance); });
   LightingSplit out;
+  // A group far dimmer than the brightest (a glow lobe near a sun) is not worth a shadow ray
+  // per hit: it stays in the smooth part.
+  const double floor = groups.empty() ? 0 : kMinShare * luminance(groups[0].irradiance);
   for (std::size_t k = 0; k < groups.size() && static_cast<int>(k) < max_lights; ++k) {
+    if (luminance(groups[k].irradiance) < floor) break;
     out.sharp.push_back({normalized(groups[k].sum_direction), groups[k].irradiance});
     for (std::size_t i : groups[k].lobes) sharp[i] = true;
   }

@@ -6,8 +6,9 @@
 // lighting the transfer shades and become delta lights: lobes within kMergeDegrees of each
 // other merge into one (a sun fitted by several free lobes is one light), each at the
 // energy-weighted mean of their centres with their whole integral (RGB, the irradiance
-// they give a surface facing them). At most `max_lights`, the brightest; the others stay
-// in the smooth part. The renderer shades the lights with visibility it traces per hit.
+// they give a surface facing them). At most `max_lights`, the brightest, and none under
+// kMinShare of the brightest (each costs a shadow ray per hit); the others stay in the
+// smooth part. The renderer shades the lights with visibility it traces per hit.
 #include <vector>
 
 #include "core/srbf/lobe_set.h"
@@ -27,6 +28,7 @@ struct LightingSplit {
 
 constexpr double kSharpFactor = 4;
 constexpr double kMergeDegrees = 3;
+constexpr double kMinShare = 0.05;  // of the brightest group's irradiance: dimmer groups stay smooth
 
 LightingSplit split_sharp_lights(const LobeSet& lighting, double transfer_bandwidth, int max_lights);
 

@@ -38,6 +38,25 @@ class CompressCli : public testing::Test {
   }
 };
 
+// --lamp is repeatable (four numbers each) and each lamp is drawn: two lamps over the
+// overcast sky make two separate bright spots; a lamp with three numbers is refused.
+TEST_F(CompressCli, SkyTakesSeveralLampsOverTheOvercastSky) {
+  const CliRun r = run("sky -o " + dir.path("lamps.exr") +
+                       " --overcast --zenith 0.5 --lamp 30 90 2 1e4 --lamp 30 270 2 1e4 --size 128 64");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("overcast, 2 lamp(s)"), std::string::npos) << r.output;
+  const Image map = read_image(dir.path("lamps.exr"));
+  int bright_east = 0, bright_west = 0;
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x)
+      if (map.at(x, y).r > 100) (x < map.width / 2 ? bright_east : bright_west)++;
+  EXPECT_GT(bright_east, 0);
+  EXPECT_GT(bright_west, 0);
+  const CliRun bad = run("sky -o " + dir.path("bad.exr") + " --overcast --lamp 30 90 2 --size 128 64");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.path("bad.exr")));
+}
+
 TEST_F(CompressCli, SkyLightInfo) {
   const std::string map = sky();
   const CliRun light =
