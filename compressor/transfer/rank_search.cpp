@@ -118,8 +118,8 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     while (keep > 1 && dropped + e[keep - 1] <= share * budget) dropped += e[--keep];
     if (std::find(tried.begin(), tried.end(), keep) != tried.end()) continue;
     tried.push_back(keep);
-    // The lowest vertex rank the first coding's clusters predict, raised until a coding
-    // reaches the target or the cap.
+    // The vertex rank the first coding's clusters predict, then lowered while a coding still
+    // reaches the target, or raised until one does (or the cap).
     const std::size_t most = std::min<std::size_t>(blocks * keep, kMostVertexRank);
     VertexClusterOptions o = probe;
     o.rank = std::min(kFirstRank, most);
