@@ -141,10 +141,13 @@ void say_clusters(const TransferArgs& a, const std::string& name, std::size_t ve
         name, used, possible, used, vc.candidates);
 }
 
-// The object's asset; `ranks` gets the lobe and vertex ranks used.
+using Ranks = std::pair<std::size_t, std::size_t>;  // lobe, vertex
+
+// The object's asset, coded at `fixed` ranks (the main transfer's, for its indirect twin)
+// or else as the arguments say; `ranks` gets the ranks used.
 TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
                                     const ObjectLobeBasis& lobes, const nlohmann::json& settings,
-                                    const TransferArgs& a, int first_order, std::pair<std::size_t, std::size_t>& ranks) {
+                                    const TransferArgs& a, int first_order, const Ranks* fixed, Ranks& ranks) {
   const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
   const Eigen::MatrixXf& basis = lobes.basis;
   // The lobe basis leaves out part of the direct order (estimated from its sample); the
@@ -159,13 +162,15 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   const TensorMethod method = a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta;
   const std::size_t blocks = 3 * t.light_basis_size(), rank = static_cast<std::size_t>(basis.cols());
   // The direct transfer outside the lobe basis counts in every channel.
+  if (fixed) o.rank = fixed->second;
+  const bool search = a.auto_ranks && !fixed;
   const TransferCoding coding =
-      a.auto_ranks ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, a.error_target)
-                   : code_transfer(f, blocks, basis, rank, o, 3 * outside_basis, method);
+      search ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, a.error_target)
+             : code_transfer(f, blocks, basis, fixed ? fixed->first : rank, o, 3 * outside_basis, method);
   const VertexClusters& vc = coding.clusters;
   ranks = {coding.lobe_rank, coding.vertex_rank};
   say_clusters(a, t.object->name, vertices, vc);
-  if (a.auto_ranks)
+  if (search)
     fmt::print("object '{}': --ranks auto: lobe rank {} of {}, vertex rank {}: relative error {:.4g}{} ({} bytes)\n",
                t.object->name, coding.lobe_rank, rank, coding.vertex_rank, coding.relative_error(),
                coding.relative_error() <= coding.aimed
@@ -268,13 +273,15 @@ std::string resume_command(const Invocation& invocation) {
 struct CompressedTransfer {
   TransferAsset asset;
   nlohmann::json objects = nlohmann::json::array();  // the sidecar's
+  std::vector<Ranks> ranks;                          // per object
   std::uint64_t direct_rays = 0, bounce_rays = 0;
 };
 
-// Every object's orders first_order..bounces (0: the direct light), compressed.
+// Every object's orders first_order..bounces (0: the direct light), compressed at `fixed`
+// ranks per object (empty: as the arguments say).
 CompressedTransfer compress_transfer(const Scene& scene, const StageContext& context,
                                      const std::vector<ObjectLobeBasis>& bases, const nlohmann::json& settings,
-                                     const TransferArgs& a, int first_order) {
+                                     const TransferArgs& a, int first_order, const std::vector<Ranks>& fixed = {}) {
   const TransferScene& ts = context.scene;
   const SrbfProjector& projector = context.projector;
   CompressedTransfer out;
@@ -301,8 +308,10 @@ CompressedTransfer compress_transfer(const Scene& scene, const StageContext& con
         object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), first_order, a.bounces);
     out.direct_rays += f.direct_rays;
     out.bounce_rays += f.bounce_rays;
-    std::pair<std::size_t, std::size_t> ranks;
-    TransferObjectAsset object = compress_object(scene, t, f, bases[o], settings, a, first_order, ranks);
+    Ranks ranks;
+    TransferObjectAsset object =
+        compress_object(scene, t, f, bases[o], settings, a, first_order, fixed.empty() ? nullptr : &fixed[o], ranks);
+    out.ranks.push_back(ranks);
     object.projection_error = f.projection_error();
     const std::size_t raw =
         3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
@@ -383,8 +392,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
 
   stage_start = std::chrono::steady_clock::now();
   const CompressedTransfer main = compress_transfer(scene, context, bases, settings, a, 0);
+  // The bounces alone at the ranks the whole transfer used (no second rank search).
   const CompressedTransfer indirect =
-      a.indirect.empty() ? CompressedTransfer{} : compress_transfer(scene, context, bases, settings, a, 1);
+      a.indirect.empty() ? CompressedTransfer{} : compress_transfer(scene, context, bases, settings, a, 1, main.ranks);
   const std::uint64_t direct_rays = main.direct_rays, bounce_rays = main.bounce_rays;
   const double compress_seconds = seconds_since(stage_start);
   std::vector<std::pair<std::string, std::string>> parameters = {
@@ -426,7 +436,8 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   write_transfer_asset(files.add(a.output), main.asset, make_provenance(invocation.argc, invocation.argv, parameters));
   write_sidecar(files, a.output, facts);
   if (!a.indirect.empty()) {
-    parameters[3].second = "the bounces only (--indirect)";
+    for (auto& [key, value] : parameters)
+      if (key == "orders") value = "the bounces only (--indirect, at the transfer's ranks)";
     facts["objects"] = indirect.objects;
     facts["first_order"] = 1;
     write_transfer_asset(files.add(a.indirect), indirect.asset,

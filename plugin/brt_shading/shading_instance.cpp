@@ -415,4 +415,3 @@ Rgb ShadingInstance::sharp_light(const brt_hit& hit, Vec3 view) const {
 }
 
 }  // namespace brt
-

@@ -91,7 +91,7 @@ class ScenePlan:
         self.renders = {}  # role -> render output (.exr; its .json holds the numbers)
         self.transfers = {}  # variant -> transfer asset
         self.indirect = {}  # variant -> its transfer of the bounces only (sharp lights)
-        self.environments = []  # (name, why) of the extra environments, in order
+        self.environments = []  # the further environments' names, in order
         self._asset_steps()
         self.facts = facts.of(self.scene)
         self.complete = self.facts is not None
@@ -338,7 +338,7 @@ class ScenePlan:
     def _environment_steps(self):
         if "cta" not in self.transfers:
             return
-        for k, e in enumerate(self.s["environments"]):
+        for e in self.s["environments"]:
             name = e["name"]
             if "sky" in e:
                 env = self.path(f"env_{name}.exr")
@@ -350,20 +350,26 @@ class ScenePlan:
                                             scenes.variant(self.scene, environment=env))
             lighting = self._light(env, f"lighting_{name}.brt", f"the SRBF lighting of environment '{name}'",
                                    f"light.{name}")
-            gts = (f"ground_truth_{name}", f"ground_truth_{name}_2")
+            gts = (environment_role(name, "ground_truth"), environment_role(name, "ground_truth_2"))
             for gt, seed in zip(gts, ("1001", "1002")):
                 self._render(gt, f"a ground truth under '{name}' (two seeds: errors without their noise)", scene_file,
                              ["--mode", "ground-truth", "--seed", seed], self.s["ground_truth_spp"],
                              reference=False, cost=3e-6)
-            self._render(f"bi_scale_path_{name}", f"bi-scale path tracing under '{name}'", scene_file,
+            self._render(environment_role(name, "bi_scale_path"), f"bi-scale path tracing under '{name}'", scene_file,
                          ["--mode", "path", "--seed", "1"], self.s["bi_scale_path_spp"], cost=5e-7, references=gts)
-            self._render(f"brt_{name}", f"BRT under '{name}'", scene_file, self.brt_args("cta", lighting),
+            self._render(environment_role(name, "brt"), f"BRT under '{name}'", scene_file, self.brt_args("cta", lighting),
                          self.s["brt_spp"], cost=2e-7, references=gts)
             if self.s["sharp_lights"] > 0:
-                self._render(f"brt_{name}_no_sharp_lights", f"BRT under '{name}' without traced sharp lights",
+                self._render(environment_role(name, "brt_no_sharp_lights"), f"BRT under '{name}' without traced sharp lights",
                              scene_file, self.brt_args("cta", lighting, sharp=False), self.s["brt_spp"], cost=2e-7,
                              references=gts)
             self.environments.append(name)
+
+
+def environment_role(environment, role):
+    """A render's role under a further environment: apart from the scene's own roles and the
+    material variants' (an environment may be named "cta" or "2")."""
+    return f"env.{environment}.{role}"
 
 
 def _option(args, name, default):

@@ -8,6 +8,7 @@ import json
 import math
 import os
 
+from .pipeline import environment_role
 from .steps import write_text
 
 
@@ -152,17 +153,15 @@ class SceneResults:
             add(f"BRT with the {method} material", f"brt_material_{method}")
         return rows
 
-
     def environment_rows(self):
         """Per further environment: the ground truths' noise and, for bi-scale path tracing, BRT
         and BRT without sharp lights, the noise-free error of the whole image and of the
         shadow region with its mean ratio (None where a render is missing)."""
         rows = []
         for name in self.plan.environments:
-            row = {"environment": name, "reference_noise": self.r(f"brt_{name}", "reference_noise")}
-            for key, role in (("bi_scale_path", f"bi_scale_path_{name}"), ("brt", f"brt_{name}"),
-                              ("brt_no_sharp_lights", f"brt_{name}_no_sharp_lights")):
-                x = self.renders.get(role)
+            row = {"environment": name, "reference_noise": self.r(environment_role(name, "brt"), "reference_noise")}
+            for key in ("bi_scale_path", "brt", "brt_no_sharp_lights"):
+                x = self.renders.get(environment_role(name, key))
                 shadow = (x or {}).get("regions", {}).get("shadow", {})
                 row[key] = {"error": x["error"] if x else None, "shadow": shadow.get("error"),
                             "shadow_ratio": shadow.get("mean_ratio")}

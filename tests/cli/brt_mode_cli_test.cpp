@@ -773,6 +773,16 @@ TEST_F(BrtMode, SharpLightsCastTheSunsShadowAsTheGroundTruthDoes) {
   EXPECT_GT(smooth["pixels"].get<int>(), 30);
   EXPECT_NEAR(sharp["mean_ratio"].get<double>(), 1.0, 0.05);
   EXPECT_LT(sharp_error, 0.5 * smooth_error);
+  // The two files are not interchangeable: each is refused in the other's place, naming it.
+  const std::string lighting = " --mode brt --lighting " + dir.path("sky.brt") + " --spp 1 -o " + dir.path("x.exr");
+  const test::CommandRun swapped = render(dir.path("scene.json") + lighting + " --transfer " + dir.path("ti.brt"));
+  EXPECT_NE(swapped.exit_code, 0);
+  EXPECT_NE(swapped.output.find("ti.brt: a transfer of the bounces only"), std::string::npos) << swapped.output;
+  const test::CommandRun whole = render(dir.path("scene.json") + lighting + " --transfer " + dir.path("t.brt") +
+                                        " --sharp-lights 4 --indirect-transfer " + dir.path("t.brt"));
+  EXPECT_NE(whole.exit_code, 0);
+  EXPECT_NE(whole.output.find("t.brt: expected the bounces only"), std::string::npos) << whole.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x.exr")));
 }
 
 }  // namespace

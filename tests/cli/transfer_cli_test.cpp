@@ -73,7 +73,8 @@ class TransferCli : public testing::Test {
 TEST_F(TransferCli, AutoRanksReachTheTargetAndRanksFromReusesThem) {
   const std::string base = " --srbf 162 --directions 2048 --bounces 1 --bounce-directions 256";
   const test::CommandRun a =
-      compress("transfer " + dir.path("scene.json") + base + " --ranks auto --error-target 0.1 -o " + dir.path("a.brt"));
+      compress("transfer " + dir.path("scene.json") + base + " --ranks auto --error-target 0.1 -o " + dir.path("a.brt") +
+               " --indirect " + dir.path("ai.brt"));
   ASSERT_EQ(a.exit_code, 0) << a.output;
   EXPECT_NE(a.output.find("--ranks auto: lobe rank"), std::string::npos) << a.output;
   const TransferAsset chosen = read_transfer_asset(dir.path("a.brt"));
@@ -82,6 +83,19 @@ TEST_F(TransferCli, AutoRanksReachTheTargetAndRanksFromReusesThem) {
   const nlohmann::json facts = nlohmann::json::parse(in);
   EXPECT_EQ(facts["ranks"], "auto");
   EXPECT_DOUBLE_EQ(facts["error_target"].get<double>(), 0.1);
+  // Its bounces-only twin is coded at the same ranks, not searched again.
+  std::ifstream in_i(dir.path("ai.brt.json"));
+  const nlohmann::json twin = nlohmann::json::parse(in_i);
+  EXPECT_EQ(twin["first_order"], 1);
+  for (std::size_t o = 0; o < facts["objects"].size(); ++o) {
+    EXPECT_EQ(twin["objects"][o]["lobe_rank"], facts["objects"][o]["lobe_rank"]);
+    EXPECT_EQ(twin["objects"][o]["vertex_rank"], facts["objects"][o]["vertex_rank"]);
+  }
+  std::size_t searches = 0;
+  for (std::size_t at = a.output.find("--ranks auto: lobe rank"); at != std::string::npos;
+       at = a.output.find("--ranks auto: lobe rank", at + 1))
+    ++searches;
+  EXPECT_EQ(searches, facts["objects"].size()) << a.output;  // one search per object, none for the twin
   const test::CommandRun b = compress("transfer " + dir.path("scene.json") + base + " --method kcta --ranks-from " +
                                       dir.path("a.brt") + " -o " + dir.path("b.brt"));
   ASSERT_EQ(b.exit_code, 0) << b.output;

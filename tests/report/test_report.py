@@ -68,7 +68,7 @@ class ReportPipeline(unittest.TestCase):
         self.assertEqual(code, 0, third)
         steps = ran_steps(third)
         self.assertTrue(steps, third)
-        self.assertTrue(all(".render.brt_" in s for s in steps), steps)
+        self.assertTrue(all(re.search(r"\.render\.(env\.[^.]+\.)?brt", s) for s in steps), steps)
         self.assertNotIn("tiny.render.ground_truth", steps)
         config(self.dir, self.scene)  # back, for the other tests
 
@@ -124,11 +124,11 @@ class ReportPipeline(unittest.TestCase):
         # rendered again under the further environment, against that environment's own two
         # ground truths.
         self.assertIn("baseline: BRT without traced sharp lights", dec)
-        with open(os.path.join(self.out, "work", "tiny", "renders", "brt_low_sun.json")) as f:
+        with open(os.path.join(self.out, "work", "tiny", "renders", "env.low_sun.brt.json")) as f:
             low = json.load(f)
         self.assertIn("--sharp-lights", low["command_line"])
-        self.assertIn("ground_truth_low_sun.exr", low["command_line"])
-        self.assertIn("ground_truth_low_sun_2.exr", low["command_line"])
+        self.assertIn("env.low_sun.ground_truth.exr", low["command_line"])
+        self.assertIn("env.low_sun.ground_truth_2.exr", low["command_line"])
         self.assertIn(f"| low_sun | {low['error']['noise_free']['reference_noise']:.4f} |", dec)
         self.assertIn(f"| {low['error']['noise_free']['relative']:.4f}", dec)
 
