@@ -15,15 +15,32 @@ Direction direction_from_degrees(double theta, double phi) {
   return {theta, phi, {std::sin(t) * std::cos(p), std::cos(t), std::sin(t) * std::sin(p)}};
 }
 
-std::vector<Direction> direction_set(const std::string& spec, const std::string& option) {
+namespace {
+
+// The mirror image below the surface of out's directions, appended in the same order.
+void add_mirror_image(std::vector<Direction>& out) {
+  for (std::size_t i = 0, n = out.size(); i < n; ++i)
+    out.push_back(direction_from_degrees(180 - out[i].theta_degrees, out[i].phi_degrees));
+}
+
+// "+horizon": rings at 80 and 88 degrees, 12 azimuths each, the second staggered by half a
+// step, so that grazing light and views are sampled rather than continued from a ring at
+// 72-75 degrees. Whole degrees, so that file names stay distinct.
+void add_horizon_rings(std::vector<Direction>& out) {
+  for (const int ring : {0, 1})
+    for (int k = 0; k < 12; ++k) out.push_back(direction_from_degrees(ring ? 88 : 80, 30.0 * k + 15 * ring));
+}
+
+// spec without "+horizon"; name is the whole spec, for messages.
+std::vector<Direction> base_direction_set(const std::string& spec, const std::string& name, const std::string& option,
+                                          bool horizon) {
   std::vector<Direction> out;
   if (spec == "bonn81" || spec == "bonn162") {
     const int rings[6][2] = {{0, 1}, {15, 6}, {30, 12}, {45, 18}, {60, 20}, {75, 24}};
     for (const auto& ring : rings)
       for (int k = 0; k < ring[1]; ++k) out.push_back(direction_from_degrees(ring[0], 360.0 * k / ring[1]));
-    if (spec == "bonn162")  // the mirror image below, in the same order
-      for (std::size_t i = 0, n = out.size(); i < n; ++i)
-        out.push_back(direction_from_degrees(180 - out[i].theta_degrees, out[i].phi_degrees));
+    if (horizon) add_horizon_rings(out);
+    if (spec == "bonn162") add_mirror_image(out);
     return out;
   }
   const bool both = spec.rfind("icosa-both:", 0) == 0;
@@ -37,7 +54,7 @@ std::vector<Direction> direction_set(const std::string& spec, const std::string&
     } catch (const std::exception&) {
     }
     if (level < 0 || level > 5)
-      throw Error(fmt::format("{} {}: expected {}N with N in 0..5", option, spec, both ? "icosa-both:" : "icosa:"));
+      throw Error(fmt::format("{} {}: expected {}N with N in 0..5", option, name, both ? "icosa-both:" : "icosa:"));
     for (const Vec3& v : icosphere_directions(level)) {
       const double theta = std::acos(std::max(-1.0, std::min(1.0, v.y))) * 180 / kPi;
       if (theta >= 89) continue;
@@ -45,12 +62,20 @@ std::vector<Direction> direction_set(const std::string& spec, const std::string&
       if (phi < 0) phi += 360;
       out.push_back({theta, phi, normalized(v)});
     }
-    if (both)  // the mirror image below, in the same order (as bonn162)
-      for (std::size_t i = 0, n = out.size(); i < n; ++i)
-        out.push_back(direction_from_degrees(180 - out[i].theta_degrees, out[i].phi_degrees));
+    if (horizon) add_horizon_rings(out);
+    if (both) add_mirror_image(out);
     return out;
   }
-  throw Error(fmt::format("{} {}: expected bonn81, bonn162, icosa:N or icosa-both:N", option, spec));
+  throw Error(fmt::format("{} {}: expected bonn81, bonn162, icosa:N or icosa-both:N, optionally followed by +horizon",
+                          option, name));
+}
+
+}  // namespace
+
+std::vector<Direction> direction_set(const std::string& spec, const std::string& option) {
+  const std::string suffix = "+horizon";
+  const bool horizon = spec.size() > suffix.size() && spec.compare(spec.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return base_direction_set(horizon ? spec.substr(0, spec.size() - suffix.size()) : spec, spec, option, horizon);
 }
 
 std::string angle_name(const Direction& d, char kind) {

@@ -21,8 +21,10 @@ Direction direction_from_degrees(double theta, double phi);
 // spaced azimuths starting at 0. "icosa:N": the vertices of the level-N subdivided
 // icosahedron above the horizon (theta < 89 degrees). "bonn162": bonn81 and its mirror
 // image below the surface (theta 180 - t), for open structures, which are seen and lit
-// from both sides; "icosa-both:N" likewise icosa:N and its mirror image. Throws brt::Error
-// naming `option`.
+// from both sides; "icosa-both:N" likewise icosa:N and its mirror image. Any of them
+// followed by "+horizon" adds rings at 80 and 88 degrees (12 azimuths each, the second
+// starting at 15) before the mirror image, so grazing directions are sampled, not
+// continued. Throws brt::Error naming `option`.
 std::vector<Direction> direction_set(const std::string& spec, const std::string& option);
 
 // "tv015_pv060" / "tl015_pl060" (rounded to whole degrees).

@@ -147,10 +147,10 @@ Command add_meso_command(CLI::App& parent) {
       ->expected(2);
   app->add_option("-o,--output", a->output, "dataset folder to create")->required();
   app->add_option("--lights", a->lights,
-                  "light directions: bonn81, bonn162 (bonn81 and its mirror image below the surface), icosa:N or icosa-both:N (its mirror image too)")
+                  "light directions: bonn81, bonn162 (bonn81 and its mirror image below the surface), icosa:N or icosa-both:N (its mirror image too); +horizon adds rings at 80 and 88 degrees")
       ->capture_default_str();
   app->add_option("--views", a->views,
-                  "view directions: bonn81, bonn162 (bonn81 and its mirror image below the surface), icosa:N or icosa-both:N (its mirror image too)")
+                  "view directions: as --lights")
       ->capture_default_str();
   app->add_option("--res", a->resolution, "texels along each side")->check(CLI::Range(1, 4096))->capture_default_str();
   app->add_option("--spp", a->spp, "rays per texel")->check(CLI::Range(1, 1 << 20))->capture_default_str();

@@ -112,7 +112,7 @@ TEST_F(BrtMode, FlatTileUnderSrbfLightIsAlbedoOverPiTimesIrradiance) {
 }
 
 // Light at 85 and 89 degrees from the normal, beyond the material's lowest light ring
-// (icosa:2 stops at about 72 degrees): a flat Lambert tile must reflect albedo cos theta /
+// (icosa:2 stops at about 81 degrees): a flat Lambert tile must reflect albedo cos theta /
 // pi times the light's integral, within 2 %, in bi-scale path tracing (the map's sun,
 // sampled by the host) and in BRT (the same sun as a sharp light). Held at the ring's
 // value, the tile lit at 89 degrees would reflect as at 72, 17 times too much.

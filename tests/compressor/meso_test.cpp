@@ -353,5 +353,31 @@ TEST(DirectionSets, IcosaBothIsIcosaAndItsMirrorImage) {
   }
 }
 
+// "+horizon" appends rings at 80 and 88 degrees (12 azimuths, the second staggered by 15)
+// to the set above the surface, before a two-sided set's mirror image; the whole spec is
+// named when it is refused.
+TEST(DirectionSets, HorizonRingsComeBeforeTheMirrorImage) {
+  const std::vector<Direction> bonn = direction_set("bonn81", "--lights"),
+                               rings = direction_set("bonn81+horizon", "--lights"),
+                               both = direction_set("bonn162+horizon", "--lights");
+  ASSERT_EQ(rings.size(), 105u);
+  for (std::size_t i = 0; i < bonn.size(); ++i) EXPECT_EQ(rings[i].vector.y, bonn[i].vector.y);
+  for (int k = 0; k < 24; ++k) {
+    const Direction& d = rings[81 + k];
+    EXPECT_EQ(d.theta_degrees, k < 12 ? 80 : 88);
+    EXPECT_EQ(d.phi_degrees, 30 * (k % 12) + (k < 12 ? 0 : 15));
+    EXPECT_NEAR(d.vector.y, std::cos(d.theta_degrees * kPi / 180), 1e-12);
+  }
+  ASSERT_EQ(both.size(), 210u);
+  for (std::size_t i = 0; i < rings.size(); ++i) EXPECT_NEAR(both[105 + i].vector.y, -rings[i].vector.y, 1e-12);
+  EXPECT_EQ(direction_set("icosa-both:1+horizon", "--views").size(), 2 * (direction_set("icosa:1", "--views").size() + 24));
+  for (const char* bad : {"+horizon", "icosa:9+horizon", "bonn81+horizon+horizon"}) try {
+      direction_set(bad, "--views");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--views ") + bad + ":"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace brt

@@ -28,6 +28,21 @@ std::vector<Vec3> vectors(const std::vector<Direction>& ds) {
   return out;
 }
 
+// The dataset's BTF as a material, N-SVD at full ranks: exact up to float rounding.
+MaterialAsset full_rank_btf_material(const MesoDataset& d) {
+  MaterialAsset m;
+  m.lights = vectors(d.lights);
+  m.views = vectors(d.views);
+  m.width = m.height = d.width;
+  CompressionSettings s;
+  s.method = "nsvd";
+  s.mode = 1;
+  const Tensor btf = btf_tensor(d);
+  s.tucker.ranks = btf.shape();
+  m.btf = compress_tensor(btf, s);
+  return m;
+}
+
 TEST(DirectionInterpolation, ExactAtSamplesConvexContinuousAndClampedAtTheOuterRing) {
   const std::vector<Vec3> bonn = vectors(direction_set("bonn81", "test"));
   const DirectionInterpolator interpolate(bonn);
@@ -407,16 +422,7 @@ TEST(MaterialEvaluationHorizon, GrazingLightOnAFlatLambertTileFallsWithItsCosine
       std::fill(image.rgb.begin(), image.rgb.end(), static_cast<float>(value));
       d.btf.push_back(image);
     }
-  MaterialAsset m;
-  for (const Direction& l : d.lights) m.lights.push_back(l.vector);
-  for (const Direction& v : d.views) m.views.push_back(v.vector);
-  m.width = m.height = d.width;
-  CompressionSettings s;
-  s.method = "nsvd";
-  s.mode = 1;
-  const Tensor btf = btf_tensor(d);
-  s.tucker.ranks = btf.shape();
-  m.btf = compress_tensor(btf, s);
+  const MaterialAsset m = full_rank_btf_material(d);
   const MaterialEvaluator e(m);
   EvaluationScratch work;
   std::vector<float> basis(e.light_basis_size());
@@ -431,6 +437,55 @@ TEST(MaterialEvaluationHorizon, GrazingLightOnAFlatLambertTileFallsWithItsCosine
   EXPECT_EQ(e.btf(normalized(below), {0, 1, 0}, 0.3, 0.6, work).g, 0.0);
   e.light_basis(normalized(below), basis.data());
   for (const float b : basis) EXPECT_EQ(b, 0.0f);
+}
+
+// "+horizon" rings sample grazing light where the cosine rule can only guess. A plate
+// carrying periodic boxes (0.1 high, half a tile wide) under light from a band of the sky
+// 76-88 degrees from the normal (an overcast horizon's): the boxes' shadows lengthen from
+// 0.4 to 1.9 tiles across the band. Seen from above, the tile's mean radiance from the
+// material of a bonn81+horizon dataset is within 10 % of a simulation at the band's own
+// directions; bonn81's, continued from its 75-degree ring with the shadows of 75 degrees,
+// is several times further off.
+TEST(MaterialEvaluationHorizon, HorizonRingsSampleGrazingShadowsTheCosineRuleMisses) {
+  MesoTile tile;
+  tile.mesh.positions = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1};
+  tile.mesh.indices = {0, 3, 2, 0, 2, 1};
+  const float lo = 0.25f, hi = 0.75f, top = 0.1f;  // the box [lo, hi] x [0, top] x [lo, hi]
+  const auto base = static_cast<std::uint32_t>(tile.mesh.vertex_count());
+  for (int i = 0; i < 8; ++i)
+    tile.mesh.positions.insert(tile.mesh.positions.end(), {i & 1 ? hi : lo, i & 2 ? top : 0.0f, i & 4 ? hi : lo});
+  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces)
+    tile.mesh.indices.insert(tile.mesh.indices.end(),
+                             {base + f[0], base + f[1], base + f[2], base + f[0], base + f[2], base + f[3]});
+  tile.bsdf.albedo = {0.5, 0.5, 0.5};
+  SimulationOptions o;
+  o.views = {direction_from_degrees(0, 0), direction_from_degrees(60, 0), direction_from_degrees(60, 120),
+             direction_from_degrees(60, 240)};
+  o.resolution = 8;
+  o.spp = 16;
+  o.bounces = 0;
+  SimulationOptions band = o;
+  for (const double theta : {76.5, 79.5, 82.5, 85.5, 88.0})
+    for (int k = 0; k < 8; ++k) band.lights.push_back(direction_from_degrees(theta, 7 + 45 * k));
+  const MesoDataset truth = simulate(tile, band);
+  auto error_of = [&](const std::string& lights) {
+    o.lights = direction_set(lights, "test");
+    const MaterialAsset m = full_rank_btf_material(simulate(tile, o));
+    const MaterialEvaluator e(m);
+    EvaluationScratch work;
+    double got = 0, want = 0;
+    for (std::size_t l = 0; l < band.lights.size(); ++l)
+      for (int j = 0; j < o.resolution; ++j)
+        for (int i = 0; i < o.resolution; ++i) {
+          want += truth.image(0, l).at(i, j).g;
+          got += e.btf(band.lights[l].vector, {0, 1, 0}, (i + 0.5) / o.resolution, (j + 0.5) / o.resolution, work).g;
+        }
+    return std::fabs(got / want - 1);
+  };
+  const double rings = error_of("bonn81+horizon"), continued = error_of("bonn81");
+  EXPECT_LT(rings, 0.1);
+  EXPECT_LT(rings, 0.3 * continued) << "bonn81 alone: " << continued;
 }
 
 }  // namespace
