@@ -13,7 +13,8 @@ MaterialEvaluator::MaterialEvaluator(const MaterialAsset& material, std::size_t 
       lit_from_below_(std::any_of(material.lights.begin(), material.lights.end(), [](Vec3 l) { return l.y < 0; })),
       seen_from_below_(std::any_of(material.views.begin(), material.views.end(), [](Vec3 v) { return v.y < 0; })) {}
 
-Rgb MaterialEvaluator::btf(Vec3 light, Vec3 view, double s, double t, EvaluationScratch& scratch) const {
+Rgb MaterialEvaluator::located_btf(Vec3 light, const DirectionWeights& view, double s, double t,
+                                   EvaluationScratch& scratch) const {
   // The factored form, light basis . light weights: the same interpolation of the same
   // model (it is linear in the light factor), one table lookup per view sample and texel
   // instead of 36 reconstructions (the path tracer's bi-scale mode evaluates it per vertex).

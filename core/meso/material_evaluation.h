@@ -101,8 +101,12 @@ class MaterialEvaluator {
   bool lit_from_below() const { return lit_from_below_; }
   // The material has view directions below the surface: its underside is tabulated too.
   bool seen_from_below() const { return seen_from_below_; }
-  // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t).
-  Rgb btf(Vec3 light, Vec3 view, double s, double t, EvaluationScratch& scratch) const;
+  // The BTF (radiance per unit irradiance, RGB) for a light and a view direction at (s, t);
+  // or for a view already located (view_weights), as a shading step that has it does.
+  Rgb btf(Vec3 light, Vec3 view, double s, double t, EvaluationScratch& scratch) const {
+    return located_btf(light, view_weights(view), s, t, scratch);
+  }
+  Rgb located_btf(Vec3 light, const DirectionWeights& view, double s, double t, EvaluationScratch& scratch) const;
 
  private:
   const MaterialAsset& m_;

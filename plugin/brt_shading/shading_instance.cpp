@@ -374,43 +374,57 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   const DirectionWeights located = reuse ? k->lookup.view : evaluator_->view_weights(v);
   const Rgb smooth =
       evaluator_->shade(located, p.s, p.t, r, w, footprint, thread_scratch());  // only the view's cluster rows
+  // eval() would use this point and view unless it mirrors the tile for an inner side.
+  const bool same_side = v.y > 0 || (v.y < 0 && evaluator_->seen_from_below());
+  const Located here{p, located};
   // Compressed transfers can ring below zero.
   const Rgb L = Rgb{std::max(0.0, smooth.r), std::max(0.0, smooth.g), std::max(0.0, smooth.b)} +
-                sharp_light(hit, {view[0], view[1], view[2]});
+                sharp_light(hit, {view[0], view[1], view[2]}, same_side ? &here : nullptr);
   radiance[0] = static_cast<float>(L.r);
   radiance[1] = static_cast<float>(L.g);
   radiance[2] = static_cast<float>(L.b);
 }
 
-Rgb ShadingInstance::sharp_light(const brt_hit& hit, Vec3 view) const {
-  if (sharp_.empty()) return {};
-  constexpr std::size_t kMost = 64;
-  brt_ray rays[kMost];
-  Rgb unshadowed[kMost];
-  std::uint32_t count = 0;
-  const float epsilon = mesh(hit.mesh_id).ray_epsilon;
-  for (const SharpLight& light : sharp_) {
-    Rgb c;
-    if (lambert()) {  // albedo / pi cos theta on the side seen
-      Vec3 n{hit.normal[0], hit.normal[1], hit.normal[2]};
-      if (dot(n, view) < 0) n = -1.0 * n;
-      c = std::max(0.0, dot(n, light.direction)) / kPi * lambert_.albedo;
-    } else {
-      c = eval(hit, view, light.direction);  // the BTF, cosine included, as bi-scale path tracing has it
-    }
-    if (!(luminance(c * light.irradiance) > 0)) continue;
-    unshadowed[count] = c * light.irradiance;
-    rays[count++] = {{hit.position[0], hit.position[1], hit.position[2]},
-                     {static_cast<float>(light.direction.x), static_cast<float>(light.direction.y),
-                      static_cast<float>(light.direction.z)},
-                     epsilon,
-                     std::numeric_limits<float>::infinity()};
+Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located) const {
+  if (lambert()) {  // albedo / pi cos theta on the side seen
+    Vec3 n{hit.normal[0], hit.normal[1], hit.normal[2]};
+    if (dot(n, view) < 0) n = -1.0 * n;
+    return std::max(0.0, dot(n, light)) / kPi * lambert_.albedo;
   }
-  std::uint8_t occluded[kMost];
-  if (count > 0) host_->occluded(host_->host, rays, count, occluded);
+  if (!located) return eval(hit, view, light);  // the BTF, cosine included, as bi-scale path tracing has it
+  const SurfacePoint& p = located->point;  // eval()'s steps, the view already located
+  const Vec3 l = to_tile_frame(light, p.tangent, p.normal, p.handedness);
+  if (!(l.y > 0 || (l.y < 0 && evaluator_->lit_from_below()))) return {0, 0, 0};
+  const Rgb f = evaluator_->located_btf(l, located->view, p.s, p.t, thread_scratch());
+  return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};
+}
+
+Rgb ShadingInstance::sharp_light(const brt_hit& hit, Vec3 view, const Located* located) const {
+  // Batches of a few lights: usually there is one (a sun), and arrays for all 64 would be
+  // cleared on every hit.
+  constexpr std::size_t kBatch = 8;
+  const float epsilon = mesh(hit.mesh_id).ray_epsilon;
   Rgb sum;
-  for (std::uint32_t k = 0; k < count; ++k)
-    if (!occluded[k]) sum += unshadowed[k];
+  for (std::size_t first = 0; first < sharp_.size(); first += kBatch) {
+    brt_ray rays[kBatch];
+    Rgb unshadowed[kBatch];
+    std::uint32_t count = 0;
+    for (std::size_t i = first; i < std::min(sharp_.size(), first + kBatch); ++i) {
+      const SharpLight& light = sharp_[i];
+      const Rgb c = sharp_btf(hit, view, light.direction, located) * light.irradiance;
+      if (!(luminance(c) > 0)) continue;
+      unshadowed[count] = c;
+      rays[count++] = {{hit.position[0], hit.position[1], hit.position[2]},
+                       {static_cast<float>(light.direction.x), static_cast<float>(light.direction.y),
+                        static_cast<float>(light.direction.z)},
+                       epsilon,
+                       std::numeric_limits<float>::infinity()};
+    }
+    std::uint8_t occluded[kBatch];
+    if (count > 0) host_->occluded(host_->host, rays, count, occluded);
+    for (std::uint32_t k = 0; k < count; ++k)
+      if (!occluded[k]) sum += unshadowed[k];
+  }
   return sum;
 }
 

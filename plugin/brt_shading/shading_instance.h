@@ -158,8 +158,15 @@ class ShadingInstance {
   // (row-major floats).
   void turn_lighting(const float rotation[9]);
   // What the sharp lights add at a hit seen from `view`: each unshadowed contribution,
-  // then one batched occlusion query for them all.
-  Rgb sharp_light(const brt_hit& hit, Vec3 view) const;
+  // then one batched occlusion query for them all. `located`: the hit's surface point and
+  // tile-frame view weights when shade() has them for the side eval() would use (saves
+  // locating them again, a third of a sharp light's cost).
+  struct Located {
+    SurfacePoint point;
+    DirectionWeights view;
+  };
+  Rgb sharp_light(const brt_hit& hit, Vec3 view, const Located* located = nullptr) const;
+  Rgb sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located) const;
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_dependencies(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_same_objects(const std::vector<std::string>& scene_objects) const;
