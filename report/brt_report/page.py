@@ -90,15 +90,12 @@ def write(report_dir, results, grids, stability_rows, plan_notes, title, made_by
                             [[d["what"], "" if d["error"] is None else f"{d['error']:.4f}",
                               "" if d["seconds"] is None else f"{d['seconds']:.3g}", d["spp"] or "",
                               "" if not d["fps"] else f"{d['fps']:.1f}", d["note"]] for d in r.decomposition()]))
-        region_rows = results_module.region_rows(r)
-        if region_rows:
-            regions = sorted({n for _, reg in region_rows for n in reg})
-            parts.append("<h3>Error per region (noise-free; mean ratio to the ground truth in brackets)</h3>")
-            parts.append(_table(["render"] + regions,
-                                [[what] + [f"{reg[n]['error']:.4f} ({reg[n]['mean_ratio']:.3f})"
-                                           if n in reg and reg[n]["error"] is not None
-                                           and reg[n]["mean_ratio"] is not None else "" for n in regions]
-                                 for what, reg in region_rows]))
+        regions = results_module.region_table(r)
+        if regions:
+            names, rows, _ = regions
+            parts.append("<h3>Error per region (noise-free; mean ratio to the ground truth in brackets; for a "
+                         "baseline, its error minus BRT's in units of the ground truths' noise)</h3>")
+            parts.append(_table(["render"] + names, rows))
         environments = r.environment_rows()
         if environments:
             parts.append("<h3>Under further environments</h3><p class='note'>The same scene and transfer, the "

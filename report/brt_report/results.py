@@ -24,7 +24,8 @@ def render_stats(path):
     error = j.get("error", {})
     noise_free = error.get("noise_free", {})
     regions = {name: {"error": _number(r.get("noise_free", {}).get("relative", r.get("relative"))),
-                      "mean_ratio": _number(r.get("mean_ratio")), "pixels": r.get("pixels")}
+                      "mean_ratio": _number(r.get("mean_ratio")), "pixels": r.get("pixels"),
+                      "reference_noise": _number(r.get("noise_free", {}).get("reference_noise"))}
                for name, r in error.get("regions", {}).items()}
     return {"error": _number(noise_free.get("relative", error.get("relative"))),
             "plain_error": error.get("relative"), "reference_noise": _number(noise_free.get("reference_noise")),
@@ -209,32 +210,51 @@ def _err(x):
     return "" if x is None else f"{x:.4f}"
 
 
-def region_rows(result):
-    """Per render of the decomposition: its noise-free error and mean ratio per region."""
-    rows = []
-    for row in result.decomposition():
-        x = result.renders.get(row["role"]) if row["role"] else None
-        if x and x.get("regions"):
-            rows.append((row["what"], x["regions"]))
-    return rows
-
-
-def _regions_markdown(result):
-    rows = region_rows(result)
+def region_table(result):
+    """The errors per region: (region names, rows of cells), one row per render of the
+    decomposition (noise-free error, mean ratio to the ground truth in brackets), after a row
+    of the ground truths' own noise per region. A baseline's cell adds how far its error lies
+    from BRT's in units of that noise: the issue's test of a baseline that visibly differs is
+    at least 3 (+: the baseline is further from the ground truth). None without regions."""
+    rows = [(row["what"], row["role"], result.renders[row["role"]]["regions"]) for row in result.decomposition()
+            if row["role"] and result.renders.get(row["role"]) and result.renders[row["role"]].get("regions")]
     if not rows:
-        return ""
-    names = sorted({name for _, regions in rows for name in regions})
-    out = io.StringIO()
-    out.write(f"### {result.name}: error per region (noise-free relative error, and mean ratio to the ground "
-              "truth)\n\n| render | " + " | ".join(names) + " |\n|---|" + "---|" * len(names) + "\n")
-    for what, regions in rows:
+        return None
+    names = sorted({n for _, _, regions in rows for n in regions})
+    brt = result.renders.get("brt_cta", {}) or {}
+    brt_regions = brt.get("regions", {})
+    noise = {n: next((reg[n]["reference_noise"] for _, _, reg in rows if reg.get(n, {}).get("reference_noise")), None)
+             for n in names}
+    table = [["the ground truths' own noise"] + [_err(noise[n]) for n in names]]
+    for what, role, regions in rows:
         cells = []
         for n in names:
             r = regions.get(n)
-            cells.append(f"{_err(r['error'])} ({r['mean_ratio']:.3f})" if r and r["mean_ratio"] is not None else "")
-        out.write(f"| {what} | " + " | ".join(cells) + " |\n")
-    pixels = rows[0][1]
-    out.write("\npixels: " + ", ".join(f"{n} {pixels[n]['pixels']}" for n in names if n in pixels) + "\n\n")
+            if not r or r["error"] is None or r["mean_ratio"] is None:
+                cells.append("")
+                continue
+            cell = f"{_err(r['error'])} ({r['mean_ratio']:.3f})"
+            mine = brt_regions.get(n, {}).get("error")
+            if role.startswith("brt_no_") and mine is not None and noise[n]:
+                cell += f" [{(r['error'] - mine) / noise[n]:+.1f}× noise]"
+            cells.append(cell)
+        table.append([what] + cells)
+    pixels = rows[0][2]
+    return names, table, {n: pixels[n]["pixels"] for n in names if n in pixels}
+
+
+def _regions_markdown(result):
+    t = region_table(result)
+    if not t:
+        return ""
+    names, rows, pixels = t
+    out = io.StringIO()
+    out.write(f"### {result.name}: error per region (noise-free relative error, and mean ratio to the ground "
+              "truth; baselines: their error minus BRT's in units of the ground truths' noise)\n\n| render | "
+              + " | ".join(names) + " |\n|---|" + "---|" * len(names) + "\n")
+    for row in rows:
+        out.write("| " + " | ".join(row) + " |\n")
+    out.write("\npixels: " + ", ".join(f"{n} {pixels[n]}" for n in names if n in pixels) + "\n\n")
     return out.getvalue()
 
 
