@@ -151,6 +151,72 @@ TEST_F(BrtMode, GrazingLightOnAFlatTileIsAlbedoCosineOverPiInPathTracingAndBrt) 
   }
 }
 
+// One height image, two surfaces (issue "fidelity", one height-field convention): a plane
+// displaced by it (displacement.height, path traced as explicit geometry) and a plane
+// carrying the meso tile made from it (bi-scale path tracing with its BTF) reflect the same
+// light under an oblique sun and view, both tabulated directions of the material (bonn81:
+// light 60 degrees towards +z, view 45 degrees towards +x), direct light only. The field
+// is asymmetric along the image's rows (steep faces one way), so the same file read
+// upside down (rows reversed) gives a clearly different mean: the check that would catch a
+// mirrored convention.
+TEST_F(BrtMode, ADisplacedPlaneReflectsAsTheMesoTileOfTheSameHeightImage) {
+  constexpr int kTexels = 16;
+  constexpr double kTile = 0.25, kHeightScale = 0.5;
+  auto field = [&](bool upside_down) {
+    Image h(kTexels, kTexels);
+    for (int j = 0; j < kTexels; ++j)
+      for (int i = 0; i < kTexels; ++i) {
+        const double z = (j + 0.5) / kTexels, x = (i + 0.5) / kTexels;
+        const double v = 0.5 + 0.3 * std::sin(kTwoPi * z) + 0.15 * std::sin(2 * kTwoPi * z + 1) + 0.1 * std::sin(kTwoPi * x);
+        h.set(i, upside_down ? kTexels - 1 - j : j, {v, v, v});
+      }
+    return h;
+  };
+  write_image(field(false), dir.path("h.exr"));
+  write_image(field(true), dir.path("h_flipped.exr"));
+  ASSERT_EQ(compress("meso " + dir.path("h.exr") + " --height-scale " + std::to_string(kHeightScale) +
+                     " --views bonn81 --lights bonn81 --res 16 --spp 16 --bounces 0 -o " + dir.path("h_ds"))
+                .exit_code,
+            0);
+  ASSERT_EQ(compress("material " + dir.path("h_ds") + " -o " + dir.path("h.brt")).exit_code, 0);
+  const double size = 6;
+  TriangleMesh plane = ground_plane(size, 24);  // uvs in world lengths: tiles of kTile
+  write_obj(plane, dir.path("tiled.obj"), {});
+  for (float& uv : plane.uvs) uv = static_cast<float>(uv / kTile);  // one image per tile
+  write_obj(plane, dir.path("plane_uv.obj"), {});
+  const double lt = 60 * kPi / 180, vt = 45 * kPi / 180;
+  const Lobe sun{{0, std::cos(lt), std::sin(lt)}, 1e5, {2e5, 2e5, 2e5}};
+  write_image(render_latlong_average({sun}, 2048, 1024), dir.path("sun.exr"));
+  const std::string eye = "[" + std::to_string(20 * std::sin(vt)) + ", " + std::to_string(20 * std::cos(vt)) + ", 0]";
+  const std::string common = R"({"camera": {"eye": )" + eye +
+                             R"(, "look_at": [0, 0, 0], "fov": 6, "resolution": [48, 48]},
+      "environment": {"map": "sun.exr"}, "integrator": {"max_depth": 2}, )";
+  auto mean = [&](const std::string& scene, const std::string& options) {
+    test::write_text(dir.path("scene.json"), scene);
+    const test::CommandRun r = render(dir.path("scene.json") + " -o " + dir.path("out.exr") + " --spp 64" + options);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const Image image = read_image(dir.path("out.exr"));
+    double sum = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3) sum += image.rgb[i];
+    return sum / double(image.rgb.size() / 3);
+  };
+  const double meso = mean(common + R"("materials": {"tile": {"type": "bi_scale", "asset": "h.brt", "tile_size": )" +
+                               std::to_string(kTile) + R"(}},
+      "objects": [{"name": "plane", "mesh": "tiled.obj", "material": "tile"}]})",
+                           " --mode path");
+  auto displaced = [&](const std::string& height) {
+    return mean(common + R"("materials": {"white": {"type": "lambert", "albedo": [0.8, 0.8, 0.8]}},
+      "objects": [{"name": "plane", "mesh": "plane_uv.obj", "material": "white", "displacement": {"height": ")" +
+                    height + R"(", "scale": )" + std::to_string(kHeightScale * kTile) + R"(, "subdivisions": 32}}]})",
+                "");
+  };
+  const double same = displaced("h.exr"), flipped = displaced("h_flipped.exr");
+  std::printf("mean radiance: meso tile %.5g, displaced plane %.5g, displaced by the rows reversed %.5g\n", meso, same,
+              flipped);
+  EXPECT_NEAR(same, meso, 0.01 * meso);
+  EXPECT_GT(std::fabs(flipped - meso), 0.05 * meso) << "the test would not see a mirrored reading";
+}
+
 // A Lambert plane in BRT mode (the transfer's flat rank-1 object, shaded by the plugin)
 // under the SRBF light: albedo / pi times the analytic irradiance at every pixel, within
 // the transfer's reported projection and compression errors.
