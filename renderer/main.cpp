@@ -37,6 +37,7 @@ struct Options {
   std::string command_line;
   std::string scene, output, variance, env_sampling = "importance", exposure = "auto", mode;
   std::vector<std::string> references;  // one ground truth, or two at different seeds
+  std::string versus;                   // another render of the scene, to measure the distance to
   std::vector<std::string> plugin_path;
   brt::BrtModeAssets brt;
   double rotate_y = 0, orbit = 0, light_orbit = 0;
@@ -131,6 +132,18 @@ void print_errors(const std::vector<std::string>& references, const nlohmann::js
                r.contains("noise_free") ? " noise-free " + number_text(r["noise_free"]["relative"], "{:.4g}") : "");
 }
 
+void print_versus(const nlohmann::json& versus) {
+  auto units = [](const nlohmann::json& d) {
+    return d.contains("in_reference_noise") ? " (" + number_text(d["in_reference_noise"], "{:.2f}") + "x the references' noise)"
+                                            : std::string();
+  };
+  fmt::print("versus {}: relative distance {}{}\n", versus["file"].get<std::string>(),
+             number_text(versus["relative"], "{:.4g}"), units(versus));
+  if (!versus.contains("regions")) return;
+  for (const auto& [name, d] : versus["regions"].items())
+    fmt::print("  {:<12} relative distance {}{}\n", name, number_text(d["relative"], "{:.4g}"), units(d));
+}
+
 // Scenes with bi_scale materials render with their precomputed transfer unless told otherwise.
 std::string default_mode(const std::vector<brt::Material>& materials) {
   for (const brt::Material& m : materials)
@@ -168,6 +181,10 @@ int run(const Options& o) {
   if (o.no_votf && mode == "ground-truth")
     throw brt::Error("--no-votf is for --mode path and brt (the ground truth's holes are real geometry)");
   for (const std::string& r : o.references) inputs.push_back(r);
+  if (!o.versus.empty()) {
+    if (o.references.empty()) throw brt::Error("--versus " + o.versus + ": needs --reference (the scale of the distance)");
+    inputs.push_back(o.versus);
+  }
   if (!o.references.empty()) outputs.push_back(error_path);
   if (!o.variance.empty()) outputs.push_back(o.variance);
   brt::check_output_paths(inputs, outputs);
@@ -180,6 +197,8 @@ int run(const Options& o) {
   brt::Scene scene = brt::build_scene(description);
   const brt::ReferenceImages references =
       brt::read_references(o.references, description.camera.width, description.camera.height);
+  const brt::Image versus =
+      o.versus.empty() ? brt::Image{} : brt::read_versus(o.versus, description.camera.width, description.camera.height);
 
   nlohmann::json bi_scale = nlohmann::json::array();
   scene.environment.rotation_degrees += o.rotate_y;
@@ -265,6 +284,10 @@ int run(const Options& o) {
     stats["error"] = brt::reference_errors(result.mean, references);
     stats["error_image"] = error_path;
     print_errors(o.references, stats["error"], error_path);
+    if (!o.versus.empty()) {
+      stats["versus"] = brt::versus_render(result.mean, o.versus, versus, references);
+      print_versus(stats["versus"]);
+    }
   }
   stats["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string text = stats.dump(2) + "\n";
@@ -344,6 +367,10 @@ int main(int argc, char** argv) {
                  "reference image: print RMSE, PSNR and relative error, write OUT_error.exr; given twice (two "
                  "ground truths at different seeds), also the error with the references' noise taken out; per "
                  "region when the first is a brt-render image (its object_id channel)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--versus", o.versus,
+                 "another render of the scene (a baseline): with --reference, its distance from this render, relative "
+                 "to the references and in units of their noise, over the image and per region (JSON \"versus\")")
       ->check(CLI::ExistingFile);
   app.add_option("--variance", o.variance, "write the per-pixel variance of the mean to this EXR");
   app.add_option("--plugin-path", o.plugin_path,

@@ -61,6 +61,37 @@ std::vector<std::string> object_names(const std::string& path) {
   return out;
 }
 
+// The regions of the first reference (none without its ids and names).
+std::vector<ImageRegion> reference_regions(const Image& render, const ReferenceImages& references) {
+  const std::vector<float> ids = read_channel(references.paths.front(), kObjectIdChannel);
+  const std::vector<std::string> names = object_names(references.paths.front());
+  if (ids.empty() || names.empty()) return {};
+  return image_regions(ids, render.width, render.height, names, references.images.front());
+}
+
+// sqrt(sum (a - b)^2 / sum R1 R2) over a mask (every pixel when null), and the same over the
+// references' noise when there are two.
+nlohmann::json distance_json(const Image& a, const Image& b, const ReferenceImages& references,
+                             const std::vector<bool>* mask) {
+  const Image& g1 = references.images.front();
+  const Image& g2 = references.images.size() == 2 ? references.images[1] : g1;
+  double d2 = 0, norm = 0;
+  for (std::size_t p = 0; p < a.rgb.size() / 3; ++p)
+    if (!mask || (*mask)[p])
+      for (std::size_t c = 3 * p; c < 3 * p + 3; ++c) {
+        const double d = double(a.rgb[c]) - b.rgb[c];
+        d2 += d * d;
+        norm += double(g1.rgb[c]) * g2.rgb[c];
+      }
+  const double relative = norm > 0 ? std::sqrt(d2 / norm) : std::nan("");
+  nlohmann::json out = {{"relative", finite_or_string(relative)}};
+  if (references.images.size() == 2) {
+    const double noise = noise_free_error(a, g1, g2, mask).reference_noise;
+    out["in_reference_noise"] = finite_or_string(noise > 0 ? relative / noise : std::nan(""));
+  }
+  return out;
+}
+
 }  // namespace
 
 ReferenceImages read_references(const std::vector<std::string>& paths, int width, int height) {
@@ -84,17 +115,36 @@ nlohmann::json reference_errors(const Image& render, const ReferenceImages& refe
   nlohmann::json out = {{"rmse", e.rmse}, {"psnr", finite_or_string(e.psnr)}, {"relative", e.relative}};
   const bool two = references.images.size() == 2;
   if (two) out["noise_free"] = noise_free_json(noise_free_error(render, g1, references.images[1]));
-  const std::vector<float> ids = read_channel(references.paths.front(), kObjectIdChannel);
-  const std::vector<std::string> names = object_names(references.paths.front());
-  if (ids.empty() || names.empty()) return out;
+  const std::vector<ImageRegion> found = reference_regions(render, references);
+  if (found.empty()) return out;
   nlohmann::json regions = nlohmann::json::object();
-  for (const ImageRegion& r : image_regions(ids, render.width, render.height, names, g1)) {
+  for (const ImageRegion& r : found) {
     nlohmann::json entry = {{"pixels", r.pixels},
                             {"relative", finite_or_string(masked_relative(render, g1, r.mask))},
                             {"mean_ratio", finite_or_string(mean_ratio(render, g1, r.mask))}};
     if (two) entry["noise_free"] = noise_free_json(noise_free_error(render, g1, references.images[1], &r.mask));
     regions[r.name] = entry;
   }
+  out["regions"] = regions;
+  return out;
+}
+
+Image read_versus(const std::string& path, int width, int height) {
+  Image other = read_image(path);
+  if (other.width != width || other.height != height)
+    throw Error(
+        fmt::format("{}: --versus image is {}x{}, the scene renders {}x{}", path, other.width, other.height, width, height));
+  return other;
+}
+
+nlohmann::json versus_render(const Image& render, const std::string& other_path, const Image& other,
+                             const ReferenceImages& references) {
+  nlohmann::json out = distance_json(render, other, references, nullptr);
+  out["file"] = other_path;
+  const std::vector<ImageRegion> found = reference_regions(render, references);
+  if (found.empty()) return out;
+  nlohmann::json regions = nlohmann::json::object();
+  for (const ImageRegion& r : found) regions[r.name] = distance_json(render, other, references, &r.mask);
   out["regions"] = regions;
   return out;
 }

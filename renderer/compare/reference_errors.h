@@ -26,6 +26,16 @@ ReferenceImages read_references(const std::vector<std::string>& paths, int width
 // first reference's) and noise-free error.
 nlohmann::json reference_errors(const Image& render, const ReferenceImages& references);
 
+// brt-render --versus OTHER: how far the render lies from another render of the scene (a
+// baseline from the method it leaves something out of), over the whole image and per
+// region of the references: "relative" = sqrt(sum (OUT - OTHER)^2 / sum R1 R2) (R1 R2: R1^2
+// with one reference), and with two references "in_reference_noise", that divided by the
+// references' own noise (reference_noise above): a baseline that visibly differs is 3 or more.
+// read_versus reads OTHER, refusing a size other than width x height (naming the file).
+Image read_versus(const std::string& path, int width, int height);
+nlohmann::json versus_render(const Image& render, const std::string& other_path, const Image& other,
+                             const ReferenceImages& references);
+
 // The channels brt-render adds to its image and the attribute naming their ids.
 inline const char* const kObjectIdChannel = "object_id";
 inline const char* const kDepthChannel = "Z";

@@ -94,7 +94,7 @@ def write(report_dir, results, grids, stability_rows, plan_notes, title, made_by
         if regions:
             names, rows, _ = regions
             parts.append("<h3>Error per region (noise-free; mean ratio to the ground truth in brackets; for a "
-                         "baseline, its error minus BRT's in units of the ground truths' noise)</h3>")
+                         "baseline, its distance from BRT's render in units of the ground truths' noise)</h3>")
             parts.append(_table(["render"] + names, rows))
         environments = r.environment_rows()
         if environments:

@@ -266,7 +266,9 @@ class ScenePlan:
 
     # -- renders --------------------------------------------------------------------------
     def _render(self, role, why, scene_file, args, spp, reference=True, kind="render", cost=1e-6,
-                references=("ground_truth", "ground_truth_2")):
+                references=("ground_truth", "ground_truth_2"), versus=None):
+        """A render step; `versus`: the role of the render a baseline is measured against (its
+        distance from it in units of the ground truths' noise)."""
         out = self.path("renders", f"{role}.exr")
         w, h = self.facts["camera"]["resolution"]
         argv = ["brt-render", "-q", scene_file, "-o", out, "--spp", str(spp)] + args
@@ -275,6 +277,9 @@ class ScenePlan:
             for gt in references:
                 argv += ["--reference", self.renders[gt]]
                 inputs.append(self.renders[gt])
+        if versus:
+            argv += ["--versus", self.renders[versus]]
+            inputs.append(self.renders[versus])
         self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
                  estimate=1 + w * h * spp * cost, scene=scene_file)
         self.renders[role] = out
@@ -314,7 +319,8 @@ class ScenePlan:
             scene_file = self.material_scene(variant[9:]) if variant.startswith("material_") else self.scene
             brt = self.brt_args(variant)
             why = f"BRT with the {variant} transfer"
-            self._render(f"brt_{variant}", why + " (error)", scene_file, brt, s["brt_spp"], cost=2e-7)
+            self._render(f"brt_{variant}", why + " (error)", scene_file, brt, s["brt_spp"], cost=2e-7,
+                         versus="brt_cta" if variant == "no_meso_visibility" else None)
             self._render(f"brt_{variant}_1spp", why + " at 1 spp (error and time of one frame)", scene_file, brt, 1,
                          cost=2e-7)
             frames = ["--frames", str(s["fps_frames"]), "--orbit", "360"]
@@ -326,13 +332,13 @@ class ScenePlan:
                              brt + frames + ["--visibility-aa"], 1, reference=False, cost=3e-7 * s["fps_frames"])
                 if "no_votf" in s["variants"]:
                     self._render("brt_no_votf", "baseline: BRT without the VOTF (no holes, no silhouettes)",
-                                 self.scene, brt + ["--no-votf"], s["brt_spp"], cost=2e-7)
+                                 self.scene, brt + ["--no-votf"], s["brt_spp"], cost=2e-7, versus="brt_cta")
                 self._render("brt_cta_aa", "BRT with visibility anti-aliasing (error)",
                              self.scene, brt + ["--visibility-aa"], s["brt_spp"], cost=3e-7)
                 if s["sharp_lights"] > 0:
                     self._render("brt_no_sharp_lights", "baseline: BRT with all the light through the transfer "
                                  "(no traced sharp lights)", self.scene, self.brt_args("cta", sharp=False),
-                                 s["brt_spp"], cost=2e-7)
+                                 s["brt_spp"], cost=2e-7, versus="brt_cta")
 
     # -- more environments: the same scene and transfer under other lighting ---------------
     def _environment_steps(self):
@@ -362,7 +368,7 @@ class ScenePlan:
             if self.s["sharp_lights"] > 0:
                 self._render(environment_role(name, "brt_no_sharp_lights"), f"BRT under '{name}' without traced sharp lights",
                              scene_file, self.brt_args("cta", lighting, sharp=False), self.s["brt_spp"], cost=2e-7,
-                             references=gts)
+                             references=gts, versus=environment_role(name, "brt"))
             self.environments.append(name)
 
 

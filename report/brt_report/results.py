@@ -23,9 +23,11 @@ def render_stats(path):
         return None
     error = j.get("error", {})
     noise_free = error.get("noise_free", {})
+    versus = j.get("versus", {}).get("regions", {})
     regions = {name: {"error": _number(r.get("noise_free", {}).get("relative", r.get("relative"))),
                       "mean_ratio": _number(r.get("mean_ratio")), "pixels": r.get("pixels"),
-                      "reference_noise": _number(r.get("noise_free", {}).get("reference_noise"))}
+                      "reference_noise": _number(r.get("noise_free", {}).get("reference_noise")),
+                      "versus_in_noise": _number(versus.get(name, {}).get("in_reference_noise"))}
                for name, r in error.get("regions", {}).items()}
     return {"error": _number(noise_free.get("relative", error.get("relative"))),
             "plain_error": error.get("relative"), "reference_noise": _number(noise_free.get("reference_noise")),
@@ -211,18 +213,16 @@ def _err(x):
 
 
 def region_table(result):
-    """The errors per region: (region names, rows of cells), one row per render of the
-    decomposition (noise-free error, mean ratio to the ground truth in brackets), after a row
-    of the ground truths' own noise per region. A baseline's cell adds how far its error lies
-    from BRT's in units of that noise: the issue's test of a baseline that visibly differs is
-    at least 3 (+: the baseline is further from the ground truth). None without regions."""
+    """The errors per region: (region names, rows of cells, pixels per region), one row per
+    render of the decomposition (noise-free error, mean ratio to the ground truth in
+    brackets), after a row of the ground truths' own noise per region. A baseline's cell adds
+    its distance from BRT's render (brt-render --versus) in units of that noise: a baseline
+    that visibly differs is at least 3. None without regions."""
     rows = [(row["what"], row["role"], result.renders[row["role"]]["regions"]) for row in result.decomposition()
             if row["role"] and result.renders.get(row["role"]) and result.renders[row["role"]].get("regions")]
     if not rows:
         return None
     names = sorted({n for _, _, regions in rows for n in regions})
-    brt = result.renders.get("brt_cta", {}) or {}
-    brt_regions = brt.get("regions", {})
     noise = {n: next((reg[n]["reference_noise"] for _, _, reg in rows if reg.get(n, {}).get("reference_noise")), None)
              for n in names}
     table = [["the ground truths' own noise"] + [_err(noise[n]) for n in names]]
@@ -234,9 +234,8 @@ def region_table(result):
                 cells.append("")
                 continue
             cell = f"{_err(r['error'])} ({r['mean_ratio']:.3f})"
-            mine = brt_regions.get(n, {}).get("error")
-            if role.startswith("brt_no_") and mine is not None and noise[n]:
-                cell += f" [{(r['error'] - mine) / noise[n]:+.1f}× noise]"
+            if r.get("versus_in_noise") is not None:
+                cell += f" [{r['versus_in_noise']:.1f}× noise from BRT]"
             cells.append(cell)
         table.append([what] + cells)
     pixels = rows[0][2]
@@ -250,7 +249,7 @@ def _regions_markdown(result):
     names, rows, pixels = t
     out = io.StringIO()
     out.write(f"### {result.name}: error per region (noise-free relative error, and mean ratio to the ground "
-              "truth; baselines: their error minus BRT's in units of the ground truths' noise)\n\n| render | "
+              "truth; baselines: their distance from BRT's render in units of the ground truths' noise)\n\n| render | "
               + " | ".join(names) + " |\n|---|" + "---|" * len(names) + "\n")
     for row in rows:
         out.write("| " + " | ".join(row) + " |\n")

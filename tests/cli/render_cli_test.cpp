@@ -121,6 +121,49 @@ TEST_F(RenderCli, ComparesWithTwoReferencesWithoutTheirNoiseAndPerRegion) {
   EXPECT_EQ(stats["second_reference"], dir.path("g2.exr"));
 }
 
+// --versus: a render's distance from another render of the scene (a baseline), relative to
+// the two references and in units of their noise, over the image and per region; computed
+// here from the files. Without a reference, or of another size, it is refused.
+TEST_F(RenderCli, MeasuresTheDistanceFromAnotherRenderInUnitsOfTheReferencesNoise) {
+  for (const std::string seed : {"1", "2", "3"})
+    ASSERT_EQ(
+        run(dir.path("scene.json") + " -o " + dir.path("g" + seed + ".exr") + " --spp 8 --seed " + seed).exit_code, 0);
+  const std::string refs = " --reference " + dir.path("g1.exr") + " --reference " + dir.path("g2.exr");
+  const CliRun r = run(dir.path("scene.json") + " -o " + dir.path("c.exr") + " --spp 2 --seed 4" + refs +
+                       " --versus " + dir.path("g3.exr"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("versus " + dir.path("g3.exr") + ": relative distance"), std::string::npos) << r.output;
+  std::ifstream stats_file(dir.path("c.json"));
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  const nlohmann::json& versus = stats["versus"];
+  const Image c = read_image(dir.path("c.exr")), g1 = read_image(dir.path("g1.exr")), g2 = read_image(dir.path("g2.exr")),
+              other = read_image(dir.path("g3.exr"));
+  double d2 = 0, norm = 0;
+  for (std::size_t i = 0; i < c.rgb.size(); ++i) {
+    d2 += (double(c.rgb[i]) - other.rgb[i]) * (double(c.rgb[i]) - other.rgb[i]);
+    norm += double(g1.rgb[i]) * g2.rgb[i];
+  }
+  EXPECT_NEAR(versus["relative"].get<double>(), std::sqrt(d2 / norm), 1e-9);
+  EXPECT_NEAR(versus["in_reference_noise"].get<double>(),
+              std::sqrt(d2 / norm) / noise_free_error(c, g1, g2).reference_noise, 1e-9);
+  EXPECT_EQ(versus["file"], dir.path("g3.exr"));
+  ASSERT_TRUE(versus.contains("regions")) << versus.dump();
+  EXPECT_EQ(versus["regions"].size(), stats["error"]["regions"].size());
+  EXPECT_GT(versus["regions"]["silhouette"]["relative"].get<double>(), 0);
+
+  const CliRun alone = run(dir.path("scene.json") + " -o " + dir.path("d.exr") + " --versus " + dir.path("g3.exr"));
+  EXPECT_NE(alone.exit_code, 0);
+  EXPECT_NE(alone.output.find("--versus " + dir.path("g3.exr") + ": needs --reference"), std::string::npos)
+      << alone.output;
+  write_image(Image(4, 4), dir.path("small.exr"));
+  const CliRun small = run(dir.path("scene.json") + " -o " + dir.path("d.exr") + refs + " --versus " + dir.path("small.exr"));
+  EXPECT_NE(small.exit_code, 0);
+  EXPECT_NE(small.output.find(dir.path("small.exr") + ": --versus image is 4x4, the scene renders 24x16"),
+            std::string::npos)
+      << small.output;
+  EXPECT_FALSE(exists(dir.path("d.exr")));
+}
+
 TEST_F(RenderCli, BadInputIsRefusedAndLeavesNoOutput) {
   write_scene("typo.json", R"("material": "white", "colour": [1, 0, 0])");
   write_scene("missing.json", R"("material": "white", "transform": {"scale": "big"})");

@@ -131,20 +131,21 @@ class ReportPipeline(unittest.TestCase):
         self.assertIn("env.low_sun.ground_truth_2.exr", low["command_line"])
         self.assertIn(f"| low_sun | {low['error']['noise_free']['reference_noise']:.4f} |", dec)
         self.assertIn(f"| {low['error']['noise_free']['relative']:.4f}", dec)
-        # Per region: the ground truths' own noise, and each baseline's distance from BRT in
-        # units of it, from the renders' JSON.
+        # Per region: the ground truths' own noise, and each baseline's distance from BRT's
+        # render in units of it (brt-render --versus), from the renders' JSON.
         regions = {}
         for role in ("brt_cta", "brt_no_votf"):
             with open(os.path.join(self.out, "work", "tiny", "renders", role + ".json")) as f:
-                regions[role] = json.load(f)["error"]["regions"]
+                regions[role] = json.load(f)
+        versus = regions["brt_no_votf"]["versus"]
+        self.assertTrue(versus["file"].endswith("brt_cta.exr"), versus)
+        regions = {role: j["error"]["regions"] for role, j in regions.items()}
         names = sorted(regions["brt_cta"])
         self.assertIn("plane", names)
         noise = [regions["brt_cta"][n]["noise_free"]["reference_noise"] for n in names]
         self.assertIn("| the ground truths' own noise | " + " | ".join(f"{x:.4f}" for x in noise) + " |", dec)
-        gap = (regions["brt_no_votf"]["plane"]["noise_free"]["relative"]
-               - regions["brt_cta"]["plane"]["noise_free"]["relative"]) / noise[names.index("plane")]
         line = [l for l in dec.splitlines() if l.startswith("| baseline: BRT without the VOTF |")][-1]
-        self.assertIn(f"[{gap:+.1f}× noise]", line)
+        self.assertIn(f"[{versus['regions']['plane']['in_reference_noise']:.1f}× noise from BRT]", line)
 
     def test_index_loads_every_image_in_headless_chromium(self):
         self.assertEqual(self.code, 0, self.first)
