@@ -45,7 +45,7 @@ LightBasis::LightBasis(const MaterialAsset& material) : btf_(material.btf.model)
   }
 }
 
-void LightBasis::evaluate(Vec3 light, float* out) const {
+void LightBasis::evaluate(Vec3 light, float* out, const std::vector<char>* clusters) const {
   const bool lower = sides_.size() == 2 && light.y < 0;
   const Side& side = sides_[lower ? 1 : 0];
   const Vec3 seen = lower ? Vec3{light.x, -light.y, light.z} : light;
@@ -58,6 +58,7 @@ void LightBasis::evaluate(Vec3 light, float* out) const {
     fade = height > 0 ? std::min(1.0, std::max(0.0, seen.y) / height) : 0.0;
   }
   for (std::size_t c = 0; c < btf_.clusters.size(); ++c) {
+    if (clusters && !(*clusters)[c]) continue;
     const Factor& u = btf_.clusters[c].factors[0];
     float* row = out + offset_[c];
     for (std::size_t i = 0; i < u.cols; ++i) {

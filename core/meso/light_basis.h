@@ -32,7 +32,10 @@ class LightBasis {
   explicit LightBasis(const MaterialAsset& material);
   std::size_t size() const { return size_; }
   std::size_t offset(std::size_t cluster) const { return offset_[cluster]; }
-  void evaluate(Vec3 light, float* out) const;
+  // `clusters`: when given, only the rows of the clusters it marks are written (a shading
+  // that reads a few clusters' rows, as a sharp light's).
+  void evaluate(Vec3 light, float* out, const std::vector<char>* clusters = nullptr) const;
+  std::size_t cluster_count() const { return offset_.size(); }
 
  private:
   // Light directions interpolated together: all of them, or those on one side of the

@@ -189,6 +189,57 @@ void LightWeightTable::light_weights(const DirectionWeights& wv, double s, doubl
   for (std::size_t i = 0; i < sum.size(); ++i) weights[i] = static_cast<float>(sum[i]);
 }
 
+Rgb LightWeightTable::btf(const float* basis, const DirectionWeights& wv, double s, double t,
+                          EvaluationScratch& scratch) const {
+  double rgb[3] = {0, 0, 0};
+  if (table_.empty()) {  // contracted lookups: every row
+    std::vector<float>& weights = scratch.weights;
+    weights.resize(3 * basis_.size());
+    light_weights(wv, s, t, weights.data(), scratch);
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (std::size_t k = 0; k < basis_.size(); ++k) rgb[ch] += double(basis[k]) * weights[ch * basis_.size() + k];
+    return {rgb[0], rgb[1], rgb[2]};
+  }
+  const Texels k = bilinear_texels(s, t, m_.width, m_.height);
+  for (int v = 0; v < 3; ++v)
+    for (int c = 0; c < 4; ++c) {
+      const double w = wv.weight[v] * k.w[c];
+      if (!(w > 0)) continue;
+      const std::size_t view = wv.index[v];
+      const float* row = &table_[view_start_[view] + (k.y[c] * std::size_t(m_.width) + k.x[c]) * 3 * view_used_[view]];
+      for (std::size_t ch = 0; ch < 3; ++ch) {
+        double dot = 0;
+        for (const auto& [begin, end] : view_rows_[view]) {
+          for (std::size_t j = 0; j < end - begin; ++j) dot += double(basis[begin + j]) * row[j];
+          row += end - begin;
+        }
+        rgb[ch] += w * dot;
+      }
+    }
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
+Rgb LightWeightTable::shaded_btf(Vec3 light, EvaluationScratch& scratch) const {
+  scratch.clusters.assign(basis_.cluster_count(), 0);
+  for (int g = 0; g < scratch.groups; ++g)
+    for (const auto& [begin, end] : view_rows_[scratch.group_view[g]])
+      for (std::size_t c = 0; c < basis_.cluster_count(); ++c)
+        if (basis_.offset(c) >= begin && basis_.offset(c) < end) scratch.clusters[c] = 1;
+  scratch.basis.resize(basis_.size());
+  basis_.evaluate(light, scratch.basis.data(), &scratch.clusters);
+  const float* basis = scratch.basis.data();
+  double rgb[3] = {0, 0, 0};
+  for (int g = 0; g < scratch.groups; ++g) {
+    const float* row = scratch.group_rows[g].data();
+    for (std::size_t ch = 0; ch < 3; ++ch)
+      for (const auto& [begin, end] : view_rows_[scratch.group_view[g]]) {
+        rgb[ch] += dot(row, basis + begin, end - begin);
+        row += end - begin;
+      }
+  }
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
 Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, const float* const corners[3],
                             const double corner_weights[3], double footprint, EvaluationScratch& scratch) const {
   std::vector<float>& incident = scratch.incident;
@@ -202,6 +253,7 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
       incident[i] = cw[0] * corners[0][i] + cw[1] * corners[1][i] + cw[2] * corners[2][i];
   };
   double sum[3] = {0, 0, 0};
+  scratch.groups = 0;
   if (table_.empty()) {  // contracted lookups: every row
     weights.resize(3 * basis_.size());
     light_weights(wv, s, t, weights.data(), scratch);
@@ -235,6 +287,8 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
       for (std::size_t i = 0; i < 3 * used; ++i) rows[i] += w * from_bfloat16(row[i]);
     }
   }
+  scratch.groups = groups;
+  std::copy_n(group_view, groups, scratch.group_view);
   for (int g = 0; g < groups; ++g) {
     const auto& ranges = view_rows_[group_view[g]];
     for (std::size_t ch = 0; ch < 3; ++ch)

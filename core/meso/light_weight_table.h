@@ -22,6 +22,11 @@ namespace brt {
 struct EvaluationScratch {
   std::vector<double> sum;
   std::vector<float> basis, weights, incident, group_rows[3];
+  std::vector<char> clusters;  // shaded_btf: the clusters whose light basis rows it reads
+  // What the last shade() blended: `groups` view-sample groups (0: none, shade contracted
+  // the model), group g's rows in group_rows[g] for the rows of view sample group_view[g].
+  int groups = 0;
+  std::size_t group_view[3] = {0, 0, 0};
 };
 
 class LightWeightTable {
@@ -35,6 +40,14 @@ class LightWeightTable {
   // `weights` gets 3 * basis size: views interpolated, texels bilinear.
   void light_weights(const DirectionWeights& view, double s, double t, float* weights,
                      EvaluationScratch& scratch) const;
+  // B(light, view, s, t) for the light basis at a light (LightBasis::evaluate): the weights
+  // dotted with it, reading only the rows of the view samples' clusters (a sharp light's
+  // BTF per hit: no array of every row to clear, fill and dot).
+  Rgb btf(const float* basis, const DirectionWeights& view, double s, double t, EvaluationScratch& scratch) const;
+  // B(light, ...) from the weights the last shade() on `scratch` blended (its view, texels
+  // and mip level): a sharp light at a hit the transfer just shaded costs the light basis of
+  // the clusters read and a dot product. Only when scratch.groups > 0.
+  Rgb shaded_btf(Vec3 light, EvaluationScratch& scratch) const;
   // The weights dotted with incident light per basis row interpolated over a triangle's
   // corners (MaterialEvaluator::shade), reading only the rows of the view samples' clusters.
   Rgb shade(const DirectionWeights& view, double s, double t, const float* const corners[3],

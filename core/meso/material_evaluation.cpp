@@ -18,15 +18,15 @@ Rgb MaterialEvaluator::located_btf(Vec3 light, const DirectionWeights& view, dou
   // The factored form, light basis . light weights: the same interpolation of the same
   // model (it is linear in the light factor), one table lookup per view sample and texel
   // instead of 36 reconstructions (the path tracer's bi-scale mode evaluates it per vertex).
-  const std::size_t n = basis_.size();
-  scratch.basis.resize(n);
-  scratch.weights.resize(3 * n);
+  scratch.basis.resize(basis_.size());
   basis_.evaluate(light, scratch.basis.data());
-  light_weights(view, s, t, scratch.weights.data(), scratch);
-  double rgb[3] = {0, 0, 0};
-  for (int ch = 0; ch < 3; ++ch)
-    for (std::size_t k = 0; k < n; ++k) rgb[ch] += double(scratch.basis[k]) * scratch.weights[ch * n + k];
-  return {rgb[0], rgb[1], rgb[2]};
+  return weights_.btf(scratch.basis.data(), view, s, t, scratch);
+}
+
+Rgb MaterialEvaluator::shaded_btf(Vec3 light, const DirectionWeights& view, double s, double t,
+                                  EvaluationScratch& scratch) const {
+  if (scratch.groups == 0) return located_btf(light, view, s, t, scratch);
+  return weights_.shaded_btf(light, scratch);
 }
 
 }  // namespace brt

@@ -107,6 +107,10 @@ class MaterialEvaluator {
     return located_btf(light, view_weights(view), s, t, scratch);
   }
   Rgb located_btf(Vec3 light, const DirectionWeights& view, double s, double t, EvaluationScratch& scratch) const;
+  // After shade(view, s, t, ...) on `scratch`: the BTF for a light from the light weights
+  // that shade blended (the same view samples, texels and mip level), or located_btf when
+  // it had none to keep (a material without a weight table).
+  Rgb shaded_btf(Vec3 light, const DirectionWeights& view, double s, double t, EvaluationScratch& scratch) const;
 
  private:
   const MaterialAsset& m_;

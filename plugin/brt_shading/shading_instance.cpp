@@ -395,7 +395,7 @@ Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const 
   const SurfacePoint& p = located->point;  // eval()'s steps, the view already located
   const Vec3 l = to_tile_frame(light, p.tangent, p.normal, p.handedness);
   if (!(l.y > 0 || (l.y < 0 && evaluator_->lit_from_below()))) return {0, 0, 0};
-  const Rgb f = evaluator_->located_btf(l, located->view, p.s, p.t, thread_scratch());
+  const Rgb f = evaluator_->shaded_btf(l, located->view, p.s, p.t, thread_scratch());
   return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};
 }
 

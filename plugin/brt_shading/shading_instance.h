@@ -159,8 +159,10 @@ class ShadingInstance {
   void turn_lighting(const float rotation[9]);
   // What the sharp lights add at a hit seen from `view`: each unshadowed contribution,
   // then one batched occlusion query for them all. `located`: the hit's surface point and
-  // tile-frame view weights when shade() has them for the side eval() would use (saves
-  // locating them again, a third of a sharp light's cost).
+  // tile-frame view weights, when shade() has just shaded the transfer there for the side
+  // eval() would use: the sharp lights' BTF then comes from the light weights that shading
+  // blended on this thread's scratch (its view samples, texels and mip level), a dot
+  // product per light instead of a second lookup (MaterialEvaluator::shaded_btf).
   struct Located {
     SurfacePoint point;
     DirectionWeights view;

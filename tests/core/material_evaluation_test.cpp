@@ -291,6 +291,21 @@ TEST_F(MaterialEvaluation, LightBasisTimesLightWeightsIsTheBtf) {
       ASSERT_NEAR(product, want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
       ASSERT_NEAR(got_rgb[ch], want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
     }
+    // A sharp light's BTF from the weights the last shade blended (bfloat16, the rows of the
+    // view's clusters only, their light basis alone evaluated), and without a table the
+    // lookup itself.
+    e.shade(view, s, t, corners, cw, 0, work);
+    const Rgb from_shade = e.shaded_btf(light, e.view_weights(view), s, t, work);
+    untabulated.shade(view, s, t, corners, cw, 0, work);
+    const Rgb from_contracted = untabulated.shaded_btf(light, untabulated.view_weights(view), s, t, work);
+    const double shade_rgb[3] = {from_shade.r, from_shade.g, from_shade.b},
+                 contracted_rgb[3] = {from_contracted.r, from_contracted.g, from_contracted.b};
+    for (int ch = 0; ch < 3; ++ch) {
+      double magnitude = 0;
+      for (std::size_t i = 0; i < n; ++i) magnitude += std::fabs(double(basis[i]) * weights[ch * n + i]);
+      ASSERT_NEAR(shade_rgb[ch], want_rgb[ch], kBfloat16Epsilon * magnitude + 1e-5) << k << " " << ch;
+      ASSERT_NEAR(contracted_rgb[ch], want_rgb[ch], 1e-5 + 1e-4 * std::fabs(want_rgb[ch])) << k << " " << ch;
+    }
   }
 }
 
