@@ -9,6 +9,9 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include "core/asset/lighting_asset.h"
 #include "core/json/json_fields.h"
@@ -30,6 +33,19 @@ std::string resolved(const std::string& path, const std::string& base_dir) {
 // The CRC-32 `brt-compress transfer` records for a mesh (mesh_crc): its world positions, then indices.
 std::uint32_t view_crc(const brt_mesh_view& m) {
   return mesh_arrays_crc32(m.positions, std::size_t(m.vertex_count) * 3, m.indices, std::size_t(m.triangle_count) * 3);
+}
+
+// A transfer file read once per process and shared by the instances that name it: a scene
+// has an instance per material, and each used to hold its own copy of every object's
+// transfer (twice the memory and load time with two materials). Freed with the last user.
+std::shared_ptr<const TransferAsset> shared_transfer(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const TransferAsset>> read;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (std::shared_ptr<const TransferAsset> kept = read[path].lock()) return kept;
+  auto asset = std::make_shared<const TransferAsset>(read_transfer_asset(path));
+  read[path] = asset;
+  return asset;
 }
 
 // The evaluator's scratch on this render thread: the host calls shade and eval from its
@@ -96,15 +112,15 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     evaluator_ = std::make_unique<MaterialEvaluator>(material_);
   }
   if (path_) return;
-  transfer_ = read_transfer_asset(transfer_path_);
-  if (transfer_.first_order != 0)
+  transfer_ = shared_transfer(transfer_path_);
+  if (transfer_->first_order != 0)
     throw Error(transfer_path_ + ": a transfer of the bounces only (transfer --indirect) is an \"indirect_transfer\", not the "
                                  "scene's transfer");
   if (!scene_objects.empty()) check_same_objects(scene_objects);
   map_lighting_ = read_lighting_asset(lighting_path).lobes;
   for (Lobe& l : map_lighting_) l.weight = lighting_scale * l.weight;  // as the host scales the map
   if (host_ && max_sharp > 0) {
-    LightingSplit split = split_sharp_lights(map_lighting_, transfer_.srbf_bandwidth, max_sharp);
+    LightingSplit split = split_sharp_lights(map_lighting_, transfer_->srbf_bandwidth, max_sharp);
     double sharp = 0, all = 0;
     for (const SharpLight& l : split.sharp) sharp += luminance(l.irradiance);
     for (const Lobe& l : map_lighting_) all += luminance(gaussian_srbf_integral(l.bandwidth) * l.weight);
@@ -112,14 +128,14 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
     map_lighting_ = std::move(split.smooth);
     if (!indirect_transfer_path_.empty()) {
       map_sharp_lobes_ = std::move(split.sharp_lobes);
-      indirect_transfer_ = read_transfer_asset(indirect_transfer_path_);
-      if (indirect_transfer_.first_order != 1 || indirect_transfer_.bounces != transfer_.bounces ||
-          indirect_transfer_.srbf_level != transfer_.srbf_level)
+      indirect_transfer_ = shared_transfer(indirect_transfer_path_);
+      if (indirect_transfer_->first_order != 1 || indirect_transfer_->bounces != transfer_->bounces ||
+          indirect_transfer_->srbf_level != transfer_->srbf_level)
         throw Error(fmt::format("{}: expected the bounces only (brt-compress transfer --indirect) with the "
                                 "transfer's {} bounce(s) at its SRBF set ({} lobes); it has orders {}..{} at {} lobes",
-                                indirect_transfer_path_, transfer_.bounces, icosphere_size(transfer_.srbf_level),
-                                indirect_transfer_.first_order, indirect_transfer_.bounces,
-                                icosphere_size(indirect_transfer_.srbf_level)));
+                                indirect_transfer_path_, transfer_->bounces, icosphere_size(transfer_->srbf_level),
+                                indirect_transfer_->first_order, indirect_transfer_->bounces,
+                                icosphere_size(indirect_transfer_->srbf_level)));
     }
     const std::string line = fmt::format("{} sharp light(s) with traced shadows, {:.1f} % of the lighting's energy",
                                          map_sharp_.size(), all > 0 ? 100 * sharp / all : 0.0);
@@ -151,12 +167,12 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
     store(mesh_id, std::move(b), m);
     return;
   }
-  std::size_t object = transfer_.objects.size();
-  for (std::size_t o = 0; o < transfer_.objects.size(); ++o)
-    if (transfer_.objects[o].name == name) object = o;
-  if (object == transfer_.objects.size())
+  std::size_t object = transfer_->objects.size();
+  for (std::size_t o = 0; o < transfer_->objects.size(); ++o)
+    if (transfer_->objects[o].name == name) object = o;
+  if (object == transfer_->objects.size())
     throw Error(fmt::format("{}: no transfer for object '{}'", transfer_path_, name));
-  const TransferObjectAsset& t = transfer_.objects[object];
+  const TransferObjectAsset& t = transfer_->objects[object];
   if (t.vertex_count != m.vertex_count || t.mesh_crc != view_crc(m))
     throw Error(
         fmt::format("{}: object '{}': the transfer was made for another mesh ({} vertices, CRC-32 {:08x}; this "
@@ -170,16 +186,16 @@ void ShadingInstance::bind(std::uint32_t mesh_id, const brt_mesh_view& m) {
   BoundMesh b;
   b.indices.assign(m.indices, m.indices + 3 * std::size_t(m.triangle_count));
   if (!lambert()) bind_surface(b, m);
-  b.radiance = std::make_unique<VertexRadiance>(transfer_, object);
-  if (!indirect_transfer_.objects.empty()) {
-    std::size_t indirect = indirect_transfer_.objects.size();
-    for (std::size_t o = 0; o < indirect_transfer_.objects.size(); ++o)
-      if (indirect_transfer_.objects[o].name == name) indirect = o;
-    if (indirect == indirect_transfer_.objects.size() || indirect_transfer_.objects[indirect].mesh_crc != t.mesh_crc ||
-        indirect_transfer_.objects[indirect].material_crc != t.material_crc)
+  b.radiance = std::make_unique<VertexRadiance>(*transfer_, object);
+  if (indirect_transfer_) {
+    std::size_t indirect = indirect_transfer_->objects.size();
+    for (std::size_t o = 0; o < indirect_transfer_->objects.size(); ++o)
+      if (indirect_transfer_->objects[o].name == name) indirect = o;
+    if (indirect == indirect_transfer_->objects.size() || indirect_transfer_->objects[indirect].mesh_crc != t.mesh_crc ||
+        indirect_transfer_->objects[indirect].material_crc != t.material_crc)
       throw Error(fmt::format("{}: no transfer of object '{}' as the transfer has it (same mesh and material)",
                               indirect_transfer_path_, name));
-    b.sharp_indirect = std::make_unique<VertexRadiance>(indirect_transfer_, indirect);
+    b.sharp_indirect = std::make_unique<VertexRadiance>(*indirect_transfer_, indirect);
   }
   relight(b);
   store(mesh_id, std::move(b), m);
@@ -257,14 +273,14 @@ void ShadingInstance::check_bi_scale(const TransferObjectAsset& t, const brt_mes
 // bounce light are in the others' transfers): a scene with an object more or less renders
 // light that is not there. The host says which objects its scene has.
 void ShadingInstance::check_same_objects(const std::vector<std::string>& scene_objects) const {
-  for (const TransferObjectAsset& t : transfer_.objects)
+  for (const TransferObjectAsset& t : transfer_->objects)
     if (std::find(scene_objects.begin(), scene_objects.end(), t.name) == scene_objects.end())
       throw Error(
           fmt::format("{}: the transfer has object '{}', which the scene does not: it was made for another "
                       "scene (make it again for this one)",
                       transfer_path_, t.name));
   for (const std::string& name : scene_objects)
-    if (std::none_of(transfer_.objects.begin(), transfer_.objects.end(),
+    if (std::none_of(transfer_->objects.begin(), transfer_->objects.end(),
                      [&](const TransferObjectAsset& t) { return t.name == name; }))
       throw Error(
           fmt::format("{}: the scene has object '{}', which the transfer was not made with (its shadows and "

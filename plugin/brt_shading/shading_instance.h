@@ -185,11 +185,13 @@ class ShadingInstance {
   std::uint32_t material_crc_ = 0;
   MaterialAsset material_;
   std::unique_ptr<MaterialEvaluator> evaluator_;
-  TransferAsset transfer_;
+  // Shared by the instances that read the same file (one per material of a scene): read
+  // once per process, never modified.
+  std::shared_ptr<const TransferAsset> transfer_;
   LobeSet map_lighting_, lighting_;                 // as fitted to the map (its smooth part); turned to world space
   std::vector<SharpLight> map_sharp_, sharp_;       // the sharp part: as fitted; turned
   LobeSet map_sharp_lobes_, sharp_lobes_;           // the lobes it was made of (with an indirect transfer)
-  TransferAsset indirect_transfer_;                 // empty without one
+  std::shared_ptr<const TransferAsset> indirect_transfer_;  // null without one
   std::string indirect_transfer_path_;
   const brt_host_services* host_ = nullptr;
   float frame_rotation_[9] = {};                    // what lighting_ is turned by (row-major)
