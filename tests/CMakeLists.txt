@@ -85,7 +85,7 @@ target_link_libraries(brt_renderer_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
   BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_renderer_tests test_checker test_layers test_needs test_bad_abi test_old_abi test_no_entry
-  test_abi_1_0 test_abi_1_1 test_abi_1_2 test_abi_1_3 test_abi_1_4 test_abi_1_5 test_abi_1_6)
+  test_abi_1_0 test_abi_1_1 test_abi_1_2 test_abi_1_3 test_abi_1_4 test_abi_1_5 test_abi_1_6 test_abi_1_7)
 gtest_discover_tests(brt_renderer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_render_cli_tests cli/render_cli_test.cpp renderer/render_helpers.cpp)

@@ -54,7 +54,11 @@ void accept_hits(const brt_plugin_instance* instance, const brt_hit* const* hits
 }
 
 void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float view[3], float radiance[3]) {
-  instance->shading.shade(*hit, view, radiance);
+  instance->shading.shade(&hit, 1, view, radiance);
+}
+void shade_hits(const brt_plugin_instance* instance, const brt_hit* const* hits, uint32_t count, const float* views,
+                float* radiance) {
+  instance->shading.shade(hits, count, views, radiance);
 }
 
 void begin_frame(brt_plugin_instance* instance, const brt_frame* frame) { instance->shading.begin_frame(*frame); }
@@ -135,7 +139,8 @@ const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   create_with_host,
                                   accept_hits,
                                   filters_hits,
-                                  sample_weighted};
+                                  sample_weighted,
+                                  shade_hits};
 
 }  // namespace
 

@@ -363,25 +363,61 @@ double ShadingInstance::coverage(const brt_hit& hit) const {
       .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);
 }
 
-void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
+// The sharp lights' unshadowed contributions and shadow rays of a batch of hits, binned by
+// light: the host traces each light's rays of neighbouring pixels as packets.
+struct ShadingInstance::SharpRays {
+  struct Bin {
+    std::vector<brt_ray> rays;
+    std::vector<Rgb> unshadowed;
+    std::vector<std::uint32_t> owner;  // the hit in the batch
+  };
+  std::vector<Bin> bins;
+};
+
+void ShadingInstance::shade(const brt_hit* const* hits, std::uint32_t count, const float* views,
+                            float* radiance) const {
   if (path_) {  // only a host older than ABI 1.2 asks: it cannot path trace a surface model
-    radiance[0] = radiance[1] = radiance[2] = 0;
+    std::fill_n(radiance, 3 * std::size_t(count), 0.0f);
     return;
   }
+  thread_local SharpRays sharp;
+  sharp.bins.resize(sharp_.size());
+  for (SharpRays::Bin& bin : sharp.bins) bin.rays.clear(), bin.unshadowed.clear(), bin.owner.clear();
+  thread_local std::vector<Rgb> sum;
+  sum.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i)
+    sum[i] = shade_one(*hits[i], {views[3 * i], views[3 * i + 1], views[3 * i + 2]}, i, sharp);
+  thread_local std::vector<brt_ray> rays;
+  thread_local std::vector<std::uint8_t> occluded;
+  rays.clear();
+  for (const SharpRays::Bin& bin : sharp.bins) rays.insert(rays.end(), bin.rays.begin(), bin.rays.end());
+  occluded.resize(rays.size());
+  if (!rays.empty()) host_->occluded(host_->host, rays.data(), std::uint32_t(rays.size()), occluded.data());
+  std::size_t k = 0;
+  for (const SharpRays::Bin& bin : sharp.bins)
+    for (std::size_t j = 0; j < bin.rays.size(); ++j, ++k)
+      if (!occluded[k]) sum[bin.owner[j]] += bin.unshadowed[j];
+  for (std::uint32_t i = 0; i < count; ++i) {
+    radiance[3 * i] = static_cast<float>(sum[i].r);
+    radiance[3 * i + 1] = static_cast<float>(sum[i].g);
+    radiance[3 * i + 2] = static_cast<float>(sum[i].b);
+  }
+}
+
+Rgb ShadingInstance::shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owner, SharpRays& sharp) const {
   const BoundMesh& b = mesh(hit.mesh_id);
   const double b1 = hit.barycentric[0], b2 = hit.barycentric[1], w[3] = {1 - b1 - b2, b1, b2};
   const std::uint32_t* corner = &b.indices[3 * hit.triangle];
   if (lambert()) {  // r_p is the irradiance per channel
     const float* const corners[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
-    const Rgb L = lambert_.shade(corners, w) + sharp_light(hit, {view[0], view[1], view[2]});
-    radiance[0] = static_cast<float>(L.r), radiance[1] = static_cast<float>(L.g), radiance[2] = static_cast<float>(L.b);
-    return;
+    add_sharp(hit, view, nullptr, owner, sharp);
+    return lambert_.shade(corners, w);
   }
   const KeptHit* k = keeps_every_hit() ? nullptr : kept(hit);  // accept() was asked, and wrote it
-  const bool reuse = k && same_hit(*k, id_, hit) && view[0] == -hit.ray_direction[0] &&
-                     view[1] == -hit.ray_direction[1] && view[2] == -hit.ray_direction[2];
+  const bool reuse = k && same_hit(*k, id_, hit) && view.x == double(-hit.ray_direction[0]) &&
+                     view.y == double(-hit.ray_direction[1]) && view.z == double(-hit.ray_direction[2]);
   const SurfacePoint p = reuse ? k->lookup.point : b.surface->point(hit.triangle, b1, b2);
-  const Vec3 v = to_tile_frame({view[0], view[1], view[2]}, p.tangent, p.normal, p.handedness);
+  const Vec3 v = to_tile_frame(view, p.tangent, p.normal, p.handedness);
   const float* const r[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
   // A camera ray's pixel footprint picks the mip level; a later path segment (a host
   // surface's bounce onto this one) has no pixel cone to go by: the texels themselves.
@@ -393,12 +429,9 @@ void ShadingInstance::shade(const brt_hit& hit, const float view[3], float radia
   // eval() would use this point and view unless it mirrors the tile for an inner side.
   const bool same_side = v.y > 0 || (v.y < 0 && evaluator_->seen_from_below());
   const Located here{p, located};
+  add_sharp(hit, view, same_side ? &here : nullptr, owner, sharp);
   // Compressed transfers can ring below zero.
-  const Rgb L = Rgb{std::max(0.0, smooth.r), std::max(0.0, smooth.g), std::max(0.0, smooth.b)} +
-                sharp_light(hit, {view[0], view[1], view[2]}, same_side ? &here : nullptr);
-  radiance[0] = static_cast<float>(L.r);
-  radiance[1] = static_cast<float>(L.g);
-  radiance[2] = static_cast<float>(L.b);
+  return {std::max(0.0, smooth.r), std::max(0.0, smooth.g), std::max(0.0, smooth.b)};
 }
 
 Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located) const {
@@ -415,33 +448,22 @@ Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const 
   return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};
 }
 
-Rgb ShadingInstance::sharp_light(const brt_hit& hit, Vec3 view, const Located* located) const {
-  // Batches of a few lights: usually there is one (a sun), and arrays for all 64 would be
-  // cleared on every hit.
-  constexpr std::size_t kBatch = 8;
+void ShadingInstance::add_sharp(const brt_hit& hit, Vec3 view, const Located* located, std::uint32_t owner,
+                                SharpRays& sharp) const {
   const float epsilon = mesh(hit.mesh_id).ray_epsilon;
-  Rgb sum;
-  for (std::size_t first = 0; first < sharp_.size(); first += kBatch) {
-    brt_ray rays[kBatch];
-    Rgb unshadowed[kBatch];
-    std::uint32_t count = 0;
-    for (std::size_t i = first; i < std::min(sharp_.size(), first + kBatch); ++i) {
-      const SharpLight& light = sharp_[i];
-      const Rgb c = sharp_btf(hit, view, light.direction, located) * light.irradiance;
-      if (!(luminance(c) > 0)) continue;
-      unshadowed[count] = c;
-      rays[count++] = {{hit.position[0], hit.position[1], hit.position[2]},
-                       {static_cast<float>(light.direction.x), static_cast<float>(light.direction.y),
-                        static_cast<float>(light.direction.z)},
-                       epsilon,
-                       std::numeric_limits<float>::infinity()};
-    }
-    std::uint8_t occluded[kBatch];
-    if (count > 0) host_->occluded(host_->host, rays, count, occluded);
-    for (std::uint32_t k = 0; k < count; ++k)
-      if (!occluded[k]) sum += unshadowed[k];
+  for (std::size_t l = 0; l < sharp_.size(); ++l) {
+    const SharpLight& light = sharp_[l];
+    const Rgb c = sharp_btf(hit, view, light.direction, located) * light.irradiance;
+    if (!(luminance(c) > 0)) continue;
+    SharpRays::Bin& bin = sharp.bins[l];
+    bin.unshadowed.push_back(c);
+    bin.owner.push_back(owner);
+    bin.rays.push_back({{hit.position[0], hit.position[1], hit.position[2]},
+                        {static_cast<float>(light.direction.x), static_cast<float>(light.direction.y),
+                         static_cast<float>(light.direction.z)},
+                        epsilon,
+                        std::numeric_limits<float>::infinity()});
   }
-  return sum;
 }
 
 }  // namespace brt

@@ -109,7 +109,10 @@ class ShadingInstance {
   Rgb eval(const brt_hit& hit, Vec3 wo, Vec3 wi) const;
   double pdf(const brt_hit& hit, Vec3 wi) const;
   Vec3 sample(const brt_hit& hit, double u1, double u2) const;
-  void shade(const brt_hit& hit, const float view[3], float radiance[3]) const;
+  // radiance + 3 i for *hits[i] seen from views + 3 i (ABI 1.7 shade_hits; shade is count
+  // 1): the sharp lights' shadow rays of all the hits go to the host in one query, ordered
+  // by light so that a camera packet's rays to one light are neighbours.
+  void shade(const brt_hit* const* hits, std::uint32_t count, const float* views, float* radiance) const;
 
  private:
   struct BoundMesh {
@@ -157,17 +160,18 @@ class ShadingInstance {
   // lighting_ = map_lighting_ and sharp_ = map_sharp_ turned by a frame's rotation matrix
   // (row-major floats).
   void turn_lighting(const float rotation[9]);
-  // What the sharp lights add at a hit seen from `view`: each unshadowed contribution,
-  // then one batched occlusion query for them all. `located`: the hit's surface point and
-  // tile-frame view weights, when shade() has just shaded the transfer there for the side
-  // eval() would use: the sharp lights' BTF then comes from the light weights that shading
-  // blended on this thread's scratch (its view samples, texels and mip level), a dot
-  // product per light instead of a second lookup (MaterialEvaluator::shaded_btf).
+  // The shading of one hit without the sharp lights' contributions, which go into `sharp`
+  // unshadowed with their shadow rays. `located`-style reuse: at a hit the transfer has just
+  // shaded for the side eval() would use, the sharp lights' BTF comes from the light weights
+  // that shading blended on this thread's scratch (its view samples, texels and mip level),
+  // a dot product per light instead of a second lookup (MaterialEvaluator::shaded_btf).
   struct Located {
     SurfacePoint point;
     DirectionWeights view;
   };
-  Rgb sharp_light(const brt_hit& hit, Vec3 view, const Located* located = nullptr) const;
+  struct SharpRays;
+  Rgb shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owner, SharpRays& sharp) const;
+  void add_sharp(const brt_hit& hit, Vec3 view, const Located* located, std::uint32_t owner, SharpRays& sharp) const;
   Rgb sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located) const;
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_dependencies(const TransferObjectAsset& t, const brt_mesh_view& m) const;

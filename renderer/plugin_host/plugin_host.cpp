@@ -76,7 +76,7 @@ namespace {
 // The size of the table of each minor version (the end of that minor's fields).
 constexpr std::size_t kTableSize[] = {
     BRT_SHADING_TABLE_SIZE_1_0, BRT_SHADING_TABLE_SIZE_1_1, BRT_SHADING_TABLE_SIZE_1_2, BRT_SHADING_TABLE_SIZE_1_3,
-    BRT_SHADING_TABLE_SIZE_1_4, BRT_SHADING_TABLE_SIZE_1_5, BRT_SHADING_TABLE_SIZE_1_6};
+    BRT_SHADING_TABLE_SIZE_1_4, BRT_SHADING_TABLE_SIZE_1_5, BRT_SHADING_TABLE_SIZE_1_6, BRT_SHADING_TABLE_SIZE_1_7};
 static_assert(std::size(kTableSize) == BRT_SHADING_ABI_MINOR + 1, "a table size for every minor version");
 }  // namespace
 
@@ -109,6 +109,7 @@ PluginInstance::PluginInstance(std::shared_ptr<PluginLibrary> library, const std
   accept_hits_ = l.since(6, &brt_shading_plugin::accept_hits);
   filters_hits_ = l.since(6, &brt_shading_plugin::filters_hits);
   sample_weighted_ = l.since(6, &brt_shading_plugin::sample_weighted);
+  shade_hits_ = l.since(7, &brt_shading_plugin::shade_hits);
   ray_state_size_ = l.since(6, &brt_shading_plugin::ray_state_size);
   if (ray_state_size_ > BRT_MAX_RAY_STATE) {
     l.table().destroy(instance_);
@@ -139,6 +140,12 @@ std::uint32_t PluginInstance::accept_needs(std::uint32_t mesh_id) const {
 
 std::uint32_t PluginInstance::shade_needs(std::uint32_t mesh_id) const {
   return shade_needs_ ? shade_needs_(instance_, mesh_id) & kEveryHitField : kEveryHitField;
+}
+
+void PluginInstance::shade(const brt_hit* const* hits, std::uint32_t count, const float* views,
+                           float* radiance) const {
+  if (shade_hits_) return shade_hits_(instance_, hits, count, views, radiance);
+  for (std::uint32_t i = 0; i < count; ++i) shade(*hits[i], views + 3 * i, radiance + 3 * i);
 }
 
 double PluginInstance::coverage(const brt_hit& hit) const {

@@ -79,6 +79,8 @@ class PluginInstance {
   void shade(const brt_hit& hit, const float view[3], float radiance[3]) const {
     library_->table().shade(instance_, &hit, view, radiance);
   }
+  // ABI 1.7: count hits at once (shade_hits), else one shade call each.
+  void shade(const brt_hit* const* hits, std::uint32_t count, const float* views, float* radiance) const;
   // Before every frame (ABI 1.1; nothing for a 1.0 plugin). Const: the host's object is
   // unchanged, the plugin's instance may update itself.
   void begin_frame(brt_frame frame) const;
@@ -123,6 +125,7 @@ class PluginInstance {
   decltype(brt_shading_plugin::accept_hits) accept_hits_ = nullptr;
   decltype(brt_shading_plugin::filters_hits) filters_hits_ = nullptr;
   decltype(brt_shading_plugin::sample_weighted) sample_weighted_ = nullptr;
+  decltype(brt_shading_plugin::shade_hits) shade_hits_ = nullptr;
   decltype(brt_shading_plugin::begin_frame) begin_frame_ = nullptr;
 };
 

@@ -22,6 +22,13 @@ struct PrimaryHit {
   const SurfaceHit* hit = nullptr;  // null: the ray left the scene
 };
 
+// The camera rays of a packet whose paths end on a plugin surface that shades itself and
+// covers its whole pixel: shaded together per plugin instance (ABI 1.7 shade_hits, so the
+// plugin's shadow rays go to the host as one batch), their radiance in L[i] and done[i]
+// set, as trace_camera_path_end would give them one by one; the other lanes untouched.
+void shade_camera_packet(const PathContext& context, const Vec3* directions, const SurfaceHit* hits,
+                         const bool* found, int lanes, Rgb* L, bool* done, std::uint64_t& rays);
+
 // A camera ray's radiance when its path ends at the primary hit (`hit`, null for a miss):
 // the environment, a plugin surface that shades itself and covers its whole pixel, or
 // with max_depth 1 what any hit emits — what trace_path gives there, bit for bit, without

@@ -122,10 +122,13 @@ void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::ui
         pass.camera.directions(px, py, lanes, directions);
         context.geometry.intersect_camera_packet(pass.camera.origin(), directions, lanes, found, hits,
                                                  context.integrator.max_depth <= 1);
+        Rgb shaded[kPacket];
+        bool done[kPacket];
+        shade_camera_packet(context, directions, hits, found, lanes, shaded, done, rays);
         for (int i = 0; i < lanes; ++i) {
           const SurfaceHit* hit = found[i] ? &hits[i] : nullptr;
-          Rgb L;
-          if (!trace_camera_path_end(context, directions[i], hit, rays, L)) {
+          Rgb L = shaded[i];
+          if (!done[i] && !trace_camera_path_end(context, directions[i], hit, rays, L)) {
             const PrimaryHit primary{hit};
             L = trace_path(context, pass.camera.origin(), directions[i], samplers[i], rays, &primary);
           }

@@ -15,7 +15,7 @@ target_compile_definitions(test_old_abi PRIVATE TEST_ABI_MAJOR=BRT_SHADING_ABI_M
   TEST_PLUGIN_NAME="test_old_abi")
 target_link_libraries(test_checker PRIVATE nlohmann_json::nlohmann_json)
 # One plugin per minor version of the ABI, its table exactly that minor's (versioned_plugin.cpp).
-foreach(minor RANGE 0 6)
+foreach(minor RANGE 0 7)
   add_library(test_abi_1_${minor} MODULE versioned_plugin.cpp)
   set_target_properties(test_abi_1_${minor} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
   target_include_directories(test_abi_1_${minor} PRIVATE ${PROJECT_SOURCE_DIR}/plugin/include)

@@ -43,7 +43,8 @@ const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_5,
                                   nullptr,
                                   nullptr,
                                   nullptr,
-                                  nullptr};
+                                  nullptr,
+                                  nullptr};  // no shade_hits (ABI 1.7)
 
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Test plugin built once per minor version of the ABI (TEST_MINOR 0..6, as test_abi_1_N):
+// Test plugin built once per minor version of the ABI (TEST_MINOR 0..7, as test_abi_1_N):
 // its table is exactly that minor's, and each field past it holds a function that aborts
 // (and a ray_state_size the host would refuse), so a host that reads past an older table
 // crashes the test. Each function the minor has leaves a mark only the host calling it can
@@ -18,6 +18,9 @@
 //        not ask (and accept_needs' BRT_KEEPS_EVERY_HIT, ignored in a 1.6 plugin's answer,
 //        is set the other way round); sample_weighted gives the weight (0.25, 0.5, 0.75),
 //        which sample, eval and pdf (weight 1) cannot.
+//   1.7  with parameter "batched", coverage is 1 and shade gives 0.4: only shade_hits,
+//        given every hit of a camera packet on the surface at once, gives 1 (with the
+//        count of hits it was given at least 2 somewhere in the frame: else 0.6).
 // The surface model (1.2) is reported only with parameter "surface".
 #include <cmath>
 #include <cstdio>
@@ -31,7 +34,7 @@
 #endif
 
 struct brt_plugin_instance {
-  bool surface = false, occlusion = false, keeps = false;
+  bool surface = false, occlusion = false, keeps = false, batched = false;
   const brt_host_services* host = nullptr;
   bool frame_seen = false, structs_sized = true;
 };
@@ -52,6 +55,7 @@ brt_plugin_instance* make(const char* parameters, const brt_host_services* host)
   instance->surface = has(parameters, "\"surface\"");
   instance->occlusion = has(parameters, "\"occlusion\"");
   instance->keeps = has(parameters, "\"keeps\"");
+  instance->batched = TEST_MINOR >= 7 && has(parameters, "\"batched\"");
   instance->host = host;
   return instance;
 }
@@ -105,7 +109,12 @@ void shade(const brt_plugin_instance* instance, const brt_hit* hit, const float*
   if (TEST_MINOR >= 6 && !instance->keeps && !state_is_the_hits(hit)) v = 0.2f;
   if (TEST_MINOR >= 6 && (!instance->structs_sized || hit->struct_size != sizeof(brt_hit))) v = 0.3f;
   if (TEST_MINOR >= 6 && instance->occlusion) v = v == 1 ? upward_light(instance, hit) : v;
+  if (instance->batched) v = 0.4f;
   radiance[0] = radiance[1] = radiance[2] = v;
+}
+// Camera packets are 8 pixels of a row; a surface covering the view gives shade_hits 8.
+void shade_hits(const brt_plugin_instance*, const brt_hit* const*, uint32_t count, const float*, float* radiance) {
+  for (uint32_t i = 0; i < count; ++i) radiance[3 * i] = radiance[3 * i + 1] = radiance[3 * i + 2] = count >= 2 ? 1 : 0.6f;
 }
 void begin_frame(brt_plugin_instance* instance, const brt_frame* frame) {
   instance->frame_seen = true;
@@ -125,7 +134,9 @@ int sample(const brt_plugin_instance*, const brt_hit*, const float*, float u1, f
   *p = wi[1] / 3.14159265f;
   return *p > 0;
 }
-float coverage(const brt_plugin_instance*, const brt_hit* hit) { return hit->ray_kind == BRT_RAY_CAMERA ? 0.5f : 1; }
+float coverage(const brt_plugin_instance* instance, const brt_hit* hit) {
+  return hit->ray_kind == BRT_RAY_CAMERA && !instance->batched ? 0.5f : 1;
+}
 uint32_t accept_needs(const brt_plugin_instance* instance, uint32_t) {
   return BRT_HIT_UV | (TEST_MINOR >= 6 && !instance->keeps ? BRT_KEEPS_EVERY_HIT : 0u);
 }
@@ -158,14 +169,17 @@ int poison_sample_weighted(const brt_plugin_instance*, const brt_hit*, const flo
                            float*) {
   past_the_table("sample_weighted");
 }
+void poison_shade_hits(const brt_plugin_instance*, const brt_hit* const*, uint32_t, const float*, float*) {
+  past_the_table("shade_hits");
+}
 
 constexpr size_t kSizes[] = {BRT_SHADING_TABLE_SIZE_1_0, BRT_SHADING_TABLE_SIZE_1_1, BRT_SHADING_TABLE_SIZE_1_2,
                              BRT_SHADING_TABLE_SIZE_1_3, BRT_SHADING_TABLE_SIZE_1_4, BRT_SHADING_TABLE_SIZE_1_5,
-                             BRT_SHADING_TABLE_SIZE_1_6};
+                             BRT_SHADING_TABLE_SIZE_1_6, BRT_SHADING_TABLE_SIZE_1_7};
 
 brt_shading_plugin make_table() {
   constexpr bool m1 = TEST_MINOR >= 1, m2 = TEST_MINOR >= 2, m3 = TEST_MINOR >= 3, m4 = TEST_MINOR >= 4,
-                 m5 = TEST_MINOR >= 5, m6 = TEST_MINOR >= 6;
+                 m5 = TEST_MINOR >= 5, m6 = TEST_MINOR >= 6, m7 = TEST_MINOR >= 7;
   brt_shading_plugin t{};
   t.struct_size = static_cast<uint32_t>(kSizes[TEST_MINOR]);
   t.abi_major = BRT_SHADING_ABI_MAJOR;
@@ -189,6 +203,7 @@ brt_shading_plugin make_table() {
   t.accept_hits = m6 ? accept_hits : poison_accept_hits;
   t.filters_hits = m6 ? filters_hits : poison_filters;
   t.sample_weighted = m6 ? sample_weighted : poison_sample_weighted;
+  t.shade_hits = m7 ? shade_hits : poison_shade_hits;
   return t;
 }
 

@@ -25,7 +25,8 @@ const brt_shading_plugin table = {BRT_SHADING_TABLE_SIZE_1_0,
                                   nullptr,
                                   nullptr,
                                   nullptr,
-                                  nullptr};
+                                  nullptr,
+                                  nullptr};  // no shade_hits (ABI 1.7)
 }
 
 extern "C" BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void) { return &table; }

@@ -256,6 +256,16 @@ TEST(PluginVersions, Abi16FiltersHitsAloneDecidesWhetherAMeshIsFiltered) {
     for (int x = 0; x < 16; ++x) ASSERT_FLOAT_EQ(kept.mean.at(x, y).r, 0.5f) << "no hole: " << x << " " << y;
 }
 
+// ABI 1.7 shade_hits: the camera rays of a packet that end on a surface covering their
+// pixels are shaded in one call (the plugin's shade gives 0.4, its shade_hits 1 when given
+// more than one hit), as neighbouring pixels: 8 of a row here.
+TEST(PluginVersions, Abi17ShadeHitsShadesACameraPacketsHitsTogether) {
+  test::TempDir dir;
+  const RenderResult r = render_versioned(7, R"({"batched": true})", false, dir);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) ASSERT_FLOAT_EQ(r.mean.at(x, y).r, column_x(x) < 0 ? 0 : 1) << x << " " << y;
+}
+
 // ABI 1.6 services: the plugin's shade asks the host's occluded and intersect about a ray
 // from its hit straight up; they agree with the scene (blocked by object 1 one unit up
 // over z < 0, free elsewhere) at every pixel, and its log line reaches stderr naming the

@@ -12,7 +12,7 @@
  * fields it does not know). 1.0 is the table up to shade; 1.1 appends begin_frame; 1.2 the
  * surface model (surface_model, eval, pdf, sample); 1.3 coverage; 1.4 accept_needs; 1.5
  * shade_needs; 1.6 per-ray state, create_with_host (the host's services), accept_hits,
- * filters_hits and sample_weighted.
+ * filters_hits and sample_weighted; 1.7 shade_hits.
  *
  * The structs the host hands a plugin (brt_hit, brt_mesh_view, brt_frame) grow the same
  * way from 1.6 on: their 1.6 fields, struct_size first, come after the 1.0 ones, so an
@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 #define BRT_SHADING_ABI_MAJOR 1
-#define BRT_SHADING_ABI_MINOR 6
+#define BRT_SHADING_ABI_MINOR 7
 #define BRT_SHADING_PLUGIN_ENTRY "brt_shading_plugin_entry"
 
 /* One plugin instance: a material of the scene. Opaque to the host. */
@@ -232,20 +232,30 @@ typedef struct brt_shading_plugin {
    * is none. NULL: the host calls sample, eval and pdf. */
   int (*sample_weighted)(const brt_plugin_instance* instance, const brt_hit* hit, const float wo[3], float u1, float u2,
                          float wi[3], float weight[3], float* pdf);
+
+  /* ABI 1.7. shade for count hits at once: radiance + 3 i for *hits[i] seen from views + 3 i.
+   * The host gives it the camera rays of a packet (neighbouring pixels) that end on this
+   * instance's surfaces, so that the plugin can ask its occluded service about all their
+   * shadow rays in one call, which the host traces as packets. NULL: the host calls shade
+   * per hit. */
+  void (*shade_hits)(const brt_plugin_instance* instance, const brt_hit* const* hits, uint32_t count,
+                     const float* views, float* radiance);
 } brt_shading_plugin;
 
 #define BRT_MAX_RAY_STATE 256u
 
 /* The size of the table of each minor version: a 1.0 table ends before begin_frame, a 1.1
  * table before surface_model, a 1.2 table before coverage, a 1.3 table before
- * accept_needs, a 1.4 table before shade_needs, a 1.5 table before ray_state_size. */
+ * accept_needs, a 1.4 table before shade_needs, a 1.5 table before ray_state_size, a 1.6
+ * table before shade_hits. */
 #define BRT_SHADING_TABLE_SIZE_1_0 offsetof(brt_shading_plugin, begin_frame)
 #define BRT_SHADING_TABLE_SIZE_1_1 offsetof(brt_shading_plugin, surface_model)
 #define BRT_SHADING_TABLE_SIZE_1_2 offsetof(brt_shading_plugin, coverage)
 #define BRT_SHADING_TABLE_SIZE_1_3 offsetof(brt_shading_plugin, accept_needs)
 #define BRT_SHADING_TABLE_SIZE_1_4 offsetof(brt_shading_plugin, shade_needs)
 #define BRT_SHADING_TABLE_SIZE_1_5 offsetof(brt_shading_plugin, ray_state_size)
-#define BRT_SHADING_TABLE_SIZE_1_6 sizeof(brt_shading_plugin)
+#define BRT_SHADING_TABLE_SIZE_1_6 offsetof(brt_shading_plugin, shade_hits)
+#define BRT_SHADING_TABLE_SIZE_1_7 sizeof(brt_shading_plugin)
 
 /* The entry symbol every plugin exports:
  *   BRT_SHADING_PLUGIN_EXPORT const brt_shading_plugin* brt_shading_plugin_entry(void); */
