@@ -281,11 +281,12 @@ int run(const Options& o) {
     brt::write_image(brt::error_image(result.mean, reference), files.add(error_path));
     stats["reference"] = o.references.front();
     if (o.references.size() == 2) stats["second_reference"] = o.references[1];
-    stats["error"] = brt::reference_errors(result.mean, references);
+    const std::vector<brt::ImageRegion> regions = brt::reference_regions(references);
+    stats["error"] = brt::reference_errors(result.mean, references, regions);
     stats["error_image"] = error_path;
     print_errors(o.references, stats["error"], error_path);
     if (!o.versus.empty()) {
-      stats["versus"] = brt::versus_render(result.mean, o.versus, versus, references);
+      stats["versus"] = brt::versus_render(result.mean, o.versus, versus, references, regions);
       print_versus(stats["versus"]);
     }
   }

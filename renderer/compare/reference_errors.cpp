@@ -6,7 +6,6 @@
 
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
-#include "core/image/regions.h"
 #include "core/util/error.h"
 
 namespace brt {
@@ -61,14 +60,6 @@ std::vector<std::string> object_names(const std::string& path) {
   return out;
 }
 
-// The regions of the first reference (none without its ids and names).
-std::vector<ImageRegion> reference_regions(const Image& render, const ReferenceImages& references) {
-  const std::vector<float> ids = read_channel(references.paths.front(), kObjectIdChannel);
-  const std::vector<std::string> names = object_names(references.paths.front());
-  if (ids.empty() || names.empty()) return {};
-  return image_regions(ids, render.width, render.height, names, references.images.front());
-}
-
 // sqrt(sum (a - b)^2 / sum R1 R2) over a mask (every pixel when null), and the same over the
 // references' noise when there are two.
 nlohmann::json distance_json(const Image& a, const Image& b, const ReferenceImages& references,
@@ -94,6 +85,15 @@ nlohmann::json distance_json(const Image& a, const Image& b, const ReferenceImag
 
 }  // namespace
 
+std::vector<ImageRegion> reference_regions(const ReferenceImages& references) {
+  if (references.paths.empty()) return {};
+  const std::vector<float> ids = read_channel(references.paths.front(), kObjectIdChannel);
+  const std::vector<std::string> names = object_names(references.paths.front());
+  if (ids.empty() || names.empty()) return {};
+  const Image& first = references.images.front();
+  return image_regions(ids, first.width, first.height, names, first);
+}
+
 ReferenceImages read_references(const std::vector<std::string>& paths, int width, int height) {
   if (paths.size() > 2)
     throw Error(
@@ -109,13 +109,13 @@ ReferenceImages read_references(const std::vector<std::string>& paths, int width
   return out;
 }
 
-nlohmann::json reference_errors(const Image& render, const ReferenceImages& references) {
+nlohmann::json reference_errors(const Image& render, const ReferenceImages& references,
+                                const std::vector<ImageRegion>& found) {
   const Image& g1 = references.images.front();
   const ImageError e = compare_images(render, g1);
   nlohmann::json out = {{"rmse", e.rmse}, {"psnr", finite_or_string(e.psnr)}, {"relative", e.relative}};
   const bool two = references.images.size() == 2;
   if (two) out["noise_free"] = noise_free_json(noise_free_error(render, g1, references.images[1]));
-  const std::vector<ImageRegion> found = reference_regions(render, references);
   if (found.empty()) return out;
   nlohmann::json regions = nlohmann::json::object();
   for (const ImageRegion& r : found) {
@@ -138,10 +138,9 @@ Image read_versus(const std::string& path, int width, int height) {
 }
 
 nlohmann::json versus_render(const Image& render, const std::string& other_path, const Image& other,
-                             const ReferenceImages& references) {
+                             const ReferenceImages& references, const std::vector<ImageRegion>& found) {
   nlohmann::json out = distance_json(render, other, references, nullptr);
   out["file"] = other_path;
-  const std::vector<ImageRegion> found = reference_regions(render, references);
   if (found.empty()) return out;
   nlohmann::json regions = nlohmann::json::object();
   for (const ImageRegion& r : found) regions[r.name] = distance_json(render, other, references, &r.mask);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/image/image.h"
+#include "core/image/regions.h"
 
 namespace brt {
 
@@ -20,11 +21,16 @@ struct ReferenceImages {
 // Reads them, refusing a size other than width x height (naming the file).
 ReferenceImages read_references(const std::vector<std::string>& paths, int width, int height);
 
+// The regions of the first reference (core/image/regions.h; none without the object ids
+// and names brt-render writes), read once for the errors and the --versus distances.
+std::vector<ImageRegion> reference_regions(const ReferenceImages& references);
+
 // The "error" object of brt-render's JSON: rmse, psnr, relative (against the first),
 // and with two references "noise_free" {relative, squared, reference_noise}; "regions":
 // per region its pixels, relative error, mean ratio (luminance of the render over the
 // first reference's) and noise-free error.
-nlohmann::json reference_errors(const Image& render, const ReferenceImages& references);
+nlohmann::json reference_errors(const Image& render, const ReferenceImages& references,
+                                const std::vector<ImageRegion>& regions);
 
 // brt-render --versus OTHER: how far the render lies from another render of the scene (a
 // baseline from the method it leaves something out of), over the whole image and per
@@ -34,7 +40,7 @@ nlohmann::json reference_errors(const Image& render, const ReferenceImages& refe
 // read_versus reads OTHER, refusing a size other than width x height (naming the file).
 Image read_versus(const std::string& path, int width, int height);
 nlohmann::json versus_render(const Image& render, const std::string& other_path, const Image& other,
-                             const ReferenceImages& references);
+                             const ReferenceImages& references, const std::vector<ImageRegion>& regions);
 
 // The channels brt-render adds to its image and the attribute naming their ids.
 inline const char* const kObjectIdChannel = "object_id";

@@ -123,32 +123,35 @@ void sample_light(const PathContext& c, const SurfaceHit& hit, const SurfaceScat
 }  // namespace
 
 void shade_camera_packet(const PathContext& c, const Vec3* directions, const SurfaceHit* hits, const bool* found,
-                         int lanes, Rgb* L, bool* done, std::uint64_t& rays) {
+                         int lanes, Rgb* L, CameraLane* lane, std::uint64_t& rays) {
   constexpr int kMost = RenderScene::kPacket;
   const PluginInstance* plugin[kMost] = {};
   brt_hit h[kMost];
   float views[3 * kMost], radiance[3 * kMost];
   for (int i = 0; i < lanes && i < kMost; ++i) {
-    done[i] = false;
+    lane[i] = CameraLane::open;
     if (!found[i] || !(plugin[i] = self_shading(c.geometry, hits[i]))) continue;
     h[i] = c.geometry.plugin_hit(hits[i], directions[i], BRT_RAY_CAMERA, 0);
-    if (plugin[i]->coverage(h[i]) < 1) plugin[i] = nullptr;  // layers to blend: the whole path
+    if (plugin[i]->coverage(h[i]) < 1) {  // layers to blend: the whole path
+      lane[i] = CameraLane::layers;
+      plugin[i] = nullptr;
+    }
   }
   for (int first = 0; first < lanes && first < kMost; ++first) {
-    if (!plugin[first] || done[first]) continue;
+    if (!plugin[first] || lane[first] == CameraLane::shaded) continue;
     const brt_hit* batch[kMost];
-    int lane[kMost];
+    int of[kMost];
     std::uint32_t n = 0;
     for (int i = first; i < lanes && i < kMost; ++i)
-      if (plugin[i] == plugin[first] && !done[i]) {
+      if (plugin[i] == plugin[first] && lane[i] != CameraLane::shaded) {
         batch[n] = &h[i];
         for (int k = 0; k < 3; ++k) views[3 * n + k] = -h[i].ray_direction[k];
-        lane[n++] = i;
+        of[n++] = i;
       }
     plugin[first]->shade(batch, n, views, radiance);
     for (std::uint32_t j = 0; j < n; ++j) {
-      L[lane[j]] = {radiance[3 * j], radiance[3 * j + 1], radiance[3 * j + 2]};
-      done[lane[j]] = true;
+      L[of[j]] = {radiance[3 * j], radiance[3 * j + 1], radiance[3 * j + 2]};
+      lane[of[j]] = CameraLane::shaded;
       ++rays;
     }
   }

@@ -22,12 +22,18 @@ struct PrimaryHit {
   const SurfaceHit* hit = nullptr;  // null: the ray left the scene
 };
 
+// How a camera ray's path ends, as far as shade_camera_packet decided it.
+enum class CameraLane : std::uint8_t {
+  open,    // not on a plugin surface that shades itself: trace_camera_path_end decides
+  shaded,  // its radiance is given
+  layers,  // on such a surface covering part of its pixel: the whole path (trace_path)
+};
 // The camera rays of a packet whose paths end on a plugin surface that shades itself and
 // covers its whole pixel: shaded together per plugin instance (ABI 1.7 shade_hits, so the
-// plugin's shadow rays go to the host as one batch), their radiance in L[i] and done[i]
-// set, as trace_camera_path_end would give them one by one; the other lanes untouched.
+// plugin's shadow rays go to the host as one batch), their radiance in L[i], as
+// trace_camera_path_end would give them one by one. lane[i] says what was decided.
 void shade_camera_packet(const PathContext& context, const Vec3* directions, const SurfaceHit* hits,
-                         const bool* found, int lanes, Rgb* L, bool* done, std::uint64_t& rays);
+                         const bool* found, int lanes, Rgb* L, CameraLane* lane, std::uint64_t& rays);
 
 // A camera ray's radiance when its path ends at the primary hit (`hit`, null for a miss):
 // the environment, a plugin surface that shades itself and covers its whole pixel, or

@@ -123,12 +123,13 @@ void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::ui
         context.geometry.intersect_camera_packet(pass.camera.origin(), directions, lanes, found, hits,
                                                  context.integrator.max_depth <= 1);
         Rgb shaded[kPacket];
-        bool done[kPacket];
-        shade_camera_packet(context, directions, hits, found, lanes, shaded, done, rays);
+        CameraLane end[kPacket];
+        shade_camera_packet(context, directions, hits, found, lanes, shaded, end, rays);
         for (int i = 0; i < lanes; ++i) {
           const SurfaceHit* hit = found[i] ? &hits[i] : nullptr;
           Rgb L = shaded[i];
-          if (!done[i] && !trace_camera_path_end(context, directions[i], hit, rays, L)) {
+          if (end[i] == CameraLane::layers ||
+              (end[i] == CameraLane::open && !trace_camera_path_end(context, directions[i], hit, rays, L))) {
             const PrimaryHit primary{hit};
             L = trace_path(context, pass.camera.origin(), directions[i], samplers[i], rays, &primary);
           }
