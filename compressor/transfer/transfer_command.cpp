@@ -292,6 +292,7 @@ CompressedTransfer compress_transfer(const Scene& scene, const StageContext& con
   asset.bounce_directions = a.bounce_directions;
   asset.bounces = a.bounces;
   asset.first_order = first_order;
+  asset.meso_visibility = !a.no_meso_visibility;
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
     // Minutes at tens of thousands of vertices before the clustering's first iteration
     // reports: say what is being done.

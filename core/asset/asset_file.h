@@ -10,8 +10,9 @@ namespace brt {
 
 constexpr std::uint16_t kAssetFormatMajor = 1;
 // 1.1 Material, 1.2 hybrid lighting, 1.3 tile source, 1.4 Transfer, 1.5 what a transfer and a
-// lighting depend on (TransferDependencies, LightingSource), 1.6 a transfer's first_order
-constexpr std::uint16_t kAssetFormatMinor = 6;
+// lighting depend on (TransferDependencies, LightingSource), 1.6 a transfer's first_order,
+// 1.7 its meso_visibility
+constexpr std::uint16_t kAssetFormatMinor = 7;
 
 struct Provenance {
   std::string tool_version;

@@ -21,7 +21,8 @@ void write_transfer_asset(const std::string& path, const TransferAsset& t, const
         &o.light_basis_offsets, o.light_basis_size, model, o.projection_error, o.compression_error, depends));
   }
   const auto payload = fb::CreateTransferDirect(builder, t.srbf_level, t.srbf_bandwidth, t.directions,
-                                                t.bounce_directions, t.bounces, &objects, t.first_order);
+                                                t.bounce_directions, t.bounces, &objects, t.first_order,
+                                                t.meso_visibility);
   asset_detail::finish_and_write(builder, path, provenance, fb::Payload::Transfer, payload.Union());
 }
 
@@ -35,6 +36,7 @@ TransferAsset read_transfer_asset(const std::string& path, Provenance* provenanc
   t.bounce_directions = in->bounce_directions();
   t.bounces = in->bounces();
   t.first_order = in->first_order();
+  t.meso_visibility = in->meso_visibility();
   if (t.first_order < 0 || t.first_order > std::max(0, std::min(1, t.bounces)))
     throw Error(fmt::format("{}: first_order is {} with {} bounces, expected 0, or 1 with at least one bounce", path,
                             t.first_order, t.bounces));
@@ -84,9 +86,10 @@ namespace asset_detail {
 std::string describe_transfer(const fb::Transfer& in) {
   std::string out = fmt::format(
       "SRBF set: icosphere level {} ({} lobes, lambda {:.4g}); {} direct directions, {} "
-      "bounce directions, {} bounces{}\n",
+      "bounce directions, {} bounces{}{}\n",
       in.srbf_level(), icosphere_size(std::max(0, std::min(5, in.srbf_level()))), in.srbf_bandwidth(), in.directions(),
-      in.bounce_directions(), in.bounces(), in.first_order() == 1 ? " (the bounces only, no direct light)" : "");
+      in.bounce_directions(), in.bounces(), in.first_order() == 1 ? " (the bounces only, no direct light)" : "",
+      in.meso_visibility() ? "" : "; no light through the materials' holes (--no-meso-visibility)");
   for (const fb::TransferObject* o : *in.objects())
     out += fmt::format(
         "object '{}': {} vertices (mesh CRC-32 {:08x}), material {} (CRC-32 {:08x}), tile size {:g}, "

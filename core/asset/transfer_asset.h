@@ -35,6 +35,10 @@ struct TransferAsset {
   // The lowest order summed (format 1.6): 0 the direct light and the bounces, 1 the bounces
   // only (brt-compress transfer --indirect: the light traced sharp lights leave out).
   int first_order = 0;
+  // False (format 1.7; older files true) when the precompute let no light through the holes
+  // of VOTF materials (transfer --no-meso-visibility): a renderer tracing part of the light
+  // itself follows the same rule.
+  bool meso_visibility = true;
   std::vector<TransferObjectAsset> objects;
 };
 

@@ -130,12 +130,16 @@ ShadingInstance::ShadingInstance(const std::string& parameters_json, const std::
       map_sharp_lobes_ = std::move(split.sharp_lobes);
       indirect_transfer_ = shared_transfer(indirect_transfer_path_);
       if (indirect_transfer_->first_order != 1 || indirect_transfer_->bounces != transfer_->bounces ||
-          indirect_transfer_->srbf_level != transfer_->srbf_level)
+          indirect_transfer_->srbf_level != transfer_->srbf_level ||
+          indirect_transfer_->meso_visibility != transfer_->meso_visibility)
         throw Error(fmt::format("{}: expected the bounces only (brt-compress transfer --indirect) with the "
-                                "transfer's {} bounce(s) at its SRBF set ({} lobes); it has orders {}..{} at {} lobes",
+                                "transfer's {} bounce(s) at its SRBF set ({} lobes){}; it has orders {}..{} at {} "
+                                "lobes{}",
                                 indirect_transfer_path_, transfer_->bounces, icosphere_size(transfer_->srbf_level),
+                                transfer_->meso_visibility ? "" : " without meso-scale visibility",
                                 indirect_transfer_->first_order, indirect_transfer_->bounces,
-                                icosphere_size(indirect_transfer_->srbf_level)));
+                                icosphere_size(indirect_transfer_->srbf_level),
+                                indirect_transfer_->meso_visibility ? "" : " without meso-scale visibility"));
     }
     const std::string line = fmt::format("{} sharp light(s) with traced shadows, {:.1f} % of the lighting's energy",
                                          map_sharp_.size(), all > 0 ? 100 * sharp / all : 0.0);
@@ -329,6 +333,9 @@ void ShadingInstance::begin_frame(const brt_frame& frame) {
 
 bool ShadingInstance::accept(const brt_hit& hit) const {
   if (keeps_every_hit()) return true;
+  // A sharp light's shadow ray follows the transfer's rule: a transfer made without
+  // meso-scale visibility lets no light through the holes, so neither do the traced rays.
+  if (hit.ray_kind == BRT_RAY_SHADOW && transfer_ && !transfer_->meso_visibility) return true;
   const Vec3 d{hit.ray_direction[0], hit.ray_direction[1], hit.ray_direction[2]};
   const BiScaleSurface& surface = *mesh(hit.mesh_id).surface;
   BiScaleSurface::Lookup lookup;

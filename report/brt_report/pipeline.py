@@ -359,7 +359,8 @@ class ScenePlan:
             gts = (environment_role(name, "ground_truth"), environment_role(name, "ground_truth_2"))
             for gt, seed in zip(gts, ("1001", "1002")):
                 self._render(gt, f"a ground truth under '{name}' (two seeds: errors without their noise)", scene_file,
-                             ["--mode", "ground-truth", "--seed", seed], self.s["ground_truth_spp"],
+                             ["--mode", "ground-truth", "--seed", seed],
+                             e.get("ground_truth_spp", self.s["ground_truth_spp"]),
                              reference=False, cost=3e-6)
             self._render(environment_role(name, "bi_scale_path"), f"bi-scale path tracing under '{name}'", scene_file,
                          ["--mode", "path", "--seed", "1"], self.s["bi_scale_path_spp"], cost=5e-7, references=gts)

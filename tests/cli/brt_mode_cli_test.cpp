@@ -326,7 +326,7 @@ TEST_F(BrtMode, TransferWithoutMesoVisibilityTreatsThePlateAsSolid) {
   make_material("--procedural roughhole --param radius=0.3", "holes");
   write_obj(ground_plane(4, 12), dir.path("ground.obj"), {});
   auto transfer = [&](const std::string& plate_material, const std::string& options, const std::string& name) {
-    test::write_text(dir.path(name + ".json"), R"({"camera": {"eye": [0, 2, 3], "look_at": [0, 0, 0]},
+    test::write_text(dir.path(name + ".json"), R"({"camera": {"eye": [0, 2, 3], "look_at": [0, 0, 0], "resolution": [64, 64]},
       "materials": {"tile": {"type": "bi_scale", "asset": "holes.brt", "tile_size": 0.5},
                     "solid": {"type": "lambert"}, "grey": {"type": "lambert"}},
       "objects": [{"name": "plate", "mesh": "plane.obj", "material": ")" +
@@ -354,6 +354,41 @@ TEST_F(BrtMode, TransferWithoutMesoVisibilityTreatsThePlateAsSolid) {
   EXPECT_TRUE(same(without, lambert));
   const bool differs = !same(with, lambert);
   EXPECT_TRUE(differs) << "the holes should let light through to the ground";
+  EXPECT_FALSE(read_transfer_asset(dir.path("without.brt")).meso_visibility);
+  EXPECT_TRUE(read_transfer_asset(dir.path("with.brt")).meso_visibility);
+
+  // A sun traced as a sharp light follows the transfer's rule: its shadow rays pass the
+  // holes with meso-scale visibility and stop at the plate without. The sun is 60 degrees
+  // from the zenith behind the plate, so its shadow reaches the ground in view.
+  LightingAsset sun;
+  sun.basis = LobeBasis::Free;
+  sun.lobes = {{normalized(Vec3{0, 0.5, -0.866}), 1e5, {3e5, 3e5, 3e5}}};
+  write_lighting_asset(dir.path("sun.brt"), sun, make_provenance(0, nullptr, {}));
+  auto sunlit = [&](const std::string& name) {
+    const test::CommandRun r = render(dir.path(name + ".json") + " --mode brt --transfer " + dir.path(name + ".brt") +
+                                      " --lighting " + dir.path("sun.brt") + " --sharp-lights 1 --spp 1 -o " +
+                                      dir.path(name + "_sun.exr"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return read_image(dir.path(name + "_sun.exr"));
+  };
+  const Image solid = sunlit("lambert"), no_meso = sunlit("without"), meso = sunlit("with");
+  // Ground pixels away from the plate's outline in the solid plate's image (object 1).
+  const std::vector<float> ids = read_channel(dir.path("lambert_sun.exr"), "object_id");
+  int compared = 0, different = 0, lit_through_holes = 0;
+  for (int y = 1; y + 1 < solid.height; ++y)
+    for (int x = 1; x + 1 < solid.width; ++x) {
+      bool ground = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) ground = ground && ids[std::size_t((y + dy) * solid.width + x + dx)] == 1;
+      if (!ground) continue;
+      const std::size_t i = 3 * std::size_t(y * solid.width + x) + 1;
+      ++compared;
+      different += std::fabs(no_meso.rgb[i] - solid.rgb[i]) > 1e-5 * (1 + solid.rgb[i]);
+      lit_through_holes += meso.rgb[i] > 1.05 * no_meso.rgb[i] + 1e-3;
+    }
+  EXPECT_GT(compared, 500);
+  EXPECT_EQ(different, 0) << "without meso-scale visibility the plate should shadow the ground as a solid one does";
+  EXPECT_GT(lit_through_holes, 10) << "the sun should come through the holes onto the ground";
 }
 
 // Visibility anti-aliasing on the same plate: a pixel's hole fraction (its radiance over
