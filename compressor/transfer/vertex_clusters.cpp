@@ -68,6 +68,22 @@ Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank
   return basis.cast<float>();
 }
 
+// A^T A for A every cluster's basis side by side (columns from start[c]): a row block per
+// cluster, each on one thread, so the sums do not depend on the thread count.
+Eigen::MatrixXf basis_products(const Eigen::MatrixXf& all, const std::vector<Index>& start) {
+  Eigen::MatrixXf out(all.cols(), all.cols());
+  const int clusters = static_cast<int>(start.size()) - 1;
+  WorkerErrors errors;
+#pragma omp parallel for schedule(dynamic)
+  for (int c = 0; c < clusters; ++c)
+    errors.run(std::size_t(c), [&] {
+      const Index begin = start[std::size_t(c)], width = start[std::size_t(c) + 1] - begin;
+      out.middleRows(begin, width).noalias() = all.middleCols(begin, width).transpose() * all;
+    });
+  errors.rethrow();
+  return out;
+}
+
 // k-means++ seeds drawn from a fixed subsample (every step-th vertex), then Lloyd steps on
 // every vertex with distances |f|^2 - 2 f.c + |c|^2 from one matrix product per step.
 std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed,
@@ -216,6 +232,7 @@ class Alternation {
     Eigen::MatrixXf all(f_.cols(), start.back());
     for (int c = 0; c < clusters_; ++c) all.middleCols(start[c], bases[c].cols()) = bases[c];
     const Eigen::MatrixXf projections = blocked_product(f_, all);
+    const Eigen::MatrixXf products = k > 1 ? basis_products(all, start) : Eigen::MatrixXf();
     const Index n = f_.rows();
     std::vector<std::vector<SliceTerm>> terms(static_cast<std::size_t>(n));
     residual.assign(static_cast<std::size_t>(n), 0.0);
@@ -230,7 +247,7 @@ class Alternation {
           if (e > explained) explained = e, best = c;
         }
         terms[v] = {{best, projections.row(v).segment(start[best], bases[best].cols()).transpose().cast<double>()}};
-        if (k > 1) explained = add_terms(v, bases, k, terms[v]);
+        if (k > 1) explained = add_terms(v, projections, products, start, k, terms[v]);
         residual[v] = std::max(0.0, norms2_[v] - explained);
       });
     errors.rethrow();
@@ -239,41 +256,48 @@ class Alternation {
 
   // Greedy further terms for vertex v: the cluster explaining most of what is left, then a
   // joint least-squares solve over every chosen basis (they are not orthogonal to each
-  // other). A term that removes less than float storage resolves is not taken.
-  double add_terms(Index v, const std::vector<Eigen::MatrixXf>& bases, int k, std::vector<SliceTerm>& terms) const {
-    const Eigen::VectorXd f = f_.row(v).transpose().cast<double>();
-    Eigen::VectorXd left = f - bases[terms[0].cluster].cast<double>() * terms[0].coefficients;
-    double explained = norms2_[v] - left.squaredNorm();
+  // other). A term that removes less than float storage resolves is not taken. All of it
+  // in coefficients: with P = A^T f (A every basis side by side: the projections) and
+  // G = A^T A, what basis c explains of f - sum_t B_t a_t is |P_c - sum_t G_ct a_t|^2 and
+  // the joint solve's normal equations are blocks of G and P, so no step touches the
+  // features (at the level-2 bunny's 24576 features and 162 clusters, 10^4 times less work).
+  double add_terms(Index v, const Eigen::MatrixXf& projections, const Eigen::MatrixXf& products,
+                   const std::vector<Index>& start, int k, std::vector<SliceTerm>& terms) const {
+    const auto width = [&](int c) { return start[std::size_t(c) + 1] - start[std::size_t(c)]; };
+    const Eigen::VectorXd p = projections.row(v).transpose().cast<double>();
+    double explained = terms[0].coefficients.squaredNorm();  // an orthonormal basis explains |B^T f|^2
     for (int step = 1; step < k; ++step) {
+      Eigen::VectorXd left = p;  // A^T (f - the terms so far)
+      for (const SliceTerm& t : terms)
+        left -= products.middleCols(start[std::size_t(t.cluster)], width(t.cluster)).cast<double>() * t.coefficients;
       int best = -1;
       double best_gain = 0;
-      const Eigen::VectorXf leftf = left.cast<float>();
       for (int c = 0; c < clusters_; ++c) {
         if (std::any_of(terms.begin(), terms.end(), [c](const SliceTerm& t) { return t.cluster == c; })) continue;
-        const double gain = (bases[c].transpose() * leftf).cast<double>().squaredNorm();
+        const double gain = left.segment(start[std::size_t(c)], width(c)).squaredNorm();
         if (gain > best_gain) best_gain = gain, best = c;
       }
       if (best < 0 || best_gain <= 1e-8 * norms2_[v]) break;
       std::vector<SliceTerm> trial = terms;
       trial.push_back({best, {}});
-      Eigen::MatrixXd joint(f.size(), 0);
-      for (const SliceTerm& t : trial) {
-        joint.conservativeResize(Eigen::NoChange, joint.cols() + bases[t.cluster].cols());
-        joint.rightCols(bases[t.cluster].cols()) = bases[t.cluster].cast<double>();
+      std::vector<Index> at = {0};
+      for (const SliceTerm& t : trial) at.push_back(at.back() + width(t.cluster));
+      Eigen::MatrixXd gram(at.back(), at.back());
+      Eigen::VectorXd rhs(at.back());
+      for (std::size_t i = 0; i < trial.size(); ++i) {
+        const Index ci = start[std::size_t(trial[i].cluster)];
+        rhs.segment(at[i], width(trial[i].cluster)) = p.segment(ci, width(trial[i].cluster));
+        for (std::size_t j = 0; j < trial.size(); ++j)
+          gram.block(at[i], at[j], width(trial[i].cluster), width(trial[j].cluster)) =
+              products.block(ci, start[std::size_t(trial[j].cluster)], width(trial[i].cluster), width(trial[j].cluster))
+                  .cast<double>();
       }
-      Eigen::MatrixXd gram = joint.transpose() * joint;
       gram.diagonal().array() += 1e-12 * std::max(1e-300, gram.diagonal().maxCoeff());  // overlapping bases
-      const Eigen::VectorXd a = gram.ldlt().solve(joint.transpose() * f);
-      const Eigen::VectorXd next_left = f - joint * a;
-      const double next_explained = norms2_[v] - next_left.squaredNorm();
+      const Eigen::VectorXd a = gram.ldlt().solve(rhs);
+      const double next_explained = 2 * a.dot(rhs) - a.dot(gram * a);  // |f|^2 - |f - J a|^2
       if (!(next_explained - explained > 1e-8 * norms2_[v])) break;
-      Index at = 0;
-      for (SliceTerm& t : trial) {
-        t.coefficients = a.segment(at, bases[t.cluster].cols());
-        at += bases[t.cluster].cols();
-      }
+      for (std::size_t i = 0; i < trial.size(); ++i) trial[i].coefficients = a.segment(at[i], width(trial[i].cluster));
       terms = std::move(trial);
-      left = next_left;
       explained = next_explained;
     }
     return explained;
