@@ -41,6 +41,10 @@ struct TransferArgs {
   std::vector<std::size_t> ranks;     // L, V as parsed; with auto the most the search may use
   bool auto_ranks = false;
   double error_target = 0.05;  // --ranks auto: the relative error to reach
+  // --error-target-of NAME=E: an object's own target (a receiver whose shadows are a small
+  // part of its transfer needs a lower one than a meso-structured object can reach).
+  std::vector<std::string> object_targets_text;
+  std::map<std::string, double> object_targets;
   std::size_t checkpoint_every = 1024;
   std::string indirect;  // also the transfer of the bounces only (empty: not written)
   std::string ranks_from;  // another transfer whose objects' ranks to use (empty: --ranks)
@@ -48,6 +52,11 @@ struct TransferArgs {
   bool resume = false, no_meso_visibility = false, unoccluded = false;
   std::uint64_t seed = 1;
 };
+
+double target_of(const TransferArgs& a, const std::string& object) {
+  const auto own = a.object_targets.find(object);
+  return own == a.object_targets.end() ? a.error_target : own->second;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -82,6 +91,7 @@ nlohmann::json run_settings(const TransferArgs& a, const Scene& scene) {
           {"method", a.method},
           {"ranks", a.ranks_text},
           {"error_target", a.auto_ranks ? a.error_target : 0.0},
+          {"error_targets_of", a.object_targets},
           {"clusters", a.clusters},
           {"k", a.k},
           {"seed", a.seed},
@@ -165,7 +175,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
   if (fixed) o.rank = fixed->second;
   const bool search = a.auto_ranks && !fixed;
   const TransferCoding coding =
-      search ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, a.error_target)
+      search ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, target_of(a, t.object->name))
              : code_transfer(f, blocks, basis, fixed ? fixed->first : rank, o, 3 * outside_basis, method);
   const VertexClusters& vc = coding.clusters;
   ranks = {coding.lobe_rank, coding.vertex_rank};
@@ -175,9 +185,9 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
                t.object->name, coding.lobe_rank, rank, coding.vertex_rank, coding.relative_error(),
                coding.relative_error() <= coding.aimed
                    ? fmt::format(" <= {:.4g} at the fewest bytes tried{}", coding.aimed,
-                                 coding.aimed > a.error_target
-                                     ? fmt::format(" (--error-target {:g} is below what the lobe basis leaves out)",
-                                                   a.error_target)
+                                 coding.aimed > target_of(a, t.object->name)
+                                     ? fmt::format(" (the target {:g} is below what the lobe basis leaves out)",
+                                                   target_of(a, t.object->name))
                                      : "")
                    : fmt::format(", above the {:.4g} aimed at: the closest tried", coding.aimed),
                coding.bytes);
@@ -241,9 +251,19 @@ void parse_ranks(TransferArgs& a) {
     return;
   }
   a.auto_ranks = a.ranks_text == "auto";
+  if (!a.auto_ranks && !a.object_targets_text.empty())
+    throw Error("--error-target-of " + a.object_targets_text.front() + ": an object's target is for --ranks auto");
   if (a.auto_ranks) {
     if (!(a.error_target > 0 && a.error_target < 1))
       throw Error(fmt::format("--error-target {}: expected a relative error in (0, 1)", a.error_target));
+    for (const std::string& text : a.object_targets_text) {
+      const std::size_t eq = text.rfind('=');
+      char* end = nullptr;
+      const double e = eq == std::string::npos ? 0 : std::strtod(text.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || eq == 0 || end == text.c_str() + eq + 1 || *end != '\0' || !(e > 0 && e < 1))
+        throw Error("--error-target-of " + text + ": expected OBJECT=E, E a relative error in (0, 1)");
+      a.object_targets[text.substr(0, eq)] = e;
+    }
     a.ranks = {128, 128};
     return;
   }
@@ -337,6 +357,7 @@ CompressedTransfer compress_transfer(const Scene& scene, const StageContext& con
          {"compressed_bytes", model_bytes(object.model.model)},
          {"direct_rays", f.direct_rays},
          {"bounce_rays", f.bounce_rays}});
+    if (a.auto_ranks && fixed.empty()) out.objects.back()["error_target"] = target_of(a, object.name);
     asset.objects.push_back(std::move(object));
   }
   return out;
@@ -359,6 +380,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_output_paths(input_paths(description.inputs), outputs);
   const Scene scene = build_scene(description);
   const TransferScene ts(scene, !a.no_meso_visibility, a.unoccluded);
+  for (const auto& [name, e] : a.object_targets)
+    if (std::none_of(scene.objects.begin(), scene.objects.end(), [&](const SceneObject& o) { return o.name == name; }))
+      throw Error(fmt::format("--error-target-of {}={:g}: {} has no object '{}'", name, e, a.scene, name));
   const SrbfProjector projector(a.srbf, a.directions);
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
   check_resources(ts, projector.lobe_count(), rank, a);
@@ -377,8 +401,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
         throw Error(fmt::format("--ranks-from {}: it has no object '{}'", a.ranks_from, t.object->name));
       object_lobe_ranks.push_back(std::min(r->second.first, projector.lobe_count()));
     }
-  const std::vector<ObjectLobeBasis> bases =
-      lobe_bases(context, rank, a.auto_ranks ? 0.5 * a.error_target : 0, object_lobe_ranks);
+  std::vector<double> lobe_errors;
+  for (const TransferObject& t : ts.objects()) lobe_errors.push_back(a.auto_ranks ? 0.5 * target_of(a, t.object->name) : 0);
+  const std::vector<ObjectLobeBasis> bases = lobe_bases(context, rank, lobe_errors, object_lobe_ranks);
   const double basis_seconds = seconds_since(stage_start);
   stage_start = std::chrono::steady_clock::now();
   run_direct_stage(context, bases);
@@ -433,6 +458,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                                 {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
                                 {"peak_memory_gb", peak_memory_gb()}};
   if (a.auto_ranks) facts["error_target"] = a.error_target;
+  if (!a.object_targets.empty()) facts["error_targets_of"] = a.object_targets;
   OutputGroup files;  // the assets and their sidecars together
   write_transfer_asset(files.add(a.output), main.asset, make_provenance(invocation.argc, invocation.argv, parameters));
   write_sidecar(files, a.output, facts);
@@ -491,6 +517,8 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--error-target,--target-error", a->error_target,
                   "--ranks auto: the relative error (L2 over the sphere, as reported) to reach")
       ->capture_default_str();
+  app->add_option("--error-target-of", a->object_targets_text,
+                  "--ranks auto: OBJECT=E, that object's own target instead of --error-target (repeatable)");
   app->add_option("--clusters", a->clusters, "vertex clusters (default: one per 200 vertices, 1 to 180)")
       ->check(CLI::Range(1, 100000));
   app->add_option("--k", a->k, "kcta: most clusters per vertex")->check(CLI::Range(1, 64))->capture_default_str();

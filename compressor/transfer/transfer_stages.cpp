@@ -192,7 +192,8 @@ void write_header(const DirectVertex& d, char* record) {
 
 }  // namespace
 
-std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank, double relative_error,
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
+                                        const std::vector<double>& relative_errors,
                                         const std::vector<std::size_t>& ranks) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o)
     run_chunks(c, "sample", o, sample_layout(c, o), "lobe sample of '" + c.scene.objects()[o].object->name + "'",
@@ -204,7 +205,7 @@ std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
   std::vector<ObjectLobeBasis> bases;
   Progress progress("lobe bases", c.scene.objects().size());
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    bases.push_back(object_lobe_basis(c, o, ranks.empty() ? rank : ranks[o], relative_error));
+    bases.push_back(object_lobe_basis(c, o, ranks.empty() ? rank : ranks[o], relative_errors.at(o)));
     progress.advance();
   }
   progress.finish();

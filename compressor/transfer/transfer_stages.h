@@ -43,10 +43,11 @@ struct ObjectLobeBasis {
 };
 
 // Per object its lobe basis, from its sample (computed first where the checkpoint lacks it):
-// `rank` directions, or with `relative_error` > 0 the fewest (up to `rank`) that leave out at
-// most that relative L2 error of the sample's direct transfer.
-// `ranks`: per object (empty: `rank` for every object).
-std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank, double relative_error = 0,
+// `rank` directions, or with its `relative_errors` entry > 0 the fewest (up to `rank`) that
+// leave out at most that relative L2 error of the sample's direct transfer.
+// `relative_errors` and `ranks`: per object (empty ranks: `rank` for every object).
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
+                                        const std::vector<double>& relative_errors,
                                         const std::vector<std::size_t>& ranks = {});
 
 void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>& bases);

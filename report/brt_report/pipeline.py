@@ -209,6 +209,8 @@ class ScenePlan:
         if merged["--ranks"] == "auto":
             if variant == "cta":
                 merged["--error-target"] = str(t.get("error_target", 0.05))
+                flags = list(flags) + [x for name, e in sorted(t.get("error_targets", {}).items())
+                                       for x in ("--error-target-of", f"{name}={e}")]
             else:  # a variant is compressed at the ranks the scene's transfer chose
                 del merged["--ranks"]
                 merged["--ranks-from"] = self.transfers["cta"]

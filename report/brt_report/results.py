@@ -108,7 +108,8 @@ class SceneResults:
         used = " + ".join(f"{o.get('lobe_rank')},{o.get('vertex_rank')} ({o['name']})" for o in objects)
         t = self.plan.s["transfer"]
         if t.get("ranks") == "auto":
-            return f"{used}: --ranks auto, the fewest bytes reaching {t.get('error_target', 0.05):g}"
+            own = "".join(f", {name} {e:g}" for name, e in sorted(t.get("error_targets", {}).items()))
+            return f"{used}: --ranks auto, the fewest bytes reaching {t.get('error_target', 0.05):g}{own}"
         return used
 
     def _own_material_path_error(self):

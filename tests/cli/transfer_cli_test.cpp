@@ -114,6 +114,39 @@ TEST_F(TransferCli, AutoRanksReachTheTargetAndRanksFromReusesThem) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("c.brt")));
 }
 
+// --error-target-of NAME=E: that object searches its own target, the others --error-target
+// (each recorded in the sidecar); an object the scene lacks, a malformed value and the
+// option without --ranks auto are refused.
+TEST_F(TransferCli, AnObjectsOwnErrorTargetIsSearchedForThatObject) {
+  const std::string base = " --srbf 162 --directions 2048 --bounces 1 --bounce-directions 256";
+  const test::CommandRun r = compress("transfer " + dir.path("scene.json") + base +
+                                      " --ranks auto --error-target 0.3 --error-target-of ground=0.02 -o " +
+                                      dir.path("a.brt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir.path("a.brt.json"));
+  const nlohmann::json facts = nlohmann::json::parse(in);
+  for (const nlohmann::json& o : facts["objects"]) {
+    const double target = o["name"] == "ground" ? 0.02 : 0.3;
+    EXPECT_DOUBLE_EQ(o["error_target"].get<double>(), target) << o.dump();
+    EXPECT_LE(o["relative_error"].get<double>(), target) << o.dump();
+    if (o["name"] == "ball") {
+      EXPECT_GT(o["relative_error"].get<double>(), 0.02) << "the ball should spend its own budget";
+    }
+  }
+  EXPECT_DOUBLE_EQ(facts["error_targets_of"]["ground"].get<double>(), 0.02);
+  for (const auto& [options, message] :
+       {std::pair<std::string, std::string>{" --ranks auto --error-target-of wall=0.1", "has no object 'wall'"},
+        {" --ranks auto --error-target-of ground=2", "--error-target-of ground=2: expected OBJECT=E"},
+        {" --ranks auto --error-target-of ground", "--error-target-of ground: expected OBJECT=E"},
+        {" --error-target-of ground=0.1", "an object's target is for --ranks auto"}}) {
+    const test::CommandRun bad =
+        compress("transfer " + dir.path("scene.json") + base + options + " -o " + dir.path("bad.brt"));
+    EXPECT_NE(bad.exit_code, 0) << options;
+    EXPECT_NE(bad.output.find(message), std::string::npos) << options << ": " << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("bad.brt")));
+  }
+}
+
 TEST_F(TransferCli, WritesATransferAssetTheSameAtAnyThreadCount) {
   const test::CommandRun r = compress("transfer " + dir.path("scene.json") + settings + " -o " + dir.path("t.brt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
