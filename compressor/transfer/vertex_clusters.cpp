@@ -68,6 +68,26 @@ Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank
   return basis.cast<float>();
 }
 
+// One step of subspace iteration from `start` (orthonormal columns, or zero ones): the span
+// of T^T T start for T the targets, made orthonormal in order (Gram-Schmidt in double; a
+// column with nothing left becomes zero). It explains at least as much of the targets as
+// `start` (the Ritz values of a positive semidefinite matrix do not fall), for two products
+// instead of a Gram matrix and its eigensolver: K-CTA's rounds refine the bases they start
+// from, where at 400 members a cluster's eigensolver is most of a round.
+Eigen::MatrixXf refined_basis(const Eigen::MatrixXf& targets, const Eigen::MatrixXf& start) {
+  Eigen::MatrixXd basis = (targets.transpose() * Eigen::MatrixXf(targets * start)).cast<double>();
+  const double largest = basis.cols() > 0 ? basis.colwise().norm().maxCoeff() : 0;
+  for (Index k = 0; k < basis.cols(); ++k) {
+    for (Index j = 0; j < k; ++j) basis.col(k) -= basis.col(j).dot(basis.col(k)) * basis.col(j);
+    const double length = basis.col(k).norm();
+    if (length > 1e-6 * largest)
+      basis.col(k) /= length;
+    else
+      basis.col(k).setZero();
+  }
+  return basis.cast<float>();
+}
+
 // A^T A for A every cluster's basis side by side (columns from start[c]): a row block per
 // cluster, each on one thread, so the sums do not depend on the thread count.
 Eigen::MatrixXf basis_products(const Eigen::MatrixXf& all, const std::vector<Index>& start) {
@@ -145,10 +165,11 @@ class Alternation {
   // starts from (a reseeded vertex has no coefficients in its new cluster's old basis: kept
   // as it was, it added its whole energy to the error, which is how --clusters 4000 made
   // the small bunny's ground 0.277 from the ground truth instead of 0.033).
-  void run_phase(int k, Progress& progress) {
+  // At most `rounds` rounds; returns how many it took.
+  int run_phase(int k, int rounds, Progress& progress) {
     if (!terms_.empty()) assignment_ = terms_;
-    for (int round = 0; round < o_.max_iterations; ++round) {
-      std::vector<Eigen::MatrixXf> bases = fit(assignment_);
+    for (int round = 0; round < rounds; ++round) {
+      std::vector<Eigen::MatrixXf> bases = fit(assignment_, k > 1);
       std::vector<double> residual;
       std::vector<std::vector<SliceTerm>> terms = code(bases, k, residual);
       double total = 0;
@@ -157,15 +178,16 @@ class Alternation {
       const double norm2 = norms2_.sum();
       progress.advance(
           fmt::format("iteration {} relative error {:.5g}", iterations_, norm2 > 0 ? std::sqrt(total / norm2) : 0.0));
-      if (!(total < error2_)) return;
+      if (!(total < error2_)) return round + 1;
       const bool converged = error2_ - total <= o_.tolerance * error2_;
       bases_ = std::move(bases);
       terms_ = std::move(terms);
       error2_ = total;
-      if (converged) return;
+      if (converged) return round + 1;
       assignment_ = terms_;
       reseed_empty(assignment_, residual, bases_);
     }
+    return rounds;
   }
 
   VertexClusters finish() {
@@ -201,7 +223,8 @@ class Alternation {
     return t;
   }
 
-  std::vector<Eigen::MatrixXf> fit(const std::vector<std::vector<SliceTerm>>& assignment) const {
+  // `refine`: start from the kept bases (refined_basis) rather than fit anew.
+  std::vector<Eigen::MatrixXf> fit(const std::vector<std::vector<SliceTerm>>& assignment, bool refine) const {
     std::vector<std::vector<Index>> members(clusters_);
     for (Index v = 0; v < static_cast<Index>(assignment.size()); ++v)
       for (const SliceTerm& t : assignment[v]) members[t.cluster].push_back(v);
@@ -218,7 +241,11 @@ class Alternation {
         for (std::size_t i = 0; i < members[c].size(); ++i)
           targets.row(static_cast<Index>(i)) =
               target(assignment[members[c][i]], members[c][i], c).transpose().cast<float>();
-        bases[c] = principal_basis(targets, o_.rank);
+        // A kept basis with fewer or zero columns (few or alike members) is fitted anew: it
+        // could not grow into what new members bring.
+        const bool full = !bases_.empty() && bases_[c].cols() == Index(o_.rank) &&
+                          (bases_[c].colwise().squaredNorm().array() > 0.5f).all();
+        bases[c] = refine && full ? refined_basis(targets, bases_[c]) : principal_basis(targets, o_.rank);
       });
     errors.rethrow();
     return bases;
@@ -363,9 +390,12 @@ VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClust
   Alternation alternation(features, o);
   Progress progress(fmt::format("{} of {} vertices, {} clusters", o.k > 1 ? "K-CTA" : "CTA", n, o.clusters),
                     static_cast<std::size_t>(o.max_iterations) * (o.k > 1 ? 2 : 1));
-  // CTA first; K-CTA continues from its clusters, accepting only improvements.
-  alternation.run_phase(1, progress);
-  if (o.k > 1) alternation.run_phase(o.k, progress);
+  // CTA first; K-CTA continues from its clusters, accepting only improvements, for at most
+  // as many rounds as CTA took: a round of either costs about the same (the coding's product
+  // of every feature with every basis), so K-CTA costs at most about twice CTA (its later
+  // rounds gain little: on the small bunny rounds 4 to 21 took its error 0.2174 -> 0.2087).
+  const int cta_rounds = alternation.run_phase(1, o.max_iterations, progress);
+  if (o.k > 1) alternation.run_phase(o.k, cta_rounds, progress);
   progress.finish();
   return alternation.finish();
 }
