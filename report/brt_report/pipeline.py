@@ -240,7 +240,7 @@ class ScenePlan:
                        "column", self.scene)
         if "kcta" in variants:
             self._transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)",
-                           self.scene, {"--method": "kcta"}, scale=2.5)
+                           self.scene, {"--method": "kcta"}, scale=1.2)
         if "near_lossless" in variants:
             lobes = self.s["transfer"].get("srbf", 642)
             self._transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about "
