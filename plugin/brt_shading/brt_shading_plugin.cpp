@@ -111,12 +111,7 @@ uint32_t accept_needs(const brt_plugin_instance* instance, uint32_t) {
 
 int filters_hits(const brt_plugin_instance* instance, uint32_t) { return !instance->shading.keeps_every_hit(); }
 
-// shade and coverage interpolate the surface from the bound mesh themselves (triangle and
-// barycentrics): none of the three fields, but for the shadow rays and cosines of sharp
-// lights the position and normal.
-uint32_t shade_needs(const brt_plugin_instance* instance, uint32_t) {
-  return instance->shading.shades_sharp_lights() ? BRT_HIT_POSITION | BRT_HIT_NORMAL : 0;
-}
+uint32_t shade_needs(const brt_plugin_instance* instance, uint32_t) { return instance->shading.hit_fields(); }
 
 const brt_shading_plugin table = {sizeof(brt_shading_plugin),
                                   BRT_SHADING_ABI_MAJOR,

@@ -370,15 +370,22 @@ double ShadingInstance::coverage(const brt_hit& hit) const {
       .surface->coverage(hit.triangle, hit.barycentric[0], hit.barycentric[1], d, hit.distance * pixel_angle_);
 }
 
-// The sharp lights' unshadowed contributions and shadow rays of a batch of hits, binned by
-// light: the host traces each light's rays of neighbouring pixels as packets.
-struct ShadingInstance::SharpRays {
+// What a render thread's shade calls reuse, in one thread-local (each thread-local of a
+// shared library is a call to __tls_get_addr: one per call, not several per hit): the
+// evaluator's scratch, and the sharp lights' unshadowed contributions and shadow rays of a
+// batch of hits, binned by light, so that the host traces each light's rays of neighbouring
+// pixels as packets.
+struct ShadingInstance::ShadeScratch {
   struct Bin {
     std::vector<brt_ray> rays;
     std::vector<Rgb> unshadowed;
     std::vector<std::uint32_t> owner;  // the hit in the batch
   };
   std::vector<Bin> bins;
+  std::vector<Rgb> sum;
+  std::vector<brt_ray> rays;
+  std::vector<std::uint8_t> occluded;
+  EvaluationScratch evaluation;
 };
 
 void ShadingInstance::shade(const brt_hit* const* hits, std::uint32_t count, const float* views,
@@ -387,21 +394,22 @@ void ShadingInstance::shade(const brt_hit* const* hits, std::uint32_t count, con
     std::fill_n(radiance, 3 * std::size_t(count), 0.0f);
     return;
   }
-  thread_local SharpRays sharp;
-  sharp.bins.resize(sharp_.size());
-  for (SharpRays::Bin& bin : sharp.bins) bin.rays.clear(), bin.unshadowed.clear(), bin.owner.clear();
-  thread_local std::vector<Rgb> sum;
+  thread_local ShadeScratch scratch;
+  std::vector<ShadeScratch::Bin>& bins = scratch.bins;
+  bins.resize(sharp_.size());
+  for (ShadeScratch::Bin& bin : bins) bin.rays.clear(), bin.unshadowed.clear(), bin.owner.clear();
+  std::vector<Rgb>& sum = scratch.sum;
   sum.resize(count);
   for (std::uint32_t i = 0; i < count; ++i)
-    sum[i] = shade_one(*hits[i], {views[3 * i], views[3 * i + 1], views[3 * i + 2]}, i, sharp);
-  thread_local std::vector<brt_ray> rays;
-  thread_local std::vector<std::uint8_t> occluded;
+    sum[i] = shade_one(*hits[i], {views[3 * i], views[3 * i + 1], views[3 * i + 2]}, i, scratch);
+  std::vector<brt_ray>& rays = scratch.rays;
+  std::vector<std::uint8_t>& occluded = scratch.occluded;
   rays.clear();
-  for (const SharpRays::Bin& bin : sharp.bins) rays.insert(rays.end(), bin.rays.begin(), bin.rays.end());
+  for (const ShadeScratch::Bin& bin : bins) rays.insert(rays.end(), bin.rays.begin(), bin.rays.end());
   occluded.resize(rays.size());
   if (!rays.empty()) host_->occluded(host_->host, rays.data(), std::uint32_t(rays.size()), occluded.data());
   std::size_t k = 0;
-  for (const SharpRays::Bin& bin : sharp.bins)
+  for (const ShadeScratch::Bin& bin : bins)
     for (std::size_t j = 0; j < bin.rays.size(); ++j, ++k)
       if (!occluded[k]) sum[bin.owner[j]] += bin.unshadowed[j];
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -411,13 +419,13 @@ void ShadingInstance::shade(const brt_hit* const* hits, std::uint32_t count, con
   }
 }
 
-Rgb ShadingInstance::shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owner, SharpRays& sharp) const {
+Rgb ShadingInstance::shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owner, ShadeScratch& scratch) const {
   const BoundMesh& b = mesh(hit.mesh_id);
   const double b1 = hit.barycentric[0], b2 = hit.barycentric[1], w[3] = {1 - b1 - b2, b1, b2};
   const std::uint32_t* corner = &b.indices[3 * hit.triangle];
   if (lambert()) {  // r_p is the irradiance per channel
     const float* const corners[3] = {b.radiance->at(corner[0]), b.radiance->at(corner[1]), b.radiance->at(corner[2])};
-    add_sharp(hit, view, nullptr, owner, sharp);
+    add_sharp(hit, view, nullptr, owner, scratch);
     return lambert_.shade(corners, w);
   }
   const KeptHit* k = keeps_every_hit() ? nullptr : kept(hit);  // accept() was asked, and wrote it
@@ -432,16 +440,17 @@ Rgb ShadingInstance::shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owne
       hit.ray_kind == BRT_RAY_CAMERA ? b.surface->footprint_texels(v, hit.distance * pixel_angle_) : 0;
   const DirectionWeights located = reuse ? k->lookup.view : evaluator_->view_weights(v);
   const Rgb smooth =
-      evaluator_->shade(located, p.s, p.t, r, w, footprint, thread_scratch());  // only the view's cluster rows
+      evaluator_->shade(located, p.s, p.t, r, w, footprint, scratch.evaluation);  // only the view's cluster rows
   // eval() would use this point and view unless it mirrors the tile for an inner side.
   const bool same_side = v.y > 0 || (v.y < 0 && evaluator_->seen_from_below());
   const Located here{p, located};
-  add_sharp(hit, view, same_side ? &here : nullptr, owner, sharp);
+  add_sharp(hit, view, same_side ? &here : nullptr, owner, scratch);
   // Compressed transfers can ring below zero.
   return {std::max(0.0, smooth.r), std::max(0.0, smooth.g), std::max(0.0, smooth.b)};
 }
 
-Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located) const {
+Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located,
+                                EvaluationScratch& scratch) const {
   if (lambert()) {  // albedo / pi cos theta on the side seen
     Vec3 n{hit.normal[0], hit.normal[1], hit.normal[2]};
     if (dot(n, view) < 0) n = -1.0 * n;
@@ -451,18 +460,18 @@ Rgb ShadingInstance::sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const 
   const SurfacePoint& p = located->point;  // eval()'s steps, the view already located
   const Vec3 l = to_tile_frame(light, p.tangent, p.normal, p.handedness);
   if (!(l.y > 0 || (l.y < 0 && evaluator_->lit_from_below()))) return {0, 0, 0};
-  const Rgb f = evaluator_->shaded_btf(l, located->view, p.s, p.t, thread_scratch());
+  const Rgb f = evaluator_->shaded_btf(l, located->view, p.s, p.t, scratch);
   return {std::max(0.0, f.r), std::max(0.0, f.g), std::max(0.0, f.b)};
 }
 
 void ShadingInstance::add_sharp(const brt_hit& hit, Vec3 view, const Located* located, std::uint32_t owner,
-                                SharpRays& sharp) const {
+                                ShadeScratch& scratch) const {
   const float epsilon = mesh(hit.mesh_id).ray_epsilon;
   for (std::size_t l = 0; l < sharp_.size(); ++l) {
     const SharpLight& light = sharp_[l];
-    const Rgb c = sharp_btf(hit, view, light.direction, located) * light.irradiance;
+    const Rgb c = sharp_btf(hit, view, light.direction, located, scratch.evaluation) * light.irradiance;
     if (!(luminance(c) > 0)) continue;
-    SharpRays::Bin& bin = sharp.bins[l];
+    ShadeScratch::Bin& bin = scratch.bins[l];
     bin.unshadowed.push_back(c);
     bin.owner.push_back(owner);
     bin.rays.push_back({{hit.position[0], hit.position[1], hit.position[2]},

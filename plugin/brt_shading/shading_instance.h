@@ -99,8 +99,15 @@ class ShadingInstance {
   // and for Lambert objects).
   double coverage(const brt_hit& hit) const;
   bool surface_model() const { return path_; }
-  // Shading reads the hit's position and normal (BRT_HIT_*) only for sharp lights.
-  bool shades_sharp_lights() const { return !sharp_.empty(); }
+  // The hit fields (BRT_HIT_*) shading reads. Shade and coverage interpolate the surface
+  // from the bound mesh themselves (triangle and barycentrics); sharp lights need the
+  // position for their shadow rays and, on Lambert objects, the normal for their cosine (a
+  // bi-scale surface's comes from its own frame: not asking saves the host a normal
+  // interpolation per camera hit, three more vertex loads).
+  std::uint32_t hit_fields() const {
+    if (sharp_.empty()) return 0;
+    return lambert() ? BRT_HIT_POSITION | BRT_HIT_NORMAL : BRT_HIT_POSITION;
+  }
   // Path mode: f(wo, wi) cos(theta_i) (world directions away from the hit), the density of
   // sample, and a cosine-weighted direction about the normal on the ray's side; for a
   // material lit from below (light through the structure from behind, bonn162 lights),
@@ -169,10 +176,11 @@ class ShadingInstance {
     SurfacePoint point;
     DirectionWeights view;
   };
-  struct SharpRays;
-  Rgb shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owner, SharpRays& sharp) const;
-  void add_sharp(const brt_hit& hit, Vec3 view, const Located* located, std::uint32_t owner, SharpRays& sharp) const;
-  Rgb sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located) const;
+  struct ShadeScratch;
+  Rgb shade_one(const brt_hit& hit, Vec3 view, std::uint32_t owner, ShadeScratch& scratch) const;
+  void add_sharp(const brt_hit& hit, Vec3 view, const Located* located, std::uint32_t owner,
+                 ShadeScratch& scratch) const;
+  Rgb sharp_btf(const brt_hit& hit, Vec3 view, Vec3 light, const Located* located, EvaluationScratch& scratch) const;
   void check_bi_scale(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_dependencies(const TransferObjectAsset& t, const brt_mesh_view& m) const;
   void check_same_objects(const std::vector<std::string>& scene_objects) const;
