@@ -208,6 +208,7 @@ class ScenePlan:
         inputs = []
         if merged["--ranks"] == "auto":
             if variant == "cta":
+                scale *= 1.7  # the search's trial codings (the demo's: 43 s against 26 s at fixed ranks)
                 merged["--error-target"] = str(t.get("error_target", 0.05))
                 flags = list(flags) + [x for name, e in sorted(t.get("error_targets", {}).items())
                                        for x in ("--error-target-of", f"{name}={e}")]
