@@ -37,6 +37,20 @@ Eigen::MatrixXf blocked_product(const FeatureMatrix& a, const Eigen::MatrixXf& b
   return out;
 }
 
+// Gram-Schmidt in double, columns in order: each made orthogonal to those before it and of
+// unit length, or zero when no more than `shortest` of it is left (a zero column stays zero).
+Eigen::MatrixXf orthonormal_in_order(Eigen::MatrixXd basis, double shortest) {
+  for (Index k = 0; k < basis.cols(); ++k) {
+    for (Index j = 0; j < k; ++j) basis.col(k) -= basis.col(j).dot(basis.col(k)) * basis.col(j);
+    const double length = basis.col(k).norm();
+    if (length > shortest)
+      basis.col(k) /= length;
+    else
+      basis.col(k).setZero();
+  }
+  return basis.cast<float>();
+}
+
 // An orthonormal basis of up to `rank` leading principal directions of the rows of
 // `targets` (no mean removed). Works on the smaller of the two Gram matrices, a float
 // product: its eigenvalues below 1e-6 of the largest are rounding (an exactly rank-1
@@ -53,39 +67,21 @@ Eigen::MatrixXf principal_basis(const Eigen::MatrixXf& targets, std::size_t rank
   const Eigen::VectorXd values = pairs.values.cwiseMax(0.0);
   Eigen::MatrixXd basis = n < d ? Eigen::MatrixXd(targets.transpose().cast<double>() * pairs.vectors) : pairs.vectors;
   const double negligible = 1e-6 * std::max(1e-300, values[0]);
-  for (Index k = 0; k < q; ++k) {
-    if (values[k] <= negligible) {
-      basis.col(k).setZero();
-      continue;
-    }
-    for (Index j = 0; j < k; ++j) basis.col(k) -= basis.col(j).dot(basis.col(k)) * basis.col(j);
-    const double length = basis.col(k).norm();
-    if (length > 0)
-      basis.col(k) /= length;
-    else
-      basis.col(k).setZero();
-  }
-  return basis.cast<float>();
+  for (Index k = 0; k < q; ++k)
+    if (values[k] <= negligible) basis.col(k).setZero();
+  return orthonormal_in_order(std::move(basis), 0);
 }
 
 // One step of subspace iteration from `start` (orthonormal columns, or zero ones): the span
 // of T^T T start for T the targets, made orthonormal in order (Gram-Schmidt in double; a
-// column with nothing left becomes zero). It explains at least as much of the targets as
+// column with little left becomes zero). It explains at least as much of the targets as
 // `start` (the Ritz values of a positive semidefinite matrix do not fall), for two products
 // instead of a Gram matrix and its eigensolver: K-CTA's rounds refine the bases they start
 // from, where at 400 members a cluster's eigensolver is most of a round.
 Eigen::MatrixXf refined_basis(const Eigen::MatrixXf& targets, const Eigen::MatrixXf& start) {
   Eigen::MatrixXd basis = (targets.transpose() * Eigen::MatrixXf(targets * start)).cast<double>();
   const double largest = basis.cols() > 0 ? basis.colwise().norm().maxCoeff() : 0;
-  for (Index k = 0; k < basis.cols(); ++k) {
-    for (Index j = 0; j < k; ++j) basis.col(k) -= basis.col(j).dot(basis.col(k)) * basis.col(j);
-    const double length = basis.col(k).norm();
-    if (length > 1e-6 * largest)
-      basis.col(k) /= length;
-    else
-      basis.col(k).setZero();
-  }
-  return basis.cast<float>();
+  return orthonormal_in_order(std::move(basis), 1e-6 * largest);
 }
 
 // A^T A for A every cluster's basis side by side (columns from start[c]): a row block per

@@ -373,8 +373,8 @@ double ShadingInstance::coverage(const brt_hit& hit) const {
 // What a render thread's shade calls reuse, in one thread-local (each thread-local of a
 // shared library is a call to __tls_get_addr: one per call, not several per hit): the
 // evaluator's scratch, and the sharp lights' unshadowed contributions and shadow rays of a
-// batch of hits, binned by light, so that the host traces each light's rays of neighbouring
-// pixels as packets.
+// batch of hits, binned by light; the host traces a bin (one light's rays of neighbouring
+// pixels) as packets.
 struct ShadingInstance::ShadeScratch {
   struct Bin {
     std::vector<brt_ray> rays;
@@ -383,7 +383,6 @@ struct ShadingInstance::ShadeScratch {
   };
   std::vector<Bin> bins;
   std::vector<Rgb> sum;
-  std::vector<brt_ray> rays;
   std::vector<std::uint8_t> occluded;
   EvaluationScratch evaluation;
 };
@@ -402,16 +401,14 @@ void ShadingInstance::shade(const brt_hit* const* hits, std::uint32_t count, con
   sum.resize(count);
   for (std::uint32_t i = 0; i < count; ++i)
     sum[i] = shade_one(*hits[i], {views[3 * i], views[3 * i + 1], views[3 * i + 2]}, i, scratch);
-  std::vector<brt_ray>& rays = scratch.rays;
   std::vector<std::uint8_t>& occluded = scratch.occluded;
-  rays.clear();
-  for (const ShadeScratch::Bin& bin : bins) rays.insert(rays.end(), bin.rays.begin(), bin.rays.end());
-  occluded.resize(rays.size());
-  if (!rays.empty()) host_->occluded(host_->host, rays.data(), std::uint32_t(rays.size()), occluded.data());
-  std::size_t k = 0;
-  for (const ShadeScratch::Bin& bin : bins)
-    for (std::size_t j = 0; j < bin.rays.size(); ++j, ++k)
-      if (!occluded[k]) sum[bin.owner[j]] += bin.unshadowed[j];
+  for (const ShadeScratch::Bin& bin : bins) {
+    if (bin.rays.empty()) continue;
+    occluded.resize(bin.rays.size());
+    host_->occluded(host_->host, bin.rays.data(), std::uint32_t(bin.rays.size()), occluded.data());
+    for (std::size_t j = 0; j < bin.rays.size(); ++j)
+      if (!occluded[j]) sum[bin.owner[j]] += bin.unshadowed[j];
+  }
   for (std::uint32_t i = 0; i < count; ++i) {
     radiance[3 * i] = static_cast<float>(sum[i].r);
     radiance[3 * i + 1] = static_cast<float>(sum[i].g);

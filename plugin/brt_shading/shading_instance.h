@@ -117,8 +117,8 @@ class ShadingInstance {
   double pdf(const brt_hit& hit, Vec3 wi) const;
   Vec3 sample(const brt_hit& hit, double u1, double u2) const;
   // radiance + 3 i for *hits[i] seen from views + 3 i (ABI 1.7 shade_hits; shade is count
-  // 1): the sharp lights' shadow rays of all the hits go to the host in one query, ordered
-  // by light so that a camera packet's rays to one light are neighbours.
+  // 1): the sharp lights' shadow rays of all the hits go to the host in one query per light,
+  // so that a camera packet's rays to one light are traced together.
   void shade(const brt_hit* const* hits, std::uint32_t count, const float* views, float* radiance) const;
 
  private:
