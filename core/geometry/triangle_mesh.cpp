@@ -16,6 +16,25 @@ Bounds bounds_of(const TriangleMesh& mesh) {
   return b;
 }
 
+TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<std::uint32_t>& triangles) {
+  TriangleMesh part;
+  constexpr std::uint32_t kUnused = 0xffffffffu;
+  std::vector<std::uint32_t> renumbered(mesh.vertex_count(), kUnused);
+  for (const std::uint32_t t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = mesh.indices[3 * std::size_t(t) + k];
+      if (renumbered[v] == kUnused) {
+        renumbered[v] = static_cast<std::uint32_t>(part.vertex_count());
+        part.positions.insert(part.positions.end(), &mesh.positions[3 * v], &mesh.positions[3 * v] + 3);
+        if (!mesh.normals.empty())
+          part.normals.insert(part.normals.end(), &mesh.normals[3 * v], &mesh.normals[3 * v] + 3);
+        if (!mesh.uvs.empty()) part.uvs.insert(part.uvs.end(), &mesh.uvs[2 * v], &mesh.uvs[2 * v] + 2);
+      }
+      part.indices.push_back(renumbered[v]);
+    }
+  return part;
+}
+
 void compute_vertex_normals(TriangleMesh& mesh) {
   std::vector<Vec3> sum(mesh.vertex_count());
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {

@@ -33,6 +33,10 @@ struct Bounds {
 
 Bounds bounds_of(const TriangleMesh& mesh);
 
+// The triangles `triangles` of `mesh` (in that order) and the vertices they use, renumbered
+// in order of first use; no material table (the part has one material).
+TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<std::uint32_t>& triangles);
+
 // Area-weighted vertex normals, replacing any the mesh had.
 void compute_vertex_normals(TriangleMesh& mesh);
 

@@ -4,6 +4,7 @@
 // the geometry shows is checked here, naming the file and the object's key.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -77,9 +78,12 @@ class Builder {
       uv_scale = uniform_scale(o.transform);
       check_extent(o.key + (o.has_transform ? ".transform" : ".mesh"), object.mesh, Affine{});
     }
+    if (!o.regions.empty()) {
+      for (SceneObject& part : split_regions(o, mtl, object)) finish_object(o, uv_scale, std::move(part));
+      return;
+    }
     assign_materials(o, mtl, object);
-    if (scene_.materials[object.material].kind == Material::Kind::bi_scale) prepare_bi_scale(o, uv_scale, object);
-    scene_.objects.push_back(std::move(object));
+    finish_object(o, uv_scale, std::move(object));
   }
 
  private:
@@ -100,6 +104,57 @@ class Builder {
     // The outermost instances bound the patch.
     check_extent(o.key + ".meso.tile", object.mesh, object.instances.front());
     check_extent(o.key + ".meso.tile", object.mesh, object.instances.back());
+  }
+
+  void finish_object(const ObjectDescription& o, double uv_scale, SceneObject object) {
+    if (scene_.materials[object.material].kind == Material::Kind::bi_scale) prepare_bi_scale(o, uv_scale, object);
+    for (const SceneObject& other : scene_.objects)
+      if (other.name == object.name)
+        fail(o.key + (o.regions.empty() ? ".name" : ".regions"),
+             "another object is named '" + object.name + "' already: object names must be unique");
+    scene_.objects.push_back(std::move(object));
+  }
+
+  // One object per material of the regions, named "NAME.MATERIAL", each with the triangles
+  // of the MTL materials given it: every object then has one material, so a transfer, the
+  // plugin and the ground truth treat each region as an object of its own (the shadows and
+  // bounces between regions included). Normals, smoothing and displacement were computed on
+  // the whole mesh, so the regions meet without a seam in shading.
+  std::vector<SceneObject> split_regions(const ObjectDescription& o, const std::vector<MtlMaterial>& mtl,
+                                         const SceneObject& whole) {
+    const std::string key = o.key + ".regions";
+    if (mtl.empty()) fail(key, "the mesh brings no MTL materials (usemtl groups and an mtllib) to give regions");
+    std::string names;
+    for (const MtlMaterial& m : mtl) names += (names.empty() ? "'" : ", '") + m.name + "'";
+    constexpr std::uint32_t kNone = 0xffffffffu;
+    std::vector<std::uint32_t> material_of_mtl(mtl.size(), kNone);
+    for (const auto& [mtl_name, material] : o.regions) {
+      const auto it = std::find_if(mtl.begin(), mtl.end(), [&](const MtlMaterial& m) { return m.name == mtl_name; });
+      if (it == mtl.end()) fail(key + "." + mtl_name, "the mesh has no MTL material of that name (it has " + names + ")");
+      material_of_mtl[std::size_t(it - mtl.begin())] = material_index_.at(material);
+    }
+    std::map<std::uint32_t, std::vector<std::uint32_t>> triangles_of;  // scene material -> triangles
+    for (std::uint32_t t = 0; t < whole.mesh.triangle_count(); ++t) {
+      const std::uint32_t m = whole.mesh.triangle_materials.empty() ? 0 : whole.mesh.triangle_materials[t];
+      if (material_of_mtl[m] == kNone)
+        fail(key, "the mesh's MTL material '" + mtl[m].name + "' has no region: give it a material");
+      triangles_of[material_of_mtl[m]].push_back(t);
+    }
+    TriangleMesh mesh = whole.mesh;
+    bool needs_normals = false;  // bi-scale shells and the plugin ABI: from the whole mesh
+    for (const auto& [material, triangles] : triangles_of)
+      needs_normals = needs_normals || scene_.materials[material].kind == Material::Kind::bi_scale ||
+                      scene_.materials[material].kind == Material::Kind::plugin;
+    if (needs_normals && mesh.normals.empty()) compute_vertex_normals(mesh);
+    std::vector<SceneObject> parts;
+    for (const auto& [material, triangles] : triangles_of) {
+      SceneObject part;
+      part.name = o.name + "." + scene_.materials[material].name;
+      part.mesh = submesh(mesh, triangles);
+      part.material = material;
+      parts.push_back(std::move(part));
+    }
+    return parts;
   }
 
   // A bi-scale object's uvs are world lengths: they scale with the object, which must

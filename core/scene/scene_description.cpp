@@ -165,7 +165,9 @@ class Describer {
     } else {
       o.meso = read_meso(f.object("meso"));
     }
-    if (f.has("material")) {
+    if (f.has("regions")) {
+      read_regions(f, o);
+    } else if (f.has("material")) {
       o.material = f.string("material");
       if (!material_names_.count(o.material))
         f.fail("material", "no material named '" + o.material + "' in 'materials'");
@@ -174,6 +176,19 @@ class Describer {
     }
     f.finish();
     d_.objects.push_back(std::move(o));
+  }
+
+  void read_regions(JsonFields& f, ObjectDescription& o) {
+    if (o.meso) f.fail("regions", "a meso object has one material: give 'material'");
+    if (f.has("material")) f.fail("regions", "give 'material' or 'regions', not both");
+    const nlohmann::json& regions = f.raw("regions");
+    if (!regions.is_object() || regions.empty())
+      f.fail("regions", "expected an object giving each of the mesh's MTL material names a material");
+    for (auto it = regions.begin(); it != regions.end(); ++it) {
+      if (!it->is_string() || !material_names_.count(it->get<std::string>()))
+        f.fail("regions." + it.key(), "expected the name of a material in 'materials'");
+      o.regions.emplace_back(it.key(), it->get<std::string>());
+    }
   }
 
   void read_brt(JsonFields brt) {

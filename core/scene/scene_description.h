@@ -34,6 +34,9 @@ struct ObjectDescription {
   };
   std::optional<Meso> meso;
   std::string material;  // a name of `materials`; empty: the OBJ's MTL materials
+  // Material regions: an OBJ's MTL material names (its usemtl groups), each given a name of
+  // `materials`; the object is built as one object per material (named "NAME.MATERIAL").
+  std::vector<std::pair<std::string, std::string>> regions;
 };
 
 struct SceneDescription {

@@ -401,7 +401,7 @@ TEST_F(BrtMode, VisibilityAntiAliasingConvergesToTheSupersampledCoverage) {
   make_holes_scene();
   const std::string brt = " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt");
   auto hole_fraction = [&](const std::string& options, const std::string& name) {
-    const test::CommandRun r = render(dir.path("scene.json") + brt + options + " -o " + dir.path(name + ".exr"));
+    const test::CommandRun r = render(dir.path("scene.json") + brt + options + " -o " + dir.path(name + "_image.exr"));
     EXPECT_EQ(r.exit_code, 0) << r.output;
     Image image = read_image(dir.path(name + ".exr"));
     for (float& v : image.rgb) v /= 10;
@@ -695,6 +695,78 @@ TEST_F(BrtMode, PathModeOfAFlatTileIsTheHostsLambertPlaneOnBothSides) {
       }
       EXPECT_GT(largest, 0.5) << material << ", side " << side << "1";  // lit
     }
+}
+
+// One object with two bi-scale materials (`regions`: the plane's usemtl groups x < 0 and
+// x > 0, flat tiles of albedo 0.8 and 0.4): its transfer, the plugin and the ground truth
+// treat each region as an object of its own, so every pixel is that of the same plane made
+// whole of the one material or of the other (the plane has no self-shadowing to change
+// between them), and each material covers a good part of the image. BRT at 1 spp: every
+// pixel within 1 %; the ground truth (16 spp under a constant sky): within 3 % but for the
+// pixels straddling the boundary.
+TEST_F(BrtMode, RegionsOfOneObjectShadeAsTheirOwnMaterials) {
+  write_flat_height();
+  make_material(dir.path("flat.exr"), "bright", "icosa:2");
+  make_material(dir.path("flat.exr") + " --albedo 0.4", "dim", "icosa:2");
+  const TriangleMesh plane = ground_plane(2, 8);
+  std::string obj = "mtllib halves.mtl\n", faces[2];
+  for (std::size_t v = 0; v < plane.vertex_count(); ++v)
+    obj += "v " + std::to_string(plane.positions[3 * v]) + " " + std::to_string(plane.positions[3 * v + 1]) + " " +
+           std::to_string(plane.positions[3 * v + 2]) + "\nvt " + std::to_string(plane.uvs[2 * v]) + " " +
+           std::to_string(plane.uvs[2 * v + 1]) + "\n";
+  for (std::size_t t = 0; t < plane.triangle_count(); ++t) {
+    const std::uint32_t* i = &plane.indices[3 * t];
+    const double x = plane.position(i[0]).x + plane.position(i[1]).x + plane.position(i[2]).x;
+    std::string& f = faces[x < 0 ? 0 : 1];
+    f += "f";
+    for (int k = 0; k < 3; ++k) f += " " + std::to_string(i[k] + 1) + "/" + std::to_string(i[k] + 1);
+    f += "\n";
+  }
+  test::write_text(dir.path("halves.obj"), obj + "usemtl left\n" + faces[0] + "usemtl right\n" + faces[1]);
+  test::write_text(dir.path("halves.mtl"), "newmtl left\nnewmtl right\n");
+  auto write_scene = [&](const std::string& name, const std::string& object, const std::string& sky) {
+    test::write_text(dir.path(name + ".json"), R"({"camera": {"eye": [0.2, 2.5, 0.3], "look_at": [0, 0, 0], "fov": 30,
+      "resolution": [32, 32]}, "environment": {"color": )" + sky + R"(},
+      "materials": {"a": {"type": "bi_scale", "asset": "bright.brt", "tile_size": 0.5},
+                    "b": {"type": "bi_scale", "asset": "dim.brt", "tile_size": 0.5}},
+      "objects": [)" + object + "]}");
+  };
+  for (const bool truth : {false, true}) {
+    const std::string sky = truth ? "[0.5, 0.5, 0.5]" : "[0, 0, 0]";
+    write_scene("two", R"({"name": "plane", "mesh": "halves.obj", "regions": {"left": "a", "right": "b"}})", sky);
+    write_scene("all_a", R"({"name": "plane", "mesh": "plane.obj", "material": "a"})", sky);
+    write_scene("all_b", R"({"name": "plane", "mesh": "plane.obj", "material": "b"})", sky);
+    for (const std::string name : {"two", "all_a", "all_b"}) {
+      std::string options = " --mode ground-truth --spp 16";
+      if (!truth) {
+        const test::CommandRun t = compress("transfer " + dir.path(name + ".json") + " --bounces 0 -o " +
+                                            dir.path(name + ".brt"));
+        ASSERT_EQ(t.exit_code, 0) << t.output;
+        options = " --mode brt --spp 1 --transfer " + dir.path(name + ".brt") + " --lighting " + dir.path("light.brt");
+      }
+      const test::CommandRun r = render(dir.path(name + ".json") + options + " -o " + dir.path(name + "_image.exr"));
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+    }
+    const Image two = read_image(dir.path("two_image.exr")), a = read_image(dir.path("all_a_image.exr")),
+                b = read_image(dir.path("all_b_image.exr"));
+    const double tolerance = truth ? 0.03 : 0.01;
+    std::size_t as_a = 0, as_b = 0;
+    for (std::size_t p = 0; p < two.rgb.size() / 3; ++p) {
+      auto matches = [&](const Image& whole) {
+        bool all = true;
+        for (int c = 0; c < 3; ++c)
+          all = all && std::fabs(two.rgb[3 * p + c] - whole.rgb[3 * p + c]) <= tolerance * whole.rgb[3 * p + c];
+        return all;
+      };
+      ASSERT_GT(a.rgb[3 * p], 1.6 * b.rgb[3 * p]) << "pixel " << p;  // the materials differ there
+      as_a += matches(a), as_b += matches(b);
+    }
+    const std::size_t pixels = two.rgb.size() / 3, boundary = truth ? 2 * 32 : 0;
+    std::printf("%s: %zu pixels as material a, %zu as b, of %zu\n", truth ? "ground truth" : "brt", as_a, as_b, pixels);
+    EXPECT_GE(as_a + as_b + boundary, pixels) << (truth ? "ground truth" : "brt");
+    EXPECT_GT(as_a, pixels / 4);
+    EXPECT_GT(as_b, pixels / 4);
+  }
 }
 
 // BRT against bi-scale path tracing, direct light only, on a convex object (a ball with

@@ -157,6 +157,56 @@ TEST_F(SceneLoader, ObjMtlMaterialsBecomeSceneMaterials) {
   EXPECT_DOUBLE_EQ(s.materials[o.material_of(1)].emission.g, 4.0f);
 }
 
+// Material regions: each usemtl group's triangles become an object of the material given
+// it, with its own copies of the vertices the groups share (two quads side by side sharing
+// an edge: 4 + 4 vertices, not 6), normals from the whole mesh.
+TEST_F(SceneLoader, RegionsSplitAnObjectIntoOneObjectPerMaterial) {
+  test::write_text(dir.path("parts.mtl"), "newmtl left\nnewmtl right\nnewmtl extra\n");
+  test::write_text(dir.path("parts.obj"),
+                   "mtllib parts.mtl\nv 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 0 1\nv 1 0.5 1\nv 2 0 1\n"
+                   "usemtl left\nf 1 4 5\nf 1 5 2\nusemtl right\nf 2 5 6\nf 2 6 3\n");
+  const std::string materials = R"("materials": {"a": {"type": "lambert"}, "b": {"type": "conductor"}})";
+  const Scene s = parse_scene(std::string("{") + kCamera + "," + materials + R"(,
+    "objects": [{"name": "cloth", "mesh": "parts.obj", "regions": {"left": "a", "right": "b"}}]})",
+                              "s.json", dir.path(""));
+  ASSERT_EQ(s.objects.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const SceneObject& o = s.objects[i];
+    EXPECT_EQ(o.name, i == 0 ? "cloth.a" : "cloth.b");
+    EXPECT_EQ(s.materials[o.material].name, i == 0 ? "a" : "b");
+    EXPECT_TRUE(o.triangle_materials.empty());
+    EXPECT_EQ(o.mesh.triangle_count(), 2u);
+    EXPECT_EQ(o.mesh.vertex_count(), 4u);
+    EXPECT_TRUE(o.mesh.normals.empty());  // no bi-scale or plugin region: the mesh as it is
+    for (std::size_t v = 0; v < 4; ++v) {  // the left part holds x <= 1, the right x >= 1
+      EXPECT_TRUE(i == 0 ? o.mesh.position(v).x <= 1 : o.mesh.position(v).x >= 1);
+    }
+  }
+  auto refused = [&](const std::string& object) {
+    return error(std::string("{") + kCamera + "," + materials + R"(, "objects": [)" + object + "]}");
+  };
+  const std::string unmapped = refused(R"({"mesh": "parts.obj", "regions": {"left": "a"}})");
+  EXPECT_NE(unmapped.find("s.json: objects[0].regions: the mesh's MTL material 'right' has no region"),
+            std::string::npos)
+      << unmapped;
+  const std::string unknown = refused(R"({"mesh": "parts.obj", "regions": {"left": "a", "right": "b", "top": "a"}})");
+  EXPECT_NE(unknown.find("objects[0].regions.top: the mesh has no MTL material of that name (it has 'left', 'right', "
+                         "'extra')"),
+            std::string::npos)
+      << unknown;
+  const std::string no_material = refused(R"({"mesh": "parts.obj", "regions": {"left": "a", "right": "c"}})");
+  EXPECT_NE(no_material.find("objects[0].regions.right: expected the name of a material in 'materials'"),
+            std::string::npos)
+      << no_material;
+  const std::string both = refused(R"({"mesh": "parts.obj", "material": "a", "regions": {"left": "a"}})");
+  EXPECT_NE(both.find("objects[0].regions: give 'material' or 'regions', not both"), std::string::npos) << both;
+  const std::string no_mtl = refused(R"({"mesh": "quad.obj", "regions": {"left": "a"}})");
+  EXPECT_NE(no_mtl.find("objects[0].regions: the mesh brings no MTL materials"), std::string::npos) << no_mtl;
+  const std::string clash = refused(
+      R"({"name": "cloth", "mesh": "parts.obj", "regions": {"left": "a", "right": "b"}}, {"name": "cloth.a", "mesh": "quad.obj", "material": "a"})");
+  EXPECT_NE(clash.find("objects[1].name: another object is named 'cloth.a' already"), std::string::npos) << clash;
+}
+
 // The list of every file the scene reads (what outputs are checked against and the report
 // keys its steps on), each with the key that names it.
 TEST_F(SceneLoader, ListsEveryFileItReadsWithItsKey) {
