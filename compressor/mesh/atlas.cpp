@@ -233,6 +233,8 @@ Atlas build_atlas(const TriangleMesh& welded, double max_chart_angle_degrees) {
   // Triangles in their input order, with the split vertices.
   for (std::uint32_t t = 0; t < welded.triangle_count(); ++t)
     for (int k = 0; k < 3; ++k) atlas.mesh.indices.push_back(split.at({welded.indices[3 * t + k], atlas.chart[t]}));
+  atlas.mesh.triangle_materials = welded.triangle_materials;
+  atlas.mesh.material_names = welded.material_names;
   atlas.charts = found.size();
   return atlas;
 }

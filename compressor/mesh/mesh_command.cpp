@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <memory>
 #include <numeric>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +35,7 @@ namespace {
 
 struct MeshArgs {
   std::string input, output, procedural, charts;
+  std::vector<std::string> regions;  // --regions AXIS VALUE BELOW ABOVE
   int subdivide = 0, plane_quads = 16;
   double max_chart_angle = 40, plane_size = 10, plane_fine = 0;
 };
@@ -99,7 +102,8 @@ void check_mesh_memory(double triangles, int levels, const std::string& source) 
                fmt::format("{} ({:.3g} triangles after {} levels of subdivision)", source, result, levels));
 }
 
-TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
+// The mesh to prepare, and its MTL materials (which name its material regions) if it has any.
+TriangleMesh input_mesh(const MeshArgs& a, std::string& source, std::vector<MtlMaterial>& mtl) {
   if (a.input.empty() == a.procedural.empty()) throw Error("give exactly one of IN (.obj or .ply) and --procedural");
   if (a.procedural == "cloth") {
     // One chart: the sheet flattened conformally (its uvs from the undraped sheet stretch
@@ -124,9 +128,40 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source) {
   }
   check_input_file(a.input);
   source = a.input;
-  TriangleMesh mesh = load_mesh(a.input).mesh;
-  check_mesh(mesh, a.input);
-  return mesh;
+  LoadedMesh loaded = load_mesh(a.input);
+  check_mesh(loaded.mesh, a.input);
+  mtl = std::move(loaded.mtl);
+  return std::move(loaded.mesh);
+}
+
+// --regions AXIS VALUE BELOW ABOVE: two material regions of the input mesh, split by the
+// plane where the coordinate AXIS (of the file, before any transform) is VALUE, each
+// triangle by its centroid; they replace any MTL materials the mesh had.
+void split_regions(const std::vector<std::string>& r, TriangleMesh& mesh, std::vector<MtlMaterial>& mtl) {
+  const std::string axes = "xyz";
+  if (r[0].size() != 1 || axes.find(r[0]) == std::string::npos)
+    throw Error("--regions " + r[0] + ": expected the axis x, y or z first");
+  char* end = nullptr;
+  const double value = std::strtod(r[1].c_str(), &end);
+  if (end == r[1].c_str() || *end != '\0' || !std::isfinite(value))
+    throw Error("--regions: '" + r[1] + "' is not a finite coordinate (expected AXIS VALUE BELOW ABOVE)");
+  if (r[2].empty() || r[2] == r[3] || r[2].find_first_of(" \t") != std::string::npos ||
+      r[3].find_first_of(" \t") != std::string::npos)
+    throw Error("--regions: expected two different region names without spaces, got '" + r[2] + "' and '" + r[3] + "'");
+  const std::size_t axis = axes.find(r[0]);
+  mesh.material_names = {r[2], r[3]};
+  mtl = {{r[2], {0.8, 0.8, 0.8}, {}}, {r[3], {0.8, 0.8, 0.8}, {}}};
+  mesh.triangle_materials.assign(mesh.triangle_count(), 0);
+  std::size_t above = 0;
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) sum += mesh.positions[3 * mesh.indices[3 * t + k] + axis];
+    if (sum / 3 >= value) mesh.triangle_materials[t] = 1, ++above;
+  }
+  if (above == 0 || above == mesh.triangle_count())
+    throw Error(fmt::format("--regions {} {}: every triangle lies on one side ({} of {} at or above): expected two "
+                            "regions",
+                            r[0], r[1], above, mesh.triangle_count()));
 }
 
 // A surface to parametrise: at least one triangle with a positive area.
@@ -144,11 +179,16 @@ void check_surface(const TriangleMesh& mesh, const std::string& source) {
 void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   if (std::filesystem::path(a.output).extension() != ".obj")
     throw Error(a.output + ": --output must be an .obj file (the mesh is written as Wavefront OBJ)");
+  // An input with MTL materials keeps them as material regions (usemtl groups) in the
+  // output, with its own MTL library beside it (the scene's `regions` name them).
+  const std::string mtl_path = std::filesystem::path(a.output).replace_extension(".mtl").string();
   check_output_paths(a.input.empty() ? std::vector<std::string>{} : std::vector<std::string>{a.input},
-                     {a.output, sidecar_path(a.output)});
+                     {a.output, sidecar_path(a.output), mtl_path});
   std::string source;
   const auto start = std::chrono::steady_clock::now();
-  const TriangleMesh in = input_mesh(a, source);
+  std::vector<MtlMaterial> mtl;
+  TriangleMesh in = input_mesh(a, source, mtl);
+  if (!a.regions.empty()) split_regions(a.regions, in, mtl);
   check_surface(in, source);
   check_mesh_memory(double(in.triangle_count()), a.subdivide, source);
   const std::string charts = a.charts.empty() ? (in.uvs.empty() ? "auto" : "keep") : a.charts;
@@ -188,9 +228,15 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
                                 {"flipped", q.flipped},
                                 {"uv_scale", {{"p05", q.scale_p05}, {"p95", q.scale_p95}}},
                                 {"degenerate_removed", p.degenerate},
+                                {"materials", p.mesh.material_names},
                                 {"seconds", seconds}};
   OutputGroup files;  // the mesh and its sidecar together
-  write_obj(p.mesh, files.add(a.output), comments);
+  if (!mtl.empty()) {
+    write_mtl(mtl, files.add(mtl_path));
+    write_obj(p.mesh, files.add(a.output), comments, std::filesystem::path(mtl_path).filename().string());
+  } else {
+    write_obj(p.mesh, files.add(a.output), comments);
+  }
   write_sidecar(files, a.output, facts);
   files.commit();
   fmt::print("wrote {} in {:.2f} s\n", a.output, seconds);
@@ -233,6 +279,11 @@ Command add_mesh_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--quads", a->plane_quads, "plane: quads along each side (with --fine: across the fine square)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
+  app->add_option("--regions", a->regions,
+                  "AXIS VALUE BELOW ABOVE: two material regions (usemtl groups, for a scene's 'regions'), the "
+                  "triangles whose centroid's AXIS coordinate (x, y or z, before any transform) is below VALUE "
+                  "and the rest; replaces the mesh's MTL materials")
+      ->expected(4);
   return {app, [a, invocation] { run_mesh(*a, invocation); }};
 }
 

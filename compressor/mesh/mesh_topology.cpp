@@ -27,6 +27,8 @@ TriangleMesh weld_positions(const TriangleMesh& mesh, std::vector<std::uint32_t>
     welded_of[v] = it->second;
   }
   for (std::uint32_t i : mesh.indices) out.indices.push_back(welded_of[i]);
+  out.triangle_materials = mesh.triangle_materials;
+  out.material_names = mesh.material_names;
   return out;
 }
 
@@ -82,15 +84,18 @@ TriangleMesh welded_surface(const TriangleMesh& split, const std::vector<std::ui
 }
 
 std::size_t remove_degenerate_triangles(TriangleMesh& mesh) {
-  std::vector<std::uint32_t> kept;
+  std::vector<std::uint32_t> kept, kept_materials;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     const std::uint32_t* i = &mesh.indices[3 * t];
     const double area =
         length(cross(mesh.position(i[1]) - mesh.position(i[0]), mesh.position(i[2]) - mesh.position(i[0])));
-    if (i[0] != i[1] && i[1] != i[2] && i[0] != i[2] && area > 0) kept.insert(kept.end(), i, i + 3);
+    if (!(i[0] != i[1] && i[1] != i[2] && i[0] != i[2] && area > 0)) continue;
+    kept.insert(kept.end(), i, i + 3);
+    if (!mesh.triangle_materials.empty()) kept_materials.push_back(mesh.triangle_materials[t]);
   }
   const std::size_t removed = mesh.triangle_count() - kept.size() / 3;
   mesh.indices.swap(kept);
+  mesh.triangle_materials.swap(kept_materials);
   return removed;
 }
 

@@ -79,6 +79,7 @@ TriangleMesh loop_subdivide(const SubdivisionInput& in, int levels, const std::s
   const auto uvs = with_uvs ? refine<2>(*refiner, in.uvs, levels, 0) : std::vector<Primvar<2>>{};
   const Far::TopologyLevel& last = refiner->GetLevel(levels);
   TriangleMesh out;
+  out.material_names = m.material_names;
   std::map<std::pair<int, int>, std::uint32_t> vertex_of;  // (position, uv value) -> output vertex
   for (int f = 0; f < last.GetNumFaces(); ++f) {
     const Far::ConstIndexArray fv = last.GetFaceVertices(f);
@@ -92,6 +93,11 @@ TriangleMesh loop_subdivide(const SubdivisionInput& in, int levels, const std::s
         if (with_uvs) out.uvs.insert(out.uvs.end(), uvs[fuv[k]].v, uvs[fuv[k]].v + 2);
       }
       out.indices.push_back(it->second);
+    }
+    if (!m.triangle_materials.empty()) {  // a child face keeps its base face's material
+      int base = f;
+      for (int level = levels; level > 0; --level) base = refiner->GetLevel(level).GetFaceParentFace(base);
+      out.triangle_materials.push_back(m.triangle_materials[std::size_t(base)]);
     }
   }
   return out;

@@ -104,6 +104,67 @@ TEST_F(MeshCli, UvSphereKeepsItsUvsExactly) {
   EXPECT_EQ(in.indices, out.indices);
 }
 
+// Material regions (usemtl groups) survive the mesh command, subdivided and charted: a
+// sphere whose upper half is one MTL material and lower half another comes out with the
+// same two names (and the MTL's colours), four times the triangles per level in each, and
+// every triangle on its own side of the equator.
+TEST_F(MeshCli, MaterialRegionsSurviveSubdivisionAndTheAtlas) {
+  TriangleMesh sphere = uv_sphere(1, 16, 8);
+  sphere.material_names = {"top", "bottom"};
+  std::size_t top = 0;
+  for (std::size_t t = 0; t < sphere.triangle_count(); ++t) {
+    const std::uint32_t* i = &sphere.indices[3 * t];
+    const bool upper = sphere.position(i[0]).y + sphere.position(i[1]).y + sphere.position(i[2]).y > 0;
+    sphere.triangle_materials.push_back(upper ? 0 : 1);
+    top += upper;
+  }
+  write_mtl({{"top", {0.9, 0.1, 0.1}, {}}, {"bottom", {0.1, 0.2, 0.9}, {}}}, dir.path("halves.mtl"));
+  write_obj(sphere, dir.path("halves.obj"), {}, "halves.mtl");
+  for (const std::string charts : {"keep", "auto"}) {
+    const std::string out = dir.path(charts + ".obj");
+    const test::CommandRun r =
+        compress("mesh " + dir.path("halves.obj") + " --subdivide 1 --charts " + charts + " -o " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const LoadedMesh m = load_mesh(out);
+    ASSERT_EQ(m.mesh.material_names, (std::vector<std::string>{"top", "bottom"})) << charts;
+    EXPECT_NEAR(m.mtl[1].diffuse.b, 0.9, 1e-6);
+    ASSERT_EQ(m.mesh.triangle_materials.size(), m.mesh.triangle_count());
+    std::size_t top_out = 0;
+    for (std::size_t t = 0; t < m.mesh.triangle_count(); ++t) {
+      const std::uint32_t* i = &m.mesh.indices[3 * t];
+      const double y = m.mesh.position(i[0]).y + m.mesh.position(i[1]).y + m.mesh.position(i[2]).y;
+      const bool upper = m.mesh.triangle_materials[t] == 0;
+      EXPECT_TRUE(upper ? y > 0 : y < 0) << charts << ", triangle " << t;
+      top_out += upper;
+    }
+    EXPECT_EQ(top_out, 4 * top) << charts;
+    EXPECT_EQ(m.mesh.triangle_count() - top_out, 4 * (sphere.triangle_count() - top)) << charts;
+  }
+  // --regions makes the same two regions of a mesh without MTL materials (by the centroids
+  // against y = 0); a plane every triangle lies on one side of is refused.
+  write_obj(uv_sphere(1, 16, 8), dir.path("plain.obj"), {});
+  const test::CommandRun r =
+      compress("mesh " + dir.path("plain.obj") + " --regions y 0 bottom top -o " + dir.path("split.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const LoadedMesh split = load_mesh(dir.path("split.obj"));
+  ASSERT_EQ(split.mesh.material_names, (std::vector<std::string>{"bottom", "top"}));
+  std::size_t split_top = 0;
+  for (std::size_t t = 0; t < split.mesh.triangle_count(); ++t) {
+    const std::uint32_t* i = &split.mesh.indices[3 * t];
+    const double y = split.mesh.position(i[0]).y + split.mesh.position(i[1]).y + split.mesh.position(i[2]).y;
+    EXPECT_EQ(split.mesh.triangle_materials[t], y > 0 ? 1u : 0u) << "triangle " << t;
+    split_top += split.mesh.triangle_materials[t];
+  }
+  EXPECT_EQ(split_top, top);
+  const test::CommandRun outside =
+      compress("mesh " + dir.path("plain.obj") + " --regions y 2 bottom top -o " + dir.path("none.obj"));
+  EXPECT_NE(outside.exit_code, 0);
+  EXPECT_NE(outside.output.find("--regions y 2: every triangle lies on one side (0 of 224 at or above)"),
+            std::string::npos)
+      << outside.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("none.obj")));
+}
+
 // The graded ground: its grid lines (read back from the written OBJ) are symmetric, evenly
 // spaced across the fine square, grow by 1.3 at most ring to ring beyond it, and end
 // exactly at the edge; uvs stay world lengths.
