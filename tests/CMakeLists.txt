@@ -158,6 +158,7 @@ foreach(report_test
     "test_report.py;StabilitySuite;Report.StabilitySuiteStaysWithinItsBounds"
     "test_report.py;InterruptedTransfer;Report.AnInterruptedTransferContinuesFromItsCheckpoint"
     "test_report.py;ReportHardening;Report.NoUserFileIsDestroyedAndNothingIsReusedUnvouched"
+    "test_report.py;RegionsScene;Report.AnObjectWithTwoBiScaleMaterialsIsReportedPerMaterial"
     "test_skips.py;SolidMaterials;ReportSkips.CompleteCoverageNeedsNoVotfAndNoOcclusionTests"
     "test_skips.py;LoneConvexObject;ReportSkips.LoneConvexObjectNeedsNoVisibilityRaysOrBounces"
     "test_skips.py;DirectOnlyScene;ReportSkips.DirectOnlySceneNeedsNoBounces"

@@ -414,5 +414,46 @@ def chromium_image_check(index):
     return m[1]
 
 
+
+class RegionsScene(unittest.TestCase):
+    def test_an_object_with_two_bi_scale_materials_is_reported_per_material(self):
+        """A plane split by `mesh --regions` into two bi-scale materials (scene `regions`):
+        the report builds both materials' raw/N-SVD/K-CTA variants, its table counts each
+        region's vertices, and every BRT render is judged in both regions."""
+        with support.temp_dir() as d:
+            scene = support.tiny_scene(d, objects=[{"name": "plane", "mesh": "assets/halves.obj",
+                                                    "regions": {"left": "m", "right": "dim"}}])
+            with open(os.path.join(d, "recipes.json")) as f:
+                recipes = json.load(f)
+            recipes["assets/halves.obj"] = [["mesh", "--procedural", "plane", "--size", "2", "--quads", "6",
+                                             "--regions", "x", "0", "left", "right", "-o", "assets/halves.obj"]]
+            recipes["assets/dim.brt"] = [[*support.TINY_MATERIAL[0][:-1], "assets/dim_dataset", "--albedo", "0.3"],
+                                         ["material", "assets/dim_dataset", "--clusters", "2", "--btf-ranks",
+                                          "4,4,4,4,3", "--votf-ranks", "4,4,4", "-o", "assets/dim.brt"]]
+            with open(os.path.join(d, "recipes.json"), "w") as f:
+                json.dump(recipes, f)
+            with open(scene) as f:
+                s = json.load(f)
+            s["materials"]["dim"] = {"type": "bi_scale", "asset": "assets/dim.brt", "tile_size": 0.25}
+            with open(scene, "w") as f:
+                json.dump(s, f)
+            cfg = config(d, scene, variants=["materials"], environments=[])
+            out = os.path.join(d, "report")
+            code, log = support.run([support.REPORT, "run", cfg, "-o", out])
+            self.assertEqual(code, 0, log)
+            work = os.path.join(out, "work", "tiny")
+            for material in ("m", "dim"):
+                for method in ("raw", "nsvd", "kcta"):
+                    self.assertTrue(os.path.exists(os.path.join(work, f"material_{material}_{method}.brt")),
+                                    (material, method))
+            with open(os.path.join(out, "table.md")) as f:
+                table = f.read()
+            self.assertIn("28 (plane.dim) + 28 (plane.m)", table)  # 7 rows x 4 grid columns each: x = 0 in both
+            with open(os.path.join(work, "renders", "brt_cta.json")) as f:
+                regions = json.load(f)["error"]["regions"]
+            for name in ("plane.m", "plane.dim"):
+                self.assertGreater(regions[name]["pixels"], 100, name)
+                self.assertLess(regions[name]["noise_free"]["relative"], 0.5, name)
+
 if __name__ == "__main__":
     unittest.main()
