@@ -401,7 +401,7 @@ TEST_F(BrtMode, VisibilityAntiAliasingConvergesToTheSupersampledCoverage) {
   make_holes_scene();
   const std::string brt = " --mode brt --transfer " + dir.path("t.brt") + " --lighting " + dir.path("light.brt");
   auto hole_fraction = [&](const std::string& options, const std::string& name) {
-    const test::CommandRun r = render(dir.path("scene.json") + brt + options + " -o " + dir.path(name + "_image.exr"));
+    const test::CommandRun r = render(dir.path("scene.json") + brt + options + " -o " + dir.path(name + ".exr"));
     EXPECT_EQ(r.exit_code, 0) << r.output;
     Image image = read_image(dir.path(name + ".exr"));
     for (float& v : image.rgb) v /= 10;
