@@ -309,7 +309,10 @@ int main(int argc, char** argv) {
   app.add_option("scene", o.scene, "scene file (JSON, see schemas/scene.schema.json)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("-o,--output", o.output, "output image (.exr)")->required();
+  app.add_option("-o,--output", o.output,
+                 "output image OUT.exr; OUT.png (preview) and OUT.json (what was rendered, errors, timings) "
+                 "are written beside it")
+      ->required();
   app.add_option("--mode", o.mode,
                  "how bi_scale materials are rendered: ground-truth = their tiles' real geometry in the shell; "
                  "path = path traced with their BTF and VOTF (bi-scale path tracing); brt = the brt_shading "
