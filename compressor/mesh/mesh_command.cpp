@@ -137,7 +137,7 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source, std::vector<MtlM
 // --regions AXIS VALUE BELOW ABOVE: two material regions of the input mesh, split by the
 // plane where the coordinate AXIS (of the file, before any transform) is VALUE, each
 // triangle by its centroid; they replace any MTL materials the mesh had.
-void split_regions(const std::vector<std::string>& r, TriangleMesh& mesh, std::vector<MtlMaterial>& mtl) {
+void plane_regions(const std::vector<std::string>& r, TriangleMesh& mesh, std::vector<MtlMaterial>& mtl) {
   const std::string axes = "xyz";
   if (r[0].size() != 1 || axes.find(r[0]) == std::string::npos)
     throw Error("--regions " + r[0] + ": expected the axis x, y or z first");
@@ -181,14 +181,19 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
     throw Error(a.output + ": --output must be an .obj file (the mesh is written as Wavefront OBJ)");
   // An input with MTL materials keeps them as material regions (usemtl groups) in the
   // output, with its own MTL library beside it (the scene's `regions` name them).
+  // Its input's MTL libraries are inputs too: OUT.mtl must not overwrite one.
   const std::string mtl_path = std::filesystem::path(a.output).replace_extension(".mtl").string();
-  check_output_paths(a.input.empty() ? std::vector<std::string>{} : std::vector<std::string>{a.input},
-                     {a.output, sidecar_path(a.output), mtl_path});
+  std::vector<std::string> inputs;
+  if (!a.input.empty()) {
+    inputs = obj_material_libraries(a.input);
+    inputs.push_back(a.input);
+  }
+  check_output_paths(inputs, {a.output, sidecar_path(a.output), mtl_path});
   std::string source;
   const auto start = std::chrono::steady_clock::now();
   std::vector<MtlMaterial> mtl;
   TriangleMesh in = input_mesh(a, source, mtl);
-  if (!a.regions.empty()) split_regions(a.regions, in, mtl);
+  if (!a.regions.empty()) plane_regions(a.regions, in, mtl);
   check_surface(in, source);
   check_mesh_memory(double(in.triangle_count()), a.subdivide, source);
   const std::string charts = a.charts.empty() ? (in.uvs.empty() ? "auto" : "keep") : a.charts;

@@ -13,6 +13,7 @@
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
 #include "core/math/constants.h"
+#include "core/util/atomic_file.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -140,6 +141,16 @@ TEST_F(MeshCli, MaterialRegionsSurviveSubdivisionAndTheAtlas) {
     EXPECT_EQ(top_out, 4 * top) << charts;
     EXPECT_EQ(m.mesh.triangle_count() - top_out, 4 * (sphere.triangle_count() - top)) << charts;
   }
+  // The output's MTL library never replaces the input's own: an input naming lib.mtl,
+  // written to lib.obj, is refused and lib.mtl is left as it was.
+  write_mtl({{"top", {0.9, 0.1, 0.1}, {}}, {"bottom", {0.1, 0.2, 0.9}, {}}}, dir.path("lib.mtl"));
+  write_obj(sphere, dir.path("uses_lib.obj"), {}, "lib.mtl");
+  const std::vector<std::uint8_t> library = read_whole_file(dir.path("lib.mtl"));
+  const test::CommandRun clash = compress("mesh " + dir.path("uses_lib.obj") + " -o " + dir.path("lib.obj"));
+  EXPECT_NE(clash.exit_code, 0);
+  EXPECT_NE(clash.output.find("lib.mtl: is also an input"), std::string::npos) << clash.output;
+  EXPECT_EQ(read_whole_file(dir.path("lib.mtl")), library);
+  EXPECT_FALSE(std::filesystem::exists(dir.path("lib.obj")));
   // --regions makes the same two regions of a mesh without MTL materials (by the centroids
   // against y = 0); a plane every triangle lies on one side of is refused.
   write_obj(uv_sphere(1, 16, 8), dir.path("plain.obj"), {});
