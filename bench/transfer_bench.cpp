@@ -5,6 +5,9 @@
 // same macro meshes: the same kind of rays (from every vertex along the lattice directions
 // above its tangent plane, rtcOccluded1, no occlusion filter), so rays/s of the direct
 // stage (ray casting, the VOTF filter, light basis and SRBF integrals) is a ratio to it.
+// Each precompute stage's floor: the rays and multiply-adds the command reports it did
+// ("work of this run"), at plain Embree's ray rate and the machine's float GEMM rate, both
+// measured here on every thread.
 //   brt_transfer_bench [SCENE.json ...]   (default: the two bunny scenes; build their
 //   assets first: bash scripts/build-scenes.sh)
 #include <omp.h>
@@ -12,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -63,6 +67,36 @@ double number_after(const std::string& text, const std::string& pattern) {
   return std::regex_search(text, m, std::regex(pattern)) ? std::stod(m[1]) : -1;
 }
 
+// Float multiply-adds per second of independent 256 x 256 x 256 products on every thread
+// (as the stages run theirs: one per thread, Eigen's own kernel).
+double gemm_rate() {
+  constexpr int kSize = 256, kPerThread = 24;
+  const int threads = omp_get_max_threads();
+  const auto start = std::chrono::steady_clock::now();
+  double checksum = 0;
+#pragma omp parallel reduction(+ : checksum)
+  {
+    const Eigen::MatrixXf a = Eigen::MatrixXf::Random(kSize, kSize), b = Eigen::MatrixXf::Random(kSize, kSize);
+    Eigen::MatrixXf c = Eigen::MatrixXf::Zero(kSize, kSize);
+    for (int i = 0; i < kPerThread; ++i) c.noalias() += a * b;
+    checksum += c(0, 0);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!(checksum == checksum)) std::printf("    warning: the GEMM's result is not finite\n");
+  return double(threads) * kPerThread * kSize * double(kSize) * kSize / seconds;
+}
+
+// One stage: its time beside the floor of the work it reports.
+void print_floor(const std::string& output, const std::string& stage, const std::string& label, double ray_rate,
+                 double gemm) {
+  const double rays = number_after(output, stage + R"( (\d+) rays)"),
+               macs = number_after(output, stage + R"( \d+ rays (\d+) multiply-adds)"),
+               seconds = number_after(output, label + R"( ([0-9.]+) s)");
+  const double floor = rays / ray_rate + macs / gemm;
+  std::printf("  %-12s %7.2f s  floor %7.2f s (%.3g rays, %.3g multiply-adds)  ratio %.2f\n", label.c_str(), seconds,
+              floor, rays, macs, seconds / floor);
+}
+
 // Plain Embree over the scene's macro meshes: every vertex's lattice directions above its
 // tangent plane (the direct stage's rays), occlusion only.
 double raw_rays_per_second(const Scene& scene, std::uint64_t& rays) {
@@ -100,7 +134,7 @@ void run(const std::string& path) {
   std::size_t vertices = 0;
   for (const SceneObject& o : scene.objects) vertices += o.mesh.vertex_count();
   std::uint64_t raw_rays = 0;
-  const double raw = raw_rays_per_second(scene, raw_rays);
+  const double raw = raw_rays_per_second(scene, raw_rays), gemm = gemm_rate();
   const std::string output = (std::filesystem::temp_directory_path() / "brt_transfer_bench.brt").string();
   std::filesystem::remove_all(output + ".checkpoint");
   const Child c = run_child(std::string(BRT_COMPRESS) + " transfer " + path + " -o " + output + " 2>/dev/null");
@@ -120,15 +154,24 @@ void run(const std::string& path) {
     compressed_bytes += std::stod((*it)[2]);
   }
   std::printf("%s: %zu vertices\n%s", path.c_str(), vertices, o.c_str());
-  const double basis = number_after(o, R"(lobe bases ([0-9.]+) s)");
+  const double sample = number_after(o, R"(lobe sample ([0-9.]+) s)"), basis = number_after(o, R"(lobe bases ([0-9.]+) s)");
   std::printf(
-      "  | lobe bases %.1f s | direct %.1f s | bounces %.1f s | compression %.1f s | total %.1f s | "
+      "  | lobe sample %.1f s | lobe bases %.1f s | direct %.1f s | bounces %.1f s | compression %.1f s | total %.1f s | "
       "peak %.2f GB |\n",
-      basis, direct, bounces, compression, c.seconds, c.peak_gb);
+      sample, basis, direct, bounces, compression, c.seconds, c.peak_gb);
+  std::printf("  floors at plain Embree's %.2f Mrays/s and float GEMM's %.1f G multiply-adds/s:\n", raw * 1e-6,
+              gemm * 1e-9);
+  print_floor(o, "sample", "lobe sample", raw, gemm);
+  print_floor(o, "bases", "lobe bases", raw, gemm);
+  print_floor(o, "direct", "direct", raw, gemm);
+  print_floor(o, "bounces", "bounces", raw, gemm);
   std::printf("  bounce stages %.2f Mrays/s\n", bounce_rays / bounces * 1e-6);
-  std::printf("  direct stage %.2f Mrays/s against plain Embree %.2f Mrays/s (%llu rays): ratio %.3f\n",
-              direct_rays / direct * 1e-6, raw * 1e-6, static_cast<unsigned long long>(raw_rays),
-              direct_rays / direct / raw);
+  const double sample_rays = number_after(o, R"(sample (\d+) rays)"), stage_rays = number_after(o, R"(direct (\d+) rays)");
+  std::printf("  direct stage %.2f Mrays/s, with the lobe sample %.2f Mrays/s, against plain Embree %.2f Mrays/s "
+              "(%llu rays): ratios %.3f and %.3f\n",
+              stage_rays / direct * 1e-6, direct_rays / (direct + sample) * 1e-6, raw * 1e-6,
+              static_cast<unsigned long long>(raw_rays), stage_rays / direct / raw, direct_rays / (direct + sample) / raw);
+  if (sample_rays + stage_rays != direct_rays) std::printf("    (a resumed run: the stages' rays are this run's only)\n");
   std::printf("  raw transfer %.2f GB, compressed %.1f MB (%.0f:1)\n", raw_bytes / (1 << 30),
               compressed_bytes / (1 << 20), raw_bytes / compressed_bytes);
   std::filesystem::remove(output);

@@ -7,16 +7,21 @@
 namespace brt {
 namespace {
 
-// The light of the previous order arriving along one direction: per channel a row over
-// the lobes (the first `channels`: 1 in a grey scene, where the others equal it).
-bool arriving(const TransferScene& scene, const TransferOrder& previous, std::size_t receiver, Vec3 origin,
-              Vec3 direction, int channels, std::vector<float>& weights, EvaluationScratch& scratch,
-              Eigen::RowVectorXf out[3]) {
+using Index = Eigen::Index;
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The light of the previous order arriving along one direction, in the lobe coordinates
+// of the object it comes from (`source`): per channel a row over its lobes (the first
+// `channels`: 1 in a grey scene, where the others equal it).
+bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 origin, Vec3 direction, int channels,
+              std::vector<float>& weights, EvaluationScratch& scratch, Eigen::RowVectorXf out[3], std::size_t& source,
+              std::uint64_t& multiply_adds) {
   TransferScene::Hit hit;
   if (!scene.first_hit(origin, direction, hit)) return false;
   const TransferObject& q = scene.objects()[hit.object];
   // q's back side sends nothing, unless its material is tabulated from below.
   if (!(dot(q.normal(hit.triangle, hit.b1, hit.b2), direction) < 0) && !q.seen_from_below()) return false;
+  source = hit.object;
   const std::size_t rows = q.light_basis_size();
   weights.resize(3 * rows);
   q.light_weights(hit.triangle, hit.b1, hit.b2, -1.0 * direction, weights.data(), scratch);
@@ -26,7 +31,7 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, std::si
     // A texel uses only its own clusters' light basis rows: the weights are zero outside
     // one range (one cluster for CTA), and only that range of rows is read.
     const float* k = &weights[ch * rows];
-    Eigen::Index first = 0, last = static_cast<Eigen::Index>(rows);
+    Index first = 0, last = static_cast<Index>(rows);
     while (first < last && k[first] == 0) ++first;
     while (last > first && k[last - 1] == 0) --last;
     const Eigen::Map<const Eigen::RowVectorXf> used(k + first, last - first);
@@ -35,43 +40,93 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, std::si
     for (int j = 0; j < 3; ++j)
       out[ch].noalias() += (static_cast<float>(b[j]) * used) *
                            previous.objects[hit.object][corner[j]][from].middleRows(first, last - first);
-    if (!previous.change.empty()) out[ch] = out[ch] * previous.change[hit.object][receiver];
+    multiply_adds += std::uint64_t(3 * (last - first) * out[ch].size());
   }
   return true;
 }
 
+// What one source object's light sums to at the receiver, per channel, before the change
+// into the receiver's lobe basis: with a light table (LightBasis::lookup) per tabulated
+// light direction, the lookup's weights times each hit's row; for a Lambert receiver one
+// row per hit beside the basis there.
+struct Gathered {
+  RowMatrix per_light[3];
+  std::vector<float> basis;  // Lambert: rows per hit
+  std::vector<Eigen::RowVectorXf> per_hit[3];
+  bool empty = true;
+};
+
 }  // namespace
 
 RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
-                          const std::vector<Vec3>& dirs, std::uint64_t& rays) {
+                          const std::vector<Vec3>& dirs, std::uint64_t& rays, std::uint64_t* multiply_adds) {
   const TransferObject& t = scene.objects()[object];
   const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
-  std::vector<float> basis(rows), weights, u;
-  EvaluationScratch scratch;
-  std::vector<Eigen::RowVectorXf> w[3];
-  Eigen::RowVectorXf light[3];
+  const LightBasis* table = t.light_table();
   const int channels = scene.grey() ? 1 : 3;
+  std::vector<Gathered> sources(previous.objects.size());
+  std::vector<float> basis(rows), weights;
+  EvaluationScratch scratch;
+  Eigen::RowVectorXf light[3];
+  std::uint64_t products = 0;
   for (const Vec3& d : dirs) {
     const bool above = dot(d, frame.normal) > 0;
     if (!above && !scene.gathers_below(object)) continue;
     ++rays;
-    if (!arriving(scene, previous, object, above ? frame.origin : frame.origin_below, d, channels, weights, scratch,
-                  light))
+    std::size_t q = 0;
+    if (!arriving(scene, previous, above ? frame.origin : frame.origin_below, d, channels, weights, scratch, light, q,
+                  products))
       continue;
-    t.light_basis(frame.to_tile(d), basis.data());
-    u.insert(u.end(), basis.begin(), basis.end());
-    for (int ch = 0; ch < channels; ++ch) w[ch].push_back(light[ch]);
+    Gathered& g = sources[q];
+    if (table) {
+      if (g.empty)
+        for (int ch = 0; ch < channels; ++ch) g.per_light[ch] = RowMatrix::Zero(t.light_rows.cols(), light[0].size());
+      const LightBasis::Lookup l = table->lookup(frame.to_tile(d));
+      for (int k = 0; k < 3; ++k)
+        if (l.weight[k] > 0)
+          for (int ch = 0; ch < channels; ++ch) {
+            g.per_light[ch].row(l.index[k]) += static_cast<float>(l.weight[k]) * light[ch];
+            products += std::uint64_t(light[ch].size());
+          }
+    } else {
+      t.light_basis(frame.to_tile(d), basis.data());
+      g.basis.insert(g.basis.end(), basis.begin(), basis.end());
+      for (int ch = 0; ch < channels; ++ch) g.per_hit[ch].push_back(light[ch]);
+    }
+    g.empty = false;
   }
-  const Eigen::Index lobes = previous.objects[object][0][0].cols(), hits = static_cast<Eigen::Index>(w[0].size());
-  const Eigen::Map<const Eigen::MatrixXf> basis_matrix(u.data(), static_cast<Eigen::Index>(rows), hits);
   RgbTransfer out;
+  const Index lobes = previous.objects[object][0][0].cols();
   const float solid_angle = static_cast<float>(4 * kPi / dirs.size());
-  for (int ch = 0; ch < channels; ++ch) {
-    Eigen::MatrixXf arriving_light(hits, lobes);
-    for (Eigen::Index h = 0; h < hits; ++h) arriving_light.row(h) = w[ch][static_cast<std::size_t>(h)];
-    out[ch] = (basis_matrix * arriving_light) * solid_angle;
+  for (int ch = 0; ch < channels; ++ch) out[ch] = Eigen::MatrixXf::Zero(static_cast<Index>(rows), lobes);
+  for (std::size_t q = 0; q < sources.size(); ++q) {
+    const Gathered& g = sources[q];
+    if (g.empty) continue;
+    for (int ch = 0; ch < channels; ++ch) {
+      Eigen::MatrixXf in_source;  // rows x the source's lobes
+      if (table) {
+        in_source.noalias() = t.light_rows * g.per_light[ch];
+      } else {
+        const Index hits = static_cast<Index>(g.per_hit[ch].size());
+        Eigen::MatrixXf per_hit(hits, g.per_hit[ch].front().size());
+        for (Index h = 0; h < hits; ++h) per_hit.row(h) = g.per_hit[ch][static_cast<std::size_t>(h)];
+        in_source.noalias() = Eigen::Map<const Eigen::MatrixXf>(g.basis.data(), static_cast<Index>(rows), hits) * per_hit;
+      }
+      products += std::uint64_t(in_source.size()) * std::uint64_t(table ? t.light_rows.cols() : g.per_hit[ch].size());
+      // Into the receiver's basis, once per source (W_q^T Gram W_p; an object's own basis
+      // needs no change: W^T Gram W = I).
+      if (previous.change.empty() || q == object) {
+        out[ch] += in_source;
+        continue;
+      }
+      const Eigen::MatrixXf& change = previous.change[q][object];
+      out[ch].noalias() += in_source * change;
+      products += std::uint64_t(in_source.rows()) * std::uint64_t(change.size());
+    }
   }
+  for (int ch = 0; ch < channels; ++ch) out[ch] *= solid_angle;
+  if (multiply_adds) *multiply_adds += products;
   for (int ch = channels; ch < 3; ++ch) out[ch] = out[0];
   return out;
 }

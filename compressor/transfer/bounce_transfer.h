@@ -25,8 +25,9 @@ struct TransferOrder {
 };
 
 // Vertex v of `object` in the next order, sampling the lattice directions `dirs` above its
-// tangent plane (all of them for a material lit from below); counts its rays.
+// tangent plane (all of them for a material lit from below); counts its rays (and adds
+// the multiply-adds of its products to `multiply_adds`, if given).
 RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
-                          const std::vector<Vec3>& dirs, std::uint64_t& rays);
+                          const std::vector<Vec3>& dirs, std::uint64_t& rays, std::uint64_t* multiply_adds = nullptr);
 
 }  // namespace brt

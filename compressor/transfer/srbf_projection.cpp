@@ -36,20 +36,62 @@ SrbfProjector::SrbfProjector(int lobes, int directions) {
   inverse_gram_ = llt.solve(Eigen::MatrixXd::Identity(gram_.rows(), gram_.cols())).cast<float>();
 }
 
+float SrbfProjector::solid_angle() const { return static_cast<float>(4 * kPi / directions_.size()); }
+
 Eigen::MatrixXf SrbfProjector::project(const Eigen::MatrixXf& f) const {
   const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
   const Eigen::MatrixXf inner = (f * kernel_) * solid_angle;  // rows x K: integral of f G_k
   return inner * inverse_gram_;
 }
 
-Eigen::MatrixXf SrbfProjector::inner_active(const Eigen::MatrixXf& f, const std::vector<std::uint32_t>& active) const {
+namespace {
+
+using Kernel = SrbfProjector::Kernel;
+
+// Rows r0 .. r0 + n (n <= B) of inner_active: a lobes x B block of the result, row-major,
+// stays in L1 cache while every active direction's kernel entries are added into it.
+template <int B>
+void add_row_block(const Eigen::Ref<const Eigen::MatrixXf>& f, Eigen::Index r0, Eigen::Index n, const std::vector<std::uint32_t>& active,
+                   const Kernel& kernel, float solid_angle, Eigen::MatrixXf& inner) {
+  Eigen::Matrix<float, Eigen::Dynamic, B, Eigen::RowMajor> block =
+      Eigen::Matrix<float, Eigen::Dynamic, B, Eigen::RowMajor>::Zero(inner.cols(), B);
+  Eigen::Matrix<float, 1, B> column = Eigen::Matrix<float, 1, B>::Zero();
+  for (std::size_t a = 0; a < active.size(); ++a) {
+    column.head(n) = f.col(static_cast<Eigen::Index>(a)).segment(r0, n).transpose() * solid_angle;
+    for (Kernel::InnerIterator it(kernel, static_cast<Eigen::Index>(active[a])); it; ++it)
+      block.row(it.col()) += it.value() * column;
+  }
+  inner.middleRows(r0, n) = block.leftCols(n).transpose();
+}
+
+}  // namespace
+
+Eigen::MatrixXf SrbfProjector::inner_active(const Eigen::Ref<const Eigen::MatrixXf>& f, const std::vector<std::uint32_t>& active) const {
   const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
-  Eigen::MatrixXf inner = Eigen::MatrixXf::Zero(f.rows(), static_cast<Eigen::Index>(centres_.size()));
-  for (std::size_t a = 0; a < active.size(); ++a)
-    for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(kernel_, static_cast<Eigen::Index>(active[a]));
-         it; ++it)
-      inner.col(it.col()) += (it.value() * solid_angle) * f.col(static_cast<Eigen::Index>(a));
+  Eigen::MatrixXf inner(f.rows(), static_cast<Eigen::Index>(centres_.size()));
+  constexpr Eigen::Index kWide = 16, kNarrow = 4;
+  for (Eigen::Index r0 = 0; r0 < f.rows();) {
+    const Eigen::Index left = f.rows() - r0;
+    if (left > kNarrow) {
+      add_row_block<kWide>(f, r0, std::min(kWide, left), active, kernel_, solid_angle, inner);
+      r0 += kWide;
+    } else {
+      add_row_block<kNarrow>(f, r0, left, active, kernel_, solid_angle, inner);
+      r0 += kNarrow;
+    }
+  }
   return inner;
+}
+
+SrbfProjector::RowMatrix SrbfProjector::fold(const Eigen::MatrixXf& basis) const {
+  const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
+  return RowMatrix(kernel_ * basis) * solid_angle;
+}
+
+std::uint64_t SrbfProjector::kernel_entries(const std::vector<std::uint32_t>& active) const {
+  std::uint64_t n = 0;
+  for (const std::uint32_t a : active) n += std::uint64_t(kernel_.outerIndexPtr()[a + 1] - kernel_.outerIndexPtr()[a]);
+  return n;
 }
 
 Eigen::MatrixXf SrbfProjector::evaluate_active(const Eigen::MatrixXf& coefficients,

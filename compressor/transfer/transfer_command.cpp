@@ -62,6 +62,10 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+std::string describe(const StageWork& w) {
+  return fmt::format("{} rays {} multiply-adds", w.rays.load(), w.multiply_adds.load());
+}
+
 std::size_t clusters_for(const TransferArgs& a, std::size_t vertices) {
   // As the spec's 100-180 clusters for tens of thousands of vertices: one per 200 vertices.
   const std::size_t c = a.clusters > 0 ? std::size_t(a.clusters) : std::clamp<std::size_t>(vertices / 200, 1, 180);
@@ -388,9 +392,13 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_resources(ts, projector.lobe_count(), rank, a);
   const nlohmann::json settings = run_settings(a, scene);
   TransferCheckpoint checkpoint(a.output, settings, a.resume, resume_command(invocation), a.checkpoint_every);
-  const StageContext context{ts, projector, checkpoint, a.checkpoint_every};
+  PrecomputeWork work;
+  const StageContext context{ts, projector, checkpoint, work, a.checkpoint_every};
 
   auto stage_start = std::chrono::steady_clock::now();
+  run_sample_stage(context);
+  const double sample_seconds = seconds_since(stage_start);
+  stage_start = std::chrono::steady_clock::now();
   // --ranks auto: lobe directions to within half the target (a quarter of its square);
   // the compression may drop more of them (rank_search.h).
   std::vector<std::size_t> object_lobe_ranks;
@@ -412,8 +420,10 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   for (int b = 1; b <= a.bounces; ++b)
     run_bounce_stage(context, load_order(context, bases, b - 1), b, a.bounce_directions);
   const double bounce_seconds = seconds_since(stage_start);
-  fmt::print("precomputed {} objects: lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n", ts.objects().size(),
-             basis_seconds, direct_seconds, a.bounces, bounce_seconds);
+  fmt::print("precomputed {} objects: lobe sample {:.2f} s, lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n",
+             ts.objects().size(), sample_seconds, basis_seconds, direct_seconds, a.bounces, bounce_seconds);
+  fmt::print("work of this run: sample {}, bases {}, direct {}, bounces {}\n", describe(work.sample),
+             describe(work.bases), describe(work.direct), describe(work.bounces));
   if (ts.grey() && a.bounces > 0) fmt::print("grey scene (every material's channels equal): bounces in one channel\n");
 
   stage_start = std::chrono::steady_clock::now();
@@ -449,10 +459,11 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                                 {"grey", ts.grey()},
                                 {"resumed", a.resume},
                                 {"seconds",
-                                 {{"lobe_bases", basis_seconds},
+                                 {{"lobe_sample", sample_seconds},
+                                  {"lobe_bases", basis_seconds},
                                   {"direct", direct_seconds},
                                   {"bounces", bounce_seconds},
-                                  {"precompute", basis_seconds + direct_seconds + bounce_seconds},
+                                  {"precompute", sample_seconds + basis_seconds + direct_seconds + bounce_seconds},
                                   {"compression", compress_seconds},
                                   {"total", seconds_since(start)}}},
                                 {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},

@@ -65,6 +65,10 @@ TransferScene::TransferScene(const Scene& scene, bool meso_visibility, bool unoc
       const SurfaceArrays arrays{o.mesh.vertex_count(), o.mesh.normals.data(), o.mesh.uvs.data(), t.tangents.data(),
                                  o.mesh.indices.data()};
       t.surface = std::make_unique<BiScaleSurface>(arrays, m.bi_scale.tile_size, *t.evaluator);
+      const LightBasis& basis = t.evaluator->light_basis();
+      t.light_rows.resize(static_cast<Eigen::Index>(basis.size()), static_cast<Eigen::Index>(basis.tabulated_count()));
+      for (std::size_t j = 0; j < basis.tabulated_count(); ++j)
+        basis.tabulated(j, t.light_rows.col(static_cast<Eigen::Index>(j)).data());
       grey_ = grey_ && t.evaluator->grey();
     } else {
       t.lambert = {m.bsdf.albedo};

@@ -4,6 +4,7 @@
 // where their VOTF says covered (BiScaleSurface::stops, called from Embree's occlusion
 // filter: Fig. 9.6); Lambert objects always stop it and take part as a flat rank-1
 // material (core/meso/flat_lambert.h). Any other material is refused, naming the object.
+#include <Eigen/Core>
 #include <memory>
 #include <vector>
 
@@ -20,6 +21,9 @@ struct TransferObject {
   std::unique_ptr<MaterialEvaluator> evaluator;  // bi_scale only
   std::unique_ptr<BiScaleSurface> surface;       // bi_scale only
   FlatLambert lambert;                           // Lambert only
+  // bi_scale only: the light basis at each of the material's light directions,
+  // light_basis_size() x lights (LightBasis::tabulated).
+  Eigen::MatrixXf light_rows;
   bool bi_scale() const { return surface != nullptr; }
   std::size_t light_basis_size() const {
     return surface ? evaluator->light_basis_size() : FlatLambert::kLightBasisSize;
@@ -31,6 +35,8 @@ struct TransferObject {
   bool seen_from_below() const { return surface && evaluator->seen_from_below(); }
   // The light basis at tile-frame direction `light` (y = cos theta).
   void light_basis(Vec3 light, float* out) const;
+  // A bi_scale material's light basis as a table (LightBasis::lookup); null for Lambert.
+  const LightBasis* light_table() const { return surface ? &evaluator->light_basis() : nullptr; }
   // The light weights (3 x light_basis_size(), channel-major) of the surface at a hit seen
   // from world direction `towards_viewer`: B = light basis . weights (MaterialEvaluator).
   void light_weights(std::uint32_t triangle, double b1, double b2, Vec3 towards_viewer, float* out,

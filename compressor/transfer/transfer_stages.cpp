@@ -116,14 +116,12 @@ SymmetricRoots symmetric_roots(const Eigen::MatrixXd& m) {
           v * e.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose()};
 }
 
-// A Gram-orthonormal basis of the subspace keeping most of the L2 energy over the sphere
-// of the object's lobe sample (the basis is an estimate), D_v = integrals_v Gram^-1;
-// partial sums per fixed group of vertices, added in order (the same at any thread count).
-ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank, double relative_error) {
+// sum_v I_v^T I_v over the object's lobe sample (I_v: its integrals, rows x lobes): partial
+// sums per fixed group of vertices, added in order (the same at any thread count).
+Eigen::MatrixXd sample_scatter(const StageContext& c, std::size_t o) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
   const RecordLayout layout = sample_layout(c, o);
-  const std::size_t rows = rows_of(c, o), bytes = layout.record_bytes, n = vertex_count(c, o);
-  const std::size_t sampled = layout.records;
+  const std::size_t rows = rows_of(c, o), bytes = layout.record_bytes, sampled = layout.records;
   constexpr std::size_t kGroup = 32;
   const std::size_t groups = (sampled + kGroup - 1) / kGroup;
   std::vector<Eigen::MatrixXf> partial(groups);
@@ -133,18 +131,29 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
     errors.run(g, [&] {
       const std::size_t first = g * kGroup, count = std::min(sampled, first + kGroup) - first;
       const std::vector<char> records = c.checkpoint.read("sample", o, layout, first, count);
-      Eigen::MatrixXf stacked(static_cast<Index>(count * rows), lobes);  // D_v stacked
+      Eigen::MatrixXf stacked(static_cast<Index>(count * rows), lobes);
       for (std::size_t i = 0; i < count; ++i)
-        stacked.middleRows(static_cast<Index>(i * rows), static_cast<Index>(rows)).noalias() =
-            matrix_at(records.data() + i * bytes + kReducedHeader, rows, static_cast<std::size_t>(lobes)) *
-            c.projector.inverse_gram();
-      partial[g].noalias() = stacked.transpose() * stacked;
+        stacked.middleRows(static_cast<Index>(i * rows), static_cast<Index>(rows)) =
+            matrix_at(records.data() + i * bytes + kReducedHeader, rows, static_cast<std::size_t>(lobes));
+      // The lower triangle only: half the multiply-adds of the full product.
+      partial[g] = Eigen::MatrixXf::Zero(lobes, lobes);
+      partial[g].selfadjointView<Eigen::Lower>().rankUpdate(stacked.transpose());
+      c.work.bases.multiply_adds += std::uint64_t(stacked.rows()) * std::uint64_t(lobes * (lobes + 1) / 2);
     });
   errors.rethrow();
-  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(lobes, lobes);  // sum_v D_v^T D_v
+  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(lobes, lobes);
   for (const Eigen::MatrixXf& p : partial) scatter += p.cast<double>();
+  return scatter.selfadjointView<Eigen::Lower>();
+}
+
+// A Gram-orthonormal basis of the subspace keeping most of the L2 energy over the sphere
+// of the object's lobe sample (the basis is an estimate).
+ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank, double relative_error) {
+  const Index lobes = static_cast<Index>(c.projector.lobe_count());
+  const std::size_t n = vertex_count(c, o), sampled = sample_layout(c, o).records;
+  const Eigen::MatrixXd integrals = sample_scatter(c, o);  // sum_v I_v^T I_v
   // The subspace that keeps most of the sampled functions' L2 energy over the sphere
-  // (c^T Gram c for coefficients c), not of their coefficients: the SRBFs overlap, so smooth
+  // (c^T Gram c for coefficients c = I_v Gram^-1), not of their coefficients: the SRBFs overlap, so smooth
   // functions (the transfer's bulk) have small coefficients along the Gram's large
   // eigenvectors, and a coefficient-space PCA drops them (measured: BRT 23 % dark on the
   // bonn81 sponge at lobe rank 128). Eigenvectors V of Gram^1/2 S Gram^1/2, mapped back:
@@ -152,16 +161,18 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
   // L2 norm as their length: the stages project in the Gram metric, and the compression's
   // least squares on y are least squares over the sphere (with W W^T instead, the
   // projection of the sample gained 3x energy on a ball and the vertex compression fitted
-  // coefficients, not functions).
-  const Eigen::MatrixXd& gram = c.projector.gram();
-  const SymmetricRoots metric = symmetric_roots(gram);
+  // coefficients, not functions). With S = sum_v D_v^T D_v, D_v = I_v Gram^-1:
+  // Gram^1/2 S Gram^1/2 = Gram^-1/2 (sum_v I_v^T I_v) Gram^-1/2, so the sample's integrals
+  // are used as they are, not solved vertex by vertex.
+  const SymmetricRoots metric = symmetric_roots(c.projector.gram());
   Index r = std::min<Index>(static_cast<Index>(rank), lobes);
   ObjectLobeBasis out;
   // Decreasing energy (a lower rank is a prefix), each direction signed by its largest entry.
-  const EigenPairs pairs = leading_eigenpairs(metric.root * scatter * metric.root, r);
-  // The sample's energy over the sphere is trace(Gram S); the projection onto W in the
-  // Gram metric keeps the leading eigenvalues of it.
-  const double total = (scatter.cwiseProduct(gram)).sum();
+  const EigenPairs pairs = leading_eigenpairs(metric.inverse_root * integrals * metric.inverse_root, r);
+  c.work.bases.multiply_adds += 2 * std::uint64_t(lobes) * std::uint64_t(lobes) * std::uint64_t(lobes);
+  // The sample's energy over the sphere is trace(Gram S) = trace(Gram^-1 sum_v I_v^T I_v);
+  // the projection onto W in the Gram metric keeps the leading eigenvalues of it.
+  const double total = (integrals.cwiseProduct(metric.inverse_root * metric.inverse_root)).sum();
   if (relative_error > 0) {  // the fewest directions whose left-out energy is within the error
     double kept = 0;
     Index enough = r;
@@ -190,18 +201,27 @@ void write_header(const DirectVertex& d, char* record) {
   std::memcpy(record + 16, &d.residual2, 8);
 }
 
+void count(StageWork& work, const DirectVertex& d) {
+  work.rays += d.rays;
+  work.multiply_adds += d.multiply_adds;
+}
+
 }  // namespace
 
-std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
-                                        const std::vector<double>& relative_errors,
-                                        const std::vector<std::size_t>& ranks) {
+void run_sample_stage(const StageContext& c) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o)
     run_chunks(c, "sample", o, sample_layout(c, o), "lobe sample of '" + c.scene.objects()[o].object->name + "'",
                [&](std::size_t i, char* record) {
                  const DirectVertex d = direct_vertex(c.scene, o, i * sample_step(c, o), c.projector);
+                 count(c.work.sample, d);
                  write_header(d, record);
                  std::memcpy(record + kReducedHeader, d.inner.data(), d.inner.size() * sizeof(float));
                });
+}
+
+std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
+                                        const std::vector<double>& relative_errors,
+                                        const std::vector<std::size_t>& ranks) {
   std::vector<ObjectLobeBasis> bases;
   Progress progress("lobe bases", c.scene.objects().size());
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
@@ -218,6 +238,7 @@ void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>&
     const std::size_t rows = rows_of(c, o), lobes = c.projector.lobe_count(), step = sample_step(c, o),
                       in_bytes = in_layout.record_bytes;
     const Index rank = bases[o].basis.cols();
+    const FoldedBasis folded(c.projector, bases[o].basis);
     std::vector<char> sampled;  // the sample records of the chunk's vertices
     std::size_t first = 0;      // the first of them
     run_chunks(
@@ -230,11 +251,13 @@ void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>&
             const char* in = sampled.data() + (v / step - first) * in_bytes;
             std::memcpy(record, in, kReducedHeader);
             reduced.noalias() = matrix_at(in + kReducedHeader, rows, lobes) * bases[o].basis;
+            c.work.direct.multiply_adds += std::uint64_t(reduced.size()) * lobes;
             return;
           }
-          const DirectVertex d = direct_vertex(c.scene, o, v, c.projector);
+          const DirectVertex d = direct_vertex(c.scene, o, v, c.projector, folded);
+          count(c.work.direct, d);
           write_header(d, record);
-          reduced.noalias() = d.inner * bases[o].basis;
+          reduced = d.inner;
         },
         [&](std::size_t begin, std::size_t count) {
           first = (begin + step - 1) / step;
@@ -277,8 +300,10 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
     run_chunks(c, bounce_stage(bounce), o, bounce_layout(c, o, rank),
                fmt::format("bounce {} of '{}'", bounce, c.scene.objects()[o].object->name),
                [&](std::size_t v, char* record) {
-                 std::uint64_t rays = 0;
-                 const RgbTransfer t = bounce_vertex(c.scene, previous, o, v, dirs, rays);
+                 std::uint64_t rays = 0, multiply_adds = 0;
+                 const RgbTransfer t = bounce_vertex(c.scene, previous, o, v, dirs, rays, &multiply_adds);
+                 c.work.bounces.rays += rays;
+                 c.work.bounces.multiply_adds += multiply_adds;
                  std::memcpy(record, &rays, 8);
                  for (int ch = 0; ch < 3; ++ch)
                    std::memcpy(record + kBounceHeader + ch * per_channel, t[ch].data(), per_channel);

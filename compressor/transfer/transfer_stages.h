@@ -19,6 +19,7 @@
 // Memory holds at most one order (the one the next bounce reads); the sum of the orders is
 // assembled per object from the checkpoint for the compression.
 #include <Eigen/Core>
+#include <atomic>
 #include <cmath>
 
 #include "compressor/transfer/bounce_transfer.h"
@@ -27,10 +28,21 @@
 
 namespace brt {
 
+// The work this process did in a stage (none for what it found in its checkpoint): its
+// rays and the multiply-adds of its integrals and products, for brt_transfer_bench's
+// floors (bench/transfer_bench.cpp).
+struct StageWork {
+  std::atomic<std::uint64_t> rays{0}, multiply_adds{0};
+};
+struct PrecomputeWork {
+  StageWork sample, bases, direct, bounces;
+};
+
 struct StageContext {
   const TransferScene& scene;
   const SrbfProjector& projector;
   TransferCheckpoint& checkpoint;
+  PrecomputeWork& work;
   std::size_t chunk = 1024;  // vertices per checkpoint
 };
 
@@ -42,7 +54,10 @@ struct ObjectLobeBasis {
   double total = 0;    // the same estimate of the direct order's whole energy
 };
 
-// Per object its lobe basis, from its sample (computed first where the checkpoint lacks it):
+// Stage 1: the sample's records the checkpoint lacks.
+void run_sample_stage(const StageContext& c);
+
+// Stage 2: per object its lobe basis, from its sample:
 // `rank` directions, or with its `relative_errors` entry > 0 the fewest (up to `rank`) that
 // leave out at most that relative L2 error of the sample's direct transfer.
 // `relative_errors` and `ranks`: per object (empty ranks: `rank` for every object).

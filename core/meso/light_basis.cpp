@@ -14,6 +14,7 @@ constexpr double kHorizonBand = 0.05;
 
 LightBasis::LightBasis(const MaterialAsset& material) : btf_(material.btf.model) {
   const std::vector<Vec3>& lights = material.lights;
+  lights_ = lights.size();
   bool above = !lights.empty(), below = false, near_horizon = false;
   for (const Vec3& l : lights) {
     above = above && l.y > 1e-6;
@@ -45,7 +46,7 @@ LightBasis::LightBasis(const MaterialAsset& material) : btf_(material.btf.model)
   }
 }
 
-void LightBasis::evaluate(Vec3 light, float* out, const std::vector<char>* clusters) const {
+LightBasis::Lookup LightBasis::lookup(Vec3 light) const {
   const bool lower = sides_.size() == 2 && light.y < 0;
   const Side& side = sides_[lower ? 1 : 0];
   const Vec3 seen = lower ? Vec3{light.x, -light.y, light.z} : light;
@@ -57,6 +58,16 @@ void LightBasis::evaluate(Vec3 light, float* out, const std::vector<char>* clust
     for (int k = 0; k < 3; ++k) height += w.weight[k] * side.heights[w.index[k]];
     fade = height > 0 ? std::min(1.0, std::max(0.0, seen.y) / height) : 0.0;
   }
+  Lookup out;
+  for (int k = 0; k < 3; ++k) {
+    out.index[k] = side.index[w.index[k]];
+    out.weight[k] = w.weight[k] > 0 ? fade * w.weight[k] : 0.0;
+  }
+  return out;
+}
+
+void LightBasis::evaluate(Vec3 light, float* out, const std::vector<char>* clusters) const {
+  const Lookup l = lookup(light);
   for (std::size_t c = 0; c < btf_.clusters.size(); ++c) {
     if (clusters && !(*clusters)[c]) continue;
     const Factor& u = btf_.clusters[c].factors[0];
@@ -64,9 +75,16 @@ void LightBasis::evaluate(Vec3 light, float* out, const std::vector<char>* clust
     for (std::size_t i = 0; i < u.cols; ++i) {
       double sum = 0;
       for (int k = 0; k < 3; ++k)
-        if (w.weight[k] > 0) sum += w.weight[k] * u.row(side.index[w.index[k]])[i];
-      row[i] = static_cast<float>(fade * sum);
+        if (l.weight[k] > 0) sum += l.weight[k] * u.row(l.index[k])[i];
+      row[i] = static_cast<float>(sum);
     }
+  }
+}
+
+void LightBasis::tabulated(std::size_t j, float* out) const {
+  for (std::size_t c = 0; c < btf_.clusters.size(); ++c) {
+    const Factor& u = btf_.clusters[c].factors[0];
+    for (std::size_t i = 0; i < u.cols; ++i) out[offset_[c] + i] = u.row(j)[i];
   }
 }
 

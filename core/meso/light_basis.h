@@ -19,6 +19,7 @@
 // whole, a light at the horizon would blend the lowest ring above with the highest below
 // (measured: a closed sponge bunny with holes 15 % too bright at icosa-both:1, whose lowest
 // ring is 58 degrees from the normal).
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -37,6 +38,19 @@ class LightBasis {
   void evaluate(Vec3 light, float* out, const std::vector<char>* clusters = nullptr) const;
   std::size_t cluster_count() const { return offset_.size(); }
 
+  // The basis is linear in its values at the material's light directions: evaluate(light)
+  // = sum_k weight[k] tabulated(index[k]) (unused slots weigh 0), the interpolation's
+  // weights times the horizon fade. The transfer integrates these few weights per
+  // direction, not size() rows (compressor/transfer/direct_transfer.h).
+  struct Lookup {
+    std::array<std::uint32_t, 3> index{};  // into the material's light directions
+    std::array<double, 3> weight{};
+  };
+  Lookup lookup(Vec3 light) const;
+  std::size_t tabulated_count() const { return lights_; }
+  // The basis at the material's light direction j (every cluster's row j of U_l): size() values.
+  void tabulated(std::size_t j, float* out) const;
+
  private:
   // Light directions interpolated together: all of them, or those on one side of the
   // surface (mirrored above it).
@@ -50,7 +64,7 @@ class LightBasis {
   std::vector<Side> sides_;  // one (fading only when all above), or above and below
   bool fade_ = false;        // the cosine-ratio rule applies
   std::vector<std::size_t> offset_;
-  std::size_t size_ = 0;
+  std::size_t size_ = 0, lights_ = 0;
 };
 
 }  // namespace brt

@@ -33,6 +33,7 @@ class MaterialEvaluator {
   std::size_t light_basis_size() const { return basis_.size(); }
   std::size_t light_basis_offset(std::size_t cluster) const { return basis_.offset(cluster); }
   void light_basis(Vec3 light, float* out) const { basis_.evaluate(light, out); }
+  const LightBasis& light_basis() const { return basis_; }
 
   // The other side of the factored BTF: B(light, view, s, t, ch) =
   // sum_k light_basis(light)[k] * weights[ch * light_basis_size() + k], for a view and tile

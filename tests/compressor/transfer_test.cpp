@@ -434,6 +434,48 @@ TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
   EXPECT_LT(worst, 1e-4 * largest);
 }
 
+// The direct stage's three ways to one vertex's transfer in a lobe basis W, against each
+// other: the light basis evaluated at every direction and integrated against every lobe
+// (then times W); the light table's lookups integrated against every lobe; the lookups
+// against the kernel folded into W. On a ball of holes (bi_scale: the table) over a Lambert
+// ground (no table), partly occluding each other; vertices 0 and 16 measure the residual.
+TEST_F(Transfer, DirectTransferThroughTheLightTableAndTheFoldedBasisEqualsTheLongWay) {
+  write_material_asset(dir.path("holes.brt"), holes_material(), make_provenance(0, nullptr, {}));
+  write_obj(uv_sphere(0.5, 12, 6), dir.path("ball.obj"), {});
+  write_obj(ground_plane(4, 4), dir.path("ground.obj"), {});
+  const Scene scene = parse_scene(R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"holes": {"type": "bi_scale", "asset": "holes.brt", "tile_size": 0.5},
+                    "grey": {"type": "lambert"}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "holes", "transform": {"translate": [0, 0.5, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})",
+                                  "test.json", dir.path(""));
+  const TransferScene ts(scene);
+  ASSERT_NE(ts.objects()[0].light_table(), nullptr);
+  ASSERT_EQ(ts.objects()[1].light_table(), nullptr);
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Random(static_cast<Eigen::Index>(projector().lobe_count()), 12);
+  const FoldedBasis folded(projector(), w);
+  int lit = 0;
+  for (std::size_t o = 0; o < 2; ++o)
+    for (std::size_t v = 0; v < 25; ++v) {
+      const DirectVertex long_way = direct_vertex(ts, o, v, projector(), DirectPath::light_basis),
+                         table = direct_vertex(ts, o, v, projector()),
+                         fast = direct_vertex(ts, o, v, projector(), folded);
+      EXPECT_EQ(table.rays, long_way.rays);
+      EXPECT_EQ(fast.rays, long_way.rays);
+      const double scale = long_way.inner.norm();
+      if (scale == 0) continue;  // nothing escapes (the ball's lowest vertices)
+      ++lit;
+      EXPECT_LT((table.inner - long_way.inner).norm(), 1e-5 * scale) << "object " << o << " vertex " << v;
+      const Eigen::MatrixXf expected = long_way.inner * w;
+      EXPECT_LT((fast.inner - expected).norm(), 1e-4 * expected.norm()) << "object " << o << " vertex " << v;
+      EXPECT_EQ(fast.residual2 > 0, v % 16 == 0);
+      // The fit solves with Gram^-1 (condition number about 8e4): float rounding of the
+      // integrals moves the residual by about 1e-4 of itself.
+      if (v % 16 == 0) EXPECT_NEAR(table.residual2, long_way.residual2, 1e-3 * long_way.residual2);
+    }
+  EXPECT_GT(lit, 40);
+}
+
 TEST_F(Transfer, OtherMaterialsAreRefusedNamingTheObject) {
   write_obj(uv_sphere(1, 8, 4), dir.path("sphere.obj"), {});
   const Scene scene = parse_scene(R"({"camera": {"eye": [0, 0, 4], "look_at": [0, 0, 0]},
