@@ -14,7 +14,7 @@ using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 // of the object it comes from (`source`): per channel a row over its lobes (the first
 // `channels`: 1 in a grey scene, where the others equal it).
 bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 origin, Vec3 direction, int channels,
-              std::vector<float>& weights, EvaluationScratch& scratch, Eigen::RowVectorXf out[3], std::size_t& source,
+              std::vector<float>& weights, EvaluationScratch& scratch, Eigen::VectorXf out[3], std::size_t& source,
               std::uint64_t& multiply_adds) {
   TransferScene::Hit hit;
   if (!scene.first_hit(origin, direction, hit)) return false;
@@ -34,12 +34,12 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 or
     Index first = 0, last = static_cast<Index>(rows);
     while (first < last && k[first] == 0) ++first;
     while (last > first && k[last - 1] == 0) --last;
-    const Eigen::Map<const Eigen::RowVectorXf> used(k + first, last - first);
+    const Eigen::Map<const Eigen::VectorXf> used(k + first, last - first);
     const int from = previous.grey ? 0 : ch;
-    out[ch].setZero(previous.objects[hit.object][corner[0]][from].cols());
+    out[ch].setZero(previous.objects[hit.object][corner[0]][from].rows());
     for (int j = 0; j < 3; ++j)
-      out[ch].noalias() += (static_cast<float>(b[j]) * used) *
-                           previous.objects[hit.object][corner[j]][from].middleRows(first, last - first);
+      out[ch].noalias() += previous.objects[hit.object][corner[j]][from].middleCols(first, last - first) *
+                           (static_cast<float>(b[j]) * used);
     multiply_adds += std::uint64_t(3 * (last - first) * out[ch].size());
   }
   return true;
@@ -52,7 +52,7 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 or
 struct Gathered {
   RowMatrix per_light[3];
   std::vector<float> basis;  // Lambert: rows per hit
-  std::vector<Eigen::RowVectorXf> per_hit[3];
+  std::vector<Eigen::VectorXf> per_hit[3];
   bool empty = true;
 };
 
@@ -68,7 +68,7 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
   std::vector<Gathered> sources(previous.objects.size());
   std::vector<float> basis(rows), weights;
   EvaluationScratch scratch;
-  Eigen::RowVectorXf light[3];
+  Eigen::VectorXf light[3];
   std::uint64_t products = 0;
   for (const Vec3& d : dirs) {
     const bool above = dot(d, frame.normal) > 0;
@@ -86,7 +86,7 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
       for (int k = 0; k < 3; ++k)
         if (l.weight[k] > 0)
           for (int ch = 0; ch < channels; ++ch) {
-            g.per_light[ch].row(l.index[k]) += static_cast<float>(l.weight[k]) * light[ch];
+            g.per_light[ch].row(l.index[k]) += static_cast<float>(l.weight[k]) * light[ch].transpose();
             products += std::uint64_t(light[ch].size());
           }
     } else {
@@ -97,7 +97,7 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
     g.empty = false;
   }
   RgbTransfer out;
-  const Index lobes = previous.objects[object][0][0].cols();
+  const Index lobes = previous.objects[object][0][0].rows();
   const float solid_angle = static_cast<float>(4 * kPi / dirs.size());
   for (int ch = 0; ch < channels; ++ch) out[ch] = Eigen::MatrixXf::Zero(static_cast<Index>(rows), lobes);
   for (std::size_t q = 0; q < sources.size(); ++q) {
@@ -110,7 +110,7 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
       } else {
         const Index hits = static_cast<Index>(g.per_hit[ch].size());
         Eigen::MatrixXf per_hit(hits, g.per_hit[ch].front().size());
-        for (Index h = 0; h < hits; ++h) per_hit.row(h) = g.per_hit[ch][static_cast<std::size_t>(h)];
+        for (Index h = 0; h < hits; ++h) per_hit.row(h) = g.per_hit[ch][static_cast<std::size_t>(h)].transpose();
         in_source.noalias() = Eigen::Map<const Eigen::MatrixXf>(g.basis.data(), static_cast<Index>(rows), hits) * per_hit;
       }
       products += std::uint64_t(in_source.size()) * std::uint64_t(table ? t.light_rows.cols() : g.per_hit[ch].size());

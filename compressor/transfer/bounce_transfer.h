@@ -16,7 +16,9 @@ namespace brt {
 using RgbTransfer = std::array<Eigen::MatrixXf, 3>;  // per channel: light basis rows x lobes
 
 struct TransferOrder {
-  std::vector<std::vector<RgbTransfer>> objects;  // [object][vertex]
+  // [object][vertex], each channel lobes x light basis rows: transposed, so that a hit's
+  // few rows are contiguous columns.
+  std::vector<std::vector<RgbTransfer>> objects;
   bool grey = false;  // one matrix per vertex (in channel 0) for all three: the direct order
   // Orders reduced to per-object lobe bases W_o: change[q][p] = W_q^T Gram W_p (the Gram
   // metric's projection, W_o Gram-orthonormal) takes light arriving in q's lobe

@@ -284,8 +284,9 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
                    [&](std::size_t begin, std::size_t count, const char* records) {
                      for (std::size_t i = 0; i < count; ++i)
                        for (int ch = 0; ch < (bounce == 0 ? 1 : 3); ++ch)
-                         vertices[begin + i][ch] =
-                             matrix_at(records + i * bytes + header + ch * rows * rank * sizeof(float), rows, rank);
+                         vertices[begin + i][ch] =  // lobes x rows (TransferOrder)
+                             matrix_at(records + i * bytes + header + ch * rows * rank * sizeof(float), rows, rank)
+                                 .transpose();
                    });
     order.objects.push_back(std::move(vertices));
   }
@@ -295,7 +296,7 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
 void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int bounce, int directions) {
   const std::vector<Vec3> dirs = fibonacci_sphere(directions);
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    const std::size_t rank = static_cast<std::size_t>(previous.objects[o].front()[0].cols()),
+    const std::size_t rank = static_cast<std::size_t>(previous.objects[o].front()[0].rows()),
                       per_channel = rows_of(c, o) * rank * sizeof(float);
     run_chunks(c, bounce_stage(bounce), o, bounce_layout(c, o, rank),
                fmt::format("bounce {} of '{}'", bounce, c.scene.objects()[o].object->name),

@@ -288,7 +288,9 @@ TEST_F(Transfer, DirectAndFirstBounceAgreeWithMonteCarloOnTheBunny) {
     const TransferObject::VertexFrame p = bunny.vertex_frame(v, ts.scale());
     Eigen::MatrixXd r(static_cast<Eigen::Index>(rows), 3);
     for (int ch = 0; ch < 3; ++ch) {
-      const Eigen::MatrixXd d = direct.objects[0][v][0].cast<double>(), b = bounce.objects[0][v][ch].cast<double>();
+      // Orders hold lobes x rows (TransferOrder).
+      const Eigen::MatrixXd d = direct.objects[0][v][0].transpose().cast<double>(),
+                            b = bounce.objects[0][v][ch].transpose().cast<double>();
       r.col(ch) = (d + b) * projector().gram() * l;
       largest_bounce = std::max(largest_bounce, (b * projector().gram() * l).cwiseAbs().maxCoeff());
     }
@@ -373,8 +375,10 @@ TEST_F(Transfer, OpenSphereInteriorMatchesTheAnalyticBounceSeries) {
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     if (mesh.positions[3 * v + 1] > std::cos(kPi / 4) - 1e-6) continue;  // the window's rim
     const double expected[3] = {e0, e0 * albedo * (1 - c), e0 * albedo * albedo * (1 - c) * (1 - c)};
-    const double got[3] = {response(direct.objects[0][v][0], constant), response(one.objects[0][v][1], constant),
-                           response(two.objects[0][v][2], constant)};
+    // Orders hold lobes x rows (TransferOrder).
+    const double got[3] = {response(direct.objects[0][v][0].transpose(), constant),
+                           response(one.objects[0][v][1].transpose(), constant),
+                           response(two.objects[0][v][2].transpose(), constant)};
     for (int b = 0; b < 3; ++b) worst[b] = std::max(worst[b], std::fabs(got[b] / expected[b] - 1));
   }
   // The polyhedral sphere, its window's polygon and the direction samples: a few percent.
@@ -405,7 +409,7 @@ TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
   TransferOrder reduced, projected = full;
   for (std::size_t o = 0; o < 2; ++o) {
     Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(642, 642);
-    for (const RgbTransfer& t : full.objects[o]) scatter += (t[0].transpose() * t[0]).cast<double>();
+    for (const RgbTransfer& t : full.objects[o]) scatter += (t[0] * t[0].transpose()).cast<double>();  // lobes x rows
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(scatter);
     // Rank 20 of 642, made Gram-orthonormal (Cholesky of its Gram-metric Gram matrix).
     const Eigen::MatrixXd e = solver.eigenvectors().rightCols(20);
@@ -413,9 +417,9 @@ TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
     w.push_back((e * Eigen::MatrixXd(m.llt().matrixU()).inverse()).cast<float>());
     std::vector<RgbTransfer> vertices;
     for (std::size_t v = 0; v < full.objects[o].size(); ++v) {
-      const Eigen::MatrixXf r = full.objects[o][v][0] * gram_f * w[o];
-      vertices.push_back({r, r, r});
-      for (int ch = 0; ch < 3; ++ch) projected.objects[o][v][ch] = r * w[o].transpose();
+      const Eigen::MatrixXf r = full.objects[o][v][0].transpose() * gram_f * w[o], stored = r.transpose();
+      vertices.push_back({stored, stored, stored});
+      for (int ch = 0; ch < 3; ++ch) projected.objects[o][v][ch] = w[o] * stored;
     }
     reduced.objects.push_back(std::move(vertices));
   }
@@ -426,9 +430,9 @@ TEST_F(Transfer, BouncesInReducedLobeBasesEqualTheFullBounceProjected) {
   for (std::size_t o = 0; o < 2; ++o)
     for (std::size_t v = 0; v < a.objects[o].size(); ++v)
       for (int ch = 0; ch < 3; ++ch) {
-        const Eigen::MatrixXf expected = b.objects[o][v][ch] * gram_f * w[o];
+        const Eigen::MatrixXf expected = b.objects[o][v][ch].transpose() * gram_f * w[o];
         largest = std::max(largest, double(expected.cwiseAbs().maxCoeff()));
-        worst = std::max(worst, double((a.objects[o][v][ch] - expected).cwiseAbs().maxCoeff()));
+        worst = std::max(worst, double((a.objects[o][v][ch].transpose() - expected).cwiseAbs().maxCoeff()));
       }
   EXPECT_GT(largest, 0.01);  // the ball and the ground light each other
   EXPECT_LT(worst, 1e-4 * largest);

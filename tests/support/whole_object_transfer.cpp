@@ -46,7 +46,10 @@ TransferOrder direct_order(const TransferScene& scene, const SrbfProjector& proj
     if (rays) *rays += d.rays;
     std::vector<RgbTransfer> vertices;
     vertices.reserve(d.vertices.size());
-    for (Eigen::MatrixXf& m : d.vertices) vertices.push_back({m, m, m});
+    for (const Eigen::MatrixXf& m : d.vertices) {
+      const Eigen::MatrixXf stored = m.transpose();  // an order holds lobes x rows
+      vertices.push_back({stored, stored, stored});
+    }
     order.objects.push_back(std::move(vertices));
   }
   if (projection_error) *projection_error = count > 0 ? norm_weighted / count : 0;
@@ -68,6 +71,7 @@ TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& prev
     for (std::size_t v = 0; v < n; ++v)
       errors.run(v, [&] {
         vertices[v] = bounce_vertex(scene, previous, o, v, dirs, counts[v]);
+        for (Eigen::MatrixXf& m : vertices[v]) m.transposeInPlace();  // an order holds lobes x rows
         progress.advance();
       });
     errors.rethrow();
