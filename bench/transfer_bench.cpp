@@ -87,13 +87,14 @@ double gemm_rate() {
 }
 
 // One stage: its time beside the floor of the work it reports.
-void print_floor(const std::string& output, const std::string& stage, const std::string& label, double ray_rate,
-                 double gemm) {
+// `stage`: its name in the work line; `label`: what precedes its seconds.
+void print_floor(const std::string& output, const std::string& name, const std::string& stage, const std::string& label,
+                 double ray_rate, double gemm) {
   const double rays = number_after(output, stage + R"( (\d+) rays)"),
                macs = number_after(output, stage + R"( \d+ rays (\d+) multiply-adds)"),
                seconds = number_after(output, label + R"( ([0-9.]+) s)");
   const double floor = rays / ray_rate + macs / gemm;
-  std::printf("  %-12s %7.2f s  floor %7.2f s (%.3g rays, %.3g multiply-adds)  ratio %.2f\n", label.c_str(), seconds,
+  std::printf("  %-12s %7.2f s  floor %7.2f s (%.3g rays, %.3g multiply-adds)  ratio %.2f\n", name.c_str(), seconds,
               floor, rays, macs, seconds / floor);
 }
 
@@ -161,10 +162,11 @@ void run(const std::string& path) {
       sample, basis, direct, bounces, compression, c.seconds, c.peak_gb);
   std::printf("  floors at plain Embree's %.2f Mrays/s and float GEMM's %.1f G multiply-adds/s:\n", raw * 1e-6,
               gemm * 1e-9);
-  print_floor(o, "sample", "lobe sample", raw, gemm);
-  print_floor(o, "bases", "lobe bases", raw, gemm);
-  print_floor(o, "direct", "direct", raw, gemm);
-  print_floor(o, "bounces", "bounces", raw, gemm);
+  print_floor(o, "lobe sample", "sample", "lobe sample", raw, gemm);
+  print_floor(o, "lobe bases", "bases", "lobe bases", raw, gemm);
+  print_floor(o, "direct", "direct", "direct", raw, gemm);
+  print_floor(o, "bounces", "bounces", "bounces", raw, gemm);
+  print_floor(o, "compression", "compression:", "compressed in", raw, gemm);
   std::printf("  bounce stages %.2f Mrays/s\n", bounce_rays / bounces * 1e-6);
   const double sample_rays = number_after(o, R"(sample (\d+) rays)"), stage_rays = number_after(o, R"(direct (\d+) rays)");
   std::printf("  direct stage %.2f Mrays/s, with the lobe sample %.2f Mrays/s, against plain Embree %.2f Mrays/s "

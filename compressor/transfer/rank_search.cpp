@@ -83,6 +83,7 @@ TransferCoding code_transfer(const FeatureMatrix& features, std::size_t blocks, 
   }
   TransferCoding out;
   out.clusters = cluster_vertices(f, options);
+  out.multiply_adds = out.clusters.multiply_adds;
   out.lobe_rank = keep;
   out.vertex_rank = options.rank;
   out.norm2 = out.clusters.norm2 + dropped + outside2;
@@ -107,6 +108,12 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
   // reaches the target is one the full coding reaches too; the choice is coded in full.
   VertexClusterOptions probe = options;
   probe.max_iterations = std::min(options.max_iterations, kProbeIterations);
+  std::uint64_t probes = 0;  // their multiply-adds
+  const auto coded = [&](std::size_t keep, const VertexClusterOptions& o, double outside, TensorMethod m) {
+    TransferCoding c = code_transfer(features, blocks, lobe_basis, keep, o, outside, m);
+    probes += c.multiply_adds;
+    return c;
+  };
   TransferCoding best, closest;
   bool found = false;
   std::vector<std::size_t> tried;
@@ -123,15 +130,15 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     const std::size_t most = std::min<std::size_t>(blocks * keep, kMostVertexRank);
     VertexClusterOptions o = probe;
     o.rank = std::min(kFirstRank, most);
-    const TransferCoding first = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+    const TransferCoding first = coded(keep, o, outside2, method);
     o.rank = predicted_rank(leading_coordinates(features, blocks, rank, keep), first.clusters,
                             budget - (first.norm2 - first.clusters.norm2), most);
-    TransferCoding at_hi = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+    TransferCoding at_hi = coded(keep, o, outside2, method);
     if (at_hi.relative_error() <= target) {  // the prediction errs high: step down while it holds
       while (o.rank > 1) {
         VertexClusterOptions lower = o;
         --lower.rank;
-        TransferCoding c = code_transfer(features, blocks, lobe_basis, keep, lower, outside2, method);
+        TransferCoding c = coded(keep, lower, outside2, method);
         if (c.relative_error() > target) break;
         o = lower;
         at_hi = std::move(c);
@@ -139,7 +146,7 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     } else {
       while (at_hi.relative_error() > target && o.rank < most) {
         o.rank = std::min(most, o.rank + std::max<std::size_t>(1, o.rank / 16));
-        at_hi = code_transfer(features, blocks, lobe_basis, keep, o, outside2, method);
+        at_hi = coded(keep, o, outside2, method);
       }
     }
     if (at_hi.relative_error() <= target) {
@@ -154,6 +161,7 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
   o.rank = chosen.vertex_rank;
   TransferCoding out = code_transfer(features, blocks, lobe_basis, chosen.lobe_rank, o, outside2, method);
   out.aimed = target;
+  out.multiply_adds += probes;
   return out;
 }
 

@@ -23,6 +23,7 @@ struct TransferCoding {
   VertexClusters clusters;
   std::size_t lobe_rank = 0, vertex_rank = 0;
   double norm2 = 0, error2 = 0;  // over the sphere, including what the lobe basis leaves out
+  std::uint64_t multiply_adds = 0;  // of this coding and, for cheapest_coding, of every probe
   std::size_t bytes = 0;         // of the model
   double aimed = 0;              // cheapest_coding: the error it aimed at
   double relative_error() const;

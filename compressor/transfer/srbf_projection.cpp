@@ -53,8 +53,8 @@ using Kernel = SrbfProjector::Kernel;
 template <int B>
 void add_row_block(const Eigen::Ref<const Eigen::MatrixXf>& f, Eigen::Index r0, Eigen::Index n, const std::vector<std::uint32_t>& active,
                    const Kernel& kernel, float solid_angle, Eigen::MatrixXf& inner) {
-  Eigen::Matrix<float, Eigen::Dynamic, B, Eigen::RowMajor> block =
-      Eigen::Matrix<float, Eigen::Dynamic, B, Eigen::RowMajor>::Zero(inner.cols(), B);
+  using Block = Eigen::Matrix<float, Eigen::Dynamic, B, B == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+  Block block = Block::Zero(inner.cols(), B);
   Eigen::Matrix<float, 1, B> column = Eigen::Matrix<float, 1, B>::Zero();
   for (std::size_t a = 0; a < active.size(); ++a) {
     column.head(n) = f.col(static_cast<Eigen::Index>(a)).segment(r0, n).transpose() * solid_angle;
@@ -69,15 +69,19 @@ void add_row_block(const Eigen::Ref<const Eigen::MatrixXf>& f, Eigen::Index r0, 
 Eigen::MatrixXf SrbfProjector::inner_active(const Eigen::Ref<const Eigen::MatrixXf>& f, const std::vector<std::uint32_t>& active) const {
   const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
   Eigen::MatrixXf inner(f.rows(), static_cast<Eigen::Index>(centres_.size()));
+  // 16 rows at a time, the last few by 4 or (a Lambert object's single row) 1.
   constexpr Eigen::Index kWide = 16, kNarrow = 4;
   for (Eigen::Index r0 = 0; r0 < f.rows();) {
     const Eigen::Index left = f.rows() - r0;
     if (left > kNarrow) {
       add_row_block<kWide>(f, r0, std::min(kWide, left), active, kernel_, solid_angle, inner);
       r0 += kWide;
-    } else {
+    } else if (left > 1) {
       add_row_block<kNarrow>(f, r0, left, active, kernel_, solid_angle, inner);
       r0 += kNarrow;
+    } else {
+      add_row_block<1>(f, r0, left, active, kernel_, solid_angle, inner);
+      r0 += 1;
     }
   }
   return inner;

@@ -161,7 +161,8 @@ using Ranks = std::pair<std::size_t, std::size_t>;  // lobe, vertex
 // or else as the arguments say; `ranks` gets the ranks used.
 TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
                                     const ObjectLobeBasis& lobes, const nlohmann::json& settings,
-                                    const TransferArgs& a, int first_order, const Ranks* fixed, Ranks& ranks) {
+                                    const TransferArgs& a, int first_order, const Ranks* fixed, Ranks& ranks,
+                                    StageWork& work) {
   const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
   const Eigen::MatrixXf& basis = lobes.basis;
   // The lobe basis leaves out part of the direct order (estimated from its sample); the
@@ -182,6 +183,7 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
       search ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, target_of(a, t.object->name))
              : code_transfer(f, blocks, basis, fixed ? fixed->first : rank, o, 3 * outside_basis, method);
   const VertexClusters& vc = coding.clusters;
+  work.multiply_adds += coding.multiply_adds;
   ranks = {coding.lobe_rank, coding.vertex_rank};
   say_clusters(a, t.object->name, vertices, vc);
   if (search)
@@ -335,7 +337,8 @@ CompressedTransfer compress_transfer(const Scene& scene, const StageContext& con
     out.bounce_rays += f.bounce_rays;
     Ranks ranks;
     TransferObjectAsset object =
-        compress_object(scene, t, f, bases[o], settings, a, first_order, fixed.empty() ? nullptr : &fixed[o], ranks);
+        compress_object(scene, t, f, bases[o], settings, a, first_order, fixed.empty() ? nullptr : &fixed[o], ranks,
+                        context.work.compression);
     out.ranks.push_back(ranks);
     object.projection_error = f.projection_error();
     const std::size_t raw =
@@ -488,6 +491,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       "compressed in {:.2f} s; wrote {}{} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",
       compress_seconds, a.output, a.indirect.empty() ? "" : " and " + a.indirect, seconds_since(start), direct_rays,
       bounce_rays, peak_memory_gb());
+  fmt::print("work of the compression: {}\n", describe(work.compression));
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ struct StageWork {
   std::atomic<std::uint64_t> rays{0}, multiply_adds{0};
 };
 struct PrecomputeWork {
-  StageWork sample, bases, direct, bounces;
+  StageWork sample, bases, direct, bounces, compression;
 };
 
 struct StageContext {

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -103,7 +104,7 @@ Eigen::MatrixXf basis_products(const Eigen::MatrixXf& all, const std::vector<Ind
 // k-means++ seeds drawn from a fixed subsample (every step-th vertex), then Lloyd steps on
 // every vertex with distances |f|^2 - 2 f.c + |c|^2 from one matrix product per step.
 std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed,
-                        std::size_t& candidates) {
+                        std::size_t& candidates, std::atomic<std::uint64_t>& multiply_adds) {
   const Index n = f.rows(), step = std::max<Index>(1, n / 4096);
   std::vector<Index> sample;
   for (Index v = 0; v < n; v += step) sample.push_back(v);
@@ -119,6 +120,7 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
   std::vector<int> assignment(static_cast<std::size_t>(n), -1);
   for (int iteration = 0; iteration < 10; ++iteration) {
     const Eigen::MatrixXf cross = blocked_product(f, Eigen::MatrixXf(centres.transpose()));
+    multiply_adds += std::uint64_t(n) * std::uint64_t(f.cols()) * std::uint64_t(k);
     const Eigen::VectorXd centre_norms2 = centres.cast<double>().rowwise().squaredNorm();
     bool moved = false;
     for (Index v = 0; v < n; ++v) {
@@ -149,7 +151,7 @@ class Alternation {
  public:
   Alternation(const FeatureMatrix& f, const VertexClusterOptions& o) : f_(f), o_(o) {
     norms2_ = f.cast<double>().rowwise().squaredNorm();
-    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_);
+    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_, multiply_adds_);
     clusters_ = 1 + *std::max_element(start.begin(), start.end());
     assignment_.resize(start.size());
     for (std::size_t v = 0; v < start.size(); ++v) assignment_[v] = {{start[v], {}}};
@@ -206,6 +208,9 @@ class Alternation {
       });
     errors.rethrow();
     for (const double r : residual) out.residual2 += r;
+    for (const std::vector<SliceTerm>& terms : terms_)
+      for (const SliceTerm& t : terms) multiply_adds_ += std::uint64_t(f_.cols()) * std::uint64_t(t.coefficients.size());
+    out.multiply_adds = multiply_adds_;
     return out;
   }
 
@@ -242,6 +247,9 @@ class Alternation {
         const bool full = !bases_.empty() && bases_[c].cols() == Index(o_.rank) &&
                           (bases_[c].colwise().squaredNorm().array() > 0.5f).all();
         bases[c] = refine && full ? refined_basis(targets, bases_[c]) : principal_basis(targets, o_.rank);
+        const std::uint64_t n = std::uint64_t(targets.rows()), d = std::uint64_t(targets.cols()),
+                            q = std::uint64_t(bases[c].cols());
+        multiply_adds_ += refine && full ? 2 * n * d * q : n < d ? n * n * d + d * n * q : d * d * n;
       });
     errors.rethrow();
     return bases;
@@ -256,6 +264,8 @@ class Alternation {
     for (int c = 0; c < clusters_; ++c) all.middleCols(start[c], bases[c].cols()) = bases[c];
     const Eigen::MatrixXf projections = blocked_product(f_, all);
     const Eigen::MatrixXf products = k > 1 ? basis_products(all, start) : Eigen::MatrixXf();
+    const std::uint64_t width = std::uint64_t(all.cols()), d = std::uint64_t(all.rows());
+    multiply_adds_ += std::uint64_t(f_.rows()) * d * width + (k > 1 ? width * d * width : 0);
     const Index n = f_.rows();
     std::vector<std::vector<SliceTerm>> terms(static_cast<std::size_t>(n));
     residual.assign(static_cast<std::size_t>(n), 0.0);
@@ -354,6 +364,7 @@ class Alternation {
   double error2_ = std::numeric_limits<double>::infinity();
   int iterations_ = 0;
   std::size_t candidates_ = 0;
+  mutable std::atomic<std::uint64_t> multiply_adds_{0};  // counted in the const fit and code too
 };
 
 }  // namespace

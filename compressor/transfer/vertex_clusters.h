@@ -44,6 +44,8 @@ struct VertexClusters {
   // every candidate equals a seed: fewer clusters than asked when the candidates hold
   // fewer distinct transfers (a ground's far vertices all see the same open sky).
   std::size_t candidates = 0;
+  // The multiply-adds of its products: k-means, the fits, the coder, the reported error.
+  std::uint64_t multiply_adds = 0;
   double relative_error() const;
 };
 
