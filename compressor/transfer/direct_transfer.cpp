@@ -1,5 +1,6 @@
 #include "compressor/transfer/direct_transfer.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace brt {
@@ -8,7 +9,14 @@ namespace {
 using Index = Eigen::Index;
 using RowMatrix = SrbfProjector::RowMatrix;
 
-constexpr std::size_t kErrorEvery = 16;
+// The vertices that measure the projection's residual: every 16th, or about 256 per object
+// where that is fewer. A residual vertex solves and evaluates its fit over every lobe (at the
+// level-2 bunny some 80 M multiply-adds, 60 times a vertex's transfer): at every 16th vertex
+// that was half the direct stage.
+bool measures_residual(const TransferScene& scene, std::size_t object, std::size_t v) {
+  const std::size_t n = scene.objects()[object].object->mesh.vertex_count();
+  return v % std::max<std::size_t>(16, n / 256) == 0;
+}
 
 // Vertex v's sampled function over the lattice directions above its tangent plane (over the
 // whole sphere for a material lit from below) that escape. A bi_scale material's is its
@@ -101,8 +109,7 @@ void measure_residual(const SampledVertex& s, const SrbfProjector& projector, co
 
 DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
                            const SrbfProjector& projector, DirectPath path) {
-  // Residual on every 16th vertex: solving for and evaluating the fit costs more than the integrals.
-  const bool residual = v % kErrorEvery == 0;
+  const bool residual = measures_residual(scene, object, v);
   const SampledVertex s =
       sample_vertex(scene, object, v, projector.directions(), path == DirectPath::tabulated, residual);
   DirectVertex r = integrals(s, scene.objects()[object], projector);
@@ -112,7 +119,7 @@ DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::
 
 DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::size_t v,
                            const SrbfProjector& projector, const FoldedBasis& basis) {
-  if (v % kErrorEvery == 0) {  // through every lobe, for the residual
+  if (measures_residual(scene, object, v)) {  // through every lobe, for the residual
     DirectVertex r = direct_vertex(scene, object, v, projector);
     r.inner = r.inner * basis.basis;
     r.multiply_adds += std::uint64_t(r.inner.size()) * std::uint64_t(basis.basis.rows());

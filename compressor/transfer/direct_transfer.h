@@ -15,7 +15,8 @@ namespace brt {
 // f times G_k, so that the transfer is inner * Gram^-1 (the stages fold Gram^-1 into the
 // lobe basis instead of paying a lobes x lobes product per vertex); or, given a lobe basis
 // W, inner * W (rows x rank). With the squared norms of its sampled function and of the
-// projection's residual (measured on every 16th vertex, zero on the others), the rays it
+// projection's residual (measured on every 16th vertex, or on about 256 per object where
+// that is fewer; zero on the others), the rays it
 // traced and the multiply-adds of its integrals.
 struct DirectVertex {
   Eigen::MatrixXf inner;

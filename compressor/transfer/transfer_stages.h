@@ -75,7 +75,7 @@ void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int 
 
 // Object o's transfer summed over orders first_order..bounces (0: the direct order), as features: row
 // v = (channel, light basis row, reduced lobe) of vertex v, the lobe fastest. Also the
-// rays of every stage and the direct projection's sums (its every 16th vertex).
+// rays of every stage and the direct projection's sums (over the vertices that measure it).
 struct ObjectFeatures {
   FeatureMatrix features;
   std::uint64_t direct_rays = 0, bounce_rays = 0;
