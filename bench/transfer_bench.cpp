@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -68,22 +69,26 @@ double number_after(const std::string& text, const std::string& pattern) {
 }
 
 // Float multiply-adds per second of independent 256 x 256 x 256 products on every thread
-// (as the stages run theirs: one per thread, Eigen's own kernel).
+// (as the stages run theirs: one per thread, Eigen's own kernel); the best of 3 trials, so
+// that a busy moment of the machine does not lower the floors.
 double gemm_rate() {
-  constexpr int kSize = 256, kPerThread = 24;
+  constexpr int kSize = 256, kPerThread = 24, kTrials = 3;
   const int threads = omp_get_max_threads();
-  const auto start = std::chrono::steady_clock::now();
-  double checksum = 0;
+  double best = 0, checksum = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto start = std::chrono::steady_clock::now();
 #pragma omp parallel reduction(+ : checksum)
-  {
-    const Eigen::MatrixXf a = Eigen::MatrixXf::Random(kSize, kSize), b = Eigen::MatrixXf::Random(kSize, kSize);
-    Eigen::MatrixXf c = Eigen::MatrixXf::Zero(kSize, kSize);
-    for (int i = 0; i < kPerThread; ++i) c.noalias() += a * b;
-    checksum += c(0, 0);
+    {
+      const Eigen::MatrixXf a = Eigen::MatrixXf::Random(kSize, kSize), b = Eigen::MatrixXf::Random(kSize, kSize);
+      Eigen::MatrixXf c = Eigen::MatrixXf::Zero(kSize, kSize);
+      for (int i = 0; i < kPerThread; ++i) c.noalias() += a * b;
+      checksum += c(0, 0);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best = std::max(best, double(threads) * kPerThread * kSize * double(kSize) * kSize / seconds);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!(checksum == checksum)) std::printf("    warning: the GEMM's result is not finite\n");
-  return double(threads) * kPerThread * kSize * double(kSize) * kSize / seconds;
+  return best;
 }
 
 // One stage: its time beside the floor of the work it reports.
