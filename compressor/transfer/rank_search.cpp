@@ -75,7 +75,9 @@ TransferCoding code_transfer(const FeatureMatrix& features, std::size_t blocks, 
                              std::size_t keep, const VertexClusterOptions& options, double outside2,
                              TensorMethod method) {
   const std::size_t rank = static_cast<std::size_t>(lobe_basis.cols());
-  const FeatureMatrix f = leading_coordinates(features, blocks, rank, keep);
+  // All of them: the features themselves, not a copy (3.2 GB at the level-2 bunny).
+  const FeatureMatrix kept = keep < rank ? leading_coordinates(features, blocks, rank, keep) : FeatureMatrix();
+  const FeatureMatrix& f = keep < rank ? kept : features;
   double dropped = 0;
   if (keep < rank) {
     const std::vector<double> e = coordinate_energy(features, blocks, rank);
