@@ -20,10 +20,11 @@ bool measures_residual(const TransferScene& scene, std::size_t object, std::size
 
 // Vertex v's sampled function over the lattice directions above its tangent plane (over the
 // whole sphere for a material lit from below) that escape. A bi_scale material's is its
-// light table times E, E holding each direction's lookup (up to 3 weights: `lookups`);
-// `columns` holds it evaluated (the light basis at each direction) for a Lambert object,
-// and where asked.
+// light table times E, E holding each direction's lookup (up to 3 weights: `lookups`,
+// `tabulated`); `columns` holds it evaluated (the light basis at each direction) for a
+// Lambert object, and where asked.
 struct SampledVertex {
+  bool tabulated = false;
   std::vector<std::uint32_t> active;
   std::vector<LightBasis::Lookup> lookups;
   std::vector<float> columns;
@@ -40,6 +41,7 @@ SampledVertex sample_vertex(const TransferScene& scene, std::size_t object, std:
   const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const LightBasis* table = tabulated ? t.light_table() : nullptr;
   SampledVertex s;
+  s.tabulated = table != nullptr;
   s.rows = t.light_basis_size();
   std::vector<float> basis(s.rows);
   for (std::uint32_t k = 0; k < dirs.size(); ++k) {
@@ -57,9 +59,9 @@ SampledVertex sample_vertex(const TransferScene& scene, std::size_t object, std:
   return s;
 }
 
-// E times `rows_at` (rows of a lattice-indexed matrix, one per active direction): sum over
-// the active directions of each lookup weight times that direction's row, into the row of
-// its tabulated light. `add(out_row, a, weight)` adds a direction's row; returns E's nonzeros.
+// E times a lattice-indexed matrix: for every active direction a and each of its lookup's
+// weights, add(light, a, weight) adds weight times a's row into the row of that tabulated
+// light. Returns E's nonzeros.
 template <typename Add>
 std::uint64_t add_lookups(const SampledVertex& s, Add add) {
   std::uint64_t nonzeros = 0;
@@ -76,7 +78,7 @@ std::uint64_t add_lookups(const SampledVertex& s, Add add) {
 DirectVertex integrals(const SampledVertex& s, const TransferObject& t, const SrbfProjector& projector) {
   DirectVertex r;
   r.rays = s.rays;
-  if (!t.light_table() || s.lookups.size() != s.active.size()) {
+  if (!s.tabulated) {
     r.inner = projector.inner_active(s.f(), s.active);
     r.multiply_adds = s.rows * projector.kernel_entries(s.active);
     return r;
@@ -130,7 +132,7 @@ DirectVertex direct_vertex(const TransferScene& scene, std::size_t object, std::
   const Index rank = basis.kernel.cols();
   DirectVertex r;
   r.rays = s.rays;
-  if (t.light_table()) {  // table (E (K W)): one rank-wide row per lookup weight, then the table
+  if (s.tabulated) {  // table (E (K W)): one rank-wide row per lookup weight, then the table
     const Eigen::MatrixXf& table = t.light_rows;
     RowMatrix ekw = RowMatrix::Zero(table.cols(), rank);
     const std::uint64_t nonzeros = add_lookups(s, [&](Index light, std::size_t a, float weight) {

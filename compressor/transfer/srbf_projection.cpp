@@ -39,8 +39,7 @@ SrbfProjector::SrbfProjector(int lobes, int directions) {
 float SrbfProjector::solid_angle() const { return static_cast<float>(4 * kPi / directions_.size()); }
 
 Eigen::MatrixXf SrbfProjector::project(const Eigen::MatrixXf& f) const {
-  const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
-  const Eigen::MatrixXf inner = (f * kernel_) * solid_angle;  // rows x K: integral of f G_k
+  const Eigen::MatrixXf inner = (f * kernel_) * solid_angle();  // rows x K: integral of f G_k
   return inner * inverse_gram_;
 }
 
@@ -67,7 +66,7 @@ void add_row_block(const Eigen::Ref<const Eigen::MatrixXf>& f, Eigen::Index r0, 
 }  // namespace
 
 Eigen::MatrixXf SrbfProjector::inner_active(const Eigen::Ref<const Eigen::MatrixXf>& f, const std::vector<std::uint32_t>& active) const {
-  const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
+  const float solid_angle = this->solid_angle();
   Eigen::MatrixXf inner(f.rows(), static_cast<Eigen::Index>(centres_.size()));
   // 16 rows at a time, the last few by 4 or (a Lambert object's single row) 1.
   constexpr Eigen::Index kWide = 16, kNarrow = 4;
@@ -88,8 +87,7 @@ Eigen::MatrixXf SrbfProjector::inner_active(const Eigen::Ref<const Eigen::Matrix
 }
 
 SrbfProjector::RowMatrix SrbfProjector::fold(const Eigen::MatrixXf& basis) const {
-  const float solid_angle = static_cast<float>(4 * kPi / directions_.size());
-  return RowMatrix(kernel_ * basis) * solid_angle;
+  return RowMatrix(kernel_ * basis) * solid_angle();
 }
 
 std::uint64_t SrbfProjector::kernel_entries(const std::vector<std::uint32_t>& active) const {

@@ -8,7 +8,8 @@
 //     Gram^1/2 (sum_v D_v^T D_v) Gram^1/2, mapped back by Gram^-1/2; D_v = integrals
 //     Gram^-1); the energy W_o leaves out, scaled to every vertex, counts in the error;
 //  3. direct: every vertex's direct transfer in that basis, its Gram-metric projection's
-//     coordinates D_v Gram W_o = integrals W_o, one lobes x rank product per vertex: the
+//     coordinates D_v Gram W_o = integrals W_o, computed with the kernel folded into W_o
+//     (direct_transfer.h), the sample's vertices by one lobes x rank product: the
 //     raw transfer (tens of GB at 29k vertices) is never stored, only a tenth of it at 642
 //     lobes and rank 64;
 //  4. bounces in the bases: light and transfer are linear in the lobe coefficients, so
