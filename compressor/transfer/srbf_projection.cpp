@@ -33,6 +33,7 @@ SrbfProjector::SrbfProjector(int lobes, int directions) {
       gram_(a, b) = gaussian_srbf_product_integral(centres_[a], bandwidth_, centres_[b], bandwidth_);
   const Eigen::LLT<Eigen::MatrixXd> llt(gram_);
   if (llt.info() != Eigen::Success) throw Error("the SRBF Gram matrix is not positive definite");
+  gram_factor_ = llt.matrixL();
   inverse_gram_ = llt.solve(Eigen::MatrixXd::Identity(gram_.rows(), gram_.cols())).cast<float>();
 }
 

@@ -24,6 +24,7 @@ class SrbfProjector {
   const std::vector<Vec3>& centres() const { return centres_; }
   double bandwidth() const { return bandwidth_; }
   const Eigen::MatrixXd& gram() const { return gram_; }
+  const Eigen::MatrixXd& gram_factor() const { return gram_factor_; }  // L, lower: Gram = L L^T
   // N x K: G_k(w_n), a row per direction (values below 1e-6 of a lobe's peak dropped).
   using Kernel = Eigen::SparseMatrix<float, Eigen::RowMajor>;
   const Kernel& kernel() const { return kernel_; }
@@ -53,7 +54,7 @@ class SrbfProjector {
   std::vector<Vec3> directions_, centres_;
   double bandwidth_ = 0;
   Kernel kernel_;
-  Eigen::MatrixXd gram_;                                // K x K
+  Eigen::MatrixXd gram_, gram_factor_;                  // K x K
   Eigen::MatrixXf inverse_gram_;                        // K x K
 };
 

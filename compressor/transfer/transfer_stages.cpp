@@ -102,20 +102,6 @@ void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t
   }
 }
 
-// M^1/2 and M^-1/2 of a symmetric positive semi-definite M (eigenvalues below 1e-12 of
-// the largest raised to it, so the inverse root stays finite).
-struct SymmetricRoots {
-  Eigen::MatrixXd root, inverse_root;
-};
-SymmetricRoots symmetric_roots(const Eigen::MatrixXd& m) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(m);
-  const Eigen::VectorXd e = solver.eigenvalues().cwiseMax(
-      std::max(1e-12 * solver.eigenvalues().maxCoeff(), std::numeric_limits<double>::min()));
-  const Eigen::MatrixXd& v = solver.eigenvectors();
-  return {v * e.cwiseSqrt().asDiagonal() * v.transpose(),
-          v * e.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose()};
-}
-
 // sum_v I_v^T I_v over the object's lobe sample (I_v: its integrals, rows x lobes): partial
 // sums per fixed group of vertices, added in order (the same at any thread count).
 Eigen::MatrixXd sample_scatter(const StageContext& c, std::size_t o) {
@@ -148,31 +134,36 @@ Eigen::MatrixXd sample_scatter(const StageContext& c, std::size_t o) {
 
 // A Gram-orthonormal basis of the subspace keeping most of the L2 energy over the sphere
 // of the object's lobe sample (the basis is an estimate).
-ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::size_t rank, double relative_error) {
+// `integrals`: the object's sample_scatter.
+ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, const Eigen::MatrixXd& integrals,
+                                  std::size_t rank, double relative_error) {
   const Index lobes = static_cast<Index>(c.projector.lobe_count());
   const std::size_t n = vertex_count(c, o), sampled = sample_layout(c, o).records;
-  const Eigen::MatrixXd integrals = sample_scatter(c, o);  // sum_v I_v^T I_v
   // The subspace that keeps most of the sampled functions' L2 energy over the sphere
   // (c^T Gram c for coefficients c = I_v Gram^-1), not of their coefficients: the SRBFs overlap, so smooth
   // functions (the transfer's bulk) have small coefficients along the Gram's large
   // eigenvectors, and a coefficient-space PCA drops them (measured: BRT 23 % dark on the
-  // bonn81 sponge at lobe rank 128). Eigenvectors V of Gram^1/2 S Gram^1/2, mapped back:
-  // W = Gram^-1/2 V, so W^T Gram W = I and a function's coordinates y = c Gram W have its
+  // bonn81 sponge at lobe rank 128). Eigenvectors V of L^T S L (Gram = L L^T, Cholesky),
+  // mapped back: W = L^-T V, so W^T Gram W = I and a function's coordinates y = c Gram W have its
   // L2 norm as their length: the stages project in the Gram metric, and the compression's
   // least squares on y are least squares over the sphere (with W W^T instead, the
   // projection of the sample gained 3x energy on a ball and the vertex compression fitted
   // coefficients, not functions). With S = sum_v D_v^T D_v, D_v = I_v Gram^-1:
-  // Gram^1/2 S Gram^1/2 = Gram^-1/2 (sum_v I_v^T I_v) Gram^-1/2, so the sample's integrals
-  // are used as they are, not solved vertex by vertex.
-  const SymmetricRoots metric = symmetric_roots(c.projector.gram());
+  // L^T S L = L^-1 (sum_v I_v^T I_v) L^-T, so the sample's integrals are used as they are,
+  // not solved vertex by vertex. (The symmetric root Gram^1/2 in place of L gives the same W:
+  // the two matrices are similar through an orthogonal one. The Cholesky factor is the
+  // projector's own, where the root would cost an eigen-decomposition: 30 s at 2562 lobes.)
   Index r = std::min<Index>(static_cast<Index>(rank), lobes);
   ObjectLobeBasis out;
   // Decreasing energy (a lower rank is a prefix), each direction signed by its largest entry.
-  const EigenPairs pairs = leading_eigenpairs(metric.inverse_root * integrals * metric.inverse_root, r);
-  c.work.bases.multiply_adds += 2 * std::uint64_t(lobes) * std::uint64_t(lobes) * std::uint64_t(lobes);
-  // The sample's energy over the sphere is trace(Gram S) = trace(Gram^-1 sum_v I_v^T I_v);
+  const auto factor = c.projector.gram_factor().triangularView<Eigen::Lower>();
+  const Eigen::MatrixXd half = factor.solve(integrals);                    // L^-1 sum_v I_v^T I_v
+  const Eigen::MatrixXd metric = factor.solve(half.transpose());           // ... L^-T (the sum is symmetric)
+  c.work.bases.multiply_adds += std::uint64_t(lobes) * std::uint64_t(lobes) * std::uint64_t(lobes);
+  const EigenPairs pairs = leading_eigenpairs(metric, r);
+  // The sample's energy over the sphere is trace(Gram S) = trace(L^-1 (sum_v I_v^T I_v) L^-T);
   // the projection onto W in the Gram metric keeps the leading eigenvalues of it.
-  const double total = (integrals.cwiseProduct(metric.inverse_root * metric.inverse_root)).sum();
+  const double total = metric.trace();
   if (relative_error > 0) {  // the fewest directions whose left-out energy is within the error
     double kept = 0;
     Index enough = r;
@@ -185,7 +176,7 @@ ObjectLobeBasis object_lobe_basis(const StageContext& c, std::size_t o, std::siz
     }
     r = std::max<Index>(1, enough);
   }
-  Eigen::MatrixXd directions = metric.inverse_root * pairs.vectors.leftCols(r);
+  Eigen::MatrixXd directions = factor.transpose().solve(pairs.vectors.leftCols(r));
   sign_by_largest_entry(directions);
   out.basis = directions.cast<float>();
   const double kept = pairs.values.head(r).sum();
@@ -222,12 +213,20 @@ void run_sample_stage(const StageContext& c) {
 std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
                                         const std::vector<double>& relative_errors,
                                         const std::vector<std::size_t>& ranks) {
-  std::vector<ObjectLobeBasis> bases;
-  Progress progress("lobe bases", c.scene.objects().size());
-  for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    bases.push_back(object_lobe_basis(c, o, ranks.empty() ? rank : ranks[o], relative_errors.at(o)));
-    progress.advance();
-  }
+  const std::size_t objects = c.scene.objects().size();
+  Progress progress("lobe bases", objects);
+  std::vector<Eigen::MatrixXd> integrals;  // each a GEMM that uses every thread
+  for (std::size_t o = 0; o < objects; ++o) integrals.push_back(sample_scatter(c, o));
+  // An object's eigen-decomposition runs on one thread: the objects' run side by side.
+  std::vector<ObjectLobeBasis> bases(objects);
+  WorkerErrors errors;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t o = 0; o < objects; ++o)
+    errors.run(o, [&] {
+      bases[o] = object_lobe_basis(c, o, integrals[o], ranks.empty() ? rank : ranks[o], relative_errors.at(o));
+      progress.advance();
+    });
+  errors.rethrow();
   progress.finish();
   return bases;
 }

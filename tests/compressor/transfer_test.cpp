@@ -475,7 +475,9 @@ TEST_F(Transfer, DirectTransferThroughTheLightTableAndTheFoldedBasisEqualsTheLon
       EXPECT_EQ(fast.residual2 > 0, v % 16 == 0);
       // The fit solves with Gram^-1 (condition number about 8e4): float rounding of the
       // integrals moves the residual by about 1e-4 of itself.
-      if (v % 16 == 0) EXPECT_NEAR(table.residual2, long_way.residual2, 1e-3 * long_way.residual2);
+      if (v % 16 == 0) {
+        EXPECT_NEAR(table.residual2, long_way.residual2, 1e-3 * long_way.residual2);
+      }
     }
   EXPECT_GT(lit, 40);
 }
