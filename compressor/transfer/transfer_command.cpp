@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -422,6 +423,10 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   stage_start = std::chrono::steady_clock::now();
   for (int b = 1; b <= a.bounces; ++b)
     run_bounce_stage(context, load_order(context, bases, b - 1), b, a.bounce_directions);
+  // The order a bounce read is a vertex's matrices each (tens of kilobytes: heap, not
+  // mmap), which glibc keeps after they are freed; the compression's features are large
+  // blocks (mmap) and would come on top of them: BunnyPlane at 2562 lobes peaked at 15.9 GB.
+  malloc_trim(0);
   const double bounce_seconds = seconds_since(stage_start);
   fmt::print("precomputed {} objects: lobe sample {:.2f} s, lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n",
              ts.objects().size(), sample_seconds, basis_seconds, direct_seconds, a.bounces, bounce_seconds);

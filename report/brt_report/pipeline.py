@@ -189,16 +189,29 @@ class ScenePlan:
         if self.bounces and all(self.facts["materials"][m].get("grey") for m in used):
             self.notes.append("every material is grey: the bounces are computed in one colour channel, not three")
 
-    def _transfer_estimate(self):
-        """Seconds, fitted to two runs on 2 cores (the small bunny 23 s, the level-2 bunny
-        523 s): per vertex 0.12 ms per light-basis row plus 1.2 ms, less without bounces."""
-        work = 0.0
+    def _transfer_estimate(self, lobes, bounces, codings, lobe_rank, compression_scale):
+        """Seconds on 2 cores, stage by stage (the coefficients fitted to the transfers of the
+        level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot, docs/design.md "The
+        transfer"): per object of V vertices and R light-basis rows (a Lambert object 1),
+        light from below twice the rays."""
+        sample = bases = direct = bounce = compression = 0.0
         for o in self.facts["objects"]:
+            v = o["vertices"]
+            m = self.facts["materials"].get(o["material"] or "", {})
             rows = self.rows.get(o["material"], 1)
-            work += o["vertices"] * (1.2e-4 * rows + 1.2e-3)
-        return 2 + work * (0.6 + 0.2 * self.bounces)
+            sides = 2 if m.get("lit_from_below") else 1
+            sampled = v / max(1, v // 2048)  # the lobe sample: every (V / 2048)th vertex
+            sample += 2.9e-8 * sampled * rows * lobes
+            bases += 1.7e-11 * sampled * rows * lobes * lobes  # the sample's scatter, a GEMM
+            lambert = 0 if o["material"] in self.rows else 2.5e-4  # rays per vertex, no table to read
+            direct += sides * v * (rows * (3.5e-6 + 1.2e-9 * lobes) + lambert)
+            bounce += bounces * sides * v * (rows * 6e-6 + (2e-4 if lambert else 0))
+            compression += codings * v * rows * 3.3e-5 * lobe_rank / 64 * compression_scale
+        # An eigen-decomposition per object, two at a time.
+        bases += (len(self.facts["objects"]) + 1) // 2 * 1.6e-9 * lobes ** 3
+        return 5 + sample + bases + direct + bounce + compression
 
-    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", scale=1.0):
+    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip=""):
         """A transfer step: the scene's settings with `options` replacing some and `flags` added."""
         t = self.s["transfer"]
         ranks = t.get("ranks", [64, 12])
@@ -206,6 +219,7 @@ class ScenePlan:
                   "--ranks": "auto" if ranks == "auto" else ",".join(map(str, ranks)), "--bounces": str(self.bounces),
                   **(options or {})}
         inputs = []
+        scale = 1.0  # of the compression's time
         if merged["--ranks"] == "auto":
             if variant == "cta":
                 scale *= 1.7  # the search's trial codings (the demo's: 43 s against 26 s at fixed ranks)
@@ -217,6 +231,10 @@ class ScenePlan:
                 merged["--ranks-from"] = self.transfers["cta"]
                 inputs = [self.transfers["cta"], self.transfers["cta"] + ".json"]
         out = self.path(f"transfer_{variant}.brt")
+        # The lobe rank coded (each lobe coordinate is a feature): auto and --ranks-from as the default.
+        ranks_given = merged.get("--ranks", "auto") != "auto"
+        lobe_rank = min(int(merged["--ranks"].split(",")[0]) if ranks_given else 64, int(merged["--srbf"]))
+        scale *= 1.3 if merged.get("--method") == "kcta" else 1.0  # K-CTA's coding: 6 min against CTA's 5.3 at level 2
         argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
         argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
         outputs = [out]
@@ -225,9 +243,10 @@ class ScenePlan:
         if indirect:
             argv += ["--indirect", out[:-4] + "_indirect.brt"]
             outputs += [out[:-4] + "_indirect.brt", out[:-4] + "_indirect.brt.json"]
-        step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs, inputs,
-                        estimate=self._transfer_estimate() * scale, skip=skip, checkpoint=out + ".checkpoint",
-                        scene=scene_file)
+        estimate = self._transfer_estimate(int(merged["--srbf"]), int(merged["--bounces"]), 2 if indirect else 1,
+                                           lobe_rank, scale)
+        step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs, inputs, estimate=estimate, skip=skip,
+                        checkpoint=out + ".checkpoint", scene=scene_file)
         step.scene_reads = "transfer"
         if not skip:
             self.transfers[variant] = out
@@ -241,7 +260,7 @@ class ScenePlan:
                        "column", self.scene)
         if "kcta" in variants:
             self._transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)",
-                           self.scene, {"--method": "kcta"}, scale=1.2)
+                           self.scene, {"--method": "kcta"})
         if "near_lossless" in variants:
             lobes = self.s["transfer"].get("srbf", 642)
             self._transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about "
@@ -249,7 +268,7 @@ class ScenePlan:
                            self.scene, {"--ranks": f"{lobes},256"})
         if "direct_only" in variants:
             self._transfer("direct", "direct light only (Fig. 9.9 left: what the bounces add)", self.scene,
-                           {"--bounces": "0"}, scale=0.6 / (0.6 + 0.2 * self.bounces),
+                           {"--bounces": "0"},
                            skip="the scene's transfer is direct only already" if self.bounces == 0 else "")
         if "no_meso_visibility" in variants:
             self._transfer("no_meso_visibility", "baseline: macro transfer without meso-scale visibility (shadow "
