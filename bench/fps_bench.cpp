@@ -47,17 +47,18 @@ double peak_memory_mib() {
 }
 
 // Seconds per frame of `frame(k)` over the orbit's frames, after one warm-up frame; the
-// best of three orbits, so that a busy moment of the machine does not decide.
+// median of three orbits, so that a busy moment of the machine does not decide.
 template <typename F>
 double per_frame(int frames, F frame) {
   frame(0);
-  double best = 1e300;
-  for (int repeat = 0; repeat < 3; ++repeat) {
+  double orbits[3];
+  for (double& seconds : orbits) {
     const auto start = Clock::now();
     for (int k = 0; k < frames; ++k) frame(k);
-    best = std::min(best, seconds_since(start) / frames);
+    seconds = seconds_since(start) / frames;
   }
-  return best;
+  std::sort(orbits, orbits + 3);
+  return orbits[1];
 }
 
 // One frame of camera rays straight into Embree: coherent 8-ray packets, no filter
