@@ -341,6 +341,7 @@ CompressedTransfer compress_transfer(const Scene& scene, const StageContext& con
         compress_object(scene, t, f, bases[o], settings, a, first_order, fixed.empty() ? nullptr : &fixed[o], ranks,
                         context.work.compression);
     out.ranks.push_back(ranks);
+    malloc_trim(0);  // the coder's per-cluster blocks, freed: not on top of the next object's features
     object.projection_error = f.projection_error();
     const std::size_t raw =
         3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
@@ -425,7 +426,8 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
     run_bounce_stage(context, load_order(context, bases, b - 1), b, a.bounce_directions);
   // The order a bounce read is a vertex's matrices each (tens of kilobytes: heap, not
   // mmap), which glibc keeps after they are freed; the compression's features are large
-  // blocks (mmap) and would come on top of them: BunnyPlane at 2562 lobes peaked at 15.9 GB.
+  // blocks (mmap) and would come on top of them: BunnyPlane at 2562 lobes peaked at 15.9 GB
+  // (with this and the trim after each object's coding, 10.9 GB).
   malloc_trim(0);
   const double bounce_seconds = seconds_since(stage_start);
   fmt::print("precomputed {} objects: lobe sample {:.2f} s, lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n",
