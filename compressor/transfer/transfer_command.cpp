@@ -427,7 +427,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   // The order a bounce read is a vertex's matrices each (tens of kilobytes: heap, not
   // mmap), which glibc keeps after they are freed; the compression's features are large
   // blocks (mmap) and would come on top of them: BunnyPlane at 2562 lobes peaked at 15.9 GB
-  // (with this and the trim after each object's coding, 10.9 GB).
+  // (with this and the trim after each object's coding, 9.5 GB: the bounces' own peak).
   malloc_trim(0);
   const double bounce_seconds = seconds_since(stage_start);
   fmt::print("precomputed {} objects: lobe sample {:.2f} s, lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n",
