@@ -5,8 +5,9 @@
 //     solve) of about 2048 vertices per object;
 //  2. each object's lobe basis W_o: a Gram-orthonormal basis of the subspace keeping most
 //     of the sample's L2 energy over the sphere (the leading eigenvectors of
-//     Gram^1/2 (sum_v D_v^T D_v) Gram^1/2, mapped back by Gram^-1/2; D_v = integrals
-//     Gram^-1); the energy W_o leaves out, scaled to every vertex, counts in the error;
+//     L^T (sum_v D_v^T D_v) L, Gram = L L^T its Cholesky factor, mapped back by L^-T;
+//     D_v = integrals Gram^-1); the energy W_o leaves out, scaled to every vertex, counts
+//     in the error;
 //  3. direct: every vertex's direct transfer in that basis, its Gram-metric projection's
 //     coordinates D_v Gram W_o = integrals W_o, computed with the kernel folded into W_o
 //     (direct_transfer.h), the sample's vertices by one lobes x rank product: the

@@ -191,8 +191,8 @@ class ScenePlan:
 
     def _transfer_estimate(self, lobes, bounces, codings, lobe_rank, compression_scale):
         """Seconds on 2 cores, stage by stage (the coefficients fitted to the transfers of the
-        level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot, docs/design.md "The
-        transfer"): per object of V vertices and R light-basis rows (a Lambert object 1),
+        level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot; docs/design.md, the
+        report's plan): per object of V vertices and R light-basis rows (a Lambert object 1),
         light from below twice the rays."""
         sample = bases = direct = bounce = compression = 0.0
         for o in self.facts["objects"]:
@@ -203,8 +203,8 @@ class ScenePlan:
             sampled = v / max(1, v // 2048)  # the lobe sample: every (V / 2048)th vertex
             sample += 2.9e-8 * sampled * rows * lobes
             bases += 1.7e-11 * sampled * rows * lobes * lobes  # the sample's scatter, a GEMM
-            lambert = 0 if o["material"] in self.rows else 2.5e-4  # rays per vertex, no table to read
-            direct += sides * v * (rows * (3.5e-6 + 1.2e-9 * lobes) + lambert)
+            lambert = o["material"] not in self.rows  # its rays cost per vertex: no table to read
+            direct += sides * v * (rows * (3.5e-6 + 1.2e-9 * lobes) + (2.5e-4 if lambert else 0))
             bounce += bounces * sides * v * (rows * 6e-6 + (2e-4 if lambert else 0))
             compression += codings * v * rows * 3.3e-5 * lobe_rank / 64 * compression_scale
         # An eigen-decomposition per object, two at a time.
