@@ -26,6 +26,7 @@ add_compile_options(-fno-math-errno)
 add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spectra 1.0 REQUIRED CONFIG)  # Lanczos for a few leading eigenpairs of large matrices
 find_package(Ceres REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(FlatBuffers REQUIRED)

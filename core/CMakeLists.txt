@@ -37,7 +37,7 @@ target_include_directories(brt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(brt_core PUBLIC BRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brt_core
   PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE brt_schema_headers ZLIB::ZLIB Qhull::qhull_r)
+  PRIVATE brt_schema_headers ZLIB::ZLIB Qhull::qhull_r Spectra::Spectra)
 
 # brt_image: image files through OpenImageIO, on their own because OpenImageIO brings about
 # 250 shared libraries (OpenCV, ffmpeg, GDAL, OpenVDB): a plugin links brt_core without it.

@@ -4,7 +4,7 @@ set -euo pipefail
 
 PACKAGES=(
   cmake g++ make ccache pkg-config
-  libeigen3-dev libceres-dev
+  libeigen3-dev libceres-dev libspectra-dev
   # OIIO's CMake config requires OpenCV's core and the OIIO command-line tools
   libopenimageio-dev libopencv-core-dev openimageio-tools
   flatbuffers-compiler libflatbuffers-dev

@@ -73,7 +73,7 @@ double TransferCoding::relative_error() const { return norm2 > 0 ? std::sqrt(err
 
 TransferCoding code_transfer(const FeatureMatrix& features, std::size_t blocks, const Eigen::MatrixXf& lobe_basis,
                              std::size_t keep, const VertexClusterOptions& options, double outside2,
-                             TensorMethod method) {
+                             TensorMethod method, TransferCoding* cta) {
   const std::size_t rank = static_cast<std::size_t>(lobe_basis.cols());
   // All of them: the features themselves, not a copy (3.2 GB at the level-2 bunny).
   const FeatureMatrix kept = keep < rank ? leading_coordinates(features, blocks, rank, keep) : FeatureMatrix();
@@ -83,20 +83,27 @@ TransferCoding code_transfer(const FeatureMatrix& features, std::size_t blocks, 
     const std::vector<double> e = coordinate_energy(features, blocks, rank);
     for (std::size_t k = keep; k < rank; ++k) dropped += e[k];
   }
-  TransferCoding out;
-  out.clusters = cluster_vertices(f, options);
-  out.multiply_adds = out.clusters.multiply_adds;
-  out.lobe_rank = keep;
-  out.vertex_rank = options.rank;
-  out.norm2 = out.clusters.norm2 + dropped + outside2;
-  out.error2 = out.clusters.residual2 + dropped + outside2;
-  out.bytes = model_bytes(clustered_model(out.clusters, blocks, lobe_basis.leftCols(static_cast<Index>(keep)), method));
+  const auto coding = [&](VertexClusters clusters, TensorMethod m) {
+    TransferCoding out;
+    out.clusters = std::move(clusters);
+    out.multiply_adds = out.clusters.multiply_adds;
+    out.lobe_rank = keep;
+    out.vertex_rank = options.rank;
+    out.norm2 = out.clusters.norm2 + dropped + outside2;
+    out.error2 = out.clusters.residual2 + dropped + outside2;
+    out.bytes = model_bytes(clustered_model(out.clusters, blocks, lobe_basis.leftCols(static_cast<Index>(keep)), m));
+    return out;
+  };
+  const bool both = cta && options.k > 1;
+  VertexClusters first;
+  TransferCoding out = coding(cluster_vertices(f, options, both ? &first : nullptr), method);
+  if (both) *cta = coding(std::move(first), TensorMethod::Cta);
   return out;
 }
 
 TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks, const Eigen::MatrixXf& lobe_basis,
                                const VertexClusterOptions& options, double outside2, TensorMethod method,
-                               double target) {
+                               double target, TransferCoding* cta) {
   const std::size_t rank = static_cast<std::size_t>(lobe_basis.cols());
   const std::vector<double> e = coordinate_energy(features, blocks, rank);
   double total = outside2;
@@ -110,6 +117,10 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
   // reaches the target is one the full coding reaches too; the choice is coded in full.
   VertexClusterOptions probe = options;
   probe.max_iterations = std::min(options.max_iterations, kProbeIterations);
+  // With the CTA coding wanted too, CTA's probes choose the ranks: the CTA coding is then
+  // what a CTA search makes, and the K-CTA one is coded at its ranks.
+  if (cta) probe.k = 1;
+  const TensorMethod probe_method = cta ? TensorMethod::Cta : method;
   std::uint64_t probes = 0;  // their multiply-adds
   const auto coded = [&](std::size_t keep, const VertexClusterOptions& o, double outside, TensorMethod m) {
     TransferCoding c = code_transfer(features, blocks, lobe_basis, keep, o, outside, m);
@@ -132,15 +143,15 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     const std::size_t most = std::min<std::size_t>(blocks * keep, kMostVertexRank);
     VertexClusterOptions o = probe;
     o.rank = std::min(kFirstRank, most);
-    const TransferCoding first = coded(keep, o, outside2, method);
+    const TransferCoding first = coded(keep, o, outside2, probe_method);
     o.rank = predicted_rank(leading_coordinates(features, blocks, rank, keep), first.clusters,
                             budget - (first.norm2 - first.clusters.norm2), most);
-    TransferCoding at_hi = coded(keep, o, outside2, method);
+    TransferCoding at_hi = coded(keep, o, outside2, probe_method);
     if (at_hi.relative_error() <= target) {  // the prediction errs high: step down while it holds
       while (o.rank > 1) {
         VertexClusterOptions lower = o;
         --lower.rank;
-        TransferCoding c = coded(keep, lower, outside2, method);
+        TransferCoding c = coded(keep, lower, outside2, probe_method);
         if (c.relative_error() > target) break;
         o = lower;
         at_hi = std::move(c);
@@ -148,7 +159,7 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
     } else {
       while (at_hi.relative_error() > target && o.rank < most) {
         o.rank = std::min(most, o.rank + std::max<std::size_t>(1, o.rank / 16));
-        at_hi = coded(keep, o, outside2, method);
+        at_hi = coded(keep, o, outside2, probe_method);
       }
     }
     if (at_hi.relative_error() <= target) {
@@ -161,8 +172,9 @@ TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks
   const TransferCoding& chosen = found ? best : closest;
   VertexClusterOptions o = options;
   o.rank = chosen.vertex_rank;
-  TransferCoding out = code_transfer(features, blocks, lobe_basis, chosen.lobe_rank, o, outside2, method);
+  TransferCoding out = code_transfer(features, blocks, lobe_basis, chosen.lobe_rank, o, outside2, method, cta);
   out.aimed = target;
+  if (cta) cta->aimed = target;
   out.multiply_adds += probes;
   return out;
 }

@@ -31,15 +31,17 @@ struct TransferCoding {
 
 // The features coded by `options` (its rank the vertex rank) with the first `keep` lobe
 // coordinates of each block; `outside2` is the energy the lobe basis leaves out already.
+// `cta`, with K-CTA (options.k > 1): also the CTA coding its rounds start from.
 TransferCoding code_transfer(const FeatureMatrix& features, std::size_t blocks, const Eigen::MatrixXf& lobe_basis,
                              std::size_t keep, const VertexClusterOptions& options, double outside2,
-                             TensorMethod method);
+                             TensorMethod method, TransferCoding* cta = nullptr);
 
 // The cheapest coding with relative error at most `target`, or at most 1.1 times what the
 // lobe basis leaves out when that is more; when none reaches it, the most accurate one
-// tried (its error says so).
+// tried (its error says so). With `cta` (K-CTA), CTA codings choose the ranks: *cta is
+// then what a CTA search returns, and the result K-CTA at its ranks.
 TransferCoding cheapest_coding(const FeatureMatrix& features, std::size_t blocks, const Eigen::MatrixXf& lobe_basis,
                                const VertexClusterOptions& options, double outside2, TensorMethod method,
-                               double target);
+                               double target, TransferCoding* cta = nullptr);
 
 }  // namespace brt

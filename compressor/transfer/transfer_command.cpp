@@ -48,6 +48,9 @@ struct TransferArgs {
   std::map<std::string, double> object_targets;
   std::size_t checkpoint_every = 1024;
   std::string indirect;  // also the transfer of the bounces only (empty: not written)
+  // From the same precompute, also (empty: not written): the CTA coding a K-CTA run starts
+  // from, its bounce twin, and the direct order alone.
+  std::string cta_output, cta_indirect, direct_output;
   std::string ranks_from;  // another transfer whose objects' ranks to use (empty: --ranks)
   std::map<std::string, std::pair<std::size_t, std::size_t>> object_ranks;  // from it: name -> lobe, vertex
   bool resume = false, no_meso_visibility = false, unoccluded = false;
@@ -158,46 +161,11 @@ void say_clusters(const TransferArgs& a, const std::string& name, std::size_t ve
 
 using Ranks = std::pair<std::size_t, std::size_t>;  // lobe, vertex
 
-// The object's asset, coded at `fixed` ranks (the main transfer's, for its indirect twin)
-// or else as the arguments say; `ranks` gets the ranks used.
-TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
-                                    const ObjectLobeBasis& lobes, const nlohmann::json& settings,
-                                    const TransferArgs& a, int first_order, const Ranks* fixed, Ranks& ranks,
-                                    StageWork& work) {
-  const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
-  const Eigen::MatrixXf& basis = lobes.basis;
-  // The lobe basis leaves out part of the direct order (estimated from its sample); the
-  // bounces are computed in the basis and leave out nothing more.
-  const double outside_basis = first_order == 0 ? lobes.outside : 0;
-  VertexClusterOptions o;
-  o.clusters = static_cast<int>(clusters_for(a, vertices));
-  o.rank = a.ranks_from.empty() ? a.ranks[1] : a.object_ranks.at(t.object->name).second;
-  o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
-  o.seed = a.seed;
-  const FeatureMatrix f = std::move(features.features);
-  const TensorMethod method = a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta;
-  const std::size_t blocks = 3 * t.light_basis_size(), rank = static_cast<std::size_t>(basis.cols());
-  // The direct transfer outside the lobe basis counts in every channel.
-  if (fixed) o.rank = fixed->second;
-  const bool search = a.auto_ranks && !fixed;
-  const TransferCoding coding =
-      search ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, target_of(a, t.object->name))
-             : code_transfer(f, blocks, basis, fixed ? fixed->first : rank, o, 3 * outside_basis, method);
-  const VertexClusters& vc = coding.clusters;
-  work.multiply_adds += coding.multiply_adds;
-  ranks = {coding.lobe_rank, coding.vertex_rank};
-  say_clusters(a, t.object->name, vertices, vc);
-  if (search)
-    fmt::print("object '{}': --ranks auto: lobe rank {} of {}, vertex rank {}: relative error {:.4g}{} ({} bytes)\n",
-               t.object->name, coding.lobe_rank, rank, coding.vertex_rank, coding.relative_error(),
-               coding.relative_error() <= coding.aimed
-                   ? fmt::format(" <= {:.4g} at the fewest bytes tried{}", coding.aimed,
-                                 coding.aimed > target_of(a, t.object->name)
-                                     ? fmt::format(" (the target {:g} is below what the lobe basis leaves out)",
-                                                   target_of(a, t.object->name))
-                                     : "")
-                   : fmt::format(", above the {:.4g} aimed at: the closest tried", coding.aimed),
-               coding.bytes);
+// The object's asset from one coding of its features `f`.
+TransferObjectAsset object_asset(const Scene& scene, const TransferObject& t, const FeatureMatrix& f,
+                                 const TransferCoding& coding, const Eigen::MatrixXf& basis,
+                                 const nlohmann::json& settings, TensorMethod method, int max_terms) {
+  const std::size_t vertices = static_cast<std::size_t>(f.rows());
   TransferObjectAsset out;
   out.name = t.object->name;
   out.vertex_count = static_cast<std::uint32_t>(vertices);
@@ -220,13 +188,74 @@ TransferObjectAsset compress_object(const Scene& scene, const TransferObject& t,
     out.material = "lambert";
     out.light_basis_offsets = {0};
   }
-  out.model.model = clustered_model(vc, blocks, basis.leftCols(static_cast<Eigen::Index>(coding.lobe_rank)), method);
-  out.model.max_terms = static_cast<std::uint32_t>(o.k);
+  const std::size_t blocks = 3 * t.light_basis_size();
+  out.model.model =
+      clustered_model(coding.clusters, blocks, basis.leftCols(static_cast<Eigen::Index>(coding.lobe_rank)), method);
+  out.model.max_terms = static_cast<std::uint32_t>(max_terms);
   const double error2 = coding.error2;
   out.model.relative_error = out.compression_error = coding.relative_error();
-  const double elements = double(vertices) * 3 * double(t.light_basis_size()) * double(basis.rows());
+  const double elements = double(vertices) * double(blocks) * double(basis.rows());
   const double peak = f.size() > 0 ? double(f.cwiseAbs().maxCoeff()) : 0;
   out.model.psnr_db = error2 > 0 && peak > 0 ? 20 * std::log10(peak / std::sqrt(error2 / elements)) : 0;
+  return out;
+}
+
+// One object's codings: the method's, and with --cta-output (K-CTA) the CTA one its rounds
+// started from, and their cluster times (the CTA output's time leaves out K-CTA's rounds).
+struct ObjectCodings {
+  TransferObjectAsset main, cta;
+  Ranks ranks;
+  double kcta_rounds_seconds = 0;
+};
+
+// The object's codings at `fixed` ranks (the main transfer's, for its indirect twin and the
+// direct-only transfer) or else as the arguments say.
+ObjectCodings compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
+                              const ObjectLobeBasis& lobes, const nlohmann::json& settings, const TransferArgs& a,
+                              int first_order, const Ranks* fixed, StageWork& work) {
+  const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
+  const Eigen::MatrixXf& basis = lobes.basis;
+  // The lobe basis leaves out part of the direct order (estimated from its sample); the
+  // bounces are computed in the basis and leave out nothing more.
+  const double outside_basis = first_order == 0 ? lobes.outside : 0;
+  VertexClusterOptions o;
+  o.clusters = static_cast<int>(clusters_for(a, vertices));
+  o.rank = a.ranks_from.empty() ? a.ranks[1] : a.object_ranks.at(t.object->name).second;
+  o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
+  o.seed = a.seed;
+  const FeatureMatrix f = std::move(features.features);
+  const TensorMethod method = a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta;
+  const std::size_t blocks = 3 * t.light_basis_size(), rank = static_cast<std::size_t>(basis.cols());
+  // The direct transfer outside the lobe basis counts in every channel.
+  if (fixed) o.rank = fixed->second;
+  const bool search = a.auto_ranks && !fixed;
+  TransferCoding cta;
+  TransferCoding* also = a.cta_output.empty() ? nullptr : &cta;
+  const TransferCoding coding =
+      search ? cheapest_coding(f, blocks, basis, o, 3 * outside_basis, method, target_of(a, t.object->name), also)
+             : code_transfer(f, blocks, basis, fixed ? fixed->first : rank, o, 3 * outside_basis, method, also);
+  const VertexClusters& vc = coding.clusters;
+  work.multiply_adds += coding.multiply_adds;
+  say_clusters(a, t.object->name, vertices, vc);
+  if (search)
+    fmt::print("object '{}': --ranks auto: lobe rank {} of {}, vertex rank {}: relative error {:.4g}{} ({} bytes)\n",
+               t.object->name, coding.lobe_rank, rank, coding.vertex_rank, coding.relative_error(),
+               coding.relative_error() <= coding.aimed
+                   ? fmt::format(" <= {:.4g} at the fewest bytes tried{}", coding.aimed,
+                                 coding.aimed > target_of(a, t.object->name)
+                                     ? fmt::format(" (the target {:g} is below what the lobe basis leaves out)",
+                                                   target_of(a, t.object->name))
+                                     : "")
+                   : fmt::format(", above the {:.4g} aimed at: the closest tried", coding.aimed),
+               coding.bytes);
+  ObjectCodings out;
+  out.ranks = {coding.lobe_rank, coding.vertex_rank};
+  out.main = object_asset(scene, t, f, coding, basis, settings, method, o.k);
+  if (also) {  // (one cluster: K is 1, and the method's coding is CTA's)
+    const TransferCoding& first = o.k > 1 ? cta : coding;
+    out.cta = object_asset(scene, t, f, first, basis, settings, TensorMethod::Cta, 1);
+    out.kcta_rounds_seconds = vc.seconds - first.clusters.seconds;
+  }
   return out;
 }
 
@@ -302,87 +331,123 @@ struct CompressedTransfer {
   nlohmann::json objects = nlohmann::json::array();  // the sidecar's
   std::vector<Ranks> ranks;                          // per object
   std::uint64_t direct_rays = 0, bounce_rays = 0;
+  double seconds = 0;  // of its coding, features included
 };
 
-// Every object's orders first_order..bounces (0: the direct light), compressed at `fixed`
-// ranks per object (empty: as the arguments say).
-CompressedTransfer compress_transfer(const Scene& scene, const StageContext& context,
-                                     const std::vector<ObjectLobeBasis>& bases, const nlohmann::json& settings,
-                                     const TransferArgs& a, int first_order, const std::vector<Ranks>& fixed = {}) {
+// One coding's object into its transfer, said on the terminal and in the sidecar's objects.
+void add_object(CompressedTransfer& out, TransferObjectAsset object, const ObjectFeatures& f, const Ranks& ranks,
+                const TransferArgs& a, bool fixed, std::size_t lobes, const std::string& label) {
+  object.projection_error = f.projection_error();
+  const std::size_t raw = 3 * std::size_t(object.light_basis_size) * lobes * object.vertex_count * sizeof(float);
+  fmt::print(
+      "object '{}'{}: {} vertices x {} rows x {} lobes, projection error {:.4g}, {} clusters, relative error "
+      "{:.4g}, {} -> {} bytes ({:.1f}:1)\n",
+      object.name, label, object.vertex_count, 3 * object.light_basis_size, lobes, object.projection_error,
+      object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
+      double(raw) / model_bytes(object.model.model));
+  out.objects.push_back({{"name", object.name},
+                         {"vertices", object.vertex_count},
+                         {"rows", 3 * object.light_basis_size},
+                         {"lobes", lobes},
+                         {"lobe_rank", ranks.first},
+                         {"vertex_rank", ranks.second},
+                         {"projection_error", object.projection_error},
+                         {"clusters", object.model.model.clusters.size()},
+                         {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
+                         {"relative_error", object.compression_error},
+                         {"raw_bytes", raw},
+                         {"compressed_bytes", model_bytes(object.model.model)},
+                         {"direct_rays", f.direct_rays},
+                         {"bounce_rays", f.bounce_rays}});
+  if (a.auto_ranks && !fixed) out.objects.back()["error_target"] = target_of(a, object.name);
+  out.direct_rays += f.direct_rays;
+  out.bounce_rays += f.bounce_rays;
+  out.ranks.push_back(ranks);
+  out.asset.objects.push_back(std::move(object));
+}
+
+// Every object's orders first_order..a.bounces (0: the direct light), compressed at `fixed`
+// ranks per object (empty: as the arguments say): the method's transfer, and with
+// --cta-output second the CTA transfer K-CTA's rounds started from.
+std::vector<CompressedTransfer> compress_transfer(const Scene& scene, const StageContext& context,
+                                                  const std::vector<ObjectLobeBasis>& bases,
+                                                  const nlohmann::json& settings, const TransferArgs& a,
+                                                  int first_order, const std::vector<Ranks>& fixed = {}) {
   const TransferScene& ts = context.scene;
   const SrbfProjector& projector = context.projector;
-  CompressedTransfer out;
-  TransferAsset& asset = out.asset;
-  asset.srbf_level = icosphere_level_for_size(a.srbf);
-  asset.srbf_bandwidth = projector.bandwidth();
-  asset.directions = a.directions;
-  asset.bounce_directions = a.bounce_directions;
-  asset.bounces = a.bounces;
-  asset.first_order = first_order;
-  asset.meso_visibility = !a.no_meso_visibility;
+  std::vector<CompressedTransfer> out(a.cta_output.empty() ? 1 : 2);
+  for (CompressedTransfer& c : out) {
+    TransferAsset& asset = c.asset;
+    asset.srbf_level = icosphere_level_for_size(a.srbf);
+    asset.srbf_bandwidth = projector.bandwidth();
+    asset.directions = a.directions;
+    asset.bounce_directions = a.bounce_directions;
+    asset.bounces = a.bounces;
+    asset.first_order = first_order;
+    asset.meso_visibility = !a.no_meso_visibility;
+  }
+  // (A direct-only coding at fixed ranks is --direct-output's.)
+  const std::string label = first_order > 0 ? " (bounces only)" : a.bounces == 0 && !fixed.empty() ? " (direct only)" : "";
   for (std::size_t o = 0; o < ts.objects().size(); ++o) {
     // Minutes at tens of thousands of vertices before the clustering's first iteration
     // reports: say what is being done.
     const TransferObject& t = ts.objects()[o];
     fmt::print("compressing '{}'{}: {} vertices x {} features, {} clusters of vertex rank {}\n", t.object->name,
-               first_order == 0 ? "" : " (bounces only)", t.object->mesh.vertex_count(),
-               3 * t.light_basis_size() * std::size_t(bases[o].basis.cols()),
+               label, t.object->mesh.vertex_count(), 3 * t.light_basis_size() * std::size_t(bases[o].basis.cols()),
                clusters_for(a, t.object->mesh.vertex_count()),
-               a.auto_ranks         ? "auto"
+               !fixed.empty()         ? std::to_string(fixed[o].second)
+               : a.auto_ranks         ? "auto"
                : a.ranks_from.empty() ? std::to_string(a.ranks[1])
                                       : std::to_string(a.object_ranks.at(t.object->name).second));
     std::fflush(stdout);
+    const auto start = std::chrono::steady_clock::now();
     ObjectFeatures f =
         object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), first_order, a.bounces);
-    out.direct_rays += f.direct_rays;
-    out.bounce_rays += f.bounce_rays;
-    Ranks ranks;
-    TransferObjectAsset object =
-        compress_object(scene, t, f, bases[o], settings, a, first_order, fixed.empty() ? nullptr : &fixed[o], ranks,
-                        context.work.compression);
-    out.ranks.push_back(ranks);
+    ObjectCodings codings = compress_object(scene, t, f, bases[o], settings, a, first_order,
+                                            fixed.empty() ? nullptr : &fixed[o], context.work.compression);
     malloc_trim(0);  // the coder's per-cluster blocks, freed: not on top of the next object's features
-    object.projection_error = f.projection_error();
-    const std::size_t raw =
-        3 * std::size_t(object.light_basis_size) * projector.lobe_count() * object.vertex_count * sizeof(float);
-    fmt::print(
-        "object '{}': {} vertices x {} rows x {} lobes, projection error {:.4g}, {} clusters, relative error "
-        "{:.4g}, {} -> {} bytes ({:.1f}:1)\n",
-        object.name, object.vertex_count, 3 * object.light_basis_size, projector.lobe_count(), object.projection_error,
-        object.model.model.clusters.size(), object.compression_error, raw, model_bytes(object.model.model),
-        double(raw) / model_bytes(object.model.model));
-    out.objects.push_back(
-        {{"name", object.name},
-         {"vertices", object.vertex_count},
-         {"rows", 3 * object.light_basis_size},
-         {"lobes", projector.lobe_count()},
-         {"lobe_rank", ranks.first},
-         {"vertex_rank", ranks.second},
-         {"projection_error", object.projection_error},
-         {"clusters", object.model.model.clusters.size()},
-         {"clusters_asked", a.clusters > 0 ? std::size_t(a.clusters) : clusters_for(a, object.vertex_count)},
-         {"relative_error", object.compression_error},
-         {"raw_bytes", raw},
-         {"compressed_bytes", model_bytes(object.model.model)},
-         {"direct_rays", f.direct_rays},
-         {"bounce_rays", f.bounce_rays}});
-    if (a.auto_ranks && fixed.empty()) out.objects.back()["error_target"] = target_of(a, object.name);
-    asset.objects.push_back(std::move(object));
+    const double seconds = seconds_since(start);
+    add_object(out[0], std::move(codings.main), f, codings.ranks, a, !fixed.empty(), projector.lobe_count(), label);
+    out[0].seconds += seconds;
+    if (out.size() > 1) {
+      add_object(out[1], std::move(codings.cta), f, codings.ranks, a, !fixed.empty(), projector.lobe_count(),
+                 label + " (CTA, where K-CTA started)");
+      out[1].seconds += seconds - codings.kcta_rounds_seconds;
+    }
   }
   return out;
 }
 
-void run_transfer(const TransferArgs& a, const Invocation& invocation) {
-  check_output_extension(a.output, ".brt", "--output");
-  std::vector<std::string> outputs = {a.output, sidecar_path(a.output)};
-  if (!a.indirect.empty()) outputs.insert(outputs.end(), {a.indirect, sidecar_path(a.indirect)});
-  check_output_paths(a.ranks_from.empty() ? std::vector<std::string>{a.scene}
-                                          : std::vector<std::string>{a.scene, a.ranks_from, sidecar_path(a.ranks_from)},
-                     outputs);
+// The outputs besides --output, before any work: each a .brt whose options fit together.
+void check_extra_outputs(const TransferArgs& a) {
   if (!a.indirect.empty()) {
     check_output_extension(a.indirect, ".brt", "--indirect");
     if (a.bounces < 1) throw Error("--indirect: expected --bounces 1 or 2 (the bounces are all it keeps)");
   }
+  if (!a.cta_output.empty()) {
+    check_output_extension(a.cta_output, ".brt", "--cta-output");
+    if (a.method != "kcta") throw Error("--cta-output: expected --method kcta (the CTA coding its rounds start from)");
+  }
+  if (!a.cta_indirect.empty()) {
+    check_output_extension(a.cta_indirect, ".brt", "--cta-indirect");
+    if (a.cta_output.empty() || a.indirect.empty())
+      throw Error("--cta-indirect: expected --cta-output and --indirect (it is the bounces of the CTA output)");
+  }
+  if (!a.direct_output.empty()) {
+    check_output_extension(a.direct_output, ".brt", "--direct-output");
+    if (a.bounces < 1) throw Error("--direct-output: expected --bounces 1 or 2 (with 0 the transfer is direct only)");
+  }
+}
+
+void run_transfer(const TransferArgs& a, const Invocation& invocation) {
+  check_output_extension(a.output, ".brt", "--output");
+  std::vector<std::string> outputs;
+  for (const std::string* path : {&a.output, &a.indirect, &a.cta_output, &a.cta_indirect, &a.direct_output})
+    if (!path->empty()) outputs.insert(outputs.end(), {*path, sidecar_path(*path)});
+  check_output_paths(a.ranks_from.empty() ? std::vector<std::string>{a.scene}
+                                          : std::vector<std::string>{a.scene, a.ranks_from, sidecar_path(a.ranks_from)},
+                     outputs);
+  check_extra_outputs(a);
   const auto start = std::chrono::steady_clock::now();
   const SceneDescription description = describe_scene(a.scene);
   // the scene's meshes, materials, maps, ...
@@ -437,12 +502,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   if (ts.grey() && a.bounces > 0) fmt::print("grey scene (every material's channels equal): bounces in one channel\n");
 
   stage_start = std::chrono::steady_clock::now();
-  const CompressedTransfer main = compress_transfer(scene, context, bases, settings, a, 0);
-  // The bounces alone at the ranks the whole transfer used (no second rank search).
-  const CompressedTransfer indirect =
-      a.indirect.empty() ? CompressedTransfer{} : compress_transfer(scene, context, bases, settings, a, 1, main.ranks);
-  const std::uint64_t direct_rays = main.direct_rays, bounce_rays = main.bounce_rays;
-  const double compress_seconds = seconds_since(stage_start);
+  OutputGroup files;  // the assets and their sidecars together
   std::vector<std::pair<std::string, std::string>> parameters = {
       {"scene", a.scene},
       {"srbf", std::to_string(a.srbf)},
@@ -457,47 +517,94 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
       {"ranks", a.auto_ranks ? fmt::format("auto (--error-target {:g})", a.error_target) : a.ranks_text},
       {"clusters", a.clusters > 0 ? std::to_string(a.clusters) : "auto (vertices / 200, 1..180)"},
       {"k", std::to_string(a.k)},
-      {"seed", std::to_string(a.seed)},
-      {"rays", fmt::format("direct {}, bounces {}", direct_rays, bounce_rays)}};
+      {"seed", std::to_string(a.seed)}};
+  // Each coding goes to its temporary file as soon as it is made, and is freed there: at
+  // BunnyPlane's 2562 lobes one asset is 0.86 GB, and a run may make five.
+  struct Written {
+    std::string path, method, orders;
+    int bounces = 0, first_order = 0;
+    nlohmann::json objects;
+    std::uint64_t direct_rays = 0, bounce_rays = 0;
+  };
+  std::vector<Written> written;
+  const auto write = [&](const std::string& path, CompressedTransfer& t, const std::string& method,
+                         const std::string& orders) {
+    std::vector<std::pair<std::string, std::string>> p = parameters;
+    for (auto& [key, value] : p)
+      value = key == "method" ? method : key == "orders" ? orders
+              : key == "bounces" ? std::to_string(t.asset.bounces) : value;
+    p.emplace_back("rays", fmt::format("direct {}, bounces {}", t.direct_rays, t.bounce_rays));
+    write_transfer_asset(files.add(path), t.asset, make_provenance(invocation.argc, invocation.argv, p));
+    written.push_back({path, method, orders, t.asset.bounces, t.asset.first_order, std::move(t.objects),
+                       t.direct_rays, t.bounce_rays});
+    t.asset = TransferAsset{};
+  };
+  std::vector<CompressedTransfer> main = compress_transfer(scene, context, bases, settings, a, 0);
+  const std::vector<Ranks> ranks = main[0].ranks;
+  const std::uint64_t direct_rays = main[0].direct_rays, bounce_rays = main[0].bounce_rays;
+  // A family's compression time: its transfer's coding and its bounce twin's.
+  double method_seconds = main[0].seconds, cta_seconds = main.size() > 1 ? main[1].seconds : 0;
+  write(a.output, main[0], a.method, "the direct light and the bounces");
+  if (main.size() > 1) write(a.cta_output, main[1], "cta", "the direct light and the bounces (--cta-output)");
+  main.clear();
+  if (!a.indirect.empty()) {
+    // The bounces alone at the ranks the whole transfer used (no second rank search).
+    TransferArgs twin = a;
+    if (a.cta_indirect.empty()) twin.cta_output.clear();
+    std::vector<CompressedTransfer> indirect = compress_transfer(scene, context, bases, settings, twin, 1, ranks);
+    method_seconds += indirect[0].seconds;
+    write(a.indirect, indirect[0], a.method, "the bounces only (--indirect, at the transfer's ranks)");
+    if (indirect.size() > 1) {
+      cta_seconds += indirect[1].seconds;
+      write(a.cta_indirect, indirect[1], "cta", "the bounces only (--cta-indirect, at the transfer's ranks)");
+    }
+  }
+  double direct_only_seconds = 0;
+  if (!a.direct_output.empty()) {
+    // The direct order alone, by CTA at the transfer's ranks: what `--bounces 0 --method
+    // cta` makes from the same lobe sample and direct stage.
+    TransferArgs direct = a;
+    direct.bounces = 0;
+    direct.method = "cta";
+    direct.cta_output.clear();
+    std::vector<CompressedTransfer> only = compress_transfer(scene, context, bases, settings, direct, 0, ranks);
+    direct_only_seconds = only[0].seconds;
+    write(a.direct_output, only[0], "cta", "the direct light only (--direct-output, at the transfer's ranks)");
+  }
+  const double compress_seconds = seconds_since(stage_start);
   nlohmann::json facts = {{"scene", a.scene},
-                                {"objects", main.objects},
-                                {"srbf", a.srbf},
-                                {"ranks", a.ranks_text},
-                                {"method", a.method},
-                                {"bounces", a.bounces},
-                                {"first_order", 0},
-                                {"grey", ts.grey()},
-                                {"resumed", a.resume},
-                                {"seconds",
-                                 {{"lobe_sample", sample_seconds},
-                                  {"lobe_bases", basis_seconds},
-                                  {"direct", direct_seconds},
-                                  {"bounces", bounce_seconds},
-                                  {"precompute", sample_seconds + basis_seconds + direct_seconds + bounce_seconds},
-                                  {"compression", compress_seconds},
-                                  {"total", seconds_since(start)}}},
-                                {"rays", {{"direct", direct_rays}, {"bounces", bounce_rays}}},
-                                {"peak_memory_gb", peak_memory_gb()}};
+                          {"srbf", a.srbf},
+                          {"ranks", a.ranks_text},
+                          {"grey", ts.grey()},
+                          {"resumed", a.resume},
+                          {"seconds",
+                           {{"lobe_sample", sample_seconds},
+                            {"lobe_bases", basis_seconds},
+                            {"direct", direct_seconds},
+                            {"bounces", bounce_seconds},
+                            {"precompute", sample_seconds + basis_seconds + direct_seconds + bounce_seconds},
+                            {"all_codings", compress_seconds},
+                            {"total", seconds_since(start)}}},
+                          {"peak_memory_gb", peak_memory_gb()}};
   if (a.auto_ranks) facts["error_target"] = a.error_target;
   if (!a.object_targets.empty()) facts["error_targets_of"] = a.object_targets;
-  OutputGroup files;  // the assets and their sidecars together
-  write_transfer_asset(files.add(a.output), main.asset, make_provenance(invocation.argc, invocation.argv, parameters));
-  write_sidecar(files, a.output, facts);
-  if (!a.indirect.empty()) {
-    for (auto& [key, value] : parameters)
-      if (key == "orders") value = "the bounces only (--indirect, at the transfer's ranks)";
-    facts["objects"] = indirect.objects;
-    facts["first_order"] = 1;
-    write_transfer_asset(files.add(a.indirect), indirect.asset,
-                         make_provenance(invocation.argc, invocation.argv, parameters));
-    write_sidecar(files, a.indirect, facts);
+  for (Written& w : written) {
+    facts["objects"] = std::move(w.objects);
+    facts["method"] = w.method;
+    facts["bounces"] = w.bounces;
+    facts["first_order"] = w.first_order;
+    facts["rays"] = {{"direct", w.direct_rays}, {"bounces", w.bounce_rays}};
+    facts["seconds"]["compression"] = w.bounces == 0 && a.bounces > 0 ? direct_only_seconds
+                                      : w.method == a.method         ? method_seconds
+                                                                     : cta_seconds;
+    write_sidecar(files, w.path, facts);
   }
   files.commit();
   checkpoint.remove();
-  fmt::print(
-      "compressed in {:.2f} s; wrote {}{} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",
-      compress_seconds, a.output, a.indirect.empty() ? "" : " and " + a.indirect, seconds_since(start), direct_rays,
-      bounce_rays, peak_memory_gb());
+  std::string names;
+  for (const Written& w : written) names += (names.empty() ? "" : ", ") + w.path;
+  fmt::print("compressed in {:.2f} s; wrote {} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",
+             compress_seconds, names, seconds_since(start), direct_rays, bounce_rays, peak_memory_gb());
   fmt::print("work of the compression: {}\n", describe(work.compression));
 }
 
@@ -518,6 +625,14 @@ Command add_transfer_command(CLI::App& parent, const Invocation& invocation) {
   app->add_option("--indirect", a->indirect,
                   "also write the transfer of the bounces only (.brt, orders 1..B, from the same precompute): "
                   "brt-render --sharp-lights adds it for the bounce light of the sharp lights it traces");
+  app->add_option("--cta-output", a->cta_output,
+                  "with --method kcta: also write the CTA transfer (.brt) its rounds start from (the same precompute "
+                  "and clusters: what --method cta makes; with --ranks auto CTA's search chooses both's ranks)");
+  app->add_option("--cta-indirect", a->cta_indirect,
+                  "with --cta-output and --indirect: also write the CTA transfer's bounces only (.brt)");
+  app->add_option("--direct-output", a->direct_output,
+                  "also write the transfer of the direct light alone (.brt, by CTA at this transfer's ranks, from "
+                  "the same precompute: what --bounces 0 --method cta makes)");
   app->add_option("--directions", a->directions, "direct term: Fibonacci-lattice directions over the sphere")
       ->check(CLI::Range(64, 1 << 20))
       ->capture_default_str();

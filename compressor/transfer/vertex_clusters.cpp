@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -389,11 +390,13 @@ ClusteredTucker clustered_model(const VertexClusters& vc, std::size_t rows, cons
 
 double VertexClusters::relative_error() const { return norm2 > 0 ? std::sqrt(residual2 / norm2) : 0; }
 
-VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClusterOptions& o) {
+VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClusterOptions& o, VertexClusters* cta) {
   const Index n = features.rows();
   if (o.clusters < 1 || o.clusters > n)
     throw Error(fmt::format("--clusters {}: expected 1..{} (the vertices)", o.clusters, n));
   if (o.k < 1 || o.k > o.clusters) throw Error(fmt::format("--k {}: expected 1..{} (the clusters)", o.k, o.clusters));
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   Alternation alternation(features, o);
   Progress progress(fmt::format("{} of {} vertices, {} clusters", o.k > 1 ? "K-CTA" : "CTA", n, o.clusters),
                     static_cast<std::size_t>(o.max_iterations) * (o.k > 1 ? 2 : 1));
@@ -402,9 +405,15 @@ VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClust
   // of every feature with every basis), so K-CTA costs at most about twice CTA (its later
   // rounds gain little: on the small bunny rounds 4 to 21 took its error 0.2174 -> 0.2087).
   const int cta_rounds = alternation.run_phase(1, o.max_iterations, progress);
+  if (o.k > 1 && cta) {
+    *cta = alternation.finish();
+    cta->seconds = seconds();
+  }
   if (o.k > 1) alternation.run_phase(o.k, cta_rounds, progress);
   progress.finish();
-  return alternation.finish();
+  VertexClusters out = alternation.finish();
+  out.seconds = seconds();
+  return out;
 }
 
 }  // namespace brt

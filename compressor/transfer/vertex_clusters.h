@@ -46,12 +46,15 @@ struct VertexClusters {
   std::size_t candidates = 0;
   // The multiply-adds of its products: k-means, the fits, the coder, the reported error.
   std::uint64_t multiply_adds = 0;
+  double seconds = 0;  // wall time of cluster_vertices up to this result (for --cta-output's sidecar)
   double relative_error() const;
 };
 
 // features: one row per vertex. Throws brt::Error for a cluster count or K out of range.
-// Deterministic at any thread count.
-VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClusterOptions& options);
+// Deterministic at any thread count. With K > 1 and `cta` given, *cta gets the CTA coding
+// K-CTA's rounds start from: what the same call at K = 1 returns.
+VertexClusters cluster_vertices(const FeatureMatrix& features, const VertexClusterOptions& options,
+                                VertexClusters* cta = nullptr);
 
 }  // namespace brt
 

@@ -14,7 +14,8 @@ struct EigenPairs {
   Eigen::MatrixXd vectors;  // columns, decreasing eigenvalue, signed by sign_by_largest_entry
   Eigen::VectorXd values;   // decreasing
 };
-// The `count` eigenpairs of largest eigenvalue of a symmetric matrix.
+// The `count` eigenpairs of largest eigenvalue of a symmetric matrix: by restarted Lanczos
+// when the matrix is large and count small beside it (eigen_pairs.cpp), else the full solver.
 EigenPairs leading_eigenpairs(const Eigen::MatrixXd& symmetric, Eigen::Index count);
 
 }  // namespace brt

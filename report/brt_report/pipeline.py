@@ -189,7 +189,7 @@ class ScenePlan:
         if self.bounces and all(self.facts["materials"][m].get("grey") for m in used):
             self.notes.append("every material is grey: the bounces are computed in one colour channel, not three")
 
-    def _transfer_estimate(self, lobes, bounces, codings, lobe_rank, compression_scale):
+    def _transfer_estimate(self, lobes, bounces, codings, lobe_rank):
         """Seconds on 2 cores, stage by stage (the coefficients fitted to the transfers of the
         level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot; docs/design.md, the
         report's plan): per object of V vertices and R light-basis rows (a Lambert object 1),
@@ -206,13 +206,15 @@ class ScenePlan:
             lambert = o["material"] not in self.rows  # its rays cost per vertex: no table to read
             direct += sides * v * (rows * (3.5e-6 + 1.2e-9 * lobes) + (2.5e-4 if lambert else 0))
             bounce += bounces * sides * v * (rows * 6e-6 + (2e-4 if lambert else 0))
-            compression += codings * v * rows * 3.3e-5 * lobe_rank / 64 * compression_scale
+            compression += codings * v * rows * 3.3e-5 * lobe_rank / 64
         # An eigen-decomposition per object, two at a time.
         bases += (len(self.facts["objects"]) + 1) // 2 * 1.6e-9 * lobes ** 3
         return 5 + sample + bases + direct + bounce + compression
 
-    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip=""):
-        """A transfer step: the scene's settings with `options` replacing some and `flags` added."""
+    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", kcta=False, direct=False):
+        """A transfer step: the scene's settings with `options` replacing some and `flags` added.
+        From the same precompute it may also code `kcta` (K-CTA, `variant` then the CTA coding
+        its rounds start from) and `direct` (the direct light alone, by CTA)."""
         t = self.s["transfer"]
         ranks = t.get("ranks", [64, 12])
         merged = {"--srbf": str(t.get("srbf", 642)),
@@ -234,42 +236,53 @@ class ScenePlan:
         # The lobe rank coded (each lobe coordinate is a feature): auto and --ranks-from as the default.
         ranks_given = merged.get("--ranks", "auto") != "auto"
         lobe_rank = min(int(merged["--ranks"].split(",")[0]) if ranks_given else 64, int(merged["--srbf"]))
-        scale *= 1.3 if merged.get("--method") == "kcta" else 1.0  # K-CTA's coding: 6 min against CTA's 5.3 at level 2
-        argv = ["brt-compress", "-q", "transfer", scene_file, "-o", out]
-        argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
-        outputs = [out]
         # With sharp lights, their bounce light comes from the transfer of the bounces alone.
         indirect = self.s["sharp_lights"] > 0 and merged["--bounces"] != "0"
+        written = {variant: out}  # variant -> its asset
+        if kcta:
+            merged["--method"] = "kcta"
+            scale *= 1.3  # K-CTA's rounds after CTA's (at level 2 its coding took 6 min against CTA's 5.3)
+            written["kcta"] = self.path("transfer_kcta.brt")
+        main = written["kcta" if kcta else variant]  # -o: its sidecar is with_sidecar's
+        argv = ["brt-compress", "-q", "transfer", scene_file, "-o", main]
+        argv += [x for kv in merged.items() for x in kv] + self.transfer_flags + list(flags)
+        twins = {v: p[:-4] + "_indirect.brt" for v, p in written.items()} if indirect else {}
+        if kcta:
+            argv += ["--cta-output", out]
         if indirect:
-            argv += ["--indirect", out[:-4] + "_indirect.brt"]
-            outputs += [out[:-4] + "_indirect.brt", out[:-4] + "_indirect.brt.json"]
-        estimate = self._transfer_estimate(int(merged["--srbf"]), int(merged["--bounces"]), 2 if indirect else 1,
-                                           lobe_rank, scale)
+            argv += ["--indirect", twins["kcta" if kcta else variant]] + (["--cta-indirect", twins[variant]] if kcta else [])
+        if direct:
+            written["direct"] = self.path("transfer_direct.brt")
+            argv += ["--direct-output", written["direct"]]
+        outputs = [main] + [x for p in list(written.values()) + list(twins.values()) if p != main
+                            for x in (p, p + ".json")]
+        # Its codings: the transfer (and its bounce twin), K-CTA's rounds, the direct light's.
+        codings = (2 if indirect else 1) * scale + (1 if direct else 0)
+        estimate = self._transfer_estimate(int(merged["--srbf"]), int(merged["--bounces"]), codings, lobe_rank)
         step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs, inputs, estimate=estimate, skip=skip,
-                        checkpoint=out + ".checkpoint", scene=scene_file)
+                        checkpoint=written["kcta" if kcta else variant] + ".checkpoint", scene=scene_file)
         step.scene_reads = "transfer"
         if not skip:
-            self.transfers[variant] = out
-            if indirect:
-                self.indirect[variant] = out[:-4] + "_indirect.brt"
+            self.transfers.update(written)
+            self.indirect.update(twins)
 
     def _transfer_steps(self):
         self._skip_rules()
         variants = self.s["variants"]
-        self._transfer("cta", "the scene's transfer (SRBF + CTA): BRT's main render, its FPS and Table 9.4's "
-                       "column", self.scene)
-        if "kcta" in variants:
-            self._transfer("kcta", "the transfer clustered by K-CTA (the decomposition's last row, K-CTA)",
-                           self.scene, {"--method": "kcta"})
+        kcta = "kcta" in variants
+        direct = "direct_only" in variants and self.bounces > 0
+        self._transfer("cta", "the scene's transfer (SRBF + CTA): BRT's main render, its FPS and Table 9.4's column"
+                       + (", and from the same precompute the transfer by K-CTA (which starts from CTA's clusters: "
+                          "the decomposition's last row)" if kcta else "")
+                       + (" and the direct light alone (Fig. 9.9 left: what the bounces add)" if direct else ""),
+                       self.scene, kcta=kcta, direct=direct)
+        if "direct_only" in variants and not direct:
+            self.notes.append("direct_only: the scene's transfer is direct only already")
         if "near_lossless" in variants:
             lobes = self.s["transfer"].get("srbf", 642)
             self._transfer("near_lossless", f"the transfer at lobe rank {lobes} and vertex rank 256 (about "
                            "lossless in both modes): what the SRBF projection and vertex interpolation alone cost",
                            self.scene, {"--ranks": f"{lobes},256"})
-        if "direct_only" in variants:
-            self._transfer("direct", "direct light only (Fig. 9.9 left: what the bounces add)", self.scene,
-                           {"--bounces": "0"},
-                           skip="the scene's transfer is direct only already" if self.bounces == 0 else "")
         if "no_meso_visibility" in variants:
             self._transfer("no_meso_visibility", "baseline: macro transfer without meso-scale visibility (shadow "
                            "rays ignore the VOTF's holes)", self.scene, flags=["--no-meso-visibility"],

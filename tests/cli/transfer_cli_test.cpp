@@ -114,6 +114,76 @@ TEST_F(TransferCli, AutoRanksReachTheTargetAndRanksFromReusesThem) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("c.brt")));
 }
 
+// One K-CTA run with --cta-output, --cta-indirect and --direct-output writes, from its one
+// precompute, what three runs make: the CTA transfer and its bounce twin (CTA is where
+// K-CTA's rounds start), the direct light alone (--bounces 0, by CTA), and the K-CTA
+// transfer itself unchanged; each sidecar names its method and orders; with --ranks auto,
+// the CTA search's transfer and K-CTA at its ranks, never worse. The options that cannot
+// apply are refused before any work.
+TEST_F(TransferCli, OneKctaRunAlsoWritesTheCtaAndDirectOnlyTransfersOfSeparateRuns) {
+  const std::string base = "transfer " + dir.path("scene.json") +
+                           " --srbf 162 --directions 2048 --bounce-directions 256 --ranks 16,3 --clusters 4";
+  const test::CommandRun all =
+      compress(base + " --bounces 1 --method kcta -o " + dir.path("k.brt") + " --indirect " + dir.path("ki.brt") +
+               " --cta-output " + dir.path("c.brt") + " --cta-indirect " + dir.path("ci.brt") + " --direct-output " +
+               dir.path("d.brt"));
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  ASSERT_EQ(compress(base + " --bounces 1 --method kcta -o " + dir.path("k2.brt") + " --indirect " + dir.path("ki2.brt")).exit_code, 0);
+  ASSERT_EQ(compress(base + " --bounces 1 -o " + dir.path("c2.brt") + " --indirect " + dir.path("ci2.brt")).exit_code, 0);
+  ASSERT_EQ(compress(base + " --bounces 0 -o " + dir.path("d2.brt")).exit_code, 0);
+  for (const char* name : {"k", "ki", "c", "ci", "d"}) {
+    SCOPED_TRACE(name);
+    expect_same_payload(read_transfer_asset(dir.path(std::string(name) + ".brt")),
+                        read_transfer_asset(dir.path(std::string(name) + "2.brt")));
+  }
+  // The K-CTA coding differs from CTA's (else this shows nothing): its vertices take 2 terms.
+  EXPECT_NE(read_transfer_asset(dir.path("k.brt")).objects[0].model.model.term_cluster,
+            read_transfer_asset(dir.path("c.brt")).objects[0].model.model.term_cluster);
+  const auto facts = [&](const char* name) {
+    std::ifstream in(dir.path(name));
+    return nlohmann::json::parse(in);
+  };
+  EXPECT_EQ(facts("c.brt.json")["method"], "cta");
+  EXPECT_EQ(facts("k.brt.json")["method"], "kcta");
+  EXPECT_EQ(facts("ci.brt.json")["first_order"], 1);
+  EXPECT_EQ(facts("d.brt.json")["bounces"], 0);
+  EXPECT_EQ(read_transfer_asset(dir.path("d.brt")).bounces, 0);
+  // CTA's time leaves out K-CTA's rounds.
+  EXPECT_LT(facts("c.brt.json")["seconds"]["compression"].get<double>(),
+            facts("k.brt.json")["seconds"]["compression"].get<double>());
+  // --ranks auto: CTA's search chooses the ranks, so the pair is a CTA search's transfer and
+  // K-CTA at its ranks from the same precompute.
+  const std::string scene = "transfer " + dir.path("scene.json") +
+                            " --srbf 162 --directions 2048 --bounce-directions 256 --clusters 4 --bounces 1";
+  const std::string search = scene + " --ranks auto --error-target 0.1";
+  ASSERT_EQ(compress(search + " --method kcta -o " + dir.path("ak.brt") + " --cta-output " + dir.path("ac.brt"))
+                .exit_code,
+            0);
+  ASSERT_EQ(compress(search + " -o " + dir.path("ac2.brt")).exit_code, 0);
+  expect_same_payload(read_transfer_asset(dir.path("ac.brt")), read_transfer_asset(dir.path("ac2.brt")));
+  const nlohmann::json searched = facts("ac.brt.json"), kcta = facts("ak.brt.json");
+  ASSERT_EQ(kcta["objects"].size(), searched["objects"].size());
+  for (std::size_t o = 0; o < kcta["objects"].size(); ++o) {
+    EXPECT_EQ(kcta["objects"][o]["lobe_rank"], searched["objects"][o]["lobe_rank"]);
+    EXPECT_EQ(kcta["objects"][o]["vertex_rank"], searched["objects"][o]["vertex_rank"]);
+    // K-CTA keeps a round only when it improves on the CTA it starts from.
+    EXPECT_LE(kcta["objects"][o]["relative_error"].get<double>(), searched["objects"][o]["relative_error"].get<double>());
+  }
+  const test::CommandRun cta = compress(base + " -o " + dir.path("x.brt") + " --cta-output " + dir.path("y.brt"));
+  EXPECT_NE(cta.exit_code, 0);
+  EXPECT_NE(cta.output.find("--cta-output: expected --method kcta"), std::string::npos) << cta.output;
+  const test::CommandRun twin = compress(base + " --method kcta -o " + dir.path("x.brt") + " --cta-output " +
+                                         dir.path("y.brt") + " --cta-indirect " + dir.path("z.brt"));
+  EXPECT_NE(twin.exit_code, 0);
+  EXPECT_NE(twin.output.find("--cta-indirect: expected --cta-output and --indirect"), std::string::npos)
+      << twin.output;
+  const test::CommandRun direct =
+      compress(base + " --bounces 0 -o " + dir.path("x.brt") + " --direct-output " + dir.path("y.brt"));
+  EXPECT_NE(direct.exit_code, 0);
+  EXPECT_NE(direct.output.find("--direct-output: expected --bounces 1 or 2"), std::string::npos) << direct.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x.brt")));
+}
+
 // --error-target-of NAME=E: that object searches its own target, the others --error-target
 // (each recorded in the sidecar); an object the scene lacks, a malformed value and the
 // option without --ranks auto are refused.
