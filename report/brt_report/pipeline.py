@@ -1,6 +1,7 @@
 """The work a report needs for one scene, as steps (steps.Step), with the skip rules
 applied and said: README "brt-report" lists the steps and the rules."""
 
+import json
 import os
 
 from . import facts as facts_of
@@ -130,12 +131,14 @@ class ScenePlan:
         out = self.path(name)
         self.add(step_id, "light", why,
                  ["brt-compress", "-q", "light", env, "-o", out, "--set", str(lighting["set"]),
-                  "--free", str(lighting["free"])], [out], [env], estimate=40)
+                  "--free", str(lighting["free"])], [out], [env],
+                 estimate=10 + 25 * lighting["set"] / 642)  # measured: 26 s at 642 lobes, 119 s at 2562
         return out
 
     # -- material variants: raw, N-SVD, CTA, K-CTA of each bi_scale material's dataset -------
     def _material_steps(self):
         self.material_variants = {}  # method -> {material name: asset}
+        self.variant_rows = {}  # method -> {material name: its light basis rows, estimated}
         used = facts_of.used_materials(self.facts)
         self.materials = {n: m for n, m in facts_of.bi_scale_materials(self.facts).items() if n in used}
         self.has_votf = any(m["votf"] for m in self.materials.values())
@@ -167,6 +170,7 @@ class ScenePlan:
                          f"material '{name}' compressed by {method} (Fig. 9.8: what the material's compression costs)",
                          argv, [out], [dataset], estimate=20)
                 self.material_variants.setdefault(method, {})[name] = out
+                self.variant_rows.setdefault(method, {})[name] = _light_rows(dataset, method, options, self.rows[name])
 
     # -- transfers ------------------------------------------------------------------------
     def _skip_rules(self):
@@ -189,7 +193,7 @@ class ScenePlan:
         if self.bounces and all(self.facts["materials"][m].get("grey") for m in used):
             self.notes.append("every material is grey: the bounces are computed in one colour channel, not three")
 
-    def _transfer_estimate(self, lobes, bounces, codings, lobe_rank):
+    def _transfer_estimate(self, lobes, bounces, codings, lobe_rank, rows_of=None):
         """Seconds on 2 cores, stage by stage (the coefficients fitted to the transfers of the
         level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot; docs/design.md, the
         report's plan): per object of V vertices and R light-basis rows (a Lambert object 1),
@@ -198,7 +202,7 @@ class ScenePlan:
         for o in self.facts["objects"]:
             v = o["vertices"]
             m = self.facts["materials"].get(o["material"] or "", {})
-            rows = self.rows.get(o["material"], 1)
+            rows = {**self.rows, **(rows_of or {})}.get(o["material"], 1)
             sides = 2 if m.get("lit_from_below") else 1
             sampled = v / max(1, v // 2048)  # the lobe sample: every (V / 2048)th vertex
             sample += 2.9e-8 * sampled * rows * lobes
@@ -211,10 +215,12 @@ class ScenePlan:
         bases += (len(self.facts["objects"]) + 1) // 2 * 1.6e-9 * lobes ** 3
         return 5 + sample + bases + direct + bounce + compression
 
-    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", kcta=False, direct=False):
+    def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", kcta=False, direct=False,
+                  rows_of=None):
         """A transfer step: the scene's settings with `options` replacing some and `flags` added.
         From the same precompute it may also code `kcta` (K-CTA, `variant` then the CTA coding
-        its rounds start from) and `direct` (the direct light alone, by CTA)."""
+        its rounds start from) and `direct` (the direct light alone, by CTA). `rows_of`: light
+        basis rows per material where the scene's own do not apply (a material variant's)."""
         t = self.s["transfer"]
         ranks = t.get("ranks", [64, 12])
         merged = {"--srbf": str(t.get("srbf", 642)),
@@ -258,7 +264,7 @@ class ScenePlan:
                             for x in (p, p + ".json")]
         # Its codings: the transfer (and its bounce twin), K-CTA's rounds, the direct light's.
         codings = (2 if indirect else 1) * scale + (1 if direct else 0)
-        estimate = self._transfer_estimate(int(merged["--srbf"]), int(merged["--bounces"]), codings, lobe_rank)
+        estimate = self._transfer_estimate(int(merged["--srbf"]), int(merged["--bounces"]), codings, lobe_rank, rows_of)
         step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs, inputs, estimate=estimate, skip=skip,
                         checkpoint=written["kcta" if kcta else variant] + ".checkpoint", scene=scene_file)
         step.scene_reads = "transfer"
@@ -290,7 +296,7 @@ class ScenePlan:
         for method, assets in self.material_variants.items():
             if assets:  # the scene's own material (no replaced assets) is the main transfer's
                 self._transfer(f"material_{method}", f"BRT with the {method} material (Fig. 9.8)",
-                               self.material_scene(method))
+                               self.material_scene(method), rows_of=self.variant_rows.get(method))
 
     def material_scene(self, method):
         """The scene file rendering with `method`'s materials (the scene itself for its own)."""
@@ -412,6 +418,25 @@ def environment_role(environment, role):
     """A render's role under a further environment: apart from the scene's own roles and the
     material variants' (an environment may be named "cta" or "2")."""
     return f"env.{environment}.{role}"
+
+
+def _light_rows(dataset, method, options, scene_rows):
+    """The light basis rows a material variant will have, for its transfer's estimate (the
+    transfer's stages scale with them): raw keeps every light direction, N-SVD its light
+    rank, CTA and K-CTA a light rank per view cluster (`scene_rows` when the dataset's
+    manifest cannot be read)."""
+    try:
+        with open(os.path.join(dataset, "manifest.json")) as f:
+            manifest = json.load(f)
+        lights, views = len(manifest["lights"]), len(manifest["views"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return scene_rows
+    rank = int(_option(options, "--btf-ranks", "16").split(",")[0]) or lights
+    if method == "raw":
+        return lights
+    if method == "nsvd":
+        return min(rank, lights)
+    return min(rank, lights) * min(int(_option(options, "--clusters", "8")), views)
 
 
 def _option(args, name, default):

@@ -100,8 +100,23 @@ class SceneResults:
             f"error vs GT: BRT with AA, {self.plan.s['brt_spp']} spp": _err(self.r("brt_cta_aa", "error")),
             "path tracer time to BRT's 1-spp error (s)": _num(pt_seconds),
             "BRT faster at equal error": f"{pt_seconds / (1 / fps):.0f}x" if pt_seconds and fps else "",
+            **self._kcta_rows(),
         }
+        for row, value in self.plan.s.get("spec", {}).items():  # the published figure beside ours
+            rows[row] = f"{rows[row]} (spec: {value})"
         return rows
+
+    def _kcta_rows(self):
+        """K-CTA beside CTA (empty without the kcta variant): its size, time (CTA's rounds and
+        its own) and errors."""
+        k = self.transfers.get("kcta") or {"objects": []}
+        objects = k["objects"]
+        return {
+            "K-CTA compressed size (MB)": _mb(sum(o["compressed_bytes"] for o in objects)) if objects else "",
+            "K-CTA compression time (s)": _num(k.get("compression_seconds")),
+            "K-CTA transfer compression error": " / ".join(f"{o['relative_error']:.3g}" for o in objects),
+            f"error vs GT: BRT with K-CTA, {self.plan.s['brt_spp']} spp": _err(self.r("brt_kcta", "error")),
+        }
 
     def _ranks(self, objects):
         """The ranks each object's transfer used, and why (auto: chosen for the error target)."""

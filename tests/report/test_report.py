@@ -20,6 +20,7 @@ def config(folder, scene, **settings):
     entry = {"scene": scene, "ground_truth_spp": 16, "path_tracer_spp": [1, 4], "bi_scale_path_spp": 4,
              "brt_spp": 4, "fps_frames": 4, "lighting": {"set": 42, "free": 4},
              "transfer": {"srbf": 162, "ranks": [16, 4]}, "variants": ["kcta", "direct_only", "no_votf"],
+             "spec": {"clusters": "100"},
              "environments": [{"name": "low_sun", "sky": ["--size", "64", "32", "--sun-elevation", "10",
                                                           "--sun-radius", "3"]}]}
     entry.update(settings)
@@ -113,6 +114,27 @@ class ReportPipeline(unittest.TestCase):
         self.assertIn("16,4 (", rows["ranks (lobes, vertices)"][0])
         self.assertGreater(float(rows["FPS without AA"][0]), 0)
         self.assertGreater(float(rows["raw transfer size (MB)"][0]), float(rows["compressed size (MB)"][0]))
+        # A published figure the config gives sits beside ours.
+        self.assertTrue(rows["clusters"][0].endswith(" (spec: 100)"), rows["clusters"])
+        # K-CTA beside CTA, from the one transfer step that made both: never a larger error per
+        # object, and its time is CTA's rounds and its own.
+        cta = [float(e) for e in rows["transfer compression error"][0].split(" / ")]
+        kcta = [float(e) for e in rows["K-CTA transfer compression error"][0].split(" / ")]
+        self.assertEqual(len(kcta), len(cta))
+        for k, c in zip(kcta, cta):
+            self.assertLessEqual(k, c)
+        seconds = {}
+        for method in ("cta", "kcta"):
+            with open(os.path.join(self.out, "work", "tiny", f"transfer_{method}.brt.json")) as f:
+                seconds[method] = json.load(f)["seconds"]["compression"]
+        self.assertGreaterEqual(seconds["kcta"], seconds["cta"])  # equal where every object has one cluster
+        self.assertEqual(rows["K-CTA compression time (s)"][0], f"{seconds['kcta']:.3g}" if seconds["kcta"] < 100
+                         else f"{seconds['kcta']:.0f}")
+        with open(os.path.join(self.out, "work", "tiny", "renders", "brt_kcta.json")) as f:
+            # (at 4 or 8 spp: the order of the tests decides whether the changed setting ran)
+            kcta_error = [row for row in rows if row.startswith("error vs GT: BRT with K-CTA, ")]
+            self.assertEqual(len(kcta_error), 1, list(rows))
+            self.assertEqual(rows[kcta_error[0]], [f"{json.load(f)['error']['noise_free']['relative']:.4f}"])
         with open(os.path.join(self.out, "decomposition.md")) as f:
             dec = f.read()
         for row in ("ground truth", "bi-scale path tracing", "BRT, SRBF + CTA transfer", "BRT, SRBF + K-CTA transfer",
