@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <iterator>
@@ -15,6 +16,7 @@
 #include "compressor/commands.h"
 #include "compressor/mesh/mesh_topology.h"
 #include "core/meso/material_evaluation.h"
+#include "core/meso/tile_geometry.h"
 #include "core/scene/scene_description.h"
 #include "core/util/error.h"
 
@@ -43,6 +45,30 @@ std::string type_of(const Material& m) {
   return "surface";
 }
 
+// The triangles of the material's tile (null for measured data, which has none): with an
+// object's uv_area what its explicit-geometry ground truth builds, for the report's plan.
+nlohmann::json tile_triangles(const Material& m) {
+  const TileSource& source = m.bi_scale.material->tile;
+  if (source.kind == TileSource::Kind::measured) return nullptr;
+  double tile_size[2] = {1, 1};
+  return build_tile_mesh(source, std::filesystem::path(m.bi_scale.asset).parent_path().string(), tile_size)
+      .triangle_count();
+}
+
+// The mesh's area in uv units (0 without uvs): a bi_scale object is covered by
+// uv_area / tile_size^2 tiles.
+double uv_area(const TriangleMesh& mesh) {
+  if (mesh.uvs.empty()) return 0;
+  double area = 0;
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const float* a = &mesh.uvs[2 * mesh.indices[3 * t]];
+    const float* b = &mesh.uvs[2 * mesh.indices[3 * t + 1]];
+    const float* c = &mesh.uvs[2 * mesh.indices[3 * t + 2]];
+    area += 0.5 * std::abs(double(b[0] - a[0]) * (c[1] - a[1]) - double(b[1] - a[1]) * (c[0] - a[0]));
+  }
+  return area;
+}
+
 nlohmann::json material_facts(const Material& m) {
   nlohmann::json out = {{"type", type_of(m)}};
   if (m.kind == Material::Kind::bi_scale) {
@@ -54,6 +80,7 @@ nlohmann::json material_facts(const Material& m) {
     out["light_basis"] = evaluator.light_basis_size();
     out["lit_from_below"] = evaluator.lit_from_below();
     out["seen_from_below"] = evaluator.seen_from_below();
+    out["tile_triangles"] = tile_triangles(m);
   } else if (m.kind == Material::Kind::surface) {
     out["albedo"] = {m.bsdf.albedo.r, m.bsdf.albedo.g, m.bsdf.albedo.b};
     out["grey"] = m.bsdf.albedo.r == m.bsdf.albedo.g && m.bsdf.albedo.r == m.bsdf.albedo.b;
@@ -116,6 +143,7 @@ nlohmann::json scene_facts(const SceneDescription& description, const Scene& sce
                        {"kind", o.is_instanced() ? "meso" : "mesh"},
                        {"vertices", o.mesh.vertex_count()},
                        {"triangles", o.mesh.triangle_count()},
+                       {"uv_area", uv_area(o.mesh)},
                        // one material, or (OBJ with MTL materials) one per triangle: null
                        {"material", o.triangle_materials.empty() ? nlohmann::json(scene.materials[o.material].name)
                                                                  : nlohmann::json()},

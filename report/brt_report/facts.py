@@ -10,6 +10,7 @@ writes no cache."""
 
 import hashlib
 import json
+import math
 import os
 import subprocess
 
@@ -98,6 +99,24 @@ def lone_convex_object(facts):
     if material.get("lit_from_below") and material.get("votf"):
         return None
     return objects[0]["name"]
+
+
+def ground_truth_triangles(facts):
+    """The triangles of the scene's explicit-geometry ground truth, estimated: a bi_scale
+    object is covered by uv_area / tile_size^2 tiles of its material's tile_triangles, and
+    the macro triangles' edges cut them: the more macro triangles a tile spans, the more
+    edges cross each tile triangle (their length per tile grows with the square root of
+    their number). Fitted to the table's six bi_scale objects: within 15 % of what the
+    ground truth built (1.3 to 2.1 times the uncut count). Other objects are their own."""
+    total = 0.0
+    for o in facts["objects"]:
+        m = facts["materials"].get(o["material"] or "", {})
+        if m.get("type") == "bi_scale" and m.get("tile_triangles") and o.get("uv_area"):
+            tiles = o["uv_area"] / m["tile_size"] ** 2
+            total += tiles * m["tile_triangles"] * (1 + 0.06 * math.sqrt(o["triangles"] / tiles))
+        else:
+            total += o["triangles"]
+    return total
 
 
 def bi_scale_materials(facts):

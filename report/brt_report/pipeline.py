@@ -26,6 +26,8 @@ DEFAULTS = {
     "variants": ["materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"],
 }
 MATERIAL_METHODS = ["raw", "nsvd", "cta", "kcta"]
+# A material's compression on 2 cores, by method: measured on the 81 x 81 sponge dataset.
+MATERIAL_SECONDS = {"raw": 14, "nsvd": 5, "cta": 11, "kcta": 28}
 
 
 def scene_settings(entry, config_dir, where):
@@ -168,7 +170,7 @@ class ScenePlan:
                            if method == "raw" else options + ["--method", method]))
                 self.add(f"material.{name}.{method}", "material",
                          f"material '{name}' compressed by {method} (Fig. 9.8: what the material's compression costs)",
-                         argv, [out], [dataset], estimate=20)
+                         argv, [out], [dataset], estimate=MATERIAL_SECONDS[method])
                 self.material_variants.setdefault(method, {})[name] = out
                 self.variant_rows.setdefault(method, {})[name] = _light_rows(dataset, method, options, self.rows[name])
 
@@ -214,6 +216,19 @@ class ScenePlan:
         # An eigen-decomposition per object, two at a time.
         bases += (len(self.facts["objects"]) + 1) // 2 * 1.6e-9 * lobes ** 3
         return 5 + sample + bases + direct + bounce + compression
+
+    def _transfer_bytes(self, lobes, lobe_rank, clusters, rows_of=None):
+        """The asset's size, estimated (a BRT render's load time grows with it): per cluster
+        its lobe basis (lobes x lobe rank floats) and its coding, which grows with the light
+        basis rows R (fitted to the table run's assets, within 10 %); per vertex its
+        coordinates."""
+        total = 0.0
+        for o in self.facts["objects"]:
+            v = o["vertices"]
+            rows = {**self.rows, **(rows_of or {})}.get(o["material"], 1)
+            k = clusters or min(180, max(1, v // 200))
+            total += k * (4 * lobes * lobe_rank + 30 * rows * rows + 157 * rows * lobe_rank) + 52 * v
+        return total
 
     def _transfer(self, variant, why, scene_file, options=None, flags=(), skip="", kcta=False, direct=False,
                   rows_of=None):
@@ -265,6 +280,8 @@ class ScenePlan:
         # Its codings: the transfer (and its bounce twin), K-CTA's rounds, the direct light's.
         codings = (2 if indirect else 1) * scale + (1 if direct else 0)
         estimate = self._transfer_estimate(int(merged["--srbf"]), int(merged["--bounces"]), codings, lobe_rank, rows_of)
+        size = self._transfer_bytes(int(merged["--srbf"]), lobe_rank, int(merged.get("--clusters", 0)), rows_of)
+        self.transfer_bytes.update({p: size for p in list(written.values()) + list(twins.values())})
         step = self.add(f"transfer.{variant}", "transfer", why, argv, outputs, inputs, estimate=estimate, skip=skip,
                         checkpoint=written["kcta" if kcta else variant] + ".checkpoint", scene=scene_file)
         step.scene_reads = "transfer"
@@ -273,6 +290,7 @@ class ScenePlan:
             self.indirect.update(twins)
 
     def _transfer_steps(self):
+        self.transfer_bytes = {}  # asset -> its size, estimated
         self._skip_rules()
         variants = self.s["variants"]
         kcta = "kcta" in variants
@@ -322,8 +340,22 @@ class ScenePlan:
             argv += ["--versus", self.renders[versus]]
             inputs.append(self.renders[versus])
         self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
-                 estimate=1 + w * h * spp * cost, scene=scene_file)
+                 estimate=1 + self._load_seconds(args) + w * h * spp * cost, scene=scene_file)
         self.renders[role] = out
+
+    def _load_seconds(self, args):
+        """What a render spends before its first sample (fitted to the table run's renders):
+        the ground truth's explicit geometry (building it and its BVH, about 1 us a
+        triangle), bi-scale path tracing's set-up per material, BRT's reading its transfers."""
+        mode = _option(args, "--mode", "")
+        if mode == "ground-truth":
+            return 1.05e-6 * facts_of.ground_truth_triangles(self.facts)
+        if mode == "path":
+            return 4.0 * len(self.materials)
+        if mode == "brt":
+            assets = [_option(args, key, "") for key in ("--transfer", "--indirect-transfer")]
+            return 0.4 + 7.4e-9 * sum(self.transfer_bytes.get(a, 0) for a in assets if a)
+        return 0.0
 
     def brt_args(self, variant, lighting=None, sharp=True):
         """brt-render's options for BRT with a transfer variant: its sharp lights traced, their
@@ -341,13 +373,13 @@ class ScenePlan:
         # of each other and of what they measure).
         self._render("ground_truth", "the explicit-geometry ground truth every error is measured against",
                      self.scene, ["--mode", "ground-truth", "--seed", "1001"], s["ground_truth_spp"], reference=False,
-                     cost=3e-6)
+                     cost=7.5e-7)
         self._render("ground_truth_2", "a second ground truth at another seed: takes its noise out of every error",
                      self.scene, ["--mode", "ground-truth", "--seed", "1002"], s["ground_truth_spp"],
-                     reference=False, cost=3e-6)
+                     reference=False, cost=7.5e-7)
         for spp in s["path_tracer_spp"]:
             self._render(f"path_tracer_{spp}spp", "the path tracer's error against time (another seed)", self.scene,
-                         ["--mode", "ground-truth", "--seed", "1"], spp, cost=3e-6)
+                         ["--mode", "ground-truth", "--seed", "1"], spp, cost=7.5e-7)
         for method in self.material_variants:
             scene_file = self.material_scene(method)
             self._render(f"bi_scale_path_{method}", f"bi-scale path tracing with the {method} material: the "
@@ -402,7 +434,7 @@ class ScenePlan:
                 self._render(gt, f"a ground truth under '{name}' (two seeds: errors without their noise)", scene_file,
                              ["--mode", "ground-truth", "--seed", seed],
                              e.get("ground_truth_spp", self.s["ground_truth_spp"]),
-                             reference=False, cost=3e-6)
+                             reference=False, cost=7.5e-7)
             self._render(environment_role(name, "bi_scale_path"), f"bi-scale path tracing under '{name}'", scene_file,
                          ["--mode", "path", "--seed", "1"], self.s["bi_scale_path_spp"], cost=5e-7, references=gts)
             self._render(environment_role(name, "brt"), f"BRT under '{name}'", scene_file, self.brt_args("cta", lighting),

@@ -14,6 +14,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
 import support  # noqa: E402
+from brt_report import facts as facts_of  # noqa: E402
 
 
 def config(folder, scene, **settings):
@@ -95,6 +96,21 @@ class ReportPipeline(unittest.TestCase):
             self.assertTrue(planned, plan)
             for step, status in planned:
                 self.assertEqual(status, "run" if ".render." in step else "reuse", (step, plan))
+
+    def test_the_plan_estimates_the_ground_truths_geometry(self):
+        # Its load time grows with the explicit geometry: the estimate from scene-facts (uv
+        # area, tile size, the tile's triangles) against what the ground truth built.
+        facts = json.loads(support.compress("scene-facts", self.scene, "--json"))
+        plane = facts["objects"][0]
+        self.assertAlmostEqual(plane["uv_area"], 4.0, places=5)  # a 2 x 2 plane, uvs in world lengths
+        with open(os.path.join(self.out, "work", "tiny", "renders", "ground_truth.json")) as f:
+            built = json.load(f)["bi_scale_objects"]
+        self.assertEqual(len(built), 1)
+        self.assertEqual(facts["materials"]["m"]["tile_triangles"], built[0]["tile_triangles"])
+        # Within the plan's 1.5x (here 1.3x: the tiny tile's 86k triangles are not the
+        # table's, which the cut count was fitted to).
+        ratio = facts_of.ground_truth_triangles(facts) / built[0]["triangles"]
+        self.assertLess(max(ratio, 1 / ratio), 1.5, (ratio, built))
 
     def test_table_and_decomposition_carry_the_renders_numbers(self):
         self.assertEqual(self.code, 0, self.first)
