@@ -63,6 +63,9 @@ set_target_properties(brt_shading_abi PROPERTIES EXPORT_NAME shading_abi)
 target_include_directories(brt_shading_abi INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/plugin/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(TARGETS brt-compress brt-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET brt-compress-mpi)
+  install(TARGETS brt-compress-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(TARGETS brt_shading LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/brt)
 install(FILES plugin/include/brt/shading_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/brt)
 # brt-report beside the tools it drives; its package where the script looks for it.

@@ -26,6 +26,10 @@ target_link_libraries(brt_transfer_bench PRIVATE brt_compressor)
 target_compile_definitions(brt_transfer_bench PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_transfer_bench brt-compress)
+if(TARGET brt-compress-mpi)
+  target_compile_definitions(brt_transfer_bench PRIVATE BRT_COMPRESS_MPI="$<TARGET_FILE:brt-compress-mpi>")
+  add_dependencies(brt_transfer_bench brt-compress-mpi)
+endif()
 
 add_executable(brt_fps_bench fps_bench.cpp)
 target_link_libraries(brt_fps_bench PRIVATE brt_renderer)

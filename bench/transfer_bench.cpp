@@ -10,6 +10,10 @@
 // measured here on every thread.
 //   brt_transfer_bench [SCENE.json ...]   (default: the two bunny scenes; build their
 //   assets first: bash scripts/build-scenes.sh)
+//   brt_transfer_bench --processes 1,2 [SCENE.json ...]   (default: the level-2 bunny) runs
+//   brt-compress-mpi under mpirun at each process count, the machine's cores shared among
+//   the processes (--threads), and reports each stage's time and the bytes it exchanged.
+#include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -28,6 +32,7 @@
 #include "compressor/transfer/transfer_scene.h"
 #include "core/sphere/fibonacci.h"
 #include "core/trace/embree_device.h"
+#include "core/util/error.h"
 #include "core/util/progress.h"
 
 namespace brt {
@@ -184,18 +189,64 @@ void run(const std::string& path) {
   std::filesystem::remove(output);
 }
 
+// The scene's transfer on each of `counts` processes (one machine: its cores shared out).
+void run_processes(const std::string& path, const std::vector<int>& counts) {
+#ifdef BRT_COMPRESS_MPI
+  const int cores = omp_get_max_threads();
+  const std::string output = (std::filesystem::temp_directory_path() / "brt_transfer_bench_mpi.brt").string();
+  std::printf("%s\n  | processes | threads each | lobe sample | lobe bases | direct | bounces | compression | total | "
+              "exchanged: sample, bases, direct, bounces (MB) |\n  |---|---|---|---|---|---|---|---|---|\n",
+              path.c_str());
+  for (const int n : counts) {
+    std::filesystem::remove_all(output + ".checkpoint");
+    const int threads = std::max(1, cores / n);
+    const Child c = run_child(fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} {} --threads {} transfer {} -o {} "
+                                          "2>/dev/null",
+                                          n, BRT_COMPRESS_MPI, threads, path, output));
+    if (c.status != 0) {
+      std::printf("%d processes: brt-compress-mpi transfer failed (status %d)\n%s", n, c.status, c.output.c_str());
+      continue;
+    }
+    const std::string& o = c.output;
+    const auto mb = [&](const char* stage) {
+      return n == 1 ? 0.0 : number_after(o, std::string(stage) + R"( ([0-9.]+) MB)");
+    };
+    std::printf("  | %d | %d | %.1f s | %.1f s | %.1f s | %.1f s | %.1f s | %.1f s | %.1f, %.1f, %.1f, %.1f |\n", n, threads,
+                number_after(o, R"(lobe sample ([0-9.]+) s)"), number_after(o, R"(lobe bases ([0-9.]+) s)"),
+                number_after(o, R"(direct ([0-9.]+) s,)"), number_after(o, R"(bounces ([0-9.]+) s)"),
+                number_after(o, R"(compressed in ([0-9.]+) s)"), c.seconds, mb("exchanged: sample"), mb("bases"),
+                mb("direct"), mb(", bounces"));
+    std::filesystem::remove(output);
+  }
+#else
+  (void)path;
+  (void)counts;
+  throw Error("--processes: this build has no brt-compress-mpi (Open MPI was not found when it was configured)");
+#endif
+}
+
 }  // namespace
 }  // namespace brt
 
 int main(int argc, char** argv) {
   brt::Progress::set_enabled(false);
   std::vector<std::string> scenes(argv + 1, argv + argc);
+  std::vector<int> processes;
+  if (scenes.size() >= 2 && scenes[0] == "--processes") {
+    for (std::size_t at = 0; at < scenes[1].size();) {
+      const std::size_t comma = std::min(scenes[1].find(',', at), scenes[1].size());
+      processes.push_back(std::stoi(scenes[1].substr(at, comma - at)));
+      at = comma + 1;
+    }
+    scenes.erase(scenes.begin(), scenes.begin() + 2);
+    if (scenes.empty()) scenes.push_back(std::string(BRT_SOURCE_DIR) + "/scenes/bunny_sponge.json");
+  }
   if (scenes.empty())
     for (const char* s : {"bunny_sponge_small", "bunny_sponge"})
       scenes.push_back(std::string(BRT_SOURCE_DIR) + "/scenes/" + s + ".json");
   std::printf("threads: %d\n", omp_get_max_threads());
   try {
-    for (const std::string& s : scenes) brt::run(s);
+    for (const std::string& s : scenes) processes.empty() ? brt::run(s) : brt::run_processes(s, processes);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brt_transfer_bench: %s\n", e.what());
     return 1;

@@ -45,7 +45,8 @@ add_library(brt_compressor STATIC
   transfer/transfer_stages.cpp
   transfer/vertex_clusters.cpp
   transfer/rank_search.cpp
-  transfer/transfer_command.cpp)
+  transfer/transfer_command.cpp
+  distributed/process_group.cpp)
 # OpenSubdiv (Loop subdivision): Debian's CMake config also names static and GPU libraries
 # it does not ship, so the CPU library is found directly.
 find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
@@ -56,3 +57,12 @@ target_link_libraries(brt_compressor PUBLIC brt_core brt_trace brt_scene Eigen3:
 
 add_executable(brt-compress main.cpp)
 target_link_libraries(brt-compress PRIVATE brt_compressor)
+
+# brt-compress-mpi: the same tool, whose `transfer` runs on the processes of an MPI job;
+# built when Open MPI is installed (Debian libopenmpi-dev), left out otherwise.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(brt-compress-mpi main.cpp distributed/mpi_process_group.cpp)
+  target_compile_definitions(brt-compress-mpi PRIVATE BRT_MPI)
+  target_link_libraries(brt-compress-mpi PRIVATE brt_compressor MPI::MPI_CXX)
+endif()

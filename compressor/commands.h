@@ -11,9 +11,12 @@ class App;
 
 namespace brt {
 
+class ProcessGroup;
+
 struct Invocation {
   int argc;
   const char* const* argv;
+  ProcessGroup* processes = nullptr;  // brt-compress-mpi's (transfer); null: this process alone
 };
 
 struct Command {

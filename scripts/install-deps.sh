@@ -14,6 +14,8 @@ PACKAGES=(
   # Loop subdivision of macro meshes; spherical triangulation of direction sets
   libosd-dev libqhull-dev
   libgtest-dev libbenchmark-dev
+  # brt-compress-mpi: the transfer on the processes of an MPI job, and its tests
+  openmpi-bin libopenmpi-dev
   # brt-report: its plots, its config schema check, reading images (OIIO's Python module),
   # the grids' captions, and the test that opens index.html
   python3 python3-matplotlib python3-jsonschema python3-openimageio fonts-dejavu-core chromium

@@ -132,6 +132,15 @@ target_link_libraries(brt_transfer_cli_tests PRIVATE brt_test_support brt_render
 target_compile_definitions(brt_transfer_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_transfer_cli_tests brt-compress)
 gtest_discover_tests(brt_transfer_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+# brt-compress-mpi under mpirun (when Open MPI is installed, as scripts/install-deps.sh does).
+if(TARGET brt-compress-mpi)
+  add_executable(brt_transfer_mpi_tests cli/transfer_mpi_cli_test.cpp)
+  target_link_libraries(brt_transfer_mpi_tests PRIVATE brt_test_support brt_trace)
+  target_compile_definitions(brt_transfer_mpi_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
+    BRT_COMPRESS_MPI="$<TARGET_FILE:brt-compress-mpi>")
+  add_dependencies(brt_transfer_mpi_tests brt-compress brt-compress-mpi)
+  gtest_discover_tests(brt_transfer_mpi_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+endif()
 
 # brt-render --mode brt: the brt_shading plugin on assets made by brt-compress.
 add_executable(brt_brt_mode_tests cli/brt_mode_cli_test.cpp renderer/render_helpers.cpp)

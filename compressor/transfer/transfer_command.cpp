@@ -14,10 +14,13 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "compressor/commands.h"
+#include "compressor/distributed/process_group.h"
 #include "compressor/facts/output_facts.h"
 #include "compressor/transfer/transfer_stages.h"
 #include "compressor/transfer/rank_search.h"
@@ -439,6 +442,23 @@ void check_extra_outputs(const TransferArgs& a) {
   }
 }
 
+std::string megabytes(std::uint64_t bytes) { return fmt::format("{:.1f} MB", double(bytes) / 1e6); }
+
+// Every process must run the same build on the same inputs with the same settings (the
+// settings hold the tool version and the inputs' CRC-32s): process 0's are compared on each.
+void refuse_other_settings(ProcessGroup& group, const nlohmann::json& settings) {
+  const std::string own = settings.dump();
+  std::vector<char> bytes(own.begin(), own.end());
+  group.broadcast(bytes);
+  const nlohmann::json leader = nlohmann::json::parse(bytes.begin(), bytes.end());
+  for (auto it = leader.begin(); it != leader.end(); ++it)
+    if (!settings.contains(it.key()) || settings[it.key()] != it.value())
+      throw Error(fmt::format("process {} of {}: its '{}' is {}, process 0's {}: every process must run the same build "
+                              "with the same settings on the same inputs",
+                              group.index(), group.count(), it.key(),
+                              settings.contains(it.key()) ? settings[it.key()].dump() : "missing", it.value().dump()));
+}
+
 void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   check_output_extension(a.output, ".brt", "--output");
   std::vector<std::string> outputs;
@@ -461,13 +481,22 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   const std::size_t rank = std::min(a.ranks[0], projector.lobe_count());
   check_resources(ts, projector.lobe_count(), rank, a);
   const nlohmann::json settings = run_settings(a, scene);
-  TransferCheckpoint checkpoint(a.output, settings, a.resume, resume_command(invocation), a.checkpoint_every);
+  ProcessGroup& group = invocation.processes ? *invocation.processes : single_process();
+  refuse_other_settings(group, settings);
+  std::optional<TransferCheckpoint> checkpoint;  // process 0's
+  if (group.leads()) checkpoint.emplace(a.output, settings, a.resume, resume_command(invocation), a.checkpoint_every);
   PrecomputeWork work;
-  const StageContext context{ts, projector, checkpoint, work, a.checkpoint_every};
+  const StageContext context{ts, projector, checkpoint ? &*checkpoint : nullptr, work, a.checkpoint_every, group};
 
   auto stage_start = std::chrono::steady_clock::now();
+  std::uint64_t moved = group.moved();
+  const auto bytes_since = [&] {  // what the processes exchanged since the last call
+    const std::uint64_t before = std::exchange(moved, group.moved());
+    return moved - before;
+  };
   run_sample_stage(context);
   const double sample_seconds = seconds_since(stage_start);
+  const std::uint64_t sample_bytes = bytes_since();
   stage_start = std::chrono::steady_clock::now();
   // --ranks auto: lobe directions to within half the target (a quarter of its square);
   // the compression may drop more of them (rank_search.h).
@@ -483,9 +512,11 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   for (const TransferObject& t : ts.objects()) lobe_errors.push_back(a.auto_ranks ? 0.5 * target_of(a, t.object->name) : 0);
   const std::vector<ObjectLobeBasis> bases = lobe_bases(context, rank, lobe_errors, object_lobe_ranks);
   const double basis_seconds = seconds_since(stage_start);
+  const std::uint64_t basis_bytes = bytes_since();
   stage_start = std::chrono::steady_clock::now();
   run_direct_stage(context, bases);
   const double direct_seconds = seconds_since(stage_start);
+  const std::uint64_t direct_bytes = bytes_since();
   stage_start = std::chrono::steady_clock::now();
   for (int b = 1; b <= a.bounces; ++b)
     run_bounce_stage(context, load_order(context, bases, b - 1), b, a.bounce_directions);
@@ -495,11 +526,16 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   // (with this and the trim after each object's coding, 9.5 GB: the bounces' own peak).
   malloc_trim(0);
   const double bounce_seconds = seconds_since(stage_start);
+  const std::uint64_t bounce_bytes = bytes_since();
+  if (!group.leads()) return;  // process 0 codes and writes
   fmt::print("precomputed {} objects: lobe sample {:.2f} s, lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n",
              ts.objects().size(), sample_seconds, basis_seconds, direct_seconds, a.bounces, bounce_seconds);
   fmt::print("work of this run: sample {}, bases {}, direct {}, bounces {}\n", describe(work.sample),
              describe(work.bases), describe(work.direct), describe(work.bounces));
   if (ts.grey() && a.bounces > 0) fmt::print("grey scene (every material's channels equal): bounces in one channel\n");
+  if (group.count() > 1)
+    fmt::print("{} processes exchanged: sample {}, bases {}, direct {}, bounces {}\n", group.count(),
+               megabytes(sample_bytes), megabytes(basis_bytes), megabytes(direct_bytes), megabytes(bounce_bytes));
 
   stage_start = std::chrono::steady_clock::now();
   OutputGroup files;  // the assets and their sidecars together
@@ -585,7 +621,13 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                             {"precompute", sample_seconds + basis_seconds + direct_seconds + bounce_seconds},
                             {"all_codings", compress_seconds},
                             {"total", seconds_since(start)}}},
-                          {"peak_memory_gb", peak_memory_gb()}};
+                          {"peak_memory_gb", peak_memory_gb()},
+                          {"processes", group.count()},
+                          {"exchanged_bytes",
+                           {{"lobe_sample", sample_bytes},
+                            {"lobe_bases", basis_bytes},
+                            {"direct", direct_bytes},
+                            {"bounces", bounce_bytes}}}};
   if (a.auto_ranks) facts["error_target"] = a.error_target;
   if (!a.object_targets.empty()) facts["error_targets_of"] = a.object_targets;
   for (Written& w : written) {
@@ -600,7 +642,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
     write_sidecar(files, w.path, facts);
   }
   files.commit();
-  checkpoint.remove();
+  checkpoint->remove();
   std::string names;
   for (const Written& w : written) names += (names.empty() ? "" : ", ") + w.path;
   fmt::print("compressed in {:.2f} s; wrote {} ({:.2f} s in all, {} direct and {} bounce rays, peak memory {:.2f} GB)\n",

@@ -58,29 +58,40 @@ Eigen::Map<const Eigen::MatrixXf> matrix_at(const char* at, std::size_t rows, st
 }
 
 // Computes the records the checkpoint lacks (vertices, or the lobe sample's vertices), a
-// chunk at a time (in parallel within it), appending each chunk as it completes.
-// compute(item, record) writes every byte of the record; prepare(begin, count) runs before
-// each chunk.
+// chunk at a time (in parallel within it), appending each chunk as it completes: in rounds
+// of one chunk per process, process p's the p-th, gathered to process 0 and appended there
+// in order. compute(item, record) writes every byte of the record; prepare(begin, count)
+// runs before each chunk.
 template <typename Compute, typename Prepare>
 void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, const RecordLayout& layout,
                 const std::string& label, Compute compute, Prepare prepare) {
-  const std::size_t first = c.checkpoint.done(stage, o, layout), items = layout.records;
+  ProcessGroup& group = c.processes;
+  const std::size_t items = layout.records, bytes = layout.record_bytes,
+                    first = group.broadcast_size(c.checkpoint ? c.checkpoint->done(stage, o, layout) : 0);
   if (first >= items) return;
   Progress progress(first > 0 ? fmt::format("{} (resumed at {})", label, first) : label, items - first);
+  const std::size_t processes = std::size_t(group.count()), round = c.chunk * processes;
   std::vector<char> records;
-  for (std::size_t begin = first; begin < items; begin += c.chunk) {
-    const std::size_t count = std::min(c.chunk, items - begin);
-    records.resize(count * layout.record_bytes);
-    prepare(begin, count);
+  for (std::size_t start = first; start < items; start += round) {
+    const std::size_t begin = std::min(items, start + std::size_t(group.index()) * c.chunk),
+                      count = std::min(c.chunk, items - begin);
+    records.resize(count * bytes);
+    if (count > 0) prepare(begin, count);
     WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 8)
     for (std::size_t i = 0; i < count; ++i)
       errors.run(i, [&] {
-        compute(begin + i, records.data() + i * layout.record_bytes);
+        compute(begin + i, records.data() + i * bytes);
         progress.advance();
       });
     errors.rethrow();
-    c.checkpoint.append(stage, o, layout, records, count);
+    std::vector<std::vector<char>> chunks = group.gather(std::move(records));
+    for (std::size_t p = 0; p < chunks.size(); ++p)
+      if (!chunks[p].empty()) {
+        c.checkpoint->append(stage, o, layout, chunks[p], chunks[p].size() / bytes);
+        if (p > 0) progress.advance(chunks[p].size() / bytes);
+      }
+    records.clear();
   }
   progress.finish();
 }
@@ -91,13 +102,16 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
   run_chunks(c, stage, o, layout, label, compute, [](std::size_t, std::size_t) {});
 }
 
+// Every chunk of a stage's records in order, read from process 0's checkpoint; `shared`:
+// on every process (broadcast), else on process 0 only.
 template <typename Visit>
 void for_each_chunk(const StageContext& c, const std::string& stage, std::size_t o, const RecordLayout& layout,
-                    Visit visit) {
+                    Visit visit, bool shared = false) {
   const std::size_t n = layout.records;
   for (std::size_t begin = 0; begin < n; begin += c.chunk) {
     const std::size_t count = std::min(c.chunk, n - begin);
-    const std::vector<char> records = c.checkpoint.read(stage, o, layout, begin, count);
+    std::vector<char> records = c.checkpoint ? c.checkpoint->read(stage, o, layout, begin, count) : std::vector<char>{};
+    if (shared) c.processes.broadcast(records);
     visit(begin, count, records.data());
   }
 }
@@ -116,7 +130,7 @@ Eigen::MatrixXd sample_scatter(const StageContext& c, std::size_t o) {
   for (std::size_t g = 0; g < groups; ++g)
     errors.run(g, [&] {
       const std::size_t first = g * kGroup, count = std::min(sampled, first + kGroup) - first;
-      const std::vector<char> records = c.checkpoint.read("sample", o, layout, first, count);
+      const std::vector<char> records = c.checkpoint->read("sample", o, layout, first, count);
       Eigen::MatrixXf stacked(static_cast<Index>(count * rows), lobes);
       for (std::size_t i = 0; i < count; ++i)
         stacked.middleRows(static_cast<Index>(i * rows), static_cast<Index>(rows)) =
@@ -197,37 +211,60 @@ void count(StageWork& work, const DirectVertex& d) {
   work.multiply_adds += d.multiply_adds;
 }
 
+// The sample stage's record of object o's vertex v (a multiple of its sample step).
+void sample_record(const StageContext& c, StageWork& work, std::size_t o, std::size_t v, char* record) {
+  const DirectVertex d = direct_vertex(c.scene, o, v, c.projector);
+  count(work, d);
+  write_header(d, record);
+  std::memcpy(record + kReducedHeader, d.inner.data(), d.inner.size() * sizeof(float));
+}
+
+// Process 0's lobe bases on every process.
+void share_bases(ProcessGroup& group, std::vector<ObjectLobeBasis>& bases) {
+  for (ObjectLobeBasis& b : bases) {
+    std::vector<char> bytes(2 * sizeof(double) + 2 * sizeof(std::size_t) + b.basis.size() * sizeof(float));
+    const std::size_t shape[2] = {std::size_t(b.basis.rows()), std::size_t(b.basis.cols())};
+    std::memcpy(bytes.data(), &b.outside, sizeof(double));
+    std::memcpy(bytes.data() + 8, &b.total, sizeof(double));
+    std::memcpy(bytes.data() + 16, shape, sizeof shape);
+    std::memcpy(bytes.data() + 32, b.basis.data(), b.basis.size() * sizeof(float));
+    group.broadcast(bytes);
+    std::memcpy(&b.outside, bytes.data(), sizeof(double));
+    std::memcpy(&b.total, bytes.data() + 8, sizeof(double));
+    const std::size_t rows = read_value<std::size_t>(bytes.data() + 16), cols = read_value<std::size_t>(bytes.data() + 24);
+    b.basis = matrix_at(bytes.data() + 32, rows, cols);
+  }
+}
+
 }  // namespace
 
 void run_sample_stage(const StageContext& c) {
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o)
     run_chunks(c, "sample", o, sample_layout(c, o), "lobe sample of '" + c.scene.objects()[o].object->name + "'",
-               [&](std::size_t i, char* record) {
-                 const DirectVertex d = direct_vertex(c.scene, o, i * sample_step(c, o), c.projector);
-                 count(c.work.sample, d);
-                 write_header(d, record);
-                 std::memcpy(record + kReducedHeader, d.inner.data(), d.inner.size() * sizeof(float));
-               });
+               [&](std::size_t i, char* record) { sample_record(c, c.work.sample, o, i * sample_step(c, o), record); });
 }
 
 std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
                                         const std::vector<double>& relative_errors,
                                         const std::vector<std::size_t>& ranks) {
   const std::size_t objects = c.scene.objects().size();
-  Progress progress("lobe bases", objects);
-  std::vector<Eigen::MatrixXd> integrals;  // each a GEMM that uses every thread
-  for (std::size_t o = 0; o < objects; ++o) integrals.push_back(sample_scatter(c, o));
-  // An object's eigen-decomposition runs on one thread: the objects' run side by side.
   std::vector<ObjectLobeBasis> bases(objects);
-  WorkerErrors errors;
+  if (c.checkpoint) {
+    Progress progress("lobe bases", objects);
+    std::vector<Eigen::MatrixXd> integrals;  // each a GEMM that uses every thread
+    for (std::size_t o = 0; o < objects; ++o) integrals.push_back(sample_scatter(c, o));
+    // An object's eigen-decomposition runs on one thread: the objects' run side by side.
+    WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t o = 0; o < objects; ++o)
-    errors.run(o, [&] {
-      bases[o] = object_lobe_basis(c, o, integrals[o], ranks.empty() ? rank : ranks[o], relative_errors.at(o));
-      progress.advance();
-    });
-  errors.rethrow();
-  progress.finish();
+    for (std::size_t o = 0; o < objects; ++o)
+      errors.run(o, [&] {
+        bases[o] = object_lobe_basis(c, o, integrals[o], ranks.empty() ? rank : ranks[o], relative_errors.at(o));
+        progress.advance();
+      });
+    errors.rethrow();
+    progress.finish();
+  }
+  share_bases(c.processes, bases);
   return bases;
 }
 
@@ -246,8 +283,13 @@ void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>&
         [&](std::size_t v, char* record) {
           auto reduced =
               Eigen::Map<Eigen::MatrixXf>(reinterpret_cast<float*>(record + kReducedHeader), Index(rows), rank);
-          if (v % step == 0) {  // in the sample: computed already
-            const char* in = sampled.data() + (v / step - first) * in_bytes;
+          if (v % step == 0) {  // in the sample: computed already (on process 0: read back)
+            std::vector<char> again;
+            if (!c.checkpoint) {
+              again.resize(in_bytes);
+              sample_record(c, c.work.direct, o, v, again.data());
+            }
+            const char* in = c.checkpoint ? sampled.data() + (v / step - first) * in_bytes : again.data();
             std::memcpy(record, in, kReducedHeader);
             reduced.noalias() = matrix_at(in + kReducedHeader, rows, lobes) * bases[o].basis;
             c.work.direct.multiply_adds += std::uint64_t(reduced.size()) * lobes;
@@ -261,7 +303,7 @@ void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>&
         [&](std::size_t begin, std::size_t count) {
           first = (begin + step - 1) / step;
           const std::size_t end = std::min(in_layout.records, (begin + count + step - 1) / step);
-          sampled = c.checkpoint.read("sample", o, in_layout, first, end - first);
+          if (c.checkpoint) sampled = c.checkpoint->read("sample", o, in_layout, first, end - first);
         });
   }
 }
@@ -286,7 +328,8 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
                          vertices[begin + i][ch] =  // lobes x rows (TransferOrder)
                              matrix_at(records + i * bytes + header + ch * rows * rank * sizeof(float), rows, rank)
                                  .transpose();
-                   });
+                   },
+                   true);
     order.objects.push_back(std::move(vertices));
   }
   return order;

@@ -20,10 +20,17 @@
 //     the compression's lobe rank would discard anyway.
 // Memory holds at most one order (the one the next bounce reads); the sum of the orders is
 // assembled per object from the checkpoint for the compression.
+//
+// On several processes (compressor/distributed/process_group.h) every stage's chunks are
+// dealt out in turn, process p computing chunk k·P + p of each round, and process 0 appends
+// them to its checkpoint in chunk order; the lobe bases and the order a bounce reads are
+// process 0's, broadcast. A process other than 0 has no checkpoint: the sample vertices of its
+// direct chunks it integrates again (the same records, bit for bit).
 #include <Eigen/Core>
 #include <atomic>
 #include <cmath>
 
+#include "compressor/distributed/process_group.h"
 #include "compressor/transfer/bounce_transfer.h"
 #include "compressor/transfer/transfer_checkpoint.h"
 #include "compressor/transfer/vertex_clusters.h"
@@ -43,9 +50,10 @@ struct PrecomputeWork {
 struct StageContext {
   const TransferScene& scene;
   const SrbfProjector& projector;
-  TransferCheckpoint& checkpoint;
+  TransferCheckpoint* checkpoint;  // process 0's; null on the others
   PrecomputeWork& work;
   std::size_t chunk = 1024;  // vertices per checkpoint
+  ProcessGroup& processes = single_process();
 };
 
 struct ObjectLobeBasis {
@@ -59,7 +67,7 @@ struct ObjectLobeBasis {
 // Stage 1: the sample's records the checkpoint lacks.
 void run_sample_stage(const StageContext& c);
 
-// Stage 2: per object its lobe basis, from its sample:
+// Stage 2: per object its lobe basis, from its sample (on every process: process 0's):
 // `rank` directions, or with its `relative_errors` entry > 0 the fewest (up to `rank`) that
 // leave out at most that relative L2 error of the sample's direct transfer.
 // `relative_errors` and `ranks`: per object (empty ranks: `rank` for every object).
@@ -69,13 +77,14 @@ std::vector<ObjectLobeBasis> lobe_bases(const StageContext& c, std::size_t rank,
 
 void run_direct_stage(const StageContext& c, const std::vector<ObjectLobeBasis>& bases);
 
-// The order a bounce reads: the reduced direct order (bounce 0) or bounce b.
+// The order a bounce reads: the reduced direct order (bounce 0) or bounce b (on every
+// process: process 0's).
 TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasis>& bases, int bounce);
 
 // Order `bounce` (1, 2) from the previous one, both in the lobe bases.
 void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int bounce, int directions);
 
-// Object o's transfer summed over orders first_order..bounces (0: the direct order), as features: row
+// Process 0 only: object o's transfer summed over orders first_order..bounces (0: the direct order), as features: row
 // v = (channel, light basis row, reduced lobe) of vertex v, the lobe fastest. Also the
 // rays of every stage and the direct projection's sums (over the vertices that measure it).
 struct ObjectFeatures {

@@ -19,6 +19,7 @@
 #include "core/srbf/gaussian.h"
 #include "core/util/crc.h"
 #include "tests/cli/tool_runs.h"
+#include "tests/cli/transfer_payload.h"
 #include "tests/renderer/render_helpers.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
@@ -27,27 +28,7 @@ namespace brt {
 namespace {
 
 using test::compress;
-
-// Everything but the provenance (its time and command line differ between runs).
-void expect_same_payload(const TransferAsset& t, const TransferAsset& t1) {
-  ASSERT_EQ(t.objects.size(), t1.objects.size());
-  EXPECT_EQ(t.srbf_bandwidth, t1.srbf_bandwidth);
-  for (std::size_t o = 0; o < t.objects.size(); ++o) {
-    const ClusteredTucker &a = t.objects[o].model.model, &b = t1.objects[o].model.model;
-    EXPECT_EQ(a.coefficients, b.coefficients);
-    EXPECT_EQ(a.term_cluster, b.term_cluster);
-    ASSERT_EQ(a.clusters.size(), b.clusters.size());
-    for (std::size_t c = 0; c < a.clusters.size(); ++c) {
-      ASSERT_EQ(a.clusters[c].core.size(), b.clusters[c].core.size());
-      EXPECT_TRUE(std::equal(a.clusters[c].core.data(), a.clusters[c].core.data() + a.clusters[c].core.size(),
-                             b.clusters[c].core.data()));
-      for (std::size_t m = 0; m < a.clusters[c].factors.size(); ++m)
-        EXPECT_EQ(a.clusters[c].factors[m].values, b.clusters[c].factors[m].values);
-    }
-    EXPECT_EQ(t.objects[o].compression_error, t1.objects[o].compression_error);
-    EXPECT_EQ(t.objects[o].projection_error, t1.objects[o].projection_error);
-  }
-}
+using test::expect_same_payload;
 
 class TransferCli : public testing::Test {
  protected:

@@ -1,0 +1,39 @@
+#pragma once
+// The processes one `brt-compress transfer` runs on (README, "On several processes"): this
+// one alone (brt-compress), or the ranks of an MPI job (brt-compress-mpi under mpirun,
+// mpi_process_group.cpp). Process 0 owns the checkpoint, the lobe bases, the compression and
+// the output; every process traces its share of each stage's chunks. The records of a chunk
+// are the same whichever process computes them, and process 0 appends them in chunk order,
+// so the asset does not depend on the process count or on which process finishes first.
+// Every exchange is a collective call made by all processes in the same order; the bytes
+// each moves are counted for brt_transfer_bench and the run's sidecar.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace brt {
+
+class ProcessGroup {
+ public:
+  virtual ~ProcessGroup() = default;
+  virtual int index() const { return 0; }
+  virtual int count() const { return 1; }
+  bool leads() const { return index() == 0; }
+  // Process 0's bytes, on every process (resized to fit).
+  virtual void broadcast(std::vector<char>& bytes) { (void)bytes; }
+  // Every process's bytes in process order, on process 0 (empty elsewhere).
+  virtual std::vector<std::vector<char>> gather(std::vector<char> bytes) { return {std::move(bytes)}; }
+  // Bytes this process sent and received so far.
+  std::uint64_t moved() const { return moved_; }
+
+  // Process 0's value of a size, on every process.
+  std::size_t broadcast_size(std::size_t value);
+
+ protected:
+  std::uint64_t moved_ = 0;
+};
+
+// This process alone: brt-compress.
+ProcessGroup& single_process();
+
+}  // namespace brt

@@ -1,0 +1,126 @@
+// brt-compress-mpi transfer under mpirun, as a user runs it on several processes: the asset
+// equals brt-compress's value for value at 1, 2 and 3 processes, a run interrupted on 2
+// resumes on 3 to the same asset, a process with other settings stops the job naming
+// itself, and commands other than transfer are refused on several processes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/asset/transfer_asset.h"
+#include "core/geometry/obj_writer.h"
+#include "core/geometry/procedural_meshes.h"
+#include "tests/cli/tool_runs.h"
+#include "tests/cli/transfer_payload.h"
+#include "tests/support/mesh_files.h"
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace brt {
+namespace {
+
+using test::expect_same_payload;
+
+// Root in CI's containers; more processes than cores on a 2-core machine.
+test::CommandRun mpirun(int processes, const std::string& arguments, const std::string& environment = "") {
+  return test::run_command("mpirun --allow-run-as-root --oversubscribe " + environment + " -np " +
+                           std::to_string(processes) + " " + BRT_COMPRESS_MPI + " -q " + arguments);
+}
+
+nlohmann::json sidecar(const std::string& asset) {
+  std::ifstream in(asset + ".json");
+  return nlohmann::json::parse(in);
+}
+
+class TransferMpiCli : public testing::Test {
+ protected:
+  test::TempDir dir;
+  std::string transfer;
+  void SetUp() override {
+    // The ground's 4225 vertices put every second one in its lobe sample: the direct stage
+    // both reads sample records (process 0) or integrates them again (the others) and
+    // integrates the rest.
+    write_obj(uv_sphere(0.5, 16, 8), dir.path("ball.obj"), {});
+    write_obj(ground_plane(4, 64), dir.path("ground.obj"), {});
+    test::write_text(dir.path("scene.json"), R"({"camera": {"eye": [0, 1, 3], "look_at": [0, 0, 0]},
+      "materials": {"white": {"type": "lambert", "albedo": [0.7, 0.6, 0.5]}, "grey": {"type": "lambert"}},
+      "objects": [{"name": "ball", "mesh": "ball.obj", "material": "white", "transform": {"translate": [0, 0.5, 0]}},
+                  {"name": "ground", "mesh": "ground.obj", "material": "grey"}]})");
+    transfer = "transfer " + dir.path("scene.json") +
+               " --srbf 162 --directions 512 --bounces 2 --bounce-directions 64 --ranks 16,4 --clusters 3"
+               " --checkpoint-every 256";
+  }
+};
+
+TEST_F(TransferMpiCli, TheAssetIsTheOneProcessAssetAtOneTwoAndThreeProcesses) {
+  const test::CommandRun alone = test::compress(transfer + " -o " + dir.path("alone.brt"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const TransferAsset reference = read_transfer_asset(dir.path("alone.brt"));
+  std::uint64_t bounce_bytes_before = 0;
+  for (const int n : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(n) + " processes");
+    const std::string out = dir.path("p" + std::to_string(n) + ".brt");
+    const test::CommandRun run = mpirun(n, transfer + " -o " + out);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    expect_same_payload(reference, read_transfer_asset(out));
+    const nlohmann::json facts = sidecar(out);
+    EXPECT_EQ(facts["processes"], n);
+    // Every stage's records reach process 0, and the orders the bounces read reach every
+    // other process: more processes, more bytes.
+    const std::uint64_t bounce_bytes = facts["exchanged_bytes"]["bounces"].get<std::uint64_t>();
+    if (n == 1)
+      EXPECT_EQ(bounce_bytes, 0u);
+    else
+      EXPECT_GT(bounce_bytes, bounce_bytes_before);
+    bounce_bytes_before = bounce_bytes;
+    EXPECT_EQ(std::filesystem::exists(out + ".checkpoint"), false);  // removed on completion
+  }
+}
+
+// Stopped by an interrupt on process 0 after 20 chunks (the lobe sample's 10, then in the
+// direct stage), the job
+// ends with the checkpoint kept; resumed on 3 processes it gives the uninterrupted asset.
+TEST_F(TransferMpiCli, ARunInterruptedOnTwoProcessesResumesOnThree) {
+  const test::CommandRun alone = test::compress(transfer + " -o " + dir.path("alone.brt"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const std::string out = dir.path("r.brt");
+  const test::CommandRun stopped = mpirun(2, transfer + " -o " + out, "-x BRT_TEST_INTERRUPT_AFTER_CHUNKS=20");
+  EXPECT_NE(stopped.exit_code, 0) << stopped.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  ASSERT_TRUE(std::filesystem::exists(out + ".checkpoint/state.json")) << stopped.output;
+  const test::CommandRun resumed = mpirun(3, transfer + " -o " + out + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  // The lobe sample was complete: the resumed job traced none of it.
+  EXPECT_NE(resumed.output.find("work of this run: sample 0 rays"), std::string::npos) << resumed.output;
+  EXPECT_EQ(sidecar(out)["resumed"], true);
+  expect_same_payload(read_transfer_asset(dir.path("alone.brt")), read_transfer_asset(out));
+}
+
+// Process 1 runs with another seed (mpirun's "A : B" form): the job stops, process 1 naming
+// itself and the setting, and writes nothing.
+TEST_F(TransferMpiCli, AProcessWithOtherSettingsStopsTheJobNamingItself) {
+  const std::string out = dir.path("x.brt");
+  const test::CommandRun run = test::run_command(
+      std::string("mpirun --allow-run-as-root --oversubscribe -np 1 ") + BRT_COMPRESS_MPI + " -q " + transfer + " -o " +
+      out + " : -np 1 " + BRT_COMPRESS_MPI + " -q " + transfer + " --seed 2 -o " + out);
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("brt-compress-mpi (process 1 of 2): error: process 1 of 2: its 'seed' is 2, process 0's 1"),
+            std::string::npos)
+      << run.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST_F(TransferMpiCli, OtherCommandsAreRefusedOnSeveralProcesses) {
+  const test::CommandRun run = mpirun(2, "sky -o " + dir.path("sky.exr"));
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("sky: only `transfer` runs on several processes"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("sky.exr")));
+  // On one process it is brt-compress.
+  EXPECT_EQ(mpirun(1, "sky --size 16 8 -o " + dir.path("sky.exr")).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir.path("sky.exr")));
+}
+
+}  // namespace
+}  // namespace brt
