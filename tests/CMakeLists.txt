@@ -179,3 +179,9 @@ foreach(report_test
   add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/${file} -v ${class})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${REPORT_TEST_ENVIRONMENT}")
 endforeach()
+if(TARGET brt-compress-mpi)
+  add_test(NAME Report.TheTransferRunsThroughTheConfigsMpiLauncher
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report.py -v MpiLauncher)
+  set_tests_properties(Report.TheTransferRunsThroughTheConfigsMpiLauncher PROPERTIES ENVIRONMENT
+    "${REPORT_TEST_ENVIRONMENT};BRT_COMPRESS_MPI=$<TARGET_FILE:brt-compress-mpi>")
+endif()

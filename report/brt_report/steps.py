@@ -43,6 +43,9 @@ class Step:
     # "all" of the scene, or only what a "transfer" reads of it (its objects and materials and
     # their files: not the camera, environment or lights, which a relit or new view keeps)
     scene_reads: str = "all"
+    # A transfer run through an MPI launcher (the config's "launcher": brt-compress-mpi on
+    # its processes). Not part of the key: the asset is the same on any number of processes.
+    launcher: list = dataclasses.field(default_factory=list)
 
 
 class StepFailed(RuntimeError):
@@ -237,7 +240,8 @@ class Runner:
             total += seconds
             detail = {"run": f"run, about {_duration(seconds)}", "reuse": "reuse (inputs and settings unchanged)",
                       "skip": f"skip: {step.skip}"}[status]
-            print(f"  {i:3d}. [{step.kind}] {step.id}: {detail}\n       why: {step.why}", file=self.log)
+            through = f"\n       through: {' '.join(step.launcher)} brt-compress-mpi" if step.launcher else ""
+            print(f"  {i:3d}. [{step.kind}] {step.id}: {detail}\n       why: {step.why}{through}", file=self.log)
         print(f"estimated time: {_duration(total)} (steps not run before: the step's own rough "
               "estimate; others: their last run)", file=self.log)
         self.log.flush()
@@ -267,7 +271,8 @@ class Runner:
             os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
         aside = _move_folders_aside(step.outputs)  # a dataset's tool writes a new folder
         start = time.monotonic()
-        p = subprocess.run([self.tools[step.argv[0]]] + args, cwd=step.cwd, stdout=subprocess.PIPE,
+        tool = step.launcher + [self.tools["brt-compress-mpi"]] if step.launcher else [self.tools[step.argv[0]]]
+        p = subprocess.run(tool + args, cwd=step.cwd, stdout=subprocess.PIPE,
                            stderr=None if self.progress else subprocess.PIPE, text=True)
         seconds = time.monotonic() - start
         self.log.write(p.stdout)

@@ -23,10 +23,13 @@ namespace {
 
 using test::expect_same_payload;
 
-// Root in CI's containers; more processes than cores on a 2-core machine.
+// Root in CI's containers; more processes than cores on a 2-core machine; shared memory
+// copied through a buffer (a container may forbid the single-copy one's ptrace access).
+const std::string kMpirun = "mpirun --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none";
+
 test::CommandRun mpirun(int processes, const std::string& arguments, const std::string& environment = "") {
-  return test::run_command("mpirun --allow-run-as-root --oversubscribe " + environment + " -np " +
-                           std::to_string(processes) + " " + BRT_COMPRESS_MPI + " -q " + arguments);
+  return test::run_command(kMpirun + " " + environment + " -np " + std::to_string(processes) + " " + BRT_COMPRESS_MPI +
+                           " -q " + arguments);
 }
 
 nlohmann::json sidecar(const std::string& asset) {
@@ -103,7 +106,7 @@ TEST_F(TransferMpiCli, ARunInterruptedOnTwoProcessesResumesOnThree) {
 TEST_F(TransferMpiCli, AProcessWithOtherSettingsStopsTheJobNamingItself) {
   const std::string out = dir.path("x.brt");
   const test::CommandRun run = test::run_command(
-      std::string("mpirun --allow-run-as-root --oversubscribe -np 1 ") + BRT_COMPRESS_MPI + " -q " + transfer + " -o " +
+      kMpirun + " -np 1 " + BRT_COMPRESS_MPI + " -q " + transfer + " -o " +
       out + " : -np 1 " + BRT_COMPRESS_MPI + " -q " + transfer + " --seed 2 -o " + out);
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("brt-compress-mpi (process 1 of 2): error: process 1 of 2: its 'seed' is 2, process 0's 1"),

@@ -223,6 +223,30 @@ class InterruptedTransfer(unittest.TestCase):
             self.assertFalse(os.path.exists(checkpoint))  # a completed run removes it
 
 
+class MpiLauncher(unittest.TestCase):
+    def test_the_transfer_runs_through_the_launcher_and_is_reused_without_it(self):
+        with support.temp_dir() as d:
+            scene = support.tiny_scene(d)
+            cfg = config(d, scene, variants=[], path_tracer_spp=[1], environments=[])
+            with open(cfg) as f:
+                launched = {**json.load(f), "launcher": ["mpirun", "--allow-run-as-root", "--oversubscribe", "--mca",
+                                                    "btl_vader_single_copy_mechanism", "none", "-np", "2"]}
+            launched_cfg = os.path.join(d, "launched.json")
+            with open(launched_cfg, "w") as f:
+                json.dump(launched, f)
+            out = os.path.join(d, "report")
+            code, log = support.run([support.REPORT, "run", launched_cfg, "-o", out])
+            self.assertEqual(code, 0, log)
+            self.assertIn("through: mpirun --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none "
+                          "-np 2 brt-compress-mpi", log)
+            with open(os.path.join(out, "work", "tiny", "transfer_cta.brt.json")) as f:
+                self.assertEqual(json.load(f)["processes"], 2)
+            # The asset is the one-process asset: without the launcher nothing runs again.
+            code, again = support.run([support.REPORT, "run", cfg, "-o", out, "--dry-run"])
+            self.assertEqual(code, 0, again)
+            self.assertNotIn(": run, about", again)
+
+
 class StabilitySuite(unittest.TestCase):
     def test_every_stiff_and_extreme_case_stays_within_its_bound(self):
         with support.temp_dir() as d:
