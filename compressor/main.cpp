@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   brt::Progress::set_enabled(!quiet && processes.leads());  // one progress display per job
+  // What the others would print is process 0's (their errors still reach stderr).
+  if (!processes.leads() && !std::freopen("/dev/null", "w", stdout)) return 1;
   brt::install_interrupt_cleanup("brt-compress");
   if (threads > 0) omp_set_num_threads(threads);
   brt::set_memory_limit_gb(memory_limit);

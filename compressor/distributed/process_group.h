@@ -28,6 +28,8 @@ class ProcessGroup {
 
   // Process 0's value of a size, on every process.
   std::size_t broadcast_size(std::size_t value);
+  // Every process's bytes in process order, on every process (a gather, then a broadcast).
+  std::vector<std::vector<char>> all_gather(std::vector<char> bytes);
 
  protected:
   std::uint64_t moved_ = 0;

@@ -10,6 +10,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -215,7 +216,7 @@ struct ObjectCodings {
 // direct-only transfer) or else as the arguments say.
 ObjectCodings compress_object(const Scene& scene, const TransferObject& t, ObjectFeatures& features,
                               const ObjectLobeBasis& lobes, const nlohmann::json& settings, const TransferArgs& a,
-                              int first_order, const Ranks* fixed, StageWork& work) {
+                              int first_order, const Ranks* fixed, StageWork& work, ProcessGroup& group) {
   const std::size_t vertices = static_cast<std::size_t>(features.features.rows());
   const Eigen::MatrixXf& basis = lobes.basis;
   // The lobe basis leaves out part of the direct order (estimated from its sample); the
@@ -226,6 +227,7 @@ ObjectCodings compress_object(const Scene& scene, const TransferObject& t, Objec
   o.rank = a.ranks_from.empty() ? a.ranks[1] : a.object_ranks.at(t.object->name).second;
   o.k = a.method == "kcta" ? std::min(a.k, o.clusters) : 1;
   o.seed = a.seed;
+  o.processes = &group;
   const FeatureMatrix f = std::move(features.features);
   const TensorMethod method = a.method == "kcta" ? TensorMethod::Kcta : TensorMethod::Cta;
   const std::size_t blocks = 3 * t.light_basis_size(), rank = static_cast<std::size_t>(basis.cols());
@@ -369,6 +371,21 @@ void add_object(CompressedTransfer& out, TransferObjectAsset object, const Objec
   out.asset.objects.push_back(std::move(object));
 }
 
+// Process 0's features on every process: each codes its share of them (vertex_clusters.h).
+void share_features(ProcessGroup& group, FeatureMatrix& features) {
+  if (group.count() == 1) return;
+  std::vector<char> bytes(2 * sizeof(std::int64_t) + std::size_t(features.size()) * sizeof(float));
+  const std::int64_t shape[2] = {features.rows(), features.cols()};
+  std::memcpy(bytes.data(), shape, sizeof shape);
+  std::memcpy(bytes.data() + sizeof shape, features.data(), std::size_t(features.size()) * sizeof(float));
+  features = FeatureMatrix();  // not twice in memory
+  group.broadcast(bytes);
+  std::int64_t received[2];
+  std::memcpy(received, bytes.data(), sizeof received);
+  features.resize(received[0], received[1]);
+  std::memcpy(features.data(), bytes.data() + sizeof received, std::size_t(features.size()) * sizeof(float));
+}
+
 // Every object's orders first_order..a.bounces (0: the direct light), compressed at `fixed`
 // ranks per object (empty: as the arguments say): the method's transfer, and with
 // --cta-output second the CTA transfer K-CTA's rounds started from.
@@ -404,10 +421,13 @@ std::vector<CompressedTransfer> compress_transfer(const Scene& scene, const Stag
                                       : std::to_string(a.object_ranks.at(t.object->name).second));
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
-    ObjectFeatures f =
-        object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()), first_order, a.bounces);
+    ObjectFeatures f = context.checkpoint ? object_features(context, o, static_cast<std::size_t>(bases[o].basis.cols()),
+                                                            first_order, a.bounces)
+                                          : ObjectFeatures{};
+    share_features(context.processes, f.features);
     ObjectCodings codings = compress_object(scene, t, f, bases[o], settings, a, first_order,
-                                            fixed.empty() ? nullptr : &fixed[o], context.work.compression);
+                                            fixed.empty() ? nullptr : &fixed[o], context.work.compression,
+                                            context.processes);
     malloc_trim(0);  // the coder's per-cluster blocks, freed: not on top of the next object's features
     const double seconds = seconds_since(start);
     add_object(out[0], std::move(codings.main), f, codings.ranks, a, !fixed.empty(), projector.lobe_count(), label);
@@ -527,7 +547,6 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   malloc_trim(0);
   const double bounce_seconds = seconds_since(stage_start);
   const std::uint64_t bounce_bytes = bytes_since();
-  if (!group.leads()) return;  // process 0 codes and writes
   fmt::print("precomputed {} objects: lobe sample {:.2f} s, lobe bases {:.2f} s, direct {:.2f} s, {} bounces {:.2f} s\n",
              ts.objects().size(), sample_seconds, basis_seconds, direct_seconds, a.bounces, bounce_seconds);
   fmt::print("work of this run: sample {}, bases {}, direct {}, bounces {}\n", describe(work.sample),
@@ -565,6 +584,7 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
   std::vector<Written> written;
   const auto write = [&](const std::string& path, CompressedTransfer& t, const std::string& method,
                          const std::string& orders) {
+    if (!group.leads()) return;  // process 0 writes
     std::vector<std::pair<std::string, std::string>> p = parameters;
     for (auto& [key, value] : p)
       value = key == "method" ? method : key == "orders" ? orders
@@ -608,6 +628,9 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
     write(a.direct_output, only[0], "cta", "the direct light only (--direct-output, at the transfer's ranks)");
   }
   const double compress_seconds = seconds_since(stage_start);
+  const std::uint64_t compression_bytes = bytes_since();
+  if (!group.leads()) return;
+  if (group.count() > 1) fmt::print("the compression exchanged {}\n", megabytes(compression_bytes));
   nlohmann::json facts = {{"scene", a.scene},
                           {"srbf", a.srbf},
                           {"ranks", a.ranks_text},
@@ -627,7 +650,8 @@ void run_transfer(const TransferArgs& a, const Invocation& invocation) {
                            {{"lobe_sample", sample_bytes},
                             {"lobe_bases", basis_bytes},
                             {"direct", direct_bytes},
-                            {"bounces", bounce_bytes}}}};
+                            {"bounces", bounce_bytes},
+                            {"compression", compression_bytes}}}};
   if (a.auto_ranks) facts["error_target"] = a.error_target;
   if (!a.object_targets.empty()) facts["error_targets_of"] = a.object_targets;
   for (Written& w : written) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -23,15 +24,102 @@ namespace {
 using Index = Eigen::Index;
 constexpr Index kBlock = 256;  // vertices per parallel block
 
+// What this process does of a step on several processes: block or cluster i is process
+// i mod count's.
+bool owns(const ProcessGroup& group, Index item) { return item % group.count() == group.index(); }
+
+// The vertices of the blocks of kBlock that process p owns, in order.
+std::vector<Index> vertices_of(const ProcessGroup& group, Index n, int p) {
+  std::vector<Index> out;
+  for (Index begin = Index(p) * kBlock; begin < n; begin += Index(group.count()) * kBlock)
+    for (Index v = begin; v < std::min(n, begin + kBlock); ++v) out.push_back(v);
+  return out;
+}
+
+// Plain values into and out of the bytes processes exchange.
+struct Writer {
+  std::vector<char> bytes;
+  template <typename T>
+  void put(const T* data, std::size_t count) {
+    const char* p = reinterpret_cast<const char*>(data);
+    bytes.insert(bytes.end(), p, p + count * sizeof(T));
+  }
+  template <typename T>
+  void put(const T& value) {
+    put(&value, 1);
+  }
+};
+struct Reader {
+  const std::vector<char>& bytes;
+  std::size_t at = 0;
+  template <typename T>
+  void get(T* data, std::size_t count) {
+    std::memcpy(data, bytes.data() + at, count * sizeof(T));
+    at += count * sizeof(T);
+  }
+  template <typename T>
+  T get() {
+    T value;
+    get(&value, 1);
+    return value;
+  }
+};
+
+// Each process's results for the items it owns (`items_of(p)`: process p's, in order) on
+// every process: put(item, writer) writes this process's, get(item, reader) reads another's.
+template <typename ItemsOf, typename Put, typename Get>
+void share(ProcessGroup& group, ItemsOf items_of, Put put, Get get) {
+  if (group.count() == 1) return;
+  Writer mine;
+  for (const Index i : items_of(group.index())) put(i, mine);
+  const std::vector<std::vector<char>> all = group.all_gather(std::move(mine.bytes));
+  for (int p = 0; p < group.count(); ++p) {
+    if (p == group.index()) continue;
+    Reader in{all[std::size_t(p)]};
+    for (const Index i : items_of(p)) get(i, in);
+  }
+}
+
+template <typename Put, typename Get>
+void share_vertices(ProcessGroup& group, Index n, Put put, Get get) {
+  share(group, [&](int p) { return vertices_of(group, n, p); }, put, get);
+}
+
+template <typename Put, typename Get>
+void share_clusters(ProcessGroup& group, int clusters, Put put, Get get) {
+  share(
+      group,
+      [&](int p) {
+        std::vector<Index> out;
+        for (Index c = p; c < clusters; c += group.count()) out.push_back(c);
+        return out;
+      },
+      put, get);
+}
+
+void put_matrix(Writer& w, const Eigen::MatrixXf& m) {
+  w.put(std::int64_t(m.rows()));
+  w.put(std::int64_t(m.cols()));
+  w.put(m.data(), std::size_t(m.size()));
+}
+Eigen::MatrixXf get_matrix(Reader& r) {
+  const auto rows = r.get<std::int64_t>(), cols = r.get<std::int64_t>();
+  Eigen::MatrixXf m(rows, cols);
+  r.get(m.data(), std::size_t(m.size()));
+  return m;
+}
+
 // a * b by fixed blocks of a's rows, each product on one thread: Eigen's own threading
 // chooses its blocking by thread count, which would change float sums with --threads.
-Eigen::MatrixXf blocked_product(const FeatureMatrix& a, const Eigen::MatrixXf& b) {
+// With `group`, only the blocks this process owns (the other rows are left unset).
+Eigen::MatrixXf blocked_product(const FeatureMatrix& a, const Eigen::MatrixXf& b, const ProcessGroup* group = nullptr) {
   Eigen::MatrixXf out(a.rows(), b.cols());
   const Index blocks = (a.rows() + kBlock - 1) / kBlock;
   WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
   for (Index k = 0; k < blocks; ++k)
     errors.run(std::size_t(k), [&] {
+      if (group && !owns(*group, k)) return;
       const Index begin = k * kBlock, rows = std::min(kBlock, a.rows() - begin);
       out.middleRows(begin, rows).noalias() = a.middleRows(begin, rows) * b;
     });
@@ -87,25 +175,34 @@ Eigen::MatrixXf refined_basis(const Eigen::MatrixXf& targets, const Eigen::Matri
 }
 
 // A^T A for A every cluster's basis side by side (columns from start[c]): a row block per
-// cluster, each on one thread, so the sums do not depend on the thread count.
-Eigen::MatrixXf basis_products(const Eigen::MatrixXf& all, const std::vector<Index>& start) {
+// cluster, each on one thread, so the sums do not depend on the thread count; each process
+// computes its clusters' blocks.
+Eigen::MatrixXf basis_products(const Eigen::MatrixXf& all, const std::vector<Index>& start, ProcessGroup& group) {
   Eigen::MatrixXf out(all.cols(), all.cols());
   const int clusters = static_cast<int>(start.size()) - 1;
+  const auto block = [&](Index c) {
+    const Index begin = start[std::size_t(c)];
+    return out.middleRows(begin, start[std::size_t(c) + 1] - begin);
+  };
   WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic)
   for (int c = 0; c < clusters; ++c)
     errors.run(std::size_t(c), [&] {
+      if (!owns(group, c)) return;
       const Index begin = start[std::size_t(c)], width = start[std::size_t(c) + 1] - begin;
-      out.middleRows(begin, width).noalias() = all.middleCols(begin, width).transpose() * all;
+      block(c).noalias() = all.middleCols(begin, width).transpose() * all;
     });
   errors.rethrow();
+  share_clusters(
+      group, clusters, [&](Index c, Writer& w) { put_matrix(w, block(c)); },
+      [&](Index c, Reader& r) { block(c) = get_matrix(r); });
   return out;
 }
 
 // k-means++ seeds drawn from a fixed subsample (every step-th vertex), then Lloyd steps on
 // every vertex with distances |f|^2 - 2 f.c + |c|^2 from one matrix product per step.
 std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, int clusters, std::uint64_t seed,
-                        std::size_t& candidates, std::atomic<std::uint64_t>& multiply_adds) {
+                        std::size_t& candidates, std::atomic<std::uint64_t>& multiply_adds, ProcessGroup& group) {
   const Index n = f.rows(), step = std::max<Index>(1, n / 4096);
   std::vector<Index> sample;
   for (Index v = 0; v < n; v += step) sample.push_back(v);
@@ -119,21 +216,26 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
   Eigen::MatrixXf centres(k, f.cols());
   for (int c = 0; c < k; ++c) centres.row(c) = f.row(sample[std::size_t(seeds[std::size_t(c)])]);
   std::vector<int> assignment(static_cast<std::size_t>(n), -1);
+  const std::vector<Index> mine = vertices_of(group, n, group.index());
   for (int iteration = 0; iteration < 10; ++iteration) {
-    const Eigen::MatrixXf cross = blocked_product(f, Eigen::MatrixXf(centres.transpose()));
-    multiply_adds += std::uint64_t(n) * std::uint64_t(f.cols()) * std::uint64_t(k);
+    const Eigen::MatrixXf cross = blocked_product(f, Eigen::MatrixXf(centres.transpose()), &group);
+    multiply_adds += std::uint64_t(mine.size()) * std::uint64_t(f.cols()) * std::uint64_t(k);
     const Eigen::VectorXd centre_norms2 = centres.cast<double>().rowwise().squaredNorm();
-    bool moved = false;
-    for (Index v = 0; v < n; ++v) {
+    std::vector<int> next = assignment;
+    for (const Index v : mine) {
       int best = 0;
       double best_d = std::numeric_limits<double>::infinity();
       for (int c = 0; c < k; ++c) {
         const double d = norms2[v] - 2.0 * cross(v, c) + centre_norms2[c];
         if (d < best_d) best_d = d, best = c;
       }
-      moved = moved || assignment[v] != best;
-      assignment[v] = best;
+      next[std::size_t(v)] = best;
     }
+    share_vertices(
+        group, n, [&](Index v, Writer& w) { w.put(next[std::size_t(v)]); },
+        [&](Index v, Reader& r) { next[std::size_t(v)] = r.get<int>(); });
+    const bool moved = next != assignment;
+    assignment = std::move(next);
     if (!moved) break;
     Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, f.cols());
     std::vector<int> counts(k, 0);
@@ -150,9 +252,11 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
 // Alternating fit and code; state: every cluster's basis and every vertex's terms.
 class Alternation {
  public:
-  Alternation(const FeatureMatrix& f, const VertexClusterOptions& o) : f_(f), o_(o) {
+  Alternation(const FeatureMatrix& f, const VertexClusterOptions& o)
+      : f_(f), o_(o), group_(o.processes ? *o.processes : single_process()) {
     norms2_ = f.cast<double>().rowwise().squaredNorm();
-    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_, multiply_adds_);
+    mine_ = vertices_of(group_, f.rows(), group_.index());
+    const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_, multiply_adds_, group_);
     clusters_ = 1 + *std::max_element(start.begin(), start.end());
     assignment_.resize(start.size());
     for (std::size_t v = 0; v < start.size(); ++v) assignment_[v] = {{start[v], {}}};
@@ -201,13 +305,17 @@ class Alternation {
     std::vector<double> residual(terms_.size());
     WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 64)
-    for (Index v = 0; v < static_cast<Index>(terms_.size()); ++v)
-      errors.run(std::size_t(v), [&] {
+    for (std::size_t i = 0; i < mine_.size(); ++i)
+      errors.run(i, [&] {
+        const Index v = mine_[i];
         Eigen::VectorXd r = f_.row(v).transpose().cast<double>();
         for (const SliceTerm& t : terms_[v]) r -= bases_[t.cluster].cast<double>() * t.coefficients;
         residual[v] = r.squaredNorm();
       });
     errors.rethrow();
+    share_vertices(
+        group_, f_.rows(), [&](Index v, Writer& w) { w.put(residual[std::size_t(v)]); },
+        [&](Index v, Reader& r) { residual[std::size_t(v)] = r.get<double>(); });
     for (const double r : residual) out.residual2 += r;
     for (const std::vector<SliceTerm>& terms : terms_)
       for (const SliceTerm& t : terms) multiply_adds_ += std::uint64_t(f_.cols()) * std::uint64_t(t.coefficients.size());
@@ -235,6 +343,7 @@ class Alternation {
 #pragma omp parallel for schedule(dynamic)
     for (int c = 0; c < clusters_; ++c)
       errors.run(std::size_t(c), [&] {
+        if (!owns(group_, c)) return;  // another process fits it
         if (members[c].empty()) {  // unused: keeps its basis, or a zero one before the first fit
           bases[c] = bases_.empty() ? Eigen::MatrixXf::Zero(f_.cols(), 1) : bases_[c];
           return;
@@ -253,6 +362,9 @@ class Alternation {
         multiply_adds_ += refine && full ? 2 * n * d * q : n < d ? n * n * d + d * n * q : d * d * n;
       });
     errors.rethrow();
+    share_clusters(
+        group_, clusters_, [&](Index c, Writer& w) { put_matrix(w, bases[std::size_t(c)]); },
+        [&](Index c, Reader& r) { bases[std::size_t(c)] = get_matrix(r); });
     return bases;
   }
 
@@ -263,17 +375,18 @@ class Alternation {
     for (const Eigen::MatrixXf& b : bases) start.push_back(start.back() + b.cols());
     Eigen::MatrixXf all(f_.cols(), start.back());
     for (int c = 0; c < clusters_; ++c) all.middleCols(start[c], bases[c].cols()) = bases[c];
-    const Eigen::MatrixXf projections = blocked_product(f_, all);
-    const Eigen::MatrixXf products = k > 1 ? basis_products(all, start) : Eigen::MatrixXf();
+    const Eigen::MatrixXf projections = blocked_product(f_, all, &group_);
+    const Eigen::MatrixXf products = k > 1 ? basis_products(all, start, group_) : Eigen::MatrixXf();
     const std::uint64_t width = std::uint64_t(all.cols()), d = std::uint64_t(all.rows());
-    multiply_adds_ += std::uint64_t(f_.rows()) * d * width + (k > 1 ? width * d * width : 0);
+    multiply_adds_ += std::uint64_t(mine_.size()) * d * width + (k > 1 ? width * d * width / group_.count() : 0);
     const Index n = f_.rows();
     std::vector<std::vector<SliceTerm>> terms(static_cast<std::size_t>(n));
     residual.assign(static_cast<std::size_t>(n), 0.0);
     WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 64)
-    for (Index v = 0; v < n; ++v)
-      errors.run(std::size_t(v), [&] {
+    for (std::size_t i = 0; i < mine_.size(); ++i)
+      errors.run(i, [&] {
+        const Index v = mine_[i];
         int best = 0;
         double explained = -1;
         for (int c = 0; c < clusters_; ++c) {
@@ -285,6 +398,26 @@ class Alternation {
         residual[v] = std::max(0.0, norms2_[v] - explained);
       });
     errors.rethrow();
+    share_vertices(
+        group_, n,
+        [&](Index v, Writer& w) {
+          w.put(residual[std::size_t(v)]);
+          w.put(std::uint32_t(terms[std::size_t(v)].size()));
+          for (const SliceTerm& t : terms[std::size_t(v)]) {
+            w.put(std::int32_t(t.cluster));
+            w.put(std::uint32_t(t.coefficients.size()));
+            w.put(t.coefficients.data(), std::size_t(t.coefficients.size()));
+          }
+        },
+        [&](Index v, Reader& r) {
+          residual[std::size_t(v)] = r.get<double>();
+          terms[std::size_t(v)].resize(r.get<std::uint32_t>());
+          for (SliceTerm& t : terms[std::size_t(v)]) {
+            t.cluster = r.get<std::int32_t>();
+            t.coefficients.resize(r.get<std::uint32_t>());
+            r.get(t.coefficients.data(), std::size_t(t.coefficients.size()));
+          }
+        });
     return terms;
   }
 
@@ -357,6 +490,8 @@ class Alternation {
 
   const FeatureMatrix& f_;
   const VertexClusterOptions& o_;
+  ProcessGroup& group_;
+  std::vector<Index> mine_;  // the vertices this process codes
   Eigen::VectorXd norms2_;
   int clusters_ = 0;
   std::vector<Eigen::MatrixXf> bases_;

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "compressor/distributed/process_group.h"
 #include "compressor/tensor/assemble.h"
 #include "core/tensor/clustered_tucker.h"
 
@@ -33,6 +34,10 @@ struct VertexClusterOptions {
   int max_iterations = 20;
   double tolerance = 1e-4;
   std::uint64_t seed = 1;
+  // On several processes (brt-compress-mpi) each does its share of every step, vertex
+  // blocks and clusters dealt out in turn, and they exchange the results: the coding is the
+  // same at any process count. Every process must hold the same features.
+  ProcessGroup* processes = nullptr;
 };
 
 struct VertexClusters {

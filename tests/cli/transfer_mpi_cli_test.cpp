@@ -82,6 +82,30 @@ TEST_F(TransferMpiCli, TheAssetIsTheOneProcessAssetAtOneTwoAndThreeProcesses) {
   }
 }
 
+// The compression is dealt out too (vertex blocks and clusters): K-CTA with its CTA coding,
+// a rank search, the bounce twin and the direct light alone, each the one-process coding.
+TEST_F(TransferMpiCli, EveryCodingIsTheOneProcessCodingOnThreeProcesses) {
+  std::string searched = transfer;
+  searched.replace(searched.find(" --ranks 16,4"), 13, " --ranks auto --error-target 0.15");
+  const std::string codings = " --method kcta --k 2";
+  const auto outputs = [&](const std::string& name) {
+    return " -o " + dir.path(name + ".brt") + " --cta-output " + dir.path(name + "_cta.brt") + " --indirect " +
+           dir.path(name + "_indirect.brt") + " --cta-indirect " + dir.path(name + "_cta_indirect.brt") +
+           " --direct-output " + dir.path(name + "_direct.brt");
+  };
+  const test::CommandRun alone = test::compress(searched + codings + outputs("alone"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const test::CommandRun three = mpirun(3, searched + codings + outputs("three"));
+  ASSERT_EQ(three.exit_code, 0) << three.output;
+  for (const char* suffix : {"", "_cta", "_indirect", "_cta_indirect", "_direct"}) {
+    SCOPED_TRACE(suffix);
+    expect_same_payload(read_transfer_asset(dir.path(std::string("alone") + suffix + ".brt")),
+                        read_transfer_asset(dir.path(std::string("three") + suffix + ".brt")));
+  }
+  // The processes exchanged the codings' work (bases, terms): more than nothing.
+  EXPECT_GT(sidecar(dir.path("three.brt"))["exchanged_bytes"]["compression"].get<std::uint64_t>(), 0u);
+}
+
 // Stopped by an interrupt on process 0 after 20 chunks (the lobe sample's 10, then in the
 // direct stage), the job
 // ends with the checkpoint kept; resumed on 3 processes it gives the uninterrupted asset.
