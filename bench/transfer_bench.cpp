@@ -195,7 +195,7 @@ void run_processes(const std::string& path, const std::vector<int>& counts) {
   const int cores = omp_get_max_threads();
   const std::string output = (std::filesystem::temp_directory_path() / "brt_transfer_bench_mpi.brt").string();
   std::printf("%s\n  | processes | threads each | lobe sample | lobe bases | direct | bounces | compression | total | "
-              "exchanged: sample, bases, direct, bounces (MB) |\n  |---|---|---|---|---|---|---|---|---|\n",
+              "exchanged: sample, bases, direct, bounces, compression (MB) |\n  |---|---|---|---|---|---|---|---|---|\n",
               path.c_str());
   for (const int n : counts) {
     std::filesystem::remove_all(output + ".checkpoint");
@@ -211,11 +211,12 @@ void run_processes(const std::string& path, const std::vector<int>& counts) {
     const auto mb = [&](const char* stage) {
       return n == 1 ? 0.0 : number_after(o, std::string(stage) + R"( ([0-9.]+) MB)");
     };
-    std::printf("  | %d | %d | %.1f s | %.1f s | %.1f s | %.1f s | %.1f s | %.1f s | %.1f, %.1f, %.1f, %.1f |\n", n, threads,
+    std::printf("  | %d | %d | %.1f s | %.1f s | %.1f s | %.1f s | %.1f s | %.1f s | %.1f, %.1f, %.1f, %.1f, %.1f |\n", n,
+                threads,
                 number_after(o, R"(lobe sample ([0-9.]+) s)"), number_after(o, R"(lobe bases ([0-9.]+) s)"),
                 number_after(o, R"(direct ([0-9.]+) s,)"), number_after(o, R"(bounces ([0-9.]+) s)"),
                 number_after(o, R"(compressed in ([0-9.]+) s)"), c.seconds, mb("exchanged: sample"), mb("bases"),
-                mb("direct"), mb(", bounces"));
+                mb("direct"), mb(", bounces"), mb("the compression exchanged"));
     std::filesystem::remove(output);
   }
 #else

@@ -207,10 +207,20 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
   std::vector<Index> sample;
   for (Index v = 0; v < n; v += step) sample.push_back(v);
   candidates = sample.size();
-  // (Stops early once every sampled vertex equals a seed.)
+  // (Stops early once every sampled vertex equals a seed.) Each new seed's distances: the
+  // candidates of this process's blocks, in parallel, then exchanged.
+  const Index m = static_cast<Index>(sample.size());
+  const std::vector<Index> own = vertices_of(group, m, group.index());
   const std::vector<int> seeds =
-      kmeans_plus_plus(static_cast<int>(sample.size()), clusters, seed, 0.0, [&](int a, int b) {
-        return (f.row(sample[std::size_t(a)]) - f.row(sample[std::size_t(b)])).cast<double>().squaredNorm();
+      kmeans_plus_plus_by(static_cast<int>(m), clusters, seed, 0.0, [&](int s0, std::vector<double>& nearest) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < own.size(); ++i) {
+          double& d = nearest[std::size_t(own[i])];
+          d = std::min(d, (f.row(sample[std::size_t(own[i])]) - f.row(sample[std::size_t(s0)])).cast<double>().squaredNorm());
+        }
+        share_vertices(
+            group, m, [&](Index s, Writer& w) { w.put(nearest[std::size_t(s)]); },
+            [&](Index s, Reader& r) { nearest[std::size_t(s)] = r.get<double>(); });
       });
   const int k = static_cast<int>(seeds.size());
   Eigen::MatrixXf centres(k, f.cols());
@@ -237,14 +247,27 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
     const bool moved = next != assignment;
     assignment = std::move(next);
     if (!moved) break;
+    // A cluster's centre is summed by the process that owns the cluster, over its members
+    // in vertex order: the same sums at any process count.
     Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, f.cols());
     std::vector<int> counts(k, 0);
     for (Index v = 0; v < n; ++v) {
-      sums.row(assignment[v]) += f.row(v).cast<double>();
+      if (owns(group, assignment[v])) sums.row(assignment[v]) += f.row(v).cast<double>();
       ++counts[assignment[v]];
     }
     for (int c = 0; c < k; ++c)
-      if (counts[c] > 0) centres.row(c) = (sums.row(c) / counts[c]).cast<float>();
+      if (counts[c] > 0 && owns(group, c)) centres.row(c) = (sums.row(c) / counts[c]).cast<float>();
+    share_clusters(
+        group, k,
+        [&](Index c, Writer& w) {
+          const Eigen::VectorXf centre = centres.row(c).transpose();  // a row is strided
+          w.put(centre.data(), std::size_t(centre.size()));
+        },
+        [&](Index c, Reader& r) {
+          Eigen::VectorXf centre(centres.cols());
+          r.get(centre.data(), std::size_t(centre.size()));
+          centres.row(c) = centre.transpose();
+        });
   }
   return assignment;
 }
@@ -254,8 +277,12 @@ class Alternation {
  public:
   Alternation(const FeatureMatrix& f, const VertexClusterOptions& o)
       : f_(f), o_(o), group_(o.processes ? *o.processes : single_process()) {
-    norms2_ = f.cast<double>().rowwise().squaredNorm();
     mine_ = vertices_of(group_, f.rows(), group_.index());
+    norms2_.resize(f.rows());
+    for (const Index v : mine_) norms2_[v] = f.row(v).cast<double>().squaredNorm();
+    share_vertices(
+        group_, f.rows(), [&](Index v, Writer& w) { w.put(norms2_[v]); },
+        [&](Index v, Reader& r) { norms2_[v] = r.get<double>(); });
     const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_, multiply_adds_, group_);
     clusters_ = 1 + *std::max_element(start.begin(), start.end());
     assignment_.resize(start.size());
