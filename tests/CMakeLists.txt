@@ -137,8 +137,9 @@ if(TARGET brt-compress-mpi)
   add_executable(brt_transfer_mpi_tests cli/transfer_mpi_cli_test.cpp)
   target_link_libraries(brt_transfer_mpi_tests PRIVATE brt_test_support brt_trace)
   target_compile_definitions(brt_transfer_mpi_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
-    BRT_COMPRESS_MPI="$<TARGET_FILE:brt-compress-mpi>")
-  add_dependencies(brt_transfer_mpi_tests brt-compress brt-compress-mpi)
+    BRT_COMPRESS_MPI="$<TARGET_FILE:brt-compress-mpi>" BRT_RENDER="$<TARGET_FILE:brt-render>"
+    BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(brt_transfer_mpi_tests brt-compress brt-compress-mpi brt-render brt_shading)
   gtest_discover_tests(brt_transfer_mpi_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 endif()
 

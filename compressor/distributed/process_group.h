@@ -1,10 +1,11 @@
 #pragma once
 // The processes one `brt-compress transfer` runs on (README, "On several processes"): this
 // one alone (brt-compress), or the ranks of an MPI job (brt-compress-mpi under mpirun,
-// mpi_process_group.cpp). Process 0 owns the checkpoint, the lobe bases, the compression and
-// the output; every process traces its share of each stage's chunks. The records of a chunk
-// are the same whichever process computes them, and process 0 appends them in chunk order,
-// so the asset does not depend on the process count or on which process finishes first.
+// mpi_process_group.cpp). Process 0 owns the checkpoint, the lobe bases and the output;
+// every process traces its share of each stage's chunks and codes its share of each
+// coding (vertex_clusters.h). The records of a chunk are the same whichever process
+// computes them, and process 0 appends them in chunk order, so the asset does not depend on
+// the process count or on which process finishes first.
 // Every exchange is a collective call made by all processes in the same order; the bytes
 // each moves are counted for brt_transfer_bench and the run's sidecar.
 #include <cstdint>

@@ -143,13 +143,7 @@ TEST_F(GroundTruth, MeasuredMaterialsHaveNoGroundTruth) {
 // ground truth.
 TEST(GroundTruthScenes, SmallBunnySpongeSceneBuildsAndRenders) {
   test::TempDir dir;
-  const std::string source = BRT_SOURCE_DIR;
-  std::filesystem::create_directory_symlink(source + "/scenes/meshes", dir.path("meshes"));
-  std::filesystem::create_directory_symlink(source + "/scenes/env", dir.path("env"));
-  std::filesystem::copy_file(source + "/scenes/bunny_sponge_small.json", dir.path("small.json"));
-  std::filesystem::copy_file(source + "/scenes/recipes.json", dir.path("recipes.json"));
-  const std::string build = "BRT_COMPRESS=" + std::string(BRT_COMPRESS) + " bash " + source +
-                            "/scripts/build-scenes.sh " + dir.path("small.json");
+  const std::string build = test::copy_scene(dir, "bunny_sponge_small", "small.json");
   const test::CommandRun first = test::run_command(build);
   ASSERT_EQ(first.exit_code, 0) << first.output;
   EXPECT_NE(first.output.find("building " + dir.path("assets/sponge_small.brt")), std::string::npos) << first.output;

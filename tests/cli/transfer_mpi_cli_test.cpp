@@ -1,7 +1,8 @@
 // brt-compress-mpi transfer under mpirun, as a user runs it on several processes: the asset
-// equals brt-compress's value for value at 1, 2 and 3 processes, a run interrupted on 2
-// resumes on 3 to the same asset, a process with other settings stops the job naming
-// itself, and commands other than transfer are refused on several processes.
+// equals brt-compress's value for value at 1, 2 and 3 processes (and the small bunny's BRT
+// images from them are the same bit for bit), a run interrupted on 2 resumes on 3 to the
+// same asset, a process with other settings stops the job naming itself, and commands other
+// than transfer are refused on several processes.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/asset/transfer_asset.h"
+#include "core/image/image_io.h"
 #include "core/geometry/obj_writer.h"
 #include "core/geometry/procedural_meshes.h"
 #include "tests/cli/tool_runs.h"
@@ -147,6 +149,42 @@ TEST_F(TransferMpiCli, OtherCommandsAreRefusedOnSeveralProcesses) {
   // On one process it is brt-compress.
   EXPECT_EQ(mpirun(1, "sky --size 16 8 -o " + dir.path("sky.exr")).exit_code, 0);
   EXPECT_TRUE(std::filesystem::exists(dir.path("sky.exr")));
+}
+
+// The committed small bunny (its assets built by scripts/build-scenes.sh in a copy of the
+// scenes folder) under its sky: its transfer on 1, 2 and 3 processes, and BRT's images of
+// the three equal to those of brt-compress's transfer, pixel for pixel.
+TEST(TransferMpiScenes, TheSmallBunnysBrtImagesAreTheSameOnOneTwoAndThreeProcesses) {
+  test::TempDir dir;
+  const test::CommandRun built = test::run_command(test::copy_scene(dir, "bunny_sponge_small", "small.json"));
+  ASSERT_EQ(built.exit_code, 0) << built.output;
+  const test::CommandRun light =
+      test::compress("light " + dir.path("env/sky.exr") + " --set 42 --free 4 -o " + dir.path("sky.brt"));
+  ASSERT_EQ(light.exit_code, 0) << light.output;
+  const std::string transfer = "transfer " + dir.path("small.json") +
+                               " --srbf 162 --directions 512 --bounces 1 --bounce-directions 64 --ranks 16,4"
+                               " --clusters 5 --checkpoint-every 256";
+  const auto image = [&](const std::string& asset) {
+    const std::string out = asset.substr(0, asset.size() - 4) + ".exr";
+    const test::CommandRun r = test::render(dir.path("small.json") + " --mode brt --transfer " + asset +
+                                            " --lighting " + dir.path("sky.brt") + " --spp 1 -o " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return read_image(out).rgb;
+  };
+  const test::CommandRun alone = test::compress(transfer + " -o " + dir.path("alone.brt"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const std::vector<float> reference = image(dir.path("alone.brt"));
+  double sum = 0;
+  for (const float v : reference) sum += v;
+  ASSERT_GT(sum / double(reference.size()), 0.05);  // a lit bunny, not an empty frame
+  for (const int n : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(n) + " processes");
+    const std::string out = dir.path("p" + std::to_string(n) + ".brt");
+    const test::CommandRun run = mpirun(n, transfer + " -o " + out);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    expect_same_payload(read_transfer_asset(dir.path("alone.brt")), read_transfer_asset(out));
+    EXPECT_TRUE(image(out) == reference);
+  }
 }
 
 }  // namespace
