@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
                  "available)")
       ->check(CLI::PositiveNumber);
   app.fallthrough();  // global options may also follow the command
+#ifdef BRT_MPI
+  app.set_version_flag("--version", std::string("brt-compress-mpi ") + BRT_VERSION);
+#else
   app.set_version_flag("--version", std::string("brt-compress ") + BRT_VERSION);
+#endif
   const brt::Invocation invocation{argc, argv, &processes};
   const std::vector<brt::Command> commands = {brt::add_light_command(app, invocation),
                                               brt::add_sky_command(app),
