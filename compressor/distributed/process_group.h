@@ -9,7 +9,9 @@
 // Every exchange is a collective call made by all processes in the same order; the bytes
 // each moves are counted for brt_transfer_bench and the run's sidecar.
 #include <cstdint>
+#include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace brt {
@@ -38,5 +40,53 @@ class ProcessGroup {
 
 // This process alone: brt-compress.
 ProcessGroup& single_process();
+
+// Plain values (and dense Eigen matrices, with their shape) into and out of the bytes
+// processes exchange.
+struct ByteWriter {
+  std::vector<char> bytes;
+  template <typename T>
+  void put(const T* data, std::size_t count) {
+    const char* p = reinterpret_cast<const char*>(data);
+    bytes.insert(bytes.end(), p, p + count * sizeof(T));
+  }
+  template <typename T>
+  void put(const T& value) {
+    put(&value, 1);
+  }
+  // A block or expression is evaluated first: its data() need not be contiguous.
+  template <typename Matrix>
+  void put_matrix(const Matrix& m) {
+    if constexpr (!std::is_same_v<Matrix, typename Matrix::PlainObject>) {
+      put_matrix(typename Matrix::PlainObject(m));
+    } else {
+      put(std::int64_t(m.rows()));
+      put(std::int64_t(m.cols()));
+      put(m.data(), std::size_t(m.size()));
+    }
+  }
+};
+struct ByteReader {
+  const std::vector<char>& bytes;
+  std::size_t at = 0;
+  template <typename T>
+  void get(T* data, std::size_t count) {
+    std::memcpy(data, bytes.data() + at, count * sizeof(T));
+    at += count * sizeof(T);
+  }
+  template <typename T>
+  T get() {
+    T value;
+    get(&value, 1);
+    return value;
+  }
+  template <typename Matrix>
+  Matrix get_matrix() {
+    const auto rows = get<std::int64_t>(), cols = get<std::int64_t>();
+    Matrix m(rows, cols);
+    get(m.data(), std::size_t(m.size()));
+    return m;
+  }
+};
 
 }  // namespace brt

@@ -10,7 +10,6 @@
 #include <sys/resource.h>
 
 #include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -374,16 +373,11 @@ void add_object(CompressedTransfer& out, TransferObjectAsset object, const Objec
 // Process 0's features on every process: each codes its share of them (vertex_clusters.h).
 void share_features(ProcessGroup& group, FeatureMatrix& features) {
   if (group.count() == 1) return;
-  std::vector<char> bytes(2 * sizeof(std::int64_t) + std::size_t(features.size()) * sizeof(float));
-  const std::int64_t shape[2] = {features.rows(), features.cols()};
-  std::memcpy(bytes.data(), shape, sizeof shape);
-  std::memcpy(bytes.data() + sizeof shape, features.data(), std::size_t(features.size()) * sizeof(float));
+  ByteWriter w;
+  w.put_matrix(features);
   features = FeatureMatrix();  // not twice in memory
-  group.broadcast(bytes);
-  std::int64_t received[2];
-  std::memcpy(received, bytes.data(), sizeof received);
-  features.resize(received[0], received[1]);
-  std::memcpy(features.data(), bytes.data() + sizeof received, std::size_t(features.size()) * sizeof(float));
+  group.broadcast(w.bytes);
+  features = ByteReader{w.bytes}.get_matrix<FeatureMatrix>();
 }
 
 // Every object's orders first_order..a.bounces (0: the direct light), compressed at `fixed`

@@ -221,18 +221,17 @@ void sample_record(const StageContext& c, StageWork& work, std::size_t o, std::s
 
 // Process 0's lobe bases on every process.
 void share_bases(ProcessGroup& group, std::vector<ObjectLobeBasis>& bases) {
+  if (group.count() == 1) return;
   for (ObjectLobeBasis& b : bases) {
-    std::vector<char> bytes(2 * sizeof(double) + 2 * sizeof(std::size_t) + b.basis.size() * sizeof(float));
-    const std::size_t shape[2] = {std::size_t(b.basis.rows()), std::size_t(b.basis.cols())};
-    std::memcpy(bytes.data(), &b.outside, sizeof(double));
-    std::memcpy(bytes.data() + 8, &b.total, sizeof(double));
-    std::memcpy(bytes.data() + 16, shape, sizeof shape);
-    std::memcpy(bytes.data() + 32, b.basis.data(), b.basis.size() * sizeof(float));
-    group.broadcast(bytes);
-    std::memcpy(&b.outside, bytes.data(), sizeof(double));
-    std::memcpy(&b.total, bytes.data() + 8, sizeof(double));
-    const std::size_t rows = read_value<std::size_t>(bytes.data() + 16), cols = read_value<std::size_t>(bytes.data() + 24);
-    b.basis = matrix_at(bytes.data() + 32, rows, cols);
+    ByteWriter w;
+    w.put(b.outside);
+    w.put(b.total);
+    w.put_matrix(b.basis);
+    group.broadcast(w.bytes);
+    ByteReader r{w.bytes};
+    b.outside = r.get<double>();
+    b.total = r.get<double>();
+    b.basis = r.get_matrix<Eigen::MatrixXf>();
   }
 }
 

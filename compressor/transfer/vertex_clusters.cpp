@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -36,46 +35,17 @@ std::vector<Index> vertices_of(const ProcessGroup& group, Index n, int p) {
   return out;
 }
 
-// Plain values into and out of the bytes processes exchange.
-struct Writer {
-  std::vector<char> bytes;
-  template <typename T>
-  void put(const T* data, std::size_t count) {
-    const char* p = reinterpret_cast<const char*>(data);
-    bytes.insert(bytes.end(), p, p + count * sizeof(T));
-  }
-  template <typename T>
-  void put(const T& value) {
-    put(&value, 1);
-  }
-};
-struct Reader {
-  const std::vector<char>& bytes;
-  std::size_t at = 0;
-  template <typename T>
-  void get(T* data, std::size_t count) {
-    std::memcpy(data, bytes.data() + at, count * sizeof(T));
-    at += count * sizeof(T);
-  }
-  template <typename T>
-  T get() {
-    T value;
-    get(&value, 1);
-    return value;
-  }
-};
-
 // Each process's results for the items it owns (`items_of(p)`: process p's, in order) on
 // every process: put(item, writer) writes this process's, get(item, reader) reads another's.
 template <typename ItemsOf, typename Put, typename Get>
 void share(ProcessGroup& group, ItemsOf items_of, Put put, Get get) {
   if (group.count() == 1) return;
-  Writer mine;
+  ByteWriter mine;
   for (const Index i : items_of(group.index())) put(i, mine);
   const std::vector<std::vector<char>> all = group.all_gather(std::move(mine.bytes));
   for (int p = 0; p < group.count(); ++p) {
     if (p == group.index()) continue;
-    Reader in{all[std::size_t(p)]};
+    ByteReader in{all[std::size_t(p)]};
     for (const Index i : items_of(p)) get(i, in);
   }
 }
@@ -95,18 +65,6 @@ void share_clusters(ProcessGroup& group, int clusters, Put put, Get get) {
         return out;
       },
       put, get);
-}
-
-void put_matrix(Writer& w, const Eigen::MatrixXf& m) {
-  w.put(std::int64_t(m.rows()));
-  w.put(std::int64_t(m.cols()));
-  w.put(m.data(), std::size_t(m.size()));
-}
-Eigen::MatrixXf get_matrix(Reader& r) {
-  const auto rows = r.get<std::int64_t>(), cols = r.get<std::int64_t>();
-  Eigen::MatrixXf m(rows, cols);
-  r.get(m.data(), std::size_t(m.size()));
-  return m;
 }
 
 // a * b by fixed blocks of a's rows, each product on one thread: Eigen's own threading
@@ -194,8 +152,8 @@ Eigen::MatrixXf basis_products(const Eigen::MatrixXf& all, const std::vector<Ind
     });
   errors.rethrow();
   share_clusters(
-      group, clusters, [&](Index c, Writer& w) { put_matrix(w, block(c)); },
-      [&](Index c, Reader& r) { block(c) = get_matrix(r); });
+      group, clusters, [&](Index c, ByteWriter& w) { w.put_matrix(block(c)); },
+      [&](Index c, ByteReader& r) { block(c) = r.get_matrix<Eigen::MatrixXf>(); });
   return out;
 }
 
@@ -219,8 +177,8 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
           d = std::min(d, (f.row(sample[std::size_t(own[i])]) - f.row(sample[std::size_t(s0)])).cast<double>().squaredNorm());
         }
         share_vertices(
-            group, m, [&](Index s, Writer& w) { w.put(nearest[std::size_t(s)]); },
-            [&](Index s, Reader& r) { nearest[std::size_t(s)] = r.get<double>(); });
+            group, m, [&](Index s, ByteWriter& w) { w.put(nearest[std::size_t(s)]); },
+            [&](Index s, ByteReader& r) { nearest[std::size_t(s)] = r.get<double>(); });
       });
   const int k = static_cast<int>(seeds.size());
   Eigen::MatrixXf centres(k, f.cols());
@@ -242,8 +200,8 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
       next[std::size_t(v)] = best;
     }
     share_vertices(
-        group, n, [&](Index v, Writer& w) { w.put(next[std::size_t(v)]); },
-        [&](Index v, Reader& r) { next[std::size_t(v)] = r.get<int>(); });
+        group, n, [&](Index v, ByteWriter& w) { w.put(next[std::size_t(v)]); },
+        [&](Index v, ByteReader& r) { next[std::size_t(v)] = r.get<int>(); });
     const bool moved = next != assignment;
     assignment = std::move(next);
     if (!moved) break;
@@ -259,11 +217,11 @@ std::vector<int> kmeans(const FeatureMatrix& f, const Eigen::VectorXd& norms2, i
       if (counts[c] > 0 && owns(group, c)) centres.row(c) = (sums.row(c) / counts[c]).cast<float>();
     share_clusters(
         group, k,
-        [&](Index c, Writer& w) {
+        [&](Index c, ByteWriter& w) {
           const Eigen::VectorXf centre = centres.row(c).transpose();  // a row is strided
           w.put(centre.data(), std::size_t(centre.size()));
         },
-        [&](Index c, Reader& r) {
+        [&](Index c, ByteReader& r) {
           Eigen::VectorXf centre(centres.cols());
           r.get(centre.data(), std::size_t(centre.size()));
           centres.row(c) = centre.transpose();
@@ -281,8 +239,8 @@ class Alternation {
     norms2_.resize(f.rows());
     for (const Index v : mine_) norms2_[v] = f.row(v).cast<double>().squaredNorm();
     share_vertices(
-        group_, f.rows(), [&](Index v, Writer& w) { w.put(norms2_[v]); },
-        [&](Index v, Reader& r) { norms2_[v] = r.get<double>(); });
+        group_, f.rows(), [&](Index v, ByteWriter& w) { w.put(norms2_[v]); },
+        [&](Index v, ByteReader& r) { norms2_[v] = r.get<double>(); });
     const std::vector<int> start = kmeans(f, norms2_, o.clusters, o.seed, candidates_, multiply_adds_, group_);
     clusters_ = 1 + *std::max_element(start.begin(), start.end());
     assignment_.resize(start.size());
@@ -341,8 +299,8 @@ class Alternation {
       });
     errors.rethrow();
     share_vertices(
-        group_, f_.rows(), [&](Index v, Writer& w) { w.put(residual[std::size_t(v)]); },
-        [&](Index v, Reader& r) { residual[std::size_t(v)] = r.get<double>(); });
+        group_, f_.rows(), [&](Index v, ByteWriter& w) { w.put(residual[std::size_t(v)]); },
+        [&](Index v, ByteReader& r) { residual[std::size_t(v)] = r.get<double>(); });
     for (const double r : residual) out.residual2 += r;
     for (const std::vector<SliceTerm>& terms : terms_)
       for (const SliceTerm& t : terms) multiply_adds_ += std::uint64_t(f_.cols()) * std::uint64_t(t.coefficients.size());
@@ -390,8 +348,8 @@ class Alternation {
       });
     errors.rethrow();
     share_clusters(
-        group_, clusters_, [&](Index c, Writer& w) { put_matrix(w, bases[std::size_t(c)]); },
-        [&](Index c, Reader& r) { bases[std::size_t(c)] = get_matrix(r); });
+        group_, clusters_, [&](Index c, ByteWriter& w) { w.put_matrix(bases[std::size_t(c)]); },
+        [&](Index c, ByteReader& r) { bases[std::size_t(c)] = r.get_matrix<Eigen::MatrixXf>(); });
     return bases;
   }
 
@@ -427,7 +385,7 @@ class Alternation {
     errors.rethrow();
     share_vertices(
         group_, n,
-        [&](Index v, Writer& w) {
+        [&](Index v, ByteWriter& w) {
           w.put(residual[std::size_t(v)]);
           w.put(std::uint32_t(terms[std::size_t(v)].size()));
           for (const SliceTerm& t : terms[std::size_t(v)]) {
@@ -436,7 +394,7 @@ class Alternation {
             w.put(t.coefficients.data(), std::size_t(t.coefficients.size()));
           }
         },
-        [&](Index v, Reader& r) {
+        [&](Index v, ByteReader& r) {
           residual[std::size_t(v)] = r.get<double>();
           terms[std::size_t(v)].resize(r.get<std::uint32_t>());
           for (SliceTerm& t : terms[std::size_t(v)]) {
