@@ -3,6 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -62,6 +65,18 @@ Eigen::Map<const Eigen::MatrixXf> matrix_at(const char* at, std::size_t rows, st
 // of one chunk per process, process p's the p-th, gathered to process 0 and appended there
 // in order. compute(item, record) writes every byte of the record; prepare(begin, count)
 // runs before each chunk.
+// Tests fail a process other than 0 in the middle of a stage, as a lost node would:
+// BRT_TEST_KILL_PROCESS=K:N kills process K (SIGKILL: no message, no clean-up) once it has
+// computed its N-th chunk of the run.
+void kill_for_test(const ProcessGroup& group) {
+  static const char* setting = std::getenv("BRT_TEST_KILL_PROCESS");
+  static int computed = 0;
+  int process = -1, after = 0;
+  if (setting && std::sscanf(setting, "%d:%d", &process, &after) == 2 && process == group.index() &&
+      ++computed == after)
+    std::raise(SIGKILL);
+}
+
 template <typename Compute, typename Prepare>
 void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, const RecordLayout& layout,
                 const std::string& label, Compute compute, Prepare prepare) {
@@ -85,6 +100,7 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
         progress.advance();
       });
     errors.rethrow();
+    if (count > 0) kill_for_test(group);
     std::vector<std::vector<char>> chunks = group.gather(std::move(records));
     for (std::size_t p = 0; p < chunks.size(); ++p)
       if (!chunks[p].empty()) {

@@ -1,7 +1,7 @@
 // brt-compress-mpi transfer under mpirun, as a user runs it on several processes: the asset
 // equals brt-compress's value for value at 1, 2 and 3 processes (and the small bunny's BRT
 // images from them are the same bit for bit), a run interrupted on 2 resumes on 3 to the
-// same asset, a process with other settings stops the job naming itself, and commands other
+// same asset, a job whose process 2 is killed stops and resumes on 2, a process with other settings stops the job naming itself, and commands other
 // than transfer are refused on several processes.
 #include <gtest/gtest.h>
 
@@ -40,7 +40,7 @@ nlohmann::json sidecar(const std::string& asset) {
 }
 
 class TransferMpiCli : public testing::Test {
- protected:
+ public:
   test::TempDir dir;
   std::string transfer;
   void SetUp() override {
@@ -108,23 +108,43 @@ TEST_F(TransferMpiCli, EveryCodingIsTheOneProcessCodingOnThreeProcesses) {
   EXPECT_GT(sidecar(dir.path("three.brt"))["exchanged_bytes"]["compression"].get<std::uint64_t>(), 0u);
 }
 
-// Stopped by an interrupt on process 0 after 20 chunks (the lobe sample's 10, then in the
-// direct stage), the job
-// ends with the checkpoint kept; resumed on 3 processes it gives the uninterrupted asset.
-TEST_F(TransferMpiCli, ARunInterruptedOnTwoProcessesResumesOnThree) {
-  const test::CommandRun alone = test::compress(transfer + " -o " + dir.path("alone.brt"));
-  ASSERT_EQ(alone.exit_code, 0) << alone.output;
-  const std::string out = dir.path("r.brt");
-  const test::CommandRun stopped = mpirun(2, transfer + " -o " + out, "-x BRT_TEST_INTERRUPT_AFTER_CHUNKS=20");
+// A job stopped by a fault (`environment`) on `processes`, then resumed on `resumed_on`:
+// the stopped job writes no asset and keeps its checkpoint, and the resumed one writes
+// the uninterrupted asset. Returns both runs' output for the fault's own checks.
+std::pair<test::CommandRun, test::CommandRun> stop_and_resume(TransferMpiCli& t, int processes,
+                                                              const std::string& environment, int resumed_on) {
+  const test::CommandRun alone = test::compress(t.transfer + " -o " + t.dir.path("alone.brt"));
+  EXPECT_EQ(alone.exit_code, 0) << alone.output;
+  const std::string out = t.dir.path("stopped.brt");
+  const test::CommandRun stopped = mpirun(processes, t.transfer + " -o " + out, environment);
   EXPECT_NE(stopped.exit_code, 0) << stopped.output;
   EXPECT_FALSE(std::filesystem::exists(out));
-  ASSERT_TRUE(std::filesystem::exists(out + ".checkpoint/state.json")) << stopped.output;
-  const test::CommandRun resumed = mpirun(3, transfer + " -o " + out + " --resume");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_TRUE(std::filesystem::exists(out + ".checkpoint/state.json")) << stopped.output;
+  const test::CommandRun resumed = mpirun(resumed_on, t.transfer + " -o " + out + " --resume");
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  if (resumed.exit_code == 0) {
+    EXPECT_EQ(sidecar(out)["resumed"], true);
+    expect_same_payload(read_transfer_asset(t.dir.path("alone.brt")), read_transfer_asset(out));
+  }
+  return {stopped, resumed};
+}
+
+// Stopped by an interrupt on process 0 after 20 chunks (the lobe sample's 10, then in the
+// direct stage), the job ends with the checkpoint kept; resumed on 3 processes it gives the
+// uninterrupted asset.
+TEST_F(TransferMpiCli, ARunInterruptedOnTwoProcessesResumesOnThree) {
+  const auto [stopped, resumed] = stop_and_resume(*this, 2, "-x BRT_TEST_INTERRUPT_AFTER_CHUNKS=20", 3);
   // The lobe sample was complete: the resumed job traced none of it.
   EXPECT_NE(resumed.output.find("work of this run: sample 0 rays"), std::string::npos) << resumed.output;
-  EXPECT_EQ(sidecar(out)["resumed"], true);
-  expect_same_payload(read_transfer_asset(dir.path("alone.brt")), read_transfer_asset(out));
+}
+
+// Process 2 of 3 is killed in the middle of a stage (SIGKILL after its 3rd chunk, as a lost
+// node): the job stops rather than waiting for it, mpirun names the process and the signal,
+// and the checkpoint process 0 kept of the rounds before resumes on 2 processes.
+TEST_F(TransferMpiCli, AJobWithAKilledProcessStopsAndResumesOnTwo) {
+  const auto [killed, resumed] = stop_and_resume(*this, 3, "-x BRT_TEST_KILL_PROCESS=2:3", 2);
+  EXPECT_NE(killed.output.find("rank 2"), std::string::npos) << killed.output;
+  EXPECT_NE(killed.output.find("signal 9"), std::string::npos) << killed.output;
 }
 
 // Process 1 runs with another seed (mpirun's "A : B" form): the job stops, process 1 naming
