@@ -28,7 +28,7 @@
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
 #include "renderer/render/animation.h"
-#include "renderer/render/camera_rays.h"
+#include "renderer/render/frame_parts.h"
 #include "renderer/render/render_loop.h"
 
 namespace brt {
@@ -61,45 +61,6 @@ double per_frame(int frames, F frame) {
   return orbits[1];
 }
 
-// One frame of camera rays straight into Embree: coherent 8-ray packets, no filter
-// functions (a scene without plugins), no hit records. The traversal baseline.
-void plain_packets(RTCScene scene, const Camera& cam) {
-  const CameraRays camera(cam);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int y = 0; y < cam.height; ++y)
-    for (int x0 = 0; x0 < cam.width; x0 += 8) {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      alignas(32) RTCRayHit8 packet;
-      alignas(32) int valid[8];
-      for (int i = 0; i < 8; ++i) {
-        valid[i] = x0 + i < cam.width ? -1 : 0;
-        set_packet_ray(packet, i, camera.origin(), camera.direction(x0 + i + 0.5, y + 0.5), 1e30);
-      }
-      rtcIntersect8(valid, scene, &context, &packet);
-    }
-}
-
-// One frame of camera packets through the render scene: hit records, and on plugin
-// surfaces the occlusion filter (the VOTF), but no shading. The records are those of paths
-// that end at their hits, as a BRT frame's do (brt_shading's shade reads none of the
-// optional fields): the opaque scene's and the BRT scene's alike, so that their difference
-// is the VOTF.
-void host_packets(const RenderScene& geometry, const Camera& cam) {
-  const CameraRays camera(cam);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int y = 0; y < cam.height; ++y)
-    for (int x0 = 0; x0 < cam.width; x0 += 8) {
-      Vec3 d[8];
-      bool found[8];
-      SurfaceHit hits[8];
-      const int lanes = std::min(8, cam.width - x0);
-      for (int i = 0; i < lanes; ++i) d[i] = camera.direction(x0 + i + 0.5, y + 0.5);
-      geometry.intersect_camera_packet(camera.origin(), d, lanes, found, hits, true);
-    }
-}
-
 struct Rendering {
   Scene scene;
   std::unique_ptr<RenderScene> geometry;
@@ -118,13 +79,6 @@ std::unique_ptr<Rendering> prepare(Scene scene) {
   return r;
 }
 
-// The scene with its bi-scale materials made plain surfaces: the same macro meshes, no plugins.
-Scene opaque(Scene scene) {
-  for (Material& m : scene.materials)
-    if (m.kind == Material::Kind::bi_scale) m.kind = Material::Kind::surface;
-  return scene;
-}
-
 void host_alone(int frames) {
   Scene scene = load_scene(BRT_SOURCE_DIR "/scenes/bunny_sky.json");
   scene.camera.width = scene.camera.height = 512;
@@ -136,7 +90,7 @@ void host_alone(int frames) {
     renderer.render(context, orbited(r->scene.camera, 360.0 * k / frames), {1, 0, 0});
   });
   const double plain = per_frame(
-      frames, [&](int k) { plain_packets(r->geometry->embree_scene(), orbited(r->scene.camera, 360.0 * k / frames)); });
+      frames, [&](int k) { plain_camera_packets(r->geometry->embree_scene(), orbited(r->scene.camera, 360.0 * k / frames)); });
   std::printf(
       "host alone (scenes/bunny_sky.json, 512², 1 spp, max_depth 1): frame %.2f ms, plain Embree packets "
       "%.2f ms: the host adds %.2f ms\n",
@@ -164,14 +118,14 @@ void run(const std::string& path, const BrtModeAssets& assets, const std::vector
   Scene aa_scene = loaded;
   use_brt_plugin(aa_scene, aa_assets);
   auto aa = prepare(aa_scene);
-  const auto solid = prepare(opaque(loaded));
+  const auto solid = prepare(opaque_twin(loaded));
 
   auto orbit = [&](int k) { return orbited(cam, 360.0 * k / frames); };
   FrameRenderer renderer;
   const PathContext brt_context = brt->context(), aa_context = aa->context();
-  const double plain = per_frame(frames, [&](int k) { plain_packets(solid->geometry->embree_scene(), orbit(k)); });
-  const double records = per_frame(frames, [&](int k) { host_packets(*solid->geometry, orbit(k)); });
-  const double votf = per_frame(frames, [&](int k) { host_packets(*brt->geometry, orbit(k)); });
+  const double plain = per_frame(frames, [&](int k) { plain_camera_packets(solid->geometry->embree_scene(), orbit(k)); });
+  const double records = per_frame(frames, [&](int k) { host_camera_packets(*solid->geometry, orbit(k)); });
+  const double votf = per_frame(frames, [&](int k) { host_camera_packets(*brt->geometry, orbit(k)); });
   const double frame = per_frame(frames, [&](int k) { renderer.render(brt_context, orbit(k), {1, 0, 0}); });
   const double frame_aa = per_frame(frames, [&](int k) { renderer.render(aa_context, orbit(k), {1, 0, 0}); });
   int turn = 0;  // every call a new rotation (the warm-up's included): each one relights

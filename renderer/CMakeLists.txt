@@ -13,6 +13,7 @@ add_library(brt_renderer STATIC
   render/pixel_ids.cpp
   compare/reference_errors.cpp
   render/render_loop.cpp
+  render/frame_parts.cpp
   render/animation.cpp)
 target_include_directories(brt_renderer PUBLIC ${PROJECT_SOURCE_DIR}/plugin/include)
 target_link_libraries(brt_renderer PUBLIC brt_scene nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

@@ -41,6 +41,7 @@ struct Options {
   std::vector<std::string> plugin_path;
   brt::BrtModeAssets brt;
   double rotate_y = 0, orbit = 0, light_orbit = 0;
+  std::vector<double> eye, look_at;  // the scene camera's, replaced (brt-view's saved frames give them)
   int frames = 1;
   int spp = 16, threads = 0;
   double time_limit = 0, memory_limit = 0;
@@ -96,19 +97,6 @@ Frames render_frames(const Options& o, const brt::Scene& scene, const brt::Rende
                out.fps, 1e3 * total / o.frames,
                1e3 * std::accumulate(out.frame_seconds.begin(), out.frame_seconds.end(), 0.0) / o.frames);
   return out;
-}
-
-// The image with the object each pixel's centre ray meets and its distance as channels
-// `object_id` and `Z`, the objects' names in the attribute brt:objects: a later render
-// given this one as --reference reports its errors per region.
-void write_image_with_ids(const brt::Image& image, const brt::RenderScene& geometry, const brt::Scene& scene,
-                          const std::string& path) {
-  brt::PixelIds ids = brt::pixel_ids(geometry, scene.camera);
-  nlohmann::json names = nlohmann::json::array();
-  for (const brt::SceneObject& object : scene.objects) names.push_back(object.name);
-  brt::write_image(image, path,
-                   {{brt::kObjectIdChannel, std::move(ids.object)}, {brt::kDepthChannel, std::move(ids.depth)}},
-                   {{brt::kObjectsAttribute, names.dump()}});
 }
 
 // A number of the error JSON as printed ("inf" and "nan" come as strings).
@@ -195,6 +183,10 @@ int run(const Options& o) {
   brt::check_memory(pixels * (60 + (o.spp > 1 ? 48 : 0)),
                     fmt::format("{}: the frame of {}x{} pixels", o.scene, camera.width, camera.height));
   brt::Scene scene = brt::build_scene(description);
+  if (!o.eye.empty()) scene.camera.eye = {o.eye[0], o.eye[1], o.eye[2]};
+  if (!o.look_at.empty()) scene.camera.look_at = {o.look_at[0], o.look_at[1], o.look_at[2]};
+  if (!(brt::length(scene.camera.eye - scene.camera.look_at) > 0))
+    throw brt::Error("--eye and --look-at: the camera's eye is its look_at point (no view direction)");
   const brt::ReferenceImages references =
       brt::read_references(o.references, description.camera.width, description.camera.height);
   const brt::Image versus =
@@ -233,7 +225,7 @@ int run(const Options& o) {
 
   // The image, its preview, sidecar, error image and variance appear together or not at all.
   brt::OutputGroup files;
-  write_image_with_ids(result.mean, geometry, scene, files.add(o.output));
+  brt::write_image_with_ids(result.mean, geometry, scene, scene.camera, files.add(o.output));
   const double exposure = o.exposure == "auto" ? brt::auto_exposure(result.mean) : std::stod(o.exposure);
   brt::write_preview(result.mean, files.add(preview), exposure);
   if (!o.variance.empty()) brt::write_image(result.variance, files.add(o.variance));
@@ -243,6 +235,10 @@ int run(const Options& o) {
                           {"scene", o.scene},
                           {"output", o.output},
                           {"resolution", {scene.camera.width, scene.camera.height}},
+                          {"camera",
+                           {{"eye", {scene.camera.eye.x, scene.camera.eye.y, scene.camera.eye.z}},
+                            {"look_at", {scene.camera.look_at.x, scene.camera.look_at.y, scene.camera.look_at.z}}}},
+                          {"rotate_y", o.rotate_y},
                           {"samples_per_pixel", result.spp},
                           {"seed", o.seed},
                           {"mode", mode},
@@ -346,6 +342,9 @@ int main(int argc, char** argv) {
                  "degrees the environment (and in brt mode its lighting asset) is turned about +y, on top of the "
                  "scene's rotation: relighting without a new precompute")
       ->capture_default_str();
+  app.add_option("--eye", o.eye, "X Y Z: the camera's eye instead of the scene's (its look_at, up and fov stay)")
+      ->expected(3);
+  app.add_option("--look-at", o.look_at, "X Y Z: the point the camera looks at instead of the scene's")->expected(3);
   app.add_option("--frames", o.frames,
                  "render N frames (timed, frames per second printed); the outputs are the last frame's")
       ->check(CLI::Range(1, 100000))

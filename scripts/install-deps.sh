@@ -16,6 +16,8 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   # brt-compress-mpi: the transfer on the processes of an MPI job, and its tests
   openmpi-bin libopenmpi-dev
+  # brt-view: its window and controls, and its headless tests (Xvfb, Mesa's software OpenGL)
+  libglfw3-dev libimgui-dev libopengl-dev libgl-dev xvfb xauth libgl1-mesa-dri
   # brt-report: its plots, its config schema check, reading images (OIIO's Python module),
   # the grids' captions, and the test that opens index.html
   python3 python3-matplotlib python3-jsonschema python3-openimageio fonts-dejavu-core chromium

@@ -186,3 +186,24 @@ if(TARGET brt-compress-mpi)
   set_tests_properties(Report.TheTransferRunsThroughTheConfigsMpiLauncher PROPERTIES ENVIRONMENT
     "${REPORT_TEST_ENVIRONMENT};BRT_COMPRESS_MPI=$<TARGET_FILE:brt-compress-mpi>")
 endif()
+
+# brt-view (built when GLFW and Dear ImGui are there): its camera moves and script reader,
+# and headless sessions under Xvfb with Mesa's software OpenGL (xvfb, libgl1-mesa-dri).
+if(TARGET brt-view)
+  add_executable(brt_viewer_tests viewer/view_state_test.cpp)
+  target_link_libraries(brt_viewer_tests PRIVATE brt_test_support brt_viewer)
+  gtest_discover_tests(brt_viewer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
+  find_program(XVFB_RUN xvfb-run)
+  if(NOT XVFB_RUN)
+    message(FATAL_ERROR "brt-view is built but xvfb-run is missing for its tests: apt-get install xvfb libgl1-mesa-dri "
+      "(scripts/install-deps.sh)")
+  endif()
+  add_executable(brt_viewer_cli_tests cli/viewer_cli_test.cpp)
+  target_link_libraries(brt_viewer_cli_tests PRIVATE brt_test_support)
+  target_compile_definitions(brt_viewer_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
+    BRT_RENDER="$<TARGET_FILE:brt-render>" BRT_VIEW="$<TARGET_FILE:brt-view>" XVFB_RUN="${XVFB_RUN}"
+    BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(brt_viewer_cli_tests brt-compress brt-render brt-view brt_shading)
+  gtest_discover_tests(brt_viewer_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+endif()

@@ -22,9 +22,9 @@ bool is_srgb_encoded(const OIIO::ImageSpec& spec) {
   return space == "sRGB" || space.empty();
 }
 
-float linear_to_srgb(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; }
-
 }  // namespace
+
+float linear_to_srgb(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; }
 
 Image read_image(const std::string& path) {
   check_input_file(path);

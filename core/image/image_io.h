@@ -40,6 +40,8 @@ void check_image_format(const std::string& path);
 
 // An 8-bit sRGB preview (PNG, JPEG, ...): linear values times `exposure`, clamped to [0, 1].
 void write_preview(const Image& image, const std::string& path, double exposure);
+// The sRGB encoding of a linear value in [0, 1] (the preview's bytes are 255 times it, rounded).
+float linear_to_srgb(float v);
 
 // The exposure that maps the log-average luminance to middle grey 0.18 (Reinhard's key);
 // 1 for a black image.

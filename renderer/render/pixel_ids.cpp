@@ -1,7 +1,11 @@
 #include "renderer/render/pixel_ids.h"
 
+#include <nlohmann/json.hpp>
+
 #include <limits>
 
+#include "core/image/image_io.h"
+#include "renderer/compare/reference_errors.h"
 #include "renderer/render/camera_rays.h"
 
 namespace brt {
@@ -23,6 +27,15 @@ PixelIds pixel_ids(const RenderScene& geometry, const Camera& camera) {
     }
   }
   return out;
+}
+
+void write_image_with_ids(const Image& image, const RenderScene& geometry, const Scene& scene, const Camera& camera,
+                          const std::string& path) {
+  PixelIds ids = pixel_ids(geometry, camera);
+  nlohmann::json names = nlohmann::json::array();
+  for (const SceneObject& object : scene.objects) names.push_back(object.name);
+  write_image(image, path, {{kObjectIdChannel, std::move(ids.object)}, {kDepthChannel, std::move(ids.depth)}},
+              {{kObjectsAttribute, names.dump()}});
 }
 
 }  // namespace brt

@@ -12,6 +12,16 @@ for f in bin/brt-compress bin/brt-render bin/brt-report lib/brt/python/brt_repor
          lib/brt/brt_shading.so include/brt/shading_plugin.h lib/cmake/brt/brtConfig.cmake; do
   [[ -e "$work/prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
+# The optional programs, where this build has them.
+for f in brt-compress-mpi brt-view; do
+  if [[ -e "$build/compressor/$f" || -e "$build/viewer/$f" ]]; then
+    [[ -e "$work/prefix/bin/$f" ]] || { echo "not installed: bin/$f"; exit 1; }
+  fi
+done
+# The installed brt-view runs (its libraries found).
+if [[ -e "$work/prefix/bin/brt-view" ]]; then
+  "$work/prefix/bin/brt-view" --version | grep -q "^brt-view "
+fi
 # The installed brt-report finds its package and the installed tools beside it.
 if ! env -u BRT_COMPRESS -u BRT_RENDER "$work/prefix/bin/brt-report" run /nonexistent.json -o "$work/r" 2> "$work/report.log"; then
   grep -q "/nonexistent.json: cannot read" "$work/report.log" || { cat "$work/report.log"; exit 1; }

@@ -1,0 +1,72 @@
+#include "renderer/render/frame_parts.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/trace/embree_device.h"
+#include "renderer/render/camera_rays.h"
+
+namespace brt {
+namespace {
+
+template <typename F>
+double median_of_three(F work) {
+  double t[3];
+  for (double& seconds : t) {
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  std::sort(t, t + 3);
+  return t[1];
+}
+
+}  // namespace
+
+Scene opaque_twin(Scene scene) {
+  for (Material& m : scene.materials)
+    if (m.kind == Material::Kind::bi_scale) m.kind = Material::Kind::surface;
+  return scene;
+}
+
+void plain_camera_packets(RTCScene scene, const Camera& cam) {
+  const CameraRays camera(cam);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int y = 0; y < cam.height; ++y)
+    for (int x0 = 0; x0 < cam.width; x0 += 8) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      alignas(32) RTCRayHit8 packet;
+      alignas(32) int valid[8];
+      for (int i = 0; i < 8; ++i) {
+        valid[i] = x0 + i < cam.width ? -1 : 0;
+        set_packet_ray(packet, i, camera.origin(), camera.direction(x0 + i + 0.5, y + 0.5), 1e30);
+      }
+      rtcIntersect8(valid, scene, &context, &packet);
+    }
+}
+
+void host_camera_packets(const RenderScene& geometry, const Camera& cam) {
+  const CameraRays camera(cam);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int y = 0; y < cam.height; ++y)
+    for (int x0 = 0; x0 < cam.width; x0 += 8) {
+      Vec3 d[8];
+      bool found[8];
+      SurfaceHit hits[8];
+      const int lanes = std::min(8, cam.width - x0);
+      for (int i = 0; i < lanes; ++i) d[i] = camera.direction(x0 + i + 0.5, y + 0.5);
+      geometry.intersect_camera_packet(camera.origin(), d, lanes, found, hits, true);
+    }
+}
+
+FrameParts time_frame_parts(const RenderScene& opaque, const RenderScene& brt, const Camera& camera) {
+  FrameParts p;
+  p.traversal = median_of_three([&] { plain_camera_packets(opaque.embree_scene(), camera); });
+  p.records = median_of_three([&] { host_camera_packets(opaque, camera); }) - p.traversal;
+  p.votf = median_of_three([&] { host_camera_packets(brt, camera); }) - p.traversal - p.records;
+  return p;
+}
+
+}  // namespace brt
