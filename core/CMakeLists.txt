@@ -47,12 +47,14 @@ add_library(brt_image STATIC
 target_link_libraries(brt_image PUBLIC brt_core PRIVATE OpenImageIO::OpenImageIO)
 
 # brt_trace: geometry and ray tracing shared by the renderer and the meso-structure
-# simulator (Embree, OpenVDB, tinyobjloader). The plugin does not link it.
+# simulator (Embree, OpenVDB, tinyobjloader, Open Asset Import). The plugin does not link it.
 add_library(brt_trace STATIC
   geometry/triangle_mesh.cpp
   geometry/obj_loader.cpp
   geometry/obj_writer.cpp
   geometry/ply_loader.cpp
+  geometry/assimp_loader.cpp
+  geometry/mesh_io.cpp
   geometry/displacement.cpp
   geometry/vdb_mesh.cpp
   geometry/procedural_meshes.cpp
@@ -62,7 +64,7 @@ add_library(brt_trace STATIC
   trace/embree_device.cpp)
 target_link_libraries(brt_trace
   PUBLIC brt_core brt_image embree
-  PRIVATE OpenVDB::openvdb tinyobjloader::tinyobjloader ZLIB::ZLIB)
+  PRIVATE OpenVDB::openvdb tinyobjloader::tinyobjloader assimp::assimp ZLIB::ZLIB)
 
 # brt_scene: the scene model below both programs: a scene file described (parsed, checked,
 # its paths resolved and its inputs listed) and built (meshes read, displaced, transformed;

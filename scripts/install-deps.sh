@@ -11,6 +11,8 @@ PACKAGES=(
   libcli11-dev libfmt-dev nlohmann-json3-dev zlib1g-dev
   # ray tracing, meso-structure level sets and meshes
   libembree-dev libopenvdb-dev libboost-iostreams-dev libtinyobjloader-dev
+  # meshes in glTF, FBX, STL and COLLADA
+  libassimp-dev
   # Loop subdivision of macro meshes; spherical triangulation of direction sets
   libosd-dev libqhull-dev
   libgtest-dev libbenchmark-dev

@@ -11,7 +11,7 @@ set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # brt_trace, tests/scene: brt_scene, tests/compressor, tests/renderer), plus the command
 # lines' end-to-end tests (tests/cli) and the report's (tests/report).
 add_library(brt_test_support STATIC support/test_main.cpp support/quadrature.cpp support/temp_dir.cpp
-  support/synthetic_tensor.cpp support/run_command.cpp support/dfmf_file.cpp support/mesh_files.cpp)
+  support/synthetic_tensor.cpp support/run_command.cpp support/dfmf_file.cpp support/mesh_files.cpp support/gltf_files.cpp)
 target_include_directories(brt_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brt_test_support PUBLIC brt_core brt_image GTest::gtest)
 
@@ -73,8 +73,9 @@ add_subdirectory(plugins)
 add_executable(brt_trace_tests
   trace/bsdf_test.cpp
   trace/geometry_test.cpp
+  trace/mesh_import_test.cpp
   trace/shell_mapping_test.cpp)
-target_link_libraries(brt_trace_tests PRIVATE brt_test_support brt_trace OpenVDB::openvdb)
+target_link_libraries(brt_trace_tests PRIVATE brt_test_support brt_trace OpenVDB::openvdb assimp::assimp)
 gtest_discover_tests(brt_trace_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_renderer_tests

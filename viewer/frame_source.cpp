@@ -30,7 +30,9 @@ bool has_bi_scale(const SceneDescription& d) {
   return false;
 }
 
-int variant_key(const ViewState& s) { return (s.mode == ViewMode::path ? 4 : 0) + (s.votf ? 2 : 0) + (s.visibility_aa ? 1 : 0); }
+int variant_key(const ViewState& s) {
+  return (s.mode == ViewMode::path ? 4 : 0) + (s.votf ? 2 : 0) + (s.visibility_aa ? 1 : 0);
+}
 
 // Exactly as printed, a number brt-render reads back to the same double.
 std::string exact(double v) { return fmt::format("{:.17g}", v); }
@@ -52,16 +54,19 @@ struct FrameSource::Variant {
   int frames = 0;
 };
 
-FrameSource::FrameSource(ViewerInputs inputs) : inputs_(std::move(inputs)), description_(describe_scene(inputs_.scene)) {
+FrameSource::FrameSource(ViewerInputs inputs)
+    : inputs_(std::move(inputs)), description_(describe_scene(inputs_.scene)) {
   if (!has_bi_scale(description_))
-    throw Error(inputs_.scene + ": brt-view shows scenes with bi_scale materials (BRT and bi-scale path tracing); "
-                                "render others with brt-render");
+    throw Error(inputs_.scene +
+                ": brt-view shows scenes with bi_scale materials (BRT and bi-scale path tracing); "
+                "render others with brt-render");
   if (inputs_.brt.transfer.empty()) inputs_.brt.transfer = description_.brt_transfer;
   if (inputs_.brt.lighting.empty()) inputs_.brt.lighting = description_.brt_lighting;
   if (inputs_.brt.transfer.empty() || inputs_.brt.lighting.empty())
-    throw Error(fmt::format("{}: BRT frames need a transfer (brt-compress transfer) and a lighting asset (brt-compress "
-                            "light): give --transfer and --lighting, or the scene's \"brt\" key",
-                            inputs_.scene));
+    throw Error(
+        fmt::format("{}: BRT frames need a transfer (brt-compress transfer) and a lighting asset (brt-compress "
+                    "light): give --transfer and --lighting, or the scene's \"brt\" key",
+                    inputs_.scene));
 }
 
 FrameSource::~FrameSource() = default;
@@ -139,16 +144,19 @@ void FrameSource::save(const std::string& name, double exposure) const {
   const Camera& c = v.camera;
   std::vector<std::string> command = {"brt-render", absolute(inputs_.scene), "--mode", brt ? "brt" : "path"};
   if (brt) {
-    command.insert(command.end(), {"--transfer", absolute(inputs_.brt.transfer), "--lighting", absolute(inputs_.brt.lighting)});
+    command.insert(command.end(),
+                   {"--transfer", absolute(inputs_.brt.transfer), "--lighting", absolute(inputs_.brt.lighting)});
     if (!inputs_.brt.indirect_transfer.empty())
       command.insert(command.end(), {"--indirect-transfer", absolute(inputs_.brt.indirect_transfer)});
-    if (inputs_.brt.sharp_lights > 0) command.insert(command.end(), {"--sharp-lights", std::to_string(inputs_.brt.sharp_lights)});
+    if (inputs_.brt.sharp_lights > 0)
+      command.insert(command.end(), {"--sharp-lights", std::to_string(inputs_.brt.sharp_lights)});
     if (shown_.visibility_aa) command.push_back("--visibility-aa");
   }
   if (!shown_.votf) command.push_back("--no-votf");
-  command.insert(command.end(), {"--spp", std::to_string(shown_spp_), "--eye", exact(c.eye.x), exact(c.eye.y),
-                                 exact(c.eye.z), "--look-at", exact(c.look_at.x), exact(c.look_at.y), exact(c.look_at.z),
-                                 "--rotate-y", exact(shown_.turn_degrees), "--exposure", exact(exposure), "-o", absolute(exr)});
+  command.insert(command.end(),
+                 {"--spp", std::to_string(shown_spp_), "--eye", exact(c.eye.x), exact(c.eye.y), exact(c.eye.z),
+                  "--look-at", exact(c.look_at.x), exact(c.look_at.y), exact(c.look_at.z), "--rotate-y",
+                  exact(shown_.turn_degrees), "--exposure", exact(exposure), "-o", absolute(exr)});
   const nlohmann::json facts = {
       {"tool_version", std::string("brt-view ") + BRT_VERSION},
       {"scene", inputs_.scene},

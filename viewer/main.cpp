@@ -4,8 +4,8 @@
 // writes them, with the brt-render command that renders the same image.
 #include <omp.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 
@@ -47,10 +47,13 @@ int main(int argc, char** argv) {
   bool no_votf = false, visibility_aa = false;
   double exposure = 0;
   int threads = 0;
-  app.add_option("scene", inputs.scene, "scene file (JSON) with bi_scale materials")->required()->check(CLI::ExistingFile);
+  app.add_option("scene", inputs.scene, "scene file (JSON) with bi_scale materials")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--transfer", inputs.brt.transfer, "the scene's transfer asset (default: the scene's \"brt\" key)")
       ->check(CLI::ExistingFile);
-  app.add_option("--lighting", inputs.brt.lighting, "the environment's SRBF lighting asset (default: the scene's \"brt\" key)")
+  app.add_option("--lighting", inputs.brt.lighting,
+                 "the environment's SRBF lighting asset (default: the scene's \"brt\" key)")
       ->check(CLI::ExistingFile);
   app.add_option("--sharp-lights", inputs.brt.sharp_lights, "as brt-render's: sharp lights shaded with traced shadows")
       ->check(CLI::Range(0, 64))
@@ -72,7 +75,8 @@ int main(int argc, char** argv) {
                  "aa on|off, mode brt|path, exposure X, frames N, save NAME, quit), applied one per frame; the "
                  "viewer closes at its end")
       ->check(CLI::ExistingFile);
-  app.add_option("--save-prefix", session.save_prefix, "the S key's frames: PREFIX000, PREFIX001, ...")->capture_default_str();
+  app.add_option("--save-prefix", session.save_prefix, "the S key's frames: PREFIX000, PREFIX001, ...")
+      ->capture_default_str();
   app.add_option("--plugin-path", inputs.plugin_path, "folder to look for NAME.so plugins in (repeatable)");
   app.add_option("--threads", threads, "render threads (default: all cores)")->check(CLI::Range(1, 1024));
   app.set_version_flag("--version", std::string("brt-view ") + BRT_VERSION);

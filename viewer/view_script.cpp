@@ -46,7 +46,8 @@ std::string known_words() {
 
 ViewEvent parse_line(const std::string& word, std::istringstream& rest, const std::string& where) {
   const auto found = grammar().find(word);
-  if (found == grammar().end()) throw Error(fmt::format("{}: unknown event '{}' (expected one of {})", where, word, known_words()));
+  if (found == grammar().end())
+    throw Error(fmt::format("{}: unknown event '{}' (expected one of {})", where, word, known_words()));
   const Grammar& g = found->second;
   ViewEvent e;
   e.kind = g.kind;
@@ -64,7 +65,8 @@ ViewEvent parse_line(const std::string& word, std::istringstream& rest, const st
   for (int i = 0; i < g.numbers; ++i)
     if (!(rest >> *numbers[i]) || !std::isfinite(*numbers[i])) throw fail();
   std::string extra;
-  if (rest >> extra) throw Error(fmt::format("{}: '{}' expects {}; '{}' is one word too many", where, word, g.meaning, extra));
+  if (rest >> extra)
+    throw Error(fmt::format("{}: '{}' expects {}; '{}' is one word too many", where, word, g.meaning, extra));
   const bool positive = g.kind == Kind::dolly || g.kind == Kind::exposure;
   if ((positive && !(e.a > 0)) || (g.kind == Kind::frames && !(e.a >= 1 && e.a == std::floor(e.a) && e.a <= 1e6)))
     throw fail();

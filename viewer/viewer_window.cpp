@@ -4,10 +4,10 @@
 #define GL_GLEXT_PROTOTYPES  // libOpenGL exports the core functions: no loader needed for the few used here
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <fmt/format.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
@@ -38,7 +38,8 @@ class Window {
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     if ((!display || !*display) && (!wayland || !*wayland))
       throw Error("no display: DISPLAY is not set (run brt-view on a desktop, over ssh -X, or under xvfb-run)");
-    if (!glfwInit()) throw Error(fmt::format("cannot open the display '{}': {}", display ? display : "", glfw_message()));
+    if (!glfwInit())
+      throw Error(fmt::format("cannot open the display '{}': {}", display ? display : "", glfw_message()));
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -152,8 +153,10 @@ bool apply_hands(GLFWwindow* w, Hands& hands, ViewState& state, int height) {
   glfwGetCursorPos(w, &x, &y);
   const bool left = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS,
              right = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
-  const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS,
-             ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+  const bool shift =
+                 glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS,
+             ctrl = glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
+                    glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
   if ((left || right) && !io.WantCaptureMouse) {
     if (hands.dragging) {
       const double dx = x - hands.last_x, dy = y - hands.last_y;
@@ -225,15 +228,34 @@ void controls(ViewState& state, const ViewFrame& frame, double fps, double prese
 void apply_event(const ViewEvent& e, ViewState& state) {
   using Kind = ViewEvent::Kind;
   switch (e.kind) {
-    case Kind::orbit: orbit(state.camera, e.a, e.b); break;
-    case Kind::pan: pan(state.camera, e.a, e.b); break;
-    case Kind::dolly: dolly(state.camera, e.a); break;
-    case Kind::turn: state.turn_degrees += e.a; break;
-    case Kind::votf: state.votf = e.on; break;
-    case Kind::aa: state.visibility_aa = e.on; break;
-    case Kind::mode: state.mode = e.on ? ViewMode::path : ViewMode::brt; break;
-    case Kind::exposure: state.exposure = e.a; break;
-    case Kind::frames: case Kind::save: case Kind::quit: break;
+    case Kind::orbit:
+      orbit(state.camera, e.a, e.b);
+      break;
+    case Kind::pan:
+      pan(state.camera, e.a, e.b);
+      break;
+    case Kind::dolly:
+      dolly(state.camera, e.a);
+      break;
+    case Kind::turn:
+      state.turn_degrees += e.a;
+      break;
+    case Kind::votf:
+      state.votf = e.on;
+      break;
+    case Kind::aa:
+      state.visibility_aa = e.on;
+      break;
+    case Kind::mode:
+      state.mode = e.on ? ViewMode::path : ViewMode::brt;
+      break;
+    case Kind::exposure:
+      state.exposure = e.a;
+      break;
+    case Kind::frames:
+    case Kind::save:
+    case Kind::quit:
+      break;
   }
 }
 
@@ -291,7 +313,8 @@ SessionTimes run_viewer(FrameSource& frames, const ViewerSession& session) {
       const ViewEvent& e = session.script[next_event++];
       apply_event(e, state);
       if (e.kind == ViewEvent::Kind::frames) frames_left = int(e.a) - 1;
-      if (e.kind == ViewEvent::Kind::save) frames.save(e.name, state.exposure), fmt::print("brt-view: saved {}.exr\n", e.name);
+      if (e.kind == ViewEvent::Kind::save)
+        frames.save(e.name, state.exposure), fmt::print("brt-view: saved {}.exr\n", e.name);
       if (e.kind == ViewEvent::Kind::quit) quit = true;
       if (e.kind == ViewEvent::Kind::exposure) window.upload(*frame.image, state.exposure);
     } else if (session.scripted) {

@@ -12,9 +12,9 @@
 namespace brt {
 
 struct ViewerSession {
-  ViewState start;                  // the first view
-  std::vector<ViewEvent> script;    // applied one per frame; empty: interactive
-  bool scripted = false;            // --script given (quits at its end even without `quit`)
+  ViewState start;                        // the first view
+  std::vector<ViewEvent> script;          // applied one per frame; empty: interactive
+  bool scripted = false;                  // --script given (quits at its end even without `quit`)
   std::string save_prefix = "brt-view-";  // the S key's frames: PREFIX000, PREFIX001, ...
 };
 

@@ -36,7 +36,7 @@ namespace {
 struct MeshArgs {
   std::string input, output, procedural, charts;
   std::vector<std::string> regions;  // --regions AXIS VALUE BELOW ABOVE
-  int subdivide = 0, plane_quads = 16;
+  int subdivide = 0, plane_quads = 16, uv_set = 0;
   double max_chart_angle = 40, plane_size = 10, plane_fine = 0;
 };
 
@@ -104,7 +104,7 @@ void check_mesh_memory(double triangles, int levels, const std::string& source) 
 
 // The mesh to prepare, and its MTL materials (which name its material regions) if it has any.
 TriangleMesh input_mesh(const MeshArgs& a, std::string& source, std::vector<MtlMaterial>& mtl) {
-  if (a.input.empty() == a.procedural.empty()) throw Error("give exactly one of IN (.obj or .ply) and --procedural");
+  if (a.input.empty() == a.procedural.empty()) throw Error(fmt::format("give exactly one of IN ({}) and --procedural", mesh_extensions()));
   if (a.procedural == "cloth") {
     // One chart: the sheet flattened conformally (its uvs from the undraped sheet stretch
     // where the drape is not isometric).
@@ -128,7 +128,7 @@ TriangleMesh input_mesh(const MeshArgs& a, std::string& source, std::vector<MtlM
   }
   check_input_file(a.input);
   source = a.input;
-  LoadedMesh loaded = load_mesh(a.input);
+  LoadedMesh loaded = load_mesh(a.input, a.uv_set);
   check_mesh(loaded.mesh, a.input);
   mtl = std::move(loaded.mtl);
   return std::move(loaded.mesh);
@@ -186,6 +186,7 @@ void run_mesh(const MeshArgs& a, const Invocation& invocation) {
   std::vector<std::string> inputs;
   if (!a.input.empty()) {
     inputs = obj_material_libraries(a.input);
+    if (std::filesystem::path(a.input).extension() == ".gltf") inputs = gltf_buffer_files(a.input);
     inputs.push_back(a.input);
   }
   check_output_paths(inputs, {a.output, sidecar_path(a.output), mtl_path});
@@ -253,7 +254,12 @@ Command add_mesh_command(CLI::App& parent, const Invocation& invocation) {
   CLI::App* app = parent.add_subcommand(
       "mesh", "prepare a macro mesh for bi-scale materials: subdivision, world-length uvs, normals (OBJ)");
   auto a = std::make_shared<MeshArgs>();
-  app->add_option("IN", a->input, "input mesh (.obj or .ply)");
+  app->add_option("IN", a->input,
+                  "input mesh: .obj (with .mtl), .ply, or through Open Asset Import .gltf/.glb, .fbx, .stl, .dae (its "
+                  "meshes in world space, each face keeping its material's name)");
+  app->add_option("--uv-set", a->uv_set, "which of IN's uv sets becomes the mesh's uvs (glTF, FBX, COLLADA)")
+      ->check(CLI::Range(0, 7))
+      ->capture_default_str();
   app->add_option("--procedural", a->procedural, "generated mesh instead of IN: cloth (draped sheet) or plane")
       ->check(CLI::IsMember({"cloth", "plane"}));
   app->add_option("-o,--output", a->output, "output mesh (.obj)")->required();

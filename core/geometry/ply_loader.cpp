@@ -208,12 +208,4 @@ TriangleMesh load_ply(const std::string& path) {
   return mesh;
 }
 
-LoadedMesh load_mesh(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".obj") return load_obj(path);
-  if (ext == ".ply") return {load_ply(path), {}};
-  throw Error(path + ": unknown mesh format (expected .obj or .ply)");
-}
-
 }  // namespace brt

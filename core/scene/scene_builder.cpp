@@ -67,7 +67,7 @@ class Builder {
     if (o.meso) {
       build_meso(o, object);
     } else {
-      LoadedMesh loaded = load_mesh(o.mesh);
+      LoadedMesh loaded = load_mesh(o.mesh, o.uv_set);
       object.mesh = std::move(loaded.mesh);
       mtl = std::move(loaded.mtl);
       if (o.smooth_normals) compute_vertex_normals(object.mesh);

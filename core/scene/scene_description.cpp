@@ -160,6 +160,10 @@ class Describer {
       add_input(f, "mesh", o.mesh);
       for (const std::string& mtl : obj_material_libraries(o.mesh))
         if (fs::is_regular_file(mtl)) add_input(f, "mesh", mtl, ": MTL");
+      if (fs::path(o.mesh).extension() == ".gltf")
+        for (const std::string& buffer : gltf_buffer_files(o.mesh)) add_input(f, "mesh", buffer, ": glTF buffer");
+      o.uv_set = f.integer("uv_set", 0);
+      if (o.uv_set < 0 || o.uv_set > 7) f.fail("uv_set", "expected a uv set index in [0, 7]");
       o.smooth_normals = f.boolean("smooth_normals", false);
       if (f.has("displacement")) o.displacement = read_displacement(f.object("displacement"));
     } else {

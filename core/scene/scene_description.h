@@ -18,6 +18,7 @@ struct ObjectDescription {
   std::string key;   // "objects[2]": where in the file, for messages
   std::string name;  // unique in the scene
   std::string mesh;  // a mesh file (resolved); empty for a meso object
+  int uv_set = 0;    // which of the mesh file's uv sets (glTF, FBX and COLLADA may have several)
   bool smooth_normals = false;
   Affine transform;
   bool has_transform = false;

@@ -14,6 +14,8 @@
 #include "core/geometry/procedural_meshes.h"
 #include "core/math/constants.h"
 #include "core/util/atomic_file.h"
+#include "tests/support/gltf_files.h"
+#include "tests/support/mesh_files.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -103,6 +105,34 @@ TEST_F(MeshCli, UvSphereKeepsItsUvsExactly) {
   EXPECT_EQ(in.uvs, out.uvs);
   EXPECT_EQ(in.positions, out.positions);
   EXPECT_EQ(in.indices, out.indices);
+}
+
+// A glTF through Open Asset Import: its second uv set kept (--uv-set 1, glTF's t as v = 1 - t),
+// its nodes' transforms applied, its materials the output's usemtl groups with their base
+// colours in the MTL.
+TEST_F(MeshCli, AGltfBecomesAnObjWithItsChosenUvSetAndMaterials) {
+  test::write_text(dir.path("two.gltf"), test::two_quads_gltf());
+  const test::CommandRun r = compress("mesh " + dir.path("two.gltf") + " --uv-set 1 -o " + dir.path("two.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const LoadedMesh m = load_mesh(dir.path("two.obj"));
+  ASSERT_EQ(m.mesh.material_names, (std::vector<std::string>{"cloth", "tile"}));
+  EXPECT_NEAR(m.mtl[0].diffuse.g, 0.25, 1e-6);
+  ASSERT_EQ(m.mesh.triangle_count(), 4u);
+  for (std::size_t t = 0; t < 4; ++t)
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = m.mesh.indices[3 * t + c];
+      const bool tile = m.mesh.triangle_materials[t] == 1;
+      EXPECT_EQ(m.mesh.position(v).y, tile ? 1.0 : 0.0);
+      EXPECT_LE(m.mesh.position(v).x, tile ? 2.0 : 1.0);  // the tile's node scales it by 2
+      const float u = m.mesh.uvs[2 * v], w = m.mesh.uvs[2 * v + 1];
+      EXPECT_TRUE(u == 0.25f || u == 0.75f) << u;
+      EXPECT_TRUE(w == 0.5f || w == 0.0f) << w;
+    }
+  const test::CommandRun third = compress("mesh " + dir.path("two.gltf") + " --uv-set 2 -o " + dir.path("x.obj"));
+  EXPECT_EQ(third.exit_code, 1);
+  EXPECT_NE(third.output.find("two.gltf: no uv set 2 (its meshes share 2 uv sets: 0..1)"), std::string::npos)
+      << third.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x.obj")));
 }
 
 // Material regions (usemtl groups) survive the mesh command, subdivided and charted: a

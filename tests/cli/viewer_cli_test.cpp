@@ -36,10 +36,10 @@ class ViewerCli : public testing::Test {
     const test::CommandRun light =
         test::compress("light " + dir_->path("env/sky.exr") + " --set 42 --free 4 -o " + dir_->path("sky.brt"));
     ASSERT_EQ(light.exit_code, 0) << light.output;
-    const test::CommandRun transfer = test::compress(
-        "transfer " + dir_->path("small.json") +
-        " --srbf 162 --directions 512 --bounces 1 --bounce-directions 64 --ranks 16,4 --clusters 5 -o " +
-        dir_->path("t.brt"));
+    const test::CommandRun transfer =
+        test::compress("transfer " + dir_->path("small.json") +
+                       " --srbf 162 --directions 512 --bounces 1 --bounce-directions 64 --ranks 16,4 --clusters 5 -o " +
+                       dir_->path("t.brt"));
     ASSERT_EQ(transfer.exit_code, 0) << transfer.output;
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -80,11 +80,14 @@ TEST_F(ViewerCli, AScriptedSessionSavesBrtRendersImagesBitForBit) {
   const std::string a = dir_->path("a"), b = dir_->path("b"), c = dir_->path("c"), d = dir_->path("d");
   test::write_text(dir_->path("session.txt"), "save " + a +
                                                   "\n"
-                                                  "orbit 40 15\nturn 60\nsave " + b +
+                                                  "orbit 40 15\nturn 60\nsave " +
+                                                  b +
                                                   "\n"
-                                                  "votf off\naa on\ndolly 0.7\npan 0.1 -0.05\nsave " + c +
+                                                  "votf off\naa on\ndolly 0.7\npan 0.1 -0.05\nsave " +
+                                                  c +
                                                   "\n"
-                                                  "votf on\nmode path\nframes 3\nsave " + d + "\nquit\n");
+                                                  "votf on\nmode path\nframes 3\nsave " +
+                                                  d + "\nquit\n");
   const test::CommandRun run = headless("--script " + dir_->path("session.txt"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("fps (render"), std::string::npos) << run.output;

@@ -1,12 +1,15 @@
 // Scene files: what loads, and every kind of mistake refused naming file and key path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/geometry/mesh_io.h"
 #include "core/image/image_io.h"
 #include "core/scene/scene.h"
+#include "core/scene/scene_description.h"
 #include "tests/support/error_of.h"
+#include "tests/support/gltf_files.h"
 #include "tests/support/mesh_files.h"
 #include "tests/support/temp_dir.h"
 
@@ -155,6 +158,35 @@ TEST_F(SceneLoader, ObjMtlMaterialsBecomeSceneMaterials) {
   ASSERT_EQ(o.triangle_materials.size(), 2u);
   EXPECT_DOUBLE_EQ(s.materials[o.material_of(0)].bsdf.albedo.r, 0.9f);
   EXPECT_DOUBLE_EQ(s.materials[o.material_of(1)].emission.g, 4.0f);
+}
+
+// A glTF mesh (its buffer in a file beside it, an input of the scene) with a region per
+// glTF material, its second uv set chosen by `uv_set`.
+TEST_F(SceneLoader, AGltfMeshHasRegionsByItsMaterialsAndAChosenUvSet) {
+  test::write_text(dir.path("two.gltf"), test::two_quads_gltf(dir.path("two.bin")));
+  const std::string scene = std::string("{") + kCamera + R"(,
+    "materials": {"a": {"type": "lambert"}, "b": {"type": "conductor"}},
+    "objects": [{"name": "x", "mesh": "two.gltf", "uv_set": 1, "regions": {"cloth": "a", "tile": "b"}}]})";
+  const SceneDescription described = describe_scene_text(scene, "s.json", dir.path(""));
+  const auto listed = [&](const std::string& file) {
+    return std::any_of(described.inputs.begin(), described.inputs.end(),
+                       [&](const SceneInput& i) { return i.path == dir.path(file); });
+  };
+  EXPECT_TRUE(listed("two.gltf"));
+  EXPECT_TRUE(listed("two.bin"));  // its buffer: a changed .bin is a changed scene
+  const Scene s = build_scene(described);
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[1].name, "x.b");
+  const TriangleMesh& tile = s.objects[1].mesh;
+  ASSERT_EQ(tile.vertex_count(), 4u);
+  for (std::size_t v = 0; v < 4; ++v) {
+    EXPECT_EQ(tile.position(v).y, 1.0);  // under its node's translation
+    const float u = tile.uvs[2 * v], w = tile.uvs[2 * v + 1];
+    EXPECT_TRUE(u == 0.25f || u == 0.75f) << u;  // the second set's, v = 1 - t
+    EXPECT_TRUE(w == 0.5f || w == 0.0f) << w;
+  }
+  const std::string bad = error(std::string("{") + kCamera + R"(, "objects": [{"mesh": "two.gltf", "uv_set": 9}]})");
+  EXPECT_NE(bad.find("s.json: objects[0].uv_set: expected a uv set index in [0, 7]"), std::string::npos) << bad;
 }
 
 // Material regions: each usemtl group's triangles become an object of the material given
