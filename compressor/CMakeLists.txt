@@ -37,6 +37,7 @@ add_library(brt_compressor STATIC
   mesh/atlas.cpp
   mesh/atlas_quality.cpp
   mesh/mesh_command.cpp
+  scene_import/import_scene_command.cpp
   transfer/srbf_projection.cpp
   transfer/transfer_scene.cpp
   transfer/direct_transfer.cpp

@@ -35,5 +35,6 @@ Command add_material_command(CLI::App& parent, const Invocation& invocation);
 Command add_mesh_command(CLI::App& parent, const Invocation& invocation);
 Command add_transfer_command(CLI::App& parent, const Invocation& invocation);
 Command add_scene_facts_command(CLI::App& parent);
+Command add_import_scene_command(CLI::App& parent);
 
 }  // namespace brt

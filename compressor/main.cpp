@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
                                               brt::add_material_command(app, invocation),
                                               brt::add_mesh_command(app, invocation),
                                               brt::add_transfer_command(app, invocation),
-                                              brt::add_scene_facts_command(app)};
+                                              brt::add_scene_facts_command(app),
+                                              brt::add_import_scene_command(app)};
   brt::refuse_non_finite_numbers(app);
   try {
     app.parse(argc, argv);

@@ -121,11 +121,11 @@ target_compile_definitions(brt_ground_truth_tests PRIVATE BRT_COMPRESS="$<TARGET
 add_dependencies(brt_ground_truth_tests brt-compress brt-render)
 gtest_discover_tests(brt_ground_truth_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
-add_executable(brt_mesh_cli_tests cli/mesh_cli_test.cpp)
+add_executable(brt_mesh_cli_tests cli/mesh_cli_test.cpp cli/import_scene_cli_test.cpp)
 target_link_libraries(brt_mesh_cli_tests PRIVATE brt_test_support brt_compressor)
 target_compile_definitions(brt_mesh_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
-  BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(brt_mesh_cli_tests brt-compress)
+  BRT_RENDER="$<TARGET_FILE:brt-render>" BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(brt_mesh_cli_tests brt-compress brt-render)
 gtest_discover_tests(brt_mesh_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_transfer_cli_tests cli/transfer_cli_test.cpp renderer/render_helpers.cpp)

@@ -35,8 +35,9 @@ const std::vector<float> kQuadNormals = {0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0};
 const std::vector<float> kQuadUv0 = {0, 0, 1, 0, 1, 1, 0, 1};
 const std::vector<float> kQuadUv1 = {0.25f, 0.5f, 0.75f, 0.5f, 0.75f, 1, 0.25f, 1};
 const std::vector<std::uint16_t> kQuadIndices = {0, 2, 1, 0, 3, 2};
+const double kCameraYfov = 0.7;
 
-std::string two_quads_gltf(const std::string& external_buffer) {
+std::string two_quads_gltf(const std::string& external_buffer, bool camera_and_light) {
   std::vector<unsigned char> buffer;
   put(buffer, kQuadPositions);  // offset 0, 48 bytes
   put(buffer, kQuadNormals);    // 48
@@ -53,27 +54,40 @@ std::string two_quads_gltf(const std::string& external_buffer) {
   json positions = accessor(0, 5126, 4, "VEC3");
   positions["min"] = {0, 0, 0}, positions["max"] = {1, 0, 1};
   const json attributes = {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}, {"TEXCOORD_1", 3}};
-  const json gltf = {
-      {"asset", {{"version", "2.0"}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0, 1}}}}},
-      {"nodes",
-       {{{"mesh", 0}, {"name", "cloth"}},
-        {{"mesh", 1}, {"name", "tile"}, {"translation", {0, 1, 0}}, {"scale", {2, 2, 2}}}}},
-      {"meshes",
-       {{{"primitives", {{{"attributes", attributes}, {"indices", 4}, {"material", 0}}}}},
-        {{"primitives", {{{"attributes", attributes}, {"indices", 4}, {"material", 1}}}}}}},
-      {"materials",
-       {{{"name", "cloth"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 0.125, 1}}}}},
-        {{"name", "tile"}}}},
-      {"buffers",
-       {{{"byteLength", buffer.size()},
-         {"uri", external_buffer.empty() ? "data:application/octet-stream;base64," + base64(buffer)
-                                         : std::filesystem::path(external_buffer).filename().string()}}}},
-      {"bufferViews", {view(0, 48), view(48, 48), view(96, 32), view(128, 32), view(160, 12)}},
-      {"accessors",
-       {positions, accessor(1, 5126, 4, "VEC3"), accessor(2, 5126, 4, "VEC2"), accessor(3, 5126, 4, "VEC2"),
-        accessor(4, 5123, 6, "SCALAR")}}};
+  json gltf = {{"asset", {{"version", "2.0"}}},
+               {"scene", 0},
+               {"scenes", {{{"nodes", {0, 1}}}}},
+               {"nodes",
+                {{{"mesh", 0}, {"name", "cloth"}},
+                 {{"mesh", 1}, {"name", "tile"}, {"translation", {0, 1, 0}}, {"scale", {2, 2, 2}}}}},
+               {"meshes",
+                {{{"primitives", {{{"attributes", attributes}, {"indices", 4}, {"material", 0}}}}},
+                 {{"primitives", {{{"attributes", attributes}, {"indices", 4}, {"material", 1}}}}}}},
+               {"materials",
+                {{{"name", "cloth"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 0.125, 1}}}}},
+                 {{"name", "tile"}}}},
+               {"buffers",
+                {{{"byteLength", buffer.size()},
+                  {"uri", external_buffer.empty() ? "data:application/octet-stream;base64," + base64(buffer)
+                                                  : std::filesystem::path(external_buffer).filename().string()}}}},
+               {"bufferViews", {view(0, 48), view(48, 48), view(96, 32), view(128, 32), view(160, 12)}},
+               {"accessors",
+                {positions, accessor(1, 5126, 4, "VEC3"), accessor(2, 5126, 4, "VEC2"), accessor(3, 5126, 4, "VEC2"),
+                 accessor(4, 5123, 6, "SCALAR")}}};
+  if (camera_and_light) {
+    // A camera at (0, 1, 5) looking down -z (glTF's default); a sun pointing straight down
+    // (-z turned -90 degrees about x), colour (1, 0.5, 0.25) at intensity 2.
+    gltf["cameras"] = {
+        {{"type", "perspective"}, {"perspective", {{"yfov", kCameraYfov}, {"aspectRatio", 1.5}, {"znear", 0.1}}}}};
+    gltf["extensionsUsed"] = {"KHR_lights_punctual"};
+    const json sun = {{"type", "directional"}, {"color", {1, 0.5, 0.25}}, {"intensity", 2}};
+    gltf["extensions"]["KHR_lights_punctual"]["lights"] = json::array({sun});
+    gltf["nodes"].push_back({{"name", "view"}, {"camera", 0}, {"translation", {0, 1, 5}}});
+    json sun_node = {{"name", "sun"}, {"rotation", {-0.70710678118654752, 0, 0, 0.70710678118654752}}};
+    sun_node["extensions"]["KHR_lights_punctual"]["light"] = 0;
+    gltf["nodes"].push_back(sun_node);
+    gltf["scenes"][0]["nodes"] = {0, 1, 2, 3};
+  }
   if (!external_buffer.empty())
     std::ofstream(external_buffer, std::ios::binary)
         .write(reinterpret_cast<const char*>(buffer.data()), std::streamsize(buffer.size()));
