@@ -74,7 +74,10 @@ install(TARGETS brt_shading LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/brt)
 install(FILES plugin/include/brt/shading_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/brt)
 # brt-report beside the tools it drives; its package where the script looks for it.
 install(PROGRAMS report/brt-report DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY report/brt_report DESTINATION ${CMAKE_INSTALL_LIBDIR}/brt/python FILES_MATCHING PATTERN "*.py")
+install(DIRECTORY report/brt_report DESTINATION ${CMAKE_INSTALL_LIBDIR}/brt/python FILES_MATCHING PATTERN "*.py"
+  PATTERN "*.json")
+# The scene schema, for editors and validators of scene files.
+install(FILES schemas/scene.schema.json DESTINATION ${CMAKE_INSTALL_DATADIR}/brt/schemas)
 install(TARGETS brt_shading_abi EXPORT brtTargets)
 install(EXPORT brtTargets NAMESPACE brt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brt)
 configure_package_config_file(cmake/brtConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/brtConfig.cmake

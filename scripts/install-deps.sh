@@ -23,6 +23,8 @@ PACKAGES=(
   # brt-report: its plots, its config schema check, reading images (OIIO's Python module),
   # the grids' captions, and the test that opens index.html
   python3 python3-matplotlib python3-jsonschema python3-openimageio fonts-dejavu-core chromium
+  # pip install ./report (an environment with the system's packages, nothing fetched)
+  python3-pip python3-venv python3-setuptools
 )
 
 missing=()

@@ -160,6 +160,10 @@ add_test(NAME Architecture.LayersAndThePluginsDependencies
 # cmake --install and a tiny host built against the installed package (find_package(brt)).
 add_test(NAME Install.ATinyHostBuildsAgainstTheInstalledAbi
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})
+# pip install ./report: brt-report as a package with an entry point.
+add_test(NAME Install.PipInstallsBrtReportWithItsSchema
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_pip_install.sh ${PROJECT_SOURCE_DIR}
+    $<TARGET_FILE:brt-compress> $<TARGET_FILE:brt-render>)
 
 # brt-report (report/, Python): the pipeline, its report and index.html, the skip rules.
 set(REPORT_TEST_ENVIRONMENT ${TEST_ENVIRONMENT} "BRT_COMPRESS=$<TARGET_FILE:brt-compress>"

@@ -9,7 +9,7 @@ from . import scenes
 from .steps import Step, with_sidecar
 
 # What every scene entry of a config may set (README "brt-report", the config keys; their
-# types and ranges: schemas/report-config.schema.json).
+# types and ranges: report-config.schema.json beside it).
 DEFAULTS = {
     "scene": None,                   # required: the scene file, relative to the config
     "name": None,                    # default: the scene file's name

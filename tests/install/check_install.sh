@@ -9,6 +9,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" > /dev/null
 for f in bin/brt-compress bin/brt-render bin/brt-report lib/brt/python/brt_report/pipeline.py \
+         lib/brt/python/brt_report/report-config.schema.json share/brt/schemas/scene.schema.json \
          lib/brt/brt_shading.so include/brt/shading_plugin.h lib/cmake/brt/brtConfig.cmake; do
   [[ -e "$work/prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
