@@ -241,8 +241,9 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
     found[i] = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
     if (!found[i]) continue;
     const Placement& place = placement(packet.hit.geomID[i], packet.hit.instID[0][i]);
+    const Vec3 ray[2] = {origin, directions[i]};
     fill_hit(place, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i], hits[i],
-             last_vertex ? place.last_vertex_fields : place.camera_fields);
+             last_vertex ? place.last_vertex_fields : place.camera_fields, ray);
   }
 }
 
@@ -250,7 +251,7 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
 // partial with `fields` (the vertex loads of the others skipped: they are most of a
 // record's cost, cache misses after traversal).
 void RenderScene::fill_hit(const Placement& place, unsigned prim, float u, float v, float t, SurfaceHit& hit,
-                           std::uint32_t fields) const {
+                           std::uint32_t fields, const Vec3* ray) const {
   const SceneObject& object = scene_.objects[place.object];
   const std::uint32_t* tri = &object.mesh.indices[3 * prim];
   const bool whole = fields == kEveryHitField;
@@ -259,7 +260,9 @@ void RenderScene::fill_hit(const Placement& place, unsigned prim, float u, float
   // Every field is set, 0 if not asked for: hit records are reused.
   hit.position = hit.geometric_normal = hit.shading_normal = Vec3{};
   // The shading normal falls back to the geometric one, which needs the positions.
-  if (whole || (fields & (BRT_HIT_POSITION | BRT_HIT_NORMAL))) {
+  if (!whole && ray && (fields & (BRT_HIT_POSITION | BRT_HIT_NORMAL)) == BRT_HIT_POSITION) {
+    hit.position = ray[0] + double(t) * ray[1];  // (a sharp light's shadow ray starts there)
+  } else if (whole || (fields & (BRT_HIT_POSITION | BRT_HIT_NORMAL))) {
     // Plain objects are stored in world space; only instances need their transform.
     const Affine* a = place.instance;
     Vec3 p0 = object.mesh.position(tri[0]), p1 = object.mesh.position(tri[1]), p2 = object.mesh.position(tri[2]);

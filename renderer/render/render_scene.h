@@ -93,8 +93,10 @@ class RenderScene : public PluginQueries {
   };
   void add_plain_object(std::uint32_t index);
   // `fields`: kEveryHitField for a whole record, else a partial one with those BRT_HIT_* fields.
+  // `ray`: the ray's origin and direction, when the caller has them: a partial record
+  // asking for the position alone takes it along the ray (no vertex loads).
   void fill_hit(const Placement& place, unsigned prim, float u, float v, float t, SurfaceHit& hit,
-                std::uint32_t fields = kEveryHitField) const;
+                std::uint32_t fields = kEveryHitField, const Vec3* ray = nullptr) const;
   void add_instanced_object(std::uint32_t index);
   // The placement of Embree's hit: its instance's, else its geometry's.
   const Placement& placement(unsigned geom, unsigned inst) const {
