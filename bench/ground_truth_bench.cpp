@@ -5,7 +5,7 @@
 // of a short render: relative error(N) = sqrt(sum variance of the mean / sum mean^2) falls
 // as 1/sqrt(N).
 //   brt_ground_truth_bench [--spp N] [SCENE.json ...]   (default: the four Table 9.4 scenes;
-//   build their assets first: bash scripts/build-scenes.sh)
+//   build their assets first: bash scripts/build-scenes.sh --no-brt)
 #include <omp.h>
 
 #include <chrono>

@@ -9,7 +9,7 @@
 // ("work of this run"), at plain Embree's ray rate and the machine's float GEMM rate, both
 // measured here on every thread.
 //   brt_transfer_bench [SCENE.json ...]   (default: the two bunny scenes; build their
-//   assets first: bash scripts/build-scenes.sh)
+//   assets first: bash scripts/build-scenes.sh --no-brt)
 //   brt_transfer_bench --processes 1,2 [SCENE.json ...]   (default: the level-2 bunny) runs
 //   brt-compress-mpi under mpirun at each process count, the machine's cores shared among
 //   the processes (--threads), and reports each stage's time and the bytes it exchanged.

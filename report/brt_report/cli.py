@@ -203,7 +203,8 @@ def run_report(args):
 
 
 def build_assets(args):
-    """The scenes' assets from their recipes (scripts/build-scenes.sh calls this)."""
+    """The scenes' assets from their recipes, their "brt" keys' lighting and transfer included
+    unless --no-brt (scripts/build-scenes.sh calls this)."""
     tools = find_tools(render=False)
     source_scenes = os.path.join(_here, "..", "scenes")
     if not args.scenes and not os.path.isdir(source_scenes):
@@ -214,7 +215,7 @@ def build_assets(args):
     for path in paths:
         if not os.path.isfile(path):
             raise ValueError(f"{path}: no such scene file")
-        steps += pipeline.asset_steps(os.path.abspath(path), os.path.basename(path)[:-5])[0]
+        steps += pipeline.asset_steps(os.path.abspath(path), os.path.basename(path)[:-5], not args.no_brt)[0]
     hashes = Hashes(Generated())
     roots = sorted({os.path.join(os.path.dirname(os.path.abspath(p)), "assets") for p in paths})
     runner = Runner(tools, Facts(tools["brt-compress"], None, hashes), hashes, roots=roots)
@@ -240,6 +241,8 @@ def main():
     r.add_argument("--force", action="store_true", help="run every step again, reusing nothing (no checkpoint either)")
     a = sub.add_parser("assets", help="build the assets scenes name under assets/ from recipes.json beside them")
     a.add_argument("scenes", nargs="*", help="scene files (default: every scene in scenes/)")
+    a.add_argument("--no-brt", action="store_true",
+                   help="leave out the lighting and transfer of the scenes' \"brt\" keys (minutes each)")
     args = parser.parse_args()
     try:
         (run_report if args.command == "run" else build_assets)(args)

@@ -48,13 +48,15 @@ def scene_settings(entry, config_dir, where):
     return s
 
 
-def asset_steps(scene_path, name):
+def asset_steps(scene_path, name, brt=False):
     """Steps building the scene's assets/ files (meso simulation, material compression,
-    meshes) from recipes.json beside it, and the material recipes by asset path."""
+    meshes; with `brt` also its "brt" key's lighting and transfer) from recipes.json beside
+    it, and the material recipes by asset path."""
     folder = os.path.dirname(os.path.abspath(scene_path))
     recipes = scenes.recipes(scene_path)
     steps, material_recipes = [], {}
-    for asset in scenes.referenced_assets(scenes.load(scene_path)):
+    scene = scenes.load(scene_path)
+    for asset in scenes.referenced_assets(scene, brt):
         if asset not in recipes:
             if not os.path.exists(os.path.join(folder, asset)):
                 raise ValueError(f"{scene_path}: {asset} does not exist and recipes.json beside it has no recipe")
@@ -66,12 +68,17 @@ def asset_steps(scene_path, name):
                       if not a.startswith("-") and ("/" in a or os.path.exists(os.path.join(folder, a)))
                       and os.path.normpath(os.path.join(folder, a)) not in outputs]
             kind = args[0]
+            if kind == "transfer":  # it reads what the scene names, which the recipes before it build
+                inputs += [os.path.normpath(os.path.join(folder, a)) for a in scenes.referenced_assets(scene)]
             why = {"meso": f"the dataset (BTF + VOTF) behind {asset}",
                    "material": f"the compressed material {asset} the scene names",
-                   "mesh": f"the macro mesh {asset} (uvs, normals, subdivision)"}.get(kind, asset)
+                   "mesh": f"the macro mesh {asset} (uvs, normals, subdivision)",
+                   "light": f"the SRBF lighting {asset} of the scene's \"brt\" key",
+                   "transfer": f"the transfer {asset} of the scene's \"brt\" key"}.get(kind, asset)
             argv = ["brt-compress", "-q"] + args
             steps.append(Step(f"{name}.asset.{os.path.basename(asset)}.{k}", kind, why, argv,
-                              with_sidecar(argv, outputs), inputs, folder, {"meso": 60, "material": 20}.get(kind, 5)))
+                              with_sidecar(argv, outputs), inputs, folder,
+                              {"meso": 60, "material": 20, "light": 40, "transfer": 240}.get(kind, 5)))
             if kind == "material":
                 material_recipes[os.path.normpath(os.path.join(folder, asset))] = args
     return steps, material_recipes

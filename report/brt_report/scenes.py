@@ -56,22 +56,23 @@ def variant(scene_path, materials=None, resolution=None, environment=None):
     return json.dumps(s, indent=1, sort_keys=True)
 
 
-def referenced_assets(scene):
-    """The scene's relative paths under assets/ (what the recipes build)."""
-    found = set()
-
-    def walk(x):
+def referenced_assets(scene, brt=False):
+    """The scene's relative paths under assets/ (what the recipes build), sorted; with `brt`
+    then its "brt" key's transfer and lighting (which `brt-report assets` builds after the
+    rest, which a transfer reads, and a report, making its own, does not)."""
+    def walk(x, found):
         if isinstance(x, dict):
             for v in x.values():
-                walk(v)
+                walk(v, found)
         elif isinstance(x, list):
             for v in x:
-                walk(v)
+                walk(v, found)
         elif isinstance(x, str) and x.startswith("assets/"):
             found.add(x)
+        return found
 
-    walk(scene)
-    return sorted(found)
+    rest = sorted(walk({k: v for k, v in scene.items() if k != "brt"}, set()))
+    return rest + (sorted(walk(scene.get("brt", {}), set()) - set(rest)) if brt else [])
 
 
 def recipes(scene_path):

@@ -139,20 +139,28 @@ TEST_F(GroundTruth, MeasuredMaterialsHaveNoGroundTruth) {
 }
 
 // The small committed scene end to end in a copy of the scenes folder: its assets built
-// by scripts/build-scenes.sh from recipes.json (and reused when built again), rendered as
-// ground truth.
+// by scripts/build-scenes.sh from recipes.json, its "brt" key's lighting and transfer
+// included (and all reused when built again), rendered as ground truth and, as the scene
+// names its assets, in BRT mode with no options.
 TEST(GroundTruthScenes, SmallBunnySpongeSceneBuildsAndRenders) {
   test::TempDir dir;
-  const std::string build = test::copy_scene(dir, "bunny_sponge_small", "small.json");
+  const std::string build = test::copy_scene(dir, "bunny_sponge_small", "bunny_sponge_small.json", true);
+  const std::string scene = dir.path("bunny_sponge_small.json");
   const test::CommandRun first = test::run_command(build);
   ASSERT_EQ(first.exit_code, 0) << first.output;
-  EXPECT_NE(first.output.find("building " + dir.path("assets/sponge_small.brt")), std::string::npos) << first.output;
+  for (const char* asset : {"assets/sponge_small.brt", "assets/bunny_sponge_small_transfer.brt", "assets/sky_642.brt"})
+    EXPECT_NE(first.output.find("building " + dir.path(asset)), std::string::npos) << asset << "\n" << first.output;
   const test::CommandRun again = test::run_command(build);
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find(dir.path("assets/sponge_small.brt") + " is up to date"), std::string::npos)
+  EXPECT_NE(again.output.find(dir.path("assets/bunny_sponge_small_transfer.brt") + " is up to date"), std::string::npos)
       << again.output;
   EXPECT_EQ(again.output.find("building"), std::string::npos) << again.output;
-  const test::CommandRun r = render(dir.path("small.json") + " --mode ground-truth --spp 4 -o " + dir.path("gt.exr"));
+  const test::CommandRun brt = render(scene + " --spp 1 -o " + dir.path("brt.exr"));
+  ASSERT_EQ(brt.exit_code, 0) << brt.output;
+  const nlohmann::json brt_stats = nlohmann::json::parse(std::ifstream(dir.path("brt.json")));
+  EXPECT_EQ(brt_stats["mode"], "brt");
+  EXPECT_EQ(brt_stats["transfer"], dir.path("assets/bunny_sponge_small_transfer.brt"));
+  const test::CommandRun r = render(scene + " --mode ground-truth --spp 4 -o " + dir.path("gt.exr"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream sidecar(dir.path("gt.json"));
   const nlohmann::json stats = nlohmann::json::parse(sidecar);
@@ -163,6 +171,11 @@ TEST(GroundTruthScenes, SmallBunnySpongeSceneBuildsAndRenders) {
   double sum = 0;
   for (float v : image.rgb) sum += v;
   EXPECT_GT(sum / image.rgb.size(), 0.1);
+  // BRT's frame is the ground truth's scene: within a fair distance of it at 4 spp.
+  const Image frame = read_image(dir.path("brt.exr"));
+  double brt_sum = 0;
+  for (float v : frame.rgb) brt_sum += v;
+  EXPECT_NEAR(brt_sum / sum, 1.0, 0.2);
 }
 
 }  // namespace

@@ -17,14 +17,16 @@ inline CommandRun compress(const std::string& arguments) {
 #if defined(BRT_COMPRESS) && defined(BRT_SOURCE_DIR)
 // The committed scenes/SCENE.json copied into `dir` as `as`, beside links to the committed
 // meshes and environment maps and a copy of the recipes; returns the command that builds
-// its assets there (scripts/build-scenes.sh).
-inline std::string copy_scene(const TempDir& dir, const std::string& scene, const std::string& as) {
+// its assets there (scripts/build-scenes.sh): with `brt` also its "brt" key's lighting and
+// transfer (whose recipes name the scene by its own name: then `as` must be SCENE.json).
+inline std::string copy_scene(const TempDir& dir, const std::string& scene, const std::string& as, bool brt = false) {
   const std::string source = BRT_SOURCE_DIR;
   std::filesystem::create_directory_symlink(source + "/scenes/meshes", dir.path("meshes"));
   std::filesystem::create_directory_symlink(source + "/scenes/env", dir.path("env"));
   std::filesystem::copy_file(source + "/scenes/" + scene + ".json", dir.path(as));
   std::filesystem::copy_file(source + "/scenes/recipes.json", dir.path("recipes.json"));
-  return "BRT_COMPRESS=" + std::string(BRT_COMPRESS) + " bash " + source + "/scripts/build-scenes.sh " + dir.path(as);
+  return "BRT_COMPRESS=" + std::string(BRT_COMPRESS) + " bash " + source + "/scripts/build-scenes.sh " +
+         (brt ? "" : "--no-brt ") + dir.path(as);
 }
 #endif
 #ifdef BRT_RENDER

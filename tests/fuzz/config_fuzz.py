@@ -9,8 +9,6 @@ number, a deleted or unknown key, a deeper nesting).
 
 import argparse
 import copy
-import importlib.machinery
-import importlib.util
 import json
 import os
 import random
@@ -18,7 +16,7 @@ import sys
 import tempfile
 
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-SCRIPT = os.path.join(SOURCE, "report", "brt-report")
+sys.path.insert(0, os.path.join(SOURCE, "report"))
 
 SEED = {"title": "fuzz", "stability": False,
         "scenes": [{"scene": "scene.json", "name": "s", "lighting": {"set": 42, "free": 4}, "ground_truth_spp": 16,
@@ -30,11 +28,9 @@ VALUES = [None, True, False, 0, -1, 1, 2 ** 31, 2 ** 64, 1e308, -1e-308, 0.5, fl
 
 
 def load_report():
-    loader = importlib.machinery.SourceFileLoader("brt_report_main", SCRIPT)
-    spec = importlib.util.spec_from_loader("brt_report_main", loader)
-    module = importlib.util.module_from_spec(spec)
-    loader.exec_module(module)
-    return module
+    """brt-report's command module (report/brt_report/cli.py), whose load_config reads configs."""
+    from brt_report import cli
+    return cli
 
 
 def paths(value, prefix=()):

@@ -95,6 +95,13 @@ TEST(ExampleScenes, LoadAndUseOnlyDocumentedKeys) {
     // Scenes with built assets (scenes/assets/, not committed) are loaded by the test that
     // builds the small one (GroundTruth.SmallBunnySpongeSceneBuildsAndRenders) and by the
     // ground-truth benchmark; here every asset they name must have a build recipe.
+    // A scene with bi-scale materials names its BRT assets, so that brt-render and brt-view
+    // render it as it is once scripts/build-scenes.sh has built them.
+    bool bi_scale = false;
+    for (const auto& m : scene.value("materials", json::object())) bi_scale = bi_scale || m.value("type", "") == "bi_scale";
+    if (bi_scale) {
+      EXPECT_TRUE(scene.contains("brt") && scene["brt"].contains("transfer")) << entry.path();
+    }
     const std::vector<std::string> assets = built_assets(scene.dump());
     for (const std::string& asset : assets) EXPECT_TRUE(has_recipe(asset)) << entry.path() << ": " << asset;
     if (assets.empty()) {
