@@ -67,6 +67,12 @@ FrameSource::FrameSource(ViewerInputs inputs)
         fmt::format("{}: BRT frames need a transfer (brt-compress transfer) and a lighting asset (brt-compress "
                     "light): give --transfer and --lighting, or the scene's \"brt\" key",
                     inputs_.scene));
+  // Before a window opens: a scene's "brt" key may name assets not built yet.
+  for (const std::string& asset : {inputs_.brt.transfer, inputs_.brt.lighting})
+    if (!std::filesystem::is_regular_file(asset))
+      throw Error(fmt::format("{}: no such file (the scene's \"brt\" key or --transfer/--lighting names it; "
+                              "scripts/build-scenes.sh builds a committed scene's)",
+                              asset));
 }
 
 FrameSource::~FrameSource() = default;

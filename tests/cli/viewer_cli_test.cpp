@@ -122,9 +122,17 @@ TEST_F(ViewerCli, ABadScriptIsRefusedBeforeAWindowOpens) {
 }
 
 TEST_F(ViewerCli, ASceneWithoutBrtAssetsIsRefusedNamingWhatIsMissing) {
-  const test::CommandRun run = test::run_command(std::string(BRT_VIEW) + " " + dir_->path("small.json"));
-  EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.output.find("BRT frames need a transfer"), std::string::npos) << run.output;
+  // The committed scene's "brt" key names a transfer not built here (--no-brt).
+  const test::CommandRun unbuilt = test::run_command(std::string(BRT_VIEW) + " " + dir_->path("small.json"));
+  EXPECT_EQ(unbuilt.exit_code, 1);
+  EXPECT_NE(unbuilt.output.find("bunny_sponge_small_transfer.brt: no such file"), std::string::npos) << unbuilt.output;
+  // Without the key, and without options: what to give.
+  nlohmann::json scene = nlohmann::json::parse(std::ifstream(dir_->path("small.json")));
+  scene.erase("brt");
+  test::write_text(dir_->path("keyless.json"), scene.dump());
+  const test::CommandRun keyless = test::run_command(std::string(BRT_VIEW) + " " + dir_->path("keyless.json"));
+  EXPECT_EQ(keyless.exit_code, 1);
+  EXPECT_NE(keyless.output.find("BRT frames need a transfer"), std::string::npos) << keyless.output;
 }
 
 }  // namespace
