@@ -25,6 +25,7 @@
 #include "renderer/bi_scale/brt_mode.h"
 #include "renderer/bi_scale/ground_truth.h"
 #include "renderer/compare/reference_errors.h"
+#include "renderer/plugin_host/plugin_host.h"
 #include "renderer/render/animation.h"
 #include "renderer/render/pixel_ids.h"
 #include "renderer/render/render_loop.h"
@@ -52,18 +53,6 @@ struct Options {
 std::string with_suffix(const std::string& exr, const std::string& suffix_and_extension) {
   fs::path p(exr);
   return (p.parent_path() / (p.stem().string() + suffix_and_extension)).string();
-}
-
-std::string executable_dir() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : self.parent_path().string();
-}
-
-// Next to brt-render (the build tree), then ../lib/brt (where cmake --install puts plugins).
-std::vector<std::string> default_plugin_path() {
-  const std::string dir = executable_dir();
-  return {dir, (fs::path(dir).parent_path() / "lib" / "brt").string()};
 }
 
 struct Frames {
@@ -213,7 +202,7 @@ int run(const Options& o) {
                         {"triangles", g.triangles},
                         {"build_seconds", g.seconds}});
   }
-  const brt::RenderScene geometry(scene, o.plugin_path.empty() ? default_plugin_path() : o.plugin_path);
+  const brt::RenderScene geometry(scene, o.plugin_path.empty() ? brt::default_plugin_path() : o.plugin_path);
   brt::EnvironmentLight environment(scene.environment, o.env_sampling == "importance");
   const brt::LightSet lights(scene, environment);
   const brt::PathContext context{geometry, lights, environment, scene.integrator};

@@ -81,7 +81,7 @@ FrameSource::Variant& FrameSource::variant(const ViewState& state) {
   std::unique_ptr<Variant>& v = variants_[variant_key(state)];
   if (v) return *v;
   v = std::make_unique<Variant>();
-  v->scene = build_scene(description_);
+  v->scene = built();
   if (state.mode == ViewMode::brt) {
     BrtModeAssets assets = inputs_.brt;
     assets.votf = state.votf;
@@ -96,6 +96,11 @@ FrameSource::Variant& FrameSource::variant(const ViewState& state) {
   v->environment = std::make_unique<EnvironmentLight>(v->scene.environment, true);
   v->lights = std::make_unique<LightSet>(v->scene, *v->environment);
   return *v;
+}
+
+const Scene& FrameSource::built() {
+  if (!built_) built_ = std::make_unique<Scene>(build_scene(description_));  // meshes and maps read once
+  return *built_;
 }
 
 bool FrameSource::has_more(const ViewState& state) const {
@@ -132,7 +137,7 @@ FrameParts FrameSource::measure_parts() {
   if (!shown_variant_ || shown_.mode != ViewMode::brt) throw Error("the frame's parts are measured on a BRT frame");
   if (!opaque_) {
     opaque_ = std::make_unique<Variant>();
-    opaque_->scene = opaque_twin(build_scene(description_));
+    opaque_->scene = opaque_twin(built());
     opaque_->geometry = std::make_unique<RenderScene>(opaque_->scene, inputs_.plugin_path);
   }
   return time_frame_parts(*opaque_->geometry, *shown_variant_->geometry, shown_variant_->camera);

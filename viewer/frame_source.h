@@ -56,11 +56,13 @@ class FrameSource {
  private:
   struct Variant;
   Variant& variant(const ViewState& state);
+  const Scene& built();  // the scene as loaded, before any variant's switches
 
   ViewerInputs inputs_;
   SceneDescription description_;
   std::map<int, std::unique_ptr<Variant>> variants_;
   std::unique_ptr<Variant> opaque_;
+  std::unique_ptr<Scene> built_;
   ViewState shown_;    // the last frame's view
   int shown_spp_ = 0;  // and its samples (0: none yet)
   std::unique_ptr<Image> image_;

@@ -13,25 +13,10 @@
 #include "core/util/interrupt.h"
 #include "core/util/program.h"
 #include "core/util/progress.h"
+#include "renderer/plugin_host/plugin_host.h"
 #include "viewer/frame_source.h"
 #include "viewer/viewer_window.h"
 
-namespace {
-
-std::string executable_dir() {
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : self.parent_path().string();
-}
-
-// Beside brt-view, then beside brt-render in the build tree (build/renderer), then ../lib/brt
-// (where cmake --install puts plugins).
-std::vector<std::string> default_plugin_path() {
-  const std::filesystem::path dir = executable_dir();
-  return {dir.string(), (dir.parent_path() / "renderer").string(), (dir.parent_path() / "lib" / "brt").string()};
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -89,7 +74,11 @@ int main(int argc, char** argv) {
   brt::Progress::set_enabled(false);  // the window shows progress; a progress line would interleave
   brt::install_interrupt_cleanup("brt-view");
   if (threads > 0) omp_set_num_threads(threads);
-  if (inputs.plugin_path.empty()) inputs.plugin_path = default_plugin_path();
+  if (inputs.plugin_path.empty()) {  // a host's defaults, and beside brt-render in the build tree
+    inputs.plugin_path = brt::default_plugin_path();
+    inputs.plugin_path.insert(inputs.plugin_path.begin() + 1,
+                              (std::filesystem::path(brt::executable_dir()).parent_path() / "renderer").string());
+  }
   return brt::run_program("brt-view", [&] {
     if (!script.empty()) session.script = brt::read_view_script(script), session.scripted = true;
     brt::FrameSource frames(inputs);

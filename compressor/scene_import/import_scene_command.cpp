@@ -132,15 +132,23 @@ void import_scene(const Args& a) {
     for (const std::string& buffer : gltf_buffer_files(a.input)) inputs.push_back(buffer);
   for (const SceneFileObject& o : file.objects)
     outputs.push_back((mesh_dir / (file_name_of(o.name) + ".obj")).string());
-  fs::create_directories(mesh_dir);
-  check_output_paths(inputs, outputs);
+  // Everything checked before the first file is written.
+  for (const SceneFileObject& o : file.objects)
+    if (bi_scale.count(file.materials[o.material].name) && o.mesh.uvs.empty())
+      throw Error(fmt::format("{}: node '{}' has material '{}', bi-scale by --bi-scale, but no uvs (uv set {})",
+                              a.input, o.name, file.materials[o.material].name, a.uv_set));
+  if (!a.environment.empty()) check_input_file(a.environment);
+  const bool made_folder = fs::create_directories(mesh_dir);
+  try {
+    check_output_paths(inputs, outputs);
+  } catch (const Error&) {
+    if (made_folder) fs::remove(mesh_dir);  // (empty: nothing was written into it)
+    throw;
+  }
   json objects = json::array();
   for (std::size_t i = 0; i < file.objects.size(); ++i) {
     const SceneFileObject& o = file.objects[i];
     const std::string& material = file.materials[o.material].name;
-    if (bi_scale.count(material) && o.mesh.uvs.empty())
-      throw Error(fmt::format("{}: node '{}' has material '{}', bi-scale by --bi-scale, but no uvs (uv set {})",
-                              a.input, o.name, material, a.uv_set));
     write_obj(o.mesh, outputs[i + 1], {"from " + a.input + ", node '" + o.name + "', in world space"});
     objects.push_back(
         {{"name", o.name}, {"mesh", fs::relative(outputs[i + 1], scene_dir).string()}, {"material", material}});
@@ -152,7 +160,6 @@ void import_scene(const Args& a) {
                          : json{{"type", "point"}, {"position", vec(l.vector)}, {"intensity", rgb(l.colour)}});
   json environment = {{"color", a.environment_color}};
   if (!a.environment.empty()) {
-    check_input_file(a.environment);
     environment = {{"map", fs::relative(fs::absolute(a.environment), scene_dir).string()}};
   }
   const json scene = {{"camera", camera_of(file, a.width)},

@@ -11,6 +11,17 @@
 #include "core/util/progress.h"
 
 namespace brt {
+
+std::string executable_dir() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : self.parent_path().string();
+}
+
+std::vector<std::string> default_plugin_path() {
+  const std::filesystem::path dir = executable_dir();
+  return {dir.string(), (dir.parent_path() / "lib" / "brt").string()};
+}
 namespace {
 
 // Plugins are looked up by bare name in the plugin folders only: a scene file is data a

@@ -14,6 +14,12 @@
 
 namespace brt {
 
+// The folder of the running program (/proc/self/exe), "." when it cannot be read.
+std::string executable_dir();
+// Where a host program looks for plugins unless told: beside itself, then ../lib/brt
+// (where cmake --install puts them).
+std::vector<std::string> default_plugin_path();
+
 // The optional brt_hit fields a plugin may declare it reads (ABI 1.4 and 1.5): all of them
 // for a plugin that declares nothing.
 constexpr std::uint32_t kEveryHitField = BRT_HIT_POSITION | BRT_HIT_NORMAL | BRT_HIT_UV;

@@ -101,6 +101,7 @@ TEST_F(ImportSceneCli, BadRequestsAreRefusedNamingWhatIsWrong) {
     EXPECT_EQ(r.exit_code, 1) << options;
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(out)) << options;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("s_meshes"))) << options;  // no folder, no meshes
   };
   test::write_text(dir.path("a.brt"), "x");
   refused(
