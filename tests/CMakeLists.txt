@@ -165,6 +165,19 @@ add_test(NAME Install.PipInstallsBrtReportWithItsSchema
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_pip_install.sh ${PROJECT_SOURCE_DIR}
     $<TARGET_FILE:brt-compress> $<TARGET_FILE:brt-render>)
 
+# The README's code blocks (tests/readme): every shell block run in a scratch copy of the
+# checkout, at the sizes its readme-test marker gives; every synopsis against --help; the
+# commits its figures name.
+foreach(readme_test "ShellBlocks;Readme.EveryShellBlockRunsAsWritten"
+                    "Synopses;Readme.EverySynopsisListsExactlyTheProgramsOptions"
+                    "FigureTags;Readme.FiguresNameCommitsOfThisRepository")
+  list(GET readme_test 0 class)
+  list(GET readme_test 1 name)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/test_readme.py -v ${class})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+    "${TEST_ENVIRONMENT};BRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};BRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()
+
 # brt-report (report/, Python): the pipeline, its report and index.html, the skip rules.
 set(REPORT_TEST_ENVIRONMENT ${TEST_ENVIRONMENT} "BRT_COMPRESS=$<TARGET_FILE:brt-compress>"
   "BRT_RENDER=$<TARGET_FILE:brt-render>")
