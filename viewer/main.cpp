@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--script", script,
                  "a file of input events, one per line (orbit YAW PITCH, pan DX DY, dolly F, turn DEG, votf on|off, "
-                 "aa on|off, mode brt|path, exposure X, frames N, save NAME, quit), applied one per frame; the "
+                 "aa on|off, mode brt|path, exposure X, controls on|off, frames N, save NAME, quit), applied one per "
+                 "frame; the "
                  "viewer closes at its end")
       ->check(CLI::ExistingFile);
   app.add_option("--save-prefix", session.save_prefix, "the S key's frames: PREFIX000, PREFIX001, ...")

@@ -31,6 +31,7 @@ const std::map<std::string, Grammar>& grammar() {
       {"aa", {Kind::aa, 0, "off on", "on or off"}},
       {"mode", {Kind::mode, 0, "brt path", "brt or path"}},
       {"exposure", {Kind::exposure, 1, nullptr, "a display scale > 0"}},
+      {"controls", {Kind::controls, 0, "off on", "on or off"}},
       {"frames", {Kind::frames, 1, nullptr, "a whole number of frames >= 1"}},
       {"save", {Kind::save, 0, nullptr, "a file name without extension"}},
       {"quit", {Kind::quit, 0, nullptr, "nothing"}},

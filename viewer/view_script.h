@@ -10,6 +10,7 @@
 //   aa on|off          visibility anti-aliasing
 //   mode brt|path      BRT frames, or bi-scale path tracing
 //   exposure X         the display's scale (> 0)
+//   controls on|off    the controls' overlay (the H key)
 //   frames N           render N more frames of the current view (path mode: more samples)
 //   save NAME          write the current frame as NAME.exr, NAME.png and NAME.json
 //   quit               close the window
@@ -20,10 +21,10 @@
 namespace brt {
 
 struct ViewEvent {
-  enum class Kind { orbit, pan, dolly, turn, votf, aa, mode, exposure, frames, save, quit };
+  enum class Kind { orbit, pan, dolly, turn, votf, aa, mode, exposure, controls, frames, save, quit };
   Kind kind = Kind::quit;
   double a = 0, b = 0;  // the numbers (orbit, pan: two; dolly, turn, exposure, frames: one)
-  bool on = false;      // votf, aa; mode: true for path
+  bool on = false;      // votf, aa, controls; mode: true for path
   std::string name;     // save
   int line = 0;         // in the script, for messages
 };

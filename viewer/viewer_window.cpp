@@ -252,6 +252,7 @@ void apply_event(const ViewEvent& e, ViewState& state) {
     case Kind::exposure:
       state.exposure = e.a;
       break;
+    case Kind::controls:
     case Kind::frames:
     case Kind::save:
     case Kind::quit:
@@ -316,6 +317,7 @@ SessionTimes run_viewer(FrameSource& frames, const ViewerSession& session) {
       if (e.kind == ViewEvent::Kind::save)
         frames.save(e.name, state.exposure), fmt::print("brt-view: saved {}.exr\n", e.name);
       if (e.kind == ViewEvent::Kind::quit) quit = true;
+      if (e.kind == ViewEvent::Kind::controls) hands.hide = !e.on;
       if (e.kind == ViewEvent::Kind::exposure) window.upload(*frame.image, state.exposure);
     } else if (session.scripted) {
       quit = true;

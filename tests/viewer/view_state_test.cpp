@@ -90,9 +90,9 @@ TEST(ViewScript, ReadsEveryEvent) {
   test::TempDir dir;
   test::write_text(dir.path("s.txt"),
                    "# a session\n\norbit 30 -5\npan 0.1 0.2  # right and up\ndolly 0.8\nturn 45\nvotf off\naa on\n"
-                   "mode path\nexposure 2\nframes 4\nsave out/a\nquit\n");
+                   "mode path\nexposure 2\nframes 4\nsave out/a\nquit\ncontrols off\n");
   const std::vector<ViewEvent> e = read_view_script(dir.path("s.txt"));
-  ASSERT_EQ(e.size(), 11u);
+  ASSERT_EQ(e.size(), 12u);
   using K = ViewEvent::Kind;
   EXPECT_EQ(e[0].kind, K::orbit);
   EXPECT_EQ(e[0].a, 30);
@@ -107,6 +107,8 @@ TEST(ViewScript, ReadsEveryEvent) {
   EXPECT_EQ(e[8].a, 4);
   EXPECT_EQ(e[9].name, "out/a");
   EXPECT_EQ(e[10].kind, K::quit);
+  EXPECT_EQ(e[11].kind, K::controls);
+  EXPECT_FALSE(e[11].on);
 }
 
 std::string error_of(const std::string& script) {
@@ -123,7 +125,7 @@ std::string error_of(const std::string& script) {
 
 TEST(ViewScript, BadLinesAreRefusedNamingTheLineAndTheExpectation) {
   EXPECT_EQ(error_of("orbit 1 2\nspin 3\n"),
-            "s.txt:2: unknown event 'spin' (expected one of aa, dolly, exposure, frames, mode, orbit, pan, quit, save, "
+            "s.txt:2: unknown event 'spin' (expected one of aa, controls, dolly, exposure, frames, mode, orbit, pan, quit, save, "
             "turn, votf)");
   EXPECT_EQ(error_of("orbit 1\n"), "s.txt:1: 'orbit' expects yaw and pitch degrees");
   EXPECT_EQ(error_of("orbit 1 x\n"), "s.txt:1: 'orbit' expects yaw and pitch degrees");
