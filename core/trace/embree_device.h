@@ -57,9 +57,15 @@ inline float ray_far(double t_max) {
   return t_max >= std::numeric_limits<float>::max() ? std::numeric_limits<float>::infinity()
                                                     : static_cast<float>(t_max);
 }
-// Lane i of an 8-ray packet set to make_ray(o, d, t_max), field by field (inline: a frame
-// fills a lane per camera ray).
-inline void set_packet_ray(RTCRayHit8& packet, int i, Vec3 o, Vec3 d, double t_max) {
+// The packets brt traces coherent rays in (camera rays, a camera packet's shadow rays):
+// 16 rays, one AVX-512 register a field. Measured on the Bunny row (AVX-512): 5 % more
+// frames than packets of 8 without sharp lights, 10 % with one; where Embree has no
+// 16-wide kernels (AVX2) it splits each packet into two of 8.
+constexpr int kPacketWidth = 16;
+using RayHitPacket = RTCRayHit16;
+// Lane i of a packet set to make_ray(o, d, t_max), field by field (inline: a frame fills a
+// lane per camera ray).
+inline void set_packet_ray(RayHitPacket& packet, int i, Vec3 o, Vec3 d, double t_max) {
   packet.ray.org_x[i] = static_cast<float>(o.x), packet.ray.org_y[i] = static_cast<float>(o.y);
   packet.ray.org_z[i] = static_cast<float>(o.z);
   packet.ray.dir_x[i] = static_cast<float>(d.x), packet.ray.dir_y[i] = static_cast<float>(d.y);

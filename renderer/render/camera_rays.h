@@ -28,10 +28,11 @@ class CameraRays {
     directions(&x, &y, 1, &d);
     return d;
   }
-  // direction() of n image positions at once (n <= 8): the same bits, the square roots and
+  static constexpr int kMostDirections = 16;  // a camera packet (kPacketWidth)
+  // direction() of n image positions at once (n <= kMostDirections): the same bits, the square roots and
   // divisions of all n in one vectorised pass instead of a latency-bound chain each.
   void directions(const double* x, const double* y, int n, Vec3* out) const {
-    float length_squared[8], inverse[8];
+    float length_squared[kMostDirections], inverse[kMostDirections];
     for (int i = 0; i < n; ++i) {
       out[i] = unnormalised(x[i], y[i]);
       length_squared[i] = static_cast<float>(dot(out[i], out[i]));

@@ -33,17 +33,17 @@ void plain_camera_packets(RTCScene scene, const Camera& cam) {
   const CameraRays camera(cam);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < cam.height; ++y)
-    for (int x0 = 0; x0 < cam.width; x0 += 8) {
+    for (int x0 = 0; x0 < cam.width; x0 += kPacketWidth) {
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      alignas(32) RTCRayHit8 packet;
-      alignas(32) int valid[8];
-      for (int i = 0; i < 8; ++i) {
+      alignas(64) RayHitPacket packet;
+      alignas(64) int valid[kPacketWidth];
+      for (int i = 0; i < kPacketWidth; ++i) {
         valid[i] = x0 + i < cam.width ? -1 : 0;
         set_packet_ray(packet, i, camera.origin(), camera.direction(x0 + i + 0.5, y + 0.5), 1e30);
       }
-      rtcIntersect8(valid, scene, &context, &packet);
+      rtcIntersect16(valid, scene, &context, &packet);
     }
 }
 
@@ -51,11 +51,11 @@ void host_camera_packets(const RenderScene& geometry, const Camera& cam) {
   const CameraRays camera(cam);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < cam.height; ++y)
-    for (int x0 = 0; x0 < cam.width; x0 += 8) {
-      Vec3 d[8];
-      bool found[8];
-      SurfaceHit hits[8];
-      const int lanes = std::min(8, cam.width - x0);
+    for (int x0 = 0; x0 < cam.width; x0 += kPacketWidth) {
+      Vec3 d[kPacketWidth];
+      bool found[kPacketWidth];
+      SurfaceHit hits[kPacketWidth];
+      const int lanes = std::min(kPacketWidth, cam.width - x0);
       for (int i = 0; i < lanes; ++i) d[i] = camera.direction(x0 + i + 0.5, y + 0.5);
       geometry.intersect_camera_packet(camera.origin(), d, lanes, found, hits, true);
     }

@@ -97,11 +97,12 @@ struct Pass {
   std::uint64_t seed;
 };
 
-// One tile's samples of a pass. Camera rays go to Embree a row segment of up to 8 pixels
+// One tile's samples of a pass. Camera rays go to Embree a row segment of up to kPacket pixels
 // at a time (one packet per sample), each sample's stream drawn in the same order as a
 // path traced alone (jitter, then the path).
 void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::uint64_t& rays) {
   constexpr int kPacket = RenderScene::kPacket;
+  static_assert(kPacket <= CameraRays::kMostDirections);
   const Sampler::SeedKey seed_key(pass.seed);
   Sampler samplers[kPacket];  // an array, not a vector: the lanes' hashes interleave in registers
   Vec3 directions[kPacket];

@@ -228,15 +228,15 @@ void RenderScene::intersect_camera_packet(Vec3 origin, const Vec3* directions, i
   context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   context.kind = BRT_RAY_CAMERA;
   context.records = hits;
-  alignas(32) RTCRayHit8 packet;
-  alignas(32) int valid[kPacket];
+  alignas(64) RayHitPacket packet;
+  alignas(64) int valid[kPacket];
   for (int i = 0; i < kPacket; ++i) {
     const bool active = i < count;
     valid[i] = active ? -1 : 0;
     set_packet_ray(packet, i, origin, active ? directions[i] : Vec3{0, 0, 1}, kInfinity);
     packet.ray.id[i] = static_cast<unsigned>(i);  // the lane's record, for the filter
   }
-  rtcIntersect8(valid, top_->get(), &context.base, &packet);
+  rtcIntersect16(valid, top_->get(), &context.base, &packet);
   for (int i = 0; i < count; ++i) {
     found[i] = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
     if (!found[i]) continue;
@@ -343,7 +343,7 @@ void RenderScene::occluded(const brt_ray* rays, std::uint32_t count, std::uint8_
         r.t_max > r.t_min && this->occluded(ray_point(r.origin) + double(r.t_min) * d, d, double(r.t_max) - r.t_min);
     return;
   }
-  // Packets of 8: a plugin's batch is its camera packet's shadow rays (neighbouring pixels
+  // Packets: a plugin's batch is its camera packet's shadow rays (neighbouring pixels
   // towards the same lights), which Embree traverses together (measured: 0.6 of the time of
   // one at a time); each lane is the ray the one-ray query traces.
   RayContext context;
@@ -351,8 +351,8 @@ void RenderScene::occluded(const brt_ray* rays, std::uint32_t count, std::uint8_
   context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   context.kind = BRT_RAY_SHADOW;
   for (std::uint32_t first = 0; first < count; first += kPacket) {
-    alignas(32) RTCRayHit8 packet;
-    alignas(32) int valid[kPacket];
+    alignas(64) RayHitPacket packet;
+    alignas(64) int valid[kPacket];
     for (std::uint32_t i = 0; i < std::uint32_t(kPacket); ++i) {
       const brt_ray* r = first + i < count ? &rays[first + i] : nullptr;
       valid[i] = r && r->t_max > r->t_min ? -1 : 0;
@@ -363,7 +363,7 @@ void RenderScene::occluded(const brt_ray* rays, std::uint32_t count, std::uint8_
       const Vec3 d = ray_point(r->direction);
       set_packet_ray(packet, int(i), ray_point(r->origin) + double(r->t_min) * d, d, double(r->t_max) - r->t_min);
     }
-    rtcOccluded8(valid, top_->get(), &context.base, &packet.ray);
+    rtcOccluded16(valid, top_->get(), &context.base, &packet.ray);
     for (std::uint32_t i = 0; i < std::uint32_t(kPacket) && first + i < count; ++i)
       occluded[first + i] = valid[i] && packet.ray.tfar[i] < 0;  // Embree sets tfar to -inf on occlusion
   }

@@ -51,11 +51,11 @@ class RenderScene : public PluginQueries {
   // covering plugin surfaces): plugins see the distance from the camera, for footprints.
   bool intersect(Vec3 origin, Vec3 direction, double t_max, brt_ray_kind kind, SurfaceHit& hit,
                  double travelled = 0) const;
-  // Up to 8 camera rays from one origin at once (an Embree packet, traversed as coherent
+  // Up to kPacket camera rays from one origin at once (an Embree packet, traversed as coherent
   // rays): the same hits as intersect() one by one, for less traversal per ray, except that
   // records may be partial (SurfaceHit::partial); `last_vertex`: the hits end their paths
   // (max_depth 1).
-  static constexpr int kPacket = 8;
+  static constexpr int kPacket = kPacketWidth;
   void intersect_camera_packet(Vec3 origin, const Vec3* directions, int count, bool* found, SurfaceHit* hits,
                                bool last_vertex = false) const;
   bool occluded(Vec3 origin, Vec3 direction, double t_max) const;
