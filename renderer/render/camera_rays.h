@@ -52,4 +52,16 @@ class CameraRays {
   double x_scale_, x_offset_, y_scale_, y_offset_;
 };
 
+// The pixels of a camera packet of `lanes` rays with its corner at (x0, y0): a block
+// kPacketBlockWidth wide and lanes / kPacketBlockWidth high, clipped to x < x1 and y < y1;
+// returns how many. A square block's rays diverge less than a row's (measured on the Bunny
+// row at 16 lanes: 4 x 4 gives 4 % more frames than 16 x 1, with a sharp light too).
+constexpr int kPacketBlockWidth = 4;
+inline int packet_pixels(int x0, int y0, int x1, int y1, int lanes, int* x, int* y) {
+  int n = 0;
+  for (int dy = 0; dy < lanes / kPacketBlockWidth && y0 + dy < y1; ++dy)
+    for (int dx = 0; dx < kPacketBlockWidth && x0 + dx < x1; ++dx) x[n] = x0 + dx, y[n++] = y0 + dy;
+  return n;
+}
+
 }  // namespace brt

@@ -31,17 +31,20 @@ Scene opaque_twin(Scene scene) {
 
 void plain_camera_packets(RTCScene scene, const Camera& cam) {
   const CameraRays camera(cam);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int y = 0; y < cam.height; ++y)
-    for (int x0 = 0; x0 < cam.width; x0 += kPacketWidth) {
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int y0 = 0; y0 < cam.height; y0 += kPacketWidth / kPacketBlockWidth)
+    for (int x0 = 0; x0 < cam.width; x0 += kPacketBlockWidth) {
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      int x[kPacketWidth], y[kPacketWidth];
+      const int lanes = packet_pixels(x0, y0, cam.width, cam.height, kPacketWidth, x, y);
       alignas(64) RayHitPacket packet;
       alignas(64) int valid[kPacketWidth];
       for (int i = 0; i < kPacketWidth; ++i) {
-        valid[i] = x0 + i < cam.width ? -1 : 0;
-        set_packet_ray(packet, i, camera.origin(), camera.direction(x0 + i + 0.5, y + 0.5), 1e30);
+        valid[i] = i < lanes ? -1 : 0;
+        set_packet_ray(packet, i, camera.origin(), i < lanes ? camera.direction(x[i] + 0.5, y[i] + 0.5) : Vec3{0, 0, 1},
+                       1e30);
       }
       rtcIntersect16(valid, scene, &context, &packet);
     }
@@ -49,14 +52,15 @@ void plain_camera_packets(RTCScene scene, const Camera& cam) {
 
 void host_camera_packets(const RenderScene& geometry, const Camera& cam) {
   const CameraRays camera(cam);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int y = 0; y < cam.height; ++y)
-    for (int x0 = 0; x0 < cam.width; x0 += kPacketWidth) {
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int y0 = 0; y0 < cam.height; y0 += kPacketWidth / kPacketBlockWidth)
+    for (int x0 = 0; x0 < cam.width; x0 += kPacketBlockWidth) {
       Vec3 d[kPacketWidth];
       bool found[kPacketWidth];
       SurfaceHit hits[kPacketWidth];
-      const int lanes = std::min(kPacketWidth, cam.width - x0);
-      for (int i = 0; i < lanes; ++i) d[i] = camera.direction(x0 + i + 0.5, y + 0.5);
+      int x[kPacketWidth], y[kPacketWidth];
+      const int lanes = packet_pixels(x0, y0, cam.width, cam.height, kPacketWidth, x, y);
+      for (int i = 0; i < lanes; ++i) d[i] = camera.direction(x[i] + 0.5, y[i] + 0.5);
       geometry.intersect_camera_packet(camera.origin(), d, lanes, found, hits, true);
     }
 }

@@ -15,7 +15,8 @@ namespace brt {
 // The scene with its bi-scale materials made plain surfaces: the same macro meshes, no plugins.
 Scene opaque_twin(Scene scene);
 
-// One frame of camera rays straight into Embree: coherent packets (kPacketWidth rays), no filter
+// One frame of camera rays straight into Embree: coherent packets (kPacketWidth rays over
+// packet_pixels' blocks, as the frame loop's), no filter
 // functions, no hit records.
 void plain_camera_packets(RTCScene scene, const Camera& camera);
 // One frame of camera packets through the render scene: hit records, and on plugin

@@ -97,8 +97,8 @@ struct Pass {
   std::uint64_t seed;
 };
 
-// One tile's samples of a pass. Camera rays go to Embree a row segment of up to kPacket pixels
-// at a time (one packet per sample), each sample's stream drawn in the same order as a
+// One tile's samples of a pass. Camera rays go to Embree a block of up to kPacket pixels at
+// a time (packet_pixels; one packet per sample), each sample's stream drawn in the same order as a
 // path traced alone (jitter, then the path).
 void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::uint64_t& rays) {
   constexpr int kPacket = RenderScene::kPacket;
@@ -109,16 +109,17 @@ void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::ui
   bool found[kPacket];
   SurfaceHit hits[kPacket];
   const PathContext& context = pass.context;
-  for (int y = rect.y0; y < rect.y1; ++y)
-    for (int xs = rect.x0; xs < rect.x1; xs += kPacket) {
-      const int lanes = std::min(kPacket, rect.x1 - xs);
+  for (int yb = rect.y0; yb < rect.y1; yb += kPacket / kPacketBlockWidth)
+    for (int xb = rect.x0; xb < rect.x1; xb += kPacketBlockWidth) {
+      int lane_x[kPacket], lane_y[kPacket];
+      const int lanes = packet_pixels(xb, yb, rect.x1, rect.y1, kPacket, lane_x, lane_y);
       for (int s = pass.first; s < pass.first + pass.count; ++s) {
         double px[kPacket], py[kPacket];
         for (int i = 0; i < lanes; ++i) {
-          const std::uint64_t pixel = static_cast<std::uint64_t>(y) * pass.cam.width + xs + i;
+          const std::uint64_t pixel = static_cast<std::uint64_t>(lane_y[i]) * pass.cam.width + lane_x[i];
           samplers[i] = Sampler(seed_key, pixel, static_cast<std::uint64_t>(s));
-          px[i] = xs + i + samplers[i].next();
-          py[i] = y + samplers[i].next();
+          px[i] = lane_x[i] + samplers[i].next();
+          py[i] = lane_y[i] + samplers[i].next();
         }
         pass.camera.directions(px, py, lanes, directions);
         context.geometry.intersect_camera_packet(pass.camera.origin(), directions, lanes, found, hits,
@@ -134,7 +135,7 @@ void render_tile(const Pass& pass, const TileRect& rect, TileFilm& film, std::ui
             const PrimaryHit primary{hit};
             L = trace_path(context, pass.camera.origin(), directions[i], samplers[i], rays, &primary);
           }
-          film.add(xs + i, y, s, L);
+          film.add(lane_x[i], lane_y[i], s, L);
         }
       }
     }
