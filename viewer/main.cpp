@@ -58,8 +58,7 @@ int main(int argc, char** argv) {
   app.add_option("--script", script,
                  "a file of input events, one per line (orbit YAW PITCH, pan DX DY, dolly F, turn DEG, votf on|off, "
                  "aa on|off, mode brt|path, exposure X, controls on|off, frames N, save NAME, quit), applied one per "
-                 "frame; the "
-                 "viewer closes at its end")
+                 "frame; the viewer closes at its end")
       ->check(CLI::ExistingFile);
   app.add_option("--save-prefix", session.save_prefix, "the S key's frames: PREFIX000, PREFIX001, ...")
       ->capture_default_str();

@@ -58,9 +58,9 @@ inline float ray_far(double t_max) {
                                                     : static_cast<float>(t_max);
 }
 // The packets brt traces coherent rays in (camera rays, a camera packet's shadow rays):
-// 16 rays, one AVX-512 register a field. Measured on the Bunny row (AVX-512): 5 % more
-// frames than packets of 8 without sharp lights, 10 % with one; where Embree has no
-// 16-wide kernels (AVX2) it splits each packet into two of 8.
+// 16 rays, one AVX-512 register a field. Measured on the Bunny row (AVX-512), rows of 16
+// against rows of 8: 4-5 % more frames without sharp lights, 7-10 % with one; where Embree
+// has no 16-wide kernels (AVX2) it splits each packet into two of 8.
 constexpr int kPacketWidth = 16;
 using RayHitPacket = RTCRayHit16;
 // Lane i of a packet set to make_ray(o, d, t_max), field by field (inline: a frame fills a

@@ -55,7 +55,7 @@ class CameraRays {
 // The pixels of a camera packet of `lanes` rays with its corner at (x0, y0): a block
 // kPacketBlockWidth wide and lanes / kPacketBlockWidth high, clipped to x < x1 and y < y1;
 // returns how many. A square block's rays diverge less than a row's (measured on the Bunny
-// row at 16 lanes: 4 x 4 gives 4 % more frames than 16 x 1, with a sharp light too).
+// row at 16 lanes: 4 x 4 gives 3-5 % more frames than 16 x 1, with a sharp light too).
 constexpr int kPacketBlockWidth = 4;
 inline int packet_pixels(int x0, int y0, int x1, int y1, int lanes, int* x, int* y) {
   int n = 0;

@@ -125,8 +125,8 @@ std::string error_of(const std::string& script) {
 
 TEST(ViewScript, BadLinesAreRefusedNamingTheLineAndTheExpectation) {
   EXPECT_EQ(error_of("orbit 1 2\nspin 3\n"),
-            "s.txt:2: unknown event 'spin' (expected one of aa, controls, dolly, exposure, frames, mode, orbit, pan, quit, save, "
-            "turn, votf)");
+            "s.txt:2: unknown event 'spin' (expected one of aa, controls, dolly, exposure, frames, mode, orbit, pan, "
+            "quit, save, turn, votf)");
   EXPECT_EQ(error_of("orbit 1\n"), "s.txt:1: 'orbit' expects yaw and pitch degrees");
   EXPECT_EQ(error_of("orbit 1 x\n"), "s.txt:1: 'orbit' expects yaw and pitch degrees");
   EXPECT_EQ(error_of("turn nan\n"), "s.txt:1: 'turn' expects the environment's turn in degrees");
