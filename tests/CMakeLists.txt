@@ -217,6 +217,12 @@ if(TARGET brt-view)
     message(FATAL_ERROR "brt-view is built but xvfb-run is missing for its tests: apt-get install xvfb libgl1-mesa-dri "
       "(scripts/install-deps.sh)")
   endif()
+  # The window's tests open windows: under xvfb-run, listed and run.
+  add_executable(brt_viewer_window_tests viewer/window_test.cpp)
+  target_link_libraries(brt_viewer_window_tests PRIVATE brt_test_support brt_viewer_window)
+  set_target_properties(brt_viewer_window_tests PROPERTIES CROSSCOMPILING_EMULATOR "${XVFB_RUN};-a")
+  gtest_discover_tests(brt_viewer_window_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+
   add_executable(brt_viewer_cli_tests cli/viewer_cli_test.cpp)
   target_link_libraries(brt_viewer_cli_tests PRIVATE brt_test_support)
   target_compile_definitions(brt_viewer_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"

@@ -15,6 +15,10 @@ endif()
 add_library(brt_viewer STATIC view_state.cpp view_script.cpp frame_source.cpp)
 target_link_libraries(brt_viewer PUBLIC brt_renderer)
 
-add_executable(brt-view main.cpp viewer_window.cpp)
-target_link_libraries(brt-view PRIVATE brt_viewer PkgConfig::IMGUI PkgConfig::GLFW3 OpenGL::OpenGL CLI11::CLI11
+# The window and what it shows (OpenGL, ImGui): its tests run under Xvfb.
+add_library(brt_viewer_window STATIC window.cpp controls_layer.cpp)
+target_link_libraries(brt_viewer_window PUBLIC brt_image PkgConfig::IMGUI PkgConfig::GLFW3 OpenGL::OpenGL
   OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+
+add_executable(brt-view main.cpp session.cpp)
+target_link_libraries(brt-view PRIVATE brt_viewer brt_viewer_window CLI11::CLI11)

@@ -15,7 +15,7 @@
 #include "core/util/progress.h"
 #include "renderer/plugin_host/plugin_host.h"
 #include "viewer/frame_source.h"
-#include "viewer/viewer_window.h"
+#include "viewer/session.h"
 
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 #pragma once
-// brt-view's window: GLFW with an OpenGL 3.3 context, the frame drawn as a texture behind
-// Dear ImGui's controls. Input (mouse, keys, widgets, or a --script's events) changes the
-// view state; every loop shows the next frame of it (frame_source.h).
+// A brt-view session: input (mouse, keys, the controls' widgets, or a --script's events)
+// changes the view state; every loop renders the next frame of it (frame_source.h) and
+// shows it with the controls in the window (window.h).
 #include <string>
 #include <vector>
 

@@ -1,21 +1,16 @@
-#include "viewer/viewer_window.h"
+#include "viewer/session.h"
 
 #define GLFW_INCLUDE_NONE
-#define GL_GLEXT_PROTOTYPES  // libOpenGL exports the core functions: no loader needed for the few used here
-#include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
-#include <backends/imgui_impl_glfw.h>
-#include <backends/imgui_impl_opengl3.h>
 #include <fmt/format.h>
 #include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 #include "core/image/image_io.h"
-#include "core/util/error.h"
+#include "viewer/window.h"
 
 namespace brt {
 namespace {
@@ -23,106 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string glfw_message() {
-  const char* text = nullptr;
-  glfwGetError(&text);
-  return text ? text : "no reason given";
-}
-
-// The window, its GL context and ImGui, released in reverse order.
-class Window {
- public:
-  Window(int width, int height) {
-    const char* display = std::getenv("DISPLAY");
-    const char* wayland = std::getenv("WAYLAND_DISPLAY");
-    if ((!display || !*display) && (!wayland || !*wayland))
-      throw Error("no display: DISPLAY is not set (run brt-view on a desktop, over ssh -X, or under xvfb-run)");
-    if (!glfwInit())
-      throw Error(fmt::format("cannot open the display '{}': {}", display ? display : "", glfw_message()));
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    window_ = glfwCreateWindow(width, height, "brt-view", nullptr, nullptr);
-    if (!window_) {
-      const std::string why = glfw_message();
-      glfwTerminate();
-      throw Error("cannot open an OpenGL 3.3 window: " + why);
-    }
-    glfwMakeContextCurrent(window_);
-    glfwSwapInterval(0);  // frames as fast as they render: the overlay's fps is BRT's
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
-    ImGui_ImplGlfw_InitForOpenGL(window_, true);
-    ImGui_ImplOpenGL3_Init("#version 330");
-    glGenTextures(1, &texture_);
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glGenFramebuffers(1, &framebuffer_);
-  }
-  ~Window() {
-    glDeleteFramebuffers(1, &framebuffer_);
-    glDeleteTextures(1, &texture_);
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext();
-    glfwDestroyWindow(window_);
-    glfwTerminate();
-  }
-  Window(const Window&) = delete;
-  Window& operator=(const Window&) = delete;
-
-  GLFWwindow* get() const { return window_; }
-  // The frame as the PNG preview shows it (exposure, clamp, sRGB), into the texture.
-  void upload(const Image& image, double exposure) {
-    if (lut_exposure_ != exposure) {  // v in [0, 1] in 4096 steps: within one 8-bit level of the PNG's bytes
-      for (int i = 0; i < kLut; ++i)
-        lut_[i] = static_cast<unsigned char>(std::lround(255.0f * linear_to_srgb(float(i) / (kLut - 1))));
-      lut_exposure_ = exposure;
-    }
-    bytes_.resize(std::size_t(image.width) * image.height * 4);
-    const float scale = static_cast<float>(exposure) * (kLut - 1);
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < image.height; ++y)
-      for (int x = 0; x < image.width; ++x) {
-        const std::size_t p = std::size_t(y) * image.width + x;
-        for (int c = 0; c < 3; ++c) {
-          const float v = image.rgb[3 * p + c] * scale;  // NaN fails both tests: black
-          bytes_[4 * p + c] = lut_[v > 0 ? (v < kLut - 1 ? int(v + 0.5f) : kLut - 1) : 0];
-        }
-        bytes_[4 * p + 3] = 255;
-      }
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    if (width_ != image.width || height_ != image.height) {
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, bytes_.data());
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
-      glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-      width_ = image.width, height_ = image.height;
-    } else {
-      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, bytes_.data());
-    }
-  }
-  // The frame copied over the whole window (a blit: no blending, no shader), image row 0
-  // at the top.
-  void draw_frame(int width, int height) const {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, width_, height_, 0, height, width, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  }
-
- private:
-  static constexpr int kLut = 4096;
-  GLFWwindow* window_ = nullptr;
-  GLuint texture_ = 0, framebuffer_ = 0;
-  int width_ = 0, height_ = 0;
-  std::vector<unsigned char> bytes_;
-  unsigned char lut_[kLut] = {};
-  double lut_exposure_ = -1;
-};
 
 // Mouse: left drag orbits, right (or shift + left) drag pans, ctrl + left drag turns the
 // environment, the wheel dollies. Keys: V the VOTF, A anti-aliasing, P BRT / path
@@ -194,13 +89,34 @@ struct Breakdown {
   double render_seconds = 0;
 };
 
-void controls(ViewState& state, const ViewFrame& frame, double fps, double present_ms, const Breakdown& breakdown,
+// The overlay's figures: means over the last quarter second, which can be read (a new figure
+// every frame cannot), and which let the controls' layer be redrawn four times a second
+// rather than every frame (controls_layer.h).
+class Readout {
+ public:
+  void add(double loop_seconds, bool new_frame, const ViewFrame& frame, double present_seconds) {
+    ++loops, seconds += loop_seconds, present += present_seconds;
+    if (new_frame) ++frames, render += frame.render_seconds, relight += frame.relight_seconds;
+    if (seconds < kPeriod && fps > 0) return;
+    fps = loops / seconds, present_ms = 1e3 * present / loops;
+    if (frames > 0) render_ms = 1e3 * render / frames, relight_ms = 1e3 * relight / frames;
+    loops = frames = 0, seconds = present = render = relight = 0;
+  }
+  double fps = 0, render_ms = 0, relight_ms = 0, present_ms = 0;  // as shown
+
+ private:
+  static constexpr double kPeriod = 0.25;
+  int loops = 0, frames = 0;
+  double seconds = 0, present = 0, render = 0, relight = 0;  // summed since last shown
+};
+
+void controls(ViewState& state, const ViewFrame& frame, const Readout& shown, const Breakdown& breakdown,
               Hands& hands) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Once);
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::Begin("brt-view", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-  ImGui::Text("%.1f fps: render %.1f ms, relight %.1f ms, present %.2f ms", fps, 1e3 * frame.render_seconds,
-              1e3 * frame.relight_seconds, present_ms);
+  ImGui::Text("%.1f fps: render %.1f ms, relight %.1f ms, present %.2f ms", shown.fps, shown.render_ms,
+              shown.relight_ms, shown.present_ms);
   if (breakdown.measured) {
     const FrameParts& p = breakdown.parts;
     ImGui::Text("camera rays %.1f ms (Embree %.1f), VOTF %.1f ms, shading and the rest %.1f ms",
@@ -272,10 +188,10 @@ SessionTimes run_viewer(FrameSource& frames, const ViewerSession& session) {
   SessionTimes times;
   const auto start = Clock::now();
   ViewFrame frame;
-  double present_ms = 0, fps = 0;
+  Readout shown;
   std::size_t next_event = 0;
   int frames_left = 0, saved = 0;
-  bool quit = false;
+  bool quit = false, retone = false;  // retone: the exposure changed, the frame is shown again
   Breakdown breakdown;
   while (!quit && !glfwWindowShouldClose(window.get())) {
     const auto loop_start = Clock::now();
@@ -288,25 +204,18 @@ SessionTimes run_viewer(FrameSource& frames, const ViewerSession& session) {
       times.build_seconds += frame.build_seconds;
     }
     const auto present_start = Clock::now();
-    if (more) window.upload(*frame.image, state.exposure);
     more ? glfwPollEvents() : glfwWaitEventsTimeout(0.1);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    if (!hands.hide) controls(state, frame, fps, present_ms, breakdown, hands);
+    window.begin_controls();
+    if (!hands.hide) controls(state, frame, shown, breakdown, hands);
     ImGui::Render();
-    int w, h;
-    glfwGetFramebufferSize(window.get(), &w, &h);
-    glViewport(0, 0, w, h);
-    window.draw_frame(w, h);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    glfwSwapBuffers(window.get());
-    present_ms = 1e3 * seconds_since(present_start);
-    if (more) times.present_seconds += present_ms / 1e3;
-    fps = 1 / std::max(1e-9, seconds_since(loop_start));
+    window.show(more || retone ? frame.image : nullptr, state.exposure, ImGui::GetDrawData());
+    window.swap();
+    retone = false;
+    const double present_seconds = seconds_since(present_start);
+    if (more) times.present_seconds += present_seconds;
+    shown.add(seconds_since(loop_start), more, frame, present_seconds);
     const double exposure_before = state.exposure;
     quit = apply_hands(window.get(), hands, state, cam.height);
-    if (state.exposure != exposure_before) window.upload(*frame.image, state.exposure);
     // A script's next event, once the frames it asked for are shown.
     if (frames_left > 0) {
       --frames_left;
@@ -318,10 +227,10 @@ SessionTimes run_viewer(FrameSource& frames, const ViewerSession& session) {
         frames.save(e.name, state.exposure), fmt::print("brt-view: saved {}.exr\n", e.name);
       if (e.kind == ViewEvent::Kind::quit) quit = true;
       if (e.kind == ViewEvent::Kind::controls) hands.hide = !e.on;
-      if (e.kind == ViewEvent::Kind::exposure) window.upload(*frame.image, state.exposure);
     } else if (session.scripted) {
       quit = true;
     }
+    retone = state.exposure != exposure_before;
     if (hands.measure && state.mode == ViewMode::brt) {
       breakdown = {true, frames.measure_parts(), frame.render_seconds};
       hands.measure = false;
