@@ -118,8 +118,8 @@ double peak_memory_gb() {
 // Memory this run holds at its peak, refused above the limit before any work: what the
 // process holds already (scene, Embree, materials and their tables: 0.19 GB at level 2,
 // part of what an estimate of the stages alone missed), plus the order a bounce reads (every
-// object, RGB, reduced lobes) or one object's features with the coder's projections, and a
-// chunk of raw sample records; and the disk the checkpoint needs (the lobe sample, the
+// object, RGB, reduced lobes) or one object's features with the coder's projections, and
+// two chunks of raw sample records (one computed while the last is appended); and the disk the checkpoint needs (the lobe sample, the
 // direct order and the bounces).
 void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t rank, const TransferArgs& a) {
   double orders = 0, largest_object = 0, chunk = 0, disk = 0;
@@ -138,7 +138,8 @@ void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t 
     chunk = std::max(chunk, std::min(double(a.checkpoint_every), sample) * rows * double(lobes) * sizeof(float));
     disk += sample * rows * double(lobes) * sizeof(float) + order * (1 + a.bounces) / 3;
   }
-  const double memory = peak_memory_gb() * (1u << 30) + std::max(a.bounces > 0 ? orders : 0.0, largest_object) + chunk;
+  const double memory =
+      peak_memory_gb() * (1u << 30) + std::max(a.bounces > 0 ? orders : 0.0, largest_object) + 2 * chunk;
   check_memory(memory, fmt::format("{}: the transfer (fewer vertices or a lower lobe rank need less)", a.scene));
   std::error_code ec;
   const std::filesystem::space_info space =

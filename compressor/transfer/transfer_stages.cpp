@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <future>
 #include <limits>
 
 #include <fmt/format.h>
@@ -87,6 +88,11 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
   Progress progress(first > 0 ? fmt::format("{} (resumed at {})", label, first) : label, items - first);
   const std::size_t processes = std::size_t(group.count()), round = c.chunk * processes;
   std::vector<char> records;
+  // Each round's chunks are appended to the checkpoint on a thread of their own while the
+  // next round computes: an append runs at the disk's speed (the level-2 bunny's bounce
+  // writes 9.5 GB: 17 s of its 38 while the cores waited). It hands its own chunk's
+  // buffer back for the round after (a fresh one would be page-faulted in again).
+  std::future<std::vector<char>> appending;
   for (std::size_t start = first; start < items; start += round) {
     const std::size_t begin = std::min(items, start + std::size_t(group.index()) * c.chunk),
                       count = std::min(c.chunk, items - begin);
@@ -102,13 +108,19 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
     errors.rethrow();
     if (count > 0) kill_for_test(group);
     std::vector<std::vector<char>> chunks = group.gather(std::move(records));
-    for (std::size_t p = 0; p < chunks.size(); ++p)
-      if (!chunks[p].empty()) {
-        c.checkpoint->append(stage, o, layout, chunks[p], chunks[p].size() / bytes);
-        if (p > 0) progress.advance(chunks[p].size() / bytes);
-      }
-    records.clear();
+    records = appending.valid() ? appending.get() : std::vector<char>{};  // rethrows the append's error
+    appending = std::async(std::launch::async, [&, chunks = std::move(chunks)]() mutable {
+      for (std::size_t p = 0; p < chunks.size(); ++p)
+        if (!chunks[p].empty()) {
+          c.checkpoint->append(stage, o, layout, chunks[p], chunks[p].size() / bytes);
+          if (p > 0) progress.advance(chunks[p].size() / bytes);
+        }
+      std::vector<char> mine = chunks.empty() ? std::vector<char>{} : std::move(chunks[0]);
+      mine.clear();
+      return mine;
+    });
   }
+  if (appending.valid()) appending.get();
   progress.finish();
 }
 
