@@ -13,7 +13,7 @@ std::size_t ProcessGroup::broadcast_size(std::size_t value) {
 }
 
 std::vector<std::vector<char>> ProcessGroup::all_gather(std::vector<char> bytes) {
-  if (count() == 1) return {std::move(bytes)};
+  if (count() == 1) return just(std::move(bytes));
   std::vector<std::vector<char>> parts = gather(std::move(bytes));
   std::vector<char> joined;  // each part's size, then the parts
   if (leads()) {

@@ -25,7 +25,7 @@ class ProcessGroup {
   // Process 0's bytes, on every process (resized to fit).
   virtual void broadcast(std::vector<char>& bytes) { (void)bytes; }
   // Every process's bytes in process order, on process 0 (empty elsewhere).
-  virtual std::vector<std::vector<char>> gather(std::vector<char> bytes) { return {std::move(bytes)}; }
+  virtual std::vector<std::vector<char>> gather(std::vector<char> bytes) { return just(std::move(bytes)); }
   // Bytes this process sent and received so far.
   std::uint64_t moved() const { return moved_; }
 
@@ -35,6 +35,12 @@ class ProcessGroup {
   std::vector<std::vector<char>> all_gather(std::vector<char> bytes);
 
  protected:
+  // A list of one, moved in (a braced list would copy it: a chunk of records is hundreds of MB).
+  static std::vector<std::vector<char>> just(std::vector<char> bytes) {
+    std::vector<std::vector<char>> one(1);
+    one[0] = std::move(bytes);
+    return one;
+  }
   std::uint64_t moved_ = 0;
 };
 

@@ -58,8 +58,8 @@ struct Gathered {
 
 }  // namespace
 
-RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
-                          const std::vector<Vec3>& dirs, std::uint64_t& rays, std::uint64_t* multiply_adds) {
+void bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
+                   const std::vector<Vec3>& dirs, float* out, std::uint64_t& rays, std::uint64_t* multiply_adds) {
   const TransferObject& t = scene.objects()[object];
   const TransferObject::VertexFrame frame = t.vertex_frame(v, scene.scale());
   const std::size_t rows = t.light_basis_size();
@@ -96,15 +96,25 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
     }
     g.empty = false;
   }
-  RgbTransfer out;
   const Index lobes = previous.objects[object][0][0].rows();
   const float solid_angle = static_cast<float>(4 * kPi / dirs.size());
-  for (int ch = 0; ch < channels; ++ch) out[ch] = Eigen::MatrixXf::Zero(static_cast<Index>(rows), lobes);
+  std::array<Eigen::Map<Eigen::MatrixXf>, 3> sum{{{out, Index(rows), lobes},
+                                                  {out + rows * lobes, Index(rows), lobes},
+                                                  {out + 2 * rows * lobes, Index(rows), lobes}}};
+  for (int ch = 0; ch < channels; ++ch) sum[ch].setZero();
+  Eigen::MatrixXf in_source;  // rows x the source's lobes
   for (std::size_t q = 0; q < sources.size(); ++q) {
     const Gathered& g = sources[q];
     if (g.empty) continue;
+    // An object's own light needs no change of basis (W^T Gram W = I): its product goes
+    // straight into the sum, the solid angle as the product's factor.
+    const bool own = previous.change.empty() || q == object;
     for (int ch = 0; ch < channels; ++ch) {
-      Eigen::MatrixXf in_source;  // rows x the source's lobes
+      if (table && own) {
+        sum[ch].noalias() += solid_angle * (t.light_rows * g.per_light[ch]);
+        products += std::uint64_t(sum[ch].size()) * std::uint64_t(t.light_rows.cols());
+        continue;
+      }
       if (table) {
         in_source.noalias() = t.light_rows * g.per_light[ch];
       } else {
@@ -114,21 +124,18 @@ RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previ
         in_source.noalias() = Eigen::Map<const Eigen::MatrixXf>(g.basis.data(), static_cast<Index>(rows), hits) * per_hit;
       }
       products += std::uint64_t(in_source.size()) * std::uint64_t(table ? t.light_rows.cols() : g.per_hit[ch].size());
-      // Into the receiver's basis, once per source (W_q^T Gram W_p; an object's own basis
-      // needs no change: W^T Gram W = I).
-      if (previous.change.empty() || q == object) {
-        out[ch] += in_source;
+      if (own) {
+        sum[ch] += solid_angle * in_source;
         continue;
       }
+      // Into the receiver's basis, once per source (W_q^T Gram W_p).
       const Eigen::MatrixXf& change = previous.change[q][object];
-      out[ch].noalias() += in_source * change;
+      sum[ch].noalias() += solid_angle * (in_source * change);
       products += std::uint64_t(in_source.rows()) * std::uint64_t(change.size());
     }
   }
-  for (int ch = 0; ch < channels; ++ch) out[ch] *= solid_angle;
   if (multiply_adds) *multiply_adds += products;
-  for (int ch = channels; ch < 3; ++ch) out[ch] = out[0];
-  return out;
+  for (int ch = channels; ch < 3; ++ch) sum[ch] = sum[0];
 }
 
 }  // namespace brt

@@ -27,9 +27,12 @@ struct TransferOrder {
 };
 
 // Vertex v of `object` in the next order, sampling the lattice directions `dirs` above its
-// tangent plane (all of them for a material lit from below); counts its rays (and adds
-// the multiply-adds of its products to `multiply_adds`, if given).
-RgbTransfer bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
-                          const std::vector<Vec3>& dirs, std::uint64_t& rays, std::uint64_t* multiply_adds = nullptr);
+// tangent plane (all of them for a material lit from below), into `out`: per channel a
+// column-major matrix of light basis rows x the previous order's lobes, one after the
+// other (a checkpoint record's layout, so a stage writes it in place). Counts its rays
+// (and adds the multiply-adds of its products to `multiply_adds`, if given).
+void bounce_vertex(const TransferScene& scene, const TransferOrder& previous, std::size_t object, std::size_t v,
+                   const std::vector<Vec3>& dirs, float* out, std::uint64_t& rays,
+                   std::uint64_t* multiply_adds = nullptr);
 
 }  // namespace brt

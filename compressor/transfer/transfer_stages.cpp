@@ -365,18 +365,17 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
 void run_bounce_stage(const StageContext& c, const TransferOrder& previous, int bounce, int directions) {
   const std::vector<Vec3> dirs = fibonacci_sphere(directions);
   for (std::size_t o = 0; o < c.scene.objects().size(); ++o) {
-    const std::size_t rank = static_cast<std::size_t>(previous.objects[o].front()[0].rows()),
-                      per_channel = rows_of(c, o) * rank * sizeof(float);
+    const std::size_t rank = static_cast<std::size_t>(previous.objects[o].front()[0].rows());
     run_chunks(c, bounce_stage(bounce), o, bounce_layout(c, o, rank),
                fmt::format("bounce {} of '{}'", bounce, c.scene.objects()[o].object->name),
                [&](std::size_t v, char* record) {
                  std::uint64_t rays = 0, multiply_adds = 0;
-                 const RgbTransfer t = bounce_vertex(c.scene, previous, o, v, dirs, rays, &multiply_adds);
+                 // In place: the record's floats are 4-byte aligned after its 8-byte header.
+                 bounce_vertex(c.scene, previous, o, v, dirs, reinterpret_cast<float*>(record + kBounceHeader), rays,
+                               &multiply_adds);
                  c.work.bounces.rays += rays;
                  c.work.bounces.multiply_adds += multiply_adds;
                  std::memcpy(record, &rays, 8);
-                 for (int ch = 0; ch < 3; ++ch)
-                   std::memcpy(record + kBounceHeader + ch * per_channel, t[ch].data(), per_channel);
                });
   }
 }

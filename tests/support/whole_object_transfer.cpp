@@ -70,8 +70,11 @@ TransferOrder bounce_order(const TransferScene& scene, const TransferOrder& prev
 #pragma omp parallel for schedule(dynamic, 16)
     for (std::size_t v = 0; v < n; ++v)
       errors.run(v, [&] {
-        vertices[v] = bounce_vertex(scene, previous, o, v, dirs, counts[v]);
-        for (Eigen::MatrixXf& m : vertices[v]) m.transposeInPlace();  // an order holds lobes x rows
+        const Eigen::Index rows = Eigen::Index(t.light_basis_size()), lobes = previous.objects[o][0][0].rows();
+        std::vector<float> out(3 * std::size_t(rows * lobes));
+        bounce_vertex(scene, previous, o, v, dirs, out.data(), counts[v]);
+        for (int ch = 0; ch < 3; ++ch)  // an order holds lobes x rows
+          vertices[v][ch] = Eigen::Map<const Eigen::MatrixXf>(out.data() + ch * rows * lobes, rows, lobes).transpose();
         progress.advance();
       });
     errors.rethrow();
