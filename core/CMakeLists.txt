@@ -4,6 +4,7 @@ add_library(brt_core STATIC
   util/interrupt.cpp
   util/crc.cpp
   util/memory_budget.cpp
+  util/large_buffer.cpp
   util/program.cpp
   math/eigen_pairs.cpp
   sphere/fibonacci.cpp

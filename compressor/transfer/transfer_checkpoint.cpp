@@ -18,6 +18,7 @@
 #include "core/util/crc.h"
 #include "core/util/error.h"
 #include "core/util/interrupt.h"
+#include "core/util/large_buffer.h"
 
 namespace brt {
 namespace {
@@ -262,7 +263,7 @@ std::vector<char> TransferCheckpoint::read(const std::string& stage, std::size_t
                                            std::size_t first, std::size_t count) const {
   const std::string path = records_path(stage, object);
   std::ifstream in(path, std::ios::binary);
-  std::vector<char> out(count * layout.record_bytes);
+  std::vector<char> out = large_buffer(count * layout.record_bytes);
   in.seekg(static_cast<std::streamoff>(sizeof(FileHeader) + first * layout.record_bytes));
   in.read(out.data(), static_cast<std::streamsize>(out.size()));
   if (!in || static_cast<std::size_t>(in.gcount()) != out.size())

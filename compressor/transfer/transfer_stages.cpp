@@ -14,6 +14,7 @@
 
 #include "core/math/eigen_pairs.h"
 #include "core/sphere/fibonacci.h"
+#include "core/util/large_buffer.h"
 #include "core/util/parallel.h"
 #include "core/util/progress.h"
 
@@ -96,7 +97,10 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
   for (std::size_t start = first; start < items; start += round) {
     const std::size_t begin = std::min(items, start + std::size_t(group.index()) * c.chunk),
                       count = std::min(c.chunk, items - begin);
-    records.resize(count * bytes);
+    if (records.capacity() < count * bytes)
+      records = large_buffer(count * bytes);
+    else
+      records.resize(count * bytes);
     if (count > 0) prepare(begin, count);
     WorkerErrors errors;
 #pragma omp parallel for schedule(dynamic, 8)
@@ -350,6 +354,7 @@ TransferOrder load_order(const StageContext& c, const std::vector<ObjectLobeBasi
     const std::size_t bytes = layout.record_bytes, header = bounce == 0 ? kReducedHeader : kBounceHeader;
     for_each_chunk(c, bounce == 0 ? std::string("direct") : bounce_stage(bounce), o, layout,
                    [&](std::size_t begin, std::size_t count, const char* records) {
+#pragma omp parallel for schedule(static)  // each vertex's matrices: the copies are most of the load
                      for (std::size_t i = 0; i < count; ++i)
                        for (int ch = 0; ch < (bounce == 0 ? 1 : 3); ++ch)
                          vertices[begin + i][ch] =  // lobes x rows (TransferOrder)
