@@ -95,19 +95,19 @@ struct Breakdown {
 class Readout {
  public:
   void add(double loop_seconds, bool new_frame, const ViewFrame& frame, double present_seconds) {
-    ++loops, seconds += loop_seconds, present += present_seconds;
-    if (new_frame) ++frames, render += frame.render_seconds, relight += frame.relight_seconds;
-    if (seconds < kPeriod && fps > 0) return;
-    fps = loops / seconds, present_ms = 1e3 * present / loops;
-    if (frames > 0) render_ms = 1e3 * render / frames, relight_ms = 1e3 * relight / frames;
-    loops = frames = 0, seconds = present = render = relight = 0;
+    ++loops_, seconds_ += loop_seconds, present_ += present_seconds;
+    if (new_frame) ++frames_, render_ += frame.render_seconds, relight_ += frame.relight_seconds;
+    if (seconds_ < kPeriod && fps > 0) return;
+    fps = loops_ / seconds_, present_ms = 1e3 * present_ / loops_;
+    if (frames_ > 0) render_ms = 1e3 * render_ / frames_, relight_ms = 1e3 * relight_ / frames_;
+    loops_ = frames_ = 0, seconds_ = present_ = render_ = relight_ = 0;
   }
   double fps = 0, render_ms = 0, relight_ms = 0, present_ms = 0;  // as shown
 
  private:
   static constexpr double kPeriod = 0.25;
-  int loops = 0, frames = 0;
-  double seconds = 0, present = 0, render = 0, relight = 0;  // summed since last shown
+  int loops_ = 0, frames_ = 0;
+  double seconds_ = 0, present_ = 0, render_ = 0, relight_ = 0;  // summed since last shown
 };
 
 void controls(ViewState& state, const ViewFrame& frame, const Readout& shown, const Breakdown& breakdown,
