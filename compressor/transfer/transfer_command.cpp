@@ -119,8 +119,8 @@ double peak_memory_gb() {
 // process holds already (scene, Embree, materials and their tables: 0.19 GB at level 2,
 // part of what an estimate of the stages alone missed), plus the order a bounce reads (every
 // object, RGB, reduced lobes) or one object's features with the coder's projections, and
-// two chunks of raw sample records (one computed while the last is appended); and the disk the checkpoint needs (the lobe sample, the
-// direct order and the bounces).
+// two chunks of raw sample records (one computed while the last is appended); and the disk
+// the checkpoint needs (the lobe sample, the direct order and the bounces).
 void check_resources(const TransferScene& scene, std::size_t lobes, std::size_t rank, const TransferArgs& a) {
   double orders = 0, largest_object = 0, chunk = 0, disk = 0;
   for (const TransferObject& t : scene.objects()) {

@@ -90,9 +90,9 @@ void run_chunks(const StageContext& c, const std::string& stage, std::size_t o, 
   const std::size_t processes = std::size_t(group.count()), round = c.chunk * processes;
   std::vector<char> records;
   // Each round's chunks are appended to the checkpoint on a thread of their own while the
-  // next round computes: an append runs at the disk's speed (the level-2 bunny's bounce
-  // writes 9.5 GB: 17 s of its 38 while the cores waited). It hands its own chunk's
-  // buffer back for the round after (a fresh one would be page-faulted in again).
+  // next round computes (the level-2 bunny's first bounce writes 3.2 GB: appending had been
+  // 17.7 s of its 37.8 with the cores idle). It hands its own chunk's buffer back for the
+  // round after (a fresh one would be page-faulted in again).
   std::future<std::vector<char>> appending;
   for (std::size_t start = first; start < items; start += round) {
     const std::size_t begin = std::min(items, start + std::size_t(group.index()) * c.chunk),
