@@ -1,9 +1,9 @@
 #pragma once
 // Buffers of hundreds of megabytes (a chunk of checkpoint records) asked of the kernel in
 // transparent huge pages where it allows them (Debian's default: for memory that asks, by
-// madvise). A fresh gigabyte in 4 KB pages is some 260 000 page faults, about half a
-// second on a virtual machine; in 2 MB pages, 512. The lobe sample of the level-2 bunny,
-// two fresh gigabytes, went from 4.8 to 3.8 s.
+// madvise). A level-2 sample chunk of 0.34 GB is some 83 000 page faults in 4 KB pages and
+// 170 in 2 MB pages; with the advice the level-2 bunny's lobe sample, two fresh chunks,
+// went from 4.8 to 3.8 s (the same build with and without it).
 #include <cstddef>
 #include <vector>
 
