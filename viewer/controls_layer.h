@@ -1,8 +1,8 @@
 #pragma once
 // The viewer's controls drawn by ImGui into a layer of their own, only when they change, and
 // laid over a frame by the CPU. With software OpenGL, drawing ImGui into the window every
-// frame cost about 1.2 ms, over half the present's 2 ms budget; laying a cached layer over
-// the frame's bytes costs a few hundredths of that.
+// frame cost about 1.2 ms, over half the present's 2 ms budget; the layer's upkeep (the draw
+// data compared every frame, the layer redrawn four times a second) averaged 0.3 ms.
 #include <vector>
 
 struct ImDrawData;
