@@ -4,6 +4,9 @@ include(GoogleTest)
 # ctest runs test programs side by side; OpenMP threads that spin while waiting would then
 # starve each other (small parallel regions run 1000x slower), so they sleep instead.
 set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+# Test programs are listed when ctest starts (DISCOVERY_MODE PRE_TEST). A listing slower
+# than gtest's default 5 s (a program and its libraries loading on a loaded machine) fails
+# ctest before any test runs, as one run here did beside a long job: 120 s instead.
 
 # Shared by every test program: quadrature rules, temporary folders, small mesh files, a
 # main() that silences progress lines. Tests are grouped by the library they test, one
@@ -31,16 +34,16 @@ add_executable(brt_core_tests
   core/large_buffer_test.cpp)
 # brt_compressor only for fixtures: materials are made the way brt-compress makes them.
 target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers brt_compressor)
-gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_image_tests image/environment_map_test.cpp)
 target_link_libraries(brt_image_tests PRIVATE brt_test_support)
-gtest_discover_tests(brt_image_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_image_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_scene_tests scene/scene_loader_test.cpp scene/example_scenes_test.cpp)
 target_link_libraries(brt_scene_tests PRIVATE brt_test_support brt_scene)
 target_compile_definitions(brt_scene_tests PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(brt_scene_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_scene_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_compressor_tests
   compressor/nnls_test.cpp
@@ -60,14 +63,14 @@ add_executable(brt_compressor_tests
   compressor/rank_search_test.cpp)
 target_link_libraries(brt_compressor_tests PRIVATE brt_test_support brt_compressor brt_renderer)
 target_compile_definitions(brt_compressor_tests PRIVATE BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_compressor_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 # End-to-end: runs the brt-compress executable as a user would.
 add_executable(brt_cli_tests cli/compress_cli_test.cpp)
 target_link_libraries(brt_cli_tests PRIVATE brt_test_support brt_schema_headers)
 target_compile_definitions(brt_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_cli_tests brt-compress)
-gtest_discover_tests(brt_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_subdirectory(plugins)
 
@@ -77,7 +80,7 @@ add_executable(brt_trace_tests
   trace/mesh_import_test.cpp
   trace/shell_mapping_test.cpp)
 target_link_libraries(brt_trace_tests PRIVATE brt_test_support brt_trace OpenVDB::openvdb assimp::assimp)
-gtest_discover_tests(brt_trace_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_trace_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_renderer_tests
   renderer/render_helpers.cpp
@@ -89,20 +92,20 @@ target_compile_definitions(brt_renderer_tests PRIVATE TEST_PLUGIN_DIR="${CMAKE_C
   BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_renderer_tests test_checker test_layers test_needs test_bad_abi test_old_abi test_no_entry
   test_abi_1_0 test_abi_1_1 test_abi_1_2 test_abi_1_3 test_abi_1_4 test_abi_1_5 test_abi_1_6 test_abi_1_7)
-gtest_discover_tests(brt_renderer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_renderer_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_render_cli_tests cli/render_cli_test.cpp renderer/render_helpers.cpp)
 target_link_libraries(brt_render_cli_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_render_cli_tests PRIVATE BRT_RENDER="$<TARGET_FILE:brt-render>"
   TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_dependencies(brt_render_cli_tests brt-render test_checker test_bad_abi test_old_abi test_no_entry)
-gtest_discover_tests(brt_render_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_render_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_meso_cli_tests cli/meso_cli_test.cpp)
 target_link_libraries(brt_meso_cli_tests PRIVATE brt_test_support brt_compressor OpenVDB::openvdb)
 target_compile_definitions(brt_meso_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_meso_cli_tests brt-compress)
-gtest_discover_tests(brt_meso_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_meso_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 # Seeded mutation fuzzing of every reader (tests/fuzz/reader_fuzz.cpp): a short pass here;
 # scripts/fuzz.sh runs 100000 inputs per reader under ASan and UBSan.
@@ -120,20 +123,20 @@ target_link_libraries(brt_ground_truth_tests PRIVATE brt_test_support brt_render
 target_compile_definitions(brt_ground_truth_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
   BRT_RENDER="$<TARGET_FILE:brt-render>" BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_ground_truth_tests brt-compress brt-render)
-gtest_discover_tests(brt_ground_truth_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_ground_truth_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_mesh_cli_tests cli/mesh_cli_test.cpp cli/import_scene_cli_test.cpp)
 target_link_libraries(brt_mesh_cli_tests PRIVATE brt_test_support brt_compressor)
 target_compile_definitions(brt_mesh_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
   BRT_RENDER="$<TARGET_FILE:brt-render>" BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brt_mesh_cli_tests brt-compress brt-render)
-gtest_discover_tests(brt_mesh_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_mesh_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 add_executable(brt_transfer_cli_tests cli/transfer_cli_test.cpp renderer/render_helpers.cpp)
 target_link_libraries(brt_transfer_cli_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_transfer_cli_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>")
 add_dependencies(brt_transfer_cli_tests brt-compress)
-gtest_discover_tests(brt_transfer_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_transfer_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 # brt-compress-mpi under mpirun (when Open MPI is installed, as scripts/install-deps.sh does).
 if(TARGET brt-compress-mpi)
   add_executable(brt_transfer_mpi_tests cli/transfer_mpi_cli_test.cpp)
@@ -142,7 +145,7 @@ if(TARGET brt-compress-mpi)
     BRT_COMPRESS_MPI="$<TARGET_FILE:brt-compress-mpi>" BRT_RENDER="$<TARGET_FILE:brt-render>"
     BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(brt_transfer_mpi_tests brt-compress brt-compress-mpi brt-render brt_shading)
-  gtest_discover_tests(brt_transfer_mpi_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+  gtest_discover_tests(brt_transfer_mpi_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 endif()
 
 # brt-render --mode brt: the brt_shading plugin on assets made by brt-compress.
@@ -151,7 +154,7 @@ target_link_libraries(brt_brt_mode_tests PRIVATE brt_test_support brt_renderer)
 target_compile_definitions(brt_brt_mode_tests PRIVATE BRT_COMPRESS="$<TARGET_FILE:brt-compress>"
   BRT_RENDER="$<TARGET_FILE:brt-render>")
 add_dependencies(brt_brt_mode_tests brt-compress brt-render brt_shading)
-gtest_discover_tests(brt_brt_mode_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+gtest_discover_tests(brt_brt_mode_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
 # The layering (no core/ file includes compressor/ or renderer/, neither of those the other)
 # and the plugin's contract with hosts (no heavy library needed, only the entry exported).
@@ -211,7 +214,7 @@ endif()
 if(TARGET brt-view)
   add_executable(brt_viewer_tests viewer/view_state_test.cpp)
   target_link_libraries(brt_viewer_tests PRIVATE brt_test_support brt_viewer)
-  gtest_discover_tests(brt_viewer_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+  gtest_discover_tests(brt_viewer_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
   find_program(XVFB_RUN xvfb-run)
   if(NOT XVFB_RUN)
@@ -222,7 +225,7 @@ if(TARGET brt-view)
   add_executable(brt_viewer_window_tests viewer/window_test.cpp)
   target_link_libraries(brt_viewer_window_tests PRIVATE brt_test_support brt_viewer_window)
   set_target_properties(brt_viewer_window_tests PROPERTIES CROSSCOMPILING_EMULATOR "${XVFB_RUN};-a")
-  gtest_discover_tests(brt_viewer_window_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+  gtest_discover_tests(brt_viewer_window_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 
   add_executable(brt_viewer_cli_tests cli/viewer_cli_test.cpp)
   target_link_libraries(brt_viewer_cli_tests PRIVATE brt_test_support)
@@ -230,5 +233,5 @@ if(TARGET brt-view)
     BRT_RENDER="$<TARGET_FILE:brt-render>" BRT_VIEW="$<TARGET_FILE:brt-view>" XVFB_RUN="${XVFB_RUN}"
     BRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(brt_viewer_cli_tests brt-compress brt-render brt-view brt_shading)
-  gtest_discover_tests(brt_viewer_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
+  gtest_discover_tests(brt_viewer_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})
 endif()
