@@ -22,6 +22,33 @@ float dot(const float* a, const float* b, std::size_t n) {
   return sum;
 }
 
+// a . (w[0] c[0] + w[1] c[1] + w[2] c[2]) over n floats: dot() of a row with incident light
+// interpolated over a triangle's corners, without storing the interpolated light (the same
+// sums in the same order as interpolating into an array first, one pass fewer).
+float interpolated_dot(const float* a, const float* const c[3], const float w[3], std::size_t n) {
+  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int j = 0; j < 8; ++j) acc[j] += a[i + j] * (w[0] * c[0][i + j] + w[1] * c[1][i + j] + w[2] * c[2][i + j]);
+  float sum = 0;
+  for (; i < n; ++i) sum += a[i] * (w[0] * c[0][i] + w[1] * c[1][i] + w[2] * c[2][i]);
+  for (float x : acc) sum += x;
+  return sum;
+}
+
+// rows[i] = (or +=, when `add`) sum_c w[c] row[c][i] over a bilinear lookup's four texels:
+// one pass that writes each blended weight once, instead of clearing and adding four times.
+void blend_texels(const std::uint16_t* const row[4], const float w[4], std::size_t n, bool add, float* rows) {
+  auto texels = [&](std::size_t i) {
+    return w[0] * from_bfloat16(row[0][i]) + w[1] * from_bfloat16(row[1][i]) + w[2] * from_bfloat16(row[2][i]) +
+           w[3] * from_bfloat16(row[3][i]);
+  };
+  if (add)
+    for (std::size_t i = 0; i < n; ++i) rows[i] += texels(i);
+  else
+    for (std::size_t i = 0; i < n; ++i) rows[i] = texels(i);
+}
+
 // Asks the cache for the lines of [p, p + bytes) without waiting for them.
 void prefetch(const void* p, std::size_t bytes) {
   const char* first = static_cast<const char*>(p);
@@ -242,24 +269,17 @@ Rgb LightWeightTable::shaded_btf(Vec3 light, EvaluationScratch& scratch) const {
 
 Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, const float* const corners[3],
                             const double corner_weights[3], double footprint, EvaluationScratch& scratch) const {
-  std::vector<float>& incident = scratch.incident;
-  std::vector<float>& weights = scratch.weights;
-  std::vector<float>* const group_rows = scratch.group_rows;
-  incident.resize(3 * basis_.size());
   const float cw[3] = {static_cast<float>(corner_weights[0]), static_cast<float>(corner_weights[1]),
                        static_cast<float>(corner_weights[2])};
-  auto interpolate = [&](std::size_t begin, std::size_t end) {  // incident light of rows [begin, end)
-    for (std::size_t i = begin; i < end; ++i)
-      incident[i] = cw[0] * corners[0][i] + cw[1] * corners[1][i] + cw[2] * corners[2][i];
-  };
   double sum[3] = {0, 0, 0};
   scratch.groups = 0;
   if (table_.empty()) {  // contracted lookups: every row
+    std::vector<float>& weights = scratch.weights;
     weights.resize(3 * basis_.size());
     light_weights(wv, s, t, weights.data(), scratch);
-    interpolate(0, 3 * basis_.size());
     for (std::size_t ch = 0; ch < 3; ++ch)
-      for (std::size_t i = ch * basis_.size(); i < (ch + 1) * basis_.size(); ++i) sum[ch] += weights[i] * incident[i];
+      for (std::size_t i = ch * basis_.size(); i < (ch + 1) * basis_.size(); ++i)
+        sum[ch] += weights[i] * (cw[0] * corners[0][i] + cw[1] * corners[1][i] + cw[2] * corners[2][i]);
     return {sum[0], sum[1], sum[2]};
   }
   const ShadeRows where(*this, s, t, footprint);
@@ -267,6 +287,7 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
   // View samples with the same rows (the same clusters: neighbouring views mostly are) blend
   // their texels' rows into one group first (element-wise: vectorised), so the incident
   // light is interpolated and dotted once per group instead of once per view sample.
+  std::vector<float>* const group_rows = scratch.group_rows;
   std::size_t group_view[3];  // a view sample of each group, for its rows
   int groups = 0;
   for (int v = 0; v < 3; ++v) {
@@ -274,29 +295,26 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
     const std::size_t view_sample = wv.index[v], used = view_used_[view_sample];
     int g = 0;
     while (g < groups && view_rows_[group_view[g]] != view_rows_[view_sample]) ++g;
-    if (g == groups) {
+    const bool add = g < groups;
+    if (!add) {
       group_view[groups++] = view_sample;
-      if (group_rows[g].size() < 3 * used) group_rows[g].resize(3 * used);  // grows once, then only zeroed
-      std::fill_n(group_rows[g].begin(), 3 * used, 0.0f);
+      if (group_rows[g].size() < 3 * used) group_rows[g].resize(3 * used);  // grows once
     }
-    float* rows = group_rows[g].data();
-    for (int c = 0; c < 4; ++c) {
-      if (!(where.texels.w[c] > 0)) continue;
-      const float w = static_cast<float>(wv.weight[v] * where.texels.w[c]);
-      const std::uint16_t* row = where.row(*this, view_sample, c);
-      for (std::size_t i = 0; i < 3 * used; ++i) rows[i] += w * from_bfloat16(row[i]);
-    }
+    const std::uint16_t* const rows[4] = {where.row(*this, view_sample, 0), where.row(*this, view_sample, 1),
+                                          where.row(*this, view_sample, 2), where.row(*this, view_sample, 3)};
+    float w[4];  // 0 for a texel the bilinear lookup does not use
+    for (int c = 0; c < 4; ++c) w[c] = where.texels.w[c] > 0 ? static_cast<float>(wv.weight[v] * where.texels.w[c]) : 0.0f;
+    blend_texels(rows, w, 3 * used, add, group_rows[g].data());
   }
   scratch.groups = groups;
   std::copy_n(group_view, groups, scratch.group_view);
   for (int g = 0; g < groups; ++g) {
-    const auto& ranges = view_rows_[group_view[g]];
-    for (std::size_t ch = 0; ch < 3; ++ch)
-      for (const auto& [begin, end] : ranges) interpolate(ch * basis_.size() + begin, ch * basis_.size() + end);
     const float* row = group_rows[g].data();
     for (std::size_t ch = 0; ch < 3; ++ch)
-      for (const auto& [begin, end] : ranges) {
-        sum[ch] += dot(row, incident.data() + ch * basis_.size() + begin, end - begin);
+      for (const auto& [begin, end] : view_rows_[group_view[g]]) {
+        const std::size_t first = ch * basis_.size() + begin;
+        const float* const c[3] = {corners[0] + first, corners[1] + first, corners[2] + first};
+        sum[ch] += interpolated_dot(row, c, cw, end - begin);
         row += end - begin;
       }
   }

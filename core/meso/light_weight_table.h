@@ -21,7 +21,7 @@ namespace brt {
 // and none of it hidden in the library.
 struct EvaluationScratch {
   std::vector<double> sum;
-  std::vector<float> basis, weights, incident, group_rows[3];
+  std::vector<float> basis, weights, group_rows[3];
   std::vector<char> clusters;  // shaded_btf: the clusters whose light basis rows it reads
   // What the last shade() blended: `groups` view-sample groups (0: none, shade contracted
   // the model), group g's rows in group_rows[g] for the rows of view sample group_view[g].
