@@ -38,15 +38,14 @@ float interpolated_dot(const float* a, const float* const c[3], const float w[3]
 
 // rows[i] = (or +=, when `add`) sum_c w[c] row[c][i] over a bilinear lookup's four texels:
 // one pass that writes each blended weight once, instead of clearing and adding four times.
+// Added one texel at a time onto the row as it was, as those four passes added them, so the
+// sums are the same to the last bit (a texel the lookup does not use adds w = 0).
 void blend_texels(const std::uint16_t* const row[4], const float w[4], std::size_t n, bool add, float* rows) {
-  auto texels = [&](std::size_t i) {
-    return w[0] * from_bfloat16(row[0][i]) + w[1] * from_bfloat16(row[1][i]) + w[2] * from_bfloat16(row[2][i]) +
-           w[3] * from_bfloat16(row[3][i]);
-  };
-  if (add)
-    for (std::size_t i = 0; i < n; ++i) rows[i] += texels(i);
-  else
-    for (std::size_t i = 0; i < n; ++i) rows[i] = texels(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    float sum = add ? rows[i] : 0.0f;
+    for (int c = 0; c < 4; ++c) sum += w[c] * from_bfloat16(row[c][i]);
+    rows[i] = sum;
+  }
 }
 
 // Asks the cache for the lines of [p, p + bytes) without waiting for them.
