@@ -6,7 +6,8 @@ include(GoogleTest)
 set(TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # Test programs are listed when ctest starts (DISCOVERY_MODE PRE_TEST). A listing slower
 # than gtest's default 5 s (a program and its libraries loading on a loaded machine) fails
-# ctest before any test runs, as one run here did beside a long job: 120 s instead.
+# ctest before any test runs; one run here, beside a long job, failed in the listing. The
+# wait is 120 s instead.
 
 # Shared by every test program: quadrature rules, temporary folders, small mesh files, a
 # main() that silences progress lines. Tests are grouped by the library they test, one

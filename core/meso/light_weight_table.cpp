@@ -302,7 +302,8 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
     const std::uint16_t* const rows[4] = {where.row(*this, view_sample, 0), where.row(*this, view_sample, 1),
                                           where.row(*this, view_sample, 2), where.row(*this, view_sample, 3)};
     float w[4];  // 0 for a texel the bilinear lookup does not use
-    for (int c = 0; c < 4; ++c) w[c] = where.texels.w[c] > 0 ? static_cast<float>(wv.weight[v] * where.texels.w[c]) : 0.0f;
+    for (int c = 0; c < 4; ++c)
+      w[c] = where.texels.w[c] > 0 ? static_cast<float>(wv.weight[v] * where.texels.w[c]) : 0.0f;
     blend_texels(rows, w, 3 * used, add, group_rows[g].data());
   }
   scratch.groups = groups;
