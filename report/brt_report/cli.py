@@ -13,6 +13,7 @@ import os
 import shutil
 import sys
 import traceback
+from concurrent.futures import ThreadPoolExecutor
 
 from brt_report import figures, page, pipeline, results, scenes, stability
 from brt_report.facts import Facts
@@ -188,7 +189,8 @@ def run_report(args):
     print("\nTable 9.4 (table.md):\n" + table)
     if scene_results:
         figures.error_vs_time(scene_results, os.path.join(out, "error_vs_time.png"))
-    grids = {r.name: figures.scene_grids(r, out) for r in scene_results}
+    with ThreadPoolExecutor(os.cpu_count()) as pool:  # the scenes' grids side by side (oiiotool)
+        grids = dict(zip([r.name for r in scene_results], pool.map(lambda r: figures.scene_grids(r, out), scene_results)))
     rows = suite.check() if suite else []
     if suite:
         suite.write(rows)

@@ -3,6 +3,7 @@
 
 import os
 import subprocess
+from concurrent.futures import ThreadPoolExecutor
 
 import matplotlib
 
@@ -95,12 +96,11 @@ def grid(cells, columns, path, work):
     """cells: (image, exposure, line1, line2, error_full), or None for an empty cell; a
     mosaic of `columns` columns, with the error images' colour bar below when there are any."""
     os.makedirs(work, exist_ok=True)
-    tiles = []
-    for i, cell in enumerate(cells):
-        tile = os.path.join(work, f"{os.path.basename(path)[:-4]}_{i}.png")
-        if cell:
-            _tile(*cell, tile)
-        tiles.append(tile if cell else None)
+    tiles = [os.path.join(work, f"{os.path.basename(path)[:-4]}_{i}.png") if cell else None
+             for i, cell in enumerate(cells)]
+    with ThreadPoolExecutor(os.cpu_count()) as pool:  # an oiiotool per tile, on every core
+        for made in [pool.submit(_tile, *cell, tile) for cell, tile in zip(cells, tiles) if cell]:
+            made.result()  # a failed tile raises here
     width, height = images.size(next(t for t in tiles if t))
     blank = os.path.join(work, "blank.png")
     subprocess.run(["oiiotool", "--create", f"{width}x{height}", "3", "-d", "uint8", "-o", blank], check=True,

@@ -26,8 +26,9 @@ DEFAULTS = {
     "variants": ["materials", "kcta", "near_lossless", "direct_only", "no_votf", "no_meso_visibility"],
 }
 MATERIAL_METHODS = ["raw", "nsvd", "cta", "kcta"]
-# A material's compression on 2 cores, by method: measured on the 81 x 81 sponge dataset.
-MATERIAL_SECONDS = {"raw": 14, "nsvd": 5, "cta": 11, "kcta": 28}
+# A material's compression on 2 cores, by method: measured on the 81 x 81 sponge dataset
+# (the table run at 18be255: 17, 6, 11 and 53 s).
+MATERIAL_SECONDS = {"raw": 14, "nsvd": 5, "cta": 11, "kcta": 50}
 
 
 def scene_settings(entry, config_dir, where):
@@ -54,7 +55,7 @@ def asset_steps(scene_path, name, brt=False):
     it, and the material recipes by asset path."""
     folder = os.path.dirname(os.path.abspath(scene_path))
     recipes = scenes.recipes(scene_path)
-    steps, material_recipes = [], {}
+    steps, material_recipes, samples = [], {}, {}
     scene = scenes.load(scene_path)
     for asset in scenes.referenced_assets(scene, brt):
         if asset not in recipes:
@@ -77,11 +78,43 @@ def asset_steps(scene_path, name, brt=False):
                    "transfer": f"the transfer {asset} of the scene's \"brt\" key"}.get(kind, asset)
             argv = ["brt-compress", "-q"] + args
             steps.append(Step(f"{name}.asset.{os.path.basename(asset)}.{k}", kind, why, argv,
-                              with_sidecar(argv, outputs), inputs, folder,
-                              {"meso": 60, "material": 20, "light": 40, "transfer": 240}.get(kind, 5)))
+                              with_sidecar(argv, outputs), inputs, folder, asset_seconds(args, samples)))
+            if kind == "meso":
+                samples[_option(args, "-o", "")] = (_directions(_option(args, "--lights", "bonn81"))
+                                                    * _directions(_option(args, "--views", "bonn81"))
+                                                    * int(_option(args, "--res", "32")) ** 2)
             if kind == "material":
                 material_recipes[os.path.normpath(os.path.join(folder, asset))] = args
     return steps, material_recipes
+
+
+def _directions(spec):
+    """How many directions a meso --lights/--views set has (brt-compress's direction_set;
+    an icosa set's upper hemisphere is about 45 % of its sphere's vertices)."""
+    base, _, horizon = spec.partition("+")
+    upper = 81 if base.startswith("bonn") else round(0.45 * (10 * 4 ** int(base.split(":")[1]) + 2))
+    return (upper + (24 if horizon else 0)) * (2 if base in ("bonn162",) or base.startswith("icosa-both") else 1)
+
+
+def asset_seconds(args, samples):
+    """A recipe's run time on 2 cores, from its arguments and (samples) the lights x views x
+    texels of the datasets the recipes before it simulate: fitted to the table run's assets
+    (meshes 0.4-2.9 s, datasets 16-55 s, materials 9-34 s) within 1.35x, and to the small
+    sponge's (1.3 s, 1.1 s)."""
+    kind = args[0]
+    if kind == "mesh":
+        if "--charts" in args:  # the automatic atlas of a procedural mesh
+            return 3.0
+        if "--subdivide" in args:
+            return 0.9
+        return 0.4 + int(_option(args, "--quads", "0")) / 500
+    if kind == "meso":  # simulated per light direction and texel
+        lights = _directions(_option(args, "--lights", "bonn81"))
+        res, spp = int(_option(args, "--res", "32")), int(_option(args, "--spp", "8"))
+        return 1 + 21 * lights / 81 * (res / 32) ** 2 * spp / 8 * int(_option(args, "--bounces", "2")) / 2
+    if kind == "material":  # its tensors grow with the dataset it reads
+        return 10 * (samples.get(args[1], 81 * 81 * 32 ** 2) / (81 * 81 * 32 ** 2)) ** 0.8
+    return {"light": 40, "transfer": 240}.get(kind, 5)
 
 
 class ScenePlan:
@@ -347,13 +380,18 @@ class ScenePlan:
             argv += ["--versus", self.renders[versus]]
             inputs.append(self.renders[versus])
         self.add(f"render.{role}", kind, why, argv, [out, out[:-4] + ".json"], inputs,
-                 estimate=1 + self._load_seconds(args) + w * h * spp * cost, scene=scene_file)
+                 estimate=1 + self._load_seconds(args, scene_file) + w * h * spp * cost, scene=scene_file)
         self.renders[role] = out
 
-    def _load_seconds(self, args):
+    def _load_seconds(self, args, scene_file):
         """What a render spends before its first sample (fitted to the table run's renders):
         the ground truth's explicit geometry (building it and its BVH, about 1 us a
-        triangle), bi-scale path tracing's set-up per material, BRT's reading its transfers."""
+        triangle), bi-scale path tracing's set-up per material, BRT's reading its transfers,
+        and the plugin's set-up of an uncompressed material (3.1-3.6 s for the 81 x 81 sponge)."""
+        raw = self.material_variants.get("raw")
+        return (3.5 * len(raw) if raw and scene_file == self.material_scene("raw") else 0.0) + self._load(args)
+
+    def _load(self, args):
         mode = _option(args, "--mode", "")
         if mode == "ground-truth":
             return 1.05e-6 * facts_of.ground_truth_triangles(self.facts)

@@ -247,6 +247,20 @@ class MpiLauncher(unittest.TestCase):
             self.assertNotIn(": run, about", again)
 
 
+class AssetEstimates(unittest.TestCase):
+    def test_the_direction_counts_behind_the_estimates_are_brt_compress_own(self):
+        # A dataset's estimate grows with its light directions and a material's with its
+        # lights x views: counted from the set's name, against what meso simulates.
+        from brt_report.pipeline import _directions
+        with support.temp_dir() as folder:
+            for spec in ("bonn81", "bonn162", "icosa:1+horizon", "icosa-both:2", "icosa:3", "bonn81+horizon"):
+                out = support.compress("meso", "--procedural", "sponge", "--voxel", "0.0625", "--lights", spec,
+                                       "--views", "icosa:0", "--res", "1", "--spp", "1", "--bounces", "0",
+                                       "-o", os.path.join(folder, f"d{spec}"))
+                simulated = int(re.search(r"(\d+) lights x", out).group(1))
+                self.assertLess(abs(_directions(spec) / simulated - 1), 0.1, (spec, simulated))
+
+
 class StabilitySuite(unittest.TestCase):
     def test_every_stiff_and_extreme_case_stays_within_its_bound(self):
         with support.temp_dir() as d:
