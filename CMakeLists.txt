@@ -15,6 +15,32 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The newest x86-64 level the machine building brt has: x86-64-v4 (AVX-512) or v3 (AVX2,
+# FMA). With SSE2 alone Eigen's float products, the transfer's compression, run at a
+# quarter of v4's rate (21 against 84 G multiply-adds/s a core, measured here) and the
+# shading loops at half width. An explicit level, not -march=native, so that ccache never
+# hands one CPU's objects to another; -DBRT_MARCH=x86-64 builds for any x86-64 CPU.
+include(CheckCXXSourceRuns)
+foreach(level 4 3)
+  check_cxx_source_runs(
+    "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v${level}\") ? 0 : 1; }"
+    BRT_BUILD_MACHINE_HAS_X86_64_V${level})
+endforeach()
+if(BRT_BUILD_MACHINE_HAS_X86_64_V4)
+  set(brt_default_march x86-64-v4)
+elseif(BRT_BUILD_MACHINE_HAS_X86_64_V3)
+  set(brt_default_march x86-64-v3)
+else()
+  set(brt_default_march x86-64)
+endif()
+set(BRT_MARCH ${brt_default_march} CACHE STRING "the -march brt is compiled for (default: the build machine's level)")
+add_compile_options(-march=${BRT_MARCH})
+# With AVX, GCC 12 warns of "uninitialised" registers inside its own AVX-512 intrinsics
+# (their deliberately undefined starting values) and of 32-byte writes in std::swap into
+# 8-byte objects: some 2000 false positives from Eigen's products, which bury real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13 AND NOT BRT_MARCH STREQUAL "x86-64")
+  add_compile_options(-Wno-maybe-uninitialized -Wno-stringop-overflow)
+endif()
 # Nothing reads errno after a math call: without this every std::sqrt carries a branch to a
 # library call for negative input, and no loop with a square root is vectorised (camera
 # directions, per pixel). Results are unchanged (IEEE square roots are exact either way).

@@ -57,7 +57,9 @@ void add_row_block(const Eigen::Ref<const Eigen::MatrixXf>& f, Eigen::Index r0, 
   Block block = Block::Zero(inner.cols(), B);
   Eigen::Matrix<float, 1, B> column = Eigen::Matrix<float, 1, B>::Zero();
   for (std::size_t a = 0; a < active.size(); ++a) {
-    column.head(n) = f.col(static_cast<Eigen::Index>(a)).segment(r0, n).transpose() * solid_angle;
+    // Element by element: n <= B, and a dynamic-length head() of a 1 x B matrix makes GCC
+    // compile (and warn of) a 16-float store that cannot happen.
+    for (Eigen::Index i = 0; i < n; ++i) column[i] = f(r0 + i, static_cast<Eigen::Index>(a)) * solid_angle;
     for (Kernel::InnerIterator it(kernel, static_cast<Eigen::Index>(active[a])); it; ++it)
       block.row(it.col()) += it.value() * column;
   }

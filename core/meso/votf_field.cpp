@@ -22,19 +22,33 @@ double VotfField::coverage(const DirectionWeights& view, double s, double t, dou
 double VotfField::signed_distance(const DirectionWeights& w, double s, double t) const {
   if (!m_.votf) return std::numeric_limits<double>::infinity();
   const Texels k = bilinear_texels(s, t, m_.width, m_.height);
-  // Without a table (a VOTF over the table limit) a lookup reconstructs up to 12 elements:
-  // its scratch is allocated here, a small cost beside those.
-  std::vector<double> scratch(table_.size() > 0 ? 0 : reconstruction_scratch_size(m_.votf->model));
   const std::size_t width = std::size_t(m_.width), height = std::size_t(m_.height);
+  if (table_.size() == 0) return reconstructed_distance(w, k);
+  // Every hit of every ray asks (the occlusion filter): the texels' offsets within a view's
+  // plane once, not per view, and no scratch.
+  std::size_t texel[4];
+  for (int c = 0; c < 4; ++c) texel[c] = k.x[c] * height + k.y[c];
+  double sum = 0;
+  for (int v = 0; v < 3; ++v) {
+    if (!(w.weight[v] > 0)) continue;
+    const float* plane = table_.data() + w.index[v] * width * height;
+    for (int c = 0; c < 4; ++c)
+      if (k.w[c] > 0) sum += w.weight[v] * k.w[c] * plane[texel[c]];
+  }
+  return sum;
+}
+
+// Without a table (a VOTF over the table limit) a lookup reconstructs up to 12 elements:
+// its scratch is allocated here, a small cost beside those.
+double VotfField::reconstructed_distance(const DirectionWeights& w, const Texels& k) const {
+  std::vector<double> scratch(reconstruction_scratch_size(m_.votf->model));
   double sum = 0;
   for (int v = 0; v < 3; ++v) {
     if (!(w.weight[v] > 0)) continue;
     for (int c = 0; c < 4; ++c) {
       if (!(k.w[c] > 0)) continue;
       const std::size_t index[3] = {w.index[v], k.x[c], k.y[c]};
-      const double d = table_.size() > 0 ? table_[(index[0] * width + index[1]) * height + index[2]]
-                                         : reconstruct_element(m_.votf->model, index, scratch.data());
-      sum += w.weight[v] * k.w[c] * d;
+      sum += w.weight[v] * k.w[c] * reconstruct_element(m_.votf->model, index, scratch.data());
     }
   }
   return sum;

@@ -8,6 +8,7 @@
 
 #include "core/asset/material_asset.h"
 #include "core/meso/direction_interpolation.h"
+#include "core/meso/texel_grid.h"
 
 namespace brt {
 
@@ -24,6 +25,8 @@ class VotfField {
   double coverage(const DirectionWeights& view, double s, double t, double footprint) const;
 
  private:
+  double reconstructed_distance(const DirectionWeights& view, const Texels& texels) const;
+
   const MaterialAsset& m_;
   Tensor table_;  // (view, x, y), or empty: reconstructed per lookup
 };
