@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "core/math/constants.h"
 
@@ -35,6 +37,13 @@ double gaussian_srbf(Vec3 w, Vec3 centre, double bandwidth) {
 double gaussian_srbf_integral(double bandwidth) { return kTwoPi * one_minus_exp_neg2x_over_x(bandwidth); }
 
 double gaussian_srbf_product_integral(Vec3 centre1, double bandwidth1, Vec3 centre2, double bandwidth2) {
+  // The two lobes in one order whichever order they come in: with fused multiply-adds
+  // l1 xi1 + l2 xi2 rounds differently from l2 xi2 + l1 xi1, and the integral is symmetric
+  // to the last bit only if it is computed the same way both times.
+  if (std::tie(bandwidth2, centre2.x, centre2.y, centre2.z) < std::tie(bandwidth1, centre1.x, centre1.y, centre1.z)) {
+    std::swap(centre1, centre2);
+    std::swap(bandwidth1, bandwidth2);
+  }
   const double sum = bandwidth1 + bandwidth2;
   const double r = length(bandwidth1 * centre1 + bandwidth2 * centre2);
   // r - (l1 + l2) cancels catastrophically when the centres nearly coincide. Since
