@@ -237,9 +237,11 @@ class ScenePlan:
 
     def _transfer_estimate(self, lobes, bounces, codings, lobe_rank, rows_of=None):
         """Seconds on 2 cores, stage by stage (the coefficients fitted to the transfers of the
-        level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot; docs/design.md, the
-        report's plan): per object of V vertices and R light-basis rows (a Lambert object 1),
-        light from below twice the rays."""
+        level-2 bunny, BunnyPlane at 2562 lobes and the 75k-vertex Teapot built for plain
+        x86-64, then scaled stage by stage by brt_transfer_bench's ratio of an x86-64-v4 build
+        to that one: sample 0.89, bases 0.36, direct 0.90, bounces 0.73, compression 0.55;
+        docs/design.md, the report's plan): per object of V vertices and R light-basis rows
+        (a Lambert object 1), light from below twice the rays."""
         sample = bases = direct = bounce = compression = 0.0
         for o in self.facts["objects"]:
             v = o["vertices"]
@@ -247,14 +249,14 @@ class ScenePlan:
             rows = {**self.rows, **(rows_of or {})}.get(o["material"], 1)
             sides = 2 if m.get("lit_from_below") else 1
             sampled = v / max(1, v // 2048)  # the lobe sample: every (V / 2048)th vertex
-            sample += 2.9e-8 * sampled * rows * lobes
-            bases += 1.7e-11 * sampled * rows * lobes * lobes  # the sample's scatter, a GEMM
+            sample += 2.6e-8 * sampled * rows * lobes
+            bases += 6.1e-12 * sampled * rows * lobes * lobes  # the sample's scatter, a GEMM
             lambert = o["material"] not in self.rows  # its rays cost per vertex: no table to read
-            direct += sides * v * (rows * (3.5e-6 + 1.2e-9 * lobes) + (2.5e-4 if lambert else 0))
-            bounce += bounces * sides * v * (rows * 6e-6 + (2e-4 if lambert else 0))
-            compression += codings * v * rows * 3.3e-5 * lobe_rank / 64
+            direct += sides * v * (rows * (3.15e-6 + 1.08e-9 * lobes) + (2.25e-4 if lambert else 0))
+            bounce += bounces * sides * v * (rows * 4.4e-6 + (1.46e-4 if lambert else 0))
+            compression += codings * v * rows * 1.8e-5 * lobe_rank / 64
         # An eigen-decomposition per object, two at a time.
-        bases += (len(self.facts["objects"]) + 1) // 2 * 1.6e-9 * lobes ** 3
+        bases += (len(self.facts["objects"]) + 1) // 2 * 5.8e-10 * lobes ** 3
         return 5 + sample + bases + direct + bounce + compression
 
     def _transfer_bytes(self, lobes, lobe_rank, clusters, rows_of=None):

@@ -344,4 +344,6 @@ def write_text(path, text):
 
 
 def _duration(seconds):
+    if seconds < 10:
+        return f"{seconds:.1f} s"
     return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
