@@ -98,9 +98,9 @@ def _directions(spec):
 
 def asset_seconds(args, samples):
     """A recipe's run time on 2 cores, from its arguments and (samples) the lights x views x
-    texels of the datasets the recipes before it simulate: fitted to the table run's assets
-    (meshes 0.4-2.9 s, datasets 16-55 s, materials 9-34 s) within 1.35x, and to the small
-    sponge's (1.3 s, 1.1 s)."""
+    texels of the datasets the recipes before it simulate: fitted to the table runs' assets
+    (meshes 0.4-3.3 s, datasets 16-55 s; materials 5.5-20 s built for x86-64-v4, 9-34 s for
+    plain x86-64) within 1.4x, and to the small sponge's (1.3 s, 1.1 s)."""
     kind = args[0]
     if kind == "mesh":
         if "--charts" in args:  # the automatic atlas of a procedural mesh
@@ -113,7 +113,7 @@ def asset_seconds(args, samples):
         res, spp = int(_option(args, "--res", "32")), int(_option(args, "--spp", "8"))
         return 1 + 21 * lights / 81 * (res / 32) ** 2 * spp / 8 * int(_option(args, "--bounces", "2")) / 2
     if kind == "material":  # its tensors grow with the dataset it reads
-        return 10 * (samples.get(args[1], 81 * 81 * 32 ** 2) / (81 * 81 * 32 ** 2)) ** 0.8
+        return 7.5 * (samples.get(args[1], 81 * 81 * 32 ** 2) / (81 * 81 * 32 ** 2)) ** 0.8
     return {"light": 40, "transfer": 240}.get(kind, 5)
 
 
