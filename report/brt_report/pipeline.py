@@ -174,7 +174,7 @@ class ScenePlan:
         self.add(step_id, "light", why,
                  ["brt-compress", "-q", "light", env, "-o", out, "--set", str(lighting["set"]),
                   "--free", str(lighting["free"])], [out], [env],
-                 estimate=10 + 25 * lighting["set"] / 642)  # measured: 26 s at 642 lobes, 119 s at 2562
+                 estimate=8 + 14 * lighting["set"] / 642)  # measured (x86-64-v4): 26 s at 642 lobes, 64 s at 2562
         return out
 
     # -- material variants: raw, N-SVD, CTA, K-CTA of each bi_scale material's dataset -------
