@@ -92,8 +92,10 @@ def _directions(spec):
     """How many directions a meso --lights/--views set has (brt-compress's direction_set;
     an icosa set's upper hemisphere is about 45 % of its sphere's vertices)."""
     base, _, horizon = spec.partition("+")
-    upper = 81 if base.startswith("bonn") else round(0.45 * (10 * 4 ** int(base.split(":")[1]) + 2))
-    return (upper + (24 if horizon else 0)) * (2 if base in ("bonn162",) or base.startswith("icosa-both") else 1)
+    level = base.partition(":")[2]
+    # A set brt-compress refuses counts as bonn81 here: the step itself names the error.
+    upper = round(0.45 * (10 * 4 ** int(level) + 2)) if level.isdigit() and int(level) <= 5 else 81
+    return (upper + (24 if horizon else 0)) * (2 if base == "bonn162" or base.startswith("icosa-both") else 1)
 
 
 def asset_seconds(args, samples):
