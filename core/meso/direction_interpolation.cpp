@@ -128,8 +128,8 @@ void DirectionInterpolator::link_neighbours() {
 // Octahedral coordinates in [-1, 1]^2 (the upper hemisphere the inner diamond, the lower
 // folded outside it): no trigonometry on the lookup path.
 std::size_t DirectionInterpolator::cell(Vec3 d) {
-  const double norm1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
-  double a = norm1 > 0 ? d.x / norm1 : 0, b = norm1 > 0 ? d.z / norm1 : 0;
+  const double norm1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z), scale = norm1 > 0 ? 1 / norm1 : 0;
+  double a = d.x * scale, b = d.z * scale;
   if (d.y < 0) std::tie(a, b) = octahedral_fold(a, b);
   auto index = [](double x) {  // NaN (a non-finite direction) goes to cell 0: any start does
     const double i = std::floor((x + 1) / 2 * kGridSide);
@@ -156,17 +156,20 @@ std::uint32_t DirectionInterpolator::search(Vec3 d) const {
 
 // The visibility walk from the direction's grid cell; a full search if it meets a gap (a
 // degenerate triangle left out) or does not end within as many steps as there are triangles.
-std::uint32_t DirectionInterpolator::locate(Vec3 d) const {
+// `b` gets the direction's barycentrics in the triangle found.
+std::uint32_t DirectionInterpolator::locate(Vec3 d, double b[3]) const {
   std::uint32_t t = start_[cell(d)];
   for (std::size_t step = 0; step <= triangles_.size(); ++step) {
     const Triangle& tri = triangles_[t];
-    const double w[3] = {dot(tri.inverse_rows[0], d), dot(tri.inverse_rows[1], d), dot(tri.inverse_rows[2], d)};
-    const int k = static_cast<int>(std::min_element(w, w + 3) - w);
-    if (w[k] >= 0) return t;
+    for (int k = 0; k < 3; ++k) b[k] = dot(tri.inverse_rows[k], d);
+    const int k = b[0] <= b[1] ? (b[0] <= b[2] ? 0 : 2) : (b[1] <= b[2] ? 1 : 2);  // the most negative
+    if (b[k] >= 0) return t;
     if (tri.neighbour[k] == kNone) break;
     t = tri.neighbour[k];
   }
-  return search(d);
+  t = search(d);
+  for (int k = 0; k < 3; ++k) b[k] = dot(triangles_[t].inverse_rows[k], d);
+  return t;
 }
 
 DirectionWeights DirectionInterpolator::weights(Vec3 d) const {
@@ -179,8 +182,8 @@ DirectionWeights DirectionInterpolator::weights(Vec3 d) const {
     w.weight[0] = 1;
     return w;
   }
-  const Triangle* best = &triangles_[locate(d)];
-  const double b[3] = {dot(best->inverse_rows[0], d), dot(best->inverse_rows[1], d), dot(best->inverse_rows[2], d)};
+  double b[3];
+  const Triangle* best = &triangles_[locate(d, b)];
   double sum = 0;
   int slot = 0;
   for (int k = 0; k < 3; ++k) {
@@ -194,7 +197,8 @@ DirectionWeights DirectionInterpolator::weights(Vec3 d) const {
     w.weight = {1, 0, 0};
     return w;
   }
-  for (double& x : w.weight) x /= sum;
+  const double scale = 1 / sum;
+  for (double& x : w.weight) x *= scale;
   return w;
 }
 

@@ -44,7 +44,7 @@ class DirectionInterpolator {
   static constexpr std::uint32_t kPole = 0xFFFFFFFFu, kNone = 0xFFFFFFFFu;
   static constexpr int kGridSide = 32;
   void link_neighbours();
-  std::uint32_t locate(Vec3 direction) const;
+  std::uint32_t locate(Vec3 direction, double barycentrics[3]) const;
   std::uint32_t search(Vec3 direction) const;
   static std::size_t cell(Vec3 direction);
   std::vector<Vec3> directions_;

@@ -22,18 +22,19 @@ float dot(const float* a, const float* b, std::size_t n) {
   return sum;
 }
 
-// a . (w[0] c[0] + w[1] c[1] + w[2] c[2]) over n floats: dot() of a row with incident light
-// interpolated over a triangle's corners, without storing the interpolated light (the same
-// sums in the same order as interpolating into an array first, one pass fewer).
-float interpolated_dot(const float* a, const float* const c[3], const float w[3], std::size_t n) {
-  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+// acc[i % 8] += a[i] (w[0] c[0][i] + w[1] c[1][i] + w[2] c[2][i]) over n floats: a row dotted
+// with incident light interpolated over a triangle's corners, without storing the
+// interpolated light, into eight running sums the caller reduces once for all its rows (a
+// fixed order, so the same result every call, and one the compiler vectorises).
+void add_interpolated_dot(const float* a, const float* const c[3], const float w[3], std::size_t n, float acc[8]) {
   std::size_t i = 0;
   for (; i + 8 <= n; i += 8)
     for (int j = 0; j < 8; ++j) acc[j] += a[i + j] * (w[0] * c[0][i + j] + w[1] * c[1][i + j] + w[2] * c[2][i + j]);
-  float sum = 0;
-  for (; i < n; ++i) sum += a[i] * (w[0] * c[0][i] + w[1] * c[1][i] + w[2] * c[2][i]);
-  for (float x : acc) sum += x;
-  return sum;
+  for (int j = 0; i < n; ++i, ++j) acc[j] += a[i] * (w[0] * c[0][i] + w[1] * c[1][i] + w[2] * c[2][i]);
+}
+
+float reduced(const float acc[8]) {
+  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
 }
 
 // rows[i] = (or +=, when `add`) sum_c w[c] row[c][i] over a bilinear lookup's four texels:
@@ -46,13 +47,6 @@ void blend_texels(const std::uint16_t* const row[4], const float w[4], std::size
     for (int c = 0; c < 4; ++c) sum += w[c] * from_bfloat16(row[c][i]);
     rows[i] = sum;
   }
-}
-
-// Asks the cache for the lines of [p, p + bytes) without waiting for them.
-void prefetch(const void* p, std::size_t bytes) {
-  const char* first = static_cast<const char*>(p);
-  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(first + b);
-  __builtin_prefetch(first + bytes - 1);  // the last line, when [p, p + bytes) is not line-aligned
 }
 
 }  // namespace
@@ -77,6 +71,9 @@ LightWeightTable::LightWeightTable(const MaterialAsset& material, const LightBas
     }
     std::size_t used = 0;
     for (const auto& [begin, end] : view_rows_[v]) used += end - begin;
+    std::uint32_t same = 0;  // the first view with these rows (neighbouring views mostly share them)
+    while (view_rows_[same] != view_rows_[v]) ++same;
+    row_set_.push_back(same == v ? std::uint32_t(v) : row_set_[same]);
     view_used_.push_back(used);
     view_start_.push_back(table_floats);
     table_floats += texels * 3 * used;
@@ -281,44 +278,55 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
         sum[ch] += weights[i] * (cw[0] * corners[0][i] + cw[1] * corners[1][i] + cw[2] * corners[2][i]);
     return {sum[0], sum[1], sum[2]};
   }
-  const ShadeRows where(*this, s, t, footprint);
-  where.prefetch(*this, wv, corners);
   // View samples with the same rows (the same clusters: neighbouring views mostly are) blend
   // their texels' rows into one group first (element-wise: vectorised), so the incident
   // light is interpolated and dotted once per group instead of once per view sample.
+  std::size_t group_view[3];
+  int group_of[3];
+  const int groups = view_groups(wv, group_view, group_of);
+  const ShadeRows where(*this, s, t, footprint);
   std::vector<float>* const group_rows = scratch.group_rows;
-  std::size_t group_view[3];  // a view sample of each group, for its rows
-  int groups = 0;
+  bool started[3] = {false, false, false};
   for (int v = 0; v < 3; ++v) {
-    if (!(wv.weight[v] > 0)) continue;
+    const int g = group_of[v];
+    if (g < 0) continue;
     const std::size_t view_sample = wv.index[v], used = view_used_[view_sample];
-    int g = 0;
-    while (g < groups && view_rows_[group_view[g]] != view_rows_[view_sample]) ++g;
-    const bool add = g < groups;
-    if (!add) {
-      group_view[groups++] = view_sample;
-      if (group_rows[g].size() < 3 * used) group_rows[g].resize(3 * used);  // grows once
-    }
+    if (group_rows[g].size() < 3 * used) group_rows[g].resize(3 * used);  // grows once
     const std::uint16_t* const rows[4] = {where.row(*this, view_sample, 0), where.row(*this, view_sample, 1),
                                           where.row(*this, view_sample, 2), where.row(*this, view_sample, 3)};
     float w[4];  // 0 for a texel the bilinear lookup does not use
     for (int c = 0; c < 4; ++c)
       w[c] = where.texels.w[c] > 0 ? static_cast<float>(wv.weight[v] * where.texels.w[c]) : 0.0f;
-    blend_texels(rows, w, 3 * used, add, group_rows[g].data());
+    blend_texels(rows, w, 3 * used, started[g], group_rows[g].data());
+    started[g] = true;
   }
   scratch.groups = groups;
   std::copy_n(group_view, groups, scratch.group_view);
+  float acc[3][8] = {};
   for (int g = 0; g < groups; ++g) {
     const float* row = group_rows[g].data();
     for (std::size_t ch = 0; ch < 3; ++ch)
       for (const auto& [begin, end] : view_rows_[group_view[g]]) {
         const std::size_t first = ch * basis_.size() + begin;
         const float* const c[3] = {corners[0] + first, corners[1] + first, corners[2] + first};
-        sum[ch] += interpolated_dot(row, c, cw, end - begin);
+        add_interpolated_dot(row, c, cw, end - begin, acc[ch]);
         row += end - begin;
       }
   }
-  return {sum[0], sum[1], sum[2]};
+  return {reduced(acc[0]), reduced(acc[1]), reduced(acc[2])};
+}
+
+int LightWeightTable::view_groups(const DirectionWeights& wv, std::size_t group_view[3], int group_of[3]) const {
+  int groups = 0;
+  for (int v = 0; v < 3; ++v) {
+    group_of[v] = -1;
+    if (!(wv.weight[v] > 0)) continue;
+    int g = 0;
+    while (g < groups && row_set_[group_view[g]] != row_set_[wv.index[v]]) ++g;
+    if (g == groups) group_view[groups++] = wv.index[v];
+    group_of[v] = g;
+  }
+  return groups;
 }
 
 // The mip level whose texels are nearest the footprint in scale (log2 rounded: measured at
@@ -330,22 +338,6 @@ LightWeightTable::ShadeRows::ShadeRows(const LightWeightTable& e, double s, doub
   table = tables.table.data();
   width = tables.width;
   texels = bilinear_texels(s, t, tables.width, tables.height);
-}
-
-// Every table row and incident-light row a shade reads: they are scattered (mostly cache
-// misses), and asking for all at once overlaps the waits.
-void LightWeightTable::ShadeRows::prefetch(const LightWeightTable& e, const DirectionWeights& wv,
-                                           const float* const corners[3]) const {
-  for (int v = 0; v < 3; ++v) {
-    if (!(wv.weight[v] > 0)) continue;
-    const std::size_t view_sample = wv.index[v], bytes = 3 * e.view_used_[view_sample] * sizeof(std::uint16_t);
-    for (int c = 0; c < 4; ++c)
-      if (texels.w[c] > 0) brt::prefetch(row(e, view_sample, c), bytes);
-    for (const auto& [begin, end] : e.view_rows_[view_sample])
-      for (int j = 0; j < 3; ++j)
-        for (std::size_t ch = 0; ch < 3; ++ch)
-          brt::prefetch(corners[j] + ch * e.basis_.size() + begin, (end - begin) * sizeof(float));
-  }
 }
 
 }  // namespace brt

@@ -57,6 +57,9 @@ class LightWeightTable {
   // sum[ch * basis + k] += w * (the BTF at view sample `view` and texel (x, y), contracted
   // over everything but the light mode).
   void add_texel_weights(std::size_t view, std::size_t x, std::size_t y, double w, double* sum) const;
+  // The view samples of `view` grouped by their rows: group_view[g] a view sample of group
+  // g, group_of[v] the group of view sample slot v (-1 for an unused slot); the group count.
+  int view_groups(const DirectionWeights& view, std::size_t group_view[3], int group_of[3]) const;
   void tabulate(std::size_t floats);
   void build_shade_levels();
   bool channels_equal() const;
@@ -68,6 +71,7 @@ class LightWeightTable {
   // memory, and a lookup reads a few cache lines instead of 36).
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> view_rows_;
   std::vector<std::size_t> view_used_, view_start_;  // rows used; the view's first float in table_
+  std::vector<std::uint32_t> row_set_;  // per view, the first view sample with the same rows
   // view_start_[view] + ((y * width + x) * 3 + ch) * view_used_[view] + j: the j-th used row
   std::vector<float> table_;
   bool grey_ = false;
@@ -88,7 +92,6 @@ class LightWeightTable {
       return table + (e.view_start_[view_sample] >> (2 * level)) +
              (texels.y[texel] * std::size_t(width) + texels.x[texel]) * 3 * e.view_used_[view_sample];
     }
-    void prefetch(const LightWeightTable& e, const DirectionWeights& view, const float* const corners[3]) const;
     std::size_t level = 0;
     const std::uint16_t* table = nullptr;
     int width = 0;
