@@ -141,14 +141,20 @@ class ScenePlan:
         self.facts = facts.of(self.scene)
         self.complete = self.facts is not None
         if not self.complete:
-            why = facts.failed.get(os.path.abspath(self.scene), "not known yet")
-            self.notes.append(f"the rest of its steps are planned once its assets are built ({why})")
+            self.notes.append(f"the rest of its steps are planned once its assets are built ({self._unplanned_why(facts)})")
             return
         self._lighting_step()
         self._material_steps()
         self._transfer_steps()
         self._render_steps()
         self._environment_steps()
+
+    def _unplanned_why(self, facts):
+        """Why the scene's facts are not known yet: an asset its own steps will build is the
+        usual reason, said as such; anything else is brt-compress's own error."""
+        why = facts.failed.get(os.path.abspath(self.scene), "not known yet")
+        outputs = [os.path.abspath(os.path.join(st.cwd, o)) for st in self.steps for o in st.outputs]
+        return "they are not built yet" if any(o in why for o in outputs) else why
 
     def path(self, *parts):
         return os.path.join(self.work, *parts)
