@@ -190,6 +190,7 @@ foreach(report_test
     "test_report.py;ReportPipeline;Report.PlansRunsReusesAndWritesTheReport"
     "test_report.py;ReportConfig;Report.BadConfigsAreRefusedNamingTheKey"
     "test_report.py;AssetEstimates;Report.AssetEstimatesCountTheDatasetsDirections"
+    "test_report.py;UnbuiltAssets;Report.ThePlanSaysUnbuiltAssetsAreNotBuiltYet"
     "test_report.py;StabilitySuite;Report.StabilitySuiteStaysWithinItsBounds"
     "test_report.py;InterruptedTransfer;Report.AnInterruptedTransferContinuesFromItsCheckpoint"
     "test_report.py;ReportHardening;Report.NoUserFileIsDestroyedAndNothingIsReusedUnvouched"

@@ -267,9 +267,9 @@ Rgb LightWeightTable::shade(const DirectionWeights& wv, double s, double t, cons
                             const double corner_weights[3], double footprint, EvaluationScratch& scratch) const {
   const float cw[3] = {static_cast<float>(corner_weights[0]), static_cast<float>(corner_weights[1]),
                        static_cast<float>(corner_weights[2])};
-  double sum[3] = {0, 0, 0};
   scratch.groups = 0;
   if (table_.empty()) {  // contracted lookups: every row
+    double sum[3] = {0, 0, 0};
     std::vector<float>& weights = scratch.weights;
     weights.resize(3 * basis_.size());
     light_weights(wv, s, t, weights.data(), scratch);

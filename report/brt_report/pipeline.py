@@ -150,11 +150,13 @@ class ScenePlan:
         self._environment_steps()
 
     def _unplanned_why(self, facts):
-        """Why the scene's facts are not known yet: an asset its own steps will build is the
-        usual reason, said as such; anything else is brt-compress's own error."""
+        """Why the scene's facts are not known yet: a missing asset its own steps will build
+        is the usual reason, said as such; anything else (an asset there but unreadable
+        included) is brt-compress's own error."""
         why = facts.failed.get(os.path.abspath(self.scene), "not known yet")
         outputs = [os.path.abspath(os.path.join(st.cwd, o)) for st in self.steps for o in st.outputs]
-        return "they are not built yet" if any(o in why for o in outputs) else why
+        unbuilt = any(o in why and not os.path.exists(o) for o in outputs)
+        return "they are not built yet" if unbuilt else why
 
     def path(self, *parts):
         return os.path.join(self.work, *parts)

@@ -261,6 +261,26 @@ class AssetEstimates(unittest.TestCase):
                 self.assertLess(abs(_directions(spec) / simulated - 1), 0.1, (spec, simulated))
 
 
+class UnbuiltAssets(unittest.TestCase):
+    def test_the_plan_says_assets_are_not_built_yet_and_names_an_unreadable_one(self):
+        # Before its assets exist a scene's facts cannot be read: the plan says why in its
+        # own words. An asset that is there but unreadable is an error, named as such.
+        marker = "planned once its assets are built"
+        with support.temp_dir() as d:
+            cfg = config(d, support.tiny_scene(d))
+            code, plan = support.run([support.REPORT, "run", cfg, "-o", os.path.join(d, "report"), "--dry-run"])
+            self.assertEqual(code, 0, plan)
+            self.assertIn(f"{marker} (they are not built yet)", plan)
+            os.makedirs(os.path.join(d, "assets"))
+            with open(os.path.join(d, "assets", "tiny.brt"), "wb") as f:
+                f.write(b"not a brt asset")
+            code, plan = support.run([support.REPORT, "run", cfg, "-o", os.path.join(d, "report"), "--dry-run"])
+            self.assertEqual(code, 0, plan)
+            line = next(line for line in plan.splitlines() if marker in line)
+            self.assertNotIn("not built yet", line)
+            self.assertIn("tiny.brt", line)
+
+
 class StabilitySuite(unittest.TestCase):
     def test_every_stiff_and_extreme_case_stays_within_its_bound(self):
         with support.temp_dir() as d:
