@@ -74,10 +74,11 @@ double number_after(const std::string& text, const std::string& pattern) {
 }
 
 // Float multiply-adds per second of independent 256 x 256 x 256 products on every thread
-// (as the stages run theirs: one per thread, Eigen's own kernel); the best of 3 trials, so
-// that a busy moment of the machine does not lower the floors.
+// (as the stages run theirs: one per thread, Eigen's own kernel); the best of 5 trials, so
+// that a busy moment of the machine does not lower the floors. A trial is some 0.3 s: with
+// 30 ms ones (24 products) the rate of the same build ranged from 33 to 59 G a run.
 double gemm_rate() {
-  constexpr int kSize = 256, kPerThread = 24, kTrials = 3;
+  constexpr int kSize = 256, kPerThread = 240, kTrials = 5;
   const int threads = omp_get_max_threads();
   double best = 0, checksum = 0;
   for (int trial = 0; trial < kTrials; ++trial) {

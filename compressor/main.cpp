@@ -18,12 +18,14 @@
 #endif
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
+#include "core/util/huge_page_malloc.h"
 #include "core/util/interrupt.h"
 #include "core/util/memory_budget.h"
 #include "core/util/program.h"
 #include "core/util/progress.h"
 
 int main(int argc, char** argv) {
+  brt::restart_with_huge_page_malloc("/proc/self/exe", argv);  // before MPI starts, before any allocation
 #ifdef BRT_MPI
   brt::MpiProcessGroup processes(&argc, &argv);
   const std::string program = processes.count() > 1 ? fmt::format("brt-compress-mpi (process {} of {})",

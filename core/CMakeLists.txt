@@ -5,6 +5,7 @@ add_library(brt_core STATIC
   util/crc.cpp
   util/memory_budget.cpp
   util/large_buffer.cpp
+  util/huge_page_malloc.cpp
   util/program.cpp
   math/eigen_pairs.cpp
   sphere/fibonacci.cpp

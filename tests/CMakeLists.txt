@@ -32,7 +32,8 @@ add_executable(brt_core_tests
   core/bi_scale_surface_test.cpp
   core/sharp_lights_test.cpp
   core/eigen_pairs_test.cpp
-  core/large_buffer_test.cpp)
+  core/large_buffer_test.cpp
+  core/huge_page_malloc_test.cpp)
 # brt_compressor only for fixtures: materials are made the way brt-compress makes them.
 target_link_libraries(brt_core_tests PRIVATE brt_test_support brt_schema_headers brt_compressor)
 gtest_discover_tests(brt_core_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT ${TEST_ENVIRONMENT})

@@ -248,6 +248,14 @@ void TransferCheckpoint::append(const std::string& stage, std::size_t object, co
   if (first == 0) write_all(reinterpret_cast<const char*>(&header), sizeof header, 0);
   write_all(records.data(), records.size(), offset);
   ok = ok && ::fdatasync(fd) == 0;
+  // The records are on disk: their page-cache pages go back to the kernel at once, so the
+  // next chunk's are pages it has just used instead of fresh ones (the stages write 8 GB at
+  // level 2; on the virtual machine this was measured on a fresh page-cache gigabyte cost
+  // 1.2 to 1.5 s of kernel time). Measured at level 2 (two pairs, with and without): the
+  // lobe sample 3.85 -> 2.39 s when it starts on fresh memory (2.32 -> 2.41 when the run
+  // before has just freed its pages), the bounces 30.5 -> 28.9 and 30.5 -> 29.1 s, and the
+  // compression, which then reads the records from disk, 48.2 -> 50.3 and 48.5 -> 50.6 s.
+  if (ok) ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
   const int error = errno;
   ::close(fd);
   if (!ok) throw Error(fmt::format("{}: writing the checkpoint failed: {}", path, std::strerror(error)));
@@ -262,11 +270,20 @@ void TransferCheckpoint::append(const std::string& stage, std::size_t object, co
 std::vector<char> TransferCheckpoint::read(const std::string& stage, std::size_t object, const RecordLayout& layout,
                                            std::size_t first, std::size_t count) const {
   const std::string path = records_path(stage, object);
-  std::ifstream in(path, std::ios::binary);
   std::vector<char> out = large_buffer(count * layout.record_bytes);
-  in.seekg(static_cast<std::streamoff>(sizeof(FileHeader) + first * layout.record_bytes));
-  in.read(out.data(), static_cast<std::streamsize>(out.size()));
-  if (!in || static_cast<std::size_t>(in.gcount()) != out.size())
+  const off_t at = static_cast<off_t>(sizeof(FileHeader) + first * layout.record_bytes);
+  std::size_t got = 0;
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  for (ssize_t n = 1; fd >= 0 && got < out.size() && n > 0; got += n > 0 ? std::size_t(n) : 0)
+    n = ::pread(fd, out.data() + got, out.size() - got, at + static_cast<off_t>(got));
+  if (fd >= 0) {
+    // As after an append: the pages the records came through go back at once, for the next
+    // chunk's read to reuse. Measured at level 2 (two pairs, with and without): kernel time
+    // 19.6 -> 13.8 and 18.3 -> 14.1 s, the bounces 29.8 -> 28.6 and 29.9 -> 29.2 s.
+    ::posix_fadvise(fd, at, static_cast<off_t>(out.size()), POSIX_FADV_DONTNEED);
+    ::close(fd);
+  }
+  if (got != out.size())
     throw Error(
         fmt::format("{}: the checkpoint lost records {}..{} of {} bytes while the run was reading it; run again "
                     "with --resume to compute them again",
