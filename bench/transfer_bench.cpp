@@ -76,7 +76,9 @@ double number_after(const std::string& text, const std::string& pattern) {
 // Float multiply-adds per second of independent 256 x 256 x 256 products on every thread
 // (as the stages run theirs: one per thread, Eigen's own kernel); the best of 5 trials, so
 // that a busy moment of the machine does not lower the floors. A trial is some 0.3 s: with
-// 30 ms ones (24 products) the rate of the same build ranged from 33 to 59 G a run.
+// 30 ms ones (24 products) the same build's rate ranged from 33 to 59 G a run; with 0.3 s
+// ones it was 154 and 158 G in two runs and 64 G in a third minutes later (the machine's
+// neighbours), so run() measures it before and after the transfer and takes the better.
 double gemm_rate() {
   constexpr int kSize = 256, kPerThread = 240, kTrials = 5;
   const int threads = omp_get_max_threads();
@@ -146,7 +148,7 @@ void run(const std::string& path) {
   std::size_t vertices = 0;
   for (const SceneObject& o : scene.objects) vertices += o.mesh.vertex_count();
   std::uint64_t raw_rays = 0;
-  const double raw = raw_rays_per_second(scene, raw_rays), gemm = gemm_rate();
+  const double raw = raw_rays_per_second(scene, raw_rays), gemm_before = gemm_rate();
   const std::string output = (std::filesystem::temp_directory_path() / "brt_transfer_bench.brt").string();
   std::filesystem::remove_all(output + ".checkpoint");
   const Child c = run_child(std::string(BRT_COMPRESS) + " transfer " + path + " -o " + output + " 2>/dev/null");
@@ -154,6 +156,7 @@ void run(const std::string& path) {
     std::printf("%s: brt-compress transfer failed (status %d)\n%s", path.c_str(), c.status, c.output.c_str());
     return;
   }
+  const double gemm_after = gemm_rate(), gemm = std::max(gemm_before, gemm_after);
   const std::string& o = c.output;
   const double direct_rays = number_after(o, R"((\d+) direct and)"),
                bounce_rays = number_after(o, R"((\d+) bounce rays)");
@@ -171,8 +174,9 @@ void run(const std::string& path) {
       "  | lobe sample %.1f s | lobe bases %.1f s | direct %.1f s | bounces %.1f s | compression %.1f s | total %.1f s | "
       "peak %.2f GB |\n",
       sample, basis, direct, bounces, compression, c.seconds, c.peak_gb);
-  std::printf("  floors at plain Embree's %.2f Mrays/s and float GEMM's %.1f G multiply-adds/s:\n", raw * 1e-6,
-              gemm * 1e-9);
+  std::printf("  floors at plain Embree's %.2f Mrays/s and float GEMM's %.1f G multiply-adds/s (%.1f before the run, "
+              "%.1f after):\n",
+              raw * 1e-6, gemm * 1e-9, gemm_before * 1e-9, gemm_after * 1e-9);
   print_floor(o, "lobe sample", "sample", "lobe sample", raw, gemm);
   print_floor(o, "lobe bases", "bases", "lobe bases", raw, gemm);
   print_floor(o, "direct", "direct", "direct", raw, gemm);
