@@ -274,8 +274,11 @@ std::vector<char> TransferCheckpoint::read(const std::string& stage, std::size_t
   const off_t at = static_cast<off_t>(sizeof(FileHeader) + first * layout.record_bytes);
   std::size_t got = 0;
   const int fd = ::open(path.c_str(), O_RDONLY);
-  for (ssize_t n = 1; fd >= 0 && got < out.size() && n > 0; got += n > 0 ? std::size_t(n) : 0)
-    n = ::pread(fd, out.data() + got, out.size() - got, at + static_cast<off_t>(got));
+  while (fd >= 0 && got < out.size()) {
+    const ssize_t n = ::pread(fd, out.data() + got, out.size() - got, at + static_cast<off_t>(got));
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
   if (fd >= 0) {
     // As after an append: the pages the records came through go back at once, for the next
     // chunk's read to reuse. Measured at level 2 (two pairs, with and without): kernel time
