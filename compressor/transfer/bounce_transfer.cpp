@@ -34,13 +34,23 @@ bool arriving(const TransferScene& scene, const TransferOrder& previous, Vec3 or
     Index first = 0, last = static_cast<Index>(rows);
     while (first < last && k[first] == 0) ++first;
     while (last > first && k[last - 1] == 0) --last;
-    const Eigen::Map<const Eigen::VectorXf> used(k + first, last - first);
     const int from = previous.grey ? 0 : ch;
-    out[ch].setZero(previous.objects[hit.object][corner[0]][from].rows());
-    for (int j = 0; j < 3; ++j)
-      out[ch].noalias() += previous.objects[hit.object][corner[j]][from].middleCols(first, last - first) *
-                           (static_cast<float>(b[j]) * used);
-    multiply_adds += std::uint64_t(3 * (last - first) * out[ch].size());
+    const Eigen::MatrixXf* m[3];
+    for (int j = 0; j < 3; ++j) m[j] = &previous.objects[hit.object][corner[j]][from];
+    const Index lobes = m[0]->rows();
+    out[ch].setZero(lobes);
+    // The three corners' columns in one pass. As three Eigen matrix-vector products
+    // (lobes x (last - first) each: 21 x about 48 at level 2) they had been 14 % of the
+    // level-2 bunny's precompute; in one pass its bounces took 29.5 -> 27.4 s and
+    // 29.4 -> 27.0 s (two pairs).
+    float* sum = out[ch].data();
+    for (Index r = first; r < last; ++r) {
+      const float w0 = static_cast<float>(b[0]) * k[r], w1 = static_cast<float>(b[1]) * k[r],
+                  w2 = static_cast<float>(b[2]) * k[r];
+      const float *c0 = m[0]->col(r).data(), *c1 = m[1]->col(r).data(), *c2 = m[2]->col(r).data();
+      for (Index i = 0; i < lobes; ++i) sum[i] += w0 * c0[i] + w1 * c1[i] + w2 * c2[i];
+    }
+    multiply_adds += std::uint64_t(3 * (last - first) * lobes);
   }
   return true;
 }
