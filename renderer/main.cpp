@@ -18,6 +18,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/finite_options.h"
+#include "core/util/huge_page_malloc.h"
 #include "core/util/interrupt.h"
 #include "core/util/memory_budget.h"
 #include "core/util/program.h"
@@ -285,6 +286,7 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  brt::restart_with_huge_page_malloc("/proc/self/exe", argv);  // before any allocation
   CLI::App app{
       "brt-render: path trace a brt scene (JSON) into a float EXR, a PNG preview and a JSON stats file;\n"
       "plugin materials are shaded by shading plugins. Writes OUT.exr, OUT.png, OUT.json\n"
