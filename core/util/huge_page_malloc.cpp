@@ -14,6 +14,9 @@ void restart_with_huge_page_malloc(const char* program, char** argv) {
   const std::string wanted = (current.empty() ? "" : current + ":") + "glibc.malloc.hugetlb=1";
   if (::setenv("GLIBC_TUNABLES", wanted.c_str(), 1) != 0) return;
   ::execv(program, argv);
+  // Not restarted: the environment says again what this process's malloc does.
+  if (tunables) ::setenv("GLIBC_TUNABLES", current.c_str(), 1);
+  else ::unsetenv("GLIBC_TUNABLES");
 }
 
 }  // namespace brt

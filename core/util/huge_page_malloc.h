@@ -16,7 +16,8 @@ namespace brt {
 // Replaces the process by `program` run with `argv` and GLIBC_TUNABLES extended by
 // glibc.malloc.hugetlb=1, unless GLIBC_TUNABLES already names that tunable (the restarted
 // program, or a caller who chose either way). Returns only when nothing was restarted:
-// the tunable was already named, or the exec failed (the program then runs as it is).
+// the tunable was already named, or the exec failed (the program then runs as it is, with
+// GLIBC_TUNABLES as it was).
 void restart_with_huge_page_malloc(const char* program, char** argv);
 
 }  // namespace brt

@@ -14,7 +14,8 @@
 namespace brt {
 namespace {
 
-// What the child printed: env's listing, or "returned" when the call came back.
+// What the child printed: env's listing, or "returned" and its GLIBC_TUNABLES then (or
+// "unset") when the call came back.
 std::string run_child(const char* tunables, const char* program) {
   int fds[2];
   if (pipe(fds) != 0) return "no pipe";
@@ -27,8 +28,9 @@ std::string run_child(const char* tunables, const char* program) {
     char name[] = "env";
     char* argv[] = {name, nullptr};
     restart_with_huge_page_malloc(program, argv);
-    const char returned[] = "returned\n";
-    (void)!write(1, returned, sizeof returned - 1);
+    const char* after = getenv("GLIBC_TUNABLES");
+    const std::string returned = std::string("returned ") + (after ? after : "unset") + "\n";
+    (void)!write(1, returned.data(), returned.size());
     _exit(0);
   }
   close(fds[1]);
@@ -38,21 +40,23 @@ std::string run_child(const char* tunables, const char* program) {
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
-  return out == "returned\n" ? out : "\n" + out;  // every variable of env's listing after a newline
+  return out.rfind("returned ", 0) == 0 ? out : "\n" + out;  // every variable of env's listing after a newline
 }
 
 TEST(HugePageMalloc, TheRestartedProgramSeesTheTunableAfterTheCallersOwn) {
   const std::string fresh = run_child(nullptr, "/usr/bin/env");
   EXPECT_NE(fresh.find("\nGLIBC_TUNABLES=glibc.malloc.hugetlb=1\n"), std::string::npos) << fresh;
-  EXPECT_EQ(fresh.find("returned"), std::string::npos);
+  EXPECT_EQ(fresh.find("returned "), std::string::npos);
   const std::string kept = run_child("glibc.malloc.check=0", "/usr/bin/env");
   EXPECT_NE(kept.find("\nGLIBC_TUNABLES=glibc.malloc.check=0:glibc.malloc.hugetlb=1\n"), std::string::npos) << kept;
 }
 
 TEST(HugePageMalloc, NothingRestartsWhenTheTunableIsNamedOrTheProgramCannotRun) {
-  EXPECT_EQ(run_child("glibc.malloc.hugetlb=0", "/usr/bin/env"), "returned\n");
-  EXPECT_EQ(run_child("glibc.malloc.hugetlb=1", "/usr/bin/env"), "returned\n");
-  EXPECT_EQ(run_child(nullptr, "/nonexistent/program"), "returned\n");
+  EXPECT_EQ(run_child("glibc.malloc.hugetlb=0", "/usr/bin/env"), "returned glibc.malloc.hugetlb=0\n");
+  EXPECT_EQ(run_child("glibc.malloc.hugetlb=1", "/usr/bin/env"), "returned glibc.malloc.hugetlb=1\n");
+  // A failed restart leaves the environment as the caller had it.
+  EXPECT_EQ(run_child(nullptr, "/nonexistent/program"), "returned unset\n");
+  EXPECT_EQ(run_child("glibc.malloc.check=0", "/nonexistent/program"), "returned glibc.malloc.check=0\n");
 }
 
 }  // namespace
